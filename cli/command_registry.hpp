@@ -1,0 +1,36 @@
+// Subcommands of `vivfarm` register themselves from their own files, so each
+// command lives beside nothing else. Order sets the place in --help.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace CLI { class App; }
+
+namespace vivfarm::cli {
+
+// Adds a subcommand to `app`; returns the exit code through the callback it sets.
+using CommandSetup = std::function<void(CLI::App& app, int& exit_code)>;
+
+struct CommandEntry {
+  int order;
+  std::string name;
+  CommandSetup setup;
+};
+
+std::vector<CommandEntry>& command_registry();
+
+struct RegisterCommand {
+  RegisterCommand(int order, std::string name, CommandSetup setup) {
+    command_registry().push_back({order, std::move(name), std::move(setup)});
+  }
+};
+
+// Exit codes shared by every subcommand (documented in README "Exit codes").
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;    // runtime failure (I/O, network, database)
+inline constexpr int kExitBadInput = 2;   // bad arguments, deck, spec or file
+inline constexpr int kExitDiverged = 3;   // the simulation blew up
+
+}  // namespace vivfarm::cli

@@ -1,0 +1,39 @@
+// vivfarm: one program, one subcommand per job (simulate, study, run, ...).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "command_registry.hpp"
+
+namespace vivfarm::cli {
+std::vector<CommandEntry>& command_registry() {
+  static std::vector<CommandEntry> entries;
+  return entries;
+}
+}  // namespace vivfarm::cli
+
+int main(int argc, char** argv) {
+  using namespace vivfarm::cli;
+  CLI::App app{"vivfarm: VIV of subsea cables with BNES attachments, simulated and optimised as a job farm"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "vivfarm 0.1.0");
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  auto& entries = command_registry();
+  std::sort(entries.begin(), entries.end(),
+            [](const CommandEntry& a, const CommandEntry& b) { return a.order < b.order; });
+  int exit_code = kExitOk;
+  for (auto& entry : entries) entry.setup(app, exit_code);
+
+  app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitBadInput;
+  }
+  return exit_code;
+}

@@ -1,0 +1,59 @@
+// One simulation of one deck: the entry point the CLI and the workers use.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/expected.hpp"
+#include "current/current_field.hpp"
+#include "deck/deck.hpp"
+
+namespace vivfarm::solver {
+
+struct RunSettings {
+  double t_end = 10.0;                          // s
+  std::optional<double> dt;                     // s; unset: the deck's dtM (or the scheme's own)
+  std::string scheme;                           // "" : the deck's tScheme; "rk4", "auto", ...
+  std::vector<double> sensor_z{-5.0, -10.0, -19.0};  // m, P2P sensing depths at t = 0
+  double window_a = 0.0, window_b = 10.0;       // s, P2P window
+  double viv_rms_memory = 0.05;                 // s, Thorsen running-RMS memory
+  std::filesystem::path out_dir;                // MoorDyn-style .out files when non-empty
+  bool write_metric_series = false;             // metric time series CSV into out_dir
+  // Called now and then with simulated time (s); return false to cancel.
+  std::function<bool(double t)> progress;
+};
+
+struct SensorInfo {
+  double z_target = 0;  // m, requested depth
+  int line_id = 0;      // deck line id
+  int node = 0;         // node index in that line, 0 = end A
+  double z0 = 0;        // m, node depth at t = 0
+};
+
+enum class RunStatus { Ok, Diverged, Cancelled };
+
+struct RunResult {
+  RunStatus status = RunStatus::Ok;
+  double t_diverged = 0;           // s, when status == Diverged
+  std::string reason;              // why it diverged / was cancelled
+  double E_VIV = 0;                // J, int sum F_VIV^y v^y dt over cable nodes
+  double E_drag = 0;               // J, same with Morison drag
+  std::vector<double> P2P;         // m, per sensor, max-min of y over the window
+  std::vector<SensorInfo> sensors;
+  std::string scheme;              // scheme actually used
+  double dt = 0;                   // s, time step actually used
+  std::int64_t steps = 0;          // accepted steps
+  double t_end = 0;                // s, simulated time reached
+  double wall_s = 0;               // s, wall time of the time loop and setup
+};
+
+// Runs the deck in the given current. Errors are bad input (unknown scheme,
+// inconsistent deck); numerical blow-up is a RunResult with status Diverged.
+Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
+                             const RunSettings& settings);
+
+}  // namespace vivfarm::solver
