@@ -14,6 +14,7 @@ packages=(
   libcli11-dev             # command-line parsing
   nlohmann-json3-dev       # JSON output (--json, status)
   libtomlplusplus-dev      # study spec files
+  libmuparser-dev          # derived-field expressions in study specs
   slurm-wlm munge          # the one-node Slurm cluster test (deploy/)
 )
 
