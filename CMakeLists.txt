@@ -32,7 +32,7 @@ target_compile_options(vivfarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 enable_testing()
 
 # Each part of the system is one folder; a folder joins the build once it has a CMakeLists.txt.
-foreach(part solver proto storage coordinator worker cli tests bench)
+foreach(part solver study proto storage coordinator worker cli tests bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
