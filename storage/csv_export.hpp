@@ -1,0 +1,27 @@
+// CSV exports of a study (`vivfarm export pareto|results`). RFC 4180 quoting;
+// numbers in shortest round-trip form. Columns: docs/storage.md, "Export".
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "common/expected.hpp"
+#include "study_db.hpp"
+
+namespace vivfarm::storage {
+
+enum class ExportKind {
+  pareto,   // front members, ascending case id
+  results,  // every case with an outcome (done or failed), ascending case id
+};
+
+// Writes the export of `snapshot` to `out`.
+void write_export_csv(const StudySnapshot& snapshot, ExportKind kind, std::ostream& out);
+
+// Reads the study at `db_path` read-only (works while a coordinator writes) and
+// writes the CSV to `csv_path` through a temporary file renamed into place, so
+// a reader of `csv_path` never sees half an export. Returns the data rows written.
+Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind kind,
+                                       const std::string& csv_path);
+
+}  // namespace vivfarm::storage

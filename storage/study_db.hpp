@@ -1,0 +1,92 @@
+// The study database: one SQLite file per study, in WAL mode, with one writer
+// (the coordinator) and any number of read-only readers (status, export) that
+// never block it and are never blocked by it. Schema: docs/storage.md.
+//
+// Every write returns only after COMMIT: a caller may acknowledge what it
+// wrote as soon as the call returns. A StudyDb is one connection; use it from
+// one thread at a time. Movable, not copyable.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/expected.hpp"
+#include "case_update_batch.hpp"
+#include "study_records.hpp"
+
+namespace vivfarm::storage {
+
+// The schema version this build reads and writes (PRAGMA user_version).
+inline constexpr int kSchemaVersion = 1;
+
+// How much a committed write survives (docs/storage.md, "Durability").
+enum class Durability {
+  process_crash,  // synchronous=NORMAL: survives kill -9 of any process; an OS crash may roll back the last commits
+  power_loss,     // synchronous=FULL: fsync at every commit; survives an OS crash or power loss too
+};
+
+struct WriterOptions {
+  Durability durability = Durability::process_crash;
+  int busy_timeout_ms = 5000;  // ms: wait for a checkpointing reader before giving up
+};
+
+// A consistent view of the whole study, read in one transaction.
+struct StudySnapshot {
+  StudyDefinition definition;
+  std::vector<CaseRecord> cases;   // ascending id
+  std::vector<CaseResult> results; // ascending case id
+};
+
+class StudyDb {
+ public:
+  // Creates a new study file holding `definition` and `cases` (all pending) and
+  // opens it as the writer. Refuses an existing file unless `overwrite`; with
+  // `overwrite` the old file and its -wal/-shm are removed first (refused while
+  // another writer holds the study). Everything is written in one transaction.
+  static Expected<StudyDb> create(const std::string& path, const StudyDefinition& definition,
+                                  const std::vector<CaseDefinition>& cases, bool overwrite,
+                                  WriterOptions options = {});
+  // Opens an existing study as its one writer. Refused when another process
+  // already holds it as writer, when the file is not a vivfarm study, or when
+  // its schema version is not kSchemaVersion.
+  static Expected<StudyDb> open(const std::string& path, WriterOptions options = {});
+  // Opens an existing study read-only; works while a writer is active.
+  static Expected<StudyDb> open_read_only(const std::string& path);
+
+  StudyDb(StudyDb&&) noexcept;
+  StudyDb& operator=(StudyDb&&) noexcept;
+  ~StudyDb();
+
+  const std::string& path() const;
+  bool read_only() const;
+
+  // --- reads (writer or reader) ---
+  Expected<StudyDefinition> load_definition();
+  Expected<std::vector<CaseRecord>> load_cases();  // ascending id
+  Expected<CaseRecord> load_case(std::int64_t case_id);
+  Expected<std::vector<CaseResult>> load_results();  // ascending case id
+  Expected<StateCounts> state_counts();
+  Expected<StudySnapshot> load_snapshot();
+
+  // --- writes (writer only; each returns after COMMIT) ---
+  // Applies the batch's events in order, in ONE transaction. Results and
+  // failures for a case already done or failed are ignored and reported as
+  // duplicates: every case gets exactly one recorded outcome.
+  Expected<BatchReport> apply(const CaseUpdateBatch& batch);
+  // Convenience wrappers over apply().
+  Expected<BatchReport> mark_leased(const std::vector<std::int64_t>& case_ids,
+                                    const std::string& worker, std::int64_t deadline_ms);
+  Expected<BatchReport> release_leases(const std::vector<std::int64_t>& case_ids);
+  // On resume: every leased case goes back to pending (no lease survives the
+  // coordinator that granted it). Returns how many were reset.
+  Expected<std::int64_t> reset_leases();
+
+ private:
+  struct Impl;
+  explicit StudyDb(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vivfarm::storage
