@@ -1,0 +1,44 @@
+// Protocol constants shared by the coordinator, the workers and status
+// clients. One place, so both sides agree (docs/protocol.md explains each).
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+
+namespace vivfarm::proto {
+
+// Bumped on any change of meaning in proto/vivfarm.proto.
+inline constexpr std::uint32_t kProtocolVersion = 1;
+
+// Both sides send a heartbeat when they have sent nothing else for this long.
+inline constexpr std::chrono::milliseconds kHeartbeatInterval{500};
+// A peer silent for kHeartbeatInterval * kHeartbeatLiveness is taken as gone:
+// the coordinator drops the worker and re-queues its cases; the worker
+// recreates its socket and reconnects.
+inline constexpr int kHeartbeatLiveness = 4;
+inline constexpr std::chrono::milliseconds kPeerTimeout = kHeartbeatInterval * kHeartbeatLiveness;
+
+// Worker reconnect back-off: doubles from min to max, reset by any message
+// from the coordinator.
+inline constexpr std::chrono::milliseconds kReconnectBackoffMin{100};
+inline constexpr std::chrono::milliseconds kReconnectBackoffMax{4000};
+
+// Largest payload frame accepted by either side (the biggest legitimate one
+// is a TextReply carrying a current file). Larger frames are rejected and
+// counted.
+inline constexpr std::size_t kMaxFrameBytes = std::size_t{16} << 20;
+// libzmq's own cap (ZMQ_MAXMSGSIZE): beyond it the transport closes the
+// connection before the coordinator sees the frame, so memory stays bounded.
+inline constexpr std::int64_t kTransportMaxMessageBytes = std::int64_t{4} * kMaxFrameBytes;
+
+// Default cases a worker keeps beyond its solver threads, so a thread never
+// waits a round trip for its next case.
+inline constexpr int kDefaultPrefetch = 1;
+
+// Default wall-time limit of one case on a worker (s), and the grace the
+// coordinator adds before it takes a lease as lost.
+inline constexpr double kDefaultCaseWallLimitS = 3600.0;
+inline constexpr std::chrono::milliseconds kLeaseGrace{30000};
+
+}  // namespace vivfarm::proto
