@@ -2,6 +2,7 @@
 // numbers in shortest round-trip form. Columns: docs/storage.md, "Export".
 #pragma once
 
+#include <cstdint>
 #include <ostream>
 #include <string>
 
@@ -15,8 +16,8 @@ enum class ExportKind {
   results,  // every case with an outcome (done or failed), ascending case id
 };
 
-// Writes the export of `snapshot` to `out`.
-void write_export_csv(const StudySnapshot& snapshot, ExportKind kind, std::ostream& out);
+// Writes the export of `snapshot` to `out`; returns the data rows written.
+std::int64_t write_export_csv(const StudySnapshot& snapshot, ExportKind kind, std::ostream& out);
 
 // Reads the study at `db_path` read-only (works while a coordinator writes) and
 // writes the CSV to `csv_path` through a temporary file renamed into place, so

@@ -52,8 +52,12 @@ class ParetoArchive {
   // The objectives of a member, or nullopt if the id is not on the front.
   std::optional<std::vector<double>> objectives_of(std::int64_t case_id) const;
 
+  // Member i, 0 <= i < size(), in storage order: unspecified, and changed by
+  // every insert that enters. For scans that do not need an order.
+  std::int64_t id_at(std::size_t i) const { return ids_[i]; }
+  std::span<const double> objectives_at(std::size_t i) const;
+
  private:
-  std::span<const double> row(std::size_t index) const;
   void remove_at(std::size_t index);
 
   std::size_t dimension_;

@@ -50,6 +50,7 @@ struct CaseRecord {
   std::string failure_kind;            // "diverged", "invalid", "timeout", "worker_lost", ...
   std::string failure_message;
   double failure_t_s = std::numeric_limits<double>::quiet_NaN();  // s: time of divergence, NaN if not diverged
+  std::string failure_worker;          // worker that reported the failure; may be empty
 };
 
 // The paper's metrics (spec/solver.md section 6) of one run.

@@ -1,0 +1,149 @@
+#include "csv_export.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "csv_format.hpp"
+#include "study_front.hpp"
+
+namespace vivfarm::storage {
+namespace {
+
+using nlohmann::json;
+
+// Design values of one case, one cell per study variable ("" when absent).
+std::vector<std::string> design_cells(const StudyDefinition& d, const CaseDefinition& c) {
+  json values = json::parse(c.design_json, nullptr, false);
+  std::vector<std::string> cells;
+  for (const auto& name : d.variable_names) {
+    if (!values.is_object() || !values.contains(name)) {
+      cells.emplace_back();
+    } else if (values[name].is_number()) {
+      cells.push_back(csv::number(values[name].get<double>()));
+    } else {
+      cells.push_back(csv::field(values[name].dump()));
+    }
+  }
+  return cells;
+}
+
+void append(std::vector<std::string>& row, const std::vector<std::string>& more) {
+  row.insert(row.end(), more.begin(), more.end());
+}
+
+// Raw metrics then dK of each objective; all blank when there is no result.
+std::vector<std::string> metric_cells(const CaseResult* r, const std::optional<Objectives>& base) {
+  std::vector<std::string> cells;
+  if (!r) {
+    cells.assign(5 + kObjectiveCount, "");
+    return cells;
+  }
+  cells.push_back(csv::number(r->metrics.e_viv));
+  cells.push_back(csv::number(r->metrics.e_drag));
+  for (double p : r->metrics.p2p) cells.push_back(csv::number(p));
+  const Objectives j = objectives_of(r->metrics);
+  for (std::size_t k = 0; k < kObjectiveCount; ++k) {
+    cells.push_back(base ? csv::number(normalised_percent(j[k], (*base)[k])) : std::string());
+  }
+  return cells;
+}
+
+std::vector<std::string> header(const StudyDefinition& d, ExportKind kind) {
+  std::vector<std::string> h{"case_id"};
+  if (kind == ExportKind::results) {
+    append(h, {"is_baseline", "status", "failure_kind", "failure_message", "failure_t_s",
+               "attempts"});
+  }
+  for (const auto& name : d.variable_names) h.push_back(csv::field(name));
+  append(h, {"E_VIV_J", "E_drag_J", "P2P1_m", "P2P2_m", "P2P3_m"});
+  const auto& names = d.objective_names.empty() ? default_objective_names() : d.objective_names;
+  for (const auto& name : names) h.push_back(csv::field("d_" + name + "_pct"));
+  if (kind == ExportKind::results) h.push_back("on_front");
+  h.push_back("selected");
+  if (kind == ExportKind::results) {
+    append(h, {"steps", "dt_s", "scheme", "wall_s", "worker"});
+  }
+  return h;
+}
+
+}  // namespace
+
+std::int64_t write_export_csv(const StudySnapshot& snapshot, ExportKind kind, std::ostream& out) {
+  const StudyDefinition& d = snapshot.definition;
+  std::map<std::int64_t, const CaseResult*> result_of;
+  for (const auto& r : snapshot.results) result_of[r.case_id] = &r;
+  const StudyFront front = rebuild_front(snapshot.cases, snapshot.results);
+
+  csv::write_row(out, header(d, kind));
+  std::int64_t rows = 0;
+  for (const auto& c : snapshot.cases) {
+    const std::int64_t id = c.definition.id;
+    const bool on_front = front.archive.contains(id);
+    const bool selected = front.selected && *front.selected == id;
+    auto found = result_of.find(id);
+    const CaseResult* r = found == result_of.end() ? nullptr : found->second;
+    if (kind == ExportKind::pareto && !on_front) continue;
+    if (kind == ExportKind::results && c.state != CaseState::done && c.state != CaseState::failed) {
+      continue;
+    }
+    std::vector<std::string> row{std::to_string(id)};
+    if (kind == ExportKind::results) {
+      const bool failed = c.state == CaseState::failed;
+      append(row, {c.definition.is_baseline ? "1" : "0", to_string(c.state),
+                   failed ? csv::field(c.failure_kind) : "",
+                   failed ? csv::field(c.failure_message) : "",
+                   failed ? csv::number(c.failure_t_s) : "", std::to_string(c.attempts)});
+    }
+    append(row, design_cells(d, c.definition));
+    append(row, metric_cells(r, front.baseline));
+    if (kind == ExportKind::results) row.push_back(on_front ? "1" : "0");
+    row.push_back(selected ? "1" : "0");
+    if (kind == ExportKind::results) {
+      if (r) {
+        append(row, {std::to_string(r->stats.steps), csv::number(r->stats.dt_s),
+                     csv::field(r->stats.scheme), csv::number(r->wall_s), csv::field(r->worker)});
+      } else {
+        append(row, {"", "", "", "", ""});
+      }
+    }
+    csv::write_row(out, row);
+    ++rows;
+  }
+  return rows;
+}
+
+Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind kind,
+                                       const std::string& csv_path) {
+  auto db = StudyDb::open_read_only(db_path);
+  if (!db) return db.error();
+  auto snapshot = db->load_snapshot();
+  if (!snapshot) return snapshot.error();
+
+  const std::string tmp = csv_path + ".tmp." + std::to_string(::getpid());
+  std::int64_t rows = 0;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return Error{"export " + csv_path + ": cannot write " + tmp};
+    rows = write_export_csv(*snapshot, kind, out);
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      return Error{"export " + csv_path + ": write failed on " + tmp};
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, csv_path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return Error{"export " + csv_path + ": cannot move " + tmp + " into place: " + ec.message()};
+  }
+  return rows;
+}
+
+}  // namespace vivfarm::storage

@@ -1,0 +1,141 @@
+#include "pareto_archive.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace vivfarm::storage {
+namespace {
+
+// One pass over two vectors: whether a <= b everywhere, b <= a everywhere,
+// and whether they differ at all.
+struct Comparison {
+  bool a_le_b = true;
+  bool b_le_a = true;
+  bool differ = false;
+};
+
+Comparison compare(const double* a, const double* b, std::size_t n) {
+  Comparison c;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (a[k] < b[k]) {
+      c.b_le_a = false;
+      c.differ = true;
+    } else if (b[k] < a[k]) {
+      c.a_le_b = false;
+      c.differ = true;
+    }
+  }
+  return c;
+}
+
+bool all_finite(std::span<const double> v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+}  // namespace
+
+bool dominates(std::span<const double> a, std::span<const double> b) {
+  if (a.size() != b.size()) return false;
+  Comparison c = compare(a.data(), b.data(), a.size());
+  return c.a_le_b && c.differ;
+}
+
+ParetoArchive::ParetoArchive(std::size_t dimension) : dimension_(dimension) {}
+
+std::span<const double> ParetoArchive::objectives_at(std::size_t index) const {
+  return {values_.data() + index * dimension_, dimension_};
+}
+
+bool ParetoArchive::contains(std::int64_t case_id) const {
+  return std::find(ids_.begin(), ids_.end(), case_id) != ids_.end();
+}
+
+ParetoInsertOutcome ParetoArchive::insert(std::int64_t case_id,
+                                          std::span<const double> objectives) {
+  ParetoInsertOutcome outcome;
+  if (objectives.size() != dimension_ || !all_finite(objectives)) return outcome;
+  const double* x = objectives.data();
+  std::vector<std::size_t> dominated;  // member indices the new vector dominates
+  for (std::size_t i = 0; i < ids_.size(); ++i) {
+    if (ids_[i] == case_id) return outcome;
+    Comparison c = compare(values_.data() + i * dimension_, x, dimension_);
+    // A member dominating x: x stays out. Since the members are mutually
+    // non-dominated, x cannot then dominate any member (transitivity), so
+    // nothing collected so far needs undoing.
+    if (c.a_le_b && c.differ) return outcome;
+    if (c.b_le_a && c.differ) dominated.push_back(i);
+  }
+  outcome.entered = true;
+  // Remove from the back so that earlier indices stay valid.
+  for (auto it = dominated.rbegin(); it != dominated.rend(); ++it) {
+    outcome.evicted.push_back(ids_[*it]);
+    remove_at(*it);
+  }
+  std::sort(outcome.evicted.begin(), outcome.evicted.end());
+  ids_.push_back(case_id);
+  values_.insert(values_.end(), objectives.begin(), objectives.end());
+  return outcome;
+}
+
+void ParetoArchive::remove_at(std::size_t index) {
+  const std::size_t last = ids_.size() - 1;
+  if (index != last) {
+    ids_[index] = ids_[last];
+    std::copy_n(values_.begin() + static_cast<std::ptrdiff_t>(last * dimension_), dimension_,
+                values_.begin() + static_cast<std::ptrdiff_t>(index * dimension_));
+  }
+  ids_.pop_back();
+  values_.resize(last * dimension_);
+}
+
+std::vector<std::int64_t> ParetoArchive::case_ids() const {
+  std::vector<std::int64_t> ids = ids_;
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+std::vector<ParetoMember> ParetoArchive::members() const {
+  std::vector<std::size_t> order(ids_.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ids_[a] < ids_[b]; });
+  std::vector<ParetoMember> out;
+  out.reserve(order.size());
+  for (std::size_t i : order) {
+    auto r = objectives_at(i);
+    out.push_back({ids_[i], std::vector<double>(r.begin(), r.end())});
+  }
+  return out;
+}
+
+std::optional<std::vector<double>> ParetoArchive::objectives_of(std::int64_t case_id) const {
+  auto it = std::find(ids_.begin(), ids_.end(), case_id);
+  if (it == ids_.end()) return std::nullopt;
+  auto r = objectives_at(static_cast<std::size_t>(it - ids_.begin()));
+  return std::vector<double>(r.begin(), r.end());
+}
+
+std::optional<std::int64_t> select_closest_to_reference(const ParetoArchive& archive,
+                                                        std::span<const double> reference) {
+  if (archive.empty() || reference.size() != archive.dimension()) return std::nullopt;
+  std::optional<std::int64_t> best;
+  double best_norm2 = 0.0;
+  for (std::size_t i = 0; i < archive.size(); ++i) {
+    auto x = archive.objectives_at(i);
+    double norm2 = 0.0;
+    for (std::size_t k = 0; k < reference.size(); ++k) {
+      double ref = reference[k];
+      double scale = (std::isfinite(ref) && ref != 0.0) ? ref : 1.0;
+      double ratio = x[k] / scale;
+      norm2 += ratio * ratio;
+    }
+    const std::int64_t id = archive.id_at(i);
+    if (!best || norm2 < best_norm2 || (norm2 == best_norm2 && id < *best)) {
+      best = id;
+      best_norm2 = norm2;
+    }
+  }
+  return best;
+}
+
+}  // namespace vivfarm::storage

@@ -1,0 +1,139 @@
+// Creating a study database: validate what is stored, then write it all in
+// one transaction.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <system_error>
+
+#include "schema.hpp"
+#include "objectives.hpp"
+#include "study_db_impl.hpp"
+
+namespace vivfarm::storage {
+namespace {
+
+using nlohmann::json;
+
+Status validate(const std::string& path, const StudyDefinition& definition,
+                const std::vector<CaseDefinition>& cases) {
+  auto bad = [&](const std::string& why) { return Error{"study database " + path + ": " + why}; };
+  if (definition.current_kind != 1 && definition.current_kind != 2) {
+    return bad("current kind must be 1 or 2, got " + std::to_string(definition.current_kind));
+  }
+  if (!json::parse(definition.settings_json, nullptr, false).is_object()) {
+    return bad("settings are not a JSON object: " + definition.settings_json.substr(0, 80));
+  }
+  std::set<std::string> names;
+  for (const auto& name : definition.variable_names) {
+    if (name.empty()) return bad("a design variable has an empty name");
+    if (!names.insert(name).second) return bad("design variable \"" + name + "\" is named twice");
+  }
+  if (!definition.objective_names.empty() &&
+      definition.objective_names.size() != kObjectiveCount) {
+    return bad("expected " + std::to_string(kObjectiveCount) + " objective names, got " +
+               std::to_string(definition.objective_names.size()));
+  }
+  std::set<std::int64_t> ids;
+  int baselines = 0;
+  for (const auto& c : cases) {
+    const std::string where = "case " + std::to_string(c.id);
+    if (!ids.insert(c.id).second) return bad(where + " appears twice");
+    if (c.is_baseline && ++baselines > 1) return bad(where + " is a second baseline");
+    if (!json::parse(c.design_json, nullptr, false).is_object()) {
+      return bad(where + ": design values are not a JSON object: " + c.design_json.substr(0, 80));
+    }
+    if (!json::parse(c.overrides_json, nullptr, false).is_array()) {
+      return bad(where + ": overrides are not a JSON array: " + c.overrides_json.substr(0, 80));
+    }
+  }
+  return ok_status();
+}
+
+Status insert_study(sqlite::Connection& connection, const StudyDefinition& d) {
+  auto stmt = connection.prepare(
+      "INSERT INTO study (singleton, spec_text, spec_name, seed, deck_text, baseline_deck_text,"
+      " current_text, current_kind, settings_json, variable_names_json, objective_names_json,"
+      " created_ms, created_by) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  if (!stmt) return stmt.error();
+  const auto& objective_names = d.objective_names.empty() ? default_objective_names()
+                                                          : d.objective_names;
+  stmt->bind(1, d.spec_text);
+  stmt->bind(2, d.spec_name);
+  stmt->bind(3, static_cast<std::int64_t>(d.seed));  // two's-complement bits; read back as uint64
+  stmt->bind(4, d.deck_text);
+  stmt->bind(5, d.baseline_deck_text);
+  stmt->bind(6, d.current_text);
+  stmt->bind(7, d.current_kind);
+  stmt->bind(8, d.settings_json);
+  stmt->bind(9, json(d.variable_names).dump());
+  stmt->bind(10, json(objective_names).dump());
+  stmt->bind(11, now_ms());
+  stmt->bind(12, std::string_view("vivfarm " VIVFARM_VERSION));
+  return stmt->run();
+}
+
+Status insert_cases(sqlite::Connection& connection, const std::vector<CaseDefinition>& cases) {
+  auto stmt = connection.prepare(
+      "INSERT INTO cases (id, is_baseline, design_json, overrides_json) VALUES (?, ?, ?, ?)");
+  if (!stmt) return stmt.error();
+  for (const auto& c : cases) {
+    stmt->bind(1, c.id);
+    stmt->bind(2, c.is_baseline ? 1 : 0);
+    stmt->bind(3, c.design_json);
+    stmt->bind(4, c.overrides_json);
+    if (auto st = stmt->run(); !st) return st;
+  }
+  return ok_status();
+}
+
+void remove_study_files(const std::string& path) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+    std::filesystem::remove(path + suffix, ec);
+  }
+}
+
+}  // namespace
+
+Expected<StudyDb> StudyDb::create(const std::string& path, const StudyDefinition& definition,
+                                  const std::vector<CaseDefinition>& cases, bool overwrite,
+                                  WriterOptions options) {
+  if (auto st = validate(path, definition, cases); !st) return st.error();
+  // The lock first: no writer may be using a file that is about to be replaced.
+  auto lock = WriterLock::acquire(path);
+  if (!lock) return lock.error();
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) {
+    if (!overwrite) {
+      return Error{"study database " + path +
+                   ": already exists; refusing to overwrite it (ask for overwrite to replace it)"};
+    }
+    remove_study_files(path);
+  }
+
+  {
+    auto connection = sqlite::Connection::open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    if (!connection) return connection.error();
+    // WAL is a property of the file: set once here, before any transaction.
+    Status written = [&]() -> Status {
+      if (auto st = connection->exec("PRAGMA journal_mode = WAL"); !st) return st;
+      if (auto st = connection->exec("BEGIN IMMEDIATE"); !st) return st;
+      if (auto st = schema::create_tables(*connection); !st) return st;
+      if (auto st = insert_study(*connection, definition); !st) return st;
+      if (auto st = insert_cases(*connection, cases); !st) return st;
+      return connection->exec("COMMIT");
+    }();
+    if (!written) {
+      connection->exec("ROLLBACK");
+      *connection = sqlite::Connection();
+      remove_study_files(path);
+      return written.error();
+    }
+  }
+  // The lock passes to the writer: no other writer can slip in between.
+  auto impl = Impl::open_writer(path, std::move(*lock), options);
+  if (!impl) return impl.error();
+  return StudyDb(std::move(*impl));
+}
+
+}  // namespace vivfarm::storage

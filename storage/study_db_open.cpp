@@ -1,0 +1,101 @@
+// Opening a study database: as its writer or read-only, with the schema checked.
+#include <chrono>
+#include <filesystem>
+#include <system_error>
+#include <utility>
+
+#include "schema.hpp"
+#include "study_db_impl.hpp"
+
+namespace vivfarm::storage {
+namespace {
+
+// The writer's connection settings. WAL lets readers run beside the writer;
+// the synchronous level is the durability choice (docs/storage.md).
+Status configure_writer(sqlite::Connection& connection, const WriterOptions& options) {
+  sqlite3_busy_timeout(connection.handle(), options.busy_timeout_ms);
+  auto mode = connection.prepare("PRAGMA journal_mode = WAL");
+  if (!mode) return mode.error();
+  auto rc = mode->step();
+  if (!rc) return rc.error();
+  std::string got = *rc == SQLITE_ROW ? mode->column_text(0) : std::string();
+  if (got != "wal") {
+    return Error{"study database " + connection.path() +
+                 ": cannot switch to WAL journal mode (got \"" + got +
+                 "\"); the file must be on a local file system"};
+  }
+  const char* sync = options.durability == Durability::power_loss ? "PRAGMA synchronous = FULL"
+                                                                   : "PRAGMA synchronous = NORMAL";
+  if (auto st = connection.exec(sync); !st) return st;
+  return connection.exec("PRAGMA foreign_keys = ON");
+}
+
+bool file_exists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
+}  // namespace
+
+std::int64_t now_ms() {
+  using namespace std::chrono;
+  return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
+}
+
+Error StudyDb::Impl::abort(Error error) {
+  sqlite3_exec(connection.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+  return error;
+}
+
+StudyDb::StudyDb(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+StudyDb::StudyDb(StudyDb&&) noexcept = default;
+StudyDb& StudyDb::operator=(StudyDb&&) noexcept = default;
+StudyDb::~StudyDb() = default;
+
+const std::string& StudyDb::path() const { return impl_->path; }
+bool StudyDb::read_only() const { return impl_->read_only; }
+
+Expected<std::unique_ptr<StudyDb::Impl>> StudyDb::Impl::open_writer(const std::string& path,
+                                                                    WriterLock lock,
+                                                                    const WriterOptions& options) {
+  auto connection = sqlite::Connection::open(path, SQLITE_OPEN_READWRITE);
+  if (!connection) return connection.error();
+  if (auto st = schema::check_version(*connection); !st) return st.error();
+  if (auto st = configure_writer(*connection, options); !st) return st.error();
+  auto statements = WriterStatements::prepare(*connection);
+  if (!statements) return statements.error();
+
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->read_only = false;
+  impl->lock = std::move(lock);
+  impl->connection = std::move(*connection);
+  impl->writer = std::move(*statements);
+  return impl;
+}
+
+Expected<StudyDb> StudyDb::open(const std::string& path, WriterOptions options) {
+  if (!file_exists(path)) return Error{"study database " + path + ": no such file"};
+  auto lock = WriterLock::acquire(path);
+  if (!lock) return lock.error();
+  auto impl = Impl::open_writer(path, std::move(*lock), options);
+  if (!impl) return impl.error();
+  return StudyDb(std::move(*impl));
+}
+
+Expected<StudyDb> StudyDb::open_read_only(const std::string& path) {
+  if (!file_exists(path)) return Error{"study database " + path + ": no such file"};
+  auto connection = sqlite::Connection::open(path, SQLITE_OPEN_READONLY);
+  if (!connection) return connection.error();
+  // A reader waits briefly rather than fail while the writer recovers or checkpoints.
+  sqlite3_busy_timeout(connection->handle(), 5000);
+  if (auto st = schema::check_version(*connection); !st) return st.error();
+
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->read_only = true;
+  impl->connection = std::move(*connection);
+  return StudyDb(std::move(impl));
+}
+
+}  // namespace vivfarm::storage

@@ -1,0 +1,206 @@
+// Reading a study: the definition, the cases, the results. A snapshot reads
+// everything inside one transaction, so it is consistent even while the
+// writer commits (WAL gives each read transaction a fixed view).
+#include <nlohmann/json.hpp>
+
+#include "study_db_impl.hpp"
+
+namespace vivfarm::storage {
+namespace {
+
+using nlohmann::json;
+
+Expected<std::vector<std::string>> string_list(const std::string& path, const char* column,
+                                               const std::string& text) {
+  json parsed = json::parse(text, nullptr, false);
+  std::vector<std::string> out;
+  bool ok = parsed.is_array();
+  if (ok) {
+    for (const auto& item : parsed) {
+      if (!item.is_string()) {
+        ok = false;
+        break;
+      }
+      out.push_back(item.get<std::string>());
+    }
+  }
+  if (!ok) return Error{"study database " + path + ": study." + column + " is not a JSON list of names"};
+  return out;
+}
+
+Expected<CaseState> parse_state(const std::string& path, std::int64_t id, const std::string& text) {
+  for (CaseState s : {CaseState::pending, CaseState::leased, CaseState::done, CaseState::failed}) {
+    if (text == to_string(s)) return s;
+  }
+  return Error{"study database " + path + ": case " + std::to_string(id) + " has unknown state \"" +
+               text + "\""};
+}
+
+constexpr const char* kCaseColumns =
+    "SELECT id, is_baseline, design_json, overrides_json, state, lease_worker,"
+    " lease_deadline_ms, attempts, failure_kind, failure_message, failure_t_s, failure_worker"
+    " FROM cases";
+
+Expected<CaseRecord> read_case(const std::string& path, const sqlite::Statement& row) {
+  CaseRecord c;
+  c.definition.id = row.column_int64(0);
+  c.definition.is_baseline = row.column_int64(1) != 0;
+  c.definition.design_json = row.column_text(2);
+  c.definition.overrides_json = row.column_text(3);
+  auto state = parse_state(path, c.definition.id, row.column_text(4));
+  if (!state) return state.error();
+  c.state = *state;
+  c.lease_worker = row.column_text(5);
+  c.lease_deadline_ms = row.column_int64(6);
+  c.attempts = static_cast<int>(row.column_int64(7));
+  c.failure_kind = row.column_text(8);
+  c.failure_message = row.column_text(9);
+  c.failure_t_s = row.column_double(10);
+  c.failure_worker = row.column_text(11);
+  return c;
+}
+
+CaseResult read_result(const sqlite::Statement& row) {
+  CaseResult r;
+  r.case_id = row.column_int64(0);
+  r.metrics.e_viv = row.column_double(1);
+  r.metrics.e_drag = row.column_double(2);
+  for (int k = 0; k < 3; ++k) r.metrics.p2p[static_cast<std::size_t>(k)] = row.column_double(3 + k);
+  r.stats.steps = row.column_int64(6);
+  r.stats.dt_s = row.column_double(7);
+  r.stats.scheme = row.column_text(8);
+  r.wall_s = row.column_double(9);
+  r.worker = row.column_text(10);
+  r.recorded_ms = row.column_int64(11);
+  return r;
+}
+
+}  // namespace
+
+namespace reads {
+
+Expected<StudyDefinition> load_definition(sqlite::Connection& db) {
+  auto stmt = db.prepare(
+      "SELECT spec_text, spec_name, seed, deck_text, baseline_deck_text, current_text,"
+      " current_kind, settings_json, variable_names_json, objective_names_json FROM study");
+  if (!stmt) return stmt.error();
+  auto rc = stmt->step();
+  if (!rc) return rc.error();
+  if (*rc != SQLITE_ROW) return Error{"study database " + db.path() + ": holds no study definition"};
+  StudyDefinition d;
+  d.spec_text = stmt->column_text(0);
+  d.spec_name = stmt->column_text(1);
+  d.seed = static_cast<std::uint64_t>(stmt->column_int64(2));
+  d.deck_text = stmt->column_text(3);
+  d.baseline_deck_text = stmt->column_text(4);
+  d.current_text = stmt->column_text(5);
+  d.current_kind = static_cast<int>(stmt->column_int64(6));
+  d.settings_json = stmt->column_text(7);
+  auto variables = string_list(db.path(), "variable_names_json", stmt->column_text(8));
+  if (!variables) return variables.error();
+  d.variable_names = std::move(*variables);
+  auto objectives = string_list(db.path(), "objective_names_json", stmt->column_text(9));
+  if (!objectives) return objectives.error();
+  d.objective_names = std::move(*objectives);
+  return d;
+}
+
+Expected<std::vector<CaseRecord>> load_cases(sqlite::Connection& db) {
+  auto stmt = db.prepare(std::string(kCaseColumns) + " ORDER BY id");
+  if (!stmt) return stmt.error();
+  std::vector<CaseRecord> cases;
+  for (;;) {
+    auto rc = stmt->step();
+    if (!rc) return rc.error();
+    if (*rc != SQLITE_ROW) break;
+    auto c = read_case(db.path(), *stmt);
+    if (!c) return c.error();
+    cases.push_back(std::move(*c));
+  }
+  return cases;
+}
+
+Expected<std::vector<CaseResult>> load_results(sqlite::Connection& db) {
+  auto stmt = db.prepare(
+      "SELECT case_id, e_viv, e_drag, p2p1, p2p2, p2p3, steps, dt_s, scheme, wall_s, worker,"
+      " recorded_ms FROM results ORDER BY case_id");
+  if (!stmt) return stmt.error();
+  std::vector<CaseResult> results;
+  for (;;) {
+    auto rc = stmt->step();
+    if (!rc) return rc.error();
+    if (*rc != SQLITE_ROW) break;
+    results.push_back(read_result(*stmt));
+  }
+  return results;
+}
+
+}  // namespace reads
+
+namespace {
+
+// Runs `body` inside one read transaction.
+template <class T, class Body>
+Expected<T> in_read_transaction(sqlite::Connection& db, Body body) {
+  if (auto st = db.exec("BEGIN"); !st) return st.error();
+  Expected<T> out = body();
+  // A read transaction has nothing to keep; ending it lets checkpoints proceed.
+  sqlite3_exec(db.handle(), "COMMIT", nullptr, nullptr, nullptr);
+  return out;
+}
+
+}  // namespace
+
+Expected<StudyDefinition> StudyDb::load_definition() { return reads::load_definition(impl_->connection); }
+
+Expected<std::vector<CaseRecord>> StudyDb::load_cases() { return reads::load_cases(impl_->connection); }
+
+Expected<std::vector<CaseResult>> StudyDb::load_results() { return reads::load_results(impl_->connection); }
+
+Expected<CaseRecord> StudyDb::load_case(std::int64_t case_id) {
+  auto stmt = impl_->connection.prepare(std::string(kCaseColumns) + " WHERE id = ?");
+  if (!stmt) return stmt.error();
+  stmt->bind(1, case_id);
+  auto rc = stmt->step();
+  if (!rc) return rc.error();
+  if (*rc != SQLITE_ROW) {
+    return Error{"study database " + impl_->path + ": no case " + std::to_string(case_id)};
+  }
+  return read_case(impl_->path, *stmt);
+}
+
+Expected<StateCounts> StudyDb::state_counts() {
+  auto stmt = impl_->connection.prepare("SELECT state, COUNT(*) FROM cases GROUP BY state");
+  if (!stmt) return stmt.error();
+  StateCounts counts;
+  for (;;) {
+    auto rc = stmt->step();
+    if (!rc) return rc.error();
+    if (*rc != SQLITE_ROW) break;
+    std::string state = stmt->column_text(0);
+    std::int64_t n = stmt->column_int64(1);
+    if (state == "pending") counts.pending = n;
+    else if (state == "leased") counts.leased = n;
+    else if (state == "done") counts.done = n;
+    else if (state == "failed") counts.failed = n;
+  }
+  return counts;
+}
+
+Expected<StudySnapshot> StudyDb::load_snapshot() {
+  return in_read_transaction<StudySnapshot>(impl_->connection, [&]() -> Expected<StudySnapshot> {
+    StudySnapshot snapshot;
+    auto definition = reads::load_definition(impl_->connection);
+    if (!definition) return definition.error();
+    snapshot.definition = std::move(*definition);
+    auto cases = reads::load_cases(impl_->connection);
+    if (!cases) return cases.error();
+    snapshot.cases = std::move(*cases);
+    auto results = reads::load_results(impl_->connection);
+    if (!results) return results.error();
+    snapshot.results = std::move(*results);
+    return snapshot;
+  });
+}
+
+}  // namespace vivfarm::storage
