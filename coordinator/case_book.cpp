@@ -1,0 +1,112 @@
+#include "case_book.hpp"
+
+namespace vivfarm::coordinator {
+
+namespace {
+std::size_t slot(FailureKind kind) { return static_cast<std::size_t>(kind); }
+
+std::int64_t& counter(CaseCounts& counts, CaseStage stage) {
+  switch (stage) {
+    case CaseStage::Pending: return counts.pending;
+    case CaseStage::Leased: return counts.leased;
+    case CaseStage::Done: return counts.done;
+    case CaseStage::Failed: return counts.failed;
+  }
+  return counts.pending;
+}
+}  // namespace
+
+void CaseBook::add(std::int64_t case_id, const CaseStanding& standing) {
+  CaseEntry entry;
+  // A stored lease belonged to a coordinator that is gone.
+  entry.stage = standing.stage == CaseStage::Leased ? CaseStage::Pending : standing.stage;
+  entry.attempts = standing.attempts;
+  entry.last_failure = standing.last_failure;
+  if (standing.last_failure) entry.failures[slot(*standing.last_failure)] = 1;
+  auto [it, inserted] = cases_.insert_or_assign(case_id, entry);
+  (void)it;
+  (void)inserted;
+  ++counter(counts_, entry.stage);
+  if (entry.stage == CaseStage::Pending) pending_.insert(case_id);
+}
+
+const CaseEntry* CaseBook::find(std::int64_t case_id) const {
+  auto it = cases_.find(case_id);
+  return it == cases_.end() ? nullptr : &it->second;
+}
+
+std::optional<std::int64_t> CaseBook::next_pending() const {
+  if (pending_.empty()) return std::nullopt;
+  return *pending_.begin();
+}
+
+void CaseBook::set_stage(CaseEntry& entry, std::int64_t case_id, CaseStage stage) {
+  if (entry.stage == CaseStage::Pending) pending_.erase(case_id);
+  if (entry.stage == CaseStage::Leased) {
+    deadlines_.erase({entry.deadline, case_id});
+    entry.holder.clear();
+    entry.deadline = 0;
+  }
+  --counter(counts_, entry.stage);
+  entry.stage = stage;
+  ++counter(counts_, stage);
+  if (stage == CaseStage::Pending) pending_.insert(case_id);
+}
+
+int CaseBook::lease(std::int64_t case_id, const WorkerId& worker, TimeMs deadline) {
+  CaseEntry& entry = cases_.at(case_id);
+  set_stage(entry, case_id, CaseStage::Leased);
+  entry.holder = worker;
+  entry.deadline = deadline;
+  deadlines_.insert({deadline, case_id});
+  return ++entry.attempts;
+}
+
+bool CaseBook::finish(std::int64_t case_id) {
+  auto it = cases_.find(case_id);
+  if (it == cases_.end()) return false;
+  CaseEntry& entry = it->second;
+  if (entry.stage == CaseStage::Done || entry.stage == CaseStage::Failed) return false;
+  set_stage(entry, case_id, CaseStage::Done);
+  return true;
+}
+
+bool CaseBook::exhausted(const CaseEntry& entry, FailureKind kind) const {
+  const int seen = entry.failures[slot(kind)];
+  const int limit =
+      kind == FailureKind::WorkerLost ? policy_.worker_loss_limit : policy_.same_failure_limit;
+  return seen >= limit || entry.attempts >= policy_.attempt_limit;
+}
+
+FailureAction CaseBook::fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker) {
+  auto it = cases_.find(case_id);
+  if (it == cases_.end()) return FailureAction::Ignore;
+  CaseEntry& entry = it->second;
+  if (entry.stage == CaseStage::Done || entry.stage == CaseStage::Failed) {
+    return FailureAction::Ignore;
+  }
+  ++entry.failures[slot(kind)];
+  entry.last_failure = kind;
+  if (exhausted(entry, kind)) {
+    set_stage(entry, case_id, CaseStage::Failed);
+    return FailureAction::Fail;
+  }
+  // A report from a worker that no longer holds the case (it was taken back
+  // and leased again) counts, but the current holder keeps its lease.
+  const bool held_by_other = entry.stage == CaseStage::Leased && !worker.empty() &&
+                             entry.holder != worker;
+  if (held_by_other || entry.stage == CaseStage::Pending) return FailureAction::Counted;
+  set_stage(entry, case_id, CaseStage::Pending);
+  return FailureAction::Requeue;
+}
+
+std::vector<std::int64_t> CaseBook::overdue(TimeMs now) const {
+  std::vector<std::int64_t> out;
+  for (const auto& [deadline, case_id] : deadlines_) {
+    if (deadline > now) break;
+    out.push_back(case_id);
+  }
+  return out;
+}
+
+}  // namespace vivfarm::coordinator

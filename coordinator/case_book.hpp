@@ -1,0 +1,90 @@
+// Where every case of a study stands, as far as the coordinator decides:
+// pending (in id order, so the baseline, id 0, goes first and a requeued case
+// goes before fresher ones), leased to one worker until a deadline, or final
+// (done / failed). The retry rules live here; no sockets, no database.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <set>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "scheduling_policy.hpp"
+
+namespace vivfarm::coordinator {
+
+enum class CaseStage { Pending, Leased, Done, Failed };
+
+// What the database says about a case when the study is loaded. A lease in
+// the database does not survive the coordinator that granted it: load a
+// leased case as Pending.
+struct CaseStanding {
+  CaseStage stage = CaseStage::Pending;
+  int attempts = 0;                         // leases granted so far, every session
+  std::optional<FailureKind> last_failure;  // why it last came back, if it did
+};
+
+struct CaseEntry {
+  CaseStage stage = CaseStage::Pending;
+  int attempts = 0;
+  std::array<int, 5> failures{};  // per FailureKind; seeded with the stored last reason
+  std::optional<FailureKind> last_failure;
+  WorkerId holder;                // when Leased
+  TimeMs deadline = 0;            // when Leased
+};
+
+// What to do with a case after a failure or a lost lease.
+enum class FailureAction {
+  Requeue,  // back to pending, to be run again
+  Fail,     // recorded failed for good
+  Counted,  // counted against the case; another worker still holds it
+  Ignore,   // the case is already final (late, duplicate) or unknown
+};
+
+struct CaseCounts {
+  std::int64_t pending = 0, leased = 0, done = 0, failed = 0;
+  std::int64_t total() const { return pending + leased + done + failed; }
+};
+
+class CaseBook {
+ public:
+  explicit CaseBook(SchedulingPolicy policy) : policy_(policy) {}
+
+  void add(std::int64_t case_id, const CaseStanding& standing);
+
+  const CaseEntry* find(std::int64_t case_id) const;
+  std::optional<std::int64_t> next_pending() const;
+
+  // Pending -> Leased. Returns the attempt number (1 for the first lease).
+  int lease(std::int64_t case_id, const WorkerId& worker, TimeMs deadline);
+
+  // A successful outcome: true when it is to be recorded (the case was not
+  // final). Any lease on it ends.
+  bool finish(std::int64_t case_id);
+
+  // A failure reported for the case by `worker`, or (worker empty) a lease
+  // taken back by the coordinator.
+  FailureAction fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker);
+
+  // Leased cases whose deadline is at or before `now`, ascending deadline.
+  std::vector<std::int64_t> overdue(TimeMs now) const;
+
+  const CaseCounts& counts() const { return counts_; }
+  bool complete() const { return counts_.pending == 0 && counts_.leased == 0; }
+
+ private:
+  void set_stage(CaseEntry& entry, std::int64_t case_id, CaseStage stage);
+  bool exhausted(const CaseEntry& entry, FailureKind kind) const;
+
+  SchedulingPolicy policy_;
+  std::unordered_map<std::int64_t, CaseEntry> cases_;
+  std::set<std::int64_t> pending_;
+  std::set<std::pair<TimeMs, std::int64_t>> deadlines_;  // (deadline, case id) of leased cases
+  CaseCounts counts_;
+};
+
+}  // namespace vivfarm::coordinator

@@ -1,0 +1,89 @@
+#include "case_scheduler.hpp"
+
+#include <utility>
+
+namespace vivfarm::coordinator {
+
+CaseScheduler::CaseScheduler(SchedulingPolicy policy, Clock clock)
+    : policy_(policy), clock_(std::move(clock)), book_(policy) {}
+
+void CaseScheduler::add_case(std::int64_t case_id, const CaseStanding& standing) {
+  book_.add(case_id, standing);
+}
+
+void CaseScheduler::worker_ready(const WorkerId& id, std::string name, int jobs, int credit) {
+  roster_.ready(id, std::move(name), jobs, credit, clock_());
+}
+
+void CaseScheduler::heard_from(const WorkerId& id) { roster_.heard(id, clock_()); }
+
+void CaseScheduler::add_credit(const WorkerId& id, int cases) { roster_.add_credit(id, cases); }
+
+std::vector<Assignment> CaseScheduler::assign() {
+  std::vector<Assignment> out;
+  const TimeMs now = clock_();
+  while (auto case_id = book_.next_pending()) {
+    auto worker = roster_.next_turn();
+    if (!worker) break;
+    const TimeMs deadline = now + policy_.lease_duration_ms;
+    const int attempt = book_.lease(*case_id, *worker, deadline);
+    roster_.spend(*worker, *case_id);
+    out.push_back({std::move(*worker), *case_id, attempt, deadline});
+  }
+  return out;
+}
+
+OutcomeDecision CaseScheduler::on_outcome(const WorkerId& from, std::int64_t case_id,
+                                          std::optional<FailureKind> failure) {
+  OutcomeDecision decision;
+  const CaseEntry* entry = book_.find(case_id);
+  if (entry == nullptr) return decision;
+  const WorkerId holder = entry->stage == CaseStage::Leased ? entry->holder : WorkerId{};
+  if (!failure) {
+    if (!book_.finish(case_id)) return decision;
+    // Whoever held it (perhaps another worker, after a take-back) holds it no more.
+    if (!holder.empty()) roster_.release(holder, case_id);
+    decision.verdict = OutcomeDecision::Verdict::Record;
+    return decision;
+  }
+  const FailureAction action = book_.fail(case_id, *failure, from);
+  if (action == FailureAction::Ignore) return decision;
+  if (action != FailureAction::Counted && !holder.empty()) roster_.release(holder, case_id);
+  if (action == FailureAction::Requeue) ++retries_;
+  const WorkerEntry* worker = roster_.find(from);
+  decision.verdict = OutcomeDecision::Verdict::Setback;
+  decision.setback = {case_id, *failure, action, worker != nullptr ? worker->name : std::string{},
+                      book_.find(case_id)->attempts};
+  return decision;
+}
+
+CaseSetback CaseScheduler::take_back(std::int64_t case_id, FailureKind kind,
+                                     const std::string& worker_name) {
+  const FailureAction action = book_.fail(case_id, kind, WorkerId{});
+  if (action == FailureAction::Requeue) ++retries_;
+  const CaseEntry* entry = book_.find(case_id);
+  return {case_id, kind, action, worker_name, entry != nullptr ? entry->attempts : 0};
+}
+
+Expiry CaseScheduler::expire() {
+  Expiry expiry;
+  const TimeMs now = clock_();
+  for (const WorkerId& id : roster_.silent_since(now - policy_.peer_timeout_ms)) {
+    const std::string name = roster_.find(id)->name;
+    for (std::int64_t case_id : roster_.remove(id)) {
+      expiry.setbacks.push_back(take_back(case_id, FailureKind::WorkerLost, name));
+    }
+    expiry.dropped.push_back(id);
+  }
+  for (std::int64_t case_id : book_.overdue(now)) {
+    const CaseEntry* entry = book_.find(case_id);
+    const WorkerId holder = entry->holder;
+    const WorkerEntry* worker = roster_.find(holder);
+    const std::string name = worker != nullptr ? worker->name : std::string{};
+    roster_.release(holder, case_id);
+    expiry.setbacks.push_back(take_back(case_id, FailureKind::Timeout, name));
+  }
+  return expiry;
+}
+
+}  // namespace vivfarm::coordinator

@@ -1,0 +1,90 @@
+// The coordinator's decisions, as plain code over an injectable clock: who
+// gets which case, what an outcome means for a case, when a worker is taken
+// as lost and when a lease runs out. The coordinator's loop turns each
+// decision into database events and messages; tests drive it directly.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "case_book.hpp"
+#include "scheduling_policy.hpp"
+#include "worker_roster.hpp"
+
+namespace vivfarm::coordinator {
+
+struct Assignment {
+  WorkerId worker;
+  std::int64_t case_id = 0;
+  int attempt = 0;      // 1 for the first lease of the case
+  TimeMs deadline = 0;  // on the scheduler's clock
+};
+
+// A case that came back without a result, and what becomes of it.
+struct CaseSetback {
+  std::int64_t case_id = 0;
+  FailureKind kind = FailureKind::Error;
+  FailureAction action = FailureAction::Ignore;
+  std::string worker_name;  // the worker it was with
+  int attempts = 0;         // leases granted so far
+};
+
+struct OutcomeDecision {
+  enum class Verdict {
+    Record,    // a result to commit
+    Setback,   // a failure: see setback.action
+    Ignore,    // late, duplicate, or an unknown case: changes nothing
+  } verdict = Verdict::Ignore;
+  CaseSetback setback;
+};
+
+// Workers dropped as silent and leases taken back, found by expire().
+struct Expiry {
+  std::vector<WorkerId> dropped;
+  std::vector<CaseSetback> setbacks;
+};
+
+class CaseScheduler {
+ public:
+  CaseScheduler(SchedulingPolicy policy, Clock clock);
+
+  void add_case(std::int64_t case_id, const CaseStanding& standing);
+
+  // --- workers ---
+  void worker_ready(const WorkerId& id, std::string name, int jobs, int credit);
+  bool knows(const WorkerId& id) const { return roster_.contains(id); }
+  void heard_from(const WorkerId& id);
+  void add_credit(const WorkerId& id, int cases);
+
+  // --- cases ---
+  // Hands pending cases to workers with credit, in turn, lowest id first.
+  std::vector<Assignment> assign();
+  // An outcome for `case_id` from worker `from`; failure unset means success.
+  OutcomeDecision on_outcome(const WorkerId& from, std::int64_t case_id,
+                             std::optional<FailureKind> failure);
+  // Drops workers silent for longer than the peer timeout and takes back
+  // their cases (WorkerLost), then takes back overdue leases (Timeout).
+  Expiry expire();
+
+  // --- views ---
+  const CaseCounts& counts() const { return book_.counts(); }
+  bool complete() const { return book_.complete(); }
+  const CaseEntry* find_case(std::int64_t case_id) const { return book_.find(case_id); }
+  const WorkerRoster& roster() const { return roster_; }
+  std::int64_t retries() const { return retries_; }
+  TimeMs now() const { return clock_(); }
+  const SchedulingPolicy& policy() const { return policy_; }
+
+ private:
+  CaseSetback take_back(std::int64_t case_id, FailureKind kind, const std::string& worker_name);
+
+  SchedulingPolicy policy_;
+  Clock clock_;
+  CaseBook book_;
+  WorkerRoster roster_;
+  std::int64_t retries_ = 0;
+};
+
+}  // namespace vivfarm::coordinator

@@ -1,0 +1,217 @@
+// The coordinator's scheduling and lease rules, driven by a hand-stepped
+// clock: no sockets, no database.
+#include <gtest/gtest.h>
+
+#include "case_scheduler.hpp"
+
+namespace vivfarm::coordinator {
+namespace {
+
+class SchedulerTest : public ::testing::Test {
+ protected:
+  SchedulerTest() { policy_.peer_timeout_ms = 2000; policy_.lease_duration_ms = 10000; }
+
+  CaseScheduler make(int cases) {
+    CaseScheduler scheduler(policy_, [this] { return now_; });
+    for (int id = 0; id < cases; ++id) scheduler.add_case(id, {});
+    return scheduler;
+  }
+
+  SchedulingPolicy policy_;
+  TimeMs now_ = 1000;
+};
+
+TEST_F(SchedulerTest, BaselineGoesFirstAndWorkersTakeTurns) {
+  CaseScheduler s = make(5);
+  s.worker_ready("A", "a:1", 2, 2);
+  s.worker_ready("B", "b:1", 2, 2);
+  auto given = s.assign();
+  // Two workers with two credits each, turns alternate: 0->A, 1->B, 2->A, 3->B.
+  ASSERT_EQ(given.size(), 4u);
+  EXPECT_EQ(given[0].case_id, 0);
+  EXPECT_EQ(given[0].worker, "A");
+  EXPECT_EQ(given[1].worker, "B");
+  EXPECT_EQ(given[2].worker, "A");
+  EXPECT_EQ(given[3].case_id, 3);
+  EXPECT_EQ(given[3].worker, "B");
+  EXPECT_EQ(given[0].attempt, 1);
+  EXPECT_EQ(given[0].deadline, now_ + policy_.lease_duration_ms);
+  EXPECT_TRUE(s.assign().empty());  // no credit left
+  EXPECT_EQ(s.counts().leased, 4);
+  EXPECT_EQ(s.counts().pending, 1);
+
+  s.add_credit("B", 1);
+  auto more = s.assign();
+  ASSERT_EQ(more.size(), 1u);
+  EXPECT_EQ(more[0].case_id, 4);
+  EXPECT_EQ(more[0].worker, "B");
+}
+
+TEST_F(SchedulerTest, ResultIsRecordedOnceLateAndDuplicateChangeNothing) {
+  CaseScheduler s = make(2);
+  s.worker_ready("A", "a:1", 1, 1);
+  ASSERT_EQ(s.assign().size(), 1u);
+  EXPECT_EQ(s.on_outcome("A", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Record);
+  EXPECT_EQ(s.on_outcome("A", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.on_outcome("A", 0, FailureKind::Diverged).verdict,
+            OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.on_outcome("A", 99, std::nullopt).verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.counts().done, 1);
+  EXPECT_EQ(s.find_case(0)->stage, CaseStage::Done);
+  EXPECT_TRUE(s.roster().find("A")->leases.empty());
+}
+
+TEST_F(SchedulerTest, SilentWorkerIsDroppedAfterIntervalTimesLivenessAndItsCasesRequeued) {
+  CaseScheduler s = make(3);
+  s.worker_ready("A", "a:1", 2, 2);
+  s.worker_ready("B", "b:1", 1, 0);
+  ASSERT_EQ(s.assign().size(), 2u);  // 0 and 1 to A
+  now_ += policy_.peer_timeout_ms;   // exactly at the limit: still alive
+  s.heard_from("B");
+  auto none = s.expire();
+  EXPECT_TRUE(none.dropped.empty());
+  now_ += 1;
+  auto expiry = s.expire();
+  ASSERT_EQ(expiry.dropped.size(), 1u);
+  EXPECT_EQ(expiry.dropped[0], "A");
+  ASSERT_EQ(expiry.setbacks.size(), 2u);
+  EXPECT_EQ(expiry.setbacks[0].kind, FailureKind::WorkerLost);
+  EXPECT_EQ(expiry.setbacks[0].action, FailureAction::Requeue);
+  EXPECT_EQ(expiry.setbacks[0].worker_name, "a:1");
+  EXPECT_FALSE(s.knows("A"));
+  EXPECT_EQ(s.counts().pending, 3);
+  EXPECT_EQ(s.retries(), 2);
+
+  s.add_credit("B", 1);
+  auto again = s.assign();
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].case_id, 0);  // the baseline again first
+  EXPECT_EQ(again[0].attempt, 2);
+}
+
+TEST_F(SchedulerTest, CaseLostWithItsWorkerIsRetriedUpToTheLimit) {
+  CaseScheduler s = make(1);
+  for (int loss = 1; loss <= policy_.worker_loss_limit; ++loss) {
+    const WorkerId id = "W" + std::to_string(loss);
+    s.worker_ready(id, id, 1, 1);
+    ASSERT_EQ(s.assign().size(), 1u) << "loss " << loss;
+    now_ += policy_.peer_timeout_ms + 1;
+    auto expiry = s.expire();
+    ASSERT_EQ(expiry.setbacks.size(), 1u);
+    const FailureAction expected =
+        loss < policy_.worker_loss_limit ? FailureAction::Requeue : FailureAction::Fail;
+    EXPECT_EQ(expiry.setbacks[0].action, expected) << "loss " << loss;
+  }
+  EXPECT_EQ(s.counts().failed, 1);
+  EXPECT_TRUE(s.complete());
+}
+
+TEST_F(SchedulerTest, SameFailureTwiceEndsTheCaseDifferentFailuresDoNot) {
+  CaseScheduler s = make(2);
+  s.worker_ready("A", "a:1", 1, 1);
+  auto run_once = [&](std::int64_t expect_case, FailureKind kind) {
+    auto given = s.assign();
+    EXPECT_EQ(given.size(), 1u);
+    EXPECT_EQ(given.empty() ? -1 : given[0].case_id, expect_case);
+    s.add_credit("A", 1);
+    return s.on_outcome("A", expect_case, kind).setback.action;
+  };
+  EXPECT_EQ(run_once(0, FailureKind::Diverged), FailureAction::Requeue);
+  EXPECT_EQ(run_once(0, FailureKind::Invalid), FailureAction::Requeue);
+  EXPECT_EQ(run_once(0, FailureKind::Diverged), FailureAction::Fail);
+  EXPECT_EQ(s.find_case(0)->stage, CaseStage::Failed);
+  EXPECT_EQ(s.find_case(0)->attempts, 3);
+  // Case 1 is next and untouched by case 0's history.
+  EXPECT_EQ(run_once(1, FailureKind::Invalid), FailureAction::Requeue);
+  EXPECT_EQ(run_once(1, FailureKind::Invalid), FailureAction::Fail);
+  EXPECT_EQ(s.counts().failed, 2);
+  EXPECT_TRUE(s.complete());
+}
+
+TEST_F(SchedulerTest, AttemptLimitEndsACaseWhateverTheMixOfReasons) {
+  policy_.attempt_limit = 3;
+  CaseScheduler s = make(1);
+  s.worker_ready("A", "a:1", 1, 1);
+  const FailureKind kinds[] = {FailureKind::Diverged, FailureKind::Invalid, FailureKind::Timeout};
+  FailureAction last = FailureAction::Ignore;
+  for (FailureKind kind : kinds) {
+    ASSERT_EQ(s.assign().size(), 1u);
+    s.add_credit("A", 1);
+    last = s.on_outcome("A", 0, kind).setback.action;
+  }
+  EXPECT_EQ(last, FailureAction::Fail);  // third lease reached attempt_limit = 3
+}
+
+TEST_F(SchedulerTest, LeaseRunsOutAtItsDeadline) {
+  CaseScheduler s = make(1);
+  s.worker_ready("A", "a:1", 1, 1);
+  ASSERT_EQ(s.assign().size(), 1u);
+  now_ += policy_.lease_duration_ms - 1;
+  s.heard_from("A");
+  EXPECT_TRUE(s.expire().setbacks.empty());
+  now_ += 1;
+  s.heard_from("A");
+  auto expiry = s.expire();
+  EXPECT_TRUE(expiry.dropped.empty());
+  ASSERT_EQ(expiry.setbacks.size(), 1u);
+  EXPECT_EQ(expiry.setbacks[0].kind, FailureKind::Timeout);
+  EXPECT_EQ(expiry.setbacks[0].action, FailureAction::Requeue);
+  EXPECT_TRUE(s.roster().find("A")->leases.empty());
+}
+
+TEST_F(SchedulerTest, ResultFromATakenBackWorkerCountsOnceAndFreesTheNewHolder) {
+  CaseScheduler s = make(1);
+  s.worker_ready("A", "a:1", 1, 1);
+  ASSERT_EQ(s.assign().size(), 1u);
+  now_ += policy_.peer_timeout_ms + 1;
+  s.worker_ready("B", "b:1", 1, 1);
+  ASSERT_EQ(s.expire().dropped.size(), 1u);
+  auto given = s.assign();
+  ASSERT_EQ(given.size(), 1u);
+  EXPECT_EQ(given[0].worker, "B");
+  // A reconnected under a new routing id and delivers its result first.
+  s.worker_ready("A2", "a:1", 1, 0);
+  EXPECT_EQ(s.on_outcome("A2", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Record);
+  EXPECT_TRUE(s.roster().find("B")->leases.empty());
+  EXPECT_EQ(s.on_outcome("B", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.counts().done, 1);
+}
+
+TEST_F(SchedulerTest, FailureFromAFormerHolderCountsButLeavesTheCurrentLease) {
+  CaseScheduler s = make(1);
+  s.worker_ready("A", "a:1", 1, 1);
+  ASSERT_EQ(s.assign().size(), 1u);
+  now_ += policy_.peer_timeout_ms + 1;
+  s.worker_ready("B", "b:1", 1, 1);
+  s.expire();
+  ASSERT_EQ(s.assign().size(), 1u);
+  auto late = s.on_outcome("A2", 0, FailureKind::Diverged);
+  EXPECT_EQ(late.setback.action, FailureAction::Counted);
+  EXPECT_EQ(s.find_case(0)->stage, CaseStage::Leased);
+  EXPECT_EQ(s.find_case(0)->holder, "B");
+  // B diverges too: the second divergence ends the case.
+  EXPECT_EQ(s.on_outcome("B", 0, FailureKind::Diverged).setback.action, FailureAction::Fail);
+}
+
+TEST_F(SchedulerTest, ResumeKeepsFinalCasesVoidsLeasesAndRemembersTheLastFailure) {
+  CaseScheduler s(policy_, [this] { return now_; });
+  s.add_case(0, {CaseStage::Done, 1, std::nullopt});
+  s.add_case(1, {CaseStage::Leased, 2, std::nullopt});
+  s.add_case(2, {CaseStage::Pending, 1, FailureKind::Diverged});
+  s.add_case(3, {CaseStage::Failed, 2, FailureKind::Invalid});
+  EXPECT_EQ(s.counts().done, 1);
+  EXPECT_EQ(s.counts().pending, 2);
+  EXPECT_EQ(s.counts().leased, 0);
+  EXPECT_EQ(s.counts().failed, 1);
+  s.worker_ready("A", "a:1", 2, 2);
+  auto given = s.assign();
+  ASSERT_EQ(given.size(), 2u);
+  EXPECT_EQ(given[0].case_id, 1);
+  EXPECT_EQ(given[0].attempt, 3);  // two stored leases before this one
+  EXPECT_EQ(given[1].case_id, 2);
+  // Case 2 diverged once before the restart: once more ends it.
+  EXPECT_EQ(s.on_outcome("A", 2, FailureKind::Diverged).setback.action, FailureAction::Fail);
+}
+
+}  // namespace
+}  // namespace vivfarm::coordinator
