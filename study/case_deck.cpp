@@ -1,0 +1,41 @@
+#include "study/case_deck.hpp"
+
+#include "deck/deck_reader.hpp"
+
+namespace vivfarm::study {
+
+Expected<deck::Deck> case_deck(std::string_view deck_text, const std::string& deck_name,
+                               const std::vector<Override>& overrides,
+                               std::string_view context) {
+  auto deck = deck::read_deck_text(deck_text, deck_name);
+  if (!deck) return Error{std::string(context) + ": " + deck.error().message};
+  if (auto applied = apply_overrides(*deck, overrides, context); !applied) {
+    return applied.error();
+  }
+  return deck;
+}
+
+Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef& c) {
+  const bool baseline = c.is_baseline();
+  if (!baseline && c.deck_ref != kDeckRefDesign) {
+    return Error{"study " + definition.name + " case " + std::to_string(c.id) +
+                 ": unknown deck_ref '" + c.deck_ref + "' (baseline or design)"};
+  }
+  const std::string name =
+      baseline ? definition.deck_name + " (baseline)" : definition.deck_name;
+  return case_deck(baseline ? definition.baseline_deck_text : definition.deck_text, name,
+                   c.overrides, "study " + definition.name + " case " + std::to_string(c.id));
+}
+
+solver::RunSettings run_settings(const StudySettings& settings) {
+  solver::RunSettings run;
+  run.t_end = settings.t_end;
+  run.dt = settings.dt;
+  run.scheme = settings.scheme;
+  run.sensor_z.assign(settings.sensor_z.begin(), settings.sensor_z.end());
+  run.window_a = settings.window[0];
+  run.window_b = settings.window[1];
+  return run;
+}
+
+}  // namespace vivfarm::study

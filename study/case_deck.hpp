@@ -1,0 +1,28 @@
+// A case's deck rebuilt from what the study stores: the deck text the case's
+// deck_ref names, read, with the case's overrides applied in order. This is
+// what a worker and `vivfarm simulate --case` run.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/expected.hpp"
+#include "deck/deck.hpp"
+#include "run/simulate.hpp"
+#include "study/study_definition.hpp"
+
+namespace vivfarm::study {
+
+Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef& c);
+
+// The same from the parts a worker receives. `deck_name` names the text in
+// messages; `context` names the case ("study p1 case 17").
+Expected<deck::Deck> case_deck(std::string_view deck_text, const std::string& deck_name,
+                               const std::vector<Override>& overrides,
+                               std::string_view context);
+
+// The solver's settings for every case of a study.
+solver::RunSettings run_settings(const StudySettings& settings);
+
+}  // namespace vivfarm::study

@@ -1,0 +1,231 @@
+#include "study/study_builder.hpp"
+
+#include <random>
+#include <set>
+
+#include "deck/deck_override.hpp"
+#include "deck/deck_reader.hpp"
+#include "deck/deck_writer.hpp"
+#include "study/baseline_deck.hpp"
+#include "study/derived_fields.hpp"
+#include "study/latin_hypercube.hpp"
+#include "study/spec_reader.hpp"
+#include "study/text_file.hpp"
+
+namespace vivfarm::study {
+
+const std::vector<std::string>& objective_names() {
+  static const std::vector<std::string> names{"abs_E_drag", "abs_E_VIV", "P2P1", "P2P2",
+                                              "P2P3"};
+  return names;
+}
+
+namespace {
+
+std::vector<Override> fixed_overrides(const StudySpec& spec) {
+  std::vector<Override> out;
+  for (const FixedField& f : spec.fixed) out.emplace_back(f.target, f.value);
+  return out;
+}
+
+// Every target must name a field the deck has; mass matching owns the cable's masses.
+Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLayout& layout,
+                     const std::string& deck_name) {
+  auto check = [&](const std::string& target, const SpecLoc& loc, const char* what) -> Status {
+    auto field = deck::read_field(deck, target);
+    if (!field) {
+      return Error{loc.where() + ": " + what + " target '" + target + "' in deck " + deck_name +
+                   ": " + field.error().message};
+    }
+    return ok_status();
+  };
+  for (const auto& v : spec.variables) {
+    if (auto s = check(v.target, v.loc, "[[variable]]"); !s) return s;
+  }
+  for (const auto& d : spec.derived) {
+    if (auto s = check(d.target, d.loc, "[[derived]]"); !s) return s;
+  }
+  for (const auto& f : spec.fixed) {
+    if (auto s = check(f.target, f.loc, "[[fixed]]"); !s) return s;
+  }
+  if (!spec.mass_matching) return ok_status();
+  std::set<std::string> owned;
+  for (const auto& name : layout.cable_line_types) owned.insert(line_type_mass_path(name));
+  for (const auto& rod : deck.rods) owned.insert(rod_type_mass_path(rod.type));
+  auto claim = [&](const std::string& target, const SpecLoc& loc) -> Status {
+    if (owned.count(target)) {
+      return Error{loc.where() + ": target '" + target +
+                   "' is the cable's mass per length, which mass_matching sets; "
+                   "turn mass_matching off to set it yourself"};
+    }
+    return ok_status();
+  };
+  for (const auto& v : spec.variables) {
+    if (auto s = claim(v.target, v.loc); !s) return s;
+  }
+  for (const auto& d : spec.derived) {
+    if (auto s = claim(d.target, d.loc); !s) return s;
+  }
+  for (const auto& f : spec.fixed) {
+    if (auto s = claim(f.target, f.loc); !s) return s;
+  }
+  return ok_status();
+}
+
+std::filesystem::path current_path(const StudySpec& spec, const std::filesystem::path& spec_dir,
+                                   const std::filesystem::path& deck_path, int kind) {
+  if (!spec.current.empty()) return (spec_dir / spec.current).lexically_normal();
+  // MoorDyn's fixed names, in the deck's folder.
+  return deck_path.parent_path() /
+         (kind == 1 ? "current_profile.txt" : "current_profile_dynamic.txt");
+}
+
+}  // namespace
+
+Expected<StudyDefinition> define_study(const StudySpec& spec,
+                                       const std::filesystem::path& spec_dir,
+                                       std::uint64_t seed) {
+  const std::filesystem::path deck_path = (spec_dir / spec.deck).lexically_normal();
+  auto deck_text = read_text_file(deck_path, "deck");
+  if (!deck_text) return Error{spec.source + ": deck: " + deck_text.error().message};
+  auto deck = deck::read_deck_text(*deck_text, deck_path.string());
+  if (!deck) return deck.error();
+
+  const int kind = spec.current_kind.value_or(deck->options.Currents);
+  if (kind != 1 && kind != 2) {
+    return Error{spec.source + ": deck " + deck_path.string() + " has Currents " +
+                 std::to_string(deck->options.Currents) +
+                 "; a study needs a current: Currents 1 or 2 in the deck, or current_kind "
+                 "in the spec"};
+  }
+  const std::filesystem::path cur_path = current_path(spec, spec_dir, deck_path, kind);
+  auto current_text = read_text_file(cur_path, "current file");
+  if (!current_text) return Error{spec.source + ": current: " + current_text.error().message};
+
+  auto layout = find_bnes(*deck, spec.bnes_points, deck_path.string());
+  if (!layout) return layout.error();
+  if (auto checked = check_targets(spec, *deck, *layout, deck_path.string()); !checked) {
+    return checked.error();
+  }
+
+  deck::Deck with_fixed = *deck;
+  if (auto applied = apply_overrides(with_fixed, fixed_overrides(spec), spec.source + ": [[fixed]]");
+      !applied) {
+    return applied.error();
+  }
+  const std::string baseline_text = deck::write_deck(make_baseline_deck(with_fixed, *layout));
+  // The stored text is what the baseline case runs: it must read back.
+  if (auto reread = deck::read_deck_text(baseline_text, deck_path.string() + " (baseline)");
+      !reread) {
+    return Error{"baseline deck derived from " + deck_path.string() +
+                 " does not read back: " + reread.error().message};
+  }
+
+  StudyDefinition def;
+  def.name = spec.name;
+  def.spec_text = spec.text;
+  def.spec_name = spec.source;
+  def.seed = seed;
+  def.deck_text = std::move(*deck_text);
+  def.deck_name = deck_path.string();
+  def.baseline_deck_text = baseline_text;
+  def.current_text = std::move(*current_text);
+  def.current_name = cur_path.string();
+  def.current_kind = kind;
+  def.settings = spec.settings;
+  for (const auto& v : spec.variables) def.variable_names.push_back(v.name);
+  def.objective_names = objective_names();
+  return def;
+}
+
+Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
+                                              const StudyDefinition& def) {
+  auto deck = deck::read_deck_text(def.deck_text, def.deck_name);
+  if (!deck) return deck.error();
+  auto baseline = deck::read_deck_text(def.baseline_deck_text, def.deck_name + " (baseline)");
+  if (!baseline) return baseline.error();
+  auto layout = find_bnes(*deck, spec.bnes_points, def.deck_name);
+  if (!layout) return layout.error();
+  auto baseline_mass = mass_budget(*baseline, BnesLayout{}, def.deck_name + " (baseline)");
+  if (!baseline_mass) return baseline_mass.error();
+
+  auto derived = DerivedEvaluator::compile(spec.derived, def.variable_names);
+  if (!derived) return derived.error();
+  const SampledDesigns sampled = sample_designs(spec, def.seed);
+  const std::vector<Override> fixed = fixed_overrides(spec);
+
+  std::vector<CaseDef> cases;
+  cases.reserve(sampled.values.size() + 1);
+  CaseDef base;
+  base.id = 0;
+  base.deck_ref = kDeckRefBaseline;
+  cases.push_back(base);
+
+  for (std::size_t d = 0; d < sampled.values.size(); ++d) {
+    CaseDef c;
+    c.id = static_cast<std::int64_t>(d) + 1;
+    const std::string context = "study " + def.name + " case " + std::to_string(c.id);
+    c.overrides = fixed;
+    for (std::size_t v = 0; v < spec.variables.size(); ++v) {
+      c.design[spec.variables[v].name] = sampled.values[d][v];
+      c.overrides.emplace_back(spec.variables[v].target, sampled.values[d][v]);
+    }
+    auto values = derived->evaluate(c.design);
+    if (!values) return Error{context + ": " + values.error().message};
+    for (std::size_t f = 0; f < spec.derived.size(); ++f) {
+      c.overrides.emplace_back(spec.derived[f].target, (*values)[f]);
+    }
+    deck::Deck design = *deck;
+    if (auto applied = apply_overrides(design, c.overrides, context); !applied) {
+      return applied.error();
+    }
+    if (spec.mass_matching) {
+      auto match = match_mass(design, *layout, baseline_mass->total(), context);
+      if (!match) return match.error();
+      c.overrides.insert(c.overrides.end(), match->overrides.begin(), match->overrides.end());
+    }
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+Expected<Study> create_study(const std::filesystem::path& spec_file) {
+  auto spec = read_study_spec(spec_file);
+  if (!spec) return spec.error();
+  Study study;
+  std::uint64_t seed = 0;
+  if (spec->seed) {
+    seed = *spec->seed;
+  } else {
+    std::random_device device;
+    seed = ((static_cast<std::uint64_t>(device()) << 32) ^ device()) >> 1;
+    study.facts.seed_drawn = true;
+  }
+  auto def = define_study(*spec, spec_file.parent_path(), seed);
+  if (!def) return def.error();
+  auto cases = build_ensemble(*spec, *def);
+  if (!cases) return cases.error();
+
+  auto deck = deck::read_deck_text(def->deck_text, def->deck_name);
+  if (!deck) return deck.error();
+  auto baseline = deck::read_deck_text(def->baseline_deck_text, def->deck_name + " (baseline)");
+  if (!baseline) return baseline.error();
+  auto layout = find_bnes(*deck, spec->bnes_points, def->deck_name);
+  if (!layout) return layout.error();
+  if (auto applied = apply_overrides(*deck, fixed_overrides(*spec), spec->source); !applied) {
+    return applied.error();
+  }
+  auto deck_mass = mass_budget(*deck, *layout, def->deck_name);
+  if (!deck_mass) return deck_mass.error();
+  auto baseline_mass = mass_budget(*baseline, BnesLayout{}, def->deck_name + " (baseline)");
+  if (!baseline_mass) return baseline_mass.error();
+
+  study.definition = std::move(*def);
+  study.cases = std::move(*cases);
+  study.facts.bnes = std::move(*layout);
+  study.facts.deck_mass = *deck_mass;
+  study.facts.baseline_mass = *baseline_mass;
+  return study;
+}
+
+}  // namespace vivfarm::study

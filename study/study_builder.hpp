@@ -1,0 +1,53 @@
+// From a spec to a study: the stored definition and every case with the deck
+// overrides it implies (docs/study-spec.md).
+//
+// Each design case's overrides are, in this order: the [[fixed]] fields, the
+// [[variable]] values, the [[derived]] fields (spec order within each), then,
+// with mass_matching, the mass_per_length of every cable line type and rod
+// type (mass_budget.hpp). The baseline (case 0) runs the stored baseline deck,
+// which already has the fixed fields, with no overrides.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "common/expected.hpp"
+#include "study/bnes_layout.hpp"
+#include "study/mass_budget.hpp"
+#include "study/study_definition.hpp"
+#include "study/study_spec.hpp"
+
+namespace vivfarm::study {
+
+// Reads the deck and the current file the spec names (paths relative to
+// `spec_dir`; the current defaults to MoorDyn's file name beside the deck),
+// checks every target against the deck and derives the baseline deck text.
+Expected<StudyDefinition> define_study(const StudySpec& spec,
+                                       const std::filesystem::path& spec_dir,
+                                       std::uint64_t seed);
+
+// The baseline (id 0) then designs 1..n_designs, sampled with `definition.seed`.
+Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
+                                              const StudyDefinition& definition);
+
+// What create_study found, for the user's summary.
+struct StudyFacts {
+  BnesLayout bnes;             // in the study deck
+  MassBudget deck_mass;        // the study deck with the fixed fields, before mass matching
+  MassBudget baseline_mass;    // the baseline deck
+  bool seed_drawn = false;     // the spec gave no seed; one was drawn
+};
+
+struct Study {
+  StudyDefinition definition;
+  std::vector<CaseDef> cases;  // baseline first
+  StudyFacts facts;
+};
+
+// Reads the spec file and builds the whole study. Without a seed in the spec,
+// one is drawn from std::random_device (63 bits, so it can be written back
+// into a spec) and stored in the definition.
+Expected<Study> create_study(const std::filesystem::path& spec_file);
+
+}  // namespace vivfarm::study

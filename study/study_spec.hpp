@@ -1,0 +1,76 @@
+// A study spec as the user wrote it (docs/study-spec.md): which deck and current,
+// how to simulate and measure, and the design space. Plain data; spec_reader
+// fills it from TOML, study_builder turns it into a StudyDefinition and cases.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vivfarm::study {
+
+// Where a spec entry came from, for messages ("p1.toml:42").
+struct SpecLoc {
+  std::string file;
+  int line = 0;  // 1-based; 0 when unknown
+  std::string where() const;  // "file:line" or "file"
+};
+
+enum class Scale { Linear, Log10 };  // log10: the exponent is sampled uniformly
+
+// A sampled design variable: value in [min, max] written to one deck field.
+struct DesignVariable {
+  std::string name;    // identifier usable in derived expressions
+  std::string target;  // deck override path, e.g. "point.3.mass" (deck/deck_override.hpp)
+  double min = 0;      // in the target field's SI unit
+  double max = 0;      // in the target field's SI unit; > min
+  Scale scale = Scale::Linear;
+  std::string group;   // "" or a group name; a tiled group shares a smaller LHS
+  SpecLoc loc;
+};
+
+// A deck field computed from the design variables of each case.
+struct DerivedField {
+  std::string target;  // deck override path
+  std::string expr;    // muparser expression over variable names, e.g. "max(EA1/1e6, 300)"
+  SpecLoc loc;
+};
+
+// A deck field set to the same value in every design case.
+struct FixedField {
+  std::string target;  // deck override path
+  double value = 0;    // in the target field's SI unit
+  SpecLoc loc;
+};
+
+// How each case is simulated and measured (spec/solver.md section 6).
+struct StudySettings {
+  double t_end = 10.0;                           // s, simulated time
+  std::optional<double> dt;                      // s; unset: the scheme chooses
+  std::string scheme = "auto";                   // solver scheme name
+  std::array<double, 3> sensor_z{-5.0, -10.0, -19.0};  // m, P2P sensing depths at t = 0
+  std::array<double, 2> window{0.0, 10.0};       // s, P2P window [t_a, t_b]
+};
+
+struct StudySpec {
+  std::string name;                 // study name, for messages and exports
+  std::optional<std::uint64_t> seed;  // unset: create_study draws one and stores it
+  std::string deck;                 // path as written, relative to the spec's folder
+  std::string current;              // path as written; "" = beside the deck, MoorDyn's name
+  std::optional<int> current_kind;  // 1 | 2; unset: the deck's Currents option
+  StudySettings settings;
+  int n_designs = 0;                // design cases (the baseline comes on top)
+  std::map<std::string, int> tiles; // group -> distinct tuples sampled (the paper's mass triplets)
+  std::vector<DesignVariable> variables;  // spec order = sampling order
+  std::vector<DerivedField> derived;      // spec order = override order
+  std::vector<FixedField> fixed;          // spec order = override order
+  bool mass_matching = false;       // spec/solver.md section 5
+  std::optional<std::vector<int>> bnes_points;  // unset: detect BNES masses in the deck
+  std::string source;               // spec file name, for messages
+  std::string text;                 // spec text as given
+};
+
+}  // namespace vivfarm::study

@@ -1,0 +1,26 @@
+#include "study/text_file.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace vivfarm::study {
+
+Expected<std::string> read_text_file(const std::filesystem::path& file, const char* what) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    return Error{std::string(what) + " " + file.string() + ": no such file"};
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    return Error{std::string(what) + " " + file.string() + ": cannot open: " +
+                 std::strerror(errno)};
+  }
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) return Error{std::string(what) + " " + file.string() + ": read failed"};
+  return bytes.str();
+}
+
+}  // namespace vivfarm::study
