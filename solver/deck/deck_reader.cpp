@@ -1,0 +1,64 @@
+#include "deck/deck_reader.hpp"
+
+#include "deck/deck_parse.hpp"
+#include "deck/deck_sections.hpp"
+#include "deck/deck_text.hpp"
+
+namespace vivfarm::deck {
+namespace {
+
+using Parser = Status (*)(const Section&, const std::string&, Deck&);
+
+struct Step {
+  SectionKind kind;
+  Parser parse;
+};
+
+// Objects before the things that refer to them; OUTPUTS last, as it names objects.
+constexpr Step kSteps[] = {
+    {SectionKind::LineTypes, parse_line_types}, {SectionKind::RodTypes, parse_rod_types},
+    {SectionKind::Bodies, parse_bodies},        {SectionKind::Points, parse_points},
+    {SectionKind::Rods, parse_rods},            {SectionKind::Lines, parse_lines},
+    {SectionKind::Sliders, parse_sliders},      {SectionKind::Options, parse_options},
+};
+
+const Section* find_section(const SectionedDeck& s, SectionKind kind) {
+  for (const Section& sec : s.sections)
+    if (sec.kind == kind) return &sec;
+  return nullptr;
+}
+
+}  // namespace
+
+Expected<Deck> read_deck_text(std::string_view text, const std::string& name) {
+  const std::vector<text::NumberedLine> lines = text::split_lines(text);
+  Expected<SectionedDeck> sectioned = split_sections(lines, name);
+  if (!sectioned) return sectioned.error();
+
+  Deck deck;
+  deck.title = sectioned->title;
+  for (const Step& step : kSteps) {
+    if (const Section* sec = find_section(*sectioned, step.kind))
+      if (Status s = step.parse(*sec, name, deck); !s) return s.error();
+  }
+  const Section* lines_sec = find_section(*sectioned, SectionKind::Lines);
+  if (deck.lines.empty())
+    return text::expected_error(name, lines_sec ? lines_sec->line : 0,
+                                "a LINES section with at least one line", "none");
+  if (find_section(*sectioned, SectionKind::Options) == nullptr)
+    return text::expected_error(name, 0, "an OPTIONS section (it must give dtM)", "none");
+  if (Status s = check_references(deck); !s) return s.error();
+  if (const Section* out = find_section(*sectioned, SectionKind::Outputs))
+    if (Status s = parse_outputs(*out, name, deck); !s) return s.error();
+  return deck;
+}
+
+Expected<Deck> read_deck_file(const std::filesystem::path& path) {
+  Expected<std::string> text = text::read_file_text(path, "MoorDyn deck");
+  if (!text) return text.error();
+  Expected<Deck> deck = read_deck_text(*text, path.string());
+  if (deck) deck->path = path;
+  return deck;
+}
+
+}  // namespace vivfarm::deck
