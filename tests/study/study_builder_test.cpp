@@ -1,0 +1,253 @@
+// Whole studies from the example specs: the cases, their overrides, the decks
+// they rebuild to, and the errors a spec that does not fit its deck gets.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <unistd.h>
+
+#include "deck/deck_override.hpp"
+#include "deck/deck_reader.hpp"
+#include "study/case_deck.hpp"
+#include "study/case_json.hpp"
+#include "study/mass_budget.hpp"
+#include "study/study_builder.hpp"
+#include "study/text_file.hpp"
+
+namespace vivfarm::study {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kSource = VIVFARM_SOURCE_DIR;
+const fs::path kStudies = kSource / "examples/studies";
+
+std::uint64_t bits(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+double total_mass(const deck::Deck& deck) {
+  auto layout = find_bnes(deck, std::nullopt, "case");
+  EXPECT_TRUE(layout.ok());
+  auto budget = mass_budget(deck, *layout, "case");
+  EXPECT_TRUE(budget.ok());
+  return budget->total();
+}
+
+class DemoStudy : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto created = create_study(kStudies / "demo.toml");
+    ASSERT_TRUE(created.ok()) << created.error().message;
+    study_ = new Study(std::move(*created));
+  }
+  static void TearDownTestSuite() {
+    delete study_;
+    study_ = nullptr;
+  }
+  static Study* study_;
+};
+Study* DemoStudy::study_ = nullptr;
+
+TEST_F(DemoStudy, HasTheBaselineFirstThenTheDesigns) {
+  const auto& cases = study_->cases;
+  ASSERT_EQ(cases.size(), 25u);  // demo.toml: n_designs = 24, plus the baseline
+  EXPECT_EQ(cases[0].id, 0);
+  EXPECT_TRUE(cases[0].is_baseline());
+  EXPECT_TRUE(cases[0].design.empty());
+  EXPECT_TRUE(cases[0].overrides.empty());
+  for (std::size_t i = 1; i < cases.size(); ++i) {
+    EXPECT_EQ(cases[i].id, static_cast<std::int64_t>(i));
+    EXPECT_EQ(cases[i].deck_ref, kDeckRefDesign);
+    EXPECT_EQ(cases[i].design.size(), 6u);
+  }
+  EXPECT_EQ(study_->definition.seed, 7u);
+  EXPECT_EQ(study_->definition.variable_names,
+            (std::vector<std::string>{"M1", "M2", "M3", "EA1", "EA2", "EA3"}));
+  EXPECT_EQ(study_->facts.bnes.points, (std::set<int>{3, 4, 5}));
+}
+
+TEST_F(DemoStudy, OverridesAreVariablesThenDerivedThenMassMatching) {
+  const CaseDef& c = study_->cases[5];
+  ASSERT_EQ(c.overrides.size(), 11u);  // 6 variables, 3 derived BA, 2 mass per length
+  EXPECT_EQ(c.overrides[0], Override("point.3.mass", c.design.at("M1")));
+  EXPECT_EQ(c.overrides[3], Override("line_type.bungee1.EA", c.design.at("EA1")));
+  // Paper's rule BA = max(EA / 1e6, 300).
+  EXPECT_EQ(c.overrides[6].first, "line_type.bungee1.BA");
+  EXPECT_EQ(c.overrides[6].second, std::max(c.design.at("EA1") / 1e6, 300.0));
+  EXPECT_EQ(c.overrides[8].second, std::max(c.design.at("EA3") / 1e6, 300.0));
+  EXPECT_EQ(c.overrides[9].first, line_type_mass_path("cable"));
+  EXPECT_EQ(c.overrides[10].first, rod_type_mass_path("bnesrod"));
+  EXPECT_LT(c.overrides[9].second, 4.73);  // lowered from the deck's 4.73 kg/m
+  EXPECT_EQ(c.overrides[9].second, c.overrides[10].second);  // one factor, same 4.73 base
+}
+
+TEST_F(DemoStudy, MassTriplesAreTiled) {
+  std::set<std::vector<double>> triplets;
+  for (std::size_t i = 1; i < study_->cases.size(); ++i) {
+    const auto& d = study_->cases[i].design;
+    triplets.insert({d.at("M1"), d.at("M2"), d.at("M3")});
+  }
+  EXPECT_EQ(triplets.size(), 6u);  // demo.toml: [sampling.tiles] mass = 6
+}
+
+TEST_F(DemoStudy, EveryDesignDeckWeighsWhatTheBaselineWeighs) {
+  auto base = case_deck(study_->definition, study_->cases[0]);
+  ASSERT_TRUE(base.ok()) << base.error().message;
+  const double baseline_total = total_mass(*base);
+  EXPECT_NEAR(baseline_total, 25.5 * 4.73, 1e-9);  // the bare cable: 25.5 m of 4.73 kg/m
+  for (std::size_t i = 1; i < study_->cases.size(); ++i) {
+    auto deck = case_deck(study_->definition, study_->cases[i]);
+    ASSERT_TRUE(deck.ok()) << deck.error().message;
+    EXPECT_NEAR(total_mass(*deck), baseline_total, 1e-12 * baseline_total) << "case " << i;
+    EXPECT_EQ(*deck::read_field(*deck, "point.4.mass"), study_->cases[i].design.at("M2"));
+  }
+}
+
+TEST_F(DemoStudy, BaselineCaseRunsTheDeckWithoutBnes) {
+  auto base = case_deck(study_->definition, study_->cases[0]);
+  ASSERT_TRUE(base.ok()) << base.error().message;
+  EXPECT_EQ(base->points.size(), 2u);
+  EXPECT_TRUE(base->sliders.empty());
+  EXPECT_EQ(base->lines.size(), 4u);
+  EXPECT_EQ(base->rods.size(), 3u);
+  for (const auto& p : base->points) EXPECT_EQ(p.attachment, deck::Attachment::Fixed);
+}
+
+TEST_F(DemoStudy, ACaseRebuildsAloneFromItsStoredJson) {
+  const CaseDef& c = study_->cases[17];
+  CaseDef stored;
+  stored.id = c.id;
+  stored.deck_ref = c.deck_ref;
+  auto design = design_from_json(design_to_json(c.design));
+  auto overrides = overrides_from_json(overrides_to_json(c.overrides));
+  ASSERT_TRUE(design.ok() && overrides.ok());
+  stored.design = *design;
+  stored.overrides = *overrides;
+  ASSERT_EQ(stored.overrides.size(), c.overrides.size());
+  for (std::size_t k = 0; k < c.overrides.size(); ++k) {
+    EXPECT_EQ(stored.overrides[k].first, c.overrides[k].first);
+    EXPECT_EQ(bits(stored.overrides[k].second), bits(c.overrides[k].second));  // round trip
+  }
+  for (const auto& [name, value] : c.design) EXPECT_EQ(bits(stored.design.at(name)), bits(value));
+  auto direct = case_deck(study_->definition, c);
+  auto rebuilt = case_deck(study_->definition.deck_text, "demo deck", stored.overrides, "case 17");
+  ASSERT_TRUE(direct.ok() && rebuilt.ok());
+  for (const auto& [path, value] : c.overrides) {
+    EXPECT_EQ(bits(*deck::read_field(*rebuilt, path)), bits(*deck::read_field(*direct, path)));
+  }
+}
+
+TEST_F(DemoStudy, CurrentIsFoundBesideTheDeck) {
+  const auto& def = study_->definition;
+  EXPECT_EQ(def.current_kind, 2);  // the deck says Currents 2
+  auto beside = read_text_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", "t");
+  ASSERT_TRUE(beside.ok());
+  EXPECT_EQ(def.current_text, *beside);
+  auto settings = settings_from_json(settings_to_json(def.settings));
+  ASSERT_TRUE(settings.ok());
+  EXPECT_EQ(settings->t_end, 2.0);
+  EXPECT_EQ(settings->window, (std::array<double, 2>{0, 2}));
+  EXPECT_FALSE(settings->dt.has_value());
+}
+
+TEST(StudyBuilder, SameSpecGivesTheSameCasesBitForBit) {
+  auto a = create_study(kStudies / "demo.toml");
+  auto b = create_study(kStudies / "demo.toml");
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a->cases.size(), b->cases.size());
+  for (std::size_t i = 0; i < a->cases.size(); ++i) {
+    ASSERT_EQ(a->cases[i].overrides.size(), b->cases[i].overrides.size());
+    for (std::size_t k = 0; k < a->cases[i].overrides.size(); ++k) {
+      ASSERT_EQ(bits(a->cases[i].overrides[k].second), bits(b->cases[i].overrides[k].second));
+    }
+  }
+  EXPECT_EQ(a->definition.baseline_deck_text, b->definition.baseline_deck_text);
+}
+
+TEST(StudyBuilder, PaperStudyP1HasTenThousandDesignsOnAHundredMassTriplets) {
+  auto study = create_study(kStudies / "p1.toml");
+  ASSERT_TRUE(study.ok()) << study.error().message;
+  ASSERT_EQ(study->cases.size(), 10001u);
+  std::set<std::vector<double>> masses, stiffnesses;
+  for (std::size_t i = 1; i < study->cases.size(); ++i) {
+    const auto& d = study->cases[i].design;
+    masses.insert({d.at("M1"), d.at("M2"), d.at("M3")});
+    stiffnesses.insert({d.at("EA1"), d.at("EA2"), d.at("EA3")});
+  }
+  EXPECT_EQ(masses.size(), 100u);
+  EXPECT_EQ(stiffnesses.size(), 10000u);
+  // p1.toml pins the six chord lengths first: [[fixed]] come before the variables.
+  const CaseDef& c = study->cases[1];
+  ASSERT_EQ(c.overrides.size(), 6u + 6u + 3u + 2u);
+  EXPECT_EQ(c.overrides[0].second, 0.5);
+  EXPECT_EQ(c.overrides[6].first, "point.3.mass");
+}
+
+// A spec written next to the example decks, for the error cases.
+fs::path write_spec(const std::string& name, const std::string& body) {
+  const fs::path dir = fs::temp_directory_path() / ("vivfarm_study_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path file = dir / name;
+  std::ofstream(file) << "name = \"t\"\nseed = 1\ndeck = \""
+                      << (kSource / "examples/decks/p1/cable_bnes3.dat").string() << "\"\n"
+                      << body;
+  return file;
+}
+
+TEST(StudyBuilder, TargetMissingFromTheDeckIsNamedWithTheSpecLine) {
+  const fs::path spec = write_spec("missing.toml",
+                                   "[sampling]\nn_designs = 4\n"
+                                   "[[variable]]\nname = \"M9\"\ntarget = \"point.9.mass\"\n"
+                                   "min = 3\nmax = 5\n");
+  auto study = create_study(spec);
+  ASSERT_FALSE(study.ok());
+  EXPECT_NE(study.error().message.find("missing.toml:6: [[variable]] target 'point.9.mass'"),
+            std::string::npos)
+      << study.error().message;
+}
+
+TEST(StudyBuilder, MassMatchingOwnsTheCableMassPerLength) {
+  const fs::path spec = write_spec("owned.toml",
+                                   "mass_matching = true\n[sampling]\nn_designs = 4\n"
+                                   "[[variable]]\nname = \"W\"\n"
+                                   "target = \"line_type.cable.mass_per_length\"\n"
+                                   "min = 3\nmax = 5\n");
+  auto study = create_study(spec);
+  ASSERT_FALSE(study.ok());
+  EXPECT_NE(study.error().message.find("which mass_matching sets"), std::string::npos)
+      << study.error().message;
+}
+
+TEST(StudyBuilder, MissingDeckIsNamed) {
+  const fs::path dir = write_spec("x.toml", "").parent_path();
+  std::ofstream(dir / "nodeck.toml") << "name = \"t\"\ndeck = \"absent.dat\"\n[sampling]\n"
+                                        "n_designs = 2\n[[variable]]\nname = \"a\"\n"
+                                        "target = \"point.3.mass\"\nmin = 1\nmax = 2\n";
+  auto study = create_study(dir / "nodeck.toml");
+  ASSERT_FALSE(study.ok());
+  EXPECT_NE(study.error().message.find("absent.dat: no such file"), std::string::npos)
+      << study.error().message;
+}
+
+TEST(StudyBuilder, SeedIsDrawnWhenTheSpecHasNone) {
+  const fs::path spec = write_spec("noseed.toml",
+                                   "[sampling]\nn_designs = 3\n[[variable]]\nname = \"M1\"\n"
+                                   "target = \"point.3.mass\"\nmin = 3\nmax = 5\n");
+  std::string text = *read_text_file(spec, "t");
+  text.erase(text.find("seed = 1\n"), 9);
+  std::ofstream(spec) << text;
+  auto study = create_study(spec);
+  ASSERT_TRUE(study.ok()) << study.error().message;
+  EXPECT_TRUE(study->facts.seed_drawn);
+  EXPECT_LT(study->definition.seed, 1ull << 63);  // fits a TOML integer
+}
+
+}  // namespace
+}  // namespace vivfarm::study
