@@ -1,0 +1,139 @@
+// `vivfarm simulate DECK`: one run of one MoorDyn deck, metrics on stdout.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "command_registry.hpp"
+#include "current/current_reader.hpp"
+#include "deck/deck_reader.hpp"
+#include "run/simulate.hpp"
+
+namespace vivfarm::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string deck;
+  std::string current;
+  double t_end = 10.0;
+  double dt = 0;
+  std::string scheme;
+  std::vector<double> sensors{-5.0, -10.0, -19.0};
+  std::vector<double> window{0.0, 10.0};
+  std::string out_dir;
+  bool json = false;
+};
+
+const char* status_name(solver::RunStatus s) {
+  switch (s) {
+    case solver::RunStatus::Ok: return "ok";
+    case solver::RunStatus::Diverged: return "diverged";
+    case solver::RunStatus::Cancelled: return "cancelled";
+  }
+  return "unknown";
+}
+
+int run_simulate(const SimulateArgs& a) {
+  auto deck = deck::read_deck_file(a.deck);
+  if (!deck) {
+    std::cerr << "vivfarm simulate: " << deck.error().message << "\n";
+    return kExitBadInput;
+  }
+  for (const auto& w : deck->warnings) spdlog::warn("{}", w);
+  current::CurrentField field;
+  std::filesystem::path cur_path = a.current.empty() ? current::default_current_path(*deck) : std::filesystem::path(a.current);
+  if (!cur_path.empty()) {
+    const int kind = deck->options.Currents == 1 ? 1 : 2;
+    auto cur = current::read_current_file(cur_path, a.current.empty() ? deck->options.Currents : kind);
+    if (!cur) {
+      std::cerr << "vivfarm simulate: " << cur.error().message << "\n";
+      return kExitBadInput;
+    }
+    field = *cur;
+  }
+  solver::RunSettings s;
+  s.t_end = a.t_end;
+  if (a.dt > 0) s.dt = a.dt;
+  s.scheme = a.scheme;
+  s.sensor_z = a.sensors;
+  s.window_a = a.window[0];
+  s.window_b = a.window[1];
+  s.out_dir = a.out_dir;
+  s.write_metric_series = !a.out_dir.empty();
+  double next_report = 0;
+  if (!a.json) {
+    s.progress = [&](double t) {
+      if (t >= next_report) {
+        std::fprintf(stderr, "\r  t = %6.2f / %.2f s", t, a.t_end);
+        next_report = t + a.t_end / 20;
+      }
+      return true;
+    };
+  }
+  auto res = solver::simulate(*deck, field, s);
+  if (!a.json) std::fprintf(stderr, "\n");
+  if (!res) {
+    std::cerr << "vivfarm simulate: " << a.deck << ": " << res.error().message << "\n";
+    return kExitBadInput;
+  }
+  const auto& r = *res;
+  if (a.json) {
+    nlohmann::json j;
+    j["deck"] = a.deck;
+    j["status"] = status_name(r.status);
+    if (r.status == solver::RunStatus::Diverged) {
+      j["t_diverged"] = r.t_diverged;
+      j["reason"] = r.reason;
+    }
+    j["E_VIV"] = r.E_VIV;
+    j["E_drag"] = r.E_drag;
+    j["P2P"] = r.P2P;
+    nlohmann::json sensors = nlohmann::json::array();
+    for (const auto& si : r.sensors)
+      sensors.push_back({{"z", si.z_target}, {"z0", si.z0}, {"line", si.line_id}, {"node", si.node}});
+    j["sensors"] = sensors;
+    j["scheme"] = r.scheme;
+    j["dt"] = r.dt;
+    j["steps"] = r.steps;
+    j["t_end"] = r.t_end;
+    j["window"] = a.window;
+    j["wall_s"] = r.wall_s;
+    std::cout << j.dump(1) << "\n";
+  } else {
+    std::printf("status   %s\n", status_name(r.status));
+    if (r.status == solver::RunStatus::Diverged) std::printf("diverged at t = %.6g s: %s\n", r.t_diverged, r.reason.c_str());
+    std::printf("E_VIV    %.6g J\nE_drag   %.6g J\n", r.E_VIV, r.E_drag);
+    for (size_t k = 0; k < r.P2P.size(); ++k)
+      std::printf("P2P(%+g m)  %.6g m   (line %d node %d, z0 %.4g m)\n", r.sensors[k].z_target, r.P2P[k],
+                  r.sensors[k].line_id, r.sensors[k].node, r.sensors[k].z0);
+    std::printf("scheme   %s, dt %.3g s, %lld steps, %.3f s wall\n", r.scheme.c_str(), r.dt,
+                static_cast<long long>(r.steps), r.wall_s);
+  }
+  return r.status == solver::RunStatus::Diverged ? kExitDiverged : kExitOk;
+}
+
+const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<SimulateArgs>();
+  auto* cmd = app.add_subcommand("simulate", "Run one MoorDyn deck and print the VIV/drag energy and P2P metrics");
+  cmd->add_option("deck", args->deck, "MoorDyn v2 input file (.dat)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--current", args->current,
+                  "current file (default: current_profile.txt / current_profile_dynamic.txt beside the deck, as MoorDyn finds it)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--t-end", args->t_end, "simulated time, s")->default_val(10.0)->check(CLI::PositiveNumber);
+  cmd->add_option("--dt", args->dt, "time step, s (default: the deck's dtM, or the auto scheme's choice)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--scheme", args->scheme,
+                  "time scheme: rk4, rk2, euler, or auto (the recommended scheme and step for 1 % accuracy); default: the deck's tScheme");
+  cmd->add_option("--sensors", args->sensors, "P2P sensing depths at t = 0, m")->delimiter(',')->default_str("-5,-10,-19");
+  cmd->add_option("--window", args->window, "P2P time window TA,TB, s")->delimiter(',')->expected(2)->default_str("0,10");
+  cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");
+  cmd->add_flag("--json", args->json, "print one JSON object on stdout");
+  cmd->footer("Exit codes: 0 ok, 2 bad input, 3 the simulation diverged.");
+  cmd->callback([args, &exit_code] { exit_code = run_simulate(*args); });
+});
+
+}  // namespace
+}  // namespace vivfarm::cli

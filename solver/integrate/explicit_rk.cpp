@@ -1,0 +1,99 @@
+#include <algorithm>
+#include <cctype>
+
+#include "integrate/stepper.hpp"
+
+namespace vivfarm::integrate {
+
+using physics::StateVec;
+
+physics::EvalOptions Stepper::eval_options(bool first_of_step) const {
+  physics::EvalOptions o;
+  o.viv_on = settings_.viv_on;
+  o.drag_scale = settings_.drag_scale;
+  o.rms_weight = std::min(1.0, settings_.dt / settings_.rms_memory);
+  o.advance_memory = first_of_step;
+  return o;
+}
+
+void Stepper::normalize_rod_axes(const model::Model& m, StateVec& x) {
+  for (const auto& rod : m.rods)
+    if (rod.state_offset >= 0) x.segment<3>(rod.state_offset + 3).normalize();
+}
+
+namespace {
+
+class Rk4 final : public Stepper {
+ public:
+  explicit Rk4(StepSettings s) : Stepper(s) {}
+  std::string name() const override { return "rk4"; }
+  void step(physics::System& sys, double t, StateVec& x) override {
+    const double h = settings_.dt;
+    // The VIV mean squares are stored once per step, at the stage that reaches
+    // t + h (and at the very first evaluation), as MoorDyn v2.7 does.
+    const auto store = eval_options(true), later = eval_options(false);
+    sys.derivative(t, x, k1_, t == 0.0 ? store : later);
+    start_power_ = sys.cable_power();
+    tmp_ = x + 0.5 * h * k1_;
+    sys.derivative(t + 0.5 * h, tmp_, k2_, later);
+    tmp_ = x + 0.5 * h * k2_;
+    sys.derivative(t + 0.5 * h, tmp_, k3_, later);
+    tmp_ = x + h * k3_;
+    sys.derivative(t + h, tmp_, k4_, store);
+    x += (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+    normalize_rod_axes(sys.model(), x);
+  }
+
+ private:
+  StateVec k1_, k2_, k3_, k4_, tmp_;
+};
+
+class Rk2 final : public Stepper {
+ public:
+  explicit Rk2(StepSettings s) : Stepper(s) {}
+  std::string name() const override { return "rk2"; }
+  void step(physics::System& sys, double t, StateVec& x) override {
+    const double h = settings_.dt;
+    sys.derivative(t, x, k1_, eval_options(true));
+    start_power_ = sys.cable_power();
+    tmp_ = x + h * k1_;
+    sys.derivative(t + h, tmp_, k2_, eval_options(false));
+    x += (0.5 * h) * (k1_ + k2_);
+    normalize_rod_axes(sys.model(), x);
+  }
+
+ private:
+  StateVec k1_, k2_, tmp_;
+};
+
+class Euler final : public Stepper {
+ public:
+  explicit Euler(StepSettings s) : Stepper(s) {}
+  std::string name() const override { return "euler"; }
+  void step(physics::System& sys, double t, StateVec& x) override {
+    sys.derivative(t, x, k1_, eval_options(true));
+    start_power_ = sys.cable_power();
+    x += settings_.dt * k1_;
+    normalize_rod_axes(sys.model(), x);
+  }
+
+ private:
+  StateVec k1_;
+};
+
+}  // namespace
+
+std::unique_ptr<Stepper> make_rk4(StepSettings s) { return std::make_unique<Rk4>(s); }
+std::unique_ptr<Stepper> make_rk2(StepSettings s) { return std::make_unique<Rk2>(s); }
+std::unique_ptr<Stepper> make_euler(StepSettings s) { return std::make_unique<Euler>(s); }
+
+Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s) {
+  std::string n = scheme;
+  std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (n == "rk4") return make_rk4(s);
+  if (n == "rk2" || n == "heun") return make_rk2(s);
+  if (n == "euler") return make_euler(s);
+  return Error{"unknown time scheme '" + scheme + "' (supported: rk4, rk2, euler, auto)"};
+}
+
+}  // namespace vivfarm::integrate

@@ -1,0 +1,48 @@
+// Time steppers over a System. A stepper advances (t, x) by one step and
+// reports the cable y-power at the start of that step (the metrics integrate it).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "common/expected.hpp"
+#include "physics/system.hpp"
+
+namespace vivfarm::integrate {
+
+struct StepSettings {
+  double dt = 1e-4;           // s
+  double rms_memory = 0.05;   // s, Thorsen running-RMS memory T_rms
+  bool viv_on = true;
+  double drag_scale = 1.0;
+};
+
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  virtual std::string name() const = 0;
+  // Advances x from t to t + dt.
+  virtual void step(physics::System& sys, double t, physics::StateVec& x) = 0;
+  // Cable y-power at the start of the last step (from its first evaluation), W.
+  physics::CablePower start_power() const { return start_power_; }
+  const StepSettings& settings() const { return settings_; }
+
+ protected:
+  explicit Stepper(StepSettings s) : settings_(s) {}
+  physics::EvalOptions eval_options(bool first_of_step) const;
+  // Keeps each free rod's axis a unit vector after a step.
+  static void normalize_rod_axes(const model::Model& m, physics::StateVec& x);
+  StepSettings settings_;
+  physics::CablePower start_power_;
+};
+
+// "rk4": classic 4-stage Runge-Kutta over the whole state, as MoorDyn steps it.
+std::unique_ptr<Stepper> make_rk4(StepSettings s);
+// "rk2": Heun's two-stage method. "euler": forward Euler.
+std::unique_ptr<Stepper> make_rk2(StepSettings s);
+std::unique_ptr<Stepper> make_euler(StepSettings s);
+
+// The stepper of a scheme name (case-insensitive: rk4, rk2, euler).
+Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s);
+
+}  // namespace vivfarm::integrate

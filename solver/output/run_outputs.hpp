@@ -1,0 +1,21 @@
+// The files a single run writes into RunSettings::out_dir on request:
+// MoorDyn-style <deck>.out and <deck>_LineN.out (header row, units row,
+// fixed-width rows at the deck's dtOut), and the metric time series CSV.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "common/expected.hpp"
+#include "deck/deck.hpp"
+#include "model/model.hpp"
+#include "run/simulate.hpp"
+#include "run/step_observer.hpp"
+
+namespace vivfarm::solver {
+
+Expected<std::vector<std::unique_ptr<StepObserver>>> make_run_outputs(
+    const deck::Deck& deck, const model::Model& model, const RunSettings& settings,
+    const std::vector<SensorInfo>& sensors);
+
+}  // namespace vivfarm::solver

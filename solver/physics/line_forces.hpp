@@ -1,0 +1,59 @@
+// Forces on the nodes of one lumped-mass line (MoorDyn v2's line model):
+// tension-only axial springs, axial damping on the strain rate, bending from
+// the angle between adjacent segments, weight and buoyancy, added mass,
+// Morison drag on the relative velocity, seabed contact and friction, and
+// Thorsen's cross-flow lift on internal nodes.
+#pragma once
+
+#include <vector>
+
+#include "model/model.hpp"
+
+namespace vivfarm::physics {
+
+using model::Mat3;
+using model::Vec3;
+
+// Per-node running mean squares of Thorsen's synchronisation model. Not part of
+// the integrated state: advanced once per accepted step (viv_memory.hpp).
+struct VivNodeMemory {
+  double ms_yd = 0;    // (m/s)^2, mean square of the cross-flow velocity
+  double ms_ydd = 0;   // (m/s^2)^2, mean square of the cross-flow acceleration
+  Vec3 acc_prev = Vec3::Zero();  // m/s^2, node acceleration of the previous evaluation
+};
+
+// Work arrays and results of one line evaluation. Sized once (resize()).
+struct LineWork {
+  std::vector<Vec3> r, rd;       // m, m/s: node positions and velocities (0..N)
+  std::vector<Vec3> q;           // -, node unit tangents (ends may be set by a rod)
+  std::vector<Vec3> qs;          // -, segment unit tangents
+  std::vector<double> lstr;      // m, stretched segment lengths
+  std::vector<Vec3> force;       // N, net force on each node
+  std::vector<Vec3> drag;        // N, Morison drag on each node (normal + tangential)
+  std::vector<Vec3> lift;        // N, VIV lift on each node (zero at the ends)
+  std::vector<double> phase_rate;  // rad/s, d(phi)/dt of internal nodes (1..N-1 -> 0..N-2)
+  std::vector<Mat3> mass;        // kg, node mass matrices incl. added mass
+  bool clamped_a = false, clamped_b = false;  // end tangent imposed by a rod
+  Vec3 end_moment_a = Vec3::Zero(), end_moment_b = Vec3::Zero();  // N m, bending moment on the rod
+  void resize(int n_segs);
+};
+
+struct LineEvalOptions {
+  double t = 0;                  // s
+  bool viv_on = true;            // false during IC relaxation
+  double drag_scale = 1.0;       // CdScaleIC during relaxation
+  double rms_weight = 0;         // 1/n_m: weight of the newest sample in the running mean square
+  bool advance_memory = false;   // true once per accepted step: store the updated mean squares
+};
+
+// Fills work.force/drag/lift/mass/phase_rate from work.r, work.rd (and work.q at
+// clamped ends) and the lift phases phi[0..N-2] of internal nodes 1..N-1.
+void evaluate_line(const model::LineModel& line, const model::Model& m, const double* phi,
+                   std::vector<VivNodeMemory>& memory, const LineEvalOptions& opt,
+                   LineWork& work);
+
+// Curvature (1/m) at a node from two unit tangents and the length they span,
+// as MoorDyn computes it: 4/length * sqrt((1 - q1.q2)/2).
+double curvature(double length, const Vec3& q1, const Vec3& q2);
+
+}  // namespace vivfarm::physics

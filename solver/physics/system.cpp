@@ -1,0 +1,293 @@
+#include "physics/system.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace vivfarm::physics {
+
+using model::EndRef;
+
+Vec3 slider_direction(const Vec3& d, const Vec3& e) { return (d - d.dot(e) * e).normalized(); }
+
+System::System(const model::Model& m) : model_(m) {
+  line_work_.resize(m.lines.size());
+  viv_memory_.resize(m.lines.size());
+  for (size_t k = 0; k < m.lines.size(); ++k) {
+    line_work_[k].resize(m.lines[k].n_segs);
+    viv_memory_[k].assign(static_cast<size_t>(std::max(0, m.lines[k].n_segs - 1)), VivNodeMemory{});
+  }
+  rod_kin_.resize(m.rods.size());
+  rod_loads_.resize(m.rods.size());
+  rod_sliders_.resize(m.rods.size());
+  for (size_t k = 0; k < m.sliders.size(); ++k)
+    rod_sliders_[static_cast<size_t>(m.sliders[k].rod)].push_back(static_cast<int>(k));
+  point_r_.assign(m.points.size(), Vec3::Zero());
+  point_v_.assign(m.points.size(), Vec3::Zero());
+  point_force_.assign(m.points.size(), Vec3::Zero());
+  point_mass_.assign(m.points.size(), Mat3::Zero());
+  slider_n_.assign(m.sliders.size(), Vec3::UnitY());
+}
+
+void System::reset_viv_memory() {
+  for (auto& v : viv_memory_)
+    for (auto& n : v) n = VivNodeMemory{};
+}
+
+StateVec System::initial_state() const {
+  const auto& m = model_;
+  StateVec x = StateVec::Zero(m.state_size());
+  for (const auto& line : m.lines) {
+    const auto end_pos = [&](const EndRef& e) -> Vec3 {
+      switch (e.kind) {
+        case EndRef::Kind::RodA: return m.rods[static_cast<size_t>(e.index)].r_a0;
+        case EndRef::Kind::RodB: return m.rods[static_cast<size_t>(e.index)].r_b0;
+        default: {
+          const auto& p = m.points[static_cast<size_t>(e.index)];
+          if (p.slider >= 0) {
+            const auto& s = m.sliders[static_cast<size_t>(p.slider)];
+            const auto& rod = m.rods[static_cast<size_t>(s.rod)];
+            const Vec3 e_ax = (rod.r_b0 - rod.r_a0).normalized();
+            return 0.5 * (rod.r_a0 + rod.r_b0) + s.s0 * slider_direction(s.ref_dir, e_ax);
+          }
+          return p.r0;
+        }
+      }
+    };
+    const Vec3 ra = end_pos(line.end_a), rb = end_pos(line.end_b);
+    for (int i = 1; i < line.n_segs; ++i)
+      x.segment<3>(line.state_offset + 3 * (i - 1)) = ra + (rb - ra) * (double(i) / line.n_segs);
+    // Lift phases start spread over [0, 2 pi): phi_i(0) = 2 pi i / N.
+    for (int i = 1; i < line.n_segs; ++i)
+      x[2 * m.n_pos + line.phase_offset + (i - 1)] = 2 * M_PI * i / line.n_segs;
+  }
+  for (const auto& p : m.points)
+    if (p.state_offset >= 0) x.segment<3>(p.state_offset) = p.r0;
+  for (const auto& rod : m.rods) {
+    if (rod.state_offset < 0) continue;
+    x.segment<3>(rod.state_offset) = 0.5 * (rod.r_a0 + rod.r_b0);
+    x.segment<3>(rod.state_offset + 3) = (rod.r_b0 - rod.r_a0).normalized();
+  }
+  for (const auto& s : m.sliders) x[s.state_offset] = s.s0;
+  return x;
+}
+
+double System::slider_offset(const StateVec& x, int k) const {
+  return x[model_.sliders[static_cast<size_t>(k)].state_offset];
+}
+
+void System::unpack(const StateVec& x) {
+  const auto& m = model_;
+  const int nv = m.n_pos;
+  for (size_t k = 0; k < m.rods.size(); ++k) {
+    const auto& rod = m.rods[k];
+    auto& kin = rod_kin_[k];
+    kin.half_length = 0.5 * rod.length;
+    if (rod.state_offset < 0) {
+      kin.c = 0.5 * (rod.r_a0 + rod.r_b0);
+      kin.e = (rod.r_b0 - rod.r_a0).normalized();
+      kin.v.setZero();
+      kin.w.setZero();
+    } else {
+      kin.c = x.segment<3>(rod.state_offset);
+      kin.e = x.segment<3>(rod.state_offset + 3).normalized();
+      kin.v = x.segment<3>(nv + rod.state_offset);
+      kin.w = x.segment<3>(nv + rod.state_offset + 3);
+    }
+  }
+  for (size_t k = 0; k < m.points.size(); ++k) {
+    const auto& p = m.points[k];
+    if (p.slider >= 0) {
+      const auto& s = m.sliders[static_cast<size_t>(p.slider)];
+      const auto& kin = rod_kin_[static_cast<size_t>(s.rod)];
+      const Vec3 d = s.ref_dir;
+      const Vec3 u = d - d.dot(kin.e) * kin.e;
+      const double un = u.norm();
+      const Vec3 n = u / un;
+      const Vec3 edot = kin.w.cross(kin.e);
+      const Vec3 udot = -d.dot(edot) * kin.e - d.dot(kin.e) * edot;
+      const Vec3 ndot = (udot - n * n.dot(udot)) / un;
+      const double sv = x[s.state_offset], sd = x[nv + s.state_offset];
+      slider_n_[static_cast<size_t>(p.slider)] = n;
+      point_r_[k] = kin.c + sv * n;
+      point_v_[k] = kin.v + sd * n + sv * ndot;
+    } else if (p.state_offset >= 0) {
+      point_r_[k] = x.segment<3>(p.state_offset);
+      point_v_[k] = x.segment<3>(nv + p.state_offset);
+    } else {
+      point_r_[k] = p.r0;
+      point_v_[k].setZero();
+    }
+  }
+  for (size_t k = 0; k < m.lines.size(); ++k) {
+    const auto& line = m.lines[k];
+    auto& w = line_work_[k];
+    const int N = line.n_segs;
+    const auto set_end = [&](const EndRef& e, int node, bool is_a) {
+      bool clamped = false;
+      if (e.on_rod()) {
+        const auto& kin = rod_kin_[static_cast<size_t>(e.index)];
+        const bool rod_a = e.kind == EndRef::Kind::RodA;
+        w.r[node] = rod_a ? kin.end_a() : kin.end_b();
+        w.rd[node] = kin.velocity_at(w.r[node]);
+        // The line leaves the rod along the rod's outward axis.
+        const Vec3 outward = rod_a ? Vec3(-kin.e) : kin.e;
+        w.q[node] = is_a ? outward : Vec3(-outward);
+        clamped = true;
+      } else {
+        w.r[node] = point_r_[static_cast<size_t>(e.index)];
+        w.rd[node] = point_v_[static_cast<size_t>(e.index)];
+      }
+      (is_a ? w.clamped_a : w.clamped_b) = clamped;
+    };
+    set_end(line.end_a, 0, true);
+    set_end(line.end_b, N, false);
+    for (int i = 1; i < N; ++i) {
+      w.r[i] = x.segment<3>(line.state_offset + 3 * (i - 1));
+      w.rd[i] = x.segment<3>(nv + line.state_offset + 3 * (i - 1));
+    }
+  }
+}
+
+void System::kinematics(const StateVec& x) { unpack(x); }
+
+void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalOptions& opt) {
+  const auto& m = model_;
+  const int nv = m.n_pos;
+  const int nph = 2 * nv;
+  dxdt.resize(x.size());
+  unpack(x);
+
+  LineEvalOptions lo;
+  lo.t = t;
+  lo.viv_on = opt.viv_on;
+  lo.drag_scale = opt.drag_scale;
+  lo.rms_weight = opt.rms_weight;
+  lo.advance_memory = opt.advance_memory;
+
+  power_ = {};
+  for (size_t k = 0; k < m.lines.size(); ++k) {
+    const auto& line = m.lines[k];
+    auto& w = line_work_[k];
+    evaluate_line(line, m, x.data() + nph + line.phase_offset, viv_memory_[k], lo, w);
+    const int N = line.n_segs;
+    for (int i = 1; i < N; ++i) {
+      const Vec3 a = w.mass[i].inverse() * w.force[i];
+      viv_memory_[k][static_cast<size_t>(i - 1)].acc_prev = a;
+      dxdt.segment<3>(line.state_offset + 3 * (i - 1)) = w.rd[i];
+      dxdt.segment<3>(nv + line.state_offset + 3 * (i - 1)) = a;
+      if (line.viv) dxdt[nph + line.phase_offset + (i - 1)] = opt.viv_on ? w.phase_rate[static_cast<size_t>(i - 1)] : 0.0;
+    }
+    if (line.is_cable) {
+      for (int i = 0; i <= N; ++i) {
+        power_.viv += w.lift[i].y() * w.rd[i].y();
+        power_.drag += w.drag[i].y() * w.rd[i].y();
+      }
+    }
+  }
+
+  // Points: own loads plus the end nodes of every attached line.
+  for (size_t k = 0; k < m.points.size(); ++k) {
+    const auto& p = m.points[k];
+    Mat3 M = (p.mass + m.env.rho_w * p.volume * p.Ca) * Mat3::Identity();
+    Vec3 F(0, 0, -m.env.g * (p.mass - m.env.rho_w * p.volume));
+    if (p.CdA > 0) {
+      const auto u = m.current.velocity(point_r_[k].z(), t);
+      const Vec3 vrel = Vec3(u[0], u[1], u[2]) - point_v_[k];
+      F += 0.5 * m.env.rho_w * p.CdA * opt.drag_scale * vrel.norm() * vrel;
+    }
+    point_mass_[k] = M;
+    point_force_[k] = F;
+  }
+  for (auto& loads : rod_loads_) loads = RodLoads{};
+  for (size_t k = 0; k < m.rods.size(); ++k)
+    if (m.rods[k].state_offset >= 0) add_rod_own_loads(m.rods[k], m, rod_kin_[k], t, opt.drag_scale, rod_loads_[k]);
+
+  for (size_t k = 0; k < m.lines.size(); ++k) {
+    const auto& line = m.lines[k];
+    const auto& w = line_work_[k];
+    const auto give_end = [&](const EndRef& e, int node, const Vec3& moment) {
+      if (e.on_rod()) {
+        const auto rk = static_cast<size_t>(e.index);
+        if (m.rods[rk].state_offset < 0) return;
+        rod_loads_[rk].add_point_mass(rod_kin_[rk], w.r[node], w.mass[node]);
+        rod_loads_[rk].add_force(rod_kin_[rk], w.r[node], w.force[node]);
+        rod_loads_[rk].add_moment(moment);
+      } else {
+        const auto pk = static_cast<size_t>(e.index);
+        point_force_[pk] += w.force[node];
+        point_mass_[pk] += w.mass[node];
+      }
+    };
+    give_end(line.end_a, 0, w.end_moment_a);
+    give_end(line.end_b, line.n_segs, w.end_moment_b);
+  }
+
+  for (size_t k = 0; k < m.points.size(); ++k) {
+    const auto& p = m.points[k];
+    if (p.state_offset < 0) continue;
+    dxdt.segment<3>(p.state_offset) = point_v_[k];
+    dxdt.segment<3>(nv + p.state_offset) = point_mass_[k].inverse() * point_force_[k];
+  }
+
+  // Free rods, each solved together with the sliders riding on it:
+  // unknowns z = [a_c (3), alpha (3), sddot_1..k]; a_p = J z + h for each slider point.
+  for (size_t k = 0; k < m.rods.size(); ++k) {
+    const auto& rod = m.rods[k];
+    const auto& kin = rod_kin_[k];
+    const auto& sl = rod_sliders_[k];
+    if (rod.state_offset < 0) {
+      // A fixed rod: the slider is a one-degree-of-freedom oscillator along n.
+      for (int j : sl) {
+        const auto& s = m.sliders[static_cast<size_t>(j)];
+        const Vec3& n = slider_n_[static_cast<size_t>(j)];
+        const auto pk = static_cast<size_t>(s.point);
+        dxdt[s.state_offset] = x[nv + s.state_offset];
+        dxdt[nv + s.state_offset] = n.dot(point_force_[pk]) / n.dot(point_mass_[pk] * n);
+      }
+      continue;
+    }
+    const int nz = 6 + static_cast<int>(sl.size());
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nz, nz);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(nz);
+    A.topLeftCorner<6, 6>() = rod_loads_[k].mass;
+    b.head<6>() = rod_loads_[k].force;
+    for (size_t j = 0; j < sl.size(); ++j) {
+      const auto& s = m.sliders[static_cast<size_t>(sl[j])];
+      const auto pk = static_cast<size_t>(s.point);
+      const Vec3 d = s.ref_dir;
+      const Vec3& e = kin.e;
+      const Vec3 u = d - d.dot(e) * e;
+      const double un = u.norm();
+      const Vec3& n = slider_n_[static_cast<size_t>(sl[j])];
+      const Mat3 P = Mat3::Identity() - n * n.transpose();
+      const Vec3 edot = kin.w.cross(e);
+      const Vec3 udot = -d.dot(edot) * e - d.dot(e) * edot;
+      const Vec3 ndot = P * udot / un;
+      // u'' = U alpha + u''_v, with U = -e (e x d)^T + (d.e) [e]x  (from e'' = alpha x e + w x (w x e)).
+      const Vec3 eddot_v = kin.w.cross(edot);
+      const Mat3 U = -e * e.cross(d).transpose() + d.dot(e) * skew(e);
+      const Vec3 uddot_v = -d.dot(eddot_v) * e - 2 * d.dot(edot) * edot - d.dot(e) * eddot_v;
+      const Vec3 nddot_v = P * uddot_v / un - 2 * ndot * n.dot(udot) / un - n * ndot.dot(udot) / un;
+      const double sv = x[s.state_offset], sd = x[nv + s.state_offset];
+      Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, nz);
+      J.block<3, 3>(0, 0) = Mat3::Identity();
+      J.block<3, 3>(0, 3) = sv * P * U / un;
+      J.col(6 + static_cast<int>(j)) = n;
+      const Vec3 h = 2 * sd * ndot + sv * nddot_v;
+      const Mat3& Mp = point_mass_[pk];
+      A += J.transpose() * Mp * J;
+      b += J.transpose() * (point_force_[pk] - Mp * h);
+    }
+    const Eigen::VectorXd z = A.ldlt().solve(b);
+    dxdt.segment<3>(rod.state_offset) = kin.v;
+    dxdt.segment<3>(rod.state_offset + 3) = kin.w.cross(kin.e);
+    dxdt.segment<6>(nv + rod.state_offset) = z.head<6>();
+    for (size_t j = 0; j < sl.size(); ++j) {
+      const auto& s = m.sliders[static_cast<size_t>(sl[j])];
+      dxdt[s.state_offset] = x[nv + s.state_offset];
+      dxdt[nv + s.state_offset] = z[6 + static_cast<int>(j)];
+    }
+  }
+}
+
+}  // namespace vivfarm::physics

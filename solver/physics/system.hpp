@@ -1,0 +1,77 @@
+// The whole simulated system: maps (t, state) to d(state)/dt.
+// State layout (model.hpp): [positions | velocities | lift phases]
+//   line internal nodes: r (3), rdot (3) each
+//   free points without slider: r (3), rdot (3)
+//   free rods: centre c (3) and axis e (3) | centre velocity (3), angular velocity (3)
+//   sliders: s | sdot
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "model/model.hpp"
+#include "physics/line_forces.hpp"
+#include "physics/rigid_rod.hpp"
+
+namespace vivfarm::physics {
+
+using StateVec = Eigen::VectorXd;
+
+struct EvalOptions {
+  bool viv_on = true;            // false during IC relaxation
+  double drag_scale = 1.0;       // CdScaleIC during relaxation
+  double rms_weight = 0;         // 1/n_m: dt / T_rms
+  bool advance_memory = false;   // once per accepted step (first evaluation of the step)
+};
+
+// y-power sums over cable-line nodes at the last evaluation, W.
+struct CablePower {
+  double viv = 0;
+  double drag = 0;
+};
+
+class System {
+ public:
+  explicit System(const model::Model& model);
+
+  const model::Model& model() const { return model_; }
+  StateVec initial_state() const;
+
+  // dxdt = f(t, x). Also records the node accelerations used by the VIV
+  // model's next evaluation, and the cable y-power of this evaluation.
+  void derivative(double t, const StateVec& x, StateVec& dxdt, const EvalOptions& opt);
+
+  // After derivative(): kinematics and loads of that evaluation.
+  const std::vector<LineWork>& lines() const { return line_work_; }
+  const std::vector<RodKinematics>& rods() const { return rod_kin_; }
+  const std::vector<Vec3>& point_positions() const { return point_r_; }
+  CablePower cable_power() const { return power_; }
+
+  // Positions only (no forces), cheap: fills lines()[k].r and point/rod kinematics.
+  void kinematics(const StateVec& x);
+
+  // Slider offset s (m) and rate (m/s) of slider k for state x.
+  double slider_offset(const StateVec& x, int k) const;
+
+  void reset_viv_memory();
+
+ private:
+  void unpack(const StateVec& x);
+
+  const model::Model& model_;
+  std::vector<LineWork> line_work_;
+  std::vector<std::vector<VivNodeMemory>> viv_memory_;
+  std::vector<RodKinematics> rod_kin_;
+  std::vector<RodLoads> rod_loads_;
+  std::vector<Vec3> point_r_, point_v_;
+  std::vector<Vec3> point_force_;
+  std::vector<Mat3> point_mass_;
+  std::vector<Vec3> slider_n_;   // current n of each slider
+  std::vector<std::vector<int>> rod_sliders_;  // sliders on each rod
+  CablePower power_;
+};
+
+// n = normalize(d - (d.e) e): the slider direction for rod axis e.
+Vec3 slider_direction(const Vec3& d, const Vec3& e);
+
+}  // namespace vivfarm::physics

@@ -1,0 +1,130 @@
+#include "run/simulate.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "integrate/auto_scheme.hpp"
+#include "integrate/stepper.hpp"
+#include "metrics/run_metrics.hpp"
+#include "model/model_builder.hpp"
+#include "output/run_outputs.hpp"
+#include "run/initial_condition.hpp"
+
+namespace vivfarm::solver {
+namespace {
+
+// A run is diverged when the state stops being finite, a node wanders farther
+// than this many water depths from the origin, or moves faster than this speed.
+constexpr double kRunawayDepths = 20.0;
+constexpr double kRunawaySpeed = 1.0e3;  // m/s
+
+std::string check_state(const model::Model& m, const physics::StateVec& x) {
+  if (!x.allFinite()) return "state became non-finite (NaN or Inf)";
+  const double bound = kRunawayDepths * std::max(m.env.depth, 1.0);
+  if (m.n_pos > 0) {
+    if (x.head(m.n_pos).cwiseAbs().maxCoeff() > bound) return "runaway displacement (beyond " + std::to_string(bound) + " m)";
+    if (x.segment(m.n_pos, m.n_pos).cwiseAbs().maxCoeff() > kRunawaySpeed) return "runaway velocity (beyond 1000 m/s)";
+  }
+  return {};
+}
+
+}  // namespace
+
+Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
+                             const RunSettings& settings) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto built = model::build_model(deck, current);
+  if (!built) return built.error();
+  const model::Model& m = *built;
+  if (!(settings.t_end > 0)) return Error{"t_end must be positive"};
+  if (!(settings.viv_rms_memory > 0)) return Error{"the VIV RMS memory must be positive"};
+  if (settings.window_b < settings.window_a) return Error{"the P2P window must have t_a <= t_b"};
+
+  std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
+  integrate::StepSettings ss;
+  ss.rms_memory = settings.viv_rms_memory;
+  std::unique_ptr<integrate::Stepper> stepper;
+  physics::System sys(m);
+  if (scheme == "auto" || scheme == "AUTO") {
+    auto plan = integrate::plan_auto_scheme(m, settings.dt);
+    ss.dt = plan.dt;
+    stepper = integrate::make_auto_stepper(m, ss, plan);
+  } else {
+    ss.dt = settings.dt.value_or(deck.options.dtM);
+    if (!(ss.dt > 0)) return Error{"the time step must be positive (dtM in OPTIONS or --dt)"};
+    auto made = integrate::make_stepper(scheme, ss);
+    if (!made) return made.error();
+    stepper = std::move(*made);
+  }
+
+  physics::StateVec x;
+  make_initial_state(sys, deck.options, deck.options.dtM > 0 ? deck.options.dtM : ss.dt, ss.rms_memory, x);
+  sys.kinematics(x);
+
+  RunResult res;
+  res.scheme = stepper->name();
+  res.dt = ss.dt;
+  auto sensors = metrics::find_sensors(sys, settings.sensor_z);
+  for (const auto& s : sensors) {
+    SensorInfo info;
+    info.z_target = s.z_target;
+    info.line_id = s.line >= 0 ? m.lines[static_cast<size_t>(s.line)].deck_id : 0;
+    info.node = s.node;
+    info.z0 = s.z0;
+    res.sensors.push_back(info);
+  }
+  metrics::RunMetrics run_metrics(sensors, settings.window_a, settings.window_b);
+
+  std::vector<std::unique_ptr<StepObserver>> observers;
+  if (!settings.out_dir.empty()) {
+    auto made = make_run_outputs(deck, m, settings, res.sensors);
+    if (!made) return made.error();
+    observers = std::move(*made);
+  }
+  const double dt_out = deck.options.dtOut > 0 ? deck.options.dtOut : ss.dt;
+  const auto out_every = std::max<std::int64_t>(1, std::llround(dt_out / ss.dt));
+
+  const auto n_steps = static_cast<std::int64_t>(std::ceil(settings.t_end / ss.dt - 1e-9));
+  const auto progress_every = std::max<std::int64_t>(1, n_steps / 100);
+  double t = 0;
+  physics::StateVec dx;
+  for (std::int64_t k = 0; k < n_steps; ++k) {
+    stepper->step(sys, t, x);
+    // The stepper's first evaluation saw (t, x_k): the sample of step k.
+    run_metrics.sample(t, stepper->start_power(), sys);
+    if (k % out_every == 0)
+      for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
+    t = static_cast<double>(k + 1) * ss.dt;
+    const std::string why = check_state(m, x);
+    if (!why.empty()) {
+      res.status = RunStatus::Diverged;
+      res.t_diverged = t;
+      res.reason = why;
+      break;
+    }
+    if (settings.progress && k % progress_every == 0 && !settings.progress(t)) {
+      res.status = RunStatus::Cancelled;
+      res.reason = "cancelled";
+      break;
+    }
+  }
+  if (res.status == RunStatus::Ok) {
+    // Final sample at t_end from one more evaluation (it also feeds the outputs).
+    physics::EvalOptions eo;
+    eo.rms_weight = std::min(1.0, ss.dt / ss.rms_memory);
+    sys.derivative(t, x, dx, eo);
+    run_metrics.sample(t, sys.cable_power(), sys);
+    for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
+  }
+  for (auto& o : observers) o->finish();
+  res.steps = static_cast<std::int64_t>(std::llround(t / ss.dt));
+  res.t_end = t;
+  res.E_VIV = run_metrics.E_VIV();
+  res.E_drag = run_metrics.E_drag();
+  res.P2P = run_metrics.P2P();
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace vivfarm::solver

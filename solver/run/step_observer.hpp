@@ -1,0 +1,19 @@
+// Something that watches a run at its output times (files, series, progress).
+// Called outside the stepping of the physics, never inside an evaluation.
+#pragma once
+
+#include "metrics/run_metrics.hpp"
+#include "physics/system.hpp"
+
+namespace vivfarm::solver {
+
+class StepObserver {
+ public:
+  virtual ~StepObserver() = default;
+  // sys holds the evaluation at (t, x): kinematics, forces, cable power.
+  virtual void on_sample(double t, const physics::System& sys, const physics::StateVec& x,
+                         const metrics::RunMetrics& metrics) = 0;
+  virtual void finish() {}
+};
+
+}  // namespace vivfarm::solver
