@@ -71,8 +71,11 @@ Status check_version(sqlite::Connection& connection) {
   // The first read of the file: a file that is not SQLite fails here.
   auto application_id = connection.query_int("PRAGMA application_id");
   if (!application_id) {
-    return Error{"study database " + path + ": not a readable SQLite database (" +
-                 sqlite3_errmsg(connection.handle()) + ")"};
+    if ((sqlite3_errcode(connection.handle()) & 0xff) == SQLITE_NOTADB) {
+      return Error{"study database " + path + ": not a readable SQLite database (" +
+                   sqlite3_errmsg(connection.handle()) + ")"};
+    }
+    return Error{"study database " + path + ": cannot read: " + sqlite3_errmsg(connection.handle())};
   }
   auto version = connection.query_int("PRAGMA user_version");
   if (!version) return version.error();
