@@ -31,3 +31,11 @@ Expected<CurrentField> read_deck_current(const deck::Deck& deck,
                                          const std::filesystem::path& file = {});
 
 }  // namespace vivfarm::current
+
+namespace vivfarm::deck {
+// The same functions, spelled from the deck's side.
+using current::default_current_path;
+using current::read_current_file;
+using current::read_current_text;
+using current::read_deck_current;
+}  // namespace vivfarm::deck
