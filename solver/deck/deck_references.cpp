@@ -19,8 +19,11 @@ std::string name_list(const Items& items) {
   return out.empty() ? "none defined" : out;
 }
 
+// "1 rod defined", "0 bodies defined"
 std::string count_text(std::size_t n, std::string_view what) {
-  return std::to_string(n) + " " + std::string(what) + (n == 1 ? "" : "s") + " defined";
+  std::string word(what);
+  if (n != 1) word = word == "body" ? "bodies" : word + "s";
+  return std::to_string(n) + " " + word + " defined";
 }
 
 bool body_exists(const Deck& deck, int id) {
