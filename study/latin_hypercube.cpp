@@ -1,7 +1,10 @@
 #include "study/latin_hypercube.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
+
+#include "study/portable_math.hpp"
 
 namespace vivfarm::study {
 
@@ -24,9 +27,11 @@ std::vector<double> lhs_unit_column(UnitRandom& random, std::uint32_t n) {
 
 double map_to_range(const DesignVariable& variable, double t) {
   if (variable.scale == Scale::Log10) {
-    const double lo = std::log10(variable.min);
-    const double hi = std::log10(variable.max);
-    return std::pow(10.0, lo + (hi - lo) * t);
+    // Uniform in log10 v is uniform in ln v; the portable functions keep the bits
+    // machine-independent, and the clamp keeps a last-ulp error inside the range.
+    const double lo = portable_log(variable.min);
+    const double hi = portable_log(variable.max);
+    return std::clamp(portable_exp(lo + (hi - lo) * t), variable.min, variable.max);
   }
   return variable.min + (variable.max - variable.min) * t;
 }

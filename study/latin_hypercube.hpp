@@ -12,7 +12,8 @@
 // - design d (0-based) takes t_{d mod n} of each column: for a tiled group,
 //   tuple d mod n, so each tuple recurs every n designs;
 // - t maps to the variable's range: linear min + (max - min) t; log10
-//   10^(lo + (hi - lo) t) with lo, hi = log10(min), log10(max).
+//   exp(lo + (hi - lo) t) with lo, hi = ln(min), ln(max) (so log10 v is uniform),
+//   by portable_math's exp and log, clamped to [min, max].
 #pragma once
 
 #include <cstdint>

@@ -3,6 +3,7 @@
 #include <random>
 #include <set>
 
+#include "current/current_reader.hpp"
 #include "deck/deck_override.hpp"
 #include "deck/deck_reader.hpp"
 #include "deck/deck_writer.hpp"
@@ -101,6 +102,9 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
   const std::filesystem::path cur_path = current_path(spec, spec_dir, deck_path, kind);
   auto current_text = read_text_file(cur_path, "current file");
   if (!current_text) return Error{spec.source + ": current: " + current_text.error().message};
+  if (auto field = current::read_current_text(*current_text, kind, cur_path.string()); !field) {
+    return Error{spec.source + ": current: " + field.error().message};
+  }
 
   auto layout = find_bnes(*deck, spec.bnes_points, deck_path.string());
   if (!layout) return layout.error();

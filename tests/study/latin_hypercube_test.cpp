@@ -3,6 +3,7 @@
 // again here), seeds, and the tiling rule.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "study/latin_hypercube.hpp"
+#include "study/portable_math.hpp"
 
 namespace vivfarm::study {
 namespace {
@@ -81,9 +83,9 @@ std::vector<std::vector<double>> documented_values(const StudySpec& spec, std::u
     }
     for (std::size_t d = 0; d < nd; ++d) {
       const double td = t[d % n];
+      const double lo = portable_log(var.min), hi = portable_log(var.max);
       values[d][v] = var.scale == Scale::Log10
-                         ? std::pow(10.0, std::log10(var.min) +
-                                              (std::log10(var.max) - std::log10(var.min)) * td)
+                         ? std::clamp(portable_exp(lo + (hi - lo) * td), var.min, var.max)
                          : var.min + (var.max - var.min) * td;
     }
   }
