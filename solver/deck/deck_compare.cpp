@@ -61,14 +61,20 @@ class Diff {
 
 #define DECK_FIELD(f) d.field(w, #f, a.f, b.f)
 
+// Given in the deck, or set away from MoorDyn's default (the writer then writes it).
+bool sets(const Options& o, const OptionSpec& spec) {
+  static const Options defaults;
+  return o.given.count(std::string(spec.name)) > 0 ||
+         option_text(o, spec) != option_text(defaults, spec);
+}
+
 void compare_options(Diff& d, const Options& a, const Options& b) {
   for (const OptionSpec& spec : option_table()) {
-    const std::string name(spec.name);
     if (spec.kind == OptionSpec::Kind::Text)
       d.field("options", spec.name.data(), option_text(a, spec), option_text(b, spec));
     else
       d.field("options", spec.name.data(), option_number(a, spec), option_number(b, spec));
-    d.field("options.given", spec.name.data(), a.given.count(name) > 0, b.given.count(name) > 0);
+    d.field("options.given", spec.name.data(), sets(a, spec), sets(b, spec));
   }
 }
 

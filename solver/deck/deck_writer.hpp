@@ -18,7 +18,7 @@ std::string write_deck(const Deck& deck);
 // "" when a and b describe the same model; else the first difference, e.g.
 // "line_types[1] (bungee).EA: 1000000 vs 2000000". Ignores where records came
 // from (SourceLoc, Deck::path), warnings, ignored options and the raw text of
-// given options (only which options were given).
+// given options: an option counts as set when given or away from its default.
 std::string deck_difference(const Deck& a, const Deck& b);
 
 }  // namespace vivfarm::deck
