@@ -25,6 +25,7 @@ struct SimulateArgs {
   std::vector<double> window{0.0, 10.0};
   std::string out_dir;
   bool json = false;
+  std::string rod_moments = "carried";
 };
 
 const char* status_name(solver::RunStatus s) {
@@ -61,6 +62,7 @@ int run_simulate(const SimulateArgs& a) {
   s.sensor_z = a.sensors;
   s.window_a = a.window[0];
   s.window_b = a.window[1];
+  s.rod_end_moments = a.rod_moments == "carried";
   s.out_dir = a.out_dir;
   s.write_metric_series = !a.out_dir.empty();
   double next_report = 0;
@@ -130,6 +132,10 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--sensors", args->sensors, "P2P sensing depths at t = 0, m")->delimiter(',')->default_str("-5,-10,-19");
   cmd->add_option("--window", args->window, "P2P time window TA,TB, s")->delimiter(',')->expected(2)->default_str("0,10");
   cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");
+  cmd->add_option("--rod-moments", args->rod_moments,
+                  "carried: clamped lines pass their bending moment to rods (default); moordyn: drop it, as MoorDyn v2.7.1 does")
+      ->check(CLI::IsMember({"carried", "moordyn"}))
+      ->default_str("carried");
   cmd->add_flag("--json", args->json, "print one JSON object on stdout");
   cmd->footer("Exit codes: 0 ok, 2 bad input, 3 the simulation diverged.");
   cmd->callback([args, &exit_code] { exit_code = run_simulate(*args); });

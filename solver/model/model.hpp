@@ -85,6 +85,10 @@ struct Model {
   std::vector<PointModel> points;
   std::vector<RodModel> rods;
   std::vector<SliderModel> sliders;
+  // A clamped line's bending moment reaches the rod it hangs on (Newton's
+  // third law; conserves angular momentum and energy). MoorDyn v2.7.1 drops it:
+  // false reproduces MoorDyn for comparisons (docs/solver-model.md).
+  bool rod_end_moments = true;
   int n_pos = 0;              // position-like scalars in the state
   int n_phase = 0;            // lift-phase scalars in the state
   // State vector = [positions (n_pos) | velocities (n_pos) | lift phases (n_phase)].

@@ -211,7 +211,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
         if (m.rods[rk].state_offset < 0) return;
         rod_loads_[rk].add_point_mass(rod_kin_[rk], w.r[node], w.mass[node]);
         rod_loads_[rk].add_force(rod_kin_[rk], w.r[node], w.force[node]);
-        rod_loads_[rk].add_moment(moment);
+        if (m.rod_end_moments) rod_loads_[rk].add_moment(moment);
       } else {
         const auto pk = static_cast<size_t>(e.index);
         point_force_[pk] += w.force[node];

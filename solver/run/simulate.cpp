@@ -36,6 +36,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   const auto wall0 = std::chrono::steady_clock::now();
   auto built = model::build_model(deck, current);
   if (!built) return built.error();
+  built->rod_end_moments = settings.rod_end_moments;
   const model::Model& m = *built;
   if (!(settings.t_end > 0)) return Error{"t_end must be positive"};
   if (!(settings.viv_rms_memory > 0)) return Error{"the VIV RMS memory must be positive"};

@@ -21,6 +21,9 @@ struct RunSettings {
   std::vector<double> sensor_z{-5.0, -10.0, -19.0};  // m, P2P sensing depths at t = 0
   double window_a = 0.0, window_b = 10.0;       // s, P2P window
   double viv_rms_memory = 0.05;                 // s, Thorsen running-RMS memory
+  // false: drop the bending moment of clamped lines on rods, as MoorDyn v2.7.1
+  // does (for comparisons with it); true: carry it (physically consistent).
+  bool rod_end_moments = true;
   std::filesystem::path out_dir;                // MoorDyn-style .out files when non-empty
   bool write_metric_series = false;             // metric time series CSV into out_dir
   // Called now and then with simulated time (s); return false to cancel.
