@@ -1,0 +1,190 @@
+#include "coordinator.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+#include "coordinator_impl.hpp"
+#include "frame_codec.hpp"
+
+namespace vivfarm::coordinator {
+
+namespace {
+
+constexpr TimeMs kTickMs = 100;  // ms between liveness and heartbeat scans
+
+CaseStanding standing_of(const storage::CaseRecord& record) {
+  CaseStanding standing;
+  switch (record.state) {
+    case storage::CaseState::pending: standing.stage = CaseStage::Pending; break;
+    case storage::CaseState::leased: standing.stage = CaseStage::Leased; break;
+    case storage::CaseState::done: standing.stage = CaseStage::Done; break;
+    case storage::CaseState::failed: standing.stage = CaseStage::Failed; break;
+  }
+  standing.attempts = record.attempts;
+  standing.last_failure = failure_kind_from_string(record.failure_kind);
+  return standing;
+}
+
+}  // namespace
+
+Coordinator::Impl::Impl(CoordinatorConfig config_in, storage::StudyDb db_in,
+                        StudyCatalog catalog_in, CaseScheduler scheduler_in)
+    : config(std::move(config_in)),
+      db(std::move(db_in)),
+      catalog(std::move(catalog_in)),
+      scheduler(std::move(scheduler_in)),
+      router(context, zmq::socket_type::router) {}
+
+Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
+  CoordinatorConfig config = config_in;
+  if (config.case_wall_limit_s > 0) {
+    config.policy.lease_duration_ms =
+        static_cast<TimeMs>(std::ceil(config.case_wall_limit_s * 1000.0)) +
+        proto::kLeaseGrace.count();
+  }
+  storage::WriterOptions options;
+  options.durability = config.durability;
+  auto db = storage::StudyDb::open(config.db_path, options);
+  if (!db) return Error{"coordinator: " + db.error().message};
+  auto reset = db->reset_leases();
+  if (!reset) return Error{"coordinator: " + config.db_path + ": " + reset.error().message};
+  auto snapshot = db->load_snapshot();
+  if (!snapshot) return Error{"coordinator: " + config.db_path + ": " + snapshot.error().message};
+
+  auto catalog = StudyCatalog::build(snapshot->definition, snapshot->cases,
+                                     config.case_wall_limit_s);
+  if (!catalog) return Error{"coordinator: " + config.db_path + ": " + catalog.error().message};
+
+  CaseScheduler scheduler(config.policy, steady_clock_ms());
+  for (const storage::CaseRecord& record : snapshot->cases) {
+    scheduler.add_case(record.definition.id, standing_of(record));
+  }
+
+  auto impl = std::make_unique<Impl>(config, std::move(*db), std::move(*catalog),
+                                     std::move(scheduler));
+  impl->front = storage::rebuild_front(snapshot->cases, snapshot->results);
+  impl->started = impl->scheduler.now();
+  try {
+    impl->router.set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);
+    impl->router.set(zmq::sockopt::linger, 2000);
+    impl->router.set(zmq::sockopt::sndhwm, 10000);
+    impl->router.set(zmq::sockopt::rcvhwm, 10000);
+    impl->router.bind(config.bind);
+    impl->endpoint = impl->router.get(zmq::sockopt::last_endpoint);
+  } catch (const zmq::error_t& e) {
+    return Error{"coordinator: cannot bind " + config.bind + ": " + e.what()};
+  }
+  const CaseCounts& counts = impl->scheduler.counts();
+  spdlog::info("coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
+               "front {} designs",
+               config.db_path, counts.total(), counts.done, counts.failed, counts.pending,
+               *reset, impl->front.archive.size());
+  spdlog::info("coordinator: listening on {}", impl->endpoint);
+  return Coordinator(std::move(impl));
+}
+
+Coordinator::Coordinator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Coordinator::Coordinator(Coordinator&&) noexcept = default;
+Coordinator& Coordinator::operator=(Coordinator&&) noexcept = default;
+Coordinator::~Coordinator() = default;
+
+const std::string& Coordinator::endpoint() const { return impl_->endpoint; }
+
+RejectedFrames Coordinator::rejected() const { return impl_->rejected; }
+
+wire::StatusReply Coordinator::status() { return impl_->status_reply(); }
+
+Status Coordinator::run(const std::atomic<bool>& stop) {
+  try {
+    while (!stop.load()) {
+      if (auto served = impl_->serve_once(static_cast<int>(kTickMs)); !served) return served;
+      if (impl_->config.exit_when_done && impl_->scheduler.complete()) break;
+    }
+    // Outcomes received but not yet committed are neither recorded nor
+    // acknowledged; their workers re-send them to the next coordinator.
+    return ok_status();
+  } catch (const std::exception& e) {
+    return Error{"coordinator " + impl_->endpoint + ": " + e.what()};
+  }
+}
+
+Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
+  zmq::pollitem_t item{router.handle(), 0, ZMQ_POLLIN, 0};
+  try {
+    zmq::poll(&item, 1, std::chrono::milliseconds(poll_timeout_ms));
+  } catch (const zmq::error_t& e) {
+    if (e.num() != EINTR) throw;
+    return ok_status();  // a signal: the caller checks its stop flag
+  }
+  std::size_t handled = 0;
+  std::vector<zmq::message_t> frames;
+  while (handled < config.max_messages_per_commit) {
+    frames.clear();
+    std::optional<std::size_t> got;
+    try {
+      got = zmq::recv_multipart(router, std::back_inserter(frames), zmq::recv_flags::dontwait);
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR) throw;
+      break;
+    }
+    if (!got) break;
+    receive(frames);
+    ++handled;
+  }
+  const TimeMs now = scheduler.now();
+  if (now >= next_tick) {
+    tick();
+    next_tick = now + kTickMs;
+  }
+  for (Assignment& a : scheduler.assign()) {
+    const WorkerEntry* worker = scheduler.roster().find(a.worker);
+    batch.lease({a.case_id, worker != nullptr ? worker->name : std::string{},
+                 epoch_ms_of(a.deadline)});
+    to_send.push_back(std::move(a));
+  }
+  if (auto committed = commit_and_reply(); !committed) return committed;
+  announce_complete_if_done();
+  return ok_status();
+}
+
+void Coordinator::Impl::tick() {
+  const TimeMs now = scheduler.now();
+  Expiry expiry = scheduler.expire();
+  for (const WorkerId& id : expiry.dropped) {
+    last_sent.erase(id);
+    told_complete.erase(id);
+  }
+  if (!expiry.dropped.empty()) {
+    spdlog::warn("coordinator: dropped {} silent worker(s) (nothing heard for {} ms)",
+                 expiry.dropped.size(), config.policy.peer_timeout_ms);
+  }
+  for (const CaseSetback& setback : expiry.setbacks) {
+    const std::string why =
+        setback.kind == FailureKind::WorkerLost
+            ? "worker " + setback.worker_name + " fell silent while running it"
+            : "lease ran out on worker " + setback.worker_name + " after " +
+                  std::to_string(config.policy.lease_duration_ms) + " ms";
+    add_setback(setback, why);
+  }
+  // Heartbeats to workers that have been sent nothing for an interval.
+  wire::Envelope heartbeat = proto::make_envelope();
+  heartbeat.mutable_heartbeat();
+  const TimeMs interval = proto::kHeartbeatInterval.count();
+  for (const WorkerId& id : scheduler.roster().ids()) {
+    auto it = last_sent.find(id);
+    if (it == last_sent.end() || now - it->second >= interval) send(id, heartbeat);
+  }
+}
+
+std::int64_t Coordinator::Impl::epoch_ms_of(TimeMs deadline) const {
+  const auto epoch_now = std::chrono::duration_cast<std::chrono::milliseconds>(
+                             std::chrono::system_clock::now().time_since_epoch())
+                             .count();
+  return epoch_now + (deadline - scheduler.now());
+}
+
+}  // namespace vivfarm::coordinator

@@ -1,0 +1,70 @@
+// The coordinator: one ROUTER socket serving workers and status clients from
+// one study database. It owns the database as its only writer; it commits
+// every outcome (in batches) before it acknowledges it, keeps the Pareto
+// front current, and resumes a study where it stopped. docs/protocol.md.
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "common/expected.hpp"
+#include "protocol.hpp"
+#include "scheduling_policy.hpp"
+#include "storage/study_db.hpp"
+#include "vivfarm.pb.h"
+
+namespace vivfarm::coordinator {
+
+struct CoordinatorConfig {
+  std::string db_path;
+  // tcp://HOST:PORT; a port of * binds any free port (endpoint() tells which).
+  std::string bind = "tcp://127.0.0.1:5555";
+  SchedulingPolicy policy;      // lease_duration_ms is derived from case_wall_limit_s
+  double case_wall_limit_s = proto::kDefaultCaseWallLimitS;  // s, 0 = none
+  bool exit_when_done = false;  // return from run() once every case has an outcome
+  std::size_t max_messages_per_commit = 2048;  // bounds a batch (and the ack delay)
+  storage::Durability durability = storage::Durability::process_crash;
+};
+
+// Frames refused since start, by reason (also in the live status).
+struct RejectedFrames {
+  std::uint64_t malformed = 0;
+  std::uint64_t oversized = 0;
+  std::uint64_t wrong_version = 0;
+  std::uint64_t unexpected = 0;
+  std::uint64_t total() const { return malformed + oversized + wrong_version + unexpected; }
+};
+
+class Coordinator {
+ public:
+  // Opens the study as its writer (refused while another coordinator holds
+  // it), voids the leases of a previous coordinator, rebuilds the front from
+  // the recorded results and binds the socket.
+  static Expected<Coordinator> open(const CoordinatorConfig& config);
+
+  Coordinator(Coordinator&&) noexcept;
+  Coordinator& operator=(Coordinator&&) noexcept;
+  ~Coordinator();
+
+  // The bound endpoint with its actual port, e.g. tcp://127.0.0.1:40417.
+  const std::string& endpoint() const;
+
+  // Serves until `stop` is set or (exit_when_done) the study is complete.
+  // Returns an error when the database refuses a commit: nothing uncommitted
+  // was acknowledged, and a restart resumes from what is committed.
+  Status run(const std::atomic<bool>& stop);
+
+  // The live view (what `vivfarm status --connect` shows). Same thread as run().
+  wire::StatusReply status();
+  RejectedFrames rejected() const;
+
+ private:
+  struct Impl;
+  explicit Coordinator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vivfarm::coordinator

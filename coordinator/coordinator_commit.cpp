@@ -1,0 +1,128 @@
+// The coordinator's commit step: everything decided since the last commit
+// (results, failures, requeues, new leases) goes to the database in one
+// transaction; only then are outcomes acknowledged, the front updated and
+// new cases sent.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <variant>
+
+#include "coordinator_impl.hpp"
+#include "frame_codec.hpp"
+
+namespace vivfarm::coordinator {
+
+void Coordinator::Impl::add_setback(const CaseSetback& setback, const std::string& why,
+                                    double t_s) {
+  switch (setback.action) {
+    case FailureAction::Requeue:
+      batch.requeue({setback.case_id, to_string(setback.kind), why});
+      spdlog::info("coordinator: case {} back to pending ({}, attempt {}): {}", setback.case_id,
+                   to_string(setback.kind), setback.attempts, why);
+      return;
+    case FailureAction::Fail: {
+      storage::CaseFailure failure;
+      failure.case_id = setback.case_id;
+      failure.kind = to_string(setback.kind);
+      failure.message = why;
+      failure.t_s = t_s;
+      failure.worker = setback.worker_name;
+      batch.failure(std::move(failure));
+      spdlog::warn("coordinator: case {} failed ({}, after {} attempts): {}", setback.case_id,
+                   to_string(setback.kind), setback.attempts, why);
+      return;
+    }
+    case FailureAction::Counted:
+    case FailureAction::Ignore:
+      return;
+  }
+}
+
+Status Coordinator::Impl::commit_and_reply() {
+  if (!batch.empty()) {
+    auto report = db.apply(batch);
+    if (!report) {
+      return Error{"coordinator: commit to " + config.db_path + " failed (" +
+                   std::to_string(batch.size()) +
+                   " changes, none acknowledged): " + report.error().message};
+    }
+    const TimeMs now = scheduler.now();
+    for (std::size_t index : result_events) {
+      const auto& result = std::get<storage::CaseResult>(batch.events()[index]);
+      if (report->outcomes[index] != storage::EventOutcome::applied) {
+        // The scheduler and the database agree on what is final; if they
+        // ever do not, the database wins and nothing is offered twice.
+        ++duplicates;
+        spdlog::warn("coordinator: case {} result not recorded by the database ({})",
+                     result.case_id, storage::to_string(report->outcomes[index]));
+        continue;
+      }
+      storage::offer_result(front, result, catalog.is_baseline(result.case_id));
+      spdlog::debug("coordinator: case {} done on {}", result.case_id, result.worker);
+    }
+    rate.record(now, report->results_recorded + report->failures_recorded);
+    batch.clear();
+    result_events.clear();
+  }
+  for (const PendingAck& pending : acks) {
+    wire::Envelope envelope = proto::make_envelope();
+    wire::OutcomeAck* ack = envelope.mutable_ack();
+    ack->set_study_key(pending.study_key);
+    ack->set_case_id(pending.case_id);
+    ack->set_attempt(pending.attempt);
+    send(pending.peer, envelope);
+  }
+  acks.clear();
+  for (const Assignment& a : to_send) {
+    wire::Envelope envelope = proto::make_envelope();
+    *envelope.mutable_assignment() = catalog.assignment(a.case_id, a.attempt);
+    send(a.worker, envelope);
+  }
+  to_send.clear();
+  return ok_status();
+}
+
+void Coordinator::Impl::announce_complete_if_done() {
+  if (!scheduler.complete()) return;
+  if (!complete_logged) {
+    const CaseCounts& counts = scheduler.counts();
+    spdlog::info("coordinator: study complete: {} done, {} failed; front {} designs",
+                 counts.done, counts.failed, front.archive.size());
+    complete_logged = true;
+  }
+  for (const WorkerId& id : scheduler.roster().ids()) {
+    if (!told_complete.insert(id).second) continue;
+    wire::Envelope envelope = proto::make_envelope();
+    envelope.mutable_study_complete()->set_study_key(catalog.study_key());
+    send(id, envelope);
+  }
+}
+
+wire::StatusReply Coordinator::Impl::status_reply() {
+  const TimeMs now = scheduler.now();
+  const CaseCounts& counts = scheduler.counts();
+  wire::StatusReply reply;
+  reply.set_study_key(catalog.study_key());
+  reply.set_cases_total(static_cast<std::uint64_t>(counts.total()));
+  reply.set_done(static_cast<std::uint64_t>(counts.done));
+  reply.set_failed(static_cast<std::uint64_t>(counts.failed));
+  reply.set_pending(static_cast<std::uint64_t>(counts.pending));
+  reply.set_running(static_cast<std::uint64_t>(counts.leased));
+  reply.set_workers_alive(static_cast<std::uint32_t>(scheduler.roster().size()));
+  reply.set_worker_slots(static_cast<std::uint32_t>(scheduler.roster().total_jobs()));
+  reply.set_results_per_s(rate.per_second(now));
+  reply.set_eta_s(rate.eta_s(now, counts.pending + counts.leased));
+  wire::RejectedFrames* r = reply.mutable_rejected();
+  r->set_malformed(rejected.malformed);
+  r->set_oversized(rejected.oversized);
+  r->set_wrong_version(rejected.wrong_version);
+  r->set_unexpected(rejected.unexpected);
+  reply.set_duplicates(duplicates);
+  reply.set_front_size(front.archive.size());
+  reply.set_selected_case(front.selected ? *front.selected : -1);
+  reply.set_uptime_s(static_cast<double>(now - started) / 1000.0);
+  reply.set_retries(static_cast<std::uint64_t>(scheduler.retries()));
+  return reply;
+}
+
+}  // namespace vivfarm::coordinator

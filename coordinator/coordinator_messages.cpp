@@ -1,0 +1,199 @@
+// What the coordinator does with each message it receives. Nothing a peer
+// sends can crash it: frames are decoded defensively, refused frames are
+// counted, and outcomes only ever reach the database through the scheduler.
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "coordinator_impl.hpp"
+#include "frame_codec.hpp"
+
+namespace vivfarm::coordinator {
+
+namespace {
+
+// Bounds on what a peer may announce, so a hostile Ready cannot make the
+// coordinator queue unbounded work for one connection.
+constexpr std::uint32_t kMaxJobs = 4096;
+constexpr std::uint32_t kMaxCredit = 1024;
+
+std::optional<FailureKind> failure_of(const wire::CaseOutcome& outcome) {
+  switch (outcome.kind()) {
+    case wire::OUTCOME_OK: return std::nullopt;
+    case wire::OUTCOME_DIVERGED: return FailureKind::Diverged;
+    case wire::OUTCOME_INVALID: return FailureKind::Invalid;
+    case wire::OUTCOME_TIMEOUT: return FailureKind::Timeout;
+    default: return FailureKind::Error;
+  }
+}
+
+}  // namespace
+
+void Coordinator::Impl::send(const WorkerId& peer, wire::Envelope& envelope) {
+  const std::string payload = proto::encode_frame(envelope);
+  // Without ZMQ_ROUTER_MANDATORY a message to a peer that has gone is
+  // dropped, which is what we want: its cases come back by the heartbeat rule.
+  router.send(zmq::buffer(peer), zmq::send_flags::sndmore);
+  router.send(zmq::buffer(payload), zmq::send_flags::none);
+  if (scheduler.knows(peer)) last_sent[peer] = scheduler.now();
+}
+
+void Coordinator::Impl::refuse(const WorkerId& peer, wire::RefusalReason reason,
+                               const std::string& why) {
+  wire::Envelope envelope = proto::make_envelope();
+  wire::Refusal* refusal = envelope.mutable_refusal();
+  refusal->set_reason(reason);
+  refusal->set_message(why);
+  refusal->set_supported_version(proto::kProtocolVersion);
+  send(peer, envelope);
+}
+
+void Coordinator::Impl::receive(std::vector<zmq::message_t>& frames) {
+  if (frames.empty()) return;
+  WorkerId peer(static_cast<const char*>(frames[0].data()), frames[0].size());
+  if (frames.size() != 2) {
+    ++rejected.malformed;
+    spdlog::warn("coordinator: refused a message of {} payload frames (one expected)",
+                 frames.size() - 1);
+    refuse(peer, wire::REFUSAL_MALFORMED, "expected exactly one payload frame");
+    return;
+  }
+  const proto::DecodedFrame decoded = proto::decode_frame(
+      std::string_view(static_cast<const char*>(frames[1].data()), frames[1].size()));
+  if (!decoded.ok()) {
+    const proto::FrameRejection& why = *decoded.rejection;
+    wire::RefusalReason reason = wire::REFUSAL_MALFORMED;
+    switch (why.fault) {
+      case proto::FrameFault::Malformed: ++rejected.malformed; break;
+      case proto::FrameFault::Oversized:
+        ++rejected.oversized;
+        reason = wire::REFUSAL_OVERSIZED;
+        break;
+      case proto::FrameFault::WrongVersion:
+        ++rejected.wrong_version;
+        reason = wire::REFUSAL_WRONG_VERSION;
+        break;
+    }
+    spdlog::warn("coordinator: refused a frame ({}): {}", proto::to_string(why.fault),
+                 why.message);
+    refuse(peer, reason, why.message);
+    return;
+  }
+  handle(peer, decoded.envelope);
+}
+
+void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envelope) {
+  const bool known = scheduler.knows(peer);
+  if (known) scheduler.heard_from(peer);
+  switch (envelope.body_case()) {
+    case wire::Envelope::kReady: {
+      const wire::Ready& ready = envelope.ready();
+      const int jobs = static_cast<int>(std::min(ready.jobs(), kMaxJobs));
+      const int credit = static_cast<int>(std::min(ready.credit(), kMaxCredit));
+      scheduler.worker_ready(peer, ready.worker_name(), jobs, credit);
+      spdlog::info("coordinator: worker {} ready ({} jobs, {} free)", ready.worker_name(), jobs,
+                   credit);
+      told_complete.erase(peer);
+      return;
+    }
+    case wire::Envelope::kHeartbeat:
+    case wire::Envelope::kCredit: {
+      if (!known) {
+        wire::Envelope rejoin = proto::make_envelope();
+        rejoin.mutable_rejoin();
+        send(peer, rejoin);
+        return;
+      }
+      if (envelope.has_credit()) {
+        scheduler.add_credit(peer, static_cast<int>(std::min(envelope.credit().cases(), kMaxCredit)));
+      }
+      return;
+    }
+    case wire::Envelope::kOutcome:
+      handle_outcome(peer, envelope.outcome());
+      return;
+    case wire::Envelope::kTextRequest: {
+      wire::Envelope reply = proto::make_envelope();
+      wire::TextReply* text = reply.mutable_text_reply();
+      text->set_hash(envelope.text_request().hash());
+      const std::string* found = catalog.text(envelope.text_request().hash());
+      text->set_found(found != nullptr);
+      if (found != nullptr) text->set_text(*found);
+      send(peer, reply);
+      return;
+    }
+    case wire::Envelope::kStatusRequest: {
+      wire::Envelope reply = proto::make_envelope();
+      *reply.mutable_status_reply() = status_reply();
+      send(peer, reply);
+      return;
+    }
+    default:
+      ++rejected.unexpected;
+      spdlog::warn("coordinator: refused an unexpected '{}' message", proto::body_name(envelope));
+      refuse(peer, wire::REFUSAL_UNEXPECTED,
+             "a coordinator does not accept '" + proto::body_name(envelope) + "' messages");
+      return;
+  }
+}
+
+void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOutcome& outcome) {
+  if (scheduler.knows(peer)) {
+    scheduler.add_credit(peer, static_cast<int>(std::min(outcome.credit(), kMaxCredit)));
+  } else {
+    // Its slot is counted again when it answers the Rejoin with Ready.
+    wire::Envelope rejoin = proto::make_envelope();
+    rejoin.mutable_rejoin();
+    send(peer, rejoin);
+  }
+  acks.push_back({peer, outcome.study_key(), outcome.case_id(), outcome.attempt()});
+  if (outcome.study_key() != catalog.study_key()) {
+    ++duplicates;
+    spdlog::debug("coordinator: outcome for case {} of another study ignored", outcome.case_id());
+    return;
+  }
+  std::optional<FailureKind> failure = failure_of(outcome);
+  std::string why = outcome.message();
+  if (!failure && outcome.metrics().p2p_size() != 3) {
+    failure = FailureKind::Error;
+    why = "result without its three P2P values";
+  }
+  const WorkerEntry* worker = scheduler.roster().find(peer);
+  const std::string worker_name =
+      !outcome.worker_name().empty() ? outcome.worker_name()
+                                     : (worker != nullptr ? worker->name : std::string{});
+  const OutcomeDecision decision = scheduler.on_outcome(peer, outcome.case_id(), failure);
+  switch (decision.verdict) {
+    case OutcomeDecision::Verdict::Ignore:
+      ++duplicates;
+      return;
+    case OutcomeDecision::Verdict::Record: {
+      storage::CaseResult result;
+      result.case_id = outcome.case_id();
+      result.metrics.e_viv = outcome.metrics().e_viv();
+      result.metrics.e_drag = outcome.metrics().e_drag();
+      for (int k = 0; k < 3; ++k) result.metrics.p2p[static_cast<std::size_t>(k)] = outcome.metrics().p2p(k);
+      result.stats.steps = outcome.stats().steps();
+      result.stats.dt_s = outcome.stats().dt();
+      result.stats.scheme = outcome.stats().scheme();
+      result.wall_s = outcome.wall_s();
+      result.worker = worker_name;
+      result_events.push_back(batch.size());
+      batch.result(std::move(result));
+      return;
+    }
+    case OutcomeDecision::Verdict::Setback: {
+      CaseSetback setback = decision.setback;
+      setback.worker_name = worker_name;
+      const double t_s = setback.kind == FailureKind::Diverged
+                             ? outcome.t_diverged()
+                             : std::numeric_limits<double>::quiet_NaN();
+      add_setback(setback, why, t_s);
+      return;
+    }
+  }
+}
+
+}  // namespace vivfarm::coordinator

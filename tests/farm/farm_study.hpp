@@ -1,0 +1,115 @@
+// Small real studies for the farm tests: a spec written into a temporary
+// folder (the example deck with three BNES, P1 current, a few designs of a
+// few milliseconds each) and its study database, created with the study and
+// storage libraries exactly as `vivfarm study create` stores a study.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "storage/study_db.hpp"
+#include "study/case_json.hpp"
+#include "study/study_builder.hpp"
+
+namespace vivfarm::farm_test {
+
+namespace fs = std::filesystem;
+
+// A fresh folder under the system temp dir, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "vivfarm-farm-XXXXXX").string();
+    char* made = mkdtemp(pattern.data());
+    if (made == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = made;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+struct TestStudyOptions {
+  int n_designs = 6;
+  double t_end = 0.01;          // s
+  std::string scheme = "auto";
+  double dt = 0;                // s, 0 = the scheme's choice
+  double ea_max = 1e10;         // N, upper bound of the chords' EA
+  std::uint64_t seed = 11;
+};
+
+inline std::string test_spec_text(const TestStudyOptions& o) {
+  const fs::path deck = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_bnes3.dat";
+  std::ostringstream spec;
+  spec.precision(17);
+  spec << "name = \"farm-test\"\n"
+       << "seed = " << o.seed << "\n"
+       << "deck = \"" << deck.string() << "\"\n"
+       << "mass_matching = true\n"
+       << "[simulation]\n"
+       << "t_end = " << o.t_end << "\n"
+       << "scheme = \"" << o.scheme << "\"\n";
+  if (o.dt > 0) spec << "dt = " << o.dt << "\n";
+  spec << "[metrics]\n"
+       << "window = [0.0, " << o.t_end << "]\n"
+       << "[sampling]\n"
+       << "n_designs = " << o.n_designs << "\n";
+  for (int k = 1; k <= 3; ++k) {
+    spec << "[[variable]]\nname = \"M" << k << "\"\ntarget = \"point." << k + 2
+         << ".mass\"\nmin = 3.0\nmax = 5.0\n";
+  }
+  for (int k = 1; k <= 3; ++k) {
+    spec << "[[variable]]\nname = \"EA" << k << "\"\ntarget = \"line_type.bungee" << k
+         << ".EA\"\nmin = 1e6\nmax = " << o.ea_max << "\nscale = \"log10\"\n";
+  }
+  for (int k = 1; k <= 3; ++k) {
+    spec << "[[derived]]\ntarget = \"line_type.bungee" << k << ".BA\"\nexpr = \"max(EA" << k
+         << "/1e6, 300)\"\n";
+  }
+  return spec.str();
+}
+
+inline fs::path write_test_spec(const fs::path& dir, const TestStudyOptions& o) {
+  const fs::path spec = dir / "study.toml";
+  std::ofstream(spec) << test_spec_text(o);
+  return spec;
+}
+
+// Builds the study of `spec` and stores it at `db` (all cases pending).
+inline void create_study_db(const fs::path& spec, const fs::path& db) {
+  auto built = study::create_study(spec);
+  ASSERT_TRUE(built) << built.error().message;
+  const study::StudyDefinition& d = built->definition;
+  storage::StudyDefinition stored;
+  stored.spec_text = d.spec_text;
+  stored.spec_name = d.spec_name;
+  stored.seed = d.seed;
+  stored.deck_text = d.deck_text;
+  stored.baseline_deck_text = d.baseline_deck_text;
+  stored.current_text = d.current_text;
+  stored.current_kind = d.current_kind;
+  stored.settings_json = study::settings_to_json(d.settings);
+  stored.variable_names = d.variable_names;
+  stored.objective_names = d.objective_names;
+  std::vector<storage::CaseDefinition> cases;
+  for (const study::CaseDef& c : built->cases) {
+    cases.push_back({c.id, c.is_baseline(), study::design_to_json(c.design),
+                     study::overrides_to_json(c.overrides)});
+  }
+  auto db_made = storage::StudyDb::create(db.string(), stored, cases, false);
+  ASSERT_TRUE(db_made) << db_made.error().message;
+}
+
+}  // namespace vivfarm::farm_test
