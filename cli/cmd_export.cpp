@@ -1,0 +1,88 @@
+// `vivfarm export pareto|results --db FILE -o FILE.csv`: a study's front or
+// all its outcomes as CSV. Opens the study read-only, so it runs beside a
+// coordinator that is writing.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <system_error>
+
+#include "command_registry.hpp"
+#include "storage/csv_export.hpp"
+#include "storage/study_db.hpp"
+
+namespace vivfarm::cli {
+namespace {
+
+struct ExportArgs {
+  std::string db;
+  std::string output;
+};
+
+int run_export(storage::ExportKind kind, const ExportArgs& a) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(a.db, ec)) {
+    std::cerr << "vivfarm export: study database " << a.db << ": no such file\n";
+    return kExitBadInput;
+  }
+  if (a.output == "-") {
+    auto db = storage::StudyDb::open_read_only(a.db);
+    if (!db) {
+      std::cerr << "vivfarm export: " << db.error().message << "\n";
+      return kExitBadInput;
+    }
+    auto snapshot = db->load_snapshot();
+    if (!snapshot) {
+      std::cerr << "vivfarm export: " << snapshot.error().message << "\n";
+      return kExitFailure;
+    }
+    storage::write_export_csv(*snapshot, kind, std::cout);
+    std::cout.flush();
+    return std::cout ? kExitOk : kExitFailure;
+  }
+  // Bad study files are bad input; anything after a successful open is a runtime failure.
+  if (auto probe = storage::StudyDb::open_read_only(a.db); !probe) {
+    std::cerr << "vivfarm export: " << probe.error().message << "\n";
+    return kExitBadInput;
+  }
+  auto rows = storage::export_csv_file(a.db, kind, a.output);
+  if (!rows) {
+    std::cerr << "vivfarm export: " << rows.error().message << "\n";
+    return kExitFailure;
+  }
+  std::cout << "wrote " << *rows << (*rows == 1 ? " row" : " rows") << " to " << a.output << "\n";
+  return kExitOk;
+}
+
+void add_kind(CLI::App& parent, const char* name, const char* description,
+              storage::ExportKind kind, int& exit_code) {
+  auto args = std::make_shared<ExportArgs>();
+  auto* cmd = parent.add_subcommand(name, description);
+  cmd->add_option("--db", args->db, "study database (SQLite file made by `vivfarm study create`)")
+      ->required();
+  cmd->add_option("-o,--output", args->output, "CSV file to write (replaced whole), or - for stdout")
+      ->required();
+  cmd->callback([args, kind, &exit_code] { exit_code = run_export(kind, *args); });
+}
+
+const RegisterCommand reg(60, "export", [](CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand(
+      "export",
+      "Write a study's Pareto front or all its results as CSV (safe while a coordinator runs)");
+  cmd->require_subcommand(1);
+  cmd->footer(
+      "Columns: case_id, the design variables, E_VIV_J, E_drag_J, P2P1_m..P2P3_m, and\n"
+      "d_<objective>_pct = (K - K_baseline) / |K_baseline| * 100 for J = |E_drag|, |E_VIV|,\n"
+      "P2P1..3, then selected (1 for the design nearest the baseline-scaled origin).\n"
+      "`results` adds is_baseline, status, failure columns, on_front and solver statistics.\n"
+      "Exit codes: 0 ok, 1 runtime failure (writing the CSV), 2 bad input (missing or\n"
+      "unreadable study database, bad arguments). See docs/storage.md.");
+  add_kind(*cmd, "pareto", "The Pareto front: one row per non-dominated design, by case id",
+           storage::ExportKind::pareto, exit_code);
+  add_kind(*cmd, "results", "Every case with an outcome (done or failed), by case id",
+           storage::ExportKind::results, exit_code);
+});
+
+}  // namespace
+}  // namespace vivfarm::cli
