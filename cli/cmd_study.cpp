@@ -1,0 +1,90 @@
+// `vivfarm study create SPEC --db FILE [--force]`: samples a study from its
+// spec file and stores it, with every case pending, in a new study database.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <string>
+
+#include "command_registry.hpp"
+#include "storage/study_db.hpp"
+#include "study/storage_adapter.hpp"
+#include "study/study_builder.hpp"
+
+namespace vivfarm::cli {
+namespace {
+
+struct StudyCreateArgs {
+  std::string spec;
+  std::string db;
+  bool force = false;
+};
+
+std::string join_ids(const std::set<int>& ids) {
+  std::string out;
+  for (int id : ids) out += (out.empty() ? "" : ", ") + std::to_string(id);
+  return out.empty() ? "none" : out;
+}
+
+int run_study_create(const StudyCreateArgs& a) {
+  std::error_code ec;
+  if (!a.force && std::filesystem::exists(a.db, ec)) {
+    std::cerr << "vivfarm study create: " << a.db
+              << " exists; it may hold a study with results. Use --force to replace it, or "
+                 "`vivfarm run` to resume it.\n";
+    return kExitBadInput;
+  }
+  auto study = study::create_study(a.spec);
+  if (!study) {
+    std::cerr << "vivfarm study create: " << study.error().message << "\n";
+    return kExitBadInput;
+  }
+  const study::StudyDefinition& def = study->definition;
+  auto db = storage::StudyDb::create(a.db, study::to_storage(def), study::to_storage(study->cases),
+                                     a.force);
+  if (!db) {
+    std::cerr << "vivfarm study create: " << db.error().message << "\n";
+    return kExitFailure;
+  }
+  const auto& facts = study->facts;
+  const std::size_t designs = study->cases.size() - 1;
+  std::printf("study %s: %zu cases (baseline + %zu designs), seed %llu%s\n", def.name.c_str(),
+              study->cases.size(), designs, static_cast<unsigned long long>(def.seed),
+              facts.seed_drawn ? " (drawn: the spec gives none)" : "");
+  std::printf("  deck     %s\n  current  %s (Currents %d)\n", def.deck_name.c_str(),
+              def.current_name.c_str(), def.current_kind);
+  std::printf("  BNES     points %s; baseline without them weighs %.6g kg\n",
+              join_ids(facts.bnes.points).c_str(), facts.baseline_mass.total());
+  std::printf("  run      t_end %g s, scheme %s, sensors %g %g %g m, window [%g, %g] s\n",
+              def.settings.t_end, def.settings.scheme.c_str(), def.settings.sensor_z[0],
+              def.settings.sensor_z[1], def.settings.sensor_z[2], def.settings.window[0],
+              def.settings.window[1]);
+  std::printf("  stored in %s\n", a.db.c_str());
+  spdlog::debug("study {}: deck mass {} kg, cable {} kg, BNES {} kg, chords {} kg", def.name,
+                facts.deck_mass.total(), facts.deck_mass.cable(), facts.deck_mass.bnes_masses,
+                facts.deck_mass.chords);
+  return kExitOk;
+}
+
+const RegisterCommand reg(20, "study", [](CLI::App& app, int& exit_code) {
+  auto* study = app.add_subcommand("study", "Create a study (a design ensemble) from a spec file");
+  study->require_subcommand(1);
+  auto args = std::make_shared<StudyCreateArgs>();
+  auto* create = study->add_subcommand(
+      "create", "Sample the designs of SPEC and store the study, every case pending, in --db");
+  create->add_option("spec", args->spec, "study spec file (TOML; docs/study-spec.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  create->add_option("--db", args->db, "study database file to create")->required();
+  create->add_flag("--force", args->force, "replace an existing database (its results are lost)");
+  create->footer("Exit codes: 0 created, 1 the database could not be written, 2 bad spec, "
+                 "deck or current, or --db exists without --force.");
+  create->callback([args, &exit_code] { exit_code = run_study_create(*args); });
+});
+
+}  // namespace
+}  // namespace vivfarm::cli
