@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "decks/deck_fixtures.hpp"
 #include "deck/deck_reader.hpp"
@@ -470,6 +471,37 @@ TEST(DeckReaderErrors, Sliders) {
                       "--- SLIDERS ---\nh\nu\n1 3 1\n---------------------- OPTIONS");
   EXPECT_TRUE(has(read_error(with_slider), "expected a Free rod for the slider (rod 1 is Fixed)"))
       << read_error(with_slider);
+}
+
+// Every truncation of the deck, and every field of it replaced by junk, gives
+// either a deck or an error naming the file: never a crash, never a NaN.
+TEST(DeckReaderErrors, DamagedDecksFailCleanly) {
+  const std::string deck(kSmallDeck);
+  auto check = [](const std::string& text, const std::string& what) {
+    Expected<Deck> d = read_deck_text(text, "t.dat");
+    if (!d) {
+      EXPECT_EQ(d.error().message.rfind("t.dat", 0), 0u) << what << ": " << d.error().message;
+      return;
+    }
+    for (const LineType& t : d->line_types) EXPECT_TRUE(std::isfinite(t.EA + t.diameter)) << what;
+    for (const Point& p : d->points) EXPECT_TRUE(std::isfinite(p.pos[2] + p.mass)) << what;
+    for (const Line& l : d->lines) EXPECT_GT(l.unstretched_length, 0) << what;
+  };
+  for (std::size_t cut = deck.find('\n'); cut != std::string::npos; cut = deck.find('\n', cut + 1))
+    check(deck.substr(0, cut + 1), "cut at " + std::to_string(cut));
+  std::size_t fields = 0;
+  for (std::size_t i = 0; i < deck.size(); ++i) {
+    if (deck[i] == ' ' || deck[i] == '\n' || (i > 0 && deck[i - 1] != ' ' && deck[i - 1] != '\n'))
+      continue;
+    const std::size_t end = deck.find_first_of(" \n", i);
+    for (const char* junk : {"x", "-1", "0", "1e999", "R9A"}) {
+      std::string damaged = deck;
+      damaged.replace(i, end - i, junk);
+      check(damaged, "field at " + std::to_string(i) + " -> " + junk);
+    }
+    ++fields;
+  }
+  EXPECT_EQ(fields, 225u);  // every whitespace-separated field of the 36 lines was tried
 }
 
 }  // namespace
