@@ -28,6 +28,26 @@ const Section* find_section(const SectionedDeck& s, SectionKind kind) {
   return nullptr;
 }
 
+// MoorDyn-C v2 reads OPTIONS first, then raises the water depth to reach the
+// lowest point row (z as the row gives it, whatever the attachment), so the
+// depth option is optional and never leaves a point under the seabed.
+void deepen_to_points(Deck& deck) {
+  Options& o = deck.options;
+  const double given = o.WtrDpth;
+  const Point* lowest = nullptr;
+  for (const Point& p : deck.points)
+    if (p.pos[2] < -o.WtrDpth) {
+      o.WtrDpth = -p.pos[2];
+      lowest = &p;
+    }
+  if (lowest != nullptr && o.given.count("WtrDpth") > 0)
+    deck.warnings.push_back(text::located(
+        lowest->loc.file, lowest->loc.line,
+        "point " + std::to_string(lowest->id) + " lies below WtrDpth " + text::format_real(given) +
+            "; the water depth is raised to " + text::format_real(o.WtrDpth) +
+            " m, as MoorDyn does"));
+}
+
 }  // namespace
 
 Expected<Deck> read_deck_text(std::string_view text, const std::string& name) {
@@ -48,6 +68,7 @@ Expected<Deck> read_deck_text(std::string_view text, const std::string& name) {
   if (find_section(*sectioned, SectionKind::Options) == nullptr)
     return text::expected_error(name, 0, "an OPTIONS section (it must give dtM)", "none");
   if (Status s = check_references(deck); !s) return s.error();
+  deepen_to_points(deck);
   if (const Section* out = find_section(*sectioned, SectionKind::Outputs))
     if (Status s = parse_outputs(*out, name, deck); !s) return s.error();
   return deck;

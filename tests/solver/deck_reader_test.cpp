@@ -355,6 +355,18 @@ TEST(DeckReaderForms, UnknownOutputChannelIsDroppedWithAWarning) {
   EXPECT_TRUE(has(d.warnings[0], "t.dat:35: output channel 'POINT3QQ'")) << d.warnings[0];
 }
 
+TEST(DeckReaderForms, WaterDepthReachesTheLowestPointAsInMoorDyn) {
+  // Point 1 at z = -25 (line 19); WtrDpth 20 given on line 31.
+  const Deck raised = read_ok(small_deck_with("25 WtrDpth", "20 WtrDpth"));
+  EXPECT_DOUBLE_EQ(raised.options.WtrDpth, 25);
+  ASSERT_EQ(raised.warnings.size(), 1u);
+  EXPECT_TRUE(has(raised.warnings[0], "t.dat:19: point 1 lies below WtrDpth 20")) << raised.warnings[0];
+  const Deck unset = read_ok(small_deck_with("25 WtrDpth\n", ""));
+  EXPECT_DOUBLE_EQ(unset.options.WtrDpth, 25);  // not given: the lowest point's depth
+  EXPECT_TRUE(unset.warnings.empty());
+  EXPECT_DOUBLE_EQ(read_ok(small_deck_with("25 WtrDpth", "40 WtrDpth")).options.WtrDpth, 40);
+}
+
 TEST(DeckReaderForms, Sliders) {
   const Deck d = read_ok(small_deck_with_slider("1 3 1"));
   ASSERT_EQ(d.sliders.size(), 1u);
