@@ -7,12 +7,14 @@
 namespace vivfarm::storage {
 namespace {
 
-// One pass over two vectors: whether a <= b everywhere, b <= a everywhere,
-// and whether they differ at all.
+// Whether a <= b everywhere and whether b <= a everywhere; a dominates b iff
+// the first holds and the second does not. Stops as soon as neither can hold
+// (a trade-off), which is the common case on a large front.
 struct Comparison {
   bool a_le_b = true;
   bool b_le_a = true;
-  bool differ = false;
+  bool a_dominates() const { return a_le_b && !b_le_a; }
+  bool b_dominates() const { return b_le_a && !a_le_b; }
 };
 
 Comparison compare(const double* a, const double* b, std::size_t n) {
@@ -20,10 +22,10 @@ Comparison compare(const double* a, const double* b, std::size_t n) {
   for (std::size_t k = 0; k < n; ++k) {
     if (a[k] < b[k]) {
       c.b_le_a = false;
-      c.differ = true;
+      if (!c.a_le_b) break;
     } else if (b[k] < a[k]) {
       c.a_le_b = false;
-      c.differ = true;
+      if (!c.b_le_a) break;
     }
   }
   return c;
@@ -38,7 +40,7 @@ bool all_finite(std::span<const double> v) {
 bool dominates(std::span<const double> a, std::span<const double> b) {
   if (a.size() != b.size()) return false;
   Comparison c = compare(a.data(), b.data(), a.size());
-  return c.a_le_b && c.differ;
+  return c.a_dominates();
 }
 
 ParetoArchive::ParetoArchive(std::size_t dimension) : dimension_(dimension) {}
@@ -63,8 +65,8 @@ ParetoInsertOutcome ParetoArchive::insert(std::int64_t case_id,
     // A member dominating x: x stays out. Since the members are mutually
     // non-dominated, x cannot then dominate any member (transitivity), so
     // nothing collected so far needs undoing.
-    if (c.a_le_b && c.differ) return outcome;
-    if (c.b_le_a && c.differ) dominated.push_back(i);
+    if (c.a_dominates()) return outcome;
+    if (c.b_dominates()) dominated.push_back(i);
   }
   outcome.entered = true;
   // Remove from the back so that earlier indices stay valid.
