@@ -1,0 +1,76 @@
+#include <array>
+#include <charconv>
+
+#include "output/fixed_width.hpp"
+#include "output/output_files.hpp"
+#include "output/text_sink.hpp"
+
+namespace vivfarm::solver::output {
+namespace {
+
+// "y_z-5", "y_z-10.5": the sensor's requested depth, as the reference
+// sensors.csv names its columns.
+std::string sensor_column(const SensorInfo& s) {
+  std::array<char, 32> buf;
+  const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), s.z_target);
+  return "y_z" + std::string(buf.data(), res.ptr);
+}
+
+class MetricSeriesCsv final : public StepObserver {
+ public:
+  MetricSeriesCsv(TextSink sink, const model::Model& model, const std::vector<SensorInfo>& sensors)
+      : sink_(std::move(sink)), n_sensors_(sensors.size()) {
+    std::string header = "t,E_VIV,E_drag,P_VIV,P_drag";
+    for (const auto& s : sensors) {
+      header += ',';
+      header += sensor_column(s);
+    }
+    for (const auto& s : model.sliders) {
+      header += ",s_rel_";
+      header += std::to_string(s.deck_id);
+      s_eq_.push_back(s.s0);
+    }
+    sink_.append(header + '\n');
+  }
+
+  void on_sample(double t, const physics::System& sys, const physics::StateVec& x,
+                 const metrics::RunMetrics& metrics) override {
+    const physics::CablePower p = sys.cable_power();
+    row_.clear();
+    append_csv_time(row_, t);
+    for (double v : {metrics.E_VIV(), metrics.E_drag(), p.viv, p.drag}) {
+      row_ += ',';
+      append_csv_value(row_, v);
+    }
+    for (std::size_t k = 0; k < n_sensors_; ++k) {
+      row_ += ',';
+      append_csv_value(row_, metrics.sensor_y(k));
+    }
+    for (std::size_t k = 0; k < s_eq_.size(); ++k) {
+      row_ += ',';
+      append_csv_value(row_, sys.slider_offset(x, static_cast<int>(k)) - s_eq_[k]);
+    }
+    row_ += '\n';
+    sink_.append(row_);
+  }
+
+  void finish() override { sink_.close(); }
+
+ private:
+  TextSink sink_;
+  std::size_t n_sensors_;
+  std::vector<double> s_eq_;  // m, initial slider offsets s0
+  std::string row_;
+};
+
+}  // namespace
+
+Expected<std::unique_ptr<StepObserver>> open_metric_series(const std::filesystem::path& path,
+                                                           const model::Model& model,
+                                                           const std::vector<SensorInfo>& sensors) {
+  auto sink = TextSink::open(path);
+  if (!sink) return sink.error();
+  return std::unique_ptr<StepObserver>(std::make_unique<MetricSeriesCsv>(std::move(*sink), model, sensors));
+}
+
+}  // namespace vivfarm::solver::output

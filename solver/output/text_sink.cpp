@@ -1,0 +1,50 @@
+#include "output/text_sink.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+namespace vivfarm::solver::output {
+namespace {
+
+// Large enough that a line file of a 40-segment cable (about 10 kB a row)
+// reaches the disk every hundred rows, small enough to stay out of the way.
+constexpr std::size_t kDrainBytes = std::size_t{1} << 20;
+
+}  // namespace
+
+void TextSink::FileCloser::operator()(std::FILE* f) const {
+  if (f != nullptr) std::fclose(f);
+}
+
+TextSink::TextSink(std::filesystem::path path, std::FILE* file) : path_(std::move(path)), file_(file) {
+  buffer_.reserve(kDrainBytes + 4096);
+}
+
+TextSink::~TextSink() { close(); }
+
+Expected<TextSink> TextSink::open(const std::filesystem::path& path) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr)
+    return Error{"cannot open output file " + path.string() + " for writing: " + std::strerror(errno)};
+  return TextSink(path, f);
+}
+
+void TextSink::append(std::string_view text) {
+  if (!file_) return;
+  buffer_.append(text);
+  if (buffer_.size() >= kDrainBytes) drain();
+}
+
+void TextSink::drain() {
+  if (!file_ || buffer_.empty()) return;
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get()) != buffer_.size()) ok_ = false;
+  buffer_.clear();
+}
+
+void TextSink::close() {
+  if (!file_) return;
+  drain();
+  if (std::fclose(file_.release()) != 0) ok_ = false;
+}
+
+}  // namespace vivfarm::solver::output

@@ -1,0 +1,44 @@
+// An output file written in large blocks: rows are appended to a memory
+// buffer and reach the disk when the buffer passes its threshold and at
+// close(). Opening fails as a value naming the path; a later write failure
+// is remembered (ok() turns false) because observers have no error channel.
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "common/expected.hpp"
+
+namespace vivfarm::solver::output {
+
+class TextSink {
+ public:
+  static Expected<TextSink> open(const std::filesystem::path& path);
+
+  TextSink(TextSink&&) noexcept = default;
+  TextSink& operator=(TextSink&&) noexcept = default;
+  ~TextSink();
+
+  void append(std::string_view text);
+  // Writes what is buffered and closes the file; later appends are dropped.
+  void close();
+  bool ok() const { return ok_; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  struct FileCloser {
+    void operator()(std::FILE* f) const;
+  };
+  TextSink(std::filesystem::path path, std::FILE* file);
+  void drain();
+
+  std::filesystem::path path_;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::string buffer_;
+  bool ok_ = true;
+};
+
+}  // namespace vivfarm::solver::output
