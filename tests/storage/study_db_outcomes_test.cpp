@@ -210,6 +210,16 @@ TEST(StudyDbDurability, CommittedResultSurvivesKillNine) {
   ASSERT_EQ(::waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "status " << status;
 
+  {
+    // A reader first (`vivfarm status` after a crash): it must recover the
+    // WAL left behind by the killed writer on its own.
+    auto reader = StudyDb::open_read_only(path);
+    ASSERT_TRUE(reader) << reader.error().message;
+    auto seen = reader->load_results();
+    ASSERT_TRUE(seen) << seen.error().message;
+    ASSERT_EQ(seen->size(), 1u);
+    EXPECT_EQ((*seen)[0].metrics.e_viv, 8.0);
+  }
   auto db = StudyDb::open(path);  // the lock died with the child
   ASSERT_TRUE(db) << db.error().message;
   auto results = db->load_results();
