@@ -98,6 +98,7 @@ int run_simulate(const SimulateArgs& a) {
       sensors.push_back({{"z", si.z_target}, {"z0", si.z0}, {"line", si.line_id}, {"node", si.node}});
     j["sensors"] = sensors;
     j["scheme"] = r.scheme;
+    j["scheme_detail"] = r.scheme_detail;
     j["dt"] = r.dt;
     j["steps"] = r.steps;
     j["t_end"] = r.t_end;

@@ -1,4 +1,15 @@
 // `--scheme auto`: the project's recommended scheme and step for 1 % accuracy.
+//
+// The scheme: classic RK4 over the whole state with Thorsen's running mean
+// squares integrated as state (d ms/dt = (y^2 - ms)/T_rms, using the same
+// evaluation's acceleration), so the VIV model is a smooth ODE and the run
+// converges at fourth order in dt. MoorDyn's once-per-step update of the mean
+// squares with the previous evaluation's acceleration is first order in dt.
+//
+// The step: a fixed fraction of RK4's stability limit, 2.78 / rho(J), where the
+// spectral radius rho of the Jacobian at t = 0 is found by power iteration on
+// finite-difference Jacobian-vector products. With BNES on sliders, the stiff
+// axial chord modes are constraint directions, so the step is the cable's.
 #pragma once
 
 #include <memory>
@@ -7,16 +18,28 @@
 
 #include "integrate/stepper.hpp"
 #include "model/model.hpp"
+#include "physics/system.hpp"
 
 namespace vivfarm::integrate {
 
+// Fraction of the RK4 stability limit used (docs/solver-model.md: how it was chosen).
+inline constexpr double kAutoStabilityFraction = 0.8;
+// RK4's stability boundary on the negative real axis, |h lambda|.
+inline constexpr double kRk4RealStabilityLimit = 2.785;
+
 struct AutoPlan {
-  double dt = 0;              // s, the cable's step
+  double dt = 0;              // s, the step
+  double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
   std::string description;    // what was chosen and why, for logs and --json
 };
 
-// Chooses the step from the model (an explicit dt overrides the choice).
-AutoPlan plan_auto_scheme(const model::Model& m, std::optional<double> dt);
-std::unique_ptr<Stepper> make_auto_stepper(const model::Model& m, StepSettings s, const AutoPlan& plan);
+// Estimates rho(J) at (0, x0); an explicit dt overrides the choice of step.
+AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std::optional<double> dt,
+                          double rms_memory);
+std::unique_ptr<Stepper> make_auto_stepper(StepSettings s, const AutoPlan& plan);
+
+// Power iteration for the largest |eigenvalue| of d f / d x at (t, x), 1/s.
+double estimate_spectral_radius(physics::System& sys, double t, const physics::StateVec& x,
+                                const physics::EvalOptions& opt, int iterations = 200);
 
 }  // namespace vivfarm::integrate

@@ -13,6 +13,7 @@ physics::EvalOptions Stepper::eval_options(bool first_of_step) const {
   o.drag_scale = settings_.drag_scale;
   o.rms_weight = std::min(1.0, settings_.dt / settings_.rms_memory);
   o.advance_memory = first_of_step;
+  o.rms_memory = settings_.rms_memory;
   return o;
 }
 

@@ -89,10 +89,15 @@ struct Model {
   // third law; conserves angular momentum and energy). MoorDyn v2.7.1 drops it:
   // false reproduces MoorDyn for comparisons (docs/solver-model.md).
   bool rod_end_moments = true;
+  // Thorsen's running mean squares as integrated state (the continuous form,
+  // d ms/dt = (y^2 - ms)/T_rms) instead of MoorDyn's once-per-step update.
+  bool viv_memory_in_state = false;
   int n_pos = 0;              // position-like scalars in the state
   int n_phase = 0;            // lift-phase scalars in the state
-  // State vector = [positions (n_pos) | velocities (n_pos) | lift phases (n_phase)].
-  int state_size() const { return 2 * n_pos + n_phase; }
+  // State vector = [positions (n_pos) | velocities (n_pos) | lift phases (n_phase)
+  //                 | mean squares (2 n_phase, only when viv_memory_in_state)].
+  int memory_offset() const { return 2 * n_pos + n_phase; }
+  int state_size() const { return 2 * n_pos + n_phase * (viv_memory_in_state ? 3 : 1); }
 };
 
 }  // namespace vivfarm::model

@@ -17,6 +17,10 @@ void LineWork::resize(int n) {
   lift.assign(nodes, Vec3::Zero());
   phase_rate.assign(static_cast<size_t>(n > 1 ? n - 1 : 0), 0.0);
   mass.assign(nodes, Mat3::Zero());
+  acc.assign(nodes, Vec3::Zero());
+  crossflow.assign(nodes, Vec3::Zero());
+  vp_mag.assign(nodes, 0.0);
+  memory_rate.assign(static_cast<size_t>(n > 1 ? 2 * (n - 1) : 0), 0.0);
 }
 
 double curvature(double length, const Vec3& q1, const Vec3& q2) {
@@ -72,7 +76,56 @@ void add_bending(const model::LineModel& line, LineWork& w) {
 
 }  // namespace
 
-void evaluate_line(const model::LineModel& line, const model::Model& m, const double* phi,
+// Thorsen's synchronisation: the lift phase runs at the vortex-shedding
+// frequency, pulled towards the phase of the node's cross-flow motion
+// phi_y = atan2(-ydd/rms(ydd), yd/rms(yd)). Two forms of the running mean squares:
+// MoorDyn's (stored once per step, with the previous evaluation's acceleration)
+// and the continuous one (d ms/dt = (y^2 - ms)/T as state, this evaluation's acceleration).
+void update_lift_phases(const model::LineModel& line, const double* phi, std::vector<VivNodeMemory>& memory,
+                        const LineEvalOptions& opt, LineWork& w) {
+  const int N = line.n_segs;
+  for (int i = 1; i < N; ++i) {
+    const auto k = static_cast<size_t>(i - 1);
+    VivNodeMemory& mem = memory[k];
+    const Vec3& c = w.crossflow[i];
+    const double yd = w.rd[i].dot(c);
+    double ydd, ms_yd, ms_ydd;
+    if (opt.memory_state) {
+      ydd = w.acc[i].dot(c);
+      ms_yd = opt.memory_state[2 * k];
+      ms_ydd = opt.memory_state[2 * k + 1];
+      w.memory_rate[2 * k] = (yd * yd - ms_yd) / opt.rms_memory;
+      w.memory_rate[2 * k + 1] = (ydd * ydd - ms_ydd) / opt.rms_memory;
+    } else {
+      ydd = mem.acc_prev.dot(c);
+      const double a = opt.rms_weight;
+      ms_yd = (1 - a) * mem.ms_yd + a * yd * yd;
+      ms_ydd = (1 - a) * mem.ms_ydd + a * ydd * ydd;
+      if (opt.advance_memory) {
+        mem.ms_yd = ms_yd;
+        mem.ms_ydd = ms_ydd;
+      }
+      mem.acc_prev = w.acc[i];
+    }
+    if (w.vp_mag[i] <= 0) {
+      w.phase_rate[k] = 0;
+      continue;
+    }
+    // Only the sine and cosine of phi_y are needed.
+    double X = yd, Y = -ydd;
+    if (ms_yd > 0.0 && ms_ydd > 0.0) {
+      X = yd / std::sqrt(ms_yd);
+      Y = -ydd / std::sqrt(ms_ydd);
+    }
+    const double R = std::sqrt(X * X + Y * Y);
+    const double sin_py = R > 0 ? Y / R : 0.0, cos_py = R > 0 ? X / R : 1.0;
+    const double sin_diff = sin_py * std::cos(phi[k]) - cos_py * std::sin(phi[k]);  // sin(phi_y - phi)
+    w.phase_rate[k] = 2 * kPi * (line.cF + line.dF * sin_diff) * w.vp_mag[i] / line.d;
+  }
+}
+
+void evaluate_line(const model::LineModel& line, const model::Model& m, const CurrentSnapshot& current,
+                   const double* phi,
                    std::vector<VivNodeMemory>& memory, const LineEvalOptions& opt,
                    LineWork& w) {
   const int N = line.n_segs;
@@ -114,47 +167,31 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const do
     const double m_i = line.w * len;                      // kg
     const double v_i = A * len;                           // m^3
     const Vec3& q = w.q[i];
-    const Mat3 Q = q * q.transpose();
-    w.mass[i] = m_i * Mat3::Identity() + rho_w * v_i * (line.Ca * (Mat3::Identity() - Q) + line.CaAx * Q);
+    // M = a I + b q q^T: transverse added mass Ca, tangential CaAx.
+    const double ma = m_i + rho_w * v_i * line.Ca;
+    const double mb = rho_w * v_i * (line.CaAx - line.Ca);
+    w.mass[i] = ma * Mat3::Identity() + mb * (q * q.transpose());
 
     Vec3& F = w.force[i];
     F.z() -= env.g * (m_i - rho_w * v_i);
 
-    const auto u = m.current.velocity(w.r[i].z(), opt.t);
-    const Vec3 vrel = Vec3(u[0], u[1], u[2]) - w.rd[i];
-    const Vec3 vq = vrel.dot(q) * q;
+    const Vec3 vrel = current.at(w.r[i].z()) - w.rd[i];
+    const double vql = vrel.dot(q);
+    const Vec3 vq = vql * q;
     const Vec3 vp = vrel - vq;
     const double vp_mag = vp.norm();
     const double half_rho_d_len = 0.5 * rho_w * line.d * len;
-    w.drag[i] = half_rho_d_len * (Cd * vp_mag * vp + CdAx * kPi * vq.norm() * vq);
+    w.drag[i] = half_rho_d_len * (Cd * vp_mag * vp + CdAx * kPi * std::abs(vql) * vq);
     F += w.drag[i];
 
     w.lift[i].setZero();
     if (viv && i > 0 && i < N) {
-      VivNodeMemory& mem = memory[static_cast<size_t>(i - 1)];
-      const double ph = phi[i - 1];
-      double rate = 0;
+      w.vp_mag[i] = vp_mag;
+      w.crossflow[i] = vp_mag > 0 ? Vec3(q.cross(vp) / vp_mag) : Vec3::Zero();
       if (vp_mag > 0) {
-        const Vec3 c = q.cross(vp / vp_mag);           // cross-flow unit vector
-        const double yd = w.rd[i].dot(c);
-        const double ydd = mem.acc_prev.dot(c);
-        const double a = opt.rms_weight;
-        const double ms_yd = (1 - a) * mem.ms_yd + a * yd * yd;
-        const double ms_ydd = (1 - a) * mem.ms_ydd + a * ydd * ydd;
-        if (opt.advance_memory) {
-          mem.ms_yd = ms_yd;
-          mem.ms_ydd = ms_ydd;
-        }
-        double phi_y = (ms_yd == 0.0 || ms_ydd == 0.0)
-                           ? std::atan2(-ydd, yd)
-                           : std::atan2(-ydd / std::sqrt(ms_ydd), yd / std::sqrt(ms_yd));
-        if (phi_y < 0) phi_y += 2 * kPi;
-        const double ph_wrapped = ph - 2 * kPi * std::floor(ph / (2 * kPi));
-        rate = 2 * kPi * (line.cF + line.dF * std::sin(phi_y - ph_wrapped)) * vp_mag / line.d;
-        w.lift[i] = (half_rho_d_len * line.Cl * vp_mag * std::cos(ph)) * q.cross(vp);
+        w.lift[i] = (half_rho_d_len * line.Cl * vp_mag * std::cos(phi[i - 1])) * q.cross(vp);
         F += w.lift[i];
       }
-      w.phase_rate[static_cast<size_t>(i - 1)] = rate;
     }
 
     if (w.r[i].z() < seabed) {
@@ -172,6 +209,18 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const do
       }
     }
   }
+
+  // Internal nodes: a = M^-1 F with M = a I + b q q^T, inverted in closed form.
+  for (int i = 1; i < N; ++i) {
+    const double len = l;
+    const double m_i = line.w * len, v_i = A * len;
+    const double ma = m_i + rho_w * v_i * line.Ca;
+    const double mb = rho_w * v_i * (line.CaAx - line.Ca);
+    const Vec3& q = w.q[i];
+    const Vec3& F = w.force[i];
+    w.acc[i] = (F - (mb / (ma + mb)) * q.dot(F) * q) / ma;
+  }
+  if (viv) update_lift_phases(line, phi, memory, opt, w);
 }
 
 }  // namespace vivfarm::physics

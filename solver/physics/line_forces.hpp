@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/model.hpp"
+#include "physics/current_snapshot.hpp"
 
 namespace vivfarm::physics {
 
@@ -33,6 +34,10 @@ struct LineWork {
   std::vector<Vec3> lift;        // N, VIV lift on each node (zero at the ends)
   std::vector<double> phase_rate;  // rad/s, d(phi)/dt of internal nodes (1..N-1 -> 0..N-2)
   std::vector<Mat3> mass;        // kg, node mass matrices incl. added mass
+  std::vector<Vec3> acc;         // m/s^2, accelerations of internal nodes (0 and N unused)
+  std::vector<Vec3> crossflow;   // -, cross-flow unit vector q x v_p/|v_p| per node
+  std::vector<double> vp_mag;    // m/s, normal relative flow speed per node
+  std::vector<double> memory_rate;  // d(ms_yd, ms_ydd)/dt per internal node, when in the state
   bool clamped_a = false, clamped_b = false;  // end tangent imposed by a rod
   Vec3 end_moment_a = Vec3::Zero(), end_moment_b = Vec3::Zero();  // N m, bending moment on the rod
   void resize(int n_segs);
@@ -44,11 +49,14 @@ struct LineEvalOptions {
   double drag_scale = 1.0;       // CdScaleIC during relaxation
   double rms_weight = 0;         // 1/n_m: weight of the newest sample in the running mean square
   bool advance_memory = false;   // true once per accepted step: store the updated mean squares
+  const double* memory_state = nullptr;  // continuous form: (ms_yd, ms_ydd) per internal node
+  double rms_memory = 0.05;      // s, T of the continuous form
 };
 
 // Fills work.force/drag/lift/mass/phase_rate from work.r, work.rd (and work.q at
 // clamped ends) and the lift phases phi[0..N-2] of internal nodes 1..N-1.
-void evaluate_line(const model::LineModel& line, const model::Model& m, const double* phi,
+void evaluate_line(const model::LineModel& line, const model::Model& m, const CurrentSnapshot& current,
+                   const double* phi,
                    std::vector<VivNodeMemory>& memory, const LineEvalOptions& opt,
                    LineWork& work);
 

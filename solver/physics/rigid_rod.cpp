@@ -23,8 +23,8 @@ void RodLoads::add_force(const RodKinematics& k, const Vec3& p, const Vec3& f) {
   force.tail<3>() += (p - k.c).cross(f);
 }
 
-void add_rod_own_loads(const model::RodModel& rod, const model::Model& m,
-                       const RodKinematics& k, double t, double drag_scale, RodLoads& loads) {
+void add_rod_own_loads(const model::RodModel& rod, const model::Model& m, const CurrentSnapshot& current,
+                       const RodKinematics& k, double drag_scale, RodLoads& loads) {
   const int N = rod.n_segs;
   const double L = rod.length;
   const double ls = L / N;
@@ -39,8 +39,7 @@ void add_rod_own_loads(const model::RodModel& rod, const model::Model& m,
     const double v_i = A * len;
     Mat3 mass = m_i * Mat3::Identity() + env.rho_w * v_i * rod.Ca * P;
     Vec3 f = Vec3(0, 0, -env.g * (m_i - env.rho_w * v_i));
-    const auto u = m.current.velocity(p.z(), t);
-    const Vec3 vrel = Vec3(u[0], u[1], u[2]) - k.velocity_at(p);
+    const Vec3 vrel = current.at(p.z()) - k.velocity_at(p);
     const Vec3 vq = vrel.dot(k.e) * k.e;
     const Vec3 vp = vrel - vq;
     Vec3 drag = (0.5 * env.rho_w * rod.d * len * rod.Cd * drag_scale * vp.norm()) * vp;

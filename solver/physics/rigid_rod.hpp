@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/model.hpp"
+#include "physics/current_snapshot.hpp"
 
 namespace vivfarm::physics {
 
@@ -38,8 +39,8 @@ struct RodLoads {
 };
 
 // The rod's own mass, added mass, weight, buoyancy and drag at time t.
-void add_rod_own_loads(const model::RodModel& rod, const model::Model& m,
-                       const RodKinematics& k, double t, double drag_scale, RodLoads& loads);
+void add_rod_own_loads(const model::RodModel& rod, const model::Model& m, const CurrentSnapshot& current,
+                       const RodKinematics& k, double drag_scale, RodLoads& loads);
 
 inline Mat3 skew(const Vec3& a) {
   Mat3 s;

@@ -9,7 +9,7 @@ using model::EndRef;
 
 Vec3 slider_direction(const Vec3& d, const Vec3& e) { return (d - d.dot(e) * e).normalized(); }
 
-System::System(const model::Model& m) : model_(m) {
+System::System(const model::Model& m) : model_(m), current_(m.current) {
   line_work_.resize(m.lines.size());
   viv_memory_.resize(m.lines.size());
   for (size_t k = 0; k < m.lines.size(); ++k) {
@@ -154,7 +154,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
   const auto& m = model_;
   const int nv = m.n_pos;
   const int nph = 2 * nv;
-  dxdt.resize(x.size());
+  dxdt.setZero(x.size());
   unpack(x);
 
   LineEvalOptions lo;
@@ -164,15 +164,22 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
   lo.rms_weight = opt.rms_weight;
   lo.advance_memory = opt.advance_memory;
 
+  current_.update(t);
   power_ = {};
   for (size_t k = 0; k < m.lines.size(); ++k) {
     const auto& line = m.lines[k];
     auto& w = line_work_[k];
-    evaluate_line(line, m, x.data() + nph + line.phase_offset, viv_memory_[k], lo, w);
+    lo.memory_state = m.viv_memory_in_state ? x.data() + m.memory_offset() + 2 * line.phase_offset : nullptr;
+    lo.rms_memory = opt.rms_memory;
+    evaluate_line(line, m, current_, x.data() + nph + line.phase_offset, viv_memory_[k], lo, w);
+    if (m.viv_memory_in_state) {
+      const int off = m.memory_offset() + 2 * line.phase_offset;
+      for (int j = 0; j < 2 * (line.n_segs - 1); ++j)
+        dxdt[off + j] = (line.viv && opt.viv_on) ? w.memory_rate[static_cast<size_t>(j)] : 0.0;
+    }
     const int N = line.n_segs;
     for (int i = 1; i < N; ++i) {
-      const Vec3 a = w.mass[i].inverse() * w.force[i];
-      viv_memory_[k][static_cast<size_t>(i - 1)].acc_prev = a;
+      const Vec3& a = w.acc[i];
       dxdt.segment<3>(line.state_offset + 3 * (i - 1)) = w.rd[i];
       dxdt.segment<3>(nv + line.state_offset + 3 * (i - 1)) = a;
       if (line.viv) dxdt[nph + line.phase_offset + (i - 1)] = opt.viv_on ? w.phase_rate[static_cast<size_t>(i - 1)] : 0.0;
@@ -191,8 +198,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     Mat3 M = (p.mass + m.env.rho_w * p.volume * p.Ca) * Mat3::Identity();
     Vec3 F(0, 0, -m.env.g * (p.mass - m.env.rho_w * p.volume));
     if (p.CdA > 0) {
-      const auto u = m.current.velocity(point_r_[k].z(), t);
-      const Vec3 vrel = Vec3(u[0], u[1], u[2]) - point_v_[k];
+      const Vec3 vrel = current_.at(point_r_[k].z()) - point_v_[k];
       F += 0.5 * m.env.rho_w * p.CdA * opt.drag_scale * vrel.norm() * vrel;
     }
     point_mass_[k] = M;
@@ -200,7 +206,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
   }
   for (auto& loads : rod_loads_) loads = RodLoads{};
   for (size_t k = 0; k < m.rods.size(); ++k)
-    if (m.rods[k].state_offset >= 0) add_rod_own_loads(m.rods[k], m, rod_kin_[k], t, opt.drag_scale, rod_loads_[k]);
+    if (m.rods[k].state_offset >= 0) add_rod_own_loads(m.rods[k], m, current_, rod_kin_[k], opt.drag_scale, rod_loads_[k]);
 
   for (size_t k = 0; k < m.lines.size(); ++k) {
     const auto& line = m.lines[k];

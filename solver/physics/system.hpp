@@ -21,7 +21,8 @@ struct EvalOptions {
   bool viv_on = true;            // false during IC relaxation
   double drag_scale = 1.0;       // CdScaleIC during relaxation
   double rms_weight = 0;         // 1/n_m: dt / T_rms
-  bool advance_memory = false;   // once per accepted step (first evaluation of the step)
+  bool advance_memory = false;   // once per accepted step (MoorDyn's form of the mean squares)
+  double rms_memory = 0.05;      // s, T_rms (continuous form)
 };
 
 // y-power sums over cable-line nodes at the last evaluation, W.
@@ -59,6 +60,7 @@ class System {
   void unpack(const StateVec& x);
 
   const model::Model& model_;
+  CurrentSnapshot current_;
   std::vector<LineWork> line_work_;
   std::vector<std::vector<VivNodeMemory>> viv_memory_;
   std::vector<RodKinematics> rod_kin_;

@@ -32,7 +32,7 @@ RelaxationReport make_initial_state(physics::System& sys, const deck::Options& o
   s.drag_scale = opt.CdScaleIC;
   auto stepper = integrate::make_rk4(s);
   const int steps_per_check = std::max(1, static_cast<int>(std::lround(opt.dtIC / dt)));
-  const auto phases = x.tail(sys.model().n_phase).eval();
+  const auto phases = x.segment(2 * sys.model().n_pos, sys.model().n_phase).eval();
   std::vector<std::vector<double>> history;
   physics::StateVec dx;
   double t = 0;
@@ -62,7 +62,8 @@ RelaxationReport make_initial_state(physics::System& sys, const deck::Options& o
   // Start the run at rest in the relaxed shape, lift phases as at t = 0.
   const auto& m = sys.model();
   x.segment(m.n_pos, m.n_pos).setZero();
-  x.tail(m.n_phase) = phases;
+  x.segment(2 * m.n_pos, m.n_phase) = phases;
+  x.tail(x.size() - m.memory_offset()).setZero();
   sys.reset_viv_memory();
   return rep;
 }

@@ -42,15 +42,22 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   if (!(settings.viv_rms_memory > 0)) return Error{"the VIV RMS memory must be positive"};
   if (settings.window_b < settings.window_a) return Error{"the P2P window must have t_a <= t_b"};
 
-  std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
+  const std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
+  const bool is_auto = scheme == "auto" || scheme == "AUTO";
+  built->viv_memory_in_state = is_auto;
   integrate::StepSettings ss;
   ss.rms_memory = settings.viv_rms_memory;
-  std::unique_ptr<integrate::Stepper> stepper;
   physics::System sys(m);
-  if (scheme == "auto" || scheme == "AUTO") {
-    auto plan = integrate::plan_auto_scheme(m, settings.dt);
+  physics::StateVec x;
+  const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
+  make_initial_state(sys, deck.options, dt_ic, ss.rms_memory, x);
+  std::unique_ptr<integrate::Stepper> stepper;
+  std::string plan_text;
+  if (is_auto) {
+    const auto plan = integrate::plan_auto_scheme(sys, x, settings.dt, ss.rms_memory);
     ss.dt = plan.dt;
-    stepper = integrate::make_auto_stepper(m, ss, plan);
+    plan_text = plan.description;
+    stepper = integrate::make_auto_stepper(ss, plan);
   } else {
     ss.dt = settings.dt.value_or(deck.options.dtM);
     if (!(ss.dt > 0)) return Error{"the time step must be positive (dtM in OPTIONS or --dt)"};
@@ -58,13 +65,11 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     if (!made) return made.error();
     stepper = std::move(*made);
   }
-
-  physics::StateVec x;
-  make_initial_state(sys, deck.options, deck.options.dtM > 0 ? deck.options.dtM : ss.dt, ss.rms_memory, x);
   sys.kinematics(x);
 
   RunResult res;
   res.scheme = stepper->name();
+  res.scheme_detail = plan_text.empty() ? stepper->name() : plan_text;
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
   for (const auto& s : sensors) {
@@ -114,6 +119,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     // Final sample at t_end from one more evaluation (it also feeds the outputs).
     physics::EvalOptions eo;
     eo.rms_weight = std::min(1.0, ss.dt / ss.rms_memory);
+    eo.rms_memory = ss.rms_memory;
     sys.derivative(t, x, dx, eo);
     run_metrics.sample(t, sys.cable_power(), sys);
     for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);

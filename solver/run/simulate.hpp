@@ -48,6 +48,7 @@ struct RunResult {
   std::vector<double> P2P;         // m, per sensor, max-min of y over the window
   std::vector<SensorInfo> sensors;
   std::string scheme;              // scheme actually used
+  std::string scheme_detail;       // how the step was chosen (auto)
   double dt = 0;                   // s, time step actually used
   std::int64_t steps = 0;          // accepted steps
   double t_end = 0;                // s, simulated time reached

@@ -1,0 +1,192 @@
+// Solver benchmark: wall time, steps and accuracy of `--scheme auto` against a
+// fine-step RK4 reference of the same model (issue: performance and accuracy).
+//
+//   build/bench/solver_bench [--designs 20] [--quick]
+//
+// Cases: the bare cable under P1, and the cable with three BNES on sliders
+// under P1 with chord EA 1e6, 1e8, 1e10 (BA = max(EA/1e6, 300)); then N designs
+// drawn from the paper's design space (masses 3-5 kg, log10 EA in [6, 10]),
+// ranked by auto and by the fine reference. Prints figures; asserts nothing.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "current/current_reader.hpp"
+#include "deck/deck_override.hpp"
+#include "deck/deck_reader.hpp"
+#include "run/simulate.hpp"
+
+namespace {
+
+using vivfarm::current::CurrentField;
+using vivfarm::deck::Deck;
+using vivfarm::solver::RunResult;
+using vivfarm::solver::RunSettings;
+
+struct Metrics {
+  std::vector<double> J;  // |E_drag|, |E_VIV|, P2P1..3
+  double wall = 0;
+  long long steps = 0;
+  double dt = 0;
+  bool ok = false;
+};
+
+const char* kNames[5] = {"|E_drag|", "|E_VIV|", "P2P1", "P2P2", "P2P3"};
+
+Metrics run(const Deck& deck, const CurrentField& cur, const std::string& scheme, std::optional<double> dt) {
+  RunSettings s;
+  s.t_end = 10.0;
+  s.scheme = scheme;
+  s.dt = dt;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = vivfarm::solver::simulate(deck, cur, s);
+  Metrics m;
+  m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!r) {
+    std::fprintf(stderr, "error: %s\n", r.error().message.c_str());
+    return m;
+  }
+  m.ok = r->status == vivfarm::solver::RunStatus::Ok;
+  m.J = {std::abs(r->E_drag), std::abs(r->E_VIV), r->P2P[0], r->P2P[1], r->P2P[2]};
+  m.steps = r->steps;
+  m.dt = r->dt;
+  return m;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+Deck with_chords(Deck d, const std::vector<double>& mass, const std::vector<double>& ea) {
+  for (int k = 0; k < 3; ++k) {
+    const std::string t = "line_type.bungee" + std::to_string(k + 1);
+    (void)vivfarm::deck::apply_override(d, t + ".EA", ea[k]);
+    (void)vivfarm::deck::apply_override(d, t + ".BA", std::max(ea[k] / 1e6, 300.0));
+    if (!mass.empty()) (void)vivfarm::deck::apply_override(d, "point." + std::to_string(k + 3) + ".mass", mass[k]);
+  }
+  return d;
+}
+
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<size_t> idx(v.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (size_t i = 0; i < idx.size(); ++i) r[idx[i]] = static_cast<double>(i);
+  return r;
+}
+
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  const auto ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size());
+  double d2 = 0;
+  for (size_t i = 0; i < a.size(); ++i) d2 += (ra[i] - rb[i]) * (ra[i] - rb[i]);
+  return 1.0 - 6.0 * d2 / (n * (n * n - 1));
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vivfarm solver benchmark"};
+  int designs = 20;
+  bool quick = false;
+  double fine_dt = 2.5e-5;
+  std::string dir = std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1";
+  app.add_option("--designs", designs, "designs drawn for the ranking study (0 skips it)");
+  app.add_option("--fine-dt", fine_dt, "step of the fine RK4 reference, s");
+  app.add_option("--decks", dir, "folder with cable_baseline.dat, cable_bnes3.dat and the P1 current");
+  app.add_flag("--quick", quick, "one fine reference per case, no convergence study, no ranking");
+  CLI11_PARSE(app, argc, argv);
+
+  auto base = vivfarm::deck::read_deck_file(dir + "/cable_baseline.dat");
+  auto bnes = vivfarm::deck::read_deck_file(dir + "/cable_bnes3.dat");
+  if (!base || !bnes) {
+    std::fprintf(stderr, "cannot read decks in %s\n", dir.c_str());
+    return 2;
+  }
+  auto cur = vivfarm::current::read_deck_current(*base);
+  if (!cur) {
+    std::fprintf(stderr, "%s\n", cur.error().message.c_str());
+    return 2;
+  }
+  const CurrentField P1 = *cur, P1_up = cur->scaled(1 + 1e-4), P1_dn = cur->scaled(1 - 1e-4);
+
+  std::printf("case                       scheme   dt [s]     steps   wall [s]   max rel. error vs fine RK4\n");
+  // Bare cable: converged value by halving the fine step until metrics move < 0.2 %.
+  {
+    const Metrics a = run(*base, P1, "auto", std::nullopt);
+    double h = 1e-4;
+    Metrics ref = run(*base, P1, "auto", h);
+    while (!quick) {
+      const Metrics finer = run(*base, P1, "auto", h / 2);
+      double moved = 0;
+      for (int k = 0; k < 5; ++k) moved = std::max(moved, rel(finer.J[k], ref.J[k]));
+      ref = finer;
+      h /= 2;
+      if (moved < 0.002 || h < 1e-5) break;
+    }
+    double err = 0;
+    std::printf("bare cable P1              auto     %-9.3g %7lld   %7.3f   ", a.dt, a.steps, a.wall);
+    for (int k = 0; k < 5; ++k) {
+      err = std::max(err, rel(a.J[k], ref.J[k]));
+      std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
+    }
+    std::printf("(ref dt %.3g)\n", h);
+  }
+  for (double ea : {1e6, 1e8, 1e10}) {
+    const Deck d = with_chords(*bnes, {}, {ea, ea, ea});
+    const Metrics a = run(d, P1, "auto", std::nullopt);
+    const Metrics ref = run(d, P1, "auto", fine_dt);
+    std::printf("BNES sliders EA %-9.0e  auto     %-9.3g %7lld   %7.3f   ", ea, a.dt, a.steps, a.wall);
+    for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
+    std::printf("\n");
+    if (!quick) {
+      const Metrics up = run(d, P1_up, "auto", fine_dt), dn = run(d, P1_dn, "auto", fine_dt);
+      std::printf("    fine spread (current x 1 +- 1e-4):                       ");
+      for (int k = 0; k < 5; ++k)
+        std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
+      std::printf("\n    fine reference wall %.2f s, %lld steps\n", ref.wall, ref.steps);
+    }
+  }
+  if (quick || designs <= 0) return 0;
+
+  // Ranking study: designs drawn uniformly (seeded) from the paper's space.
+  std::mt19937_64 rng(20261213);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::vector<double>> Ja(5), Jf(5), Js(5);
+  for (int i = 0; i < designs; ++i) {
+    std::vector<double> mass(3), ea(3);
+    for (auto& x : mass) x = 3 + 2 * u(rng);
+    for (auto& x : ea) x = std::pow(10.0, 6 + 4 * u(rng));
+    const Deck d = with_chords(*bnes, mass, ea);
+    const Metrics a = run(d, P1, "auto", std::nullopt), f = run(d, P1, "auto", fine_dt), s = run(d, P1_up, "auto", fine_dt);
+    for (int k = 0; k < 5; ++k) {
+      Ja[k].push_back(a.J[k]);
+      Jf[k].push_back(f.J[k]);
+      Js[k].push_back(s.J[k]);
+    }
+    std::fprintf(stderr, "  design %d/%d done (auto %.2f s, fine %.2f s)\n", i + 1, designs, a.wall, f.wall);
+  }
+  std::printf("\n%d designs: objective  median rel. err auto  Spearman auto  | fine vs fine(current x 1+1e-4): median  Spearman\n", designs);
+  for (int k = 0; k < 5; ++k) {
+    std::vector<double> ea, es;
+    for (int i = 0; i < designs; ++i) {
+      ea.push_back(rel(Ja[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
+      es.push_back(rel(Js[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
+    }
+    std::printf("  %-9s            %6.2f%%            %.3f         |  %6.2f%%   %.3f\n", kNames[k], 100 * median(ea),
+                spearman(Ja[k], Jf[k]), 100 * median(es), spearman(Js[k], Jf[k]));
+  }
+  return 0;
+}
