@@ -15,7 +15,8 @@ add_library(vivfarm_coordinator STATIC
   study_catalog.cpp
   coordinator.cpp
   coordinator_messages.cpp
-  coordinator_commit.cpp)
+  coordinator_commit.cpp
+  status_client.cpp)
 target_include_directories(vivfarm_coordinator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vivfarm_coordinator
   PUBLIC vivfarm_proto vivfarm_storage vivfarm_study cppzmq spdlog::spdlog

@@ -12,7 +12,7 @@ namespace vivfarm::coordinator {
 
 class RateMeter {
  public:
-  explicit RateMeter(TimeMs window_ms = 20000) : window_ms_(window_ms) {}
+  explicit RateMeter(TimeMs window_ms = 60000) : window_ms_(window_ms) {}
 
   void record(TimeMs now, std::int64_t count = 1);
   // Events per second over the window (or since the first event, if younger).

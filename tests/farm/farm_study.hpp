@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "storage/study_db.hpp"
-#include "study/case_json.hpp"
+#include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
 
 namespace vivfarm::farm_test {
@@ -91,24 +91,8 @@ inline fs::path write_test_spec(const fs::path& dir, const TestStudyOptions& o) 
 inline void create_study_db(const fs::path& spec, const fs::path& db) {
   auto built = study::create_study(spec);
   ASSERT_TRUE(built) << built.error().message;
-  const study::StudyDefinition& d = built->definition;
-  storage::StudyDefinition stored;
-  stored.spec_text = d.spec_text;
-  stored.spec_name = d.spec_name;
-  stored.seed = d.seed;
-  stored.deck_text = d.deck_text;
-  stored.baseline_deck_text = d.baseline_deck_text;
-  stored.current_text = d.current_text;
-  stored.current_kind = d.current_kind;
-  stored.settings_json = study::settings_to_json(d.settings);
-  stored.variable_names = d.variable_names;
-  stored.objective_names = d.objective_names;
-  std::vector<storage::CaseDefinition> cases;
-  for (const study::CaseDef& c : built->cases) {
-    cases.push_back({c.id, c.is_baseline(), study::design_to_json(c.design),
-                     study::overrides_to_json(c.overrides)});
-  }
-  auto db_made = storage::StudyDb::create(db.string(), stored, cases, false);
+  auto db_made = storage::StudyDb::create(db.string(), study::to_storage(built->definition),
+                                          study::to_storage(built->cases), false);
   ASSERT_TRUE(db_made) << db_made.error().message;
 }
 

@@ -1,0 +1,125 @@
+// `vivfarm coordinator --db FILE [--bind ENDPOINT]`: serves a study to workers
+// over ZeroMQ until stopped (SIGINT / SIGTERM) or, with --exit-when-done,
+// until every case has an outcome. docs/protocol.md.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "command_registry.hpp"
+#include "coordinator.hpp"
+
+namespace vivfarm::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_coordinator_signal(int) { g_stop.store(true); }
+
+struct CoordinatorArgs {
+  std::string db;
+  std::string bind = "tcp://127.0.0.1:5555";
+  std::string endpoint_file;
+  bool exit_when_done = false;
+  bool fsync = false;
+  double wall_limit_s = proto::kDefaultCaseWallLimitS;
+  int same_failure_limit = 2;
+  int worker_loss_limit = 3;
+};
+
+// Written to a temporary name and renamed, so a reader never sees half of it.
+bool write_endpoint_file(const std::string& path, const std::string& endpoint) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << endpoint << "\n";
+    if (!out) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  return !ec;
+}
+
+int run_coordinator(const CoordinatorArgs& a) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(a.db, ec)) {
+    std::cerr << "vivfarm coordinator: study database " << a.db
+              << ": no such file (create it with `vivfarm study create`)\n";
+    return kExitBadInput;
+  }
+  coordinator::CoordinatorConfig config;
+  config.db_path = a.db;
+  config.bind = a.bind;
+  config.exit_when_done = a.exit_when_done;
+  config.case_wall_limit_s = a.wall_limit_s;
+  config.policy.same_failure_limit = a.same_failure_limit;
+  config.policy.worker_loss_limit = a.worker_loss_limit;
+  if (a.fsync) config.durability = storage::Durability::power_loss;
+  auto opened = coordinator::Coordinator::open(config);
+  if (!opened) {
+    std::cerr << "vivfarm coordinator: " << opened.error().message << "\n";
+    return kExitFailure;
+  }
+  coordinator::Coordinator coord = std::move(*opened);
+  std::printf("vivfarm coordinator: listening on %s\n", coord.endpoint().c_str());
+  std::fflush(stdout);
+  if (!a.endpoint_file.empty() && !write_endpoint_file(a.endpoint_file, coord.endpoint())) {
+    std::cerr << "vivfarm coordinator: cannot write " << a.endpoint_file << "\n";
+    return kExitFailure;
+  }
+  std::signal(SIGINT, on_coordinator_signal);
+  std::signal(SIGTERM, on_coordinator_signal);
+  Status served = coord.run(g_stop);
+  if (!served) {
+    std::cerr << "vivfarm coordinator: " << served.error().message << "\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<CoordinatorArgs>();
+  auto* cmd = app.add_subcommand(
+      "coordinator",
+      "Serve a study to workers over ZeroMQ (ROUTER), recording every outcome in --db");
+  cmd->add_option("--db", args->db, "study database (made by `vivfarm study create`)")
+      ->required();
+  cmd->add_option("--bind", args->bind,
+                  "endpoint to listen on; tcp://HOST:* takes a free port (printed on stdout)")
+      ->capture_default_str();
+  cmd->add_option("--endpoint-file", args->endpoint_file,
+                  "also write the bound endpoint to this file once listening");
+  cmd->add_flag("--exit-when-done", args->exit_when_done,
+                "exit once every case is done or failed (default: keep serving)");
+  cmd->add_option("--case-wall-limit", args->wall_limit_s,
+                  "s of wall time a worker gives one case before reporting it timed out; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--same-failure-limit", args->same_failure_limit,
+                  "a case failing this many times the same way (diverged, invalid, timeout) is "
+                  "recorded failed")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--worker-loss-limit", args->worker_loss_limit,
+                  "a case whose worker is lost this many times is recorded failed (worker_lost)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--fsync", args->fsync,
+                "fsync every commit (survives power loss; default survives any process crash)");
+  cmd->footer(
+      "Only one coordinator may serve a study at a time. Restarting it on the same --db\n"
+      "resumes the study; workers reconnect by themselves.\n"
+      "Exit codes: 0 stopped by SIGINT/SIGTERM or done (--exit-when-done), 1 runtime failure\n"
+      "(cannot bind, study held by another coordinator, database commit failed), 2 bad input\n"
+      "(no such database). See docs/protocol.md.");
+  cmd->callback([args, &exit_code] { exit_code = run_coordinator(*args); });
+});
+
+}  // namespace
+}  // namespace vivfarm::cli

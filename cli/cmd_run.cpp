@@ -1,0 +1,392 @@
+// `vivfarm run SPEC --db FILE --workers N`: a whole study on this machine in
+// one command. Creates the study (or resumes it), starts one coordinator and
+// N workers as child processes of this same program, shows progress, and
+// ends with a summary and the Pareto front. No child outlives it: each is
+// stopped by its pid, and each dies with its parent (PR_SET_PDEATHSIG).
+#include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "protocol.hpp"
+#include "status_client.hpp"
+#include "storage/objectives.hpp"
+#include "storage/study_db.hpp"
+#include "storage/study_front.hpp"
+#include "study/storage_adapter.hpp"
+#include "study/study_builder.hpp"
+
+namespace vivfarm::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_interrupted{false};
+void on_run_signal(int) { g_interrupted.store(true); }
+
+constexpr auto kStartupBound = std::chrono::seconds(30);  // coordinator to be listening
+constexpr auto kWorkerExitBound = std::chrono::seconds(10);
+constexpr auto kTermBound = std::chrono::seconds(5);      // after SIGTERM, before SIGKILL
+constexpr std::size_t kFrontRowsShown = 40;
+
+struct RunArgs {
+  std::string spec;
+  std::string db;
+  int workers = 2;
+  int jobs = 1;
+  std::string bind = "tcp://127.0.0.1:*";
+  std::string log;
+  bool force = false;
+  double wall_limit_s = proto::kDefaultCaseWallLimitS;
+};
+
+// One child process of this program.
+struct Child {
+  pid_t pid = -1;
+  std::string role;  // "coordinator", "worker 2"
+  bool running() const { return pid > 0; }
+};
+
+std::string self_exe() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("/proc/self/exe") : p.string();
+}
+
+// fork + exec of this program with `args`; stdout and stderr go to log_fd.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, int log_fd) {
+  std::vector<std::string> argv_text;
+  argv_text.push_back(exe);
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid != 0) return pid;
+  // Child: only async-signal-safe calls until exec.
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
+  if (log_fd >= 0) {
+    dup2(log_fd, STDOUT_FILENO);
+    dup2(log_fd, STDERR_FILENO);
+  }
+  execv(exe.c_str(), argv.data());
+  _exit(127);
+}
+
+// Non-blocking reap: true (and the exit code in *code) when the child has ended.
+bool reaped(Child& child, int* code) {
+  if (!child.running()) return true;
+  int status = 0;
+  const pid_t got = waitpid(child.pid, &status, WNOHANG);
+  if (got != child.pid) return false;
+  *code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  child.pid = -1;
+  return true;
+}
+
+// Waits for the child up to `bound`; SIGTERM, then SIGKILL if it is still there.
+void stop_child(Child& child, std::chrono::seconds bound) {
+  int code = 0;
+  auto wait_until = [&](Clock::time_point deadline) {
+    while (Clock::now() < deadline) {
+      if (reaped(child, &code)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return reaped(child, &code);
+  };
+  if (wait_until(Clock::now() + bound)) return;
+  kill(child.pid, SIGTERM);
+  if (wait_until(Clock::now() + kTermBound)) return;
+  kill(child.pid, SIGKILL);
+  waitpid(child.pid, nullptr, 0);
+  child.pid = -1;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Creates the study, or checks that an existing database holds this spec's study.
+int ensure_study(const RunArgs& a) {
+  std::error_code ec;
+  if (fs::exists(a.db, ec) && !a.force) {
+    auto db = storage::StudyDb::open_read_only(a.db);
+    if (!db) {
+      std::cerr << "vivfarm run: " << db.error().message << "\n";
+      return kExitBadInput;
+    }
+    auto definition = db->load_definition();
+    if (!definition) {
+      std::cerr << "vivfarm run: " << definition.error().message << "\n";
+      return kExitFailure;
+    }
+    if (definition->spec_text != read_text(a.spec)) {
+      std::cerr << "vivfarm run: " << a.db << " holds another study (created from "
+                << definition->spec_name << "); use another --db, or --force to replace it\n";
+      return kExitBadInput;
+    }
+    std::printf("resuming the study in %s\n", a.db.c_str());
+    return kExitOk;
+  }
+  auto study = study::create_study(a.spec);
+  if (!study) {
+    std::cerr << "vivfarm run: " << study.error().message << "\n";
+    return kExitBadInput;
+  }
+  auto db = storage::StudyDb::create(a.db, study::to_storage(study->definition),
+                                     study::to_storage(study->cases), a.force);
+  if (!db) {
+    std::cerr << "vivfarm run: " << db.error().message << "\n";
+    return kExitFailure;
+  }
+  std::printf("created study %s in %s: baseline + %zu designs, seed %llu\n",
+              study->definition.name.c_str(), a.db.c_str(), study->cases.size() - 1,
+              static_cast<unsigned long long>(study->definition.seed));
+  return kExitOk;
+}
+
+void print_progress(const wire::StatusReply& s, bool tty) {
+  const double total = static_cast<double>(std::max<std::uint64_t>(1, s.cases_total()));
+  const double finished = static_cast<double>(s.done() + s.failed());
+  constexpr int kBar = 24;
+  const int filled = static_cast<int>(kBar * finished / total);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.resize(kBar, '.');
+  char eta[32];
+  if (s.eta_s() >= 0) {
+    std::snprintf(eta, sizeof eta, "%.0f s", s.eta_s());
+  } else {
+    std::snprintf(eta, sizeof eta, "?");
+  }
+  std::fprintf(stderr, "%s[%s] %llu/%llu done, %llu failed, %llu running | %.1f/s | ETA %s | %u workers%s",
+               tty ? "\r" : "", bar.c_str(), static_cast<unsigned long long>(s.done()),
+               static_cast<unsigned long long>(s.cases_total()),
+               static_cast<unsigned long long>(s.failed()),
+               static_cast<unsigned long long>(s.running()), s.results_per_s(), eta,
+               s.workers_alive(), tty ? "   " : "\n");
+  std::fflush(stderr);
+}
+
+int print_summary(const RunArgs& a) {
+  auto db = storage::StudyDb::open_read_only(a.db);
+  if (!db) {
+    std::cerr << "vivfarm run: " << db.error().message << "\n";
+    return kExitFailure;
+  }
+  auto snapshot = db->load_snapshot();
+  if (!snapshot) {
+    std::cerr << "vivfarm run: " << snapshot.error().message << "\n";
+    return kExitFailure;
+  }
+  storage::StateCounts counts;
+  for (const auto& c : snapshot->cases) {
+    switch (c.state) {
+      case storage::CaseState::pending: ++counts.pending; break;
+      case storage::CaseState::leased: ++counts.leased; break;
+      case storage::CaseState::done: ++counts.done; break;
+      case storage::CaseState::failed: ++counts.failed; break;
+    }
+  }
+  const storage::StudyFront front = storage::rebuild_front(snapshot->cases, snapshot->results);
+  std::printf("\nstudy %s: %lld cases, %lld done, %lld failed, %lld not run\n", a.db.c_str(),
+              static_cast<long long>(counts.total()), static_cast<long long>(counts.done),
+              static_cast<long long>(counts.failed),
+              static_cast<long long>(counts.pending + counts.leased));
+  for (const auto& c : snapshot->cases) {
+    if (c.state != storage::CaseState::failed) continue;
+    std::printf("  case %lld failed (%s): %s\n", static_cast<long long>(c.definition.id),
+                c.failure_kind.c_str(), c.failure_message.c_str());
+  }
+  std::printf("Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..3 m; %% vs the baseline)%s\n",
+              front.archive.size(), front.baseline ? "" : "; no baseline result");
+  std::printf("  %6s %12s %12s %10s %10s %10s   %8s %8s %8s %8s %8s\n", "case", "|E_drag|",
+              "|E_VIV|", "P2P1", "P2P2", "P2P3", "d1 %", "d2 %", "d3 %", "d4 %", "d5 %");
+  std::size_t shown = 0;
+  for (const storage::ParetoMember& m : front.archive.members()) {
+    if (shown++ == kFrontRowsShown) {
+      std::printf("  ... %zu more: vivfarm export pareto --db %s -o front.csv\n",
+                  front.archive.size() - kFrontRowsShown, a.db.c_str());
+      break;
+    }
+    std::printf("%s %6lld", front.selected && *front.selected == m.case_id ? " *" : "  ",
+                static_cast<long long>(m.case_id));
+    for (double v : m.objectives) std::printf(v < 1e3 ? " %10.4g" : " %12.6g", v);
+    for (std::size_t k = 0; k < m.objectives.size(); ++k) {
+      const double d = front.baseline
+                           ? storage::normalised_percent(m.objectives[k], (*front.baseline)[k])
+                           : std::numeric_limits<double>::quiet_NaN();
+      std::printf(" %8.2f", d);
+    }
+    std::printf("\n");
+  }
+  if (front.selected) {
+    std::printf("selected design (* above): case %lld\n", static_cast<long long>(*front.selected));
+  }
+  std::printf("export: vivfarm export pareto --db %s -o front.csv\n", a.db.c_str());
+  return counts.pending + counts.leased == 0 ? kExitOk : kExitFailure;
+}
+
+int run_study(const RunArgs& a_in) {
+  RunArgs a = a_in;
+  if (a.log.empty()) a.log = a.db + ".log";
+  if (int made = ensure_study(a); made != kExitOk) return made;
+
+  const int log_fd = open(a.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log_fd < 0) {
+    std::cerr << "vivfarm run: cannot open the log " << a.log << "\n";
+    return kExitFailure;
+  }
+  const std::string exe = self_exe();
+  const std::string endpoint_file = a.db + ".endpoint";
+  std::error_code ec;
+  fs::remove(endpoint_file, ec);
+  std::signal(SIGINT, on_run_signal);
+  std::signal(SIGTERM, on_run_signal);
+
+  std::vector<std::string> coordinator_args{
+      "coordinator", "--db", a.db, "--bind", a.bind, "--exit-when-done", "--endpoint-file",
+      endpoint_file, "--case-wall-limit", std::to_string(a.wall_limit_s)};
+  Child coordinator{spawn(exe, coordinator_args, log_fd), "coordinator"};
+  std::vector<Child> workers;
+  auto stop_all = [&] {
+    for (Child& w : workers) {
+      if (w.running()) kill(w.pid, SIGTERM);
+    }
+    if (coordinator.running()) kill(coordinator.pid, SIGTERM);
+    for (Child& w : workers) stop_child(w, kTermBound);
+    stop_child(coordinator, kTermBound);
+    close(log_fd);
+  };
+
+  // The coordinator writes its endpoint once it listens (tcp://...:* picks a port).
+  std::string endpoint;
+  const auto started = Clock::now();
+  int code = 0;
+  while (endpoint.empty()) {
+    if (reaped(coordinator, &code)) {
+      std::cerr << "vivfarm run: the coordinator exited (code " << code
+                << ") before listening; see " << a.log << "\n";
+      stop_all();
+      return kExitFailure;
+    }
+    if (g_interrupted.load() || Clock::now() - started > kStartupBound) {
+      std::cerr << "vivfarm run: " << (g_interrupted ? "interrupted" : "the coordinator did not start listening")
+                << "; see " << a.log << "\n";
+      stop_all();
+      return kExitFailure;
+    }
+    std::ifstream in(endpoint_file);
+    std::getline(in, endpoint);
+    if (endpoint.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::printf("coordinator on %s; %d workers x %d jobs; log in %s\n", endpoint.c_str(), a.workers,
+              a.jobs, a.log.c_str());
+  std::fflush(stdout);
+  const std::vector<std::string> worker_args{"worker", "--connect", endpoint, "--jobs",
+                                             std::to_string(a.jobs), "--until-done"};
+  for (int i = 0; i < a.workers; ++i) {
+    workers.push_back({spawn(exe, worker_args, log_fd), "worker " + std::to_string(i + 1)});
+  }
+
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  auto last_line = Clock::now() - std::chrono::hours(1);
+  int restarts_left = 3 * a.workers;
+  int coordinator_code = -1;
+  while (coordinator_code < 0) {
+    if (g_interrupted.load()) {
+      std::cerr << "\nvivfarm run: interrupted; stopping the coordinator and the workers (the "
+                   "study resumes with the same command)\n";
+      stop_all();
+      return kExitFailure;
+    }
+    if (reaped(coordinator, &code)) {
+      coordinator_code = code;
+      break;
+    }
+    for (Child& w : workers) {
+      int worker_code = 0;
+      if (w.running() || !reaped(w, &worker_code)) continue;
+      // Exit 0 is a worker told the study is complete; anything else died.
+      if (worker_code != 0 && restarts_left-- > 0) {
+        std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n",
+                     w.role.c_str(), worker_code);
+        w.pid = spawn(exe, worker_args, log_fd);
+      }
+    }
+    if (auto s = coordinator::request_live_status(endpoint, std::chrono::milliseconds(500)); s) {
+      if (tty || Clock::now() - last_line > std::chrono::seconds(5)) {
+        print_progress(*s, tty);
+        last_line = Clock::now();
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  // Workers leave by themselves once told the study is complete.
+  for (Child& w : workers) stop_child(w, kWorkerExitBound);
+  close(log_fd);
+  if (coordinator_code != 0) {
+    std::cerr << "vivfarm run: the coordinator failed (exit code " << coordinator_code
+              << "); see " << a.log << ". Run the same command again to resume.\n";
+    return kExitFailure;
+  }
+  return print_summary(a);
+}
+
+const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand(
+      "run", "Run a whole study here: create or resume it, start a coordinator and N workers");
+  cmd->add_option("spec", args->spec, "study spec file (TOML; docs/study-spec.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--db", args->db,
+                  "study database; created from SPEC if missing, resumed if it holds SPEC's study")
+      ->required();
+  cmd->add_option("--workers", args->workers, "worker processes to start")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--jobs", args->jobs, "solver threads per worker")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--bind", args->bind, "coordinator endpoint (tcp://127.0.0.1:* = any free port)")
+      ->capture_default_str();
+  cmd->add_option("--log", args->log, "where the children's logs go (default: DB.log)");
+  cmd->add_option("--case-wall-limit", args->wall_limit_s,
+                  "s of wall time per case before it counts as timed out; 0 = none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--force", args->force, "replace an existing database (its results are lost)");
+  cmd->footer(
+      "Progress goes to stderr; the summary and the Pareto front (selected design marked *)\n"
+      "to stdout. Interrupting (Ctrl-C) stops every child; the same command resumes.\n"
+      "Exit codes: 0 the study is complete, 1 runtime failure (coordinator failed, interrupted,\n"
+      "database), 2 bad input (spec, deck, or --db holding another study). docs/protocol.md.");
+  cmd->callback([args, &exit_code] { exit_code = run_study(*args); });
+});
+
+}  // namespace
+}  // namespace vivfarm::cli

@@ -1,0 +1,183 @@
+// `vivfarm status --db FILE [--json]`: a study's standing read from its
+// database (read-only, beside a running coordinator); `--connect ENDPOINT`:
+// a running coordinator's live view (workers, rate, ETA, rejected frames).
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "command_registry.hpp"
+#include "status_client.hpp"
+#include "storage/study_db.hpp"
+#include "storage/study_front.hpp"
+
+namespace vivfarm::cli {
+namespace {
+
+struct StatusArgs {
+  std::string db;
+  std::string connect;
+  bool json = false;
+  double timeout_s = 5.0;
+};
+
+int status_from_db(const StatusArgs& a) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(a.db, ec)) {
+    std::cerr << "vivfarm status: study database " << a.db << ": no such file\n";
+    return kExitBadInput;
+  }
+  auto db = storage::StudyDb::open_read_only(a.db);
+  if (!db) {
+    std::cerr << "vivfarm status: " << db.error().message << "\n";
+    return kExitBadInput;
+  }
+  auto snapshot = db->load_snapshot();
+  if (!snapshot) {
+    std::cerr << "vivfarm status: " << snapshot.error().message << "\n";
+    return kExitFailure;
+  }
+  storage::StateCounts counts;
+  const storage::CaseRecord* selected = nullptr;
+  bool baseline_done = false;
+  const storage::StudyFront front = storage::rebuild_front(snapshot->cases, snapshot->results);
+  for (const storage::CaseRecord& c : snapshot->cases) {
+    switch (c.state) {
+      case storage::CaseState::pending: ++counts.pending; break;
+      case storage::CaseState::leased: ++counts.leased; break;
+      case storage::CaseState::done: ++counts.done; break;
+      case storage::CaseState::failed: ++counts.failed; break;
+    }
+    if (c.definition.is_baseline && c.state == storage::CaseState::done) baseline_done = true;
+    if (front.selected && c.definition.id == *front.selected) selected = &c;
+  }
+  if (a.json) {
+    nlohmann::json out;
+    out["source"] = "database";
+    out["db"] = a.db;
+    out["cases"] = {{"total", counts.total()}, {"done", counts.done}, {"failed", counts.failed},
+                    {"running", counts.leased}, {"pending", counts.pending}};
+    out["complete"] = counts.pending == 0 && counts.leased == 0;
+    out["baseline_done"] = baseline_done;
+    out["front_size"] = front.archive.size();
+    if (selected != nullptr) {
+      out["selected"] = {{"case_id", selected->definition.id},
+                         {"design", nlohmann::json::parse(selected->definition.design_json,
+                                                          nullptr, false)}};
+    } else {
+      out["selected"] = nullptr;
+    }
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::printf("study %s\n", a.db.c_str());
+  std::printf("  cases     %lld total: %lld done, %lld failed, %lld running, %lld pending%s\n",
+              static_cast<long long>(counts.total()), static_cast<long long>(counts.done),
+              static_cast<long long>(counts.failed), static_cast<long long>(counts.leased),
+              static_cast<long long>(counts.pending),
+              counts.pending == 0 && counts.leased == 0 ? " (complete)" : "");
+  std::printf("  baseline  %s\n", baseline_done ? "done" : "not done yet");
+  std::printf("  front     %zu designs\n", front.archive.size());
+  if (selected != nullptr) {
+    std::printf("  selected  case %lld %s\n", static_cast<long long>(selected->definition.id),
+                selected->definition.design_json.c_str());
+  } else {
+    std::printf("  selected  none yet (needs the baseline and a design result)\n");
+  }
+  return kExitOk;
+}
+
+int status_live(const StatusArgs& a) {
+  const auto timeout = std::chrono::milliseconds(static_cast<long long>(a.timeout_s * 1000));
+  auto reply = coordinator::request_live_status(a.connect, timeout);
+  if (!reply) {
+    std::cerr << "vivfarm status: " << reply.error().message << "\n";
+    return kExitFailure;
+  }
+  const wire::StatusReply& s = *reply;
+  const wire::RejectedFrames& r = s.rejected();
+  if (a.json) {
+    nlohmann::json out;
+    out["source"] = "coordinator";
+    out["endpoint"] = a.connect;
+    out["study_key"] = s.study_key();
+    out["cases"] = {{"total", s.cases_total()}, {"done", s.done()}, {"failed", s.failed()},
+                    {"running", s.running()}, {"pending", s.pending()}};
+    out["complete"] = s.pending() == 0 && s.running() == 0;
+    out["workers_alive"] = s.workers_alive();
+    out["worker_slots"] = s.worker_slots();
+    out["results_per_s"] = s.results_per_s();
+    out["eta_s"] = s.eta_s();
+    out["front_size"] = s.front_size();
+    out["selected_case"] = s.selected_case() >= 0 ? nlohmann::json(s.selected_case()) : nullptr;
+    out["rejected_frames"] = {{"malformed", r.malformed()},
+                              {"oversized", r.oversized()},
+                              {"wrong_version", r.wrong_version()},
+                              {"unexpected", r.unexpected()}};
+    out["duplicates"] = s.duplicates();
+    out["retries"] = s.retries();
+    out["uptime_s"] = s.uptime_s();
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::printf("coordinator %s (up %.1f s)\n", a.connect.c_str(), s.uptime_s());
+  std::printf("  cases     %llu total: %llu done, %llu failed, %llu running, %llu pending\n",
+              static_cast<unsigned long long>(s.cases_total()),
+              static_cast<unsigned long long>(s.done()), static_cast<unsigned long long>(s.failed()),
+              static_cast<unsigned long long>(s.running()),
+              static_cast<unsigned long long>(s.pending()));
+  std::printf("  workers   %u alive, %u solver threads\n", s.workers_alive(), s.worker_slots());
+  if (s.eta_s() >= 0) {
+    std::printf("  rate      %.2f results/s, ETA %.0f s\n", s.results_per_s(), s.eta_s());
+  } else {
+    std::printf("  rate      %.2f results/s, ETA unknown\n", s.results_per_s());
+  }
+  std::printf("  front     %llu designs, selected %s\n",
+              static_cast<unsigned long long>(s.front_size()),
+              s.selected_case() >= 0 ? ("case " + std::to_string(s.selected_case())).c_str()
+                                     : "none yet");
+  std::printf("  rejected  %llu malformed, %llu oversized, %llu wrong version, %llu unexpected\n",
+              static_cast<unsigned long long>(r.malformed()),
+              static_cast<unsigned long long>(r.oversized()),
+              static_cast<unsigned long long>(r.wrong_version()),
+              static_cast<unsigned long long>(r.unexpected()));
+  std::printf("  ignored   %llu late or duplicate outcomes; %llu cases retried\n",
+              static_cast<unsigned long long>(s.duplicates()),
+              static_cast<unsigned long long>(s.retries()));
+  return kExitOk;
+}
+
+const RegisterCommand reg(50, "status", [](CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<StatusArgs>();
+  auto* cmd = app.add_subcommand(
+      "status", "Show a study's progress, from its database or from its running coordinator");
+  auto* db = cmd->add_option("--db", args->db, "study database, read-only (safe while a coordinator runs)");
+  auto* connect = cmd->add_option("--connect", args->connect,
+                                  "a running coordinator's endpoint, for its live view");
+  db->excludes(connect);
+  cmd->add_flag("--json", args->json, "print one JSON object instead of a table");
+  cmd->add_option("--timeout", args->timeout_s, "s to wait for the coordinator's answer")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->footer(
+      "From --db: cases done/running/pending/failed, the front size and the selected design.\n"
+      "From --connect: also workers alive, solver threads, results/s, ETA and rejected frames.\n"
+      "Exit codes: 0 ok, 1 no answer from the coordinator or unreadable database contents,\n"
+      "2 bad input (neither --db nor --connect, no such database).");
+  cmd->callback([args, &exit_code] {
+    if (args->db.empty() == args->connect.empty()) {
+      std::cerr << "vivfarm status: give --db FILE or --connect ENDPOINT\n";
+      exit_code = kExitBadInput;
+      return;
+    }
+    exit_code = args->db.empty() ? status_live(*args) : status_from_db(*args);
+  });
+});
+
+}  // namespace
+}  // namespace vivfarm::cli

@@ -1,0 +1,79 @@
+// `vivfarm worker --connect ENDPOINT [--jobs N]`: runs cases for a coordinator
+// with the embedded solver until stopped (SIGINT / SIGTERM) or, with
+// --until-done, until the coordinator reports the study complete.
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "command_registry.hpp"
+#include "protocol.hpp"
+#include "worker.hpp"
+
+namespace vivfarm::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_worker_signal(int) { g_stop.store(true); }
+
+struct WorkerArgs {
+  std::string connect;
+  int jobs = 1;
+  int prefetch = proto::kDefaultPrefetch;
+  std::string name;
+  bool until_done = false;
+};
+
+int run_worker(const WorkerArgs& a) {
+  worker::WorkerConfig config;
+  config.connect = a.connect;
+  config.jobs = a.jobs;
+  config.prefetch = a.prefetch;
+  config.name = a.name;
+  config.until_done = a.until_done;
+  auto made = worker::Worker::create(config);
+  if (!made) {
+    std::cerr << "vivfarm worker: " << made.error().message << "\n";
+    return kExitBadInput;
+  }
+  std::signal(SIGINT, on_worker_signal);
+  std::signal(SIGTERM, on_worker_signal);
+  Status served = made->run(g_stop);
+  if (!served) {
+    std::cerr << "vivfarm worker: " << served.error().message << "\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<WorkerArgs>();
+  auto* cmd = app.add_subcommand(
+      "worker", "Run cases for a coordinator (ZeroMQ DEALER) with the embedded solver");
+  cmd->add_option("--connect", args->connect, "coordinator endpoint, e.g. tcp://127.0.0.1:5555")
+      ->required();
+  cmd->add_option("--jobs", args->jobs, "solver threads (cases run at once)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--prefetch", args->prefetch,
+                  "cases held beyond --jobs so that no thread waits for its next case")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--name", args->name, "name in logs and the database (default host:pid)");
+  cmd->add_flag("--until-done", args->until_done,
+                "exit when the coordinator reports the study complete");
+  cmd->footer(
+      "The worker never touches the database. If the coordinator goes away it reconnects\n"
+      "with back-off (100 ms doubling to 4 s) and re-sends outcomes not yet acknowledged.\n"
+      "Exit codes: 0 stopped by SIGINT/SIGTERM or the study is complete (--until-done),\n"
+      "1 refused by the coordinator (protocol version) or transport failure, 2 bad arguments.\n"
+      "See docs/protocol.md.");
+  cmd->callback([args, &exit_code] { exit_code = run_worker(*args); });
+});
+
+}  // namespace
+}  // namespace vivfarm::cli

@@ -1,0 +1,17 @@
+// Asking a running coordinator for its live view (`vivfarm status --connect`,
+// and the progress of `vivfarm run`): one StatusRequest over a short-lived
+// DEALER, answered with a StatusReply or not at all within the timeout.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "common/expected.hpp"
+#include "vivfarm.pb.h"
+
+namespace vivfarm::coordinator {
+
+Expected<wire::StatusReply> request_live_status(const std::string& endpoint,
+                                                std::chrono::milliseconds timeout);
+
+}  // namespace vivfarm::coordinator
