@@ -1,0 +1,188 @@
+// Momentum exchange between a slider mass and its free rod (docs/verification.md,
+// "Momentum"): no gravity, no water, nothing outside the rod, the mass and its
+// two chords, so their total linear momentum is constant; so is the angular
+// momentum about the slider's reference direction d, the one rotation that
+// leaves the constraint n = normalize(d - (d.e) e) unchanged; and the energy.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "verify_support.hpp"
+
+namespace vivfarm::verify {
+namespace {
+
+constexpr double kL = 0.499035, kL0 = 0.5;  // m: rod half-length, chord length
+constexpr double kRodD = 0.076, kRodW = 4.73;  // m, kg/m
+constexpr double kM = 4.0;                   // kg
+constexpr double kEA = 1.0e6;                // N
+constexpr double kZc = -10.0;                // m
+
+struct Mechanics {
+  Vec3 P = Vec3::Zero();       // kg m/s, total linear momentum
+  Vec3 P_rod = Vec3::Zero();   // kg m/s, the rod's share
+  Vec3 H = Vec3::Zero();       // kg m^2/s, angular momentum about the origin
+  double energy = 0;           // J: kinetic + chord strain
+};
+
+// From the state alone: rod centre c, axis e, velocities v, w; the mass either
+// on the slider, at p = c + s n(e) moving at v + sdot n + s ndot, or a free
+// point with its own state. The rod is a solid cylinder (inertia
+// m (r^2/4 + l^2/12) across, m r^2/2 along its axis; solver.md's rod).
+Mechanics mechanics(const model::Model& m, const StateVec& x) {
+  const auto& rod = m.rods[0];
+  const int nv = m.n_pos;
+  const Vec3 c = x.segment<3>(rod.state_offset);
+  const Vec3 e = x.segment<3>(rod.state_offset + 3).normalized();
+  const Vec3 v = x.segment<3>(nv + rod.state_offset);
+  const Vec3 w = x.segment<3>(nv + rod.state_offset + 3);
+  Vec3 p, vp;
+  if (!m.sliders.empty()) {
+    const auto& sl = m.sliders[0];
+    const double s = x[sl.state_offset], sd = x[nv + sl.state_offset];
+    const Vec3 d = sl.ref_dir;
+    const Vec3 u = d - d.dot(e) * e;
+    const Vec3 n = u.normalized();
+    const Vec3 ed = w.cross(e);
+    const Vec3 ud = -d.dot(ed) * e - d.dot(e) * ed;
+    const Vec3 nd = (ud - n * n.dot(ud)) / u.norm();
+    p = c + s * n;
+    vp = v + sd * n + s * nd;
+  } else {
+    p = x.segment<3>(m.points[0].state_offset);
+    vp = x.segment<3>(nv + m.points[0].state_offset);
+  }
+
+  const double m_rod = kRodW * 2 * kL, r = kRodD / 2;
+  const model::Mat3 E = e * e.transpose();
+  const model::Mat3 I = m_rod * (r * r / 4 + (2 * kL) * (2 * kL) / 12) * (model::Mat3::Identity() - E) +
+                        m_rod * r * r / 2 * E;
+  Mechanics out;
+  out.P_rod = m_rod * v;
+  out.P = out.P_rod + kM * vp;
+  out.H = m_rod * c.cross(v) + I * w + kM * p.cross(vp);
+  const double len_a = (p - (c - kL * e)).norm(), len_b = (p - (c + kL * e)).norm();
+  const auto strain = [](double len) {
+    const double st = std::max(0.0, len - kL0);
+    return 0.5 * kEA * st * st / kL0;
+  };
+  out.energy = 0.5 * m_rod * v.squaredNorm() + 0.5 * w.dot(I * w) + 0.5 * kM * vp.squaredNorm() +
+               strain(len_a) + strain(len_b);
+  return out;
+}
+
+// The BNES of the paper, free in space: a rod, the mass 0.045 m off its
+// centre (outside the dead band), two chords; with or without the slider.
+DeckText free_bnes(bool slider) {
+  DeckText d;
+  d.line_types = {line_type("chord", 0.0001, 0, kEA, 0, 0, 0, 0, 0, 0)};
+  d.rod_types = {"bnesrod " + num(kRodD) + " " + num(kRodW) + " 0 0 0 0"};
+  d.rods = {rod_row(1, "bnesrod", "Free", {0, 0, kZc + kL}, {0, 0, kZc - kL}, 2)};
+  d.points = {point_row(1, "Free", {0, 0.045, kZc}, kM, 0, 0, 0)};
+  d.lines = {line_row(1, "chord", "R1A", "1", kL0, 1), line_row(2, "chord", "R1B", "1", kL0, 1)};
+  if (slider) d.sliders = {"1 1 1 y"};
+  d.options = {"rk4 tScheme", "0.0001 dtM", "50 WtrDpth", "0 WtrDnsty", "0 g", "0 Currents", "0 TmaxIC"};
+  return d;
+}
+
+TEST(SliderMomentum, FreeRodAndMassExchangeMomentumAndConserveIt) {
+  Rig rig(free_bnes(true).str());
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  const auto& m = rig.model();
+  const int nv = m.n_pos;
+  double dE_at[2] = {0, 0};
+  const double steps[2] = {1e-4, 5e-5};  // s: the reference decks' dtM, and half
+  for (int run = 0; run < 2; ++run) {
+    StateVec x = rig.sys().initial_state();
+    // The rod drifts and tumbles (its angular velocity normal to its axis, as
+    // every load it can carry), the mass slides.
+    x.segment<3>(nv + m.rods[0].state_offset) = Vec3(0.2, -0.1, 0.3);
+    x.segment<3>(nv + m.rods[0].state_offset + 3) = Vec3(0.8, 0.3, 0.0);
+    x[nv + m.sliders[0].state_offset] = 0.5;
+
+    const double dt = steps[run], t_end = 1.0;  // s: the rod turns ~0.85 rad
+    auto rk4 = stepper("rk4", dt);
+    const Mechanics m0 = mechanics(m, x);
+    const double P_scale = m0.P.norm();
+    double dP = 0, dH = 0, dE = 0, rod_swing = 0;
+    Vec3 H_drift = Vec3::Zero();
+    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
+      rk4->step(rig.sys(), (k - 1) * dt, x);
+      const Mechanics mk = mechanics(m, x);
+      dP = std::max(dP, (mk.P - m0.P).norm());
+      dH = std::max(dH, std::abs(mk.H.y() - m0.H.y()));
+      dE = std::max(dE, std::abs(mk.energy - m0.energy));
+      rod_swing = std::max(rod_swing, (mk.P_rod - m0.P_rod).norm());
+      H_drift = H_drift.cwiseMax((mk.H - m0.H).cwiseAbs());
+    }
+    dE_at[run] = dE / m0.energy;
+    std::printf("dt %.0e: |P0| %.4f kg m/s, the rod's share swings by %.4f, the total drifts by %.2e; "
+                "H_y drifts %.2e of |H| %.4f kg m^2/s; energy drifts %.2e of %.4f J\n",
+                dt, P_scale, rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
+    std::printf("        angular momentum drift about x, y, z: %.3e %.3e %.3e kg m^2/s\n", H_drift.x(),
+                H_drift.y(), H_drift.z());
+    // The exchange is real: the chords move more momentum than the total.
+    EXPECT_GT(rod_swing, 0.5 * P_scale);
+    // P and H_y are conserved by the equations; RK4 keeps them to O(dt^4)
+    // because they are not linear in the state (n turns with e). Measured
+    // 4e-13 and 1.4e-12; bounds 1e-9 of their scales. (H_x and H_z are not
+    // invariants of this constraint: they move by ~1e-4 of |H| at any dt.)
+    EXPECT_LT(dP, 1e-9 * P_scale);
+    EXPECT_LT(dH, 1e-9 * m0.H.norm());
+  }
+  // Energy: conserved up to the integrator's error at the dead band's edges
+  // (see verify_bnes_test): measured 1.6e-5 at dt = 1e-4 and 1.3e-6 at 5e-5.
+  // Bounds: 5e-5, and at least 4x less when the step halves, so that it
+  // converges to its initial value.
+  EXPECT_LT(dE_at[0], 5e-5);
+  EXPECT_LT(dE_at[1], dE_at[0] / 4);
+}
+
+// The same without the SLIDERS section: MoorDyn's model, the mass a free
+// point on two chords. Every force inside is central, so all three components
+// of the angular momentum are conserved, which checks the rigid rod's own
+// dynamics (inertia, the centripetal terms of its lumped nodes).
+TEST(SliderMomentum, FreePointOnChordsConservesEveryMomentum) {
+  Rig rig(free_bnes(false).str());
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  const auto& m = rig.model();
+  const int nv = m.n_pos;
+  double dE_at[2] = {0, 0};
+  const double steps[2] = {5e-5, 2.5e-5};  // s
+  for (int run = 0; run < 2; ++run) {
+    StateVec x = rig.sys().initial_state();
+    x.segment<3>(nv + m.rods[0].state_offset) = Vec3(0.2, -0.1, 0.3);
+    x.segment<3>(nv + m.rods[0].state_offset + 3) = Vec3(0.8, 0.3, 0.0);
+    x.segment<3>(nv + m.points[0].state_offset) = Vec3(0.1, 0.5, -0.2);
+    const double dt = steps[run], t_end = 1.0;  // s
+    auto rk4 = stepper("rk4", dt);
+    const Mechanics m0 = mechanics(m, x);
+    double dP = 0, dH = 0, dE = 0, rod_swing = 0;
+    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
+      rk4->step(rig.sys(), (k - 1) * dt, x);
+      const Mechanics mk = mechanics(m, x);
+      dP = std::max(dP, (mk.P - m0.P).norm());
+      dH = std::max(dH, (mk.H - m0.H).norm());
+      dE = std::max(dE, std::abs(mk.energy - m0.energy));
+      rod_swing = std::max(rod_swing, (mk.P_rod - m0.P_rod).norm());
+    }
+    dE_at[run] = dE / m0.energy;
+    std::printf("no slider, dt %.1e: |P0| %.4f, rod share swings by %.4f, P drift %.2e; |H| drift %.2e of %.4f; "
+                "energy drift %.2e of %.4f J\n",
+                dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
+    EXPECT_GT(rod_swing, 0.5 * m0.P.norm());
+    // Measured 3e-14 and 1e-10 relative; bounds 1e-9.
+    EXPECT_LT(dP, 1e-9 * m0.P.norm());
+    EXPECT_LT(dH, 1e-9 * m0.H.norm());
+  }
+  // Each chord now goes slack and taut on its own, and every passage through
+  // its natural length costs RK4 an O(dt^3) local error: measured 8.7e-5 at
+  // dt = 5e-5 and 2.1e-5 at 2.5e-5 (second order). Bounds: 5e-5 at the finer
+  // step and at least 3x less per halving.
+  EXPECT_LT(dE_at[1], 5e-5);
+  EXPECT_LT(dE_at[1], dE_at[0] / 3);
+}
+
+}  // namespace
+}  // namespace vivfarm::verify
