@@ -1,0 +1,136 @@
+// Convergence in the time step (docs/verification.md, "Convergence"): on a
+// smooth short problem the state converges at each scheme's order (RK4: error
+// ratio 16 per halving), the metrics at the order of their own quadrature, and
+// with VIV on at first order, the order of its running-RMS memory.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "run/simulate.hpp"
+#include "verify_support.hpp"
+
+namespace vivfarm::verify {
+namespace {
+
+// A taut cable (anchor at -20 m, fairlead at -1 m, 2.7 % pretension) in a
+// steady uniform current with a cross-flow part, so that it moves in y. Smooth
+// on purpose: every segment stays taut, the relative velocity never vanishes
+// (drag |v| v is smooth away from v = 0), the current is uniform in z (no kinks
+// of the profile's linear interpolation) and steady (none of the time grid's).
+// Soft axial stiffness (EA 1e5 N) keeps the stiffest mode at 150 rad/s, so
+// that RK4 is in its asymptotic range from dt = 4e-3 s (omega dt = 0.6) down.
+std::string cable_deck(bool viv) {
+  DeckText d;
+  std::string type = line_type("cable", 0.076, 4.73, 1.0e5, 0, 71e3, 1.2, 1.0, 0, 0);
+  if (viv) type += " 1.2 0.08 0.18";  // Cl, dF, cF: 13 columns
+  d.line_types = {type};
+  d.points = {point_row(1, "Fixed", {0, 0, -20}, 0, 0, 0, 0), point_row(2, "Fixed", {0, 0, -1}, 0, 0, 0, 0)};
+  d.lines = {line_row(1, "cable", "1", "2", 18.5, 10)};
+  d.options = {"rk4 tScheme", "0.001 dtM", "25 WtrDpth", "1025 WtrDnsty", "9.81 g", "1 Currents", "0 TmaxIC"};
+  return d.str();
+}
+
+current::CurrentField steady_current() {
+  return current::CurrentField::steady({-25, 0}, {{1.0, 0.6, 0}, {1.0, 0.6, 0}});  // m/s
+}
+
+constexpr double kTEnd = 1.0;  // s
+
+// Node positions at kTEnd from the scheme at step h.
+StateVec positions(const std::string& scheme, double h, bool viv) {
+  Rig rig(cable_deck(viv), steady_current());
+  EXPECT_TRUE(rig.ok()) << rig.error();
+  if (!rig.ok()) return {};
+  auto st = stepper(scheme, h, viv);
+  StateVec x = rig.sys().initial_state();
+  const long n = std::lround(kTEnd / h);
+  for (long k = 0; k < n; ++k) st->step(rig.sys(), static_cast<double>(k) * h, x);
+  return x.head(rig.model().n_pos);
+}
+
+solver::RunResult run(double h, bool viv) {
+  auto d = deck::read_deck_text(cable_deck(viv), "cable.dat");
+  EXPECT_TRUE(d.ok());
+  solver::RunSettings s;
+  s.t_end = kTEnd;
+  s.dt = h;
+  s.scheme = "rk4";
+  s.sensor_z = {-10};
+  s.window_b = kTEnd;
+  auto r = solver::simulate(*d, steady_current(), s);
+  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+  return r.ok() ? *r : solver::RunResult{};
+}
+
+// Observed order from errors at h and h/2.
+double order(double e_coarse, double e_fine) { return std::log2(e_coarse / e_fine); }
+
+// Observed order from three solutions at h, h/2, h/4 without a reference
+// (Richardson): log2 |Q(h) - Q(h/2)| / |Q(h/2) - Q(h/4)|.
+double order3(double q1, double q2, double q3) { return std::log2(std::abs(q1 - q2) / std::abs(q2 - q3)); }
+
+TEST(Convergence, StateConvergesAtEachSchemesOrder) {
+  // Reference: RK4 at 6.25e-5 s, whose own error (~1e-14 m by its order) is
+  // far below every error measured here.
+  const StateVec ref = positions("rk4", 6.25e-5, false);
+  ASSERT_GT(ref.size(), 0);
+  struct Case {
+    const char* scheme;
+    double order;           // the scheme's order
+    std::vector<double> h;  // s, halving
+  };
+  const std::vector<Case> cases{{"rk4", 4, {4e-3, 2e-3, 1e-3, 5e-4}},
+                                {"rk2", 2, {2e-3, 1e-3, 5e-4}},
+                                {"euler", 1, {1e-4, 5e-5, 2.5e-5}}};  // Euler: stable below ~1.5e-4
+  for (const auto& c : cases) {
+    std::vector<double> err;
+    for (double h : c.h) err.push_back((positions(c.scheme, h, false) - ref).cwiseAbs().maxCoeff());
+    for (size_t i = 0; i + 1 < err.size(); ++i) {
+      const double p = order(err[i], err[i + 1]);
+      std::printf("%-5s h %.2e: max position error %.3e m, ratio %.2f, observed order %.2f\n", c.scheme, c.h[i],
+                  err[i], err[i] / err[i + 1], p);
+      // Measured: RK4 3.85-3.99 (ratios 14.5-15.9), RK2 1.91-2.01, Euler 1.00.
+      EXPECT_NEAR(p, c.order, 0.5) << c.scheme << " at h " << c.h[i];
+    }
+  }
+}
+
+TEST(Convergence, MetricsConvergeAtTheirQuadraturesOrder) {
+  // E_drag is the trapezoid rule over the solver's steps (solver.md section 6)
+  // and P2P the extremes of the step samples: both O(dt^2) however accurate
+  // the state, so their observed order under RK4 is 2 (error ratio 4).
+  const std::vector<double> h{2e-3, 1e-3, 5e-4};
+  std::vector<solver::RunResult> r;
+  for (double dt : h) r.push_back(run(dt, false));
+  ASSERT_EQ(r.size(), 3u);
+  const double pd = order3(r[0].E_drag, r[1].E_drag, r[2].E_drag);
+  const double pp = order3(r[0].P2P[0], r[1].P2P[0], r[2].P2P[0]);
+  std::printf("E_drag %.9f %.9f %.9f J: order %.2f; P2P %.9f %.9f %.9f m: order %.2f\n", r[0].E_drag,
+              r[1].E_drag, r[2].E_drag, pd, r[0].P2P[0], r[1].P2P[0], r[2].P2P[0], pp);
+  EXPECT_GT(std::abs(r[2].E_drag), 10.0);  // a real signal: 38.5 J
+  EXPECT_NEAR(pd, 2, 0.3);                 // measured 2.00
+  EXPECT_NEAR(pp, 2, 0.3);                 // measured 2.00
+  // And the converged values are met closely at the reference decks' step:
+  // the O(dt^2) error at dt = 5e-4 is already 1e-6 of E_drag.
+  EXPECT_NEAR(r[2].E_drag, r[1].E_drag, 1e-5 * std::abs(r[2].E_drag));
+}
+
+TEST(Convergence, VivMetricsConvergeAtFirstOrder) {
+  // With VIV the running mean squares advance once per step with weight
+  // dt / T_rms (an explicit Euler step of the memory, solver.md section 4)
+  // and use the previous evaluation's acceleration: both O(dt), so the whole
+  // run is first order in dt whatever the scheme (error ratio 2).
+  const std::vector<double> h{1e-3, 5e-4, 2.5e-4};
+  std::vector<solver::RunResult> r;
+  for (double dt : h) r.push_back(run(dt, true));
+  ASSERT_EQ(r.size(), 3u);
+  const double pv = order3(r[0].E_VIV, r[1].E_VIV, r[2].E_VIV);
+  std::printf("E_VIV %.6f %.6f %.6f J: order %.2f\n", r[0].E_VIV, r[1].E_VIV, r[2].E_VIV, pv);
+  EXPECT_GT(r[2].E_VIV, 10.0);  // a real signal: 57.5 J in the first second
+  EXPECT_NEAR(pv, 1, 0.3);      // measured 1.06
+  // The step-to-step change halves with the step: converging, not drifting.
+  EXPECT_LT(std::abs(r[1].E_VIV - r[2].E_VIV), 0.6 * std::abs(r[0].E_VIV - r[1].E_VIV));
+}
+
+}  // namespace
+}  // namespace vivfarm::verify
