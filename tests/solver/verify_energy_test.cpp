@@ -108,10 +108,13 @@ TEST(EnergyConservation, SwingingLineWithoutDampingKeepsItsMechanicalEnergy) {
   // A real swing, with bending and stretch taking part.
   EXPECT_GT(ke_max, 100.0);
   EXPECT_GT(bend_max, 1e-3 * ke_max);
-  // The bending force is the gradient of U_i at fixed len; the energy it leaks
-  // is U_i times the strain change (~1e-4 here), and RK4 at dt = 2e-4 s adds
-  // little. Bound: 1e-4 of the swing's kinetic energy. A 1 % error in the
-  // weight, buoyancy, mass or a stray damping term would exceed it 100-fold.
+  // MoorDyn's bending force is the gradient of U_i at fixed len, so the energy
+  // is kept as far as the segments keep their length: what leaks is about U_i
+  // times the strain change. Measured 1.6e-5 of the kinetic energy at dt = 2e-4
+  // (4.5e-5 at 4e-4, 1.1e-5 at 1e-4: RK4's error on the axial modes over a
+  // floor that is that leak). Bound: 1e-4 of the swing's kinetic energy. A 1 %
+  // error in the weight, buoyancy, mass or a stray damping term would exceed
+  // it about 100-fold.
   EXPECT_LT(worst, 1e-4 * ke_max);
 }
 
