@@ -83,6 +83,17 @@ Vec3 CurrentField::velocity(double z, double t) const {
   return mix(at0, at1, bt.f);
 }
 
+void CurrentField::profile(double t, std::vector<Vec3>& out) const {
+  const std::size_t nz = z_.size();
+  out.resize(nz);
+  if (t_.empty()) {
+    for (std::size_t i = 0; i < nz; ++i) out[i] = u_[i];
+    return;
+  }
+  const Bracket bt = bracket_periodic(t_, t);
+  for (std::size_t i = 0; i < nz; ++i) out[i] = mix(u_[bt.i0 * nz + i], u_[bt.i1 * nz + i], bt.f);
+}
+
 CurrentField CurrentField::scaled(double factor) const {
   CurrentField f = *this;
   for (Vec3& v : f.u_)

@@ -27,6 +27,9 @@ class CurrentField {
   // Fluid velocity at depth z (m, up) and time t (s), m/s.
   Vec3 velocity(double z, double t) const;
 
+  // Velocities at every z level at time t (one time bracket for all levels), m/s.
+  void profile(double t, std::vector<Vec3>& out) const;
+
   // The same field with every velocity multiplied by factor (sensitivity studies).
   CurrentField scaled(double factor) const;
 

@@ -25,10 +25,8 @@ void CurrentSnapshot::update(double t) {
   if (t == t_) return;
   t_ = t;
   const auto& levels = field_.z_levels();
-  for (std::size_t i = 0; i < levels.size(); ++i) {
-    const auto v = field_.velocity(levels[i], t);
-    u_[i] = model::Vec3(v[0], v[1], v[2]);
-  }
+  field_.profile(t, raw_);
+  for (std::size_t i = 0; i < levels.size(); ++i) u_[i] = model::Vec3(raw_[i][0], raw_[i][1], raw_[i][2]);
   if (levels.size() == 1) u_[1] = u_[0];
 }
 

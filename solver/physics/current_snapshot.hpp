@@ -38,6 +38,7 @@ class CurrentSnapshot {
   const current::CurrentField& field_;
   std::vector<double> z_;
   std::vector<model::Vec3> u_;
+  std::vector<current::Vec3> raw_;
   bool uniform_ = false;
   double inv_dz_ = 0;
   double t_ = std::nan("");   // s, time of the current samples

@@ -20,6 +20,8 @@ void LineWork::resize(int n) {
   acc.assign(nodes, Vec3::Zero());
   crossflow.assign(nodes, Vec3::Zero());
   vp_mag.assign(nodes, 0.0);
+  cos_phase.assign(nodes, 1.0);
+  sin_phase.assign(nodes, 0.0);
   memory_rate.assign(static_cast<size_t>(n > 1 ? 2 * (n - 1) : 0), 0.0);
 }
 
@@ -119,7 +121,7 @@ void update_lift_phases(const model::LineModel& line, const double* phi, std::ve
     }
     const double R = std::sqrt(X * X + Y * Y);
     const double sin_py = R > 0 ? Y / R : 0.0, cos_py = R > 0 ? X / R : 1.0;
-    const double sin_diff = sin_py * std::cos(phi[k]) - cos_py * std::sin(phi[k]);  // sin(phi_y - phi)
+    const double sin_diff = sin_py * w.cos_phase[i] - cos_py * w.sin_phase[i];  // sin(phi_y - phi)
     w.phase_rate[k] = 2 * kPi * (line.cF + line.dF * sin_diff) * w.vp_mag[i] / line.d;
   }
 }
@@ -168,9 +170,12 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
     const double v_i = A * len;                           // m^3
     const Vec3& q = w.q[i];
     // M = a I + b q q^T: transverse added mass Ca, tangential CaAx.
-    const double ma = m_i + rho_w * v_i * line.Ca;
-    const double mb = rho_w * v_i * (line.CaAx - line.Ca);
-    w.mass[i] = ma * Mat3::Identity() + mb * (q * q.transpose());
+    if (i == 0 || i == N) {
+      // End nodes hand their mass to the point or rod they hang on.
+      const double ma = m_i + rho_w * v_i * line.Ca;
+      const double mb = rho_w * v_i * (line.CaAx - line.Ca);
+      w.mass[i] = ma * Mat3::Identity() + mb * (q * q.transpose());
+    }
 
     Vec3& F = w.force[i];
     F.z() -= env.g * (m_i - rho_w * v_i);
@@ -189,7 +194,9 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
       w.vp_mag[i] = vp_mag;
       w.crossflow[i] = vp_mag > 0 ? Vec3(q.cross(vp) / vp_mag) : Vec3::Zero();
       if (vp_mag > 0) {
-        w.lift[i] = (half_rho_d_len * line.Cl * vp_mag * std::cos(phi[i - 1])) * q.cross(vp);
+        w.cos_phase[i] = std::cos(phi[i - 1]);
+        w.sin_phase[i] = std::sin(phi[i - 1]);
+        w.lift[i] = (half_rho_d_len * line.Cl * vp_mag * w.cos_phase[i]) * q.cross(vp);
         F += w.lift[i];
       }
     }

@@ -33,10 +33,11 @@ struct LineWork {
   std::vector<Vec3> drag;        // N, Morison drag on each node (normal + tangential)
   std::vector<Vec3> lift;        // N, VIV lift on each node (zero at the ends)
   std::vector<double> phase_rate;  // rad/s, d(phi)/dt of internal nodes (1..N-1 -> 0..N-2)
-  std::vector<Mat3> mass;        // kg, node mass matrices incl. added mass
+  std::vector<Mat3> mass;        // kg, mass matrices incl. added mass of the END nodes (0, N)
   std::vector<Vec3> acc;         // m/s^2, accelerations of internal nodes (0 and N unused)
   std::vector<Vec3> crossflow;   // -, cross-flow unit vector q x v_p/|v_p| per node
   std::vector<double> vp_mag;    // m/s, normal relative flow speed per node
+  std::vector<double> cos_phase, sin_phase;  // -, of each internal node's lift phase
   std::vector<double> memory_rate;  // d(ms_yd, ms_ydd)/dt per internal node, when in the state
   bool clamped_a = false, clamped_b = false;  // end tangent imposed by a rod
   Vec3 end_moment_a = Vec3::Zero(), end_moment_b = Vec3::Zero();  // N m, bending moment on the rod

@@ -94,14 +94,21 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   const auto n_steps = static_cast<std::int64_t>(std::ceil(settings.t_end / ss.dt - 1e-9));
   const auto progress_every = std::max<std::int64_t>(1, n_steps / 100);
   double t = 0;
-  physics::StateVec dx;
+  physics::StateVec dx, x_start;
   for (std::int64_t k = 0; k < n_steps; ++k) {
+    x_start = x;
     stepper->step(sys, t, x);
-    // The stepper's first evaluation saw (t, x_k): the sample of step k.
+    // The sample of time t: the power of the step's first evaluation at (t, x_k)
+    // and the sensors' y at x_k.
+    sys.kinematics(x_start);
     run_metrics.sample(t, stepper->start_power(), sys);
-    if (k % out_every == 0)
-      for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
     t = static_cast<double>(k + 1) * ss.dt;
+    if (!observers.empty() && (k + 1) % out_every == 0 && k + 1 < n_steps) {
+      // Output rows as MoorDyn writes them: the accepted state at t, the loads of
+      // the step's last stage.
+      sys.kinematics(x);
+      for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
+    }
     const std::string why = check_state(m, x);
     if (!why.empty()) {
       res.status = RunStatus::Diverged;
