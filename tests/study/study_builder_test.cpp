@@ -190,9 +190,20 @@ TEST(StudyBuilder, PaperStudyP1HasTenThousandDesignsOnAHundredMassTriplets) {
   EXPECT_EQ(c.overrides[6].first, "point.3.mass");
 }
 
-// A spec written next to the example decks, for the error cases.
+fs::path scratch_dir() {
+  return fs::temp_directory_path() / ("vivfarm_study_test_" + std::to_string(::getpid()));
+}
+
+// Removes the specs the error-case tests write.
+struct ScratchCleanup : ::testing::Environment {
+  void TearDown() override { fs::remove_all(scratch_dir()); }
+};
+[[maybe_unused]] const auto* const kCleanup =
+    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
+// A spec that names the example deck by its absolute path, for the error cases.
 fs::path write_spec(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / ("vivfarm_study_test_" + std::to_string(::getpid()));
+  const fs::path dir = scratch_dir();
   fs::create_directories(dir);
   const fs::path file = dir / name;
   std::ofstream(file) << "name = \"t\"\nseed = 1\ndeck = \""
