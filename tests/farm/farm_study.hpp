@@ -47,6 +47,8 @@ struct TestStudyOptions {
   std::string scheme = "auto";
   double dt = 0;                // s, 0 = the scheme's choice
   double ea_max = 1e10;         // N, upper bound of the chords' EA
+  double m1_min = 3.0;          // kg, lower bound of the first BNES mass
+  bool m1_log = false;          // sample the first mass on a log10 scale
   std::uint64_t seed = 11;
 };
 
@@ -68,7 +70,8 @@ inline std::string test_spec_text(const TestStudyOptions& o) {
        << "n_designs = " << o.n_designs << "\n";
   for (int k = 1; k <= 3; ++k) {
     spec << "[[variable]]\nname = \"M" << k << "\"\ntarget = \"point." << k + 2
-         << ".mass\"\nmin = 3.0\nmax = 5.0\n";
+         << ".mass\"\nmin = " << (k == 1 ? o.m1_min : 3.0) << "\nmax = 5.0\n";
+    if (k == 1 && o.m1_log) spec << "scale = \"log10\"\n";
   }
   for (int k = 1; k <= 3; ++k) {
     spec << "[[variable]]\nname = \"EA" << k << "\"\ntarget = \"line_type.bungee" << k

@@ -1,0 +1,160 @@
+// Garbage, truncated, oversized, wrong-version and unexpected frames sent to
+// a coordinator process's port: each is refused (the sender is told why) and
+// counted in the live status, and the coordinator goes on serving a study.
+// Also: a worker facing a coordinator of another protocol version says so
+// in its log and exits.
+#include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <nlohmann/json.hpp>
+#include <zmq.hpp>
+
+#include "farm_processes.hpp"
+#include "farm_study.hpp"
+#include "frame_codec.hpp"
+#include "protocol.hpp"
+
+namespace vivfarm::farm_test {
+namespace {
+
+constexpr auto kReplyBound = std::chrono::seconds(10);
+
+// The next envelope the socket receives within the bound (nullopt if none).
+std::optional<wire::Envelope> receive(zmq::socket_t& socket) {
+  zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
+  zmq::poll(&item, 1, std::chrono::duration_cast<std::chrono::milliseconds>(kReplyBound));
+  zmq::message_t frame;
+  if (!socket.recv(frame, zmq::recv_flags::dontwait)) return std::nullopt;
+  wire::Envelope envelope;
+  if (!envelope.ParseFromArray(frame.data(), static_cast<int>(frame.size()))) return std::nullopt;
+  return envelope;
+}
+
+wire::RefusalReason refusal_after(zmq::socket_t& socket, const std::vector<std::string>& parts) {
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    socket.send(zmq::buffer(parts[i]),
+                i + 1 < parts.size() ? zmq::send_flags::sndmore : zmq::send_flags::none);
+  }
+  auto reply = receive(socket);
+  if (!reply || !reply->has_refusal()) return wire::REFUSAL_UNSPECIFIED;
+  EXPECT_EQ(reply->refusal().supported_version(), proto::kProtocolVersion);
+  return reply->refusal().reason();
+}
+
+int tcp_port(const std::string& endpoint) {
+  return std::stoi(endpoint.substr(endpoint.rfind(':') + 1));
+}
+
+TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
+  TempDir dir;
+  TestStudyOptions options;
+  options.n_designs = 4;
+  const fs::path db = dir.path() / "study.db";
+  create_study_db(write_test_spec(dir.path(), options), db);
+  ChildProcess coordinator;
+  const std::string endpoint = start_coordinator(coordinator, db, "tcp://127.0.0.1:*",
+                                                 dir.path() / "coordinator.log", false);
+  ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
+
+  zmq::context_t context(1);
+  zmq::socket_t peer(context, zmq::socket_type::dealer);
+  peer.set(zmq::sockopt::linger, 0);
+  peer.connect(endpoint);
+
+  wire::Envelope ready = proto::make_envelope();
+  ready.mutable_ready()->set_worker_name("hostile");
+  ready.mutable_ready()->set_jobs(1);
+  const std::string valid_ready = proto::encode_frame(ready);
+  const std::string truncated = valid_ready.substr(0, valid_ready.size() - 3);
+  const std::string oversized(proto::kMaxFrameBytes + 1, 'x');
+  wire::Envelope future = proto::make_envelope();
+  future.mutable_heartbeat();
+  future.set_protocol_version(proto::kProtocolVersion + 1);
+  const std::string wrong_version = future.SerializeAsString();
+  wire::Envelope assignment = proto::make_envelope();
+  assignment.mutable_assignment()->set_case_id(1);
+  const std::string unexpected = proto::encode_frame(assignment);
+
+  EXPECT_EQ(refusal_after(peer, {"\xff\x00garbage\x13\x37"}), wire::REFUSAL_MALFORMED);
+  EXPECT_EQ(refusal_after(peer, {truncated}), wire::REFUSAL_MALFORMED);
+  EXPECT_EQ(refusal_after(peer, {valid_ready, valid_ready}), wire::REFUSAL_MALFORMED);
+  EXPECT_EQ(refusal_after(peer, {oversized}), wire::REFUSAL_OVERSIZED);
+  EXPECT_EQ(refusal_after(peer, {wrong_version}), wire::REFUSAL_WRONG_VERSION);
+  EXPECT_EQ(refusal_after(peer, {unexpected}), wire::REFUSAL_UNEXPECTED);
+
+  // Bytes that are not even ZeroMQ: libzmq drops the connection in its
+  // handshake; the coordinator never sees a frame and must not notice.
+  const int raw = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(tcp_port(endpoint)));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(raw, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const std::string junk(4096, '\x7f');
+  EXPECT_GT(write(raw, junk.data(), junk.size()), 0);
+  close(raw);
+
+  // The counts, from `vivfarm status --connect --json`: 3 malformed (garbage,
+  // truncated, two frames), 1 oversized, 1 wrong version, 1 unexpected.
+  const fs::path status_out = dir.path() / "status.json";
+  ASSERT_EQ(run_vivfarm({"status", "--connect", endpoint, "--json"}, status_out,
+                        std::chrono::seconds(30)),
+            0);
+  std::ifstream in(status_out);
+  const nlohmann::json status = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_FALSE(status.is_discarded());
+  EXPECT_EQ(status["rejected_frames"]["malformed"], 3);
+  EXPECT_EQ(status["rejected_frames"]["oversized"], 1);
+  EXPECT_EQ(status["rejected_frames"]["wrong_version"], 1);
+  EXPECT_EQ(status["rejected_frames"]["unexpected"], 1);
+  EXPECT_EQ(status["cases"]["done"], 0);
+
+  // Still serving: a worker runs the whole study.
+  ChildProcess w({"worker", "--connect", endpoint, "--jobs", "2", "--until-done"},
+                 dir.path() / "worker.log");
+  auto code = w.wait_for(std::chrono::seconds(180));
+  ASSERT_TRUE(code.has_value()) << w.log_text() << coordinator.log_text();
+  EXPECT_EQ(*code, 0);
+  const storage::StudySnapshot study = read_study(db);
+  EXPECT_EQ(study.results.size(), static_cast<std::size_t>(options.n_designs) + 1);
+  coordinator.signal(SIGTERM);
+  auto stopped = coordinator.wait_for(std::chrono::seconds(30));
+  ASSERT_TRUE(stopped.has_value());
+  EXPECT_EQ(*stopped, 0) << coordinator.log_text();
+}
+
+TEST(BadFramesProcess, WorkerFacingAnotherProtocolVersionLogsItAndExits) {
+  TempDir dir;
+  zmq::context_t context(1);
+  zmq::socket_t router(context, zmq::socket_type::router);
+  router.set(zmq::sockopt::linger, 0);
+  router.bind("tcp://127.0.0.1:*");
+  const std::string endpoint = router.get(zmq::sockopt::last_endpoint);
+
+  // First as a coordinator of a newer version would answer: in its own version.
+  ChildProcess w({"worker", "--connect", endpoint}, dir.path() / "worker.log");
+  zmq::pollitem_t item{router.handle(), 0, ZMQ_POLLIN, 0};
+  zmq::poll(&item, 1, std::chrono::milliseconds(10000));
+  std::vector<zmq::message_t> frames;
+  ASSERT_TRUE(zmq::recv_multipart(router, std::back_inserter(frames), zmq::recv_flags::dontwait));
+  ASSERT_EQ(frames.size(), 2u);
+  wire::Envelope hello;
+  ASSERT_TRUE(hello.ParseFromArray(frames[1].data(), static_cast<int>(frames[1].size())));
+  EXPECT_TRUE(hello.has_ready());
+  EXPECT_EQ(hello.protocol_version(), proto::kProtocolVersion);
+  wire::Envelope newer;
+  newer.set_protocol_version(proto::kProtocolVersion + 1);
+  newer.mutable_heartbeat();
+  const std::string payload = newer.SerializeAsString();
+  router.send(zmq::buffer(frames[0].to_string()), zmq::send_flags::sndmore);
+  router.send(zmq::buffer(payload), zmq::send_flags::none);
+  auto code = w.wait_for(std::chrono::seconds(15));
+  ASSERT_TRUE(code.has_value()) << "the worker kept going\n" << w.log_text();
+  EXPECT_EQ(*code, 1);  // docs/protocol.md: 1 = refused (protocol version)
+  EXPECT_NE(w.log_text().find("speaks another protocol"), std::string::npos) << w.log_text();
+}
+
+}  // namespace
+}  // namespace vivfarm::farm_test

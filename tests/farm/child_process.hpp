@@ -1,0 +1,137 @@
+// Real processes for the farm tests: the built `vivfarm` program (VIVFARM_BIN)
+// started with fork/exec, its output in a log file, waited for with a bound,
+// and always stopped by its pid: a ChildProcess kills (SIGKILL) and reaps its
+// process when it goes out of scope, and the child dies with the test.
+#pragma once
+
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace vivfarm::farm_test {
+
+class ChildProcess {
+ public:
+  ChildProcess() = default;
+  ChildProcess(const std::vector<std::string>& args, const std::filesystem::path& log) {
+    start(args, log);
+  }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+  ChildProcess(ChildProcess&& other) noexcept { *this = std::move(other); }
+  ChildProcess& operator=(ChildProcess&& other) noexcept {
+    std::swap(pid_, other.pid_);
+    std::swap(code_, other.code_);
+    std::swap(log_, other.log_);
+    return *this;
+  }
+  ~ChildProcess() { kill9(); }
+
+  void start(const std::vector<std::string>& args, const std::filesystem::path& log) {
+    log_ = log;
+    std::vector<std::string> text{VIVFARM_BIN};
+    text.insert(text.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : text) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    const pid_t parent = getpid();
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) _exit(127);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+      }
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    if (fd >= 0) close(fd);
+    code_.reset();
+  }
+
+  pid_t pid() const { return pid_; }
+  bool running() {
+    poll();
+    return pid_ > 0;
+  }
+
+  // The exit code (128 + signal when killed) once the process has ended
+  // within `bound`; nullopt while it is still running.
+  std::optional<int> wait_for(std::chrono::milliseconds bound) {
+    const auto deadline = std::chrono::steady_clock::now() + bound;
+    while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
+      if (poll()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    poll();
+    return code_;
+  }
+
+  void signal(int sig) {
+    if (pid_ > 0) ::kill(pid_, sig);
+  }
+  void kill9() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    code_ = 128 + SIGKILL;
+    pid_ = -1;
+  }
+
+  std::string log_text() const {
+    std::ifstream in(log_);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+ private:
+  bool poll() {
+    if (pid_ <= 0) return true;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) != pid_) return false;
+    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    pid_ = -1;
+    return true;
+  }
+
+  pid_t pid_ = -1;
+  std::optional<int> code_;
+  std::filesystem::path log_;
+};
+
+// Runs vivfarm to its end within `bound`; the exit code, or -1 if it had to be killed.
+inline int run_vivfarm(const std::vector<std::string>& args, const std::filesystem::path& log,
+                       std::chrono::seconds bound) {
+  ChildProcess child(args, log);
+  auto code = child.wait_for(bound);
+  return code ? *code : -1;
+}
+
+// Waits up to `bound` for `ready()`; true once it holds.
+template <class Predicate>
+bool wait_until(Predicate ready, std::chrono::milliseconds bound,
+                std::chrono::milliseconds every = std::chrono::milliseconds(20)) {
+  const auto deadline = std::chrono::steady_clock::now() + bound;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (ready()) return true;
+    std::this_thread::sleep_for(every);
+  }
+  return ready();
+}
+
+}  // namespace vivfarm::farm_test

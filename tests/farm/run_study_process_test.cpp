@@ -1,0 +1,125 @@
+// A whole study through `vivfarm run` (a coordinator and two workers as
+// child processes), checked through the exports and the database.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "child_process.hpp"
+#include "csv_table.hpp"
+#include "farm_checks.hpp"
+#include "farm_study.hpp"
+
+namespace vivfarm::farm_test {
+namespace {
+
+constexpr auto kRunBound = std::chrono::seconds(240);
+constexpr auto kQuickBound = std::chrono::seconds(60);
+
+// J of a results/pareto row from its raw columns (docs/storage.md, "Export").
+Objectives5 row_objectives(const std::map<std::string, std::string>& row) {
+  return {std::abs(cell_number(row, "E_drag_J")), std::abs(cell_number(row, "E_VIV_J")),
+          cell_number(row, "P2P1_m"), cell_number(row, "P2P2_m"), cell_number(row, "P2P3_m")};
+}
+
+TEST(RunStudyProcess, EveryCaseDoneOnceAndTheExportedFrontIsTheBruteForceFront) {
+  TempDir dir;
+  TestStudyOptions options;
+  options.n_designs = 12;
+  const fs::path spec = write_test_spec(dir.path(), options);
+  const fs::path db = dir.path() / "study.db";
+  const fs::path log = dir.path() / "run.log";
+  ChildProcess run({"run", spec.string(), "--db", db.string(), "--workers", "2"}, log);
+  auto code = run.wait_for(kRunBound);
+  ASSERT_TRUE(code.has_value()) << "vivfarm run did not finish within the bound\n" << run.log_text();
+  ASSERT_EQ(*code, 0) << run.log_text();
+  EXPECT_NE(run.log_text().find("Pareto front:"), std::string::npos) << run.log_text();
+
+  const fs::path results_csv = dir.path() / "results.csv";
+  const fs::path front_csv = dir.path() / "front.csv";
+  ASSERT_EQ(run_vivfarm({"export", "results", "--db", db.string(), "-o", results_csv.string()},
+                        dir.path() / "export.log", kQuickBound),
+            0);
+  ASSERT_EQ(run_vivfarm({"export", "pareto", "--db", db.string(), "-o", front_csv.string()},
+                        dir.path() / "export.log", kQuickBound),
+            0);
+  const CsvTable results = read_csv(results_csv);
+  const CsvTable front = read_csv(front_csv);
+
+  // The baseline and 12 designs, each done, each leased exactly once (no fault here).
+  const std::size_t cases = static_cast<std::size_t>(options.n_designs) + 1;
+  ASSERT_EQ(results.rows.size(), cases);
+  std::set<long> ids;
+  std::vector<std::pair<std::int64_t, Objectives5>> designs;
+  Objectives5 baseline{};
+  for (const auto& row : results.rows) {
+    const long id = std::stol(row.at("case_id"));
+    EXPECT_TRUE(ids.insert(id).second) << "case " << id << " exported twice";
+    EXPECT_EQ(row.at("status"), "done") << "case " << id;
+    EXPECT_EQ(row.at("attempts"), "1") << "case " << id;
+    if (row.at("is_baseline") == "1") {
+      baseline = row_objectives(row);
+    } else {
+      designs.emplace_back(id, row_objectives(row));
+    }
+  }
+  EXPECT_EQ(*ids.begin(), 0);
+  EXPECT_EQ(*ids.rbegin(), options.n_designs);
+
+  std::set<std::int64_t> expected;
+  for (const auto& [id, j] : designs) {
+    bool dominated = false;
+    for (const auto& [other, k] : designs) dominated = dominated || brute_dominates(k, j);
+    if (!dominated) expected.insert(id);
+  }
+  std::set<std::int64_t> exported;
+  std::int64_t selected = -1;
+  for (const auto& row : front.rows) {
+    exported.insert(std::stol(row.at("case_id")));
+    if (row.at("selected") == "1") selected = std::stol(row.at("case_id"));
+  }
+  EXPECT_EQ(exported, expected);
+  ASSERT_FALSE(expected.empty());
+
+  // The selected design: the front member nearest the origin once each
+  // objective is divided by the baseline's (spec/solver.md section 6).
+  std::int64_t nearest = -1;
+  double best = INFINITY;
+  for (const auto& [id, j] : designs) {
+    if (expected.count(id) == 0) continue;
+    double norm = 0;
+    for (std::size_t k = 0; k < j.size(); ++k) norm += std::pow(j[k] / baseline[k], 2);
+    if (norm < best) best = norm, nearest = id;
+  }
+  EXPECT_EQ(selected, nearest);
+
+  // Running the finished study again resumes it and changes nothing.
+  ASSERT_EQ(run_vivfarm({"run", spec.string(), "--db", db.string(), "--workers", "1"},
+                        dir.path() / "rerun.log", kQuickBound),
+            0);
+  auto reader = storage::StudyDb::open_read_only(db.string());
+  ASSERT_TRUE(reader);
+  auto counts = reader->state_counts();
+  ASSERT_TRUE(counts);
+  EXPECT_EQ(counts->done, static_cast<std::int64_t>(cases));
+  EXPECT_EQ(reader->load_results()->size(), cases);
+}
+
+TEST(RunStudyProcess, RunRefusesADatabaseHoldingAnotherStudy) {
+  TempDir dir;
+  TestStudyOptions first;
+  first.n_designs = 2;
+  const fs::path db = dir.path() / "study.db";
+  create_study_db(write_test_spec(dir.path(), first), db);
+  TestStudyOptions other = first;
+  other.seed = first.seed + 1;
+  const fs::path other_spec = dir.path() / "other.toml";
+  std::ofstream(other_spec) << test_spec_text(other);
+  // Exit code 2: bad input (docs/protocol.md, "Exit codes").
+  EXPECT_EQ(run_vivfarm({"run", other_spec.string(), "--db", db.string(), "--workers", "1"},
+                        dir.path() / "run.log", kQuickBound),
+            2);
+}
+
+}  // namespace
+}  // namespace vivfarm::farm_test
