@@ -1,0 +1,208 @@
+#!/usr/bin/env bash
+# One vivfarm study as one Slurm job: the coordinator runs in this batch
+# script (on the job's first node, in the background), and one worker per
+# allocated task runs as a task of one `srun --exact` job step. The study
+# database stays on the path given by VIVFARM_DB; submitting the same job
+# again resumes the study where it stopped. Guide: deploy/slurm/README.md.
+#
+#   VIVFARM_DB=$PWD/p1.db VIVFARM_SPEC=examples/studies/p1.toml \
+#     sbatch -p PARTITION -n 64 deploy/slurm/vivfarm.sbatch
+#
+# The #SBATCH lines are defaults; options given to sbatch override them.
+#SBATCH --job-name=vivfarm
+#SBATCH --ntasks=4
+#SBATCH --cpus-per-task=1
+#SBATCH --time=04:00:00
+#SBATCH --output=vivfarm-%j.out
+#SBATCH --signal=B:TERM@120
+#
+# Environment (the submit environment reaches the job; sbatch --export=ALL):
+#   VIVFARM_DB          study database (required); a relative path is taken from
+#                       the submit folder. Must be reachable from the job's first node.
+#   VIVFARM_SPEC        study spec; the study is created from it when VIVFARM_DB is missing
+#   VIVFARM_BIN         the vivfarm program (default: `vivfarm` on PATH, else
+#                       build/bin/vivfarm under the submit folder)
+#   VIVFARM_HOST        address workers use to reach the coordinator (default: `hostname`
+#                       of the first node)
+#   VIVFARM_BIND_ADDR   interface the coordinator listens on (default: * = all)
+#   VIVFARM_PORT        TCP port of the coordinator (default: * = a free port)
+#   VIVFARM_WORKERS     worker tasks (default: SLURM_NTASKS)
+#   VIVFARM_JOBS        solver threads per worker (default: SLURM_CPUS_PER_TASK, else 1)
+#   VIVFARM_LOG_DIR     folder of the coordinator's log (default: the submit folder)
+#   VIVFARM_LOG_LEVEL   trace, debug, info, warn, error (default: info)
+#   VIVFARM_COORDINATOR_ARGS  more options for `vivfarm coordinator`, e.g. "--case-wall-limit 600"
+#   VIVFARM_WORKER_GRACE      s the workers get to leave by themselves once the study
+#                             is complete, before they are stopped (default: 30)
+#   VIVFARM_WORKER_RESTARTS   times the worker step is started again when it ends while
+#                             cases remain (default: 2)
+#
+# Exit code: 0 the study is complete; 1 it is not (stopped, time limit, failure):
+# submit the same job again to resume it; 2 bad settings.
+set -uo pipefail
+
+readonly STARTUP_BOUND_S=60   # s for the coordinator to be listening
+readonly STOP_BOUND_S=20      # s for a process to leave after SIGTERM, before SIGKILL
+readonly POLL_S=1             # s between looks at the coordinator and the workers
+
+say() { echo "vivfarm.sbatch: $*"; }
+fail() { say "$*" >&2; exit "${2:-1}"; }
+
+submit_dir=${SLURM_SUBMIT_DIR:-$PWD}
+job_id=${SLURM_JOB_ID:-local$$}
+
+[ -n "${VIVFARM_DB:-}" ] || fail "set VIVFARM_DB to the study database (see deploy/slurm/README.md)" 2
+case $VIVFARM_DB in /*) db=$VIVFARM_DB ;; *) db=$submit_dir/$VIVFARM_DB ;; esac
+
+if [ -n "${VIVFARM_BIN:-}" ]; then
+  bin=$VIVFARM_BIN
+elif command -v vivfarm > /dev/null; then
+  bin=$(command -v vivfarm)
+else
+  bin=$submit_dir/build/bin/vivfarm
+fi
+[ -x "$bin" ] || fail "vivfarm program $bin: not found or not executable; set VIVFARM_BIN" 2
+
+host=${VIVFARM_HOST:-$(hostname)}
+bind_addr=${VIVFARM_BIND_ADDR:-*}
+port=${VIVFARM_PORT:-*}
+workers=${VIVFARM_WORKERS:-${SLURM_NTASKS:-1}}
+cpus_per_task=${SLURM_CPUS_PER_TASK:-1}
+jobs=${VIVFARM_JOBS:-$cpus_per_task}
+log_dir=${VIVFARM_LOG_DIR:-$submit_dir}
+log_level=${VIVFARM_LOG_LEVEL:-info}
+grace_s=${VIVFARM_WORKER_GRACE:-30}
+restarts_left=${VIVFARM_WORKER_RESTARTS:-2}
+read -r -a coordinator_extra <<< "${VIVFARM_COORDINATOR_ARGS:-}"
+coordinator_log=$log_dir/vivfarm-$job_id-coordinator.log
+bound_file=$db.bound-$job_id       # the coordinator writes the endpoint it bound here
+endpoint_file=$db.endpoint         # what workers and `vivfarm status --connect` use
+
+coordinator_pid=""
+workers_pid=""
+stopping=0
+
+study_complete() {
+  "$bin" status --db "$db" --json 2> /dev/null | grep -q '"complete": true'
+}
+
+running() { [ -n "$1" ] && kill -0 "$1" 2> /dev/null; }
+
+# SIGTERM, then SIGKILL after STOP_BOUND_S; srun passes SIGTERM on to its tasks.
+stop_pid() {
+  local pid=$1 name=$2 waited=0
+  running "$pid" || return 0
+  kill -TERM "$pid" 2> /dev/null
+  while running "$pid" && [ $waited -lt $((STOP_BOUND_S * 5)) ]; do
+    sleep 0.2
+    waited=$((waited + 1))
+  done
+  if running "$pid"; then
+    say "$name (pid $pid) still there after ${STOP_BOUND_S} s; SIGKILL"
+    kill -KILL "$pid" 2> /dev/null
+  fi
+  wait "$pid" 2> /dev/null
+}
+
+on_exit() {
+  stop_pid "$workers_pid" "worker step"
+  stop_pid "$coordinator_pid" "coordinator"
+  rm -f "$bound_file"
+  if [ -f "$endpoint_file" ] && [ "$(cat "$endpoint_file" 2> /dev/null)" = "${worker_endpoint:-}" ]; then
+    rm -f "$endpoint_file"
+  fi
+}
+trap on_exit EXIT
+# scancel, or the time limit coming (--signal=B:TERM@120): stop cleanly; a
+# resubmission resumes the study.
+trap 'stopping=1; say "signal received; stopping (submit the same job again to resume)"' TERM INT
+
+say "job $job_id on $(hostname): study $db, $workers workers x $jobs solver threads"
+say "vivfarm: $bin ($("$bin" --version 2>&1))"
+
+if [ ! -f "$db" ]; then
+  [ -n "${VIVFARM_SPEC:-}" ] || fail "$db does not exist; set VIVFARM_SPEC to create it" 2
+  case $VIVFARM_SPEC in /*) spec=$VIVFARM_SPEC ;; *) spec=$submit_dir/$VIVFARM_SPEC ;; esac
+  "$bin" --log-level "$log_level" study create "$spec" --db "$db" || fail "cannot create the study from $spec" 2
+else
+  say "resuming the study in $db (its recorded outcomes are kept)"
+fi
+"$bin" status --db "$db" || fail "cannot read the study in $db"
+if study_complete; then
+  say "the study is already complete; nothing to run"
+  exit 0
+fi
+
+mkdir -p "$log_dir"
+rm -f "$bound_file"
+"$bin" --log-level "$log_level" coordinator --db "$db" --bind "tcp://$bind_addr:$port" \
+  --exit-when-done --endpoint-file "$bound_file" ${coordinator_extra[@]+"${coordinator_extra[@]}"} \
+  < /dev/null >> "$coordinator_log" 2>&1 &
+coordinator_pid=$!
+say "coordinator pid $coordinator_pid, log $coordinator_log"
+
+waited=0
+until [ -s "$bound_file" ]; do
+  running "$coordinator_pid" || { tail -n 20 "$coordinator_log" >&2; fail "the coordinator exited before listening"; }
+  [ $stopping -eq 0 ] || exit 1
+  [ $waited -lt $((STARTUP_BOUND_S * 10)) ] || fail "the coordinator is not listening after ${STARTUP_BOUND_S} s"
+  sleep 0.1
+  waited=$((waited + 1))
+done
+bound=$(cat "$bound_file")
+worker_endpoint=tcp://$host:${bound##*:}
+echo "$worker_endpoint" > "$endpoint_file"
+say "coordinator listening on $bound; workers connect to $worker_endpoint"
+
+start_workers() {
+  # Slurm 22.05's srun does not take --cpus-per-task from the allocation: pass it.
+  srun --ntasks="$workers" --cpus-per-task="$cpus_per_task" --exact --label --kill-on-bad-exit=0 \
+    "$bin" --log-level "$log_level" worker --connect "$worker_endpoint" --jobs "$jobs" --until-done \
+    < /dev/null &
+  workers_pid=$!
+  say "worker step started (srun pid $workers_pid)"
+}
+start_workers
+
+# The coordinator leaves by itself once every case has an outcome
+# (--exit-when-done); the workers leave once it tells them so (--until-done).
+while running "$coordinator_pid" && [ $stopping -eq 0 ]; do
+  if ! running "$workers_pid"; then
+    wait "$workers_pid" 2> /dev/null
+    code=$?
+    if study_complete; then
+      :  # the coordinator is on its way out
+    elif [ "$restarts_left" -gt 0 ]; then
+      restarts_left=$((restarts_left - 1))
+      say "the worker step ended (code $code) with cases left; starting it again"
+      start_workers
+    else
+      say "the worker step ended (code $code) with cases left and no restarts left"
+      break
+    fi
+  fi
+  sleep "$POLL_S" & wait $!
+done
+
+if [ $stopping -eq 0 ] && ! running "$coordinator_pid"; then
+  wait "$coordinator_pid"
+  code=$?
+  coordinator_pid=""
+  [ $code -eq 0 ] || say "the coordinator failed (code $code); see $coordinator_log"
+  waited=0
+  while running "$workers_pid" && [ $waited -lt $((grace_s * 5)) ]; do
+    sleep 0.2
+    waited=$((waited + 1))
+  done
+fi
+stop_pid "$workers_pid" "worker step"
+workers_pid=""
+stop_pid "$coordinator_pid" "coordinator"
+coordinator_pid=""
+
+"$bin" status --db "$db"
+if study_complete; then
+  say "study complete; export with: vivfarm export pareto --db $db -o front.csv"
+  exit 0
+fi
+say "the study is not complete; submit the same job again to resume it"
+exit 1

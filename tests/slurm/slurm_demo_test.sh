@@ -1,0 +1,185 @@
+#!/usr/bin/env bash
+# A study through a real one-node Slurm cluster and deploy/slurm/vivfarm.sbatch.
+#
+#   slurm_demo_test.sh VIVFARM_BIN SOURCE_DIR SPEC
+#
+# 1. starts munged, slurmctld and slurmd on 127.0.0.1 (deploy/slurm/local-cluster.sh);
+# 2. creates the study from SPEC, submits it with sbatch, and cancels the job
+#    once some but not all cases are recorded;
+# 3. submits the same job again, which resumes the study and completes it,
+#    keeping every outcome the first job recorded (check_kept.py);
+# 4. checks the job states, that the workers ran as tasks of a job step, that
+#    every case has exactly one outcome, and that the exported front is the
+#    brute-force front of the exported results (check_front.py);
+# 5. submits it a third time: the study is complete, the job ends at once and
+#    changes nothing;
+# 6. on exit, whatever happened, stops exactly the daemons it started, by PID.
+#
+# VIVFARM_SLURM_TEST_KEEP=1 keeps its folder (jobs' output, logs, exports).
+# Without root, slurm-wlm or munge it fails (exit 1) and says why: a cluster
+# test that cannot run is a failure, never a skip.
+set -euo pipefail
+
+[ $# -eq 3 ] || { echo "usage: $0 VIVFARM_BIN SOURCE_DIR SPEC" >&2; exit 2; }
+bin=$(realpath "$1")
+src=$(realpath "$2")
+spec=$(realpath "$3")
+here=$(dirname "$(realpath "$0")")
+
+# Every wait ends by this bound, well inside the ctest TIMEOUT, so that the
+# test always reaches its own clean-up (a ctest timeout kills it outright).
+readonly WAIT_BOUND_S=200    # s from the start for both jobs to run
+
+started=$SECONDS
+say() { echo "slurm_demo_test [$((SECONDS - started)) s]: $*"; }
+fail() { echo "slurm_demo_test: FAIL: $*" >&2; exit 1; }
+
+work=$(mktemp -d /tmp/vivfarm-slurm-test.XXXXXX)
+cluster=$work/cluster
+db=$work/study.db
+# Before any Slurm client runs: without it a client looks the controller up in DNS.
+export SLURM_CONF=$cluster/etc/slurm.conf
+
+on_exit() {
+  local code=$?
+  set +e
+  if [ -d "$cluster/run" ]; then
+    bash "$src/deploy/slurm/local-cluster.sh" stop "$cluster"
+  fi
+  if [ $code -ne 0 ]; then
+    local f
+    for f in "$work"/job-*.out "$work"/vivfarm-*-coordinator.log "$cluster"/log/*; do
+      [ -f "$f" ] || continue
+      echo "----- $f (last 40 lines)" >&2
+      tail -n 40 "$f" >&2
+    done
+  fi
+  if [ -n "${VIVFARM_SLURM_TEST_KEEP:-}" ]; then
+    say "kept $work (VIVFARM_SLURM_TEST_KEEP)"
+  else
+    rm -rf "$work"
+  fi
+  say "done (exit $code)"
+  exit $code
+}
+trap on_exit EXIT
+trap 'fail "interrupted"' INT TERM
+
+[ "$(id -u)" -eq 0 ] || fail "needs root to run slurmd and munged (CI runs as root)"
+for tool in munged mungekey slurmctld slurmd sbatch squeue scontrol scancel python3; do
+  command -v "$tool" > /dev/null ||
+    fail "$tool not found: install slurm-wlm and munge with scripts/install-deps.sh"
+done
+[ -x "$bin" ] || fail "$bin is not an executable vivfarm"
+
+say "starting the cluster in $cluster"
+bash "$src/deploy/slurm/local-cluster.sh" start "$cluster" > /dev/null ||
+  fail "the one-node Slurm cluster did not start (logs above)"
+
+"$bin" study create "$spec" --db "$db" > "$work/create.out" || fail "study create failed"
+cases=$("$bin" status --db "$db" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["cases"]["total"])')
+tasks=$(scontrol show node localhost | sed -n 's/.*CPUTot=\([0-9]*\).*/\1/p')
+[ -n "$tasks" ] && [ "$tasks" -ge 1 ] || fail "cannot read the node's CPU count"
+say "study of $cases cases in $db; $tasks worker tasks per job"
+
+# Everything on loopback: the coordinator listens on 127.0.0.1, workers connect there.
+export VIVFARM_DB=$db VIVFARM_BIN=$bin VIVFARM_HOST=127.0.0.1 VIVFARM_BIND_ADDR=127.0.0.1 \
+  VIVFARM_LOG_DIR=$work VIVFARM_WORKER_GRACE=10
+
+submit() {
+  sbatch --parsable --chdir="$work" --ntasks="$tasks" --time=10 --output="$work/job-%j.out" \
+    "$src/deploy/slurm/vivfarm.sbatch" | cut -d';' -f1
+}
+
+job_field() { scontrol show job "$1" -o 2> /dev/null | tr ' ' '\n' | sed -n "s/^$2=//p"; }
+
+# Waits until job $1 has left the queue; prints its final state.
+wait_job() {
+  local id=$1 state
+  while [ $SECONDS -lt $deadline ]; do
+    state=$(job_field "$id" JobState)
+    case $state in
+      PENDING | RUNNING | CONFIGURING | COMPLETING | SUSPENDED | "") sleep 1 ;;
+      *) echo "$state"; return 0 ;;
+    esac
+  done
+  fail "job $id not finished after ${WAIT_BOUND_S} s of test (state $(job_field "$id" JobState))"
+}
+
+done_count() {
+  "$bin" status --db "$db" --json 2> /dev/null |
+    python3 -c 'import json,sys; c=json.load(sys.stdin)["cases"]; print(c["done"] + c["failed"])' ||
+    echo 0
+}
+
+# First job: cancelled part way, as a time limit or an operator would.
+deadline=$((started + WAIT_BOUND_S))
+job1=$(submit)
+say "submitted job $job1"
+until [ "$(done_count)" -ge 2 ]; do
+  [ $SECONDS -lt $deadline ] || fail "job $job1 recorded no results within ${WAIT_BOUND_S} s of test"
+  state=$(job_field "$job1" JobState)
+  case $state in PENDING | RUNNING | CONFIGURING | "") ;; *) fail "job $job1 ended early ($state)" ;; esac
+  sleep 0.5
+done
+scancel "$job1"
+state1=$(wait_job "$job1")
+recorded=$(done_count)
+say "job $job1 cancelled ($state1) with $recorded of $cases cases recorded"
+[ "$state1" = "CANCELLED" ] || fail "job $job1 ended $state1, not CANCELLED"
+[ "$recorded" -lt "$cases" ] ||
+  fail "job $job1 finished the study before it was cancelled: nothing left to resume (use a longer SPEC)"
+grep -q "signal received; stopping" "$work/job-$job1.out" ||
+  fail "job $job1's script did not see the cancellation"
+"$bin" export results --db "$db" -o "$work/results-cancelled.csv" > /dev/null ||
+  fail "export results after the cancel failed"
+
+# Second job: the same submission resumes the study and completes it.
+job2=$(submit)
+say "submitted job $job2 (resume)"
+state2=$(wait_job "$job2")
+say "job $job2 ended $state2, exit $(job_field "$job2" ExitCode)"
+[ "$state2" = "COMPLETED" ] || fail "job $job2 ended $state2, not COMPLETED"
+[ "$(job_field "$job2" ExitCode)" = "0:0" ] || fail "job $job2 exit code $(job_field "$job2" ExitCode)"
+out2=$work/job-$job2.out
+grep -q "resuming the study in $db" "$out2" || fail "job $job2 did not resume the existing study"
+grep -q "study complete" "$out2" || fail "job $job2 did not report the study complete"
+# srun --label prefixes each worker task's lines with its task number.
+for ((t = 0; t < tasks; t++)); do
+  grep -Eq "^ *$t: .*worker .*ready on tcp://127\.0\.0\.1:" "$out2" ||
+    fail "job $job2: no worker ran as task $t of the srun step"
+done
+# The resumed coordinator starts from what the cancelled job committed.
+coordinator_log=$work/vivfarm-$job2-coordinator.log
+opened=$(grep -o "($cases cases: [0-9]* done, [0-9]* failed" "$coordinator_log" | head -n 1)
+[ -n "$opened" ] || fail "job $job2's coordinator did not report opening a study of $cases cases"
+kept=$(echo "$opened" | awk '{print $3 + $5}')
+[ "$kept" -eq "$recorded" ] ||
+  fail "job $job2's coordinator opened the study with $kept outcomes, $recorded were recorded"
+
+"$bin" status --db "$db" --json > "$work/status.json"
+python3 - "$work/status.json" "$cases" <<'EOF' || fail "status after the study: $(cat "$work/status.json")"
+import json, sys
+s = json.load(open(sys.argv[1]))
+c = s["cases"]
+assert s["complete"] and c["total"] == int(sys.argv[2]), s
+assert c["done"] + c["failed"] == c["total"] and c["pending"] == 0 and c["running"] == 0, s
+EOF
+"$bin" export results --db "$db" -o "$work/results.csv" > /dev/null || fail "export results failed"
+"$bin" export pareto --db "$db" -o "$work/pareto.csv" > /dev/null || fail "export pareto failed"
+python3 "$here/check_front.py" "$work/results.csv" "$work/pareto.csv" "$cases" ||
+  fail "the exported front or outcomes are wrong (above)"
+python3 "$here/check_kept.py" "$work/results-cancelled.csv" "$work/results.csv" ||
+  fail "the resume lost, changed or re-ran outcomes recorded before it (above)"
+
+# Third job: nothing is left to run.
+job3=$(submit)
+state3=$(wait_job "$job3")
+say "job $job3 ended $state3, exit $(job_field "$job3" ExitCode)"
+[ "$state3" = "COMPLETED" ] || fail "job $job3 on a complete study ended $state3"
+grep -q "the study is already complete; nothing to run" "$work/job-$job3.out" ||
+  fail "job $job3 did not see that the study is complete"
+[ ! -e "$work/vivfarm-$job3-coordinator.log" ] || fail "job $job3 started a coordinator"
+"$bin" export results --db "$db" -o "$work/results-again.csv" > /dev/null || fail "export results failed"
+cmp -s "$work/results.csv" "$work/results-again.csv" || fail "job $job3 changed the study's results"
+say "passed: $cases cases over two jobs ($recorded recorded before the cancel), a third one idle"
