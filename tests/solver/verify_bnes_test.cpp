@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 
 #include "verify_bnes_sdof.hpp"
 #include "verify_support.hpp"
@@ -26,6 +27,8 @@ constexpr double kZc = -10.0;     // m, rod centre
 // gravity, no hydrodynamics) goes through the coupled rod-slider solve used in
 // practice; it recoils by M / M_rod = 4e-12 of the mass's motion.
 enum class Hold { Fixed, HeavyFree };
+
+void PrintTo(Hold h, std::ostream* os) { *os << (h == Hold::Fixed ? "fixed rod" : "heavy free rod"); }
 
 std::string hold_name(const ::testing::TestParamInfo<Hold>& info) {
   return info.param == Hold::Fixed ? "FixedRod" : "HeavyFreeRod";

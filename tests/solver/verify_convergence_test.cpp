@@ -96,22 +96,30 @@ TEST(Convergence, StateConvergesAtEachSchemesOrder) {
 }
 
 TEST(Convergence, MetricsConvergeAtTheirQuadraturesOrder) {
-  // E_drag is the trapezoid rule over the solver's steps (solver.md section 6)
-  // and P2P the extremes of the step samples: both O(dt^2) however accurate
-  // the state, so their observed order under RK4 is 2 (error ratio 4).
+  // E_drag is the trapezoid rule over the solver's steps (solver.md section 6):
+  // O(dt^2) however accurate the state, so its observed order under RK4 is 2
+  // (error ratio 4). P2P is the extreme of the accepted states; here the
+  // sensor's y rises over the whole second (checked below: P2P = y(T) - y(0)),
+  // so it converges like the state, at RK4's order 4. (An extreme inside the
+  // window would be sampled to O(dt^2).)
   const std::vector<double> h{2e-3, 1e-3, 5e-4};
   std::vector<solver::RunResult> r;
   for (double dt : h) r.push_back(run(dt, false));
   ASSERT_EQ(r.size(), 3u);
   const double pd = order3(r[0].E_drag, r[1].E_drag, r[2].E_drag);
   const double pp = order3(r[0].P2P[0], r[1].P2P[0], r[2].P2P[0]);
-  std::printf("E_drag %.9f %.9f %.9f J: order %.2f; P2P %.9f %.9f %.9f m: order %.2f\n", r[0].E_drag,
+  std::printf("E_drag %.9f %.9f %.9f J: order %.2f; P2P %.12f %.12f %.12f m: order %.2f\n", r[0].E_drag,
               r[1].E_drag, r[2].E_drag, pd, r[0].P2P[0], r[1].P2P[0], r[2].P2P[0], pp);
   EXPECT_GT(std::abs(r[2].E_drag), 10.0);  // a real signal: 38.5 J
   EXPECT_NEAR(pd, 2, 0.3);                 // measured 2.00
-  EXPECT_NEAR(pp, 2, 0.3);                 // measured 2.00
-  // And the converged values are met closely at the reference decks' step:
-  // the O(dt^2) error at dt = 5e-4 is already 1e-6 of E_drag.
+  EXPECT_NEAR(pp, 4, 0.5);                 // measured 3.9
+  // P2P is the sensor's final y: the node nearest -10 m (node 5, at -10.5 m).
+  ASSERT_EQ(r[2].sensors.size(), 1u);
+  ASSERT_EQ(r[2].sensors[0].node, 5);
+  const StateVec x = positions("rk4", 5e-4, false);
+  EXPECT_NEAR(r[2].P2P[0], x[3 * (5 - 1) + 1], 1e-12);
+  // The converged values are met closely at coarse steps already: the O(dt^2)
+  // error of E_drag at dt = 5e-4 is 1e-6 of it.
   EXPECT_NEAR(r[2].E_drag, r[1].E_drag, 1e-5 * std::abs(r[2].E_drag));
 }
 

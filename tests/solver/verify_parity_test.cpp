@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct Case {
   // (docs/moordyn-internals.md 3.3); the BNES deck compares with that.
   bool rod_end_moments;
 };
+
+// Test listings show the case by its folder name.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 std::string case_name(const ::testing::TestParamInfo<Case>& info) {
   std::string out;  // p1_bnes_ea1e6 -> P1BnesEa1e6
