@@ -62,7 +62,7 @@ TEST(NaturalFrequencies, TautLineWithBendingMatchesStringBeamTheory) {
                        std::sqrt(1 + n * n * kPi * kPi * EI / (T * span * span)));
     // The same line lumped into N segments of length l: the sine shapes stay
     // exact modes and omega^2 = [4 T s^2 / l^2 + 16 EI s^4 / l^4] / m_eff with
-    // s = sin(n pi / 2N). For N = 50 this is 0.02, 0.09, 0.2 % below the
+    // s = sin(n pi / 2N). For N = 50 this is 0.02, 0.08, 0.19 % below the
     // continuum, so the 1 % bound tests the physics, not the lumping.
     const double l = span / N, s = std::sin(n * kPi / (2 * N));
     f_discrete.push_back(std::sqrt((4 * T * s * s / (l * l) + 16 * EI * std::pow(s, 4) / std::pow(l, 4)) / m_eff) / (2 * kPi));
@@ -108,6 +108,7 @@ TEST(NaturalFrequencies, TautLineWithBendingMatchesStringBeamTheory) {
     // And the lumped model's own frequencies, which the solver must hit up to
     // the frequency estimate (crossings over a few periods at dt = 2e-4 s:
     // better than 1e-5) and RK4's phase error (omega dt)^4 / 120 < 1e-7.
+    // Measured 2e-6; bound 1e-4.
     EXPECT_NEAR(f, fd, 1e-4 * fd) << "mode " << n;
   }
 }
