@@ -68,8 +68,10 @@ write_config() {
   slurmd_port=$(free_port)
   while [ "$slurmd_port" = "$ctld_port" ]; do slurmd_port=$(free_port); done
   cpus=${VIVFARM_SLURM_CPUS:-$(nproc)}
-  # The machine's own name need not resolve to anything: the node is called
-  # localhost, reached at 127.0.0.1, and slurmd is started with -N localhost.
+  # The node is called localhost, reached at 127.0.0.1, and slurmd is started
+  # with -N localhost. NoInAddrAny / NoCtldInAddrAny: the daemons and srun
+  # listen on 127.0.0.1 (the address their names resolve to in /etc/hosts), not
+  # on every interface.
   cat > "$DIR/etc/slurm.conf" <<EOF
 # Written by deploy/slurm/local-cluster.sh; every path lives under $DIR.
 ClusterName=vivfarmlocal
@@ -104,6 +106,7 @@ PlugStackConfig=$DIR/etc/plugstack.conf
 SlurmctldTimeout=30
 SlurmdTimeout=30
 InactiveLimit=0
+CommunicationParameters=NoInAddrAny,NoCtldInAddrAny
 KillWait=10
 MinJobAge=300
 NodeName=localhost NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
@@ -157,6 +160,10 @@ cmd_start() {
     command -v "$tool" > /dev/null ||
       die "$tool not found: install slurm-wlm and munge (scripts/install-deps.sh)"
   done
+  # srun and sbatch resolve the machine's own name; from /etc/hosts that stays
+  # on the machine, from DNS it would not.
+  getent -s files hosts "$(hostname)" > /dev/null ||
+    die "this machine's name '$(hostname)' is not in /etc/hosts, so Slurm's clients would ask DNS for it; add a line '127.0.0.1 $(hostname)' to /etc/hosts"
   local d
   for d in "${DAEMONS[@]}"; do
     if pid=$(alive_pid "$d"); then

@@ -45,7 +45,7 @@ readonly STOP_BOUND_S=20      # s for a process to leave after SIGTERM, before S
 readonly POLL_S=1             # s between looks at the coordinator and the workers
 
 say() { echo "vivfarm.sbatch: $*"; }
-fail() { say "$*" >&2; exit "${2:-1}"; }
+fail() { say "$1" >&2; exit "${2:-1}"; }
 
 submit_dir=${SLURM_SUBMIT_DIR:-$PWD}
 job_id=${SLURM_JOB_ID:-local$$}
@@ -76,6 +76,7 @@ read -r -a coordinator_extra <<< "${VIVFARM_COORDINATOR_ARGS:-}"
 coordinator_log=$log_dir/vivfarm-$job_id-coordinator.log
 bound_file=$db.bound-$job_id       # the coordinator writes the endpoint it bound here
 endpoint_file=$db.endpoint         # what workers and `vivfarm status --connect` use
+step_name=vivfarm-workers
 
 coordinator_pid=""
 workers_pid=""
@@ -87,7 +88,7 @@ study_complete() {
 
 running() { [ -n "$1" ] && kill -0 "$1" 2> /dev/null; }
 
-# SIGTERM, then SIGKILL after STOP_BOUND_S; srun passes SIGTERM on to its tasks.
+# SIGTERM, then SIGKILL after STOP_BOUND_S.
 stop_pid() {
   local pid=$1 name=$2 waited=0
   running "$pid" || return 0
@@ -103,8 +104,26 @@ stop_pid() {
   wait "$pid" 2> /dev/null
 }
 
-on_exit() {
+# srun turns a SIGTERM of its own into SIGKILL for its tasks; scancel of the
+# step hands the workers the SIGTERM itself, on which they stop cleanly.
+stop_workers() {
+  running "$workers_pid" || return 0
+  local steps waited=0
+  steps=$(squeue -h -s -j "${SLURM_JOB_ID:-0}" -o "%i %j" 2> /dev/null |
+    awk -v name="$step_name" '$2 == name {print $1}')
+  if [ -n "$steps" ]; then
+    # shellcheck disable=SC2086
+    scancel --signal=TERM $steps 2> /dev/null
+    while running "$workers_pid" && [ $waited -lt $((STOP_BOUND_S * 5)) ]; do
+      sleep 0.2
+      waited=$((waited + 1))
+    done
+  fi
   stop_pid "$workers_pid" "worker step"
+}
+
+on_exit() {
+  stop_workers
   stop_pid "$coordinator_pid" "coordinator"
   rm -f "$bound_file"
   if [ -f "$endpoint_file" ] && [ "$(cat "$endpoint_file" 2> /dev/null)" = "${worker_endpoint:-}" ]; then
@@ -156,6 +175,7 @@ say "coordinator listening on $bound; workers connect to $worker_endpoint"
 start_workers() {
   # Slurm 22.05's srun does not take --cpus-per-task from the allocation: pass it.
   srun --ntasks="$workers" --cpus-per-task="$cpus_per_task" --exact --label --kill-on-bad-exit=0 \
+    --job-name="$step_name" \
     "$bin" --log-level "$log_level" worker --connect "$worker_endpoint" --jobs "$jobs" --until-done \
     < /dev/null &
   workers_pid=$!
@@ -194,7 +214,7 @@ if [ $stopping -eq 0 ] && ! running "$coordinator_pid"; then
     waited=$((waited + 1))
   done
 fi
-stop_pid "$workers_pid" "worker step"
+stop_workers
 workers_pid=""
 stop_pid "$coordinator_pid" "coordinator"
 coordinator_pid=""

@@ -86,9 +86,12 @@ say "study of $cases cases in $db; $tasks worker tasks per job"
 export VIVFARM_DB=$db VIVFARM_BIN=$bin VIVFARM_HOST=127.0.0.1 VIVFARM_BIND_ADDR=127.0.0.1 \
   VIVFARM_LOG_DIR=$work VIVFARM_WORKER_GRACE=10
 
+# submit [VAR=VALUE...]: the study's job, with these settings on top of the environment.
 submit() {
+  local export=ALL
+  [ $# -eq 0 ] || export=$export,$(IFS=,; echo "$*")
   sbatch --parsable --chdir="$work" --ntasks="$tasks" --time=10 --output="$work/job-%j.out" \
-    "$src/deploy/slurm/vivfarm.sbatch" | cut -d';' -f1
+    --export="$export" "$src/deploy/slurm/vivfarm.sbatch" | cut -d';' -f1
 }
 
 job_field() { scontrol show job "$1" -o 2> /dev/null | tr ' ' '\n' | sed -n "s/^$2=//p"; }
@@ -112,15 +115,16 @@ done_count() {
     echo 0
 }
 
-# First job: cancelled part way, as a time limit or an operator would.
+# First job: cancelled part way, as a time limit or an operator would. One
+# worker only, so that the study is still far from complete when the cancel lands.
 deadline=$((started + WAIT_BOUND_S))
-job1=$(submit)
-say "submitted job $job1"
+job1=$(submit VIVFARM_WORKERS=1)
+say "submitted job $job1 (1 worker)"
 until [ "$(done_count)" -ge 2 ]; do
   [ $SECONDS -lt $deadline ] || fail "job $job1 recorded no results within ${WAIT_BOUND_S} s of test"
   state=$(job_field "$job1" JobState)
   case $state in PENDING | RUNNING | CONFIGURING | "") ;; *) fail "job $job1 ended early ($state)" ;; esac
-  sleep 0.5
+  sleep 0.2
 done
 scancel "$job1"
 state1=$(wait_job "$job1")
@@ -128,7 +132,7 @@ recorded=$(done_count)
 say "job $job1 cancelled ($state1) with $recorded of $cases cases recorded"
 [ "$state1" = "CANCELLED" ] || fail "job $job1 ended $state1, not CANCELLED"
 [ "$recorded" -lt "$cases" ] ||
-  fail "job $job1 finished the study before it was cancelled: nothing left to resume (use a longer SPEC)"
+  fail "job $job1 finished the study before it was cancelled: nothing left to resume (SPEC too short for this machine)"
 grep -q "signal received; stopping" "$work/job-$job1.out" ||
   fail "job $job1's script did not see the cancellation"
 "$bin" export results --db "$db" -o "$work/results-cancelled.csv" > /dev/null ||
