@@ -315,7 +315,15 @@ int run_study(const RunArgs& a_in) {
   auto last_line = Clock::now() - std::chrono::hours(1);
   int restarts_left = 3 * a.workers;
   int coordinator_code = -1;
+  int workers_told_done = 0;  // workers that left because the study is complete
+  bool coordinator_stopped = false;
   while (coordinator_code < 0) {
+    // Every worker has heard the study is complete: the coordinator's
+    // farewell time (for workers that might still come back) is not needed.
+    if (workers_told_done == a.workers && !coordinator_stopped) {
+      kill(coordinator.pid, SIGTERM);
+      coordinator_stopped = true;
+    }
     if (g_interrupted.load()) {
       std::cerr << "\nvivfarm run: interrupted; stopping the coordinator and the workers (the "
                    "study resumes with the same command)\n";
@@ -328,9 +336,13 @@ int run_study(const RunArgs& a_in) {
     }
     for (Child& w : workers) {
       int worker_code = 0;
-      if (w.running() || !reaped(w, &worker_code)) continue;
+      if (!w.running() || !reaped(w, &worker_code)) continue;
       // Exit 0 is a worker told the study is complete; anything else died.
-      if (worker_code != 0 && restarts_left-- > 0) {
+      if (worker_code == 0) {
+        ++workers_told_done;
+        continue;
+      }
+      if (restarts_left-- > 0) {
         std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n",
                      w.role.c_str(), worker_code);
         w.pid = spawn(exe, worker_args, log_fd);

@@ -102,7 +102,12 @@ Status Coordinator::run(const std::atomic<bool>& stop) {
   try {
     while (!stop.load()) {
       if (auto served = impl_->serve_once(static_cast<int>(kTickMs)); !served) return served;
-      if (impl_->config.exit_when_done && impl_->scheduler.complete()) break;
+      // A complete study is served a while longer, so that workers away in
+      // their reconnect back-off come back, hear it is complete and leave.
+      if (impl_->config.exit_when_done && impl_->complete_since >= 0 &&
+          impl_->scheduler.now() - impl_->complete_since >= impl_->config.farewell_ms) {
+        break;
+      }
     }
     // Outcomes received but not yet committed are neither recorded nor
     // acknowledged; their workers re-send them to the next coordinator.

@@ -24,7 +24,10 @@ struct CoordinatorConfig {
   std::string bind = "tcp://127.0.0.1:5555";
   SchedulingPolicy policy;      // lease_duration_ms is derived from case_wall_limit_s
   double case_wall_limit_s = proto::kDefaultCaseWallLimitS;  // s, 0 = none
-  bool exit_when_done = false;  // return from run() once every case has an outcome
+  bool exit_when_done = false;  // return from run() once every case has an outcome...
+  // ...and this long has passed since, telling every worker that shows up
+  // (one in its reconnect back-off is back within peer timeout + max back-off).
+  std::int64_t farewell_ms = (proto::kPeerTimeout + proto::kReconnectBackoffMax).count();
   std::size_t max_messages_per_commit = 2048;  // bounds a batch (and the ack delay)
   storage::Durability durability = storage::Durability::process_crash;
 };
@@ -52,7 +55,8 @@ class Coordinator {
   // The bound endpoint with its actual port, e.g. tcp://127.0.0.1:40417.
   const std::string& endpoint() const;
 
-  // Serves until `stop` is set or (exit_when_done) the study is complete.
+  // Serves until `stop` is set or (exit_when_done) the study is complete and
+  // the farewell time has passed.
   // Returns an error when the database refuses a commit: nothing uncommitted
   // was acknowledged, and a restart resumes from what is committed.
   Status run(const std::atomic<bool>& stop);

@@ -84,11 +84,11 @@ Status Coordinator::Impl::commit_and_reply() {
 
 void Coordinator::Impl::announce_complete_if_done() {
   if (!scheduler.complete()) return;
-  if (!complete_logged) {
+  if (complete_since < 0) {
+    complete_since = scheduler.now();
     const CaseCounts& counts = scheduler.counts();
     spdlog::info("coordinator: study complete: {} done, {} failed; front {} designs",
                  counts.done, counts.failed, front.archive.size());
-    complete_logged = true;
   }
   for (const WorkerId& id : scheduler.roster().ids()) {
     if (!told_complete.insert(id).second) continue;

@@ -77,7 +77,7 @@ struct Coordinator::Impl {
   std::unordered_set<WorkerId> told_complete;
   TimeMs started = 0;
   TimeMs next_tick = 0;
-  bool complete_logged = false;
+  TimeMs complete_since = -1;  // when every case first had an outcome
 };
 
 }  // namespace vivfarm::coordinator

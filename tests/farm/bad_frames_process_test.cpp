@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 #include <zmq.hpp>
+#include <zmq_addon.hpp>
 
 #include "farm_processes.hpp"
 #include "farm_study.hpp"

@@ -27,8 +27,8 @@ ResultKey key_of(const storage::CaseResult& r) {
 TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled) {
   TempDir dir;
   TestStudyOptions options;
-  options.n_designs = 40;
-  options.t_end = 0.02;
+  options.n_designs = 60;
+  options.t_end = 0.1;  // s: about 0.2 s of CPU a case, so kills land mid-study
   const fs::path db = dir.path() / "study.db";
   create_study_db(write_test_spec(dir.path(), options), db);
   const std::size_t cases = static_cast<std::size_t>(options.n_designs) + 1;
@@ -84,23 +84,28 @@ TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled)
   }
   EXPECT_GE(kills, 2) << "the study ran too fast to be interrupted";
 
-  if (read_study(db).results.size() < cases) {
-    if (!coordinator.running()) {
-      ASSERT_FALSE(start_coordinator(coordinator, db, endpoint, coordinator_log).empty());
-    }
-    auto code = coordinator.wait_for(std::chrono::seconds(240));
-    ASSERT_TRUE(code.has_value()) << "study did not complete\n" << coordinator.log_text();
-    EXPECT_EQ(*code, 0);
+  // One more coordinator (unless the last one is still running) finishes the
+  // study if need be and tells the workers it is complete.
+  if (!coordinator.running()) {
+    ASSERT_FALSE(start_coordinator(coordinator, db, endpoint, coordinator_log).empty());
   }
+  auto code = coordinator.wait_for(std::chrono::seconds(240));
+  ASSERT_TRUE(code.has_value()) << "study did not complete\n" << coordinator.log_text();
+  EXPECT_EQ(*code, 0);
   // The same workers, never restarted, finished the study and left on their own.
   for (ChildProcess& w : workers) {
-    auto code = w.wait_for(std::chrono::seconds(30));
-    ASSERT_TRUE(code.has_value()) << w.log_text();
-    EXPECT_EQ(*code, 0) << w.log_text();
+    auto worker_code = w.wait_for(std::chrono::seconds(30));
+    ASSERT_TRUE(worker_code.has_value()) << w.log_text();
+    EXPECT_EQ(*worker_code, 0) << w.log_text();
   }
-  bool reconnected = false;
-  for (ChildProcess& w : workers) reconnected = reconnected || w.log_text().find("reconnecting") != std::string::npos;
-  EXPECT_TRUE(reconnected);
+  // Each worker found its way to a restarted coordinator: by recreating its
+  // socket after a silence, or by answering the new coordinator's Rejoin.
+  for (ChildProcess& w : workers) {
+    const std::string log = w.log_text();
+    EXPECT_TRUE(log.find("reconnecting") != std::string::npos ||
+                log.find("does not know this worker") != std::string::npos)
+        << log;
+  }
 
   const storage::StudySnapshot final_study = read_study(db);
   check_committed(final_study);

@@ -52,6 +52,7 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
 
   auto config = local_config(db);
   config.exit_when_done = true;
+  config.farewell_ms = 200;  // the one worker hears the end at once
   auto opened = coordinator::Coordinator::open(config);
   ASSERT_TRUE(opened) << opened.error().message;
   coordinator::Coordinator coord = std::move(*opened);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -22,7 +23,8 @@ namespace vivfarm::farm_test {
 
 namespace fs = std::filesystem;
 
-// A fresh folder under the system temp dir, removed at the end of the test.
+// A fresh folder under the system temp dir, removed at the end of the test
+// (kept, for a look at the logs, when VIVFARM_KEEP_TEST_DIRS is set).
 class TempDir {
  public:
   TempDir() {
@@ -32,6 +34,10 @@ class TempDir {
     path_ = made;
   }
   ~TempDir() {
+    if (std::getenv("VIVFARM_KEEP_TEST_DIRS") != nullptr) {
+      std::fprintf(stderr, "kept %s\n", path_.c_str());
+      return;
+    }
     std::error_code ignored;
     fs::remove_all(path_, ignored);
   }
