@@ -11,6 +11,8 @@
 #include "current/current_reader.hpp"
 #include "deck/deck_reader.hpp"
 #include "run/simulate.hpp"
+#include "storage/study_db.hpp"
+#include "study/storage_adapter.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -26,7 +28,35 @@ struct SimulateArgs {
   std::string out_dir;
   bool json = false;
   std::string rod_moments = "carried";
+  std::string db;                 // with case_id: re-run one case of a study
+  std::int64_t case_id = -1;
+  bool t_end_given = false, scheme_given = false, sensors_given = false, window_given = false;
 };
+
+// The deck, current and settings of one stored case, so it re-runs alone.
+struct CaseInput {
+  deck::Deck deck;
+  current::CurrentField current;
+  solver::RunSettings settings;
+};
+
+Expected<CaseInput> load_case(const std::string& db_path, std::int64_t id) {
+  auto db = storage::StudyDb::open_read_only(db_path);
+  if (!db) return db.error();
+  auto def_rec = db->load_definition();
+  if (!def_rec) return def_rec.error();
+  auto def = study::from_storage(*def_rec);
+  if (!def) return def.error();
+  auto rec = db->load_case(id);
+  if (!rec) return rec.error();
+  auto c = study::from_storage(rec->definition);
+  if (!c) return c.error();
+  auto d = study::case_deck(*def, *c);
+  if (!d) return d.error();
+  auto cur = current::read_current_text(def->current_text, def->current_kind, def->current_name);
+  if (!cur) return cur.error();
+  return CaseInput{std::move(*d), std::move(*cur), study::run_settings(def->settings)};
+}
 
 const char* status_name(solver::RunStatus s) {
   switch (s) {
@@ -38,53 +68,82 @@ const char* status_name(solver::RunStatus s) {
 }
 
 int run_simulate(const SimulateArgs& a) {
-  auto deck = deck::read_deck_file(a.deck);
-  if (!deck) {
-    std::cerr << "vivfarm simulate: " << deck.error().message << "\n";
-    return kExitBadInput;
-  }
-  for (const auto& w : deck->warnings) spdlog::warn("{}", w);
+  deck::Deck the_deck;
   current::CurrentField field;
-  std::filesystem::path cur_path = a.current.empty() ? current::default_current_path(*deck) : std::filesystem::path(a.current);
-  if (!cur_path.empty()) {
-    const int kind = deck->options.Currents == 1 ? 1 : 2;
-    auto cur = current::read_current_file(cur_path, a.current.empty() ? deck->options.Currents : kind);
-    if (!cur) {
-      std::cerr << "vivfarm simulate: " << cur.error().message << "\n";
+  solver::RunSettings s;
+  if (a.case_id >= 0) {
+    if (a.db.empty()) {
+      std::cerr << "vivfarm simulate: --case needs --db\n";
       return kExitBadInput;
     }
-    field = *cur;
+    auto in = load_case(a.db, a.case_id);
+    if (!in) {
+      std::cerr << "vivfarm simulate: " << a.db << ": case " << a.case_id << ": " << in.error().message << "\n";
+      return kExitBadInput;
+    }
+    the_deck = std::move(in->deck);
+    field = std::move(in->current);
+    s = in->settings;
+  } else {
+    if (a.deck.empty()) {
+      std::cerr << "vivfarm simulate: give a DECK, or --db FILE --case ID\n";
+      return kExitBadInput;
+    }
+    auto deck = deck::read_deck_file(a.deck);
+    if (!deck) {
+      std::cerr << "vivfarm simulate: " << deck.error().message << "\n";
+      return kExitBadInput;
+    }
+    the_deck = std::move(*deck);
+    std::filesystem::path cur_path = a.current.empty() ? current::default_current_path(the_deck) : std::filesystem::path(a.current);
+    if (!cur_path.empty()) {
+      const int kind = the_deck.options.Currents == 1 ? 1 : 2;
+      auto cur = current::read_current_file(cur_path, kind);
+      if (!cur) {
+        std::cerr << "vivfarm simulate: " << cur.error().message << "\n";
+        return kExitBadInput;
+      }
+      field = *cur;
+    }
+    s.t_end = a.t_end;
+    s.scheme = a.scheme;
+    s.sensor_z = a.sensors;
+    s.window_a = a.window[0];
+    s.window_b = a.window[1];
   }
-  solver::RunSettings s;
-  s.t_end = a.t_end;
+  for (const auto& w : the_deck.warnings) spdlog::warn("{}", w);
+  if (a.t_end_given) s.t_end = a.t_end;
+  if (a.scheme_given) s.scheme = a.scheme;
+  if (a.sensors_given) s.sensor_z = a.sensors;
+  if (a.window_given) {
+    s.window_a = a.window[0];
+    s.window_b = a.window[1];
+  }
   if (a.dt > 0) s.dt = a.dt;
-  s.scheme = a.scheme;
-  s.sensor_z = a.sensors;
-  s.window_a = a.window[0];
-  s.window_b = a.window[1];
   s.rod_end_moments = a.rod_moments == "carried";
   s.out_dir = a.out_dir;
   s.write_metric_series = !a.out_dir.empty();
+  const std::string label = a.case_id >= 0 ? a.db + " case " + std::to_string(a.case_id) : a.deck;
   double next_report = 0;
   if (!a.json) {
     s.progress = [&](double t) {
       if (t >= next_report) {
-        std::fprintf(stderr, "\r  t = %6.2f / %.2f s", t, a.t_end);
-        next_report = t + a.t_end / 20;
+        std::fprintf(stderr, "\r  t = %6.2f / %.2f s", t, s.t_end);
+        next_report = t + s.t_end / 20;
       }
       return true;
     };
   }
-  auto res = solver::simulate(*deck, field, s);
+  auto res = solver::simulate(the_deck, field, s);
   if (!a.json) std::fprintf(stderr, "\n");
   if (!res) {
-    std::cerr << "vivfarm simulate: " << a.deck << ": " << res.error().message << "\n";
+    std::cerr << "vivfarm simulate: " << label << ": " << res.error().message << "\n";
     return kExitBadInput;
   }
   const auto& r = *res;
   if (a.json) {
     nlohmann::json j;
-    j["deck"] = a.deck;
+    j["deck"] = label;
     j["status"] = status_name(r.status);
     if (r.status == solver::RunStatus::Diverged) {
       j["t_diverged"] = r.t_diverged;
@@ -121,7 +180,9 @@ int run_simulate(const SimulateArgs& a) {
 const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SimulateArgs>();
   auto* cmd = app.add_subcommand("simulate", "Run one MoorDyn deck and print the VIV/drag energy and P2P metrics");
-  cmd->add_option("deck", args->deck, "MoorDyn v2 input file (.dat)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("deck", args->deck, "MoorDyn v2 input file (.dat)")->check(CLI::ExistingFile);
+  cmd->add_option("--db", args->db, "study database: with --case, re-run one stored case alone")->check(CLI::ExistingFile);
+  cmd->add_option("--case", args->case_id, "case id in --db (0 = the baseline); the study's settings apply unless given here");
   cmd->add_option("--current", args->current,
                   "current file (default: current_profile.txt / current_profile_dynamic.txt beside the deck, as MoorDyn finds it)")
       ->check(CLI::ExistingFile);
@@ -139,7 +200,13 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
       ->default_str("carried");
   cmd->add_flag("--json", args->json, "print one JSON object on stdout");
   cmd->footer("Exit codes: 0 ok, 2 bad input, 3 the simulation diverged.");
-  cmd->callback([args, &exit_code] { exit_code = run_simulate(*args); });
+  cmd->callback([args, cmd, &exit_code] {
+    args->t_end_given = cmd->count("--t-end") > 0;
+    args->scheme_given = cmd->count("--scheme") > 0;
+    args->sensors_given = cmd->count("--sensors") > 0;
+    args->window_given = cmd->count("--window") > 0;
+    exit_code = run_simulate(*args);
+  });
 });
 
 }  // namespace

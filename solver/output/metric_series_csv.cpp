@@ -24,6 +24,12 @@ class MetricSeriesCsv final : public StepObserver {
     for (const auto& s : sensors) {
       header += ',';
       header += sensor_column(s);
+      // The sensor's y is read from the row's own state (the metrics hold the
+      // previous step's sample).
+      int line = -1;
+      for (std::size_t k = 0; k < model.lines.size(); ++k)
+        if (model.lines[k].deck_id == s.line_id) line = static_cast<int>(k);
+      sensor_nodes_.emplace_back(line, s.node);
     }
     for (const auto& s : model.sliders) {
       header += ",s_rel_";
@@ -44,7 +50,8 @@ class MetricSeriesCsv final : public StepObserver {
     }
     for (std::size_t k = 0; k < n_sensors_; ++k) {
       row_ += ',';
-      append_csv_value(row_, metrics.sensor_y(k));
+      const auto [line, node] = sensor_nodes_[k];
+      append_csv_value(row_, line < 0 ? 0.0 : sys.lines()[static_cast<std::size_t>(line)].r[static_cast<std::size_t>(node)].y());
     }
     for (std::size_t k = 0; k < s_eq_.size(); ++k) {
       row_ += ',';
@@ -59,6 +66,7 @@ class MetricSeriesCsv final : public StepObserver {
  private:
   TextSink sink_;
   std::size_t n_sensors_;
+  std::vector<std::pair<int, int>> sensor_nodes_;  // (line index, node) of each sensor
   std::vector<double> s_eq_;  // m, initial slider offsets s0
   std::string row_;
 };

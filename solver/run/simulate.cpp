@@ -95,6 +95,14 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   const auto progress_every = std::max<std::int64_t>(1, n_steps / 100);
   double t = 0;
   physics::StateVec dx, x_start;
+  if (!observers.empty()) {
+    // A first row at t = 0 (MoorDyn's files start one dtOut later; docs/outputs.md).
+    physics::EvalOptions eo;
+    eo.rms_weight = std::min(1.0, ss.dt / ss.rms_memory);
+    eo.rms_memory = ss.rms_memory;
+    sys.derivative(0.0, x, dx, eo);
+    for (auto& o : observers) o->on_sample(0.0, sys, x, run_metrics);
+  }
   for (std::int64_t k = 0; k < n_steps; ++k) {
     x_start = x;
     stepper->step(sys, t, x);
