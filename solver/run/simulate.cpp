@@ -53,14 +53,18 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   make_initial_state(sys, deck.options, dt_ic, ss.rms_memory, x);
   std::unique_ptr<integrate::Stepper> stepper;
   std::string plan_text;
+  // Whole steps that end exactly at t_end, so E(t_end) and the window end are exact.
+  const auto fit_to_end = [&](double dt) { return settings.t_end / std::ceil(settings.t_end / dt - 1e-9); };
   if (is_auto) {
-    const auto plan = integrate::plan_auto_scheme(sys, x, settings.dt, ss.rms_memory);
+    auto plan = integrate::plan_auto_scheme(sys, x, settings.dt, ss.rms_memory);
+    plan.dt = fit_to_end(plan.dt);
     ss.dt = plan.dt;
     plan_text = plan.description;
     stepper = integrate::make_auto_stepper(ss, plan);
   } else {
     ss.dt = settings.dt.value_or(deck.options.dtM);
     if (!(ss.dt > 0)) return Error{"the time step must be positive (dtM in OPTIONS or --dt)"};
+    ss.dt = fit_to_end(ss.dt);
     auto made = integrate::make_stepper(scheme, ss);
     if (!made) return made.error();
     stepper = std::move(*made);
