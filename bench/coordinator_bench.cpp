@@ -28,6 +28,8 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <random>
 #include <string>
 #include <thread>
 #include <unordered_map>
@@ -43,6 +45,7 @@
 #include "frame_codec.hpp"
 #include "protocol.hpp"
 #include "storage/study_db.hpp"
+#include "storage/study_front.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
 
@@ -121,6 +124,18 @@ vivfarm::worker::CaseInput input_of(const vivfarm::wire::CaseAssignment& a, cons
   return in;
 }
 
+// Answer mode: the one real outcome, its objectives scaled per case by
+// factors in [0.5, 1.5) drawn from the case id, so that results differ and
+// the Pareto front grows as it would (identical vectors would all stay on it).
+void spread(vivfarm::wire::CaseOutcome& outcome, std::int64_t case_id) {
+  std::mt19937_64 rng(static_cast<std::uint64_t>(case_id) * 0x9E3779B97F4A7C15ull);
+  std::uniform_real_distribution<double> factor(0.5, 1.5);
+  vivfarm::wire::Metrics* m = outcome.mutable_metrics();
+  m->set_e_viv(m->e_viv() * factor(rng));
+  m->set_e_drag(m->e_drag() * factor(rng));
+  for (int k = 0; k < m->p2p_size(); ++k) m->set_p2p(k, m->p2p(k) * factor(rng));
+}
+
 struct DriverReport {
   std::vector<Clock::time_point> acks;   // when each acknowledgement arrived
   std::vector<double> ack_latency_s;     // outcome sent -> its ack received
@@ -130,10 +145,13 @@ struct DriverReport {
   std::size_t unfinished = 0;  // connections never told the study is complete
 };
 
-// Drives `count` connections until each hears the study is complete.
+// Drives `count` connections until each hears the study is complete, or
+// until every case is acknowledged (a connection whose Ready arrives after
+// the coordinator left is never told).
 DriverReport drive(const std::string& endpoint, int first, int count, int credit, bool simulate,
                    const SolverInputs* solver, const std::string& baseline_hash,
-                   const vivfarm::wire::CaseOutcome& answer) {
+                   const vivfarm::wire::CaseOutcome& answer, std::atomic<std::size_t>& all_acks,
+                   std::size_t cases) {
   DriverReport report;
   zmq::context_t context(1);
   std::vector<zmq::socket_t> sockets;
@@ -155,7 +173,20 @@ DriverReport drive(const std::string& endpoint, int first, int count, int credit
   auto last_heartbeat = Clock::now();
   const auto deadline = Clock::now() + kRunBound;
   std::size_t finished = 0;
+  // A real worker heartbeats from its own thread; here the thread that
+  // simulates also heartbeats, after every case if need be.
+  auto heartbeat_if_due = [&] {
+    if (Clock::now() - last_heartbeat < vivfarm::proto::kHeartbeatInterval / 2) return;
+    Envelope heartbeat = vivfarm::proto::make_envelope();
+    heartbeat.mutable_heartbeat();
+    const std::string payload = vivfarm::proto::encode_frame(heartbeat);
+    for (auto& s : sockets) s.send(zmq::buffer(payload), zmq::send_flags::dontwait);
+    last_heartbeat = Clock::now();
+  };
+  std::optional<Clock::time_point> all_acked;
   while (finished < sockets.size() && Clock::now() < deadline) {
+    if (!all_acked && all_acks.load() >= cases) all_acked = Clock::now();
+    if (all_acked && Clock::now() - *all_acked > std::chrono::seconds(3)) break;
     for (std::size_t i = 0; i < sockets.size(); ++i) {
       items[i] = {sockets[i].handle(), 0, ZMQ_POLLIN, 0};
     }
@@ -171,6 +202,7 @@ DriverReport drive(const std::string& endpoint, int first, int count, int credit
         if (e.has_ack()) {
           const auto now = Clock::now();
           report.acks.push_back(now);
+          all_acks.fetch_add(1);
           auto it = sent[i].find(e.ack().case_id());
           if (it != sent[i].end()) {
             report.ack_latency_s.push_back(std::chrono::duration<double>(now - it->second).count());
@@ -196,8 +228,10 @@ DriverReport drive(const std::string& endpoint, int first, int count, int credit
             *outcome = solver->runner(input_of(a, *solver, baseline_hash), cancel);
             report.solver_s += std::chrono::duration<double>(Clock::now() - t0).count();
             ++report.simulated;
+            heartbeat_if_due();
           } else {
             *outcome = answer;
+            spread(*outcome, a.case_id());
           }
           outcome->set_study_key(a.study_key());
           outcome->set_case_id(a.case_id());
@@ -210,13 +244,7 @@ DriverReport drive(const std::string& endpoint, int first, int count, int credit
         }
       }
     }
-    if (Clock::now() - last_heartbeat > vivfarm::proto::kHeartbeatInterval / 2) {
-      Envelope heartbeat = vivfarm::proto::make_envelope();
-      heartbeat.mutable_heartbeat();
-      const std::string payload = vivfarm::proto::encode_frame(heartbeat);
-      for (auto& s : sockets) s.send(zmq::buffer(payload), zmq::send_flags::dontwait);
-      last_heartbeat = Clock::now();
-    }
+    heartbeat_if_due();
   }
   report.unfinished = sockets.size() - finished;
   return report;
@@ -229,6 +257,7 @@ struct Figures {
   double coordinator_cpu_us = 0;  // per result: user + system of the coordinator process
   double latency_p50_ms = 0, latency_p99_ms = 0;
   double solver_ms = 0;        // mean solver wall time per simulated case
+  std::size_t front = 0;       // Pareto front size at the end
 };
 
 Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int connections,
@@ -244,6 +273,7 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
       std::exit(1);
     }
   }
+  std::fflush(stdout);  // the child must not inherit unwritten output
   int pipe_fd[2];
   if (pipe(pipe_fd) != 0) std::exit(1);
   const pid_t child = fork();
@@ -253,7 +283,7 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
     config.db_path = db.string();
     config.bind = "tcp://127.0.0.1:*";
     config.exit_when_done = true;
-    config.farewell_ms = 300;
+    config.farewell_ms = 2000;
     auto opened = vivfarm::coordinator::Coordinator::open(config);
     if (!opened) _exit(2);
     const std::string endpoint = opened->endpoint() + "\n";
@@ -275,13 +305,14 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
   const std::string baseline_hash = vivfarm::proto::content_hash(study.definition.baseline_deck_text);
 
   std::vector<DriverReport> reports(kDriverThreads);
+  std::atomic<std::size_t> all_acks{0};
   std::vector<std::thread> threads;
   const int per_thread = connections / kDriverThreads;
   for (int t = 0; t < kDriverThreads; ++t) {
     const int count = t + 1 == kDriverThreads ? connections - per_thread * t : per_thread;
     threads.emplace_back([&, t, count] {
       reports[static_cast<std::size_t>(t)] = drive(endpoint, t * per_thread, count, credit, simulate,
-                                                   &solver, baseline_hash, answer);
+                                                   &solver, baseline_hash, answer, all_acks, cases);
     });
   }
   for (auto& t : threads) t.join();
@@ -328,6 +359,8 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
   }
   auto reader = vivfarm::storage::StudyDb::open_read_only(db.string());
   if (reader) {
+    auto snapshot = reader->load_snapshot();
+    if (snapshot) f.front = vivfarm::storage::rebuild_front(snapshot->cases, snapshot->results).archive.size();
     auto counts = reader->state_counts();
     if (counts && counts->done != static_cast<std::int64_t>(cases)) {
       std::fprintf(stderr, "coordinator_bench: only %lld of %zu cases recorded done\n",
@@ -387,18 +420,19 @@ int main(int argc, char** argv) {
 
   std::printf("coordinator_bench: %d cores, credit %d per connection, t_end %g s\n",
               static_cast<int>(std::thread::hardware_concurrency()), credit, t_end);
-  std::printf("%-9s %6s %7s %14s %12s %14s %9s %9s %10s\n", "mode", "conns", "cases",
-              "sustained/s", "overall/s", "coord CPU/case", "p50 ms", "p99 ms", "solver ms");
+  std::printf("%-9s %6s %7s %12s %10s %15s %8s %8s %10s %6s\n", "mode", "conns", "cases",
+              "sustained/s", "overall/s", "coord CPU/case", "p50 ms", "p99 ms", "solver ms",
+              "front");
   for (bool simulate : {false, true}) {
     const int n = simulate ? simulate_cases : cases;
     if (n <= 0) continue;
     for (int connections : parse_list(connection_list)) {
       const Figures f = run_once(dir, study, static_cast<std::size_t>(n) + 1, connections, credit,
                                  simulate, solver, answer);
-      std::printf("%-9s %6d %7zu %14.0f %12.0f %11.1f us %9.2f %9.2f %10.3f\n",
+      std::printf("%-9s %6d %7zu %12.0f %10.0f %12.1f us %8.2f %8.2f %10.3f %6zu\n",
                   simulate ? "simulate" : "answer", connections, f.cases, f.sustained_per_s,
                   f.overall_per_s, f.coordinator_cpu_us, f.latency_p50_ms, f.latency_p99_ms,
-                  f.solver_ms);
+                  f.solver_ms, f.front);
       std::fflush(stdout);
     }
   }

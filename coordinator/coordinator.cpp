@@ -73,6 +73,9 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     impl->router.set(zmq::sockopt::linger, 2000);
     impl->router.set(zmq::sockopt::sndhwm, 10000);
     impl->router.set(zmq::sockopt::rcvhwm, 10000);
+    // A whole cluster reconnects at once after a restart; libzmq's default
+    // backlog of 100 would make the rest wait for TCP's SYN retries.
+    impl->router.set(zmq::sockopt::backlog, 4096);
     impl->router.bind(config.bind);
     impl->endpoint = impl->router.get(zmq::sockopt::last_endpoint);
   } catch (const zmq::error_t& e) {
@@ -164,8 +167,10 @@ void Coordinator::Impl::tick() {
     told_complete.erase(id);
   }
   if (!expiry.dropped.empty()) {
-    spdlog::warn("coordinator: dropped {} silent worker(s) (nothing heard for {} ms)",
-                 expiry.dropped.size(), config.policy.peer_timeout_ms);
+    // Once the study is complete, workers leaving is what is expected.
+    spdlog::log(scheduler.complete() ? spdlog::level::info : spdlog::level::warn,
+                "coordinator: dropped {} silent worker(s) (nothing heard for {} ms)",
+                expiry.dropped.size(), config.policy.peer_timeout_ms);
   }
   for (const CaseSetback& setback : expiry.setbacks) {
     const std::string why =
