@@ -233,7 +233,9 @@ int print_summary(const RunArgs& a) {
     }
     std::printf("%s %6lld", front.selected && *front.selected == m.case_id ? " *" : "  ",
                 static_cast<long long>(m.case_id));
-    for (double v : m.objectives) std::printf(v < 1e3 ? " %10.4g" : " %12.6g", v);
+    for (std::size_t k = 0; k < m.objectives.size(); ++k) {
+      std::printf(k < 2 ? " %12.6g" : " %10.4g", m.objectives[k]);
+    }
     for (std::size_t k = 0; k < m.objectives.size(); ++k) {
       const double d = front.baseline
                            ? storage::normalised_percent(m.objectives[k], (*front.baseline)[k])

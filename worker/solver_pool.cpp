@@ -1,5 +1,6 @@
 #include "solver_pool.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace vivfarm::worker {
@@ -55,13 +56,19 @@ void SolverPool::serve(int /*index*/) {
       queue_.pop_front();
     }
     const auto started = std::chrono::steady_clock::now();
+    const double queued_s = std::chrono::duration<double>(started - job.arrived).count();
+    // The coordinator's lease runs from the assignment, so time spent queued
+    // here counts against the case's wall limit.
+    if (job.input.wall_limit_s > 0) {
+      job.input.wall_limit_s = std::max(job.input.wall_limit_s - queued_s, 1e-3);
+    }
     wire::CaseOutcome outcome = runner_(job.input, cancel_);
     if (cancel_.load()) return;  // the coordinator takes the lease back
     outcome.set_study_key(job.header.study_key());
     outcome.set_case_id(job.header.case_id());
     outcome.set_attempt(job.header.attempt());
     outcome.set_worker_name(job.header.worker_name());
-    outcome.set_queued_s(std::chrono::duration<double>(started - job.arrived).count());
+    outcome.set_queued_s(queued_s);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       finished_.push_back(std::move(outcome));

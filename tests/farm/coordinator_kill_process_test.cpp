@@ -13,6 +13,7 @@
 #include "farm_checks.hpp"
 #include "farm_processes.hpp"
 #include "farm_study.hpp"
+#include "protocol.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
@@ -64,6 +65,7 @@ TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled)
 
   constexpr int kKills = 4;
   int kills = 0;
+  bool long_absence = false;
   for (int k = 0; k < kKills; ++k) {
     // A random moment inside the k-th fifth of the study, plus a random delay.
     std::uniform_int_distribution<std::size_t> at(cases * k / (kKills + 1) + 1,
@@ -79,6 +81,12 @@ TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled)
     const storage::StudySnapshot after_kill = read_study(db);
     check_committed(after_kill);
     if (after_kill.results.size() == cases) break;
+    // Once, stay away longer than the peer timeout: the workers then give the
+    // coordinator up, recreate their sockets and come back with back-off.
+    if (kills == 2) {
+      std::this_thread::sleep_for(proto::kPeerTimeout + std::chrono::seconds(1));
+      long_absence = true;
+    }
     ASSERT_FALSE(start_coordinator(coordinator, db, endpoint, coordinator_log).empty())
         << coordinator.log_text();
   }
@@ -98,13 +106,14 @@ TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled)
     ASSERT_TRUE(worker_code.has_value()) << w.log_text();
     EXPECT_EQ(*worker_code, 0) << w.log_text();
   }
-  // Each worker found its way to a restarted coordinator: by recreating its
-  // socket after a silence, or by answering the new coordinator's Rejoin.
+  // Each worker found its way back: after the long absence by recreating its
+  // socket, after a quick restart by answering the new coordinator's Rejoin.
   for (ChildProcess& w : workers) {
     const std::string log = w.log_text();
-    EXPECT_TRUE(log.find("reconnecting") != std::string::npos ||
-                log.find("does not know this worker") != std::string::npos)
-        << log;
+    if (long_absence) {
+      EXPECT_NE(log.find("reconnecting"), std::string::npos) << log;
+    }
+    EXPECT_NE(log.find("does not know this worker"), std::string::npos) << log;
   }
 
   const storage::StudySnapshot final_study = read_study(db);
