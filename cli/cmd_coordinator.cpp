@@ -15,6 +15,7 @@
 
 #include "command_registry.hpp"
 #include "coordinator.hpp"
+#include "storage/study_db.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -53,6 +54,12 @@ int run_coordinator(const CoordinatorArgs& a) {
               << ": no such file (create it with `vivfarm study create`)\n";
     return kExitBadInput;
   }
+  // A file that is not a readable study is bad input; a study that cannot be
+  // served (another coordinator holds it) is a runtime failure.
+  if (auto probe = storage::StudyDb::open_read_only(a.db); !probe) {
+    std::cerr << "vivfarm coordinator: " << probe.error().message << "\n";
+    return kExitBadInput;
+  }
   coordinator::CoordinatorConfig config;
   config.db_path = a.db;
   config.bind = a.bind;
@@ -63,7 +70,7 @@ int run_coordinator(const CoordinatorArgs& a) {
   if (a.fsync) config.durability = storage::Durability::power_loss;
   auto opened = coordinator::Coordinator::open(config);
   if (!opened) {
-    std::cerr << "vivfarm coordinator: " << opened.error().message << "\n";
+    std::cerr << "vivfarm " << opened.error().message << "\n";
     return kExitFailure;
   }
   coordinator::Coordinator coord = std::move(*opened);
@@ -77,7 +84,7 @@ int run_coordinator(const CoordinatorArgs& a) {
   std::signal(SIGTERM, on_coordinator_signal);
   Status served = coord.run(g_stop);
   if (!served) {
-    std::cerr << "vivfarm coordinator: " << served.error().message << "\n";
+    std::cerr << "vivfarm " << served.error().message << "\n";
     return kExitFailure;
   }
   return kExitOk;
@@ -117,7 +124,7 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
       "resumes the study; workers reconnect by themselves.\n"
       "Exit codes: 0 stopped by SIGINT/SIGTERM or done (--exit-when-done), 1 runtime failure\n"
       "(cannot bind, study held by another coordinator, database commit failed), 2 bad input\n"
-      "(no such database). See docs/protocol.md.");
+      "(no such database, or not a vivfarm study). See docs/protocol.md.");
   cmd->callback([args, &exit_code] { exit_code = run_coordinator(*args); });
 });
 

@@ -37,14 +37,14 @@ int run_worker(const WorkerArgs& a) {
   config.until_done = a.until_done;
   auto made = worker::Worker::create(config);
   if (!made) {
-    std::cerr << "vivfarm worker: " << made.error().message << "\n";
+    std::cerr << "vivfarm " << made.error().message << "\n";
     return kExitBadInput;
   }
   std::signal(SIGINT, on_worker_signal);
   std::signal(SIGTERM, on_worker_signal);
   Status served = made->run(g_stop);
   if (!served) {
-    std::cerr << "vivfarm worker: " << served.error().message << "\n";
+    std::cerr << "vivfarm " << served.error().message << "\n";
     return kExitFailure;
   }
   return kExitOk;
