@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   double fine_dt = 2.5e-5;
   std::string dir = std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1";
   app.add_option("--designs", designs, "designs drawn for the ranking study (0 skips it)");
-  app.add_option("--fine-dt", fine_dt, "step of the fine RK4 reference, s");
+  app.add_option("--fine-dt", fine_dt, "step of the fine RK4 reference (rk4c: RK4 on the auto model), s");
   app.add_option("--decks", dir, "folder with cable_baseline.dat, cable_bnes3.dat and the P1 current");
   app.add_flag("--quick", quick, "one fine reference per case, no convergence study, no ranking");
   CLI11_PARSE(app, argc, argv);
@@ -127,9 +127,9 @@ int main(int argc, char** argv) {
   {
     const Metrics a = run(*base, P1, "auto", std::nullopt);
     double h = 1e-4;
-    Metrics ref = run(*base, P1, "auto", h);
+    Metrics ref = run(*base, P1, "rk4c", h);
     while (!quick) {
-      const Metrics finer = run(*base, P1, "auto", h / 2);
+      const Metrics finer = run(*base, P1, "rk4c", h / 2);
       double moved = 0;
       for (int k = 0; k < 5; ++k) moved = std::max(moved, rel(finer.J[k], ref.J[k]));
       ref = finer;
@@ -147,15 +147,20 @@ int main(int argc, char** argv) {
   for (double ea : {1e6, 1e8, 1e10}) {
     const Deck d = with_chords(*bnes, {}, {ea, ea, ea});
     const Metrics a = run(d, P1, "auto", std::nullopt);
-    const Metrics ref = run(d, P1, "auto", fine_dt);
+    const Metrics ref = run(d, P1, "rk4c", fine_dt);
     std::printf("BNES sliders EA %-9.0e  auto     %-9.3g %7lld   %7.3f   ", ea, a.dt, a.steps, a.wall);
     for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
     std::printf("\n");
     if (!quick) {
-      const Metrics up = run(d, P1_up, "auto", fine_dt), dn = run(d, P1_dn, "auto", fine_dt);
+      const Metrics up = run(d, P1_up, "rk4c", fine_dt), dn = run(d, P1_dn, "rk4c", fine_dt);
       std::printf("    fine spread (current x 1 +- 1e-4):                       ");
       for (int k = 0; k < 5; ++k)
         std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
+      std::printf("\n    auto error within that spread:                           ");
+      for (int k = 0; k < 5; ++k) {
+        const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
+        std::printf("%s %-5s  ", kNames[k], rel(a.J[k], ref.J[k]) <= spread ? "yes" : "NO");
+      }
       std::printf("\n    fine reference wall %.2f s, %lld steps\n", ref.wall, ref.steps);
     }
   }
@@ -170,7 +175,7 @@ int main(int argc, char** argv) {
     for (auto& x : mass) x = 3 + 2 * u(rng);
     for (auto& x : ea) x = std::pow(10.0, 6 + 4 * u(rng));
     const Deck d = with_chords(*bnes, mass, ea);
-    const Metrics a = run(d, P1, "auto", std::nullopt), f = run(d, P1, "auto", fine_dt), s = run(d, P1_up, "auto", fine_dt);
+    const Metrics a = run(d, P1, "auto", std::nullopt), f = run(d, P1, "rk4c", fine_dt), s = run(d, P1_up, "rk4c", fine_dt);
     for (int k = 0; k < 5; ++k) {
       Ja[k].push_back(a.J[k]);
       Jf[k].push_back(f.J[k]);
@@ -185,8 +190,12 @@ int main(int argc, char** argv) {
       ea.push_back(rel(Ja[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
       es.push_back(rel(Js[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
     }
-    std::printf("  %-9s            %6.2f%%            %.3f         |  %6.2f%%   %.3f\n", kNames[k], 100 * median(ea),
-                spearman(Ja[k], Jf[k]), 100 * median(es), spearman(Js[k], Jf[k]));
+    // The bar: median <= 2 % and Spearman >= 0.95, unless fine vs fine does worse;
+    // then no worse than fine vs fine.
+    const double med_a = median(ea), med_s = median(es), rho_a = spearman(Ja[k], Jf[k]), rho_s = spearman(Js[k], Jf[k]);
+    const bool med_ok = med_a <= std::max(0.02, med_s), rho_ok = rho_a >= std::min(0.95, rho_s);
+    std::printf("  %-9s            %6.2f%%            %.3f         |  %6.2f%%   %.3f    median %s, Spearman %s\n",
+                kNames[k], 100 * med_a, rho_a, 100 * med_s, rho_s, med_ok ? "ok" : "NOT MET", rho_ok ? "ok" : "NOT MET");
   }
   return 0;
 }

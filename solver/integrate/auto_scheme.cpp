@@ -1,7 +1,10 @@
 #include "integrate/auto_scheme.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include "physics/chord_points.hpp"
 
 namespace vivfarm::integrate {
 
@@ -41,24 +44,48 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
   physics::EvalOptions opt;
   opt.rms_memory = rms_memory;
   p.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt);
+  // BNES masses on chords without a slider: tension-only chords at natural
+  // length or slack (as at t = 0) do not show in the Jacobian. Once taut their
+  // modes are lightly damped oscillations, which meet lsrk54's limit on the
+  // imaginary axis, and the rod's compliance (the pair's reduced mass) can
+  // raise their frequency by up to about sqrt(2).
+  const auto chord_points = physics::find_chord_points(sys.model());
+  for (const auto& cp : chord_points) p.chord_rate = std::max(p.chord_rate, cp.rate * std::sqrt(2.0));
+  const double rho = std::max(p.spectral_radius,
+                              p.chord_rate * kLsrk54RealStabilityLimit / kLsrk54ImagStabilityLimit);
+  // With BNES masses (on sliders or on chords) the run is sensitive: a step
+  // that is only stable perturbs it more than the current scaled by 1 + 1e-4
+  // does, so auto takes a fraction of it (docs/solver-model.md: measured).
+  p.bnes = !sys.model().sliders.empty() || !chord_points.empty();
   if (dt) {
     p.dt = *dt;
-  } else if (p.spectral_radius > 0) {
-    p.dt = kAutoStabilityFraction * kRk4RealStabilityLimit / p.spectral_radius;
+  } else if (rho > 0) {
+    p.dt = kAutoStabilityFraction * kLsrk54RealStabilityLimit / rho * (p.bnes ? kBnesStepFraction : 1.0);
   } else {
     p.dt = 1e-3;
   }
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "rk4 with continuous VIV memory, dt %.3g s (rho(J) = %.4g 1/s)", p.dt,
-                p.spectral_radius);
-  p.description = buf;
+  p.description = describe_auto_plan(p);
   return p;
 }
 
+std::string describe_auto_plan(const AutoPlan& p) {
+  char buf[300];
+  const char* bnes = p.bnes ? "; BNES present: the step is 0.6 of the stable one" : "";
+  if (p.chord_rate > 0)
+    std::snprintf(buf, sizeof buf,
+                  "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "
+                  "without sliders, up to %.4g 1/s%s)",
+                  p.dt, p.spectral_radius, p.chord_rate, bnes);
+  else
+    std::snprintf(buf, sizeof buf, "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", p.dt,
+                  p.spectral_radius, bnes);
+  return buf;
+}
+
 namespace {
-class AutoRk4 final : public Stepper {
+class AutoScheme final : public Stepper {
  public:
-  AutoRk4(StepSettings s, std::unique_ptr<Stepper> inner) : Stepper(s), inner_(std::move(inner)) {}
+  AutoScheme(StepSettings s, std::unique_ptr<Stepper> inner) : Stepper(s), inner_(std::move(inner)) {}
   std::string name() const override { return "auto"; }
   void step(physics::System& sys, double t, physics::StateVec& x) override {
     inner_->step(sys, t, x);
@@ -72,7 +99,7 @@ class AutoRk4 final : public Stepper {
 
 std::unique_ptr<Stepper> make_auto_stepper(StepSettings s, const AutoPlan& plan) {
   s.dt = plan.dt;
-  return std::make_unique<AutoRk4>(s, make_rk4(s));
+  return std::make_unique<AutoScheme>(s, make_lsrk54(s));
 }
 
 }  // namespace vivfarm::integrate

@@ -1,20 +1,26 @@
 // `--scheme auto`: the project's recommended scheme and step for 1 % accuracy.
 //
-// The scheme: classic RK4 over the whole state with Thorsen's running mean
+// The scheme: Carpenter-Kennedy's five-stage fourth-order low-storage
+// Runge-Kutta (lsrk54) over the whole state, with Thorsen's running mean
 // squares integrated as state (d ms/dt = (y^2 - ms)/T_rms, using the same
 // evaluation's acceleration), so the VIV model is a smooth ODE and the run
 // converges at fourth order in dt. MoorDyn's once-per-step update of the mean
 // squares with the previous evaluation's acceleration is first order in dt.
 //
-// The step: a fixed fraction of RK4's stability limit, 2.78 / rho(J), where the
-// spectral radius rho of the Jacobian at t = 0 is found by power iteration on
-// finite-difference Jacobian-vector products. With BNES on sliders, the stiff
-// axial chord modes are constraint directions, so the step is the cable's.
+// The step: a fixed fraction of the scheme's real stability limit,
+// 4.66 / rho(J), where the spectral radius rho of the Jacobian at t = 0 is found
+// by power iteration on finite-difference Jacobian-vector products. The cable's
+// largest eigenvalues are real (the axial damping of its shortest modes), which
+// is where lsrk54 reaches 0.93 per evaluation and RK4 0.70. With BNES on
+// sliders, the stiff axial chord modes are constraint directions, so the step
+// is the cable's. Without sliders, taut stiff chords set the step (their bound,
+// physics/chord_points.hpp): stable, but as slow as the chords make it.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "integrate/stepper.hpp"
 #include "model/model.hpp"
@@ -24,12 +30,20 @@ namespace vivfarm::integrate {
 
 // Fraction of the RK4 stability limit used (docs/solver-model.md: how it was chosen).
 inline constexpr double kAutoStabilityFraction = 0.8;
-// RK4's stability boundary on the negative real axis, |h lambda|.
+// With BNES masses, the fraction of that step taken for accuracy (measured).
+inline constexpr double kBnesStepFraction = 0.6;
+// Stability boundaries on the negative real axis, |h lambda|: RK4, and lsrk54
+// (the auto scheme), found from each scheme's stability polynomial.
 inline constexpr double kRk4RealStabilityLimit = 2.785;
+inline constexpr double kLsrk54RealStabilityLimit = 4.6567;
+// lsrk54's boundary on the imaginary axis (undamped oscillations), |h omega|.
+inline constexpr double kLsrk54ImagStabilityLimit = 3.3407;
 
 struct AutoPlan {
   double dt = 0;              // s, the step
   double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
+  double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
+  bool bnes = false;          // BNES masses present (sliders or chord points)
   std::string description;    // what was chosen and why, for logs and --json
 };
 
@@ -37,6 +51,8 @@ struct AutoPlan {
 AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std::optional<double> dt,
                           double rms_memory);
 std::unique_ptr<Stepper> make_auto_stepper(StepSettings s, const AutoPlan& plan);
+// What the plan chose, for logs and --json (call again after changing dt).
+std::string describe_auto_plan(const AutoPlan& plan);
 
 // Power iteration for the largest |eigenvalue| of d f / d x at (t, x), 1/s.
 double estimate_spectral_radius(physics::System& sys, double t, const physics::StateVec& x,

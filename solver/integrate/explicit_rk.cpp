@@ -94,7 +94,9 @@ Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepS
   if (n == "rk4") return make_rk4(s);
   if (n == "rk2" || n == "heun") return make_rk2(s);
   if (n == "euler") return make_euler(s);
-  return Error{"unknown time scheme '" + scheme + "' (supported: rk4, rk2, euler, auto)"};
+  if (n == "rk4c") return make_rk4(s);
+  if (n == "lsrk54") return make_lsrk54(s);
+  return Error{"unknown time scheme '" + scheme + "' (supported: rk4, rk2, euler, rk4c, lsrk54, auto)"};
 }
 
 }  // namespace vivfarm::integrate

@@ -41,8 +41,12 @@ std::unique_ptr<Stepper> make_rk4(StepSettings s);
 // "rk2": Heun's two-stage method. "euler": forward Euler.
 std::unique_ptr<Stepper> make_rk2(StepSettings s);
 std::unique_ptr<Stepper> make_euler(StepSettings s);
+// "lsrk54": Carpenter-Kennedy five-stage fourth-order low-storage Runge-Kutta
+// (larger real stability interval per evaluation than RK4; used by auto).
+std::unique_ptr<Stepper> make_lsrk54(StepSettings s);
 
-// The stepper of a scheme name (case-insensitive: rk4, rk2, euler).
+// The stepper of a scheme name (case-insensitive: rk4, rk2, euler; rk4c and
+// lsrk54 are RK4 and lsrk54 for runs with the VIV mean squares as state).
 Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s);
 
 }  // namespace vivfarm::integrate

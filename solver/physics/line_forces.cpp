@@ -40,6 +40,10 @@ constexpr double kPi = std::numbers::pi;
 void add_bending(const model::LineModel& line, LineWork& w) {
   const int N = line.n_segs;
   const double EI = line.EI;
+  const Vec3* const q = w.q.data();
+  const Vec3* const qs = w.qs.data();
+  const double* const lstr = w.lstr.data();
+  Vec3* const force = w.force.data();
   w.end_moment_a.setZero();
   w.end_moment_b.setZero();
   for (int i = 0; i <= N; ++i) {
@@ -47,29 +51,29 @@ void add_bending(const model::LineModel& line, LineWork& w) {
     Vec3 p;
     if (i == 0) {
       if (!w.clamped_a) continue;
-      kappa = curvature(w.lstr[0], w.q[0], w.qs[0]);
-      p = w.q[0].cross(w.qs[0]);
+      kappa = curvature(lstr[0], q[0], qs[0]);
+      p = q[0].cross(qs[0]);
     } else if (i == N) {
       if (!w.clamped_b) continue;
-      kappa = curvature(w.lstr[N - 1], w.qs[N - 1], w.q[N]);
-      p = w.qs[N - 1].cross(w.q[N]);
+      kappa = curvature(lstr[N - 1], qs[N - 1], q[N]);
+      p = qs[N - 1].cross(q[N]);
     } else {
-      kappa = curvature(w.lstr[i - 1] + w.lstr[i], w.qs[i - 1], w.qs[i]);
-      p = w.qs[i - 1].cross(w.qs[i]);
+      kappa = curvature(lstr[i - 1] + lstr[i], qs[i - 1], qs[i]);
+      p = qs[i - 1].cross(qs[i]);
     }
     const double pn = p.norm();
     if (kappa == 0.0 || pn == 0.0) continue;
-    p /= pn;
+    p *= 1.0 / pn;
     const double M = kappa * EI;  // N m
     if (i > 0) {
-      const Vec3 f = w.qs[i - 1].cross(p) * (M / w.lstr[i - 1]);
-      w.force[i - 1] += f;
-      w.force[i] -= f;
+      const Vec3 f = qs[i - 1].cross(p) * (M / lstr[i - 1]);
+      force[i - 1] += f;
+      force[i] -= f;
     }
     if (i < N) {
-      const Vec3 f = w.qs[i].cross(p) * (M / w.lstr[i]);
-      w.force[i + 1] += f;
-      w.force[i] -= f;
+      const Vec3 f = qs[i].cross(p) * (M / lstr[i]);
+      force[i + 1] += f;
+      force[i] -= f;
     }
     if (i == 0) w.end_moment_a = p * M;
     if (i == N) w.end_moment_b = -p * M;
@@ -83,21 +87,31 @@ void add_bending(const model::LineModel& line, LineWork& w) {
 // phi_y = atan2(-ydd/rms(ydd), yd/rms(yd)). Two forms of the running mean squares:
 // MoorDyn's (stored once per step, with the previous evaluation's acceleration)
 // and the continuous one (d ms/dt = (y^2 - ms)/T as state, this evaluation's acceleration).
-void update_lift_phases(const model::LineModel& line, const double* phi, std::vector<VivNodeMemory>& memory,
+void update_lift_phases(const model::LineModel& line, const double* /*phi*/, std::vector<VivNodeMemory>& memory,
                         const LineEvalOptions& opt, LineWork& w) {
   const int N = line.n_segs;
+  const double inv_T = 1.0 / opt.rms_memory;
+  const double rate_scale = 2 * kPi / line.d;
+  const Vec3* const rd = w.rd.data();
+  const Vec3* const acc = w.acc.data();
+  const Vec3* const crossflow = w.crossflow.data();
+  const double* const vp = w.vp_mag.data();
+  const double* const cos_phase = w.cos_phase.data();
+  const double* const sin_phase = w.sin_phase.data();
+  double* const phase_rate = w.phase_rate.data();
+  double* const memory_rate = w.memory_rate.data();
   for (int i = 1; i < N; ++i) {
     const auto k = static_cast<size_t>(i - 1);
     VivNodeMemory& mem = memory[k];
-    const Vec3& c = w.crossflow[i];
-    const double yd = w.rd[i].dot(c);
+    const Vec3& c = crossflow[i];
+    const double yd = rd[i].dot(c);
     double ydd, ms_yd, ms_ydd;
     if (opt.memory_state) {
-      ydd = w.acc[i].dot(c);
+      ydd = acc[i].dot(c);
       ms_yd = opt.memory_state[2 * k];
       ms_ydd = opt.memory_state[2 * k + 1];
-      w.memory_rate[2 * k] = (yd * yd - ms_yd) / opt.rms_memory;
-      w.memory_rate[2 * k + 1] = (ydd * ydd - ms_ydd) / opt.rms_memory;
+      memory_rate[2 * k] = (yd * yd - ms_yd) * inv_T;
+      memory_rate[2 * k + 1] = (ydd * ydd - ms_ydd) * inv_T;
     } else {
       ydd = mem.acc_prev.dot(c);
       const double a = opt.rms_weight;
@@ -107,10 +121,10 @@ void update_lift_phases(const model::LineModel& line, const double* phi, std::ve
         mem.ms_yd = ms_yd;
         mem.ms_ydd = ms_ydd;
       }
-      mem.acc_prev = w.acc[i];
+      mem.acc_prev = acc[i];
     }
-    if (w.vp_mag[i] <= 0) {
-      w.phase_rate[k] = 0;
+    if (vp[i] <= 0) {
+      phase_rate[k] = 0;
       continue;
     }
     // Only the sine and cosine of phi_y are needed.
@@ -120,9 +134,10 @@ void update_lift_phases(const model::LineModel& line, const double* phi, std::ve
       Y = -ydd / std::sqrt(ms_ydd);
     }
     const double R = std::sqrt(X * X + Y * Y);
-    const double sin_py = R > 0 ? Y / R : 0.0, cos_py = R > 0 ? X / R : 1.0;
-    const double sin_diff = sin_py * w.cos_phase[i] - cos_py * w.sin_phase[i];  // sin(phi_y - phi)
-    w.phase_rate[k] = 2 * kPi * (line.cF + line.dF * sin_diff) * w.vp_mag[i] / line.d;
+    const double inv_R = R > 0 ? 1.0 / R : 0.0;
+    const double sin_py = Y * inv_R, cos_py = R > 0 ? X * inv_R : 1.0;
+    const double sin_diff = sin_py * cos_phase[i] - cos_py * sin_phase[i];  // sin(phi_y - phi)
+    phase_rate[k] = rate_scale * (line.cF + line.dF * sin_diff) * vp[i];
   }
 }
 
@@ -134,25 +149,36 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
   const auto& env = m.env;
   const double l = line.seg_length;
   const bool has_ei = line.EI > 0;
+  // Raw views of the work arrays: stores through them cannot alias the vectors' own pointers.
+  const Vec3* const r = w.r.data();
+  const Vec3* const rd = w.rd.data();
+  Vec3* const q = w.q.data();
+  Vec3* const qs = w.qs.data();
+  double* const lstr = w.lstr.data();
+  Vec3* const force = w.force.data();
 
-  for (int i = 1; i < N; ++i) w.q[i] = (w.r[i + 1] - w.r[i - 1]).normalized();
-  if (!w.clamped_a || !has_ei) w.q[0] = (w.r[1] - w.r[0]).normalized();
-  if (!w.clamped_b || !has_ei) w.q[N] = (w.r[N] - w.r[N - 1]).normalized();
+  for (int i = 1; i < N; ++i) {
+    const Vec3 t = r[i + 1] - r[i - 1];
+    q[i] = t * (1.0 / t.norm());
+  }
+  if (!w.clamped_a || !has_ei) q[0] = (r[1] - r[0]).normalized();
+  if (!w.clamped_b || !has_ei) q[N] = (r[N] - r[N - 1]).normalized();
 
-  for (int i = 0; i <= N; ++i) w.force[i].setZero();
+  for (int i = 0; i <= N; ++i) force[i].setZero();
 
   // Axial spring (tension only) and damping on the strain rate, per segment.
+  const double EA_l = line.EA / l, BA_l = line.BA / l;
   for (int i = 0; i < N; ++i) {
-    const Vec3 dr = w.r[i + 1] - w.r[i];
+    const Vec3 dr = r[i + 1] - r[i];
     const double ls = dr.norm();
-    w.lstr[i] = ls;
-    w.qs[i] = dr / ls;
-    const double ldot = w.qs[i].dot(w.rd[i + 1] - w.rd[i]);  // m/s
-    double T = ls > l ? line.EA * (ls - l) / l : 0.0;
-    T += line.BA * ldot / l;
-    const Vec3 f = T * w.qs[i];
-    w.force[i] += f;
-    w.force[i + 1] -= f;
+    lstr[i] = ls;
+    qs[i] = dr * (1.0 / ls);
+    const double ldot = qs[i].dot(rd[i + 1] - rd[i]);  // m/s
+    double T = ls > l ? EA_l * (ls - l) : 0.0;
+    T += BA_l * ldot;
+    const Vec3 f = T * qs[i];
+    force[i] += f;
+    force[i + 1] -= f;
   }
 
   if (has_ei) add_bending(line, w);
@@ -161,71 +187,89 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
   const double rho_w = env.rho_w;
   const double seabed = -env.depth;
   const double Cd = line.Cd * opt.drag_scale;
-  const double CdAx = line.CdAx * opt.drag_scale;
+  const double CdAx_pi = line.CdAx * opt.drag_scale * kPi;
   const bool viv = line.viv && opt.viv_on;
+  Vec3* const drag = w.drag.data();
+  Vec3* const lift = w.lift.data();
+  if (viv) {
+    // The lift phases' sine and cosine in one pass (glibc's sincos: the values of
+    // std::sin and std::cos), so that the node loop below has no calls in it.
+    double* const cph = w.cos_phase.data();
+    double* const sph = w.sin_phase.data();
+    for (int i = 1; i < N; ++i) ::sincos(phi[i - 1], &sph[i], &cph[i]);
+  }
   for (int i = 0; i <= N; ++i) {
     // A node stands for half of each adjacent segment; all fully submerged.
     const double len = (i == 0 || i == N) ? 0.5 * l : l;  // m
     const double m_i = line.w * len;                      // kg
     const double v_i = A * len;                           // m^3
-    const Vec3& q = w.q[i];
+    const Vec3 qi = q[i];
     // M = a I + b q q^T: transverse added mass Ca, tangential CaAx.
     if (i == 0 || i == N) {
       // End nodes hand their mass to the point or rod they hang on.
       const double ma = m_i + rho_w * v_i * line.Ca;
       const double mb = rho_w * v_i * (line.CaAx - line.Ca);
-      w.mass[i] = ma * Mat3::Identity() + mb * (q * q.transpose());
+      w.mass[i] = ma * Mat3::Identity() + mb * (qi * qi.transpose());
     }
 
-    Vec3& F = w.force[i];
+    Vec3 F = force[i];
     F.z() -= env.g * (m_i - rho_w * v_i);
 
-    const Vec3 vrel = current.at(w.r[i].z()) - w.rd[i];
-    const double vql = vrel.dot(q);
-    const Vec3 vq = vql * q;
+    const Vec3 ri = r[i], rdi = rd[i];
+    const Vec3 vrel = current.at(ri.z()) - rdi;
+    const double vql = vrel.dot(qi);
+    const Vec3 vq = vql * qi;
     const Vec3 vp = vrel - vq;
     const double vp_mag = vp.norm();
     const double half_rho_d_len = 0.5 * rho_w * line.d * len;
-    w.drag[i] = half_rho_d_len * (Cd * vp_mag * vp + CdAx * kPi * std::abs(vql) * vq);
-    F += w.drag[i];
+    const Vec3 Fd = half_rho_d_len * (Cd * vp_mag * vp + CdAx_pi * std::abs(vql) * vq);
+    drag[i] = Fd;
+    F += Fd;
 
-    w.lift[i].setZero();
+    lift[i].setZero();
     if (viv && i > 0 && i < N) {
       w.vp_mag[i] = vp_mag;
-      w.crossflow[i] = vp_mag > 0 ? Vec3(q.cross(vp) / vp_mag) : Vec3::Zero();
       if (vp_mag > 0) {
-        w.cos_phase[i] = std::cos(phi[i - 1]);
-        w.sin_phase[i] = std::sin(phi[i - 1]);
-        w.lift[i] = (half_rho_d_len * line.Cl * vp_mag * w.cos_phase[i]) * q.cross(vp);
-        F += w.lift[i];
+        const Vec3 qxvp = qi.cross(vp);
+        w.crossflow[i] = qxvp * (1.0 / vp_mag);
+        const double c = w.cos_phase[i];
+        const Vec3 L = (half_rho_d_len * line.Cl * vp_mag * c) * qxvp;
+        lift[i] = L;
+        F += L;
+      } else {
+        w.crossflow[i].setZero();
       }
     }
 
-    if (w.r[i].z() < seabed) {
-      const double fz = ((seabed - w.r[i].z()) * env.kBot - w.rd[i].z() * env.cBot) * line.d * len;
+    if (ri.z() < seabed) {
+      const double fz = ((seabed - ri.z()) * env.kBot - rdi.z() * env.cBot) * line.d * len;
       F.z() += fz;
       if (env.mu_friction > 0) {
-        const double v_h = std::hypot(w.rd[i].x(), w.rd[i].y());
+        const double v_h = std::hypot(rdi.x(), rdi.y());
         if (v_h > 0) {
           const double f_max = std::abs(fz) * env.mu_friction;
           double f = v_h * env.mu_friction * env.fric_damp;
           if (f > env.stat_dyn_fric * f_max) f = f_max;
-          F.x() -= f * w.rd[i].x() / v_h;
-          F.y() -= f * w.rd[i].y() / v_h;
+          F.x() -= f * rdi.x() / v_h;
+          F.y() -= f * rdi.y() / v_h;
         }
       }
     }
+    force[i] = F;
   }
 
   // Internal nodes: a = M^-1 F with M = a I + b q q^T, inverted in closed form.
-  for (int i = 1; i < N; ++i) {
-    const double len = l;
-    const double m_i = line.w * len, v_i = A * len;
+  {
+    const double m_i = line.w * l, v_i = A * l;
     const double ma = m_i + rho_w * v_i * line.Ca;
     const double mb = rho_w * v_i * (line.CaAx - line.Ca);
-    const Vec3& q = w.q[i];
-    const Vec3& F = w.force[i];
-    w.acc[i] = (F - (mb / (ma + mb)) * q.dot(F) * q) / ma;
+    const double ratio = mb / (ma + mb), inv_ma = 1.0 / ma;
+    Vec3* const acc = w.acc.data();
+    for (int i = 1; i < N; ++i) {
+      const Vec3& qi = q[i];
+      const Vec3& F = force[i];
+      acc[i] = (F - ratio * qi.dot(F) * qi) * inv_ma;
+    }
   }
   if (viv) update_lift_phases(line, phi, memory, opt, w);
 }

@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "physics/point_loads.hpp"
+
 namespace vivfarm::physics {
 
 using model::EndRef;
@@ -194,15 +196,9 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
 
   // Points: own loads plus the end nodes of every attached line.
   for (size_t k = 0; k < m.points.size(); ++k) {
-    const auto& p = m.points[k];
-    Mat3 M = (p.mass + m.env.rho_w * p.volume * p.Ca) * Mat3::Identity();
-    Vec3 F(0, 0, -m.env.g * (p.mass - m.env.rho_w * p.volume));
-    if (p.CdA > 0) {
-      const Vec3 vrel = current_.at(point_r_[k].z()) - point_v_[k];
-      F += 0.5 * m.env.rho_w * p.CdA * opt.drag_scale * vrel.norm() * vrel;
-    }
-    point_mass_[k] = M;
-    point_force_[k] = F;
+    const auto own = point_own_loads(m.points[k], m.env, current_, point_r_[k], point_v_[k], opt.drag_scale);
+    point_mass_[k] = own.mass;
+    point_force_[k] = own.force;
   }
   for (auto& loads : rod_loads_) loads = RodLoads{};
   for (size_t k = 0; k < m.rods.size(); ++k)

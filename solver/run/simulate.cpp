@@ -1,5 +1,6 @@
 #include "run/simulate.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -43,8 +44,12 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   if (settings.window_b < settings.window_a) return Error{"the P2P window must have t_a <= t_b"};
 
   const std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
-  const bool is_auto = scheme == "auto" || scheme == "AUTO";
-  built->viv_memory_in_state = is_auto;
+  std::string lower = scheme;
+  for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const bool is_auto = lower == "auto";
+  // auto, and the schemes that integrate its model (rk4c: RK4, lsrk54), carry
+  // Thorsen's mean squares as state (the continuous form).
+  built->viv_memory_in_state = is_auto || lower == "rk4c" || lower == "lsrk54";
   integrate::StepSettings ss;
   ss.rms_memory = settings.viv_rms_memory;
   physics::System sys(m);
@@ -59,7 +64,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     auto plan = integrate::plan_auto_scheme(sys, x, settings.dt, ss.rms_memory);
     plan.dt = fit_to_end(plan.dt);
     ss.dt = plan.dt;
-    plan_text = plan.description;
+    plan_text = integrate::describe_auto_plan(plan);
     stepper = integrate::make_auto_stepper(ss, plan);
   } else {
     ss.dt = settings.dt.value_or(deck.options.dtM);

@@ -48,16 +48,23 @@ StateVec positions(const std::string& scheme, double h, bool viv) {
   return x.head(rig.model().n_pos);
 }
 
-solver::RunResult run(double h, bool viv) {
+// The same current growing linearly from still water at t = 0 to its full
+// speed at kTEnd (one time interval: no kink inside the run).
+current::CurrentField ramped_current() {
+  return current::CurrentField::dynamic({-25, 0}, {0, 1.0}, {{0, 0, 0}, {0, 0, 0}, {1.0, 0.6, 0}, {1.0, 0.6, 0}});
+}
+
+solver::RunResult run(double h, bool viv, const std::string& scheme = "rk4",
+                      const current::CurrentField& current = steady_current()) {
   auto d = deck::read_deck_text(cable_deck(viv), "cable.dat");
   EXPECT_TRUE(d.ok());
   solver::RunSettings s;
   s.t_end = kTEnd;
   s.dt = h;
-  s.scheme = "rk4";
+  s.scheme = scheme;
   s.sensor_z = {-10};
   s.window_b = kTEnd;
-  auto r = solver::simulate(*d, steady_current(), s);
+  auto r = solver::simulate(*d, current, s);
   EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
   return r.ok() ? *r : solver::RunResult{};
 }
@@ -80,6 +87,7 @@ TEST(Convergence, StateConvergesAtEachSchemesOrder) {
     std::vector<double> h;  // s, halving
   };
   const std::vector<Case> cases{{"rk4", 4, {4e-3, 2e-3, 1e-3, 5e-4}},
+                                {"lsrk54", 4, {4e-3, 2e-3, 1e-3, 5e-4}},
                                 {"rk2", 2, {2e-3, 1e-3, 5e-4}},
                                 {"euler", 1, {1e-4, 5e-5, 2.5e-5}}};  // Euler: stable below ~1.5e-4
   for (const auto& c : cases) {
@@ -89,7 +97,7 @@ TEST(Convergence, StateConvergesAtEachSchemesOrder) {
       const double p = order(err[i], err[i + 1]);
       std::printf("%-5s h %.2e: max position error %.3e m, ratio %.2f, observed order %.2f\n", c.scheme, c.h[i],
                   err[i], err[i] / err[i + 1], p);
-      // Measured: RK4 3.85-3.99 (ratios 14.5-15.9), RK2 1.91-2.01, Euler 1.00.
+      // Measured: RK4 3.85-3.99 (ratios 14.5-15.9), lsrk54 3.95-4.07, RK2 1.91-2.01, Euler 1.00.
       EXPECT_NEAR(p, c.order, 0.5) << c.scheme << " at h " << c.h[i];
     }
   }
@@ -138,6 +146,32 @@ TEST(Convergence, VivMetricsConvergeAtFirstOrder) {
   EXPECT_NEAR(pv, 1, 0.3);      // measured 1.06
   // The step-to-step change halves with the step: converging, not drifting.
   EXPECT_LT(std::abs(r[1].E_VIV - r[2].E_VIV), 0.6 * std::abs(r[0].E_VIV - r[1].E_VIV));
+}
+
+TEST(Convergence, ContinuousVivMemoryIsFarMoreAccurateThanMoorDynsForm) {
+  // The auto model carries Thorsen's mean squares as state (d ms/dt =
+  // (y^2 - ms)/T_rms with the same evaluation's acceleration) instead of
+  // MoorDyn's once-per-step update with the previous stage's acceleration.
+  // Both stay first order here: flow already running at t = 0 meets zero mean
+  // squares, where the phase model takes the raw (yd, -ydd) and the normalised
+  // phase that follows is singular as t -> 0+. The error is still far smaller:
+  // measured, E_VIV moves by 2.2e-2 J between dt 1e-3 and 5e-4 in MoorDyn's
+  // form and by 2.5e-3 J (rk4c) and 1.4e-3 J (lsrk54) in the continuous one.
+  const auto moved = [](const char* scheme, const current::CurrentField& c) {
+    const auto a = run(1e-3, true, scheme, c), b = run(5e-4, true, scheme, c);
+    std::printf("%-6s E_VIV %.9f %.9f J\n", scheme, a.E_VIV, b.E_VIV);
+    EXPECT_GT(b.E_VIV, 10.0);  // a real signal
+    return std::abs(a.E_VIV - b.E_VIV);
+  };
+  const double md = moved("rk4", steady_current());
+  for (const char* scheme : {"rk4c", "lsrk54"}) EXPECT_LT(moved(scheme, steady_current()), md / 5) << scheme;
+  // From still water, as in the decks, there is no start-up jump: the
+  // continuous form then moves by 2e-6 of E_VIV (measured 2.4e-5 J of 12.4 J
+  // under rk4c, 8.6e-5 J under lsrk54). Bound: 2e-5 of it.
+  for (const char* scheme : {"rk4c", "lsrk54"}) {
+    const double e = run(5e-4, true, scheme, ramped_current()).E_VIV;
+    EXPECT_LT(moved(scheme, ramped_current()), 2e-5 * e) << scheme;
+  }
 }
 
 }  // namespace
