@@ -6,7 +6,9 @@
 // Cases: the bare cable under P1, and the cable with three BNES on sliders
 // under P1 with chord EA 1e6, 1e8, 1e10 (BA = max(EA/1e6, 300)); then N designs
 // drawn from the paper's design space (masses 3-5 kg, log10 EA in [6, 10]),
-// ranked by auto and by the fine reference. Prints figures; asserts nothing.
+// ranked by auto and by the fine reference; and the cable with three BNES on
+// chords without sliders (MoorDyn's model) at EA 1e8 and 1e10. Prints
+// figures; asserts nothing.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -153,6 +155,34 @@ int main(int argc, char** argv) {
     std::printf("\n");
     if (!quick) {
       const Metrics up = run(d, P1_up, "rk4c", fine_dt), dn = run(d, P1_dn, "rk4c", fine_dt);
+      const Metrics half = run(d, P1, "rk4c", fine_dt / 2);
+      std::printf("    fine spread (current x 1 +- 1e-4):                       ");
+      for (int k = 0; k < 5; ++k)
+        std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
+      std::printf("\n    fine reference at half its step, moved by:               ");
+      for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(half.J[k], ref.J[k]));
+      std::printf("\n    auto error within that spread:                           ");
+      for (int k = 0; k < 5; ++k) {
+        const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
+        std::printf("%s %-5s  ", kNames[k], rel(a.J[k], ref.J[k]) <= spread ? "yes" : "NO");
+      }
+      std::printf("\n    fine reference wall %.2f s, %lld steps\n", ref.wall, ref.steps);
+    }
+  }
+  // Without the SLIDERS section (MoorDyn's model: free points on chords), where
+  // auto steps for the taut chords (physics/chord_points). The fine step must resolve the
+  // taut chords themselves: 1e-5 s at EA 1e10.
+  for (double ea : {1e8, 1e10}) {
+    Deck d = with_chords(*bnes, {}, {ea, ea, ea});
+    d.sliders.clear();
+    const double h_fine = ea > 1e9 ? 1e-5 : fine_dt;
+    const Metrics a = run(d, P1, "auto", std::nullopt);
+    const Metrics ref = run(d, P1, "rk4c", h_fine);
+    std::printf("BNES chords EA %-9.0e   auto     %-9.3g %7lld   %7.3f   ", ea, a.dt, a.steps, a.wall);
+    for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
+    std::printf("\n");
+    if (!quick) {
+      const Metrics up = run(d, P1_up, "rk4c", h_fine), dn = run(d, P1_dn, "rk4c", h_fine);
       std::printf("    fine spread (current x 1 +- 1e-4):                       ");
       for (int k = 0; k < 5; ++k)
         std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
@@ -161,7 +191,7 @@ int main(int argc, char** argv) {
         const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
         std::printf("%s %-5s  ", kNames[k], rel(a.J[k], ref.J[k]) <= spread ? "yes" : "NO");
       }
-      std::printf("\n    fine reference wall %.2f s, %lld steps\n", ref.wall, ref.steps);
+      std::printf("\n    fine reference (dt %.0e) wall %.2f s, %lld steps\n", h_fine, ref.wall, ref.steps);
     }
   }
   if (quick || designs <= 0) return 0;

@@ -53,14 +53,10 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
   for (const auto& cp : chord_points) p.chord_rate = std::max(p.chord_rate, cp.rate * std::sqrt(2.0));
   const double rho = std::max(p.spectral_radius,
                               p.chord_rate * kLsrk54RealStabilityLimit / kLsrk54ImagStabilityLimit);
-  // With BNES masses (on sliders or on chords) the run is sensitive: a step
-  // that is only stable perturbs it more than the current scaled by 1 + 1e-4
-  // does, so auto takes a fraction of it (docs/solver-model.md: measured).
-  p.bnes = !sys.model().sliders.empty() || !chord_points.empty();
   if (dt) {
     p.dt = *dt;
   } else if (rho > 0) {
-    p.dt = kAutoStabilityFraction * kLsrk54RealStabilityLimit / rho * (p.bnes ? kBnesStepFraction : 1.0);
+    p.dt = kAutoStabilityFraction * kLsrk54RealStabilityLimit / rho;
   } else {
     p.dt = 1e-3;
   }
@@ -70,15 +66,14 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
 
 std::string describe_auto_plan(const AutoPlan& p) {
   char buf[300];
-  const char* bnes = p.bnes ? "; BNES present: the step is 0.6 of the stable one" : "";
   if (p.chord_rate > 0)
     std::snprintf(buf, sizeof buf,
                   "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "
-                  "without sliders, up to %.4g 1/s%s)",
-                  p.dt, p.spectral_radius, p.chord_rate, bnes);
+                  "without sliders, up to %.4g 1/s)",
+                  p.dt, p.spectral_radius, p.chord_rate);
   else
-    std::snprintf(buf, sizeof buf, "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", p.dt,
-                  p.spectral_radius, bnes);
+    std::snprintf(buf, sizeof buf, "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s)", p.dt,
+                  p.spectral_radius);
   return buf;
 }
 
