@@ -146,53 +146,42 @@ int main(int argc, char** argv) {
     }
     std::printf("(ref dt %.3g)\n", h);
   }
-  for (double ea : {1e6, 1e8, 1e10}) {
-    const Deck d = with_chords(*bnes, {}, {ea, ea, ea});
+  // One BNES case: auto against the fine reference, and (unless --quick) the
+  // fine reference's own spread under currents x 1 +- 1e-4 and at half its step.
+  const auto bnes_case = [&](const char* label, const Deck& d, double h_fine) {
     const Metrics a = run(d, P1, "auto", std::nullopt);
-    const Metrics ref = run(d, P1, "rk4c", fine_dt);
-    std::printf("BNES sliders EA %-9.0e  auto     %-9.3g %7lld   %7.3f   ", ea, a.dt, a.steps, a.wall);
+    const Metrics ref = run(d, P1, "rk4c", h_fine);
+    std::printf("%-27s auto     %-9.3g %7lld   %7.3f   ", label, a.dt, a.steps, a.wall);
     for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
     std::printf("\n");
-    if (!quick) {
-      const Metrics up = run(d, P1_up, "rk4c", fine_dt), dn = run(d, P1_dn, "rk4c", fine_dt);
-      const Metrics half = run(d, P1, "rk4c", fine_dt / 2);
-      std::printf("    fine spread (current x 1 +- 1e-4):                       ");
-      for (int k = 0; k < 5; ++k)
-        std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
-      std::printf("\n    fine reference at half its step, moved by:               ");
-      for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(half.J[k], ref.J[k]));
-      std::printf("\n    auto error within that spread:                           ");
-      for (int k = 0; k < 5; ++k) {
-        const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
-        std::printf("%s %-5s  ", kNames[k], rel(a.J[k], ref.J[k]) <= spread ? "yes" : "NO");
-      }
-      std::printf("\n    fine reference wall %.2f s, %lld steps\n", ref.wall, ref.steps);
+    if (quick) return;
+    const Metrics up = run(d, P1_up, "rk4c", h_fine), dn = run(d, P1_dn, "rk4c", h_fine);
+    const Metrics half = run(d, P1, "rk4c", h_fine / 2);
+    std::printf("    fine spread (current x 1 +- 1e-4):                       ");
+    for (int k = 0; k < 5; ++k)
+      std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
+    std::printf("\n    fine reference at half its step, moved by:               ");
+    for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(half.J[k], ref.J[k]));
+    std::printf("\n    auto error within that spread:                           ");
+    for (int k = 0; k < 5; ++k) {
+      const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
+      std::printf("%s %-5s  ", kNames[k], rel(a.J[k], ref.J[k]) <= spread ? "yes" : "NO");
     }
+    std::printf("\n    fine reference (dt %.2g s) wall %.2f s, %lld steps\n", h_fine, ref.wall, ref.steps);
+  };
+  char label[64];
+  for (double ea : {1e6, 1e8, 1e10}) {
+    std::snprintf(label, sizeof label, "BNES sliders EA %.0e", ea);
+    bnes_case(label, with_chords(*bnes, {}, {ea, ea, ea}), fine_dt);
   }
   // Without the SLIDERS section (MoorDyn's model: free points on chords), where
-  // auto steps for the taut chords (physics/chord_points). The fine step must resolve the
-  // taut chords themselves: 1e-5 s at EA 1e10.
+  // auto steps for the taut chords (physics/chord_points). The fine step must
+  // resolve the taut chords themselves: 1e-5 s at EA 1e10.
   for (double ea : {1e8, 1e10}) {
     Deck d = with_chords(*bnes, {}, {ea, ea, ea});
     d.sliders.clear();
-    const double h_fine = ea > 1e9 ? 1e-5 : fine_dt;
-    const Metrics a = run(d, P1, "auto", std::nullopt);
-    const Metrics ref = run(d, P1, "rk4c", h_fine);
-    std::printf("BNES chords EA %-9.0e   auto     %-9.3g %7lld   %7.3f   ", ea, a.dt, a.steps, a.wall);
-    for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
-    std::printf("\n");
-    if (!quick) {
-      const Metrics up = run(d, P1_up, "rk4c", h_fine), dn = run(d, P1_dn, "rk4c", h_fine);
-      std::printf("    fine spread (current x 1 +- 1e-4):                       ");
-      for (int k = 0; k < 5; ++k)
-        std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
-      std::printf("\n    auto error within that spread:                           ");
-      for (int k = 0; k < 5; ++k) {
-        const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
-        std::printf("%s %-5s  ", kNames[k], rel(a.J[k], ref.J[k]) <= spread ? "yes" : "NO");
-      }
-      std::printf("\n    fine reference (dt %.0e) wall %.2f s, %lld steps\n", h_fine, ref.wall, ref.steps);
-    }
+    std::snprintf(label, sizeof label, "BNES chords EA %.0e", ea);
+    bnes_case(label, d, ea > 1e9 ? 1e-5 : fine_dt);
   }
   if (quick || designs <= 0) return 0;
 

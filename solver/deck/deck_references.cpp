@@ -1,5 +1,5 @@
 // Checks between sections: every type, body, point and rod a row names exists,
-// and sliders hold free points on free rods.
+// and sliders hold free points on free or fixed rods.
 #include <cmath>
 
 #include "deck/deck_parse.hpp"
@@ -66,8 +66,8 @@ Status check_slider(const Deck& deck, const Slider& s) {
   if (r == nullptr)
     return at(s.loc, "a rod from RODS (" + count_text(deck.rods.size(), "rod") + ")",
               std::to_string(s.rod_id));
-  if (r->attachment != Attachment::Free)
-    return at(s.loc, "a Free rod for the slider (rod " + std::to_string(r->id) + " is " +
+  if (r->attachment != Attachment::Free && r->attachment != Attachment::Fixed)
+    return at(s.loc, "a Free or Fixed rod for the slider (rod " + std::to_string(r->id) + " is " +
                          attachment_word(Holder::Rod, r->attachment, r->body_id) + ")",
               std::to_string(s.rod_id));
   // n = normalize(d - (d.e) e) needs d off the rod axis e.

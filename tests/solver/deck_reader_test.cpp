@@ -477,12 +477,19 @@ TEST(DeckReaderErrors, Sliders) {
                   "t.dat:33: expected a point not held by another slider"));
   EXPECT_TRUE(has(read_error(small_deck_with_slider("1 3 1 y extra")),
                   "t.dat:32: expected 3 or 4 columns (ID Point Rod [RefDir])"));
-  const std::string fixed_rod = small_deck_with("1 bnesrod Free", "1 bnesrod Fixed");
-  std::string with_slider = fixed_rod;
-  with_slider.replace(with_slider.find("---------------------- OPTIONS"), 30,
-                      "--- SLIDERS ---\nh\nu\n1 3 1\n---------------------- OPTIONS");
-  EXPECT_TRUE(has(read_error(with_slider), "expected a Free rod for the slider (rod 1 is Fixed)"))
-      << read_error(with_slider);
+  // A slider on a Fixed rod is the paper's BNES on a still rod (Eqs. 2-3): read,
+  // and built into a model with its one degree of freedom; a Coupled rod is not.
+  const auto slider_on = [&](const std::string& rod_word) {
+    std::string d = small_deck_with("1 bnesrod Free", "1 bnesrod " + rod_word);
+    d.replace(d.find("---------------------- OPTIONS"), 30,
+              "--- SLIDERS ---\nh\nu\n1 3 1\n---------------------- OPTIONS");
+    return d;
+  };
+  Expected<Deck> on_fixed = read_deck_text(slider_on("Fixed"), "t.dat");
+  ASSERT_TRUE(on_fixed.ok()) << on_fixed.error().message;
+  EXPECT_EQ(on_fixed->sliders.size(), 1u);
+  EXPECT_TRUE(has(read_error(slider_on("Coupled")), "expected a Free or Fixed rod for the slider (rod 1 is Coupled)"))
+      << read_error(slider_on("Coupled"));
 }
 
 // Every truncation of the deck, and every field of it replaced by junk, gives
