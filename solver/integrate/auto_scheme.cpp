@@ -51,29 +51,33 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
   // raise their frequency by up to about sqrt(2).
   const auto chord_points = physics::find_chord_points(sys.model());
   for (const auto& cp : chord_points) p.chord_rate = std::max(p.chord_rate, cp.rate * std::sqrt(2.0));
-  const double rho = std::max(p.spectral_radius,
-                              p.chord_rate * kLsrk54RealStabilityLimit / kLsrk54ImagStabilityLimit);
-  if (dt) {
-    p.dt = *dt;
-  } else if (rho > 0) {
-    p.dt = kAutoStabilityFraction * kLsrk54RealStabilityLimit / rho;
-  } else {
-    p.dt = 1e-3;
-  }
+  // With BNES masses (on sliders or on chords) the cable's stable step leaves
+  // the masses' own motion coarse (measured: 20-design median errors about 1.5
+  // times those at 0.6 of it; docs/solver-model.md), so auto takes
+  // kBnesStepFraction of it, or the chords' step where that is smaller.
+  p.bnes = !sys.model().sliders.empty() || !chord_points.empty();
+  const double dt_cable = p.spectral_radius > 0
+                              ? kAutoStabilityFraction * kLsrk54RealStabilityLimit / p.spectral_radius *
+                                    (p.bnes ? kBnesStepFraction : 1.0)
+                              : 1e-3;
+  const double dt_chords = p.chord_rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / p.chord_rate
+                                            : dt_cable;
+  p.dt = dt ? *dt : std::min(dt_cable, dt_chords);
   p.description = describe_auto_plan(p);
   return p;
 }
 
 std::string describe_auto_plan(const AutoPlan& p) {
   char buf[300];
+  const char* bnes = p.bnes ? "; BNES masses: at most 0.6 of the cable's stable step" : "";
   if (p.chord_rate > 0)
     std::snprintf(buf, sizeof buf,
                   "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "
-                  "without sliders, up to %.4g 1/s)",
-                  p.dt, p.spectral_radius, p.chord_rate);
+                  "without sliders, up to %.4g 1/s%s)",
+                  p.dt, p.spectral_radius, p.chord_rate, bnes);
   else
-    std::snprintf(buf, sizeof buf, "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s)", p.dt,
-                  p.spectral_radius);
+    std::snprintf(buf, sizeof buf, "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", p.dt,
+                  p.spectral_radius, bnes);
   return buf;
 }
 

@@ -30,6 +30,8 @@ namespace vivfarm::integrate {
 
 // Fraction of the RK4 stability limit used (docs/solver-model.md: how it was chosen).
 inline constexpr double kAutoStabilityFraction = 0.8;
+// With BNES masses, the fraction of the cable's stable step taken (measured).
+inline constexpr double kBnesStepFraction = 0.6;
 // Stability boundaries on the negative real axis, |h lambda|: RK4, and lsrk54
 // (the auto scheme), found from each scheme's stability polynomial.
 inline constexpr double kRk4RealStabilityLimit = 2.785;
@@ -41,6 +43,7 @@ struct AutoPlan {
   double dt = 0;              // s, the step
   double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
   double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
+  bool bnes = false;          // BNES masses present (sliders or chord points)
   std::string description;    // what was chosen and why, for logs and --json
 };
 
