@@ -13,9 +13,10 @@ CurrentSnapshot::CurrentSnapshot(const current::CurrentField& field) : field_(fi
     inv_dz_ = 1.0 / dz;
   }
   if (z_.size() == 1) {
-    // A single level: the same velocity at every depth.
-    z_.push_back(z_.front() + 1.0);
-    u_.push_back(model::Vec3::Zero());
+    // A single level: the same velocity at every depth (two levels 1 m apart).
+    const double z0 = z_[0];
+    z_ = {z0, z0 + 1.0};
+    u_.assign(2, model::Vec3::Zero());
   }
   update(0.0);
 }

@@ -92,7 +92,8 @@ TEST_F(SchedulerTest, SilentWorkerIsDroppedAfterIntervalTimesLivenessAndItsCases
 TEST_F(SchedulerTest, CaseLostWithItsWorkerIsRetriedUpToTheLimit) {
   CaseScheduler s = make(1);
   for (int loss = 1; loss <= policy_.worker_loss_limit; ++loss) {
-    const WorkerId id = "W" + std::to_string(loss);
+    WorkerId id = "W";
+    id += std::to_string(loss);  // (not "W" + ...: GCC 12 warns -Wrestrict on it, falsely)
     s.worker_ready(id, id, 1, 1);
     ASSERT_EQ(s.assign().size(), 1u) << "loss " << loss;
     now_ += policy_.peer_timeout_ms + 1;
