@@ -63,7 +63,6 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
   const double dt_chords = p.chord_rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / p.chord_rate
                                             : dt_cable;
   p.dt = dt ? *dt : std::min(dt_cable, dt_chords);
-  p.description = describe_auto_plan(p);
   return p;
 }
 

@@ -44,7 +44,6 @@ struct AutoPlan {
   double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
   double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
   bool bnes = false;          // BNES masses present (sliders or chord points)
-  std::string description;    // what was chosen and why, for logs and --json
 };
 
 // Estimates rho(J) at (0, x0); an explicit dt overrides the choice of step.

@@ -88,9 +88,14 @@ std::unique_ptr<Stepper> make_rk4(StepSettings s) { return std::make_unique<Rk4>
 std::unique_ptr<Stepper> make_rk2(StepSettings s) { return std::make_unique<Rk2>(s); }
 std::unique_ptr<Stepper> make_euler(StepSettings s) { return std::make_unique<Euler>(s); }
 
-Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s) {
+std::string scheme_key(const std::string& scheme) {
   std::string n = scheme;
   std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return n;
+}
+
+Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s) {
+  const std::string n = scheme_key(scheme);
   if (n == "rk4") return make_rk4(s);
   if (n == "rk2" || n == "heun") return make_rk2(s);
   if (n == "euler") return make_euler(s);

@@ -45,6 +45,9 @@ std::unique_ptr<Stepper> make_euler(StepSettings s);
 // (larger real stability interval per evaluation than RK4; used by auto).
 std::unique_ptr<Stepper> make_lsrk54(StepSettings s);
 
+// A scheme name as the solver compares it (lower case).
+std::string scheme_key(const std::string& scheme);
+
 // The stepper of a scheme name (case-insensitive: rk4, rk2, euler; rk4c and
 // lsrk54 are RK4 and lsrk54 for runs with the VIV mean squares as state).
 Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s);

@@ -21,6 +21,7 @@ std::vector<ChordPoint> find_chord_points(const model::Model& m) {
     ChordPoint cp;
     cp.point = static_cast<int>(k);
     bool ok = true;
+    int chords = 0;
     double stiffness = 0, damping = 0;  // N/m, N s/m: sums over the chords
     for (size_t j = 0; j < m.lines.size(); ++j) {
       const auto& line = m.lines[j];
@@ -29,11 +30,11 @@ std::vector<ChordPoint> find_chord_points(const model::Model& m) {
         ok = false;
         break;
       }
-      cp.lines.push_back(static_cast<int>(j));
+      ++chords;
       stiffness += line.EA / line.seg_length;
       damping += std::max(0.0, line.BA) / line.seg_length;
     }
-    if (!ok || cp.lines.empty()) continue;
+    if (!ok || chords == 0) continue;
     // |lambda| of a spring-damper mass is at most max(omega, c/m).
     cp.rate = std::max(std::sqrt(stiffness / m_eff), damping / m_eff);
     out.push_back(std::move(cp));

@@ -13,7 +13,6 @@ namespace vivfarm::physics {
 
 struct ChordPoint {
   int point = 0;             // index into Model::points
-  std::vector<int> lines;    // its chords, indices into Model::lines
   double rate = 0;           // 1/s, bound on |lambda| of the point's own modes, all chords taut
 };
 

@@ -87,7 +87,7 @@ void add_bending(const model::LineModel& line, LineWork& w) {
 // phi_y = atan2(-ydd/rms(ydd), yd/rms(yd)). Two forms of the running mean squares:
 // MoorDyn's (stored once per step, with the previous evaluation's acceleration)
 // and the continuous one (d ms/dt = (y^2 - ms)/T as state, this evaluation's acceleration).
-void update_lift_phases(const model::LineModel& line, const double* /*phi*/, std::vector<VivNodeMemory>& memory,
+void update_lift_phases(const model::LineModel& line, std::vector<VivNodeMemory>& memory,
                         const LineEvalOptions& opt, LineWork& w) {
   const int N = line.n_segs;
   const double inv_T = 1.0 / opt.rms_memory;
@@ -271,7 +271,7 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
       acc[i] = (F - ratio * qi.dot(F) * qi) * inv_ma;
     }
   }
-  if (viv) update_lift_phases(line, phi, memory, opt, w);
+  if (viv) update_lift_phases(line, memory, opt, w);
 }
 
 }  // namespace vivfarm::physics

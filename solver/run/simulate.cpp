@@ -1,6 +1,5 @@
 #include "run/simulate.hpp"
 
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -44,8 +43,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   if (settings.window_b < settings.window_a) return Error{"the P2P window must have t_a <= t_b"};
 
   const std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
-  std::string lower = scheme;
-  for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string lower = integrate::scheme_key(scheme);
   const bool is_auto = lower == "auto";
   // auto, and the schemes that integrate its model (rk4c: RK4, lsrk54), carry
   // Thorsen's mean squares as state (the continuous form).
