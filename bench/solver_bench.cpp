@@ -1,7 +1,7 @@
 // Solver benchmark: wall time, steps and accuracy of `--scheme auto` against a
 // fine-step RK4 reference of the same model (issue: performance and accuracy).
 //
-//   build/bench/solver_bench [--designs 20] [--quick]
+//   build/bench/solver_bench [--designs 20] [--quick] [--candidate SCHEME[:DT]]... [--per-design]
 //
 // Cases: the bare cable under P1, and the cable with three BNES on sliders
 // under P1 with chord EA 1e6, 1e8, 1e10 (BA = max(EA/1e6, 300)); then N designs
@@ -62,6 +62,22 @@ Metrics run(const Deck& deck, const CurrentField& cur, const std::string& scheme
   return m;
 }
 
+// A scheme under test: a scheme name and, optionally, its step ("lsrk54-split:4.25e-4").
+struct Candidate {
+  std::string scheme;
+  std::optional<double> dt;
+  std::string label;
+};
+
+Candidate parse_candidate(const std::string& text) {
+  Candidate c;
+  c.label = text;
+  const auto colon = text.find(':');
+  c.scheme = text.substr(0, colon);
+  if (colon != std::string::npos) c.dt = std::stod(text.substr(colon + 1));
+  return c;
+}
+
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
 Deck with_chords(Deck d, const std::vector<double>& mass, const std::vector<double>& ea) {
@@ -109,7 +125,18 @@ int main(int argc, char** argv) {
   app.add_option("--fine-dt", fine_dt, "step of the fine RK4 reference (rk4c: RK4 on the auto model), s");
   app.add_option("--decks", dir, "folder with cable_baseline.dat, cable_bnes3.dat and the P1 current");
   app.add_flag("--quick", quick, "one fine reference per case, no convergence study, no ranking");
+  std::vector<std::string> candidate_text{"auto"};
+  bool per_design = false;
+  app.add_option("--candidate", candidate_text, "schemes to measure on the BNES cases, SCHEME or SCHEME:DT (default: auto)");
+  app.add_flag("--per-design", per_design, "print every design's objectives (fine, fine with current x 1+1e-4, each candidate)");
   CLI11_PARSE(app, argc, argv);
+  std::vector<Candidate> candidates;
+  try {
+    for (const auto& t : candidate_text) candidates.push_back(parse_candidate(t));
+  } catch (const std::exception&) {
+    std::fprintf(stderr, "--candidate: expected SCHEME or SCHEME:DT\n");
+    return 2;
+  }
 
   auto base = vivfarm::deck::read_deck_file(dir + "/cable_baseline.dat");
   auto bnes = vivfarm::deck::read_deck_file(dir + "/cable_bnes3.dat");
@@ -149,11 +176,15 @@ int main(int argc, char** argv) {
   // One BNES case: auto against the fine reference, and (unless --quick) the
   // fine reference's own spread under currents x 1 +- 1e-4 and at half its step.
   const auto bnes_case = [&](const char* label, const Deck& d, double h_fine) {
-    const Metrics a = run(d, P1, "auto", std::nullopt);
     const Metrics ref = run(d, P1, "rk4c", h_fine);
-    std::printf("%-27s auto     %-9.3g %7lld   %7.3f   ", label, a.dt, a.steps, a.wall);
-    for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
-    std::printf("\n");
+    std::vector<Metrics> runs;
+    for (const auto& c : candidates) {
+      const Metrics a = run(d, P1, c.scheme, c.dt);
+      std::printf("%-27s %-8s %-9.3g %7lld   %7.3f   ", label, c.label.c_str(), a.dt, a.steps, a.wall);
+      for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
+      std::printf("\n");
+      runs.push_back(a);
+    }
     if (quick) return;
     const Metrics up = run(d, P1_up, "rk4c", h_fine), dn = run(d, P1_dn, "rk4c", h_fine);
     const Metrics half = run(d, P1, "rk4c", h_fine / 2);
@@ -162,12 +193,16 @@ int main(int argc, char** argv) {
       std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
     std::printf("\n    fine reference at half its step, moved by:               ");
     for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(half.J[k], ref.J[k]));
-    std::printf("\n    auto error within that spread:                           ");
-    for (int k = 0; k < 5; ++k) {
-      const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
-      std::printf("%s %-5s  ", kNames[k], rel(a.J[k], ref.J[k]) <= spread ? "yes" : "NO");
+    std::printf("\n");
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      std::printf("    %-8s error within that spread:                       ", candidates[c].label.c_str());
+      for (int k = 0; k < 5; ++k) {
+        const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
+        std::printf("%s %-5s  ", kNames[k], rel(runs[c].J[k], ref.J[k]) <= spread ? "yes" : "NO");
+      }
+      std::printf("\n");
     }
-    std::printf("\n    fine reference (dt %.2g s) wall %.2f s, %lld steps\n", h_fine, ref.wall, ref.steps);
+    std::printf("    fine reference (dt %.2g s) wall %.2f s, %lld steps\n", h_fine, ref.wall, ref.steps);
   };
   char label[64];
   for (double ea : {1e6, 1e8, 1e10}) {
@@ -188,33 +223,53 @@ int main(int argc, char** argv) {
   // Ranking study: designs drawn uniformly (seeded) from the paper's space.
   std::mt19937_64 rng(20261213);
   std::uniform_real_distribution<double> u(0, 1);
-  std::vector<std::vector<double>> Ja(5), Jf(5), Js(5);
+  const size_t nc = candidates.size();
+  std::vector<std::vector<std::vector<double>>> Ja(nc, std::vector<std::vector<double>>(5));
+  std::vector<std::vector<double>> Jf(5), Js(5);
+  if (per_design) std::printf("\ndesign  masses [kg]  log10 EA  run: |E_drag| |E_VIV| P2P1 P2P2 P2P3\n");
   for (int i = 0; i < designs; ++i) {
     std::vector<double> mass(3), ea(3);
     for (auto& x : mass) x = 3 + 2 * u(rng);
     for (auto& x : ea) x = std::pow(10.0, 6 + 4 * u(rng));
     const Deck d = with_chords(*bnes, mass, ea);
-    const Metrics a = run(d, P1, "auto", std::nullopt), f = run(d, P1, "rk4c", fine_dt), s = run(d, P1_up, "rk4c", fine_dt);
+    const Metrics f = run(d, P1, "rk4c", fine_dt), s = run(d, P1_up, "rk4c", fine_dt);
+    std::vector<Metrics> a;
+    for (const auto& c : candidates) a.push_back(run(d, P1, c.scheme, c.dt));
     for (int k = 0; k < 5; ++k) {
-      Ja[k].push_back(a.J[k]);
+      for (size_t c = 0; c < nc; ++c) Ja[c][k].push_back(a[c].J[k]);
       Jf[k].push_back(f.J[k]);
       Js[k].push_back(s.J[k]);
     }
-    std::fprintf(stderr, "  design %d/%d done (auto %.2f s, fine %.2f s)\n", i + 1, designs, a.wall, f.wall);
-  }
-  std::printf("\n%d designs: objective  median rel. err auto  Spearman auto  | fine vs fine(current x 1+1e-4): median  Spearman\n", designs);
-  for (int k = 0; k < 5; ++k) {
-    std::vector<double> ea, es;
-    for (int i = 0; i < designs; ++i) {
-      ea.push_back(rel(Ja[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
-      es.push_back(rel(Js[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
+    if (per_design) {
+      const auto row = [&](const char* who, const Metrics& r) {
+        std::printf("%3d  %.2f %.2f %.2f  %.2f %.2f %.2f  %-14s", i + 1, mass[0], mass[1], mass[2], std::log10(ea[0]),
+                    std::log10(ea[1]), std::log10(ea[2]), who);
+        for (int k = 0; k < 5; ++k) std::printf(" %.6g", r.J[k]);
+        std::printf("\n");
+      };
+      row("fine", f);
+      row("fine(1+1e-4)", s);
+      for (size_t c = 0; c < nc; ++c) row(candidates[c].label.c_str(), a[c]);
+      std::fflush(stdout);
     }
-    // The issue's bar: median <= 2 % and Spearman >= 0.95, unless fine vs fine does worse;
-    // then no worse than fine vs fine.
-    const double med_a = median(ea), med_s = median(es), rho_a = spearman(Ja[k], Jf[k]), rho_s = spearman(Js[k], Jf[k]);
-    const bool med_ok = med_a <= std::max(0.02, med_s), rho_ok = rho_a >= std::min(0.95, rho_s);
-    std::printf("  %-9s            %6.2f%%            %.3f         |  %6.2f%%   %.3f    median %s, Spearman %s\n",
-                kNames[k], 100 * med_a, rho_a, 100 * med_s, rho_s, med_ok ? "ok" : "NOT MET", rho_ok ? "ok" : "NOT MET");
+    std::fprintf(stderr, "  design %d/%d done (fine %.2f s)\n", i + 1, designs, f.wall);
+  }
+  std::vector<std::vector<double>> es(5);
+  for (int k = 0; k < 5; ++k)
+    for (int i = 0; i < designs; ++i) es[k].push_back(rel(Js[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
+  for (size_t c = 0; c < nc; ++c) {
+    std::printf("\n%d designs, %s: objective  median rel. err  Spearman  | fine vs fine(current x 1+1e-4): median  Spearman\n",
+                designs, candidates[c].label.c_str());
+    for (int k = 0; k < 5; ++k) {
+      std::vector<double> ea;
+      for (int i = 0; i < designs; ++i) ea.push_back(rel(Ja[c][k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
+      // The issue's bar: median <= 2 % and Spearman >= 0.95, unless fine vs fine does worse;
+      // then no worse than fine vs fine.
+      const double med_a = median(ea), med_s = median(es[k]), rho_a = spearman(Ja[c][k], Jf[k]), rho_s = spearman(Js[k], Jf[k]);
+      const bool med_ok = med_a <= std::max(0.02, med_s), rho_ok = rho_a >= std::min(0.95, rho_s);
+      std::printf("  %-9s            %6.2f%%       %.3f     |  %6.2f%%   %.3f    median %s, Spearman %s\n", kNames[k],
+                  100 * med_a, rho_a, 100 * med_s, rho_s, med_ok ? "ok" : "NOT MET", rho_ok ? "ok" : "NOT MET");
+    }
   }
   return 0;
 }

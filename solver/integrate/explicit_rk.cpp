@@ -101,7 +101,8 @@ Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepS
   if (n == "euler") return make_euler(s);
   if (n == "rk4c") return make_rk4(s);
   if (n == "lsrk54") return make_lsrk54(s);
-  return Error{"unknown time scheme '" + scheme + "' (supported: rk4, rk2, euler, rk4c, lsrk54, auto)"};
+  if (n == "lsrk54-split") return make_lsrk54_split(s);
+  return Error{"unknown time scheme '" + scheme + "' (supported: rk4, rk2, euler, rk4c, lsrk54, lsrk54-split, auto)"};
 }
 
 }  // namespace vivfarm::integrate

@@ -5,7 +5,7 @@
 // step is set by real eigenvalues (the axial damping of its shortest modes),
 // so it needs a quarter fewer evaluations than RK4 for the same stability
 // (docs/solver-model.md: how auto was chosen).
-#include "integrate/stepper.hpp"
+#include "integrate/low_storage_rk.hpp"
 
 namespace vivfarm::integrate {
 
@@ -27,18 +27,7 @@ class Lsrk54 final : public Stepper {
   explicit Lsrk54(StepSettings s) : Stepper(s) {}
   std::string name() const override { return "lsrk54"; }
   void step(physics::System& sys, double t, StateVec& x) override {
-    const double h = settings_.dt;
-    const auto first = eval_options(true), later = eval_options(false);
-    for (int i = 0; i < 5; ++i) {
-      sys.derivative(t + kC[i] * h, x, f_, i == 0 ? first : later);
-      if (i == 0) {
-        start_power_ = sys.cable_power();
-        dy_ = h * f_;
-      } else {
-        dy_ = kA[i] * dy_ + h * f_;
-      }
-      x += kB[i] * dy_;
-    }
+    start_power_ = lsrk54_stages(sys, t, settings_.dt, x, eval_options(true), eval_options(false), f_, dy_);
     normalize_rod_axes(sys.model(), x);
   }
 
@@ -47,6 +36,23 @@ class Lsrk54 final : public Stepper {
 };
 
 }  // namespace
+
+physics::CablePower lsrk54_stages(physics::System& sys, double t, double h, StateVec& x,
+                                  const physics::EvalOptions& first, const physics::EvalOptions& later,
+                                  StateVec& f, StateVec& dy) {
+  physics::CablePower start;
+  for (int i = 0; i < 5; ++i) {
+    sys.derivative(t + kC[i] * h, x, f, i == 0 ? first : later);
+    if (i == 0) {
+      start = sys.cable_power();
+      dy = h * f;
+    } else {
+      dy = kA[i] * dy + h * f;
+    }
+    x += kB[i] * dy;
+  }
+  return start;
+}
 
 std::unique_ptr<Stepper> make_lsrk54(StepSettings s) { return std::make_unique<Lsrk54>(s); }
 

@@ -167,7 +167,7 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
   for (int i = 0; i <= N; ++i) force[i].setZero();
 
   // Axial spring (tension only) and damping on the strain rate, per segment.
-  const double EA_l = line.EA / l, BA_l = line.BA / l;
+  const double EA_l = opt.axial ? line.EA / l : 0.0, BA_l = opt.axial ? line.BA / l : 0.0;
   for (int i = 0; i < N; ++i) {
     const Vec3 dr = r[i + 1] - r[i];
     const double ls = dr.norm();

@@ -52,6 +52,7 @@ struct LineEvalOptions {
   bool advance_memory = false;   // true once per accepted step: store the updated mean squares
   const double* memory_state = nullptr;  // continuous form: (ms_yd, ms_ydd) per internal node
   double rms_memory = 0.05;      // s, T of the continuous form
+  bool axial = true;             // false: no axial spring or damping (a slider chord in the split flow)
 };
 
 // Fills work.force/drag/lift/mass/phase_rate from work.r, work.rd (and work.q at

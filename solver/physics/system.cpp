@@ -28,6 +28,9 @@ System::System(const model::Model& m) : model_(m), current_(m.current) {
   point_force_.assign(m.points.size(), Vec3::Zero());
   point_mass_.assign(m.points.size(), Mat3::Zero());
   slider_n_.assign(m.sliders.size(), Vec3::UnitY());
+  slider_chords_ = find_slider_chords(m);
+  is_slider_chord_.assign(m.lines.size(), 0);
+  for (const auto& c : slider_chords_) is_slider_chord_[static_cast<size_t>(c.line)] = 1;
 }
 
 void System::reset_viv_memory() {
@@ -173,6 +176,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     auto& w = line_work_[k];
     lo.memory_state = m.viv_memory_in_state ? x.data() + m.memory_offset() + 2 * line.phase_offset : nullptr;
     lo.rms_memory = opt.rms_memory;
+    lo.axial = !(opt.split_slider_chords && is_slider_chord_[k]);
     evaluate_line(line, m, current_, x.data() + nph + line.phase_offset, viv_memory_[k], lo, w);
     if (m.viv_memory_in_state) {
       const int off = m.memory_offset() + 2 * line.phase_offset;
@@ -237,13 +241,14 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     const auto& rod = m.rods[k];
     const auto& kin = rod_kin_[k];
     const auto& sl = rod_sliders_[k];
+    const double sdot_scale = opt.split_slider_chords ? 0.0 : 1.0;  // s is held in the split cable flow
     if (rod.state_offset < 0) {
       // A fixed rod: the slider is a one-degree-of-freedom oscillator along n.
       for (int j : sl) {
         const auto& s = m.sliders[static_cast<size_t>(j)];
         const Vec3& n = slider_n_[static_cast<size_t>(j)];
         const auto pk = static_cast<size_t>(s.point);
-        dxdt[s.state_offset] = x[nv + s.state_offset];
+        dxdt[s.state_offset] = sdot_scale * x[nv + s.state_offset];
         dxdt[nv + s.state_offset] = n.dot(point_force_[pk]) / n.dot(point_mass_[pk] * n);
       }
       continue;
@@ -275,7 +280,9 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       J.block<3, 3>(0, 0) = Mat3::Identity();
       J.block<3, 3>(0, 3) = sv * P * U / un;
       J.col(6 + static_cast<int>(j)) = n;
-      const Vec3 h = 2 * sd * ndot + sv * nddot_v;
+      // In the split cable flow one sdot ndot of the Coriolis pair belongs to
+      // the chords' flow, which moves s (physics/slider_chords.hpp).
+      const Vec3 h = (opt.split_slider_chords ? 1.0 : 2.0) * sd * ndot + sv * nddot_v;
       const Mat3& Mp = point_mass_[pk];
       A += J.transpose() * Mp * J;
       b += J.transpose() * (point_force_[pk] - Mp * h);
@@ -286,7 +293,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     dxdt.segment<6>(nv + rod.state_offset) = z.head<6>();
     for (size_t j = 0; j < sl.size(); ++j) {
       const auto& s = m.sliders[static_cast<size_t>(sl[j])];
-      dxdt[s.state_offset] = x[nv + s.state_offset];
+      dxdt[s.state_offset] = sdot_scale * x[nv + s.state_offset];
       dxdt[nv + s.state_offset] = z[6 + static_cast<int>(j)];
     }
   }

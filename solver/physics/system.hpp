@@ -12,6 +12,7 @@
 #include "model/model.hpp"
 #include "physics/line_forces.hpp"
 #include "physics/rigid_rod.hpp"
+#include "physics/slider_chords.hpp"
 
 namespace vivfarm::physics {
 
@@ -23,6 +24,9 @@ struct EvalOptions {
   double rms_weight = 0;         // 1/n_m: dt / T_rms
   bool advance_memory = false;   // once per accepted step (MoorDyn's form of the mean squares)
   double rms_memory = 0.05;      // s, T_rms (continuous form)
+  // The splitting scheme's cable flow: slider chords carry no tension here and
+  // slider offsets s are held (their flow is advance_slider_chords).
+  bool split_slider_chords = false;
 };
 
 // y-power sums over cable-line nodes at the last evaluation, W.
@@ -56,6 +60,12 @@ class System {
 
   void reset_viv_memory();
 
+  // The slider chords' own flow over tau seconds (physics/slider_chords.hpp):
+  // sub-stepped, rod positions held, with the rods' and points' mass matrices
+  // of the last derivative() call. Returns the sub-steps taken.
+  int advance_slider_chords(StateVec& x, double tau);
+  bool has_slider_chords() const { return !slider_chords_.empty(); }
+
  private:
   void unpack(const StateVec& x);
 
@@ -70,6 +80,8 @@ class System {
   std::vector<Mat3> point_mass_;
   std::vector<Vec3> slider_n_;   // current n of each slider
   std::vector<std::vector<int>> rod_sliders_;  // sliders on each rod
+  std::vector<SliderChord> slider_chords_;
+  std::vector<char> is_slider_chord_;          // per line
   CablePower power_;
 };
 

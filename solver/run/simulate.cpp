@@ -47,7 +47,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   const bool is_auto = lower == "auto";
   // auto, and the schemes that integrate its model (rk4c: RK4, lsrk54), carry
   // Thorsen's mean squares as state (the continuous form).
-  built->viv_memory_in_state = is_auto || lower == "rk4c" || lower == "lsrk54";
+  built->viv_memory_in_state = is_auto || lower == "rk4c" || lower == "lsrk54" || lower == "lsrk54-split";
   integrate::StepSettings ss;
   ss.rms_memory = settings.viv_rms_memory;
   physics::System sys(m);

@@ -190,6 +190,56 @@ TEST_P(BnesStillRod, DampedOscillationMatchesAnIndependentSdofIntegration) {
   EXPECT_LT(worst, 1e-4 * y_peak);
 }
 
+// Stiff chords (EA 1e10 N) at the cable's step. The hardening contact rings at
+// ~1e4 rad/s, so at dt = 4.25e-4 s (the cable's stable step with sliders,
+// bench) lsrk54 takes |h omega| of several per step and misses the bounce; the
+// split scheme sub-steps the chords' flow (physics/slider_chords.hpp) and
+// follows Eqs. 2-3. Undamped, so that the mass keeps bouncing from wall to
+// wall (the paper's BA 1e4 N s stops it within two crossings of the band).
+TEST_P(BnesStillRod, StiffChordsAtTheCablesStepFollowEq2WithTheSplitScheme) {
+  constexpr double EA = 1.0e10, BA = 0.0;   // N, N s
+  constexpr double y_start = 0.0, v_start = 0.5;  // m, m/s: through the dead band at a VIV-like speed
+  constexpr double dt = 4.25e-4, t_end = 2.0;   // s
+  StillRodBnes b(GetParam(), EA, BA, 0.01);
+  ASSERT_TRUE(b.rig.ok()) << b.rig.error();
+  double worst[2] = {0, 0}, y_peak = 0;
+  int bounces = 0;
+  const char* schemes[2] = {"lsrk54-split", "lsrk54"};
+  for (int run = 0; run < 2; ++run) {
+    auto st = stepper(schemes[run], dt);
+    StateVec x = b.rig.sys().initial_state();
+    x[b.s_off] = y_start;
+    x[b.v_off] = v_start;
+    BnesReference ref(b.law, y_start, v_start);
+    double prev_v = v_start;
+    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
+      st->step(b.rig.sys(), (k - 1) * dt, x);
+      ref.advance_to(k * dt, 1e-6);
+      if (!std::isfinite(x[b.s_off])) {
+        worst[run] = INFINITY;
+        break;
+      }
+      worst[run] = std::max(worst[run], std::abs(x[b.s_off] - ref.y()));
+      if (run == 0) {
+        y_peak = std::max(y_peak, std::abs(ref.y()));
+        if ((prev_v > 0) != (ref.ydot() > 0)) ++bounces;
+        prev_v = ref.ydot();
+      }
+    }
+    std::printf("%s at dt %.3g s: max |s - s_ref| = %.3e m over %.1f s (peak %.4f m, %d bounces)\n", schemes[run], dt,
+                worst[run], t_end, y_peak, bounces);
+  }
+  // The reference crosses the band (0.062 m at 0.5 m/s) and bounces off both walls.
+  EXPECT_GE(bounces, 12);
+  // The split scheme against the fine SDOF reference: RK4 sub-steps of
+  // |h omega| <= 0.25, cut to end on each dead-band edge. Measured 8.5e-5 m
+  // (2.7e-3 of the stroke) on both holds; bound 5e-3 of the stroke. (Without
+  // the cut at the edges it was 2.4e-3 m.)
+  EXPECT_LT(worst[0], 5e-3 * y_peak);
+  // lsrk54 alone at the same step is far off (or unstable): the reason for the split.
+  EXPECT_GT(worst[1], 100 * worst[0]);
+}
+
 INSTANTIATE_TEST_SUITE_P(Holds, BnesStillRod, ::testing::Values(Hold::Fixed, Hold::HeavyFree), hold_name);
 
 }  // namespace

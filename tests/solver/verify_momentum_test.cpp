@@ -66,6 +66,57 @@ TEST(SliderMomentum, FreeRodAndMassExchangeMomentumAndConserveIt) {
   EXPECT_LT(dE_at[1], dE_at[0] / 4);
 }
 
+// The split scheme (lsrk54-split) with stiff chords, EA 1e10 N, at the cable's
+// step: the chords' flow moves momentum between mass and rod in sub-steps, the
+// rest of the rod's and the mass's motion moves in lsrk54's step. The total
+// is still conserved, and so is H_y; the energy converges as the step shrinks.
+TEST(SliderMomentum, SplitSchemeConservesMomentumWithStiffChordsAtTheCablesStep) {
+  constexpr double EA = 1.0e10;  // N
+  Rig rig(free_bnes(true, EA).str());
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  const auto& m = rig.model();
+  const int nv = m.n_pos;
+  double dE_at[2] = {0, 0};
+  const double steps[2] = {4.25e-4, 2.125e-4};  // s: the cable's stable step with sliders (bench), and half
+  for (int run = 0; run < 2; ++run) {
+    StateVec x = rig.sys().initial_state();
+    x.segment<3>(nv + m.rods[0].state_offset) = Vec3(0.2, -0.1, 0.3);
+    x.segment<3>(nv + m.rods[0].state_offset + 3) = Vec3(0.8, 0.3, 0.0);
+    x[m.sliders[0].state_offset] = 0.0;       // m: in the dead band, chords slack
+    x[nv + m.sliders[0].state_offset] = 0.5;  // m/s: it reaches the walls and bounces
+    const double dt = steps[run], t_end = 1.0;  // s
+    auto split = stepper("lsrk54-split", dt);
+    const Mechanics m0 = mechanics(m, x, EA);
+    double dP = 0, dH = 0, dE = 0, rod_swing = 0;
+    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
+      split->step(rig.sys(), (k - 1) * dt, x);
+      const Mechanics mk = mechanics(m, x, EA);
+      dP = std::max(dP, (mk.P - m0.P).norm());
+      dH = std::max(dH, std::abs(mk.H.y() - m0.H.y()));
+      dE = std::max(dE, std::abs(mk.energy - m0.energy));
+      rod_swing = std::max(rod_swing, (mk.P_rod - m0.P_rod).norm());
+    }
+    dE_at[run] = dE / m0.energy;
+    std::printf("split, EA 1e10, dt %.3g: |P0| %.4f, rod share swings by %.4f, P drift %.2e; H_y drift %.2e of "
+                "%.4f; energy drift %.2e of %.4f J\n",
+                dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
+    EXPECT_GT(rod_swing, 0.5 * m0.P.norm());
+    // Each flow alone conserves P (the chords' force on the rod is minus that
+    // on the mass, and the Coriolis term that comes with moving s is in the
+    // chords' flow): measured 4e-14 and 1.1e-13; bound 1e-9 as for RK4 above.
+    EXPECT_LT(dP, 1e-9 * m0.P.norm());
+    // H_y is an invariant of the whole system but of neither flow alone, so the
+    // splitting keeps it to its own error: measured 1.3e-6 and 2.9e-6 of 20.8
+    // (6e-8 and 1.4e-7 relative). Bound 1e-6 relative.
+    EXPECT_LT(dH, 1e-6 * m0.H.norm());
+  }
+  // Energy: the chords' sub-steps (RK4 at |h omega| <= 0.25) set it, not the
+  // cable's step: measured 5.0e-5 and 4.8e-5 (7.4e-7 with sub-steps 2.5 times
+  // shorter). Bound 1e-4 at both steps.
+  EXPECT_LT(dE_at[0], 1e-4);
+  EXPECT_LT(dE_at[1], 1e-4);
+}
+
 // The same without the SLIDERS section: MoorDyn's model, the mass a free
 // point on two chords. Every force inside is central, so all three components
 // of the angular momentum are conserved, which checks the rigid rod's own

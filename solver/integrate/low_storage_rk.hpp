@@ -1,0 +1,16 @@
+// The stages of Carpenter and Kennedy's lsrk54 (low_storage_rk.cpp), for the
+// steppers built on it.
+#pragma once
+
+#include "integrate/stepper.hpp"
+
+namespace vivfarm::integrate {
+
+// Advances x by one lsrk54 step of h from t, with `first` for the step's first
+// evaluation and `later` for the others; f and dy are work registers. Returns
+// the cable y-power of the first evaluation.
+physics::CablePower lsrk54_stages(physics::System& sys, double t, double h, physics::StateVec& x,
+                                  const physics::EvalOptions& first, const physics::EvalOptions& later,
+                                  physics::StateVec& f, physics::StateVec& dy);
+
+}  // namespace vivfarm::integrate
