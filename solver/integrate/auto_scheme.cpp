@@ -41,8 +41,12 @@ double estimate_spectral_radius(physics::System& sys, double t, const physics::S
 AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std::optional<double> dt,
                           double rms_memory) {
   AutoPlan p;
+  // With sliders, auto splits their chords off (lsrk54-split): the step is
+  // then that of everything else, whose Jacobian is the split cable flow's.
+  p.split = !sys.model().sliders.empty();
   physics::EvalOptions opt;
   opt.rms_memory = rms_memory;
+  opt.split_slider_chords = p.split;
   p.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt);
   // BNES masses on chords without a slider: tension-only chords at natural
   // length or slack (as at t = 0) do not show in the Jacobian. Once taut their
@@ -52,9 +56,9 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
   const auto chord_points = physics::find_chord_points(sys.model());
   for (const auto& cp : chord_points) p.chord_rate = std::max(p.chord_rate, cp.rate * std::sqrt(2.0));
   // With BNES masses (on sliders or on chords) the cable's stable step leaves
-  // the masses' own motion coarse (measured: 20-design median errors about 1.5
-  // times those at 0.6 of it; docs/solver-model.md), so auto takes
-  // kBnesStepFraction of it, or the chords' step where that is smaller.
+  // the coupling of the masses and the cable coarse (measured over 20 designs,
+  // docs/solver-model.md), so auto takes kBnesStepFraction of it, or the
+  // chords' step where that is smaller.
   p.bnes = !sys.model().sliders.empty() || !chord_points.empty();
   const double dt_cable = p.spectral_radius > 0
                               ? kAutoStabilityFraction * kLsrk54RealStabilityLimit / p.spectral_radius *
@@ -67,15 +71,16 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
 }
 
 std::string describe_auto_plan(const AutoPlan& p) {
-  char buf[300];
-  const char* bnes = p.bnes ? "; BNES masses: at most 0.6 of the cable's stable step" : "";
+  char buf[360];
+  const char* scheme = p.split ? "lsrk54-split (slider chords sub-stepped in a flow of their own)" : "lsrk54";
+  const char* bnes = p.bnes ? "; BNES masses: 0.6 of the cable's stable step" : "";
   if (p.chord_rate > 0)
     std::snprintf(buf, sizeof buf,
-                  "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "
+                  "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "
                   "without sliders, up to %.4g 1/s%s)",
-                  p.dt, p.spectral_radius, p.chord_rate, bnes);
+                  scheme, p.dt, p.spectral_radius, p.chord_rate, bnes);
   else
-    std::snprintf(buf, sizeof buf, "lsrk54 with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", p.dt,
+    std::snprintf(buf, sizeof buf, "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", scheme, p.dt,
                   p.spectral_radius, bnes);
   return buf;
 }
@@ -97,7 +102,7 @@ class AutoScheme final : public Stepper {
 
 std::unique_ptr<Stepper> make_auto_stepper(StepSettings s, const AutoPlan& plan) {
   s.dt = plan.dt;
-  return std::make_unique<AutoScheme>(s, make_lsrk54(s));
+  return std::make_unique<AutoScheme>(s, plan.split ? make_lsrk54_split(s) : make_lsrk54(s));
 }
 
 }  // namespace vivfarm::integrate

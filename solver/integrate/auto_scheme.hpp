@@ -12,9 +12,11 @@
 // by power iteration on finite-difference Jacobian-vector products. The cable's
 // largest eigenvalues are real (the axial damping of its shortest modes), which
 // is where lsrk54 reaches 0.93 per evaluation and RK4 0.70. With BNES on
-// sliders, the stiff axial chord modes are constraint directions, so the step
-// is the cable's. Without sliders, taut stiff chords set the step (their bound,
-// physics/chord_points.hpp): stable, but as slow as the chords make it.
+// sliders, auto is lsrk54-split: the slider chords' hardening contact (up to
+// ~1e4 rad/s) is sub-stepped in a flow of its own (physics/slider_chords.hpp),
+// and the step is the rest's. Without sliders, taut stiff chords set the step
+// (their bound, physics/chord_points.hpp): stable, but as slow as the chords
+// make it.
 #pragma once
 
 #include <memory>
@@ -44,6 +46,7 @@ struct AutoPlan {
   double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
   double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
   bool bnes = false;          // BNES masses present (sliders or chord points)
+  bool split = false;         // sliders present: lsrk54-split, their chords in a flow of their own
 };
 
 // Estimates rho(J) at (0, x0); an explicit dt overrides the choice of step.

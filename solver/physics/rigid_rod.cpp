@@ -64,4 +64,19 @@ void add_rod_own_loads(const model::RodModel& rod, const model::Model& m, const 
   loads.mass.block<3, 3>(3, 3) += I_t * P + I_a * Q;
 }
 
+namespace {
+template <int N>
+void solve_fixed(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd& z) {
+  const Eigen::Matrix<double, N, N> a = A;
+  const Eigen::Matrix<double, N, 1> rhs = b;
+  z = a.llt().solve(rhs);
+}
+}  // namespace
+
+void solve_mass_matrix(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd& z) {
+  if (A.rows() == 6) return solve_fixed<6>(A, b, z);
+  if (A.rows() == 7) return solve_fixed<7>(A, b, z);
+  z = A.llt().solve(b);
+}
+
 }  // namespace vivfarm::physics

@@ -42,6 +42,11 @@ struct RodLoads {
 void add_rod_own_loads(const model::RodModel& rod, const model::Model& m, const CurrentSnapshot& current,
                        const RodKinematics& k, double drag_scale, RodLoads& loads);
 
+// z = A^-1 b for a generalised mass matrix A (symmetric positive definite) by
+// Cholesky; the sizes of a rod alone (6) and of a rod with one slider (7, every
+// BNES) use fixed-size storage.
+void solve_mass_matrix(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, Eigen::VectorXd& z);
+
 inline Mat3 skew(const Vec3& a) {
   Mat3 s;
   s << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "physics/system.hpp"
-
 namespace vivfarm::physics {
 
 using model::EndRef;
@@ -40,156 +38,9 @@ std::vector<SliderChord> find_slider_chords(const model::Model& m) {
 
 namespace {
 
-// One rod and the sliders on it, with the rod's position and axis held.
-// Unknowns y = [v (3), w (3) (free rods only) | s_1..s_k | sdot_1..sdot_k].
-struct Group {
-  bool free = false;
-  Vec3 c, e;
-  double half_length = 0;
-  int nr = 0;                       // 6 for a free rod, else 0
-  std::vector<int> sliders;         // indices into Model::sliders
-  std::vector<Vec3> n;              // slider directions
-  std::vector<Mat3> rot_map;        // R = P U / |u|: ndot = R w, and s R maps w to the point's velocity
-  std::vector<Mat3> point_mass;     // kg, each slider point's mass matrix (added mass included)
-  Mat6 rod_mass = Mat6::Zero();     // kg, kg m, kg m^2: the rod's with its attached line ends
-  std::vector<std::vector<const SliderChord*>> chords;  // per slider
-};
-
-// The generalised mass of [rod | s] at the sliders' offsets in y.
-void generalised_mass(const Group& g, const Eigen::VectorXd& y, Eigen::MatrixXd& A) {
-  const int k = static_cast<int>(g.sliders.size());
-  const int nz = g.nr + k;
-  A.setZero(nz, nz);
-  if (!g.free) {
-    for (int j = 0; j < k; ++j) {
-      const Vec3& n = g.n[static_cast<size_t>(j)];
-      A(j, j) = n.dot(g.point_mass[static_cast<size_t>(j)] * n);
-    }
-    return;
-  }
-  A.topLeftCorner<6, 6>() = g.rod_mass;
-  for (int j = 0; j < k; ++j) {
-    Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, nz);
-    J.leftCols<3>() = Mat3::Identity();
-    J.block<3, 3>(0, 3) = y[g.nr + j] * g.rot_map[static_cast<size_t>(j)];
-    J.col(g.nr + j) = g.n[static_cast<size_t>(j)];
-    A += J.transpose() * g.point_mass[static_cast<size_t>(j)] * J;
-  }
-}
-
-// d y / dt of the chord flow: A(s) z'' = Q_chords - J^T M_p sdot R w, where
-// the last term is the half of the Coriolis pair 2 sdot ndot that comes with
-// moving s (the cable flow keeps the other, physics/system.cpp), so that each
-// flow alone conserves the rod and mass's linear momentum.
-class ChordFlow {
- public:
-  ChordFlow(const model::Model& m, const Group& g) : m_(m), g_(g) {}
-
-  void rate(const Eigen::VectorXd& y, Eigen::VectorXd& dy) {
-    const Group& g = g_;
-    const int k = static_cast<int>(g.sliders.size());
-    const int nz = g.nr + k;
-    Q_.setZero(nz);
-    const Vec3 v = g.free ? Vec3(y.head<3>()) : Vec3::Zero();
-    const Vec3 w = g.free ? Vec3(y.segment<3>(3)) : Vec3::Zero();
-    for (int j = 0; j < k; ++j) {
-      const double s = y[g.nr + j], sd = y[g.nr + k + j];
-      const Vec3& n = g.n[static_cast<size_t>(j)];
-      const Mat3& R = g.rot_map[static_cast<size_t>(j)];
-      const Vec3 p = g.c + s * n;
-      const Vec3 vp = v + sd * n + s * (R * w);
-      Vec3 f_mass = Vec3::Zero();  // on the mass: the chords' forces, less M_p sdot R w
-      for (const SliderChord* ch : g.chords[static_cast<size_t>(j)]) {
-        const auto& line = m_.lines[static_cast<size_t>(ch->line)];
-        const Vec3 arm = (ch->rod_end_a ? -g.half_length : g.half_length) * g.e;
-        const Vec3 d = p - (g.c + arm);
-        const double ls = d.norm();
-        const Vec3 q = d / ls;
-        const double ldot = q.dot(vp - (v + w.cross(arm)));
-        const Vec3 f = -chord_tension(line, ls, ldot) * q;  // on the mass; -f on the rod end
-        f_mass += f;
-        if (g.free) Q_.head<3>() -= f, Q_.segment<3>(3) -= arm.cross(f);
-      }
-      if (g.free) f_mass -= g.point_mass[static_cast<size_t>(j)] * (sd * (R * w));
-      if (g.free) Q_.head<3>() += f_mass, Q_.segment<3>(3) += s * R.transpose() * f_mass;
-      Q_[g.nr + j] += n.dot(f_mass);
-    }
-    generalised_mass(g, y, A_);
-    ldlt_.compute(A_);
-    z_ = ldlt_.solve(Q_);
-    dy.resize(y.size());
-    if (g.free) dy.head<6>() = z_.head<6>();
-    for (int j = 0; j < k; ++j) {
-      dy[g.nr + j] = y[g.nr + k + j];
-      dy[g.nr + k + j] = z_[g.nr + j];
-    }
-  }
-
-  // One classical RK4 step of h from y.
-  void step(const Eigen::VectorXd& y, double h, Eigen::VectorXd& out) {
-    rate(y, k1_);
-    rate(y + 0.5 * h * k1_, k2_);
-    rate(y + 0.5 * h * k2_, k3_);
-    rate(y + h * k3_, k4_);
-    out = y + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
-  }
-
- private:
-  const model::Model& m_;
-  const Group& g_;
-  Eigen::VectorXd Q_, z_, k1_, k2_, k3_, k4_;
-  Eigen::MatrixXd A_;
-  Eigen::LDLT<Eigen::MatrixXd> ldlt_;
-};
-
-// Fastest rate of the flow over the next tau seconds: each slider's offset
-// bounded by |s| + |sdot| tau, the chords' tangent stiffness and damping along
-// n there, over the slider's generalised mass.
-double flow_bound(const model::Model& m, const Group& g, const Eigen::VectorXd& y, double tau) {
-  const int k = static_cast<int>(g.sliders.size());
-  Eigen::MatrixXd A;
-  generalised_mass(g, y, A);
-  const Eigen::MatrixXd Ainv = A.inverse();
-  double rate = 0;
-  for (int j = 0; j < k; ++j) {
-    const double reach = std::abs(y[g.nr + j]) + std::abs(y[g.nr + k + j]) * tau;
-    const Vec3& n = g.n[static_cast<size_t>(j)];
-    const double inv_mass = Ainv(g.nr + j, g.nr + j);
-    for (const double s : {reach, -reach}) {
-      double stiff = 0, damp = 0;  // N/m, N s/m along n
-      for (const SliderChord* ch : g.chords[static_cast<size_t>(j)]) {
-        const auto& line = m.lines[static_cast<size_t>(ch->line)];
-        const double l = line.seg_length;
-        const Vec3 d = s * n - (ch->rod_end_a ? -g.half_length : g.half_length) * g.e;
-        const double ls = d.norm();
-        const double cn = n.dot(d) / ls;
-        damp += std::abs(line.BA) / l * cn * cn;
-        if (ls > l) stiff += line.EA / l * cn * cn + line.EA * (ls - l) / l / ls * (1 - cn * cn);
-      }
-      rate = std::max({rate, std::sqrt(stiff * inv_mass), damp * inv_mass});
-    }
-  }
-  return rate;
-}
-
 // Sub-steps of RK4 per unit of rate * tau: |h omega| <= 0.25 keeps its phase
 // error per step below (h omega)^4 / 120 = 3e-5 on the contact's oscillation.
 constexpr double kSubstepRate = 0.25;
-
-// Which chords are stretched (+1), slack (-1), or within rounding of their
-// natural length (0). The chords' force has a kink there; a sub-step that
-// crosses it is cut to end on it, so that every sub-step integrates a smooth law.
-void chord_sides(const model::Model& m, const Group& g, const Eigen::VectorXd& y, std::vector<int>& sides) {
-  sides.clear();
-  const int k = static_cast<int>(g.sliders.size());
-  for (int j = 0; j < k; ++j)
-    for (const SliderChord* ch : g.chords[static_cast<size_t>(j)]) {
-      const double l = m.lines[static_cast<size_t>(ch->line)].seg_length;
-      const Vec3 d = y[g.nr + j] * g.n[static_cast<size_t>(j)] - (ch->rod_end_a ? -g.half_length : g.half_length) * g.e;
-      const double gap = d.norm() - l;
-      sides.push_back(std::abs(gap) < 1e-14 * l ? 0 : (gap > 0 ? 1 : -1));
-    }
-}
 
 bool crossed(const std::vector<int>& a, const std::vector<int>& b) {
   for (size_t i = 0; i < a.size(); ++i)
@@ -197,88 +48,222 @@ bool crossed(const std::vector<int>& a, const std::vector<int>& b) {
   return false;
 }
 
-
 }  // namespace
 
-int System::advance_slider_chords(StateVec& x, double tau) {
-  const auto& m = model_;
-  const int nv = m.n_pos;
-  int substeps = 0;
-  for (size_t r = 0; r < m.rods.size(); ++r) {
-    const auto& sl = rod_sliders_[r];
-    if (sl.empty()) continue;
-    const auto& rod = m.rods[r];
-    Group g;
-    g.free = rod.state_offset >= 0;
-    g.nr = g.free ? 6 : 0;
-    g.half_length = 0.5 * rod.length;
-    if (g.free) {
-      g.c = x.segment<3>(rod.state_offset);
-      g.e = x.segment<3>(rod.state_offset + 3).normalized();
-    } else {
-      g.c = 0.5 * (rod.r_a0 + rod.r_b0);
-      g.e = (rod.r_b0 - rod.r_a0).normalized();
-    }
-    const int k = static_cast<int>(sl.size());
-    if (g.free) g.rod_mass = rod_loads_[r].mass;
-    g.sliders = sl;
-    g.chords.resize(sl.size());
-    for (const int j : sl) {
-      const auto& s = m.sliders[static_cast<size_t>(j)];
-      const Vec3 u = s.ref_dir - s.ref_dir.dot(g.e) * g.e;
-      const double un = u.norm();
-      const Vec3 n = u / un;
-      const Mat3 P = Mat3::Identity() - n * n.transpose();
-      const Mat3 U = -g.e * g.e.cross(s.ref_dir).transpose() + s.ref_dir.dot(g.e) * skew(g.e);
-      g.n.push_back(n);
-      g.rot_map.push_back(P * U / un);
-      g.point_mass.push_back(point_mass_[static_cast<size_t>(s.point)]);
-    }
-    for (const auto& ch : slider_chords_)
-      for (size_t j = 0; j < sl.size(); ++j)
-        if (sl[j] == ch.slider) g.chords[j].push_back(&ch);
+SliderChordFlow::SliderChordFlow(const model::Model& m, int rod, std::vector<int> sliders,
+                                 const std::vector<SliderChord>& chords)
+    : m_(m), rod_(rod), sliders_(std::move(sliders)) {
+  const auto& r = m.rods[static_cast<size_t>(rod)];
+  free_ = r.state_offset >= 0;
+  nr_ = free_ ? 6 : 0;
+  for (const auto& ch : chords) {
+    const auto at = std::find(sliders_.begin(), sliders_.end(), ch.slider);
+    if (at == sliders_.end()) continue;
+    links_.push_back({ch.line, static_cast<int>(at - sliders_.begin()), (ch.rod_end_a ? -0.5 : 0.5) * r.length});
+  }
+  const size_t k = sliders_.size();
+  const auto nz = static_cast<Eigen::Index>(nr_ + static_cast<int>(k));
+  const auto ny = static_cast<Eigen::Index>(nr_ + 2 * static_cast<int>(k));
+  for (auto* v : {&y_, &y1_, &ymid_, &tmp_, &k1_, &k2_, &k3_, &k4_}) v->setZero(ny);
+  Q_.setZero(nz);
+  z_.setZero(nz);
+  A_.setZero(nz, nz);
+  n_.resize(k);
+  R_.resize(k);
+  Mp_.resize(k);
+  f_.resize(k);
+}
 
-    Eigen::VectorXd y(g.nr + 2 * k);
-    if (g.free) y.head<6>() = x.segment<6>(nv + rod.state_offset);
-    for (int j = 0; j < k; ++j) {
-      const auto& s = m.sliders[static_cast<size_t>(sl[static_cast<size_t>(j)])];
-      y[g.nr + j] = x[s.state_offset];
-      y[g.nr + k + j] = x[nv + s.state_offset];
+void SliderChordFlow::setup(const Eigen::VectorXd& x, const Mat6& rod_mass, const std::vector<Mat3>& point_mass) {
+  const auto& rod = m_.rods[static_cast<size_t>(rod_)];
+  const int nv = m_.n_pos;
+  if (free_) {
+    c_ = x.segment<3>(rod.state_offset);
+    e_ = x.segment<3>(rod.state_offset + 3).normalized();
+    rod_mass_ = rod_mass;
+    y_.head<6>() = x.segment<6>(nv + rod.state_offset);
+  } else {
+    c_ = 0.5 * (rod.r_a0 + rod.r_b0);
+    e_ = (rod.r_b0 - rod.r_a0).normalized();
+  }
+  const int k = static_cast<int>(sliders_.size());
+  for (int j = 0; j < k; ++j) {
+    const auto js = static_cast<size_t>(j);
+    const auto& s = m_.sliders[static_cast<size_t>(sliders_[js])];
+    const Vec3& d = s.ref_dir;
+    const Vec3 u = d - d.dot(e_) * e_;
+    const double un = u.norm();
+    n_[js] = u / un;
+    const Mat3 P = Mat3::Identity() - n_[js] * n_[js].transpose();
+    const Mat3 U = -e_ * e_.cross(d).transpose() + d.dot(e_) * skew(e_);
+    R_[js] = P * U / un;
+    Mp_[js] = point_mass[static_cast<size_t>(s.point)];
+    y_[nr_ + j] = x[s.state_offset];
+    y_[nr_ + k + j] = x[nv + s.state_offset];
+  }
+}
+
+// A(s) = M_rod + sum_j J_j^T M_p J_j with J_j = [I, s_j R_j, n_j (column of s_j)].
+void SliderChordFlow::mass_matrix(const Eigen::VectorXd& y) {
+  const int k = static_cast<int>(sliders_.size());
+  A_.setZero();
+  if (!free_) {
+    for (int j = 0; j < k; ++j) A_(j, j) = n_[static_cast<size_t>(j)].dot(Mp_[static_cast<size_t>(j)] * n_[static_cast<size_t>(j)]);
+    return;
+  }
+  A_.topLeftCorner<6, 6>() = rod_mass_;
+  for (int j = 0; j < k; ++j) {
+    const auto js = static_cast<size_t>(j);
+    const Mat3& M = Mp_[js];
+    const Mat3 SR = y[nr_ + j] * R_[js];
+    const Mat3 MSR = M * SR;
+    const Vec3 Mn = M * n_[js];
+    A_.block<3, 3>(0, 0) += M;
+    A_.block<3, 3>(0, 3) += MSR;
+    A_.block<3, 3>(3, 0) += MSR.transpose();
+    A_.block<3, 3>(3, 3) += SR.transpose() * MSR;
+    A_.block<3, 1>(0, 6 + j) += Mn;
+    A_.block<1, 3>(6 + j, 0) += Mn.transpose();
+    const Vec3 SRtMn = SR.transpose() * Mn;
+    A_.block<3, 1>(3, 6 + j) += SRtMn;
+    A_.block<1, 3>(6 + j, 3) += SRtMn.transpose();
+    A_(6 + j, 6 + j) += n_[js].dot(Mn);
+  }
+}
+
+void SliderChordFlow::rate(const Eigen::VectorXd& y, Eigen::VectorXd& dy) {
+  const int k = static_cast<int>(sliders_.size());
+  Q_.setZero();
+  const Vec3 w = free_ ? Vec3(y.segment<3>(3)) : Vec3::Zero();
+  for (auto& f : f_) f.setZero();
+  for (const auto& l : links_) {
+    const auto js = static_cast<size_t>(l.slot);
+    const double s = y[nr_ + l.slot], sd = y[nr_ + k + l.slot];
+    const Vec3 arm = l.arm * e_;
+    const Vec3 d = s * n_[js] - arm;  // from the rod's end to the mass
+    const double ls = d.norm();
+    const Vec3 q = d / ls;
+    const Vec3 rel = sd * n_[js] + s * (R_[js] * w) - w.cross(arm);
+    const Vec3 f = -chord_tension(m_.lines[static_cast<size_t>(l.line)], ls, q.dot(rel)) * q;  // on the mass
+    f_[js] += f;
+    if (free_) {  // -f on the rod's end
+      Q_.head<3>() -= f;
+      Q_.segment<3>(3) -= arm.cross(f);
     }
-    const int n_sub = std::max(1, static_cast<int>(std::ceil(flow_bound(m, g, y, tau) * tau / kSubstepRate)));
-    const double h_max = tau / n_sub;
-    ChordFlow rk4(m, g);
-    Eigen::VectorXd y1, y_mid;
-    std::vector<int> side0, side1;
-    double left = tau;
-    while (left > 1e-12 * tau) {
-      double h = std::min(h_max, left);
-      if (left - h < 1e-9 * tau) h = left;
-      rk4.step(y, h, y1);
-      chord_sides(m, g, y, side0);
-      chord_sides(m, g, y1, side1);
-      if (crossed(side0, side1)) {
-        // Bisect for the sub-step that ends just past the first kink.
-        double lo = 0, hi = h;
-        for (int it = 0; it < 50; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          rk4.step(y, mid, y_mid);
-          chord_sides(m, g, y_mid, side1);
-          (crossed(side0, side1) ? hi : lo) = mid;
-        }
-        h = hi;
-        rk4.step(y, h, y1);
+  }
+  for (int j = 0; j < k; ++j) {
+    const auto js = static_cast<size_t>(j);
+    Vec3 f = f_[js];
+    if (free_) {
+      f -= Mp_[js] * (y[nr_ + k + j] * (R_[js] * w));
+      Q_.head<3>() += f;
+      Q_.segment<3>(3) += y[nr_ + j] * (R_[js].transpose() * f);
+    }
+    Q_[nr_ + j] += n_[js].dot(f);
+  }
+  mass_matrix(y);
+  solve_mass_matrix(A_, Q_, z_);
+  if (free_) dy.head<6>() = z_.head<6>();
+  for (int j = 0; j < k; ++j) {
+    dy[nr_ + j] = y[nr_ + k + j];
+    dy[nr_ + k + j] = z_[nr_ + j];
+  }
+}
+
+void SliderChordFlow::rk4(const Eigen::VectorXd& y, double h, Eigen::VectorXd& out) {
+  rate(y, k1_);
+  tmp_ = y + 0.5 * h * k1_;
+  rate(tmp_, k2_);
+  tmp_ = y + 0.5 * h * k2_;
+  rate(tmp_, k3_);
+  tmp_ = y + h * k3_;
+  rate(tmp_, k4_);
+  out = y + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+}
+
+// Fastest rate of the flow over the next tau seconds: each slider's offset
+// bounded by |s| + |sdot| tau, the chords' tangent stiffness and damping along
+// n there, over the slider's generalised mass.
+double SliderChordFlow::bound(const Eigen::VectorXd& y, double tau) {
+  const int k = static_cast<int>(sliders_.size());
+  mass_matrix(y);
+  double rate = 0;
+  for (int j = 0; j < k; ++j) {
+    const auto js = static_cast<size_t>(j);
+    Q_.setZero();
+    Q_[nr_ + j] = 1;
+    solve_mass_matrix(A_, Q_, z_);
+    const double inv_mass = z_[nr_ + j];  // 1/kg: the slider's own entry of A^-1
+    const double reach = std::abs(y[nr_ + j]) + std::abs(y[nr_ + k + j]) * tau;
+    for (const double s : {reach, -reach}) {
+      double stiff = 0, damp = 0;  // N/m, N s/m along n
+      for (const auto& l : links_) {
+        if (l.slot != j) continue;
+        const auto& line = m_.lines[static_cast<size_t>(l.line)];
+        const double lu = line.seg_length;
+        const Vec3 d = s * n_[js] - l.arm * e_;
+        const double ls = d.norm();
+        const double cn = n_[js].dot(d) / ls;
+        damp += std::abs(line.BA) / lu * cn * cn;
+        if (ls > lu) stiff += line.EA / lu * cn * cn + line.EA * (ls - lu) / lu / ls * (1 - cn * cn);
       }
-      y = y1;
-      left -= h;
-      ++substeps;
+      rate = std::max({rate, std::sqrt(stiff * inv_mass), damp * inv_mass});
     }
-    if (g.free) x.segment<6>(nv + rod.state_offset) = y.head<6>();
-    for (int j = 0; j < k; ++j) {
-      const auto& s = m.sliders[static_cast<size_t>(sl[static_cast<size_t>(j)])];
-      x[s.state_offset] = y[g.nr + j];
-      x[nv + s.state_offset] = y[g.nr + k + j];
+  }
+  return rate;
+}
+
+// Which chords are stretched (+1), slack (-1), or within rounding of their
+// natural length (0). The chords' force has a kink there; a sub-step that
+// crosses it is cut to end on it, so that every sub-step integrates a smooth law.
+void SliderChordFlow::sides(const Eigen::VectorXd& y, std::vector<int>& out) const {
+  out.clear();
+  for (const auto& l : links_) {
+    const double lu = m_.lines[static_cast<size_t>(l.line)].seg_length;
+    const double gap = (y[nr_ + l.slot] * n_[static_cast<size_t>(l.slot)] - l.arm * e_).norm() - lu;
+    out.push_back(std::abs(gap) < 1e-14 * lu ? 0 : (gap > 0 ? 1 : -1));
+  }
+}
+
+int SliderChordFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_mass,
+                             const std::vector<Mat3>& point_mass) {
+  setup(x, rod_mass, point_mass);
+  const int n_sub = std::max(1, static_cast<int>(std::ceil(bound(y_, tau) * tau / kSubstepRate)));
+  const double h_max = tau / n_sub;
+  int substeps = 0;
+  double left = tau;
+  sides(y_, side0_);
+  while (left > 1e-12 * tau) {
+    double h = std::min(h_max, left);
+    if (left - h < 1e-9 * tau) h = left;
+    rk4(y_, h, y1_);
+    sides(y1_, side1_);
+    if (crossed(side0_, side1_)) {
+      // Bisect for the sub-step that ends just past the first kink.
+      double lo = 0, hi = h;
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        rk4(y_, mid, ymid_);
+        sides(ymid_, side1_);
+        (crossed(side0_, side1_) ? hi : lo) = mid;
+      }
+      h = hi;
+      rk4(y_, h, y1_);
+      sides(y1_, side1_);
     }
+    y_.swap(y1_);
+    side0_.swap(side1_);
+    left -= h;
+    ++substeps;
+  }
+  const auto& rod = m_.rods[static_cast<size_t>(rod_)];
+  const int nv = m_.n_pos;
+  const int k = static_cast<int>(sliders_.size());
+  if (free_) x.segment<6>(nv + rod.state_offset) = y_.head<6>();
+  for (int j = 0; j < k; ++j) {
+    const auto& s = m_.sliders[static_cast<size_t>(sliders_[static_cast<size_t>(j)])];
+    x[s.state_offset] = y_[nr_ + j];
+    x[nv + s.state_offset] = y_[nr_ + k + j];
   }
   return substeps;
 }

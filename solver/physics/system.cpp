@@ -31,6 +31,8 @@ System::System(const model::Model& m) : model_(m), current_(m.current) {
   slider_chords_ = find_slider_chords(m);
   is_slider_chord_.assign(m.lines.size(), 0);
   for (const auto& c : slider_chords_) is_slider_chord_[static_cast<size_t>(c.line)] = 1;
+  for (size_t r = 0; r < m.rods.size(); ++r)
+    if (!rod_sliders_[r].empty()) chord_flows_.emplace_back(m, static_cast<int>(r), rod_sliders_[r], slider_chords_);
 }
 
 void System::reset_viv_memory() {
@@ -287,7 +289,8 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       A += J.transpose() * Mp * J;
       b += J.transpose() * (point_force_[pk] - Mp * h);
     }
-    const Eigen::VectorXd z = A.ldlt().solve(b);
+    Eigen::VectorXd z;
+    solve_mass_matrix(A, b, z);
     dxdt.segment<3>(rod.state_offset) = kin.v;
     dxdt.segment<3>(rod.state_offset + 3) = kin.w.cross(kin.e);
     dxdt.segment<6>(nv + rod.state_offset) = z.head<6>();
@@ -297,6 +300,12 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       dxdt[nv + s.state_offset] = z[6 + static_cast<int>(j)];
     }
   }
+}
+
+int System::advance_slider_chords(StateVec& x, double tau) {
+  int substeps = 0;
+  for (auto& flow : chord_flows_) substeps += flow.advance(x, tau, rod_loads_[static_cast<size_t>(flow.rod())].mass, point_mass_);
+  return substeps;
 }
 
 }  // namespace vivfarm::physics

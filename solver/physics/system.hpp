@@ -81,6 +81,7 @@ class System {
   std::vector<Vec3> slider_n_;   // current n of each slider
   std::vector<std::vector<int>> rod_sliders_;  // sliders on each rod
   std::vector<SliderChord> slider_chords_;
+  std::vector<SliderChordFlow> chord_flows_;   // one per rod with sliders
   std::vector<char> is_slider_chord_;          // per line
   CablePower power_;
 };
