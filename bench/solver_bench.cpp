@@ -267,8 +267,17 @@ int main(int argc, char** argv) {
       // then no worse than fine vs fine.
       const double med_a = median(ea), med_s = median(es[k]), rho_a = spearman(Ja[c][k], Jf[k]), rho_s = spearman(Js[k], Jf[k]);
       const bool med_ok = med_a <= std::max(0.02, med_s), rho_ok = rho_a >= std::min(0.95, rho_s);
-      std::printf("  %-9s            %6.2f%%       %.3f     |  %6.2f%%   %.3f    median %s, Spearman %s\n", kNames[k],
-                  100 * med_a, rho_a, 100 * med_s, rho_s, med_ok ? "ok" : "NOT MET", rho_ok ? "ok" : "NOT MET");
+      // Paired per design: how often the candidate is no farther from fine than fine(1+1e-4) is;
+      // about half of the designs for a candidate as faithful as that perturbation.
+      int no_farther = 0;
+      for (int i = 0; i < designs; ++i) {
+        const auto ii = static_cast<size_t>(i);
+        no_farther += std::abs(Ja[c][k][ii] - Jf[k][ii]) <= std::abs(Js[k][ii] - Jf[k][ii]);
+      }
+      std::printf("  %-9s            %6.2f%%       %.3f     |  %6.2f%%   %.3f    median %s, Spearman %s; "
+                  "no farther than fine(1+1e-4) in %d/%d\n",
+                  kNames[k], 100 * med_a, rho_a, 100 * med_s, rho_s, med_ok ? "ok" : "NOT MET", rho_ok ? "ok" : "NOT MET",
+                  no_farther, designs);
     }
   }
   return 0;
