@@ -71,9 +71,9 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
 }
 
 std::string describe_auto_plan(const AutoPlan& p) {
-  char buf[360];
+  char buf[360], bnes[80] = "";
   const char* scheme = p.split ? "lsrk54-split (slider chords sub-stepped in a flow of their own)" : "lsrk54";
-  const char* bnes = p.bnes ? "; BNES masses: 0.6 of the cable's stable step" : "";
+  if (p.bnes) std::snprintf(bnes, sizeof bnes, "; BNES masses: %.2g of the cable's stable step", kBnesStepFraction);
   if (p.chord_rate > 0)
     std::snprintf(buf, sizeof buf,
                   "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "

@@ -94,6 +94,11 @@ std::string scheme_key(const std::string& scheme) {
   return n;
 }
 
+bool carries_viv_memory(const std::string& scheme) {
+  const std::string n = scheme_key(scheme);
+  return n == "auto" || n == "rk4c" || n == "lsrk54" || n == "lsrk54-split";
+}
+
 Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s) {
   const std::string n = scheme_key(scheme);
   if (n == "rk4") return make_rk4(s);

@@ -51,6 +51,10 @@ std::unique_ptr<Stepper> make_lsrk54_split(StepSettings s);
 // A scheme name as the solver compares it (lower case).
 std::string scheme_key(const std::string& scheme);
 
+// Whether a scheme integrates Thorsen's mean squares as state (the continuous
+// form: auto, rk4c, lsrk54, lsrk54-split) rather than MoorDyn's per-step update.
+bool carries_viv_memory(const std::string& scheme);
+
 // The stepper of a scheme name (case-insensitive: rk4, rk2, euler; rk4c and
 // lsrk54 are RK4 and lsrk54 for runs with the VIV mean squares as state).
 Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s);

@@ -22,10 +22,8 @@ std::vector<SliderChord> find_slider_chords(const model::Model& m) {
       c.line = static_cast<int>(k);
       c.slider = static_cast<int>(j);
       if (is_point(line.end_a) && is_rod(line.end_b)) {
-        c.point_at_a = true;
         c.rod_end_a = line.end_b.kind == EndRef::Kind::RodA;
       } else if (is_point(line.end_b) && is_rod(line.end_a)) {
-        c.point_at_a = false;
         c.rod_end_a = line.end_a.kind == EndRef::Kind::RodA;
       } else {
         continue;

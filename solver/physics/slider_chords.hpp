@@ -25,7 +25,6 @@ namespace vivfarm::physics {
 struct SliderChord {
   int line = 0;             // index into Model::lines
   int slider = 0;           // index into Model::sliders
-  bool point_at_a = false;  // the line's end A is the slider's point (else end B)
   bool rod_end_a = false;   // the other end is the rod's end A (else B)
 };
 

@@ -64,7 +64,6 @@ class System {
   // sub-stepped, rod positions held, with the rods' and points' mass matrices
   // of the last derivative() call. Returns the sub-steps taken.
   int advance_slider_chords(StateVec& x, double tau);
-  bool has_slider_chords() const { return !slider_chords_.empty(); }
 
  private:
   void unpack(const StateVec& x);

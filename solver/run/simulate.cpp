@@ -43,11 +43,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   if (settings.window_b < settings.window_a) return Error{"the P2P window must have t_a <= t_b"};
 
   const std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
-  const std::string lower = integrate::scheme_key(scheme);
-  const bool is_auto = lower == "auto";
-  // auto, and the schemes that integrate its model (rk4c: RK4, lsrk54), carry
-  // Thorsen's mean squares as state (the continuous form).
-  built->viv_memory_in_state = is_auto || lower == "rk4c" || lower == "lsrk54" || lower == "lsrk54-split";
+  const bool is_auto = integrate::scheme_key(scheme) == "auto";
+  built->viv_memory_in_state = integrate::carries_viv_memory(scheme);
   integrate::StepSettings ss;
   ss.rms_memory = settings.viv_rms_memory;
   physics::System sys(m);
