@@ -33,6 +33,15 @@ System::System(const model::Model& m) : model_(m), current_(m.current) {
   for (const auto& c : slider_chords_) is_slider_chord_[static_cast<size_t>(c.line)] = 1;
   for (size_t r = 0; r < m.rods.size(); ++r)
     if (!rod_sliders_[r].empty()) chord_flows_.emplace_back(m, static_cast<int>(r), rod_sliders_[r], slider_chords_);
+  carried_of_point_.assign(m.points.size(), -1);
+  is_carried_chord_.assign(m.lines.size(), 0);
+  for (auto& cp : find_carried_points(m)) {
+    carried_of_point_[static_cast<size_t>(cp.point)] = static_cast<int>(carried_flows_.size());
+    for (const int j : cp.lines) is_carried_chord_[static_cast<size_t>(j)] = 1;
+    carried_flows_.emplace_back(m, std::move(cp));
+  }
+  carried_q_.assign(carried_flows_.size(), Vec3::Zero());
+  rod_mass_alone_.assign(m.rods.size(), Mat6::Zero());
 }
 
 void System::reset_viv_memory() {
@@ -178,7 +187,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     auto& w = line_work_[k];
     lo.memory_state = m.viv_memory_in_state ? x.data() + m.memory_offset() + 2 * line.phase_offset : nullptr;
     lo.rms_memory = opt.rms_memory;
-    lo.axial = !(opt.split_slider_chords && is_slider_chord_[k]);
+    lo.axial = !(opt.split_slider_chords && is_slider_chord_[k]) && !(opt.carry_chord_points && is_carried_chord_[k]);
     evaluate_line(line, m, current_, x.data() + nph + line.phase_offset, viv_memory_[k], lo, w);
     if (m.viv_memory_in_state) {
       const int off = m.memory_offset() + 2 * line.phase_offset;
@@ -232,9 +241,20 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
 
   for (size_t k = 0; k < m.points.size(); ++k) {
     const auto& p = m.points[k];
-    if (p.state_offset < 0) continue;
+    if (p.state_offset < 0 || (opt.carry_chord_points && carried_of_point_[k] >= 0)) continue;
     dxdt.segment<3>(p.state_offset) = point_v_[k];
     dxdt.segment<3>(nv + p.state_offset) = point_mass_[k].inverse() * point_force_[k];
+  }
+
+  // The rods' own mass matrices, for the chords' flows; then, in the split
+  // cable flow, each carried point becomes part of its rod.
+  for (size_t k = 0; k < m.rods.size(); ++k) rod_mass_alone_[k] = rod_loads_[k].mass;
+  if (opt.carry_chord_points) {
+    for (const auto& flow : carried_flows_) {
+      const auto& cp = flow.point();
+      const auto rk = static_cast<size_t>(cp.rod), pk = static_cast<size_t>(cp.point);
+      carry_point(rod_kin_[rk], point_r_[pk], point_mass_[pk], point_force_[pk], rod_loads_[rk]);
+    }
   }
 
   // Free rods, each solved together with the sliders riding on it:
@@ -300,11 +320,35 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       dxdt[nv + s.state_offset] = z[6 + static_cast<int>(j)];
     }
   }
+
+  // Carried points move with their rods: a_p = a_c + alpha_perp x rho + w x (w x rho),
+  // and q = M_p a_p - f_p is the force the rod exerts on the point to carry it.
+  if (opt.carry_chord_points) {
+    for (size_t i = 0; i < carried_flows_.size(); ++i) {
+      const auto& cp = carried_flows_[i].point();
+      const auto& rod = m.rods[static_cast<size_t>(cp.rod)];
+      const auto& kin = rod_kin_[static_cast<size_t>(cp.rod)];
+      const auto& p = m.points[static_cast<size_t>(cp.point)];
+      const auto pk = static_cast<size_t>(cp.point);
+      const Vec3 rho = point_r_[pk] - kin.c;
+      const Vec3 a_c = dxdt.segment<3>(nv + rod.state_offset), alpha = dxdt.segment<3>(nv + rod.state_offset + 3);
+      const Vec3 a_p = a_c + (alpha - alpha.dot(kin.e) * kin.e).cross(rho) + kin.w.cross(kin.w.cross(rho));
+      dxdt.segment<3>(p.state_offset) = kin.v + kin.w.cross(rho);
+      dxdt.segment<3>(nv + p.state_offset) = a_p;
+      carried_q_[i] = point_mass_[pk] * a_p - point_force_[pk];
+    }
+  }
 }
 
-int System::advance_slider_chords(StateVec& x, double tau) {
+int System::advance_chord_flows(StateVec& x, double tau) {
   int substeps = 0;
-  for (auto& flow : chord_flows_) substeps += flow.advance(x, tau, rod_loads_[static_cast<size_t>(flow.rod())].mass, point_mass_);
+  for (auto& flow : chord_flows_) substeps += flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(flow.rod())], point_mass_);
+  for (size_t i = 0; i < carried_flows_.size(); ++i) {
+    auto& flow = carried_flows_[i];
+    const auto& cp = flow.point();
+    substeps += flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(cp.rod)], point_mass_[static_cast<size_t>(cp.point)],
+                             carried_q_[i]);
+  }
   return substeps;
 }
 

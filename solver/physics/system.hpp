@@ -12,6 +12,7 @@
 #include "model/model.hpp"
 #include "physics/line_forces.hpp"
 #include "physics/rigid_rod.hpp"
+#include "physics/carried_points.hpp"
 #include "physics/slider_chords.hpp"
 
 namespace vivfarm::physics {
@@ -25,8 +26,12 @@ struct EvalOptions {
   bool advance_memory = false;   // once per accepted step (MoorDyn's form of the mean squares)
   double rms_memory = 0.05;      // s, T_rms (continuous form)
   // The splitting scheme's cable flow: slider chords carry no tension here and
-  // slider offsets s are held (their flow is advance_slider_chords).
+  // slider offsets s are held (their flow is advance_chord_flows).
   bool split_slider_chords = false;
+  // The splitting scheme's cable flow for BNES masses on chords without a
+  // slider: each such point rides rigidly on its rod, chords slack (their flow
+  // is also advance_chord_flows; physics/carried_points.hpp).
+  bool carry_chord_points = false;
 };
 
 // y-power sums over cable-line nodes at the last evaluation, W.
@@ -60,10 +65,13 @@ class System {
 
   void reset_viv_memory();
 
-  // The slider chords' own flow over tau seconds (physics/slider_chords.hpp):
-  // sub-stepped, rod positions held, with the rods' and points' mass matrices
-  // of the last derivative() call. Returns the sub-steps taken.
-  int advance_slider_chords(StateVec& x, double tau);
+  // The BNES chords' own flow over tau seconds: the slider chords
+  // (physics/slider_chords.hpp) and the chords of carried points
+  // (physics/carried_points.hpp); sub-stepped, rod positions held, with the
+  // mass matrices (and carrying forces) of the last derivative() call.
+  // Returns the sub-steps taken.
+  int advance_chord_flows(StateVec& x, double tau);
+  bool has_carried_points() const { return !carried_flows_.empty(); }
 
  private:
   void unpack(const StateVec& x);
@@ -82,6 +90,11 @@ class System {
   std::vector<SliderChord> slider_chords_;
   std::vector<SliderChordFlow> chord_flows_;   // one per rod with sliders
   std::vector<char> is_slider_chord_;          // per line
+  std::vector<CarriedPointFlow> carried_flows_;
+  std::vector<int> carried_of_point_;          // per point: index into carried_flows_, or -1
+  std::vector<char> is_carried_chord_;         // per line
+  std::vector<Vec3> carried_q_;                // N, the carrying force on each carried point
+  std::vector<Mat6> rod_mass_alone_;           // per rod, without carried points
   CablePower power_;
 };
 

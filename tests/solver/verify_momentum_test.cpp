@@ -162,5 +162,105 @@ TEST(SliderMomentum, FreePointOnChordsConservesEveryMomentum) {
   EXPECT_LT(dE_at[1], dE_at[0] / 3);
 }
 
+// The split scheme without a slider: the mass on its two chords is carried by
+// its rod in the cable flow and moves against it in the chords' flow
+// (physics/carried_points.hpp), at the cable's step with EA 1e10 N.
+TEST(SliderMomentum, SplitSchemeCarriesAFreePointOnStiffChordsAndConservesEveryMomentum) {
+  constexpr double EA = 1.0e10;  // N
+  Rig rig(free_bnes(false, EA).str());
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  const auto& m = rig.model();
+  const int nv = m.n_pos;
+  double dE_at[2] = {0, 0}, dH_at[2] = {0, 0};
+  // s: the cable's step as for the slider above, and a step small against the
+  // time between bounces (~4 ms).
+  const double steps[2] = {4.25e-4, 2.5e-5};
+  for (int run = 0; run < 2; ++run) {
+    StateVec x = rig.sys().initial_state();
+    x.segment<3>(nv + m.rods[0].state_offset) = Vec3(0.2, -0.1, 0.3);
+    x.segment<3>(nv + m.rods[0].state_offset + 3) = Vec3(0.8, 0.3, 0.0);
+    x.segment<3>(m.points[0].state_offset) = Vec3(0, 0.02, kZc);  // m: inside both chords' reach, slack
+    x.segment<3>(nv + m.points[0].state_offset) = Vec3(0.1, 0.5, -0.2);  // m/s: it bounces off them
+    const double dt = steps[run], t_end = 1.0;  // s
+    auto split = stepper("lsrk54-split", dt);
+    const Mechanics m0 = mechanics(m, x, EA);
+    double dP = 0, dH = 0, dE = 0, rod_swing = 0;
+    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
+      split->step(rig.sys(), (k - 1) * dt, x);
+      const Mechanics mk = mechanics(m, x, EA);
+      dP = std::max(dP, (mk.P - m0.P).norm());
+      dH = std::max(dH, (mk.H - m0.H).norm());
+      dE = std::max(dE, std::abs(mk.energy - m0.energy));
+      rod_swing = std::max(rod_swing, (mk.P_rod - m0.P_rod).norm());
+    }
+    dE_at[run] = dE / m0.energy;
+    std::printf("split, no slider, EA 1e10, dt %.3g: |P0| %.4f, rod share swings by %.4f, P drift %.2e; |H| drift "
+                "%.2e of %.4f; energy drift %.2e of %.4f J\n",
+                dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
+    dH_at[run] = dH / m0.H.norm();
+    EXPECT_GT(rod_swing, 0.5 * m0.P.norm());
+    // The chords' forces and the carrying force q are internal to rod + mass in
+    // both flows: measured 3e-13 and 1e-13 of |P|; bound 1e-9 as above.
+    EXPECT_LT(dP, 1e-9 * m0.P.norm());
+  }
+  // H: each flow changes it (the cable flow moves the mass with its rod, the
+  // chords' flow against it), their sum does not, so the splitting keeps it to
+  // its own error, which converges: measured 1.1e-4 at 4.25e-4 s and 1.4e-6 at
+  // 2.5e-5 s (relative). Bounds 3e-4 at the cable's step, and at least 16 times
+  // less at the 17 times smaller step (second order would give 289).
+  EXPECT_LT(dH_at[0], 3e-4);
+  EXPECT_LT(dH_at[1], dH_at[0] / 16);
+  // Energy: the chords' sub-steps set it (RK4 at |h omega| <= 0.25 through
+  // ~250 elastic bounces in 1 s), not the cable's step: measured 5.4e-3 and
+  // 4.5e-3. Bound 1e-2 at both steps.
+  EXPECT_LT(dE_at[0], 1e-2);
+  EXPECT_LT(dE_at[1], 1e-2);
+}
+
+// The two flows of the split add up to the full equations: at one state with
+// the chords slack and at one with a chord stretched, the cable flow's
+// derivative (the mass carried) plus the chords' flow's (from a sub-step of
+// 1e-9 s) equals the unsplit derivative.
+TEST(SliderMomentum, CarriedPointFlowsAddUpToTheFullEquations) {
+  constexpr double EA = 1.0e10;  // N
+  Rig rig(free_bnes(false, EA, 1e4).str());
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  const auto& m = rig.model();
+  const int nv = m.n_pos;
+  // m above the centre: 0.3 mm (both chords slack) and 0.47 mm (one stretched by 5 um,
+  // as by a mass hitting it at 0.5 m/s: v / omega).
+  for (const double dz : {3e-4, 4.7e-4}) {
+    StateVec x = rig.sys().initial_state();
+    x.segment<3>(nv + m.rods[0].state_offset) = Vec3(0.2, -0.1, 0.3);
+    x.segment<3>(nv + m.rods[0].state_offset + 3) = Vec3(0.8, 0.3, 0.0);
+    x.segment<3>(m.points[0].state_offset) = Vec3(0.01, 0.02, kZc + dz);
+    x.segment<3>(nv + m.points[0].state_offset) = Vec3(0.1, 0.5, -0.2);
+    physics::EvalOptions full, cable;
+    cable.split_slider_chords = cable.carry_chord_points = true;
+    StateVec f, fa;
+    rig.sys().derivative(0, x, f, full);
+    rig.sys().derivative(0, x, fa, cable);
+    // The chords' flow's derivative from its motion over tau and 2 tau,
+    // Richardson-extrapolated: truncation ~ (omega tau)^2 ~ 1e-7 at omega ~ 1e5
+    // rad/s, rounding ~ 1e-16 |x| / tau ~ 3e-7 m/s on positions near 10 m.
+    constexpr double tau = 3e-9;  // s
+    StateVec x1 = x, x2 = x;
+    rig.sys().advance_chord_flows(x1, tau);
+    rig.sys().advance_chord_flows(x2, 2 * tau);
+    const StateVec fb = (4 * (x1 - x) - (x2 - x)) / (2 * tau);
+    // Per block (positions, velocities): the mismatch against the block's scale.
+    double worst = 0;
+    for (const auto& [off, len] : {std::pair{0, nv}, std::pair{nv, nv}}) {
+      const double scale = fa.segment(off, len).cwiseAbs().maxCoeff() + fb.segment(off, len).cwiseAbs().maxCoeff();
+      worst = std::max(worst, (fa + fb - f).segment(off, len).cwiseAbs().maxCoeff() / scale);
+    }
+    std::printf("mass %.1e m above the centre: |f_cable + f_chords - f| up to %.2e of the block's scale\n", dz, worst);
+    // Measured 9e-9 and 2e-8. Bound 1e-6; a split with q left out of either
+    // flow is off by O(1) in the velocities.
+    EXPECT_LT(worst, 1e-6);
+  }
+}
+
+
 }  // namespace
 }  // namespace vivfarm::verify

@@ -1,0 +1,209 @@
+#include "physics/carried_points.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "physics/slider_chords.hpp"
+
+namespace vivfarm::physics {
+
+using model::EndRef;
+
+std::vector<CarriedPoint> find_carried_points(const model::Model& m) {
+  std::vector<CarriedPoint> out;
+  for (size_t k = 0; k < m.points.size(); ++k) {
+    const auto& p = m.points[k];
+    if (p.state_offset < 0 || p.slider >= 0) continue;
+    const auto at_point = [&](const EndRef& e) {
+      return (e.kind == EndRef::Kind::FreePoint || e.kind == EndRef::Kind::FixedPoint) && e.index == static_cast<int>(k);
+    };
+    CarriedPoint cp;
+    cp.point = static_cast<int>(k);
+    cp.rod = -1;
+    bool ok = true;
+    for (size_t j = 0; j < m.lines.size() && ok; ++j) {
+      const auto& line = m.lines[j];
+      const bool a = at_point(line.end_a), b = at_point(line.end_b);
+      if (!a && !b) continue;
+      const EndRef& other = a ? line.end_b : line.end_a;
+      ok = line.n_segs == 1 && !(line.EI > 0) && !(a && b) && other.on_rod() &&
+           m.rods[static_cast<size_t>(other.index)].state_offset >= 0 && (cp.rod < 0 || cp.rod == other.index);
+      if (!ok) break;
+      cp.rod = other.index;
+      cp.lines.push_back(static_cast<int>(j));
+      const double half = 0.5 * m.rods[static_cast<size_t>(other.index)].length;
+      cp.arms.push_back(other.kind == EndRef::Kind::RodA ? -half : half);
+    }
+    if (ok && !cp.lines.empty()) out.push_back(std::move(cp));
+  }
+  return out;
+}
+
+void carry_point(const RodKinematics& k, const Vec3& p, const Mat3& M_p, const Vec3& f, RodLoads& loads) {
+  // J = [I, -[rho]x P_perp]: M += J^T M_p J, F += J^T (f - M_p w x (w x rho)).
+  const Vec3 rho = p - k.c;
+  const Mat3 P = Mat3::Identity() - k.e * k.e.transpose();
+  const Mat3 DP = skew(rho) * P;
+  loads.mass.block<3, 3>(0, 0) += M_p;
+  loads.mass.block<3, 3>(0, 3) -= M_p * DP;
+  loads.mass.block<3, 3>(3, 0) -= DP.transpose() * M_p;
+  loads.mass.block<3, 3>(3, 3) += DP.transpose() * M_p * DP;
+  const Vec3 g = f - M_p * k.w.cross(k.w.cross(rho));
+  loads.force.head<3>() += g;
+  loads.force.tail<3>() -= DP.transpose() * g;
+}
+
+namespace {
+
+// As for the slider chords, RK4 at |h omega| <= 0.25. It sets the energy of
+// the bounces against the chords: a mass rattling between undamped EA 1e10 N
+// chords (about 250 bounces in 1 s) keeps its energy to 5e-3 at 0.25, 1.3e-1
+// at 0.5 and 6e-1 at 1.0 (verify_momentum_test).
+constexpr double kSubstepRate = 0.25;
+
+bool crossed(const std::vector<int>& a, const std::vector<int>& b) {
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] != 0 && b[i] != 0 && a[i] != b[i]) return true;
+  return false;
+}
+
+}  // namespace
+
+CarriedPointFlow::CarriedPointFlow(const model::Model& m, CarriedPoint cp)
+    : m_(m), cp_(std::move(cp)), end_mobility_(cp_.lines.size(), Mat3::Zero()) {}
+
+void CarriedPointFlow::rate(const Vec12& y, Vec12& dy) const {
+  const Vec3 vc = y.segment<3>(0), w = y.segment<3>(3), p = y.segment<3>(6), vp = y.segment<3>(9);
+  const Vec3 rho = p - c_;
+  Vec3 f_point = -q_;
+  Vec6 f_rod;
+  f_rod.head<3>() = q_;
+  f_rod.tail<3>() = rho.cross(q_);
+  f_rod.tail<3>() -= f_rod.tail<3>().dot(e_) * e_;
+  for (size_t j = 0; j < cp_.lines.size(); ++j) {
+    const Vec3 arm = cp_.arms[j] * e_;
+    const Vec3 d = p - c_ - arm;  // from the rod's end to the point
+    const double ls = d.norm();
+    const Vec3 qh = d / ls;
+    const double ldot = qh.dot(vp - vc - w.cross(arm));
+    const Vec3 f = -chord_tension(m_.lines[static_cast<size_t>(cp_.lines[j])], ls, ldot) * qh;  // on the point
+    f_point += f;
+    f_rod.head<3>() -= f;
+    f_rod.tail<3>() -= arm.cross(f);
+  }
+  dy.segment<6>(0) = rod_llt_.solve(f_rod);
+  dy.segment<3>(6) = vp - vc - w.cross(rho);
+  dy.segment<3>(9) = point_inv_ * f_point;
+}
+
+void CarriedPointFlow::rk4(const Vec12& y, double h, Vec12& out) const {
+  Vec12 k1, k2, k3, k4;
+  rate(y, k1);
+  rate(y + 0.5 * h * k1, k2);
+  rate(y + 0.5 * h * k2, k3);
+  rate(y + h * k3, k4);
+  out = y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+// Fastest rate over the next tau seconds. A chord that stays slack (its length,
+// plus the relative speed times tau, plus the drift under -q, short of its
+// natural length) adds nothing; one that may be taut adds its axial stiffness
+// EA/l and damping |BA|/l over the pair's reduced mass along the chord,
+// 1/m = q^T (M_p^-1 + G_end) q, with G_end the rod's mobility at the chord's end.
+// omega^2 <= the sum of k_j / m_j over the chords (the trace of the product).
+double CarriedPointFlow::bound(const Vec12& y, double tau) const {
+  const Vec3 vc = y.segment<3>(0), w = y.segment<3>(3), p = y.segment<3>(6), vp = y.segment<3>(9);
+  const double drift = 0.5 * q_.norm() * max_mobility_ * tau * tau;
+  double omega2 = 0, damp = 0;
+  for (size_t j = 0; j < cp_.lines.size(); ++j) {
+    const auto& line = m_.lines[static_cast<size_t>(cp_.lines[j])];
+    const Vec3 arm = cp_.arms[j] * e_;
+    const Vec3 d = p - c_ - arm;
+    const double ls = d.norm();
+    if (ls + (vp - vc - w.cross(arm)).norm() * tau + drift < line.seg_length) continue;
+    const Vec3 qh = d / ls;
+    const double inv_mass = qh.dot((point_inv_ + end_mobility_[j]) * qh);  // 1/kg
+    omega2 += line.EA / line.seg_length * inv_mass;
+    damp += std::abs(line.BA) / line.seg_length * inv_mass;
+  }
+  return std::max(std::sqrt(omega2), damp);
+}
+
+// Which chords are stretched (+1), slack (-1) or within rounding of their
+// natural length (0); a sub-step that crosses a kink is cut to end on it.
+void CarriedPointFlow::sides(const Vec12& y, std::vector<int>& out) const {
+  out.clear();
+  for (size_t j = 0; j < cp_.lines.size(); ++j) {
+    const double lu = m_.lines[static_cast<size_t>(cp_.lines[j])].seg_length;
+    const double gap = (y.segment<3>(6) - c_ - cp_.arms[j] * e_).norm() - lu;
+    out.push_back(std::abs(gap) < 1e-14 * lu ? 0 : (gap > 0 ? 1 : -1));
+  }
+}
+
+int CarriedPointFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_mass, const Mat3& point_mass,
+                              const Vec3& q) {
+  const auto& rod = m_.rods[static_cast<size_t>(cp_.rod)];
+  const auto& pt = m_.points[static_cast<size_t>(cp_.point)];
+  const int nv = m_.n_pos;
+  c_ = x.segment<3>(rod.state_offset);
+  e_ = x.segment<3>(rod.state_offset + 3).normalized();
+  q_ = q;
+  rod_llt_.compute(rod_mass);
+  point_inv_ = point_mass.inverse();
+  // The rod's mobility at each chord's end, and the largest of the pair's, 1/kg.
+  const Mat6 rod_inv = rod_llt_.solve(Mat6::Identity());
+  const Eigen::SelfAdjointEigenSolver<Mat3> pe(point_inv_, Eigen::EigenvaluesOnly);
+  max_mobility_ = 0;
+  for (size_t j = 0; j < cp_.arms.size(); ++j) {
+    Eigen::Matrix<double, 6, 3> G;
+    G.topRows<3>() = Mat3::Identity();
+    G.bottomRows<3>() = skew(cp_.arms[j] * e_);
+    const Mat3 mob = G.transpose() * rod_inv * G;
+    end_mobility_[j] = 0.5 * (mob + mob.transpose());
+    const Eigen::SelfAdjointEigenSolver<Mat3> re(end_mobility_[j], Eigen::EigenvaluesOnly);
+    max_mobility_ = std::max(max_mobility_, pe.eigenvalues().maxCoeff() + re.eigenvalues().maxCoeff());
+  }
+
+  Vec12 y, y1, ymid;
+  y.segment<6>(0) = x.segment<6>(nv + rod.state_offset);
+  y.segment<3>(6) = x.segment<3>(pt.state_offset);
+  y.segment<3>(9) = x.segment<3>(nv + pt.state_offset);
+  const auto sub_step = [&](const Vec12& at, double span) {
+    return span / std::max(1, static_cast<int>(std::ceil(bound(at, span) * span / kSubstepRate)));
+  };
+  double h_max = sub_step(y, tau);
+  int substeps = 0;
+  double left = tau;
+  sides(y, side0_);
+  while (left > 1e-12 * tau) {
+    double h = std::min(h_max, left);
+    if (left - h < 1e-9 * tau) h = left;
+    rk4(y, h, y1);
+    sides(y1, side1_);
+    if (crossed(side0_, side1_)) {
+      double lo = 0, hi = h;
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        rk4(y, mid, ymid);
+        sides(ymid, side1_);
+        (crossed(side0_, side1_) ? hi : lo) = mid;
+      }
+      h = hi;
+      rk4(y, h, y1);
+      sides(y1, side1_);
+    }
+    const bool changed = side0_ != side1_;
+    y = y1;
+    side0_.swap(side1_);
+    left -= h;
+    ++substeps;
+    // A chord that has just gone taut or slack changes the bound.
+    if (changed && left > 1e-12 * tau) h_max = sub_step(y, left);
+  }
+  x.segment<6>(nv + rod.state_offset) = y.segment<6>(0);
+  x.segment<3>(pt.state_offset) = y.segment<3>(6);
+  x.segment<3>(nv + pt.state_offset) = y.segment<3>(9);
+  return substeps;
+}
+
+}  // namespace vivfarm::physics
