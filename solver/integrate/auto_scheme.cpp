@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "physics/carried_points.hpp"
 #include "physics/chord_points.hpp"
 
 namespace vivfarm::integrate {
@@ -38,46 +39,79 @@ double estimate_spectral_radius(physics::System& sys, double t, const physics::S
   return rho;
 }
 
-AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std::optional<double> dt,
-                          double rms_memory) {
+namespace {
+
+// One candidate plan: lsrk54 or lsrk54-split, its step from rho(J) of that
+// scheme's (cable) flow and from the chord points it leaves in the step.
+AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms_memory, bool split, bool bnes,
+                   const std::vector<physics::ChordPoint>& chord_points,
+                   const std::vector<physics::CarriedPoint>& carried) {
   AutoPlan p;
-  // With sliders, auto splits their chords off (lsrk54-split): the step is
-  // then that of everything else, whose Jacobian is the split cable flow's.
-  p.split = !sys.model().sliders.empty();
+  p.split = split;
+  p.bnes = bnes;
   physics::EvalOptions opt;
   opt.rms_memory = rms_memory;
-  opt.split_slider_chords = p.split;
+  opt.split_slider_chords = opt.carry_chord_points = split;
   p.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt);
-  // BNES masses on chords without a slider: tension-only chords at natural
-  // length or slack (as at t = 0) do not show in the Jacobian. Once taut their
-  // modes are lightly damped oscillations, which meet lsrk54's limit on the
-  // imaginary axis, and the rod's compliance (the pair's reduced mass) can
-  // raise their frequency by up to about sqrt(2).
-  const auto chord_points = physics::find_chord_points(sys.model());
-  for (const auto& cp : chord_points) p.chord_rate = std::max(p.chord_rate, cp.rate * std::sqrt(2.0));
+  // BNES masses on chords that stay in the step: tension-only chords at
+  // natural length or slack (as at t = 0) do not show in the Jacobian. Once
+  // taut their modes are lightly damped oscillations, which meet lsrk54's
+  // limit on the imaginary axis, and the rod's compliance (the pair's reduced
+  // mass) can raise their frequency by up to about sqrt(2).
+  for (const auto& cp : chord_points) {
+    const bool is_carried = std::any_of(carried.begin(), carried.end(),
+                                        [&](const physics::CarriedPoint& c) { return c.point == cp.point; });
+    if (split && is_carried) continue;
+    p.chord_rate = std::max(p.chord_rate, cp.rate * std::sqrt(2.0));
+  }
   // With BNES masses (on sliders or on chords) the cable's stable step leaves
   // the coupling of the masses and the cable coarse (measured over 20 designs,
   // docs/solver-model.md), so auto takes kBnesStepFraction of it, or the
   // chords' step where that is smaller.
-  p.bnes = !sys.model().sliders.empty() || !chord_points.empty();
   const double dt_cable = p.spectral_radius > 0
                               ? kAutoStabilityFraction * kLsrk54RealStabilityLimit / p.spectral_radius *
-                                    (p.bnes ? kBnesStepFraction : 1.0)
+                                    (bnes ? kBnesStepFraction : 1.0)
                               : 1e-3;
   const double dt_chords = p.chord_rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / p.chord_rate
                                             : dt_cable;
-  p.dt = dt ? *dt : std::min(dt_cable, dt_chords);
+  p.dt = std::min(dt_cable, dt_chords);
+  return p;
+}
+
+}  // namespace
+
+AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std::optional<double> dt,
+                          double rms_memory) {
+  // With sliders auto splits their chords off (lsrk54-split), and the step is
+  // the split cable flow's. BNES masses hung on chords from a free rod (no
+  // slider) are carried in the same split when their chords would cut the
+  // plain scheme's step below kCarrySplitRatio of the split's.
+  const auto& m = sys.model();
+  const auto carried = physics::find_carried_points(m);
+  const auto chord_points = physics::find_chord_points(m);
+  const bool bnes = !m.sliders.empty() || !chord_points.empty();
+  AutoPlan p;
+  if (!m.sliders.empty()) {
+    p = candidate(sys, x0, rms_memory, true, bnes, chord_points, carried);
+  } else {
+    p = candidate(sys, x0, rms_memory, false, bnes, chord_points, carried);
+    if (!carried.empty()) {
+      const AutoPlan s = candidate(sys, x0, rms_memory, true, bnes, chord_points, carried);
+      if (p.dt < kCarrySplitRatio * s.dt) p = s;
+    }
+  }
+  if (dt) p.dt = *dt;
   return p;
 }
 
 std::string describe_auto_plan(const AutoPlan& p) {
   char buf[360], bnes[80] = "";
-  const char* scheme = p.split ? "lsrk54-split (slider chords sub-stepped in a flow of their own)" : "lsrk54";
+  const char* scheme = p.split ? "lsrk54-split (BNES chords sub-stepped in a flow of their own)" : "lsrk54";
   if (p.bnes) std::snprintf(bnes, sizeof bnes, "; BNES masses: %.2g of the cable's stable step", kBnesStepFraction);
   if (p.chord_rate > 0)
     std::snprintf(buf, sizeof buf,
                   "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "
-                  "without sliders, up to %.4g 1/s%s)",
+                  "not carried by a free rod, up to %.4g 1/s%s)",
                   scheme, p.dt, p.spectral_radius, p.chord_rate, bnes);
   else
     std::snprintf(buf, sizeof buf, "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", scheme, p.dt,

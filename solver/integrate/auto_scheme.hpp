@@ -14,9 +14,12 @@
 // is where lsrk54 reaches 0.93 per evaluation and RK4 0.70. With BNES on
 // sliders, auto is lsrk54-split: the slider chords' hardening contact (up to
 // ~1e4 rad/s) is sub-stepped in a flow of its own (physics/slider_chords.hpp),
-// and the step is the rest's. Without sliders, taut stiff chords set the step
-// (their bound, physics/chord_points.hpp): stable, but as slow as the chords
-// make it.
+// and the step is the rest's. So it is for BNES masses hung without a slider
+// on chords from a free rod (MoorDyn's model) when their chords are stiff
+// enough to matter (kCarrySplitRatio): the mass rides on its rod in the
+// cable's step and moves against it in the chords' flow
+// (physics/carried_points.hpp). Otherwise taut stiff chords set the step
+// (their bound, physics/chord_points.hpp).
 #pragma once
 
 #include <memory>
@@ -40,13 +43,20 @@ inline constexpr double kRk4RealStabilityLimit = 2.785;
 inline constexpr double kLsrk54RealStabilityLimit = 4.6567;
 // lsrk54's boundary on the imaginary axis (undamped oscillations), |h omega|.
 inline constexpr double kLsrk54ImagStabilityLimit = 3.3407;
+// Without sliders, auto carries BNES masses on chords in the split when the
+// chords would cut lsrk54's step below this fraction of the split's: below it
+// the split's chord sub-steps cost less than the shorter steps (measured on the
+// example deck without sliders, 2 s of P1: EA 1e8 N, chords' step 0.74 of the
+// split's: the split 15-35 % slower; EA 1e9, 0.23: 25 % faster; EA 1e10, 0.074:
+// 1.8 times faster).
+inline constexpr double kCarrySplitRatio = 0.5;
 
 struct AutoPlan {
   double dt = 0;              // s, the step
   double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
   double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
   bool bnes = false;          // BNES masses present (sliders or chord points)
-  bool split = false;         // sliders present: lsrk54-split, their chords in a flow of their own
+  bool split = false;         // sliders or carried points: lsrk54-split, the chords in a flow of their own
 };
 
 // Estimates rho(J) at (0, x0); an explicit dt overrides the choice of step.

@@ -105,10 +105,10 @@ void CarriedPointFlow::rk4(const Vec12& y, double h, Vec12& out) const {
   out = y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
-// Fastest rate over the next tau seconds. A chord that stays slack (its length,
-// plus the relative speed times tau, plus the drift under -q, short of its
-// natural length) adds nothing; one that may be taut adds its axial stiffness
-// EA/l and damping |BA|/l over the pair's reduced mass along the chord,
+// Fastest rate over the next tau seconds. Every chord adds its damping |BA|/l
+// (it acts taut or slack) and one that may be taut (its length, plus the
+// relative speed times tau, plus the drift under -q, reaching its natural
+// length) its axial stiffness EA/l, each over the pair's reduced mass along the chord,
 // 1/m = q^T (M_p^-1 + G_end) q, with G_end the rod's mobility at the chord's end.
 // omega^2 <= the sum of k_j / m_j over the chords (the trace of the product).
 double CarriedPointFlow::bound(const Vec12& y, double tau) const {
@@ -120,11 +120,11 @@ double CarriedPointFlow::bound(const Vec12& y, double tau) const {
     const Vec3 arm = cp_.arms[j] * e_;
     const Vec3 d = p - c_ - arm;
     const double ls = d.norm();
-    if (ls + (vp - vc - w.cross(arm)).norm() * tau + drift < line.seg_length) continue;
     const Vec3 qh = d / ls;
     const double inv_mass = qh.dot((point_inv_ + end_mobility_[j]) * qh);  // 1/kg
-    omega2 += line.EA / line.seg_length * inv_mass;
-    damp += std::abs(line.BA) / line.seg_length * inv_mass;
+    damp += std::abs(line.BA) / line.seg_length * inv_mass;  // taut or slack, as the line model
+    if (ls + (vp - vc - w.cross(arm)).norm() * tau + drift >= line.seg_length)
+      omega2 += line.EA / line.seg_length * inv_mass;
   }
   return std::max(std::sqrt(omega2), damp);
 }
