@@ -191,8 +191,8 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--scheme", args->scheme,
                   "time scheme: rk4, rk2, euler (MoorDyn's VIV memory), rk4c, lsrk54, lsrk54-split (the continuous VIV "
-                  "memory; -split sub-steps the slider chords), or auto (lsrk54, or lsrk54-split with sliders, at a step "
-                  "it chooses; the recommended scheme); default: the deck's tScheme");
+                  "memory; -split sub-steps the BNES chords), or auto (lsrk54, or lsrk54-split with BNES sliders or stiff "
+                  "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme");
   cmd->add_option("--sensors", args->sensors, "P2P sensing depths at t = 0, m")->delimiter(',')->default_str("-5,-10,-19");
   cmd->add_option("--window", args->window, "P2P time window TA,TB, s")->delimiter(',')->expected(2)->default_str("0,10");
   cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");

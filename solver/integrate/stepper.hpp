@@ -44,8 +44,9 @@ std::unique_ptr<Stepper> make_euler(StepSettings s);
 // "lsrk54": Carpenter-Kennedy five-stage fourth-order low-storage Runge-Kutta
 // (larger real stability interval per evaluation than RK4; used by auto).
 std::unique_ptr<Stepper> make_lsrk54(StepSettings s);
-// "lsrk54-split": lsrk54 for everything but the BNES slider chords, whose own
-// flow is sub-stepped in a Strang splitting around it (slider_split.cpp).
+// "lsrk54-split": lsrk54 for everything but the BNES chords (of sliders, and of
+// masses hung from a free rod, which ride on their rods in lsrk54's step),
+// whose own flow is sub-stepped in a Strang splitting around it (slider_split.cpp).
 std::unique_ptr<Stepper> make_lsrk54_split(StepSettings s);
 
 // A scheme name as the solver compares it (lower case).
