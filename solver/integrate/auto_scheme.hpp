@@ -46,9 +46,9 @@ inline constexpr double kLsrk54ImagStabilityLimit = 3.3407;
 // Without sliders, auto carries BNES masses on chords in the split when the
 // chords would cut lsrk54's step below this fraction of the split's: below it
 // the split's chord sub-steps cost less than the shorter steps (measured on the
-// example deck without sliders, 2 s of P1: EA 1e8 N, chords' step 0.74 of the
-// split's: the split 15-35 % slower; EA 1e9, 0.23: 25 % faster; EA 1e10, 0.074:
-// 1.8 times faster).
+// example deck without sliders, 2 s of P1, alternated runs: EA 1e8 N, chords'
+// step 0.74 of the split's: the split 22 % slower; EA 1e9, 0.23: 1.9 times
+// faster; EA 1e10, 0.074: 3.5 times faster).
 inline constexpr double kCarrySplitRatio = 0.5;
 
 struct AutoPlan {

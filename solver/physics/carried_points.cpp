@@ -91,7 +91,7 @@ void CarriedPointFlow::rate(const Vec12& y, Vec12& dy) const {
     f_rod.head<3>() -= f;
     f_rod.tail<3>() -= arm.cross(f);
   }
-  dy.segment<6>(0) = rod_llt_.solve(f_rod);
+  dy.segment<6>(0) = rod_inv_ * f_rod;
   dy.segment<3>(6) = vp - vc - w.cross(rho);
   dy.segment<3>(9) = point_inv_ * f_point;
 }
@@ -148,17 +148,18 @@ int CarriedPointFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_ma
   c_ = x.segment<3>(rod.state_offset);
   e_ = x.segment<3>(rod.state_offset + 3).normalized();
   q_ = q;
-  rod_llt_.compute(rod_mass);
+  // The held rod's inverse mass matrix, once per advance: the sub-steps then
+  // apply it as a product (a Cholesky solve per evaluation took half the flow's time).
+  rod_inv_ = Eigen::LLT<Mat6>(rod_mass).solve(Mat6::Identity());
   point_inv_ = point_mass.inverse();
   // The rod's mobility at each chord's end, and the largest of the pair's, 1/kg.
-  const Mat6 rod_inv = rod_llt_.solve(Mat6::Identity());
   const Eigen::SelfAdjointEigenSolver<Mat3> pe(point_inv_, Eigen::EigenvaluesOnly);
   max_mobility_ = 0;
   for (size_t j = 0; j < cp_.arms.size(); ++j) {
     Eigen::Matrix<double, 6, 3> G;
     G.topRows<3>() = Mat3::Identity();
     G.bottomRows<3>() = skew(cp_.arms[j] * e_);
-    const Mat3 mob = G.transpose() * rod_inv * G;
+    const Mat3 mob = G.transpose() * rod_inv_ * G;
     end_mobility_[j] = 0.5 * (mob + mob.transpose());
     const Eigen::SelfAdjointEigenSolver<Mat3> re(end_mobility_[j], Eigen::EigenvaluesOnly);
     max_mobility_ = std::max(max_mobility_, pe.eigenvalues().maxCoeff() + re.eigenvalues().maxCoeff());

@@ -70,7 +70,7 @@ class CarriedPointFlow {
   CarriedPoint cp_;
   // Per advance(): the rod's held position and the masses.
   Vec3 c_, e_, q_;
-  Eigen::LLT<Mat6> rod_llt_;
+  Mat6 rod_inv_ = Mat6::Identity();  // 1/kg, 1/(kg m), 1/(kg m^2) blocks
   Mat3 point_inv_ = Mat3::Identity();
   std::vector<Mat3> end_mobility_;  // 1/kg, the rod's at each chord's end
   double max_mobility_ = 0;         // 1/kg, the pair's largest
