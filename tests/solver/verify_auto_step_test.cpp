@@ -243,8 +243,8 @@ TEST(AutoStep, WithoutSlidersCarriesTheChordMassesAtTheCablesStep) {
   for (const double t : {1.0, 2.0})
     std::printf("cable y over [0, %.0f] s, worst of peak: split %.3f %%, fine with the current x (1 + 1e-4) %.3f %%\n",
                 t, 100 * worst_y(split, fine, t), 100 * worst_y(moved, fine, t));
-  // Measured over every cable node: the split 0.040 % of peak over the first
-  // second and 0.48 % over 2 s; the perturbed reference 0.042 % and 0.61 %.
+  // Measured over every cable node: the split 0.043 % of peak over the first
+  // second and 0.50 % over 2 s; the perturbed reference 0.042 % and 0.61 %.
   // The runs are chaotic (any difference grows ~15 times a second), so these
   // are draws: at the auto step itself, 2.548e-4 s, the three sensors were
   // 0.03-0.09 % and 1.0-1.8 % off. Bounds: 0.5 % over 1 s (issue 2's 1 %
