@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physics/slider_frame.hpp"
+
 namespace vivfarm::physics {
 
 using model::EndRef;
@@ -88,17 +90,45 @@ void SliderChordFlow::setup(const Eigen::VectorXd& x, const Mat6& rod_mass, cons
   for (int j = 0; j < k; ++j) {
     const auto js = static_cast<size_t>(j);
     const auto& s = m_.sliders[static_cast<size_t>(sliders_[js])];
-    const Vec3& d = s.ref_dir;
-    const Vec3 u = d - d.dot(e_) * e_;
-    const double un = u.norm();
-    n_[js] = u / un;
-    const Mat3 P = Mat3::Identity() - n_[js] * n_[js].transpose();
-    const Mat3 U = -e_ * e_.cross(d).transpose() + d.dot(e_) * skew(e_);
-    R_[js] = P * U / un;
+    const SliderFrame f = slider_frame(s.ref_dir, e_);
+    n_[js] = f.n;
+    R_[js] = f.R;
     Mp_[js] = point_mass[static_cast<size_t>(s.point)];
     y_[nr_ + j] = x[s.state_offset];
     y_[nr_ + k + j] = x[nv + s.state_offset];
   }
+  if (free_ && k == 1) {
+    // One slider on a free rod (every BNES): A(s) z = Q by elimination through
+    // the point, with the rod's inverse mass matrix K^-1 once per advance.
+    // With J_r = [I, s R] the rod's columns of J and f = M_p a_p the point's
+    // load: z_r = K^-1 (Q_r - J_r^T f), f = T (b + n sddot), b = J_r K^-1 Q_r,
+    // T = (M_p^-1 + G(s))^-1, G(s) = J_r K^-1 J_r^T = G0 + s G1 + s^2 G2, and
+    // sddot = (Q_s - n.T b) / (n.T n) from n.f = Q_s.
+    kinv_ = Eigen::LLT<Mat6>(rod_mass_).solve(Mat6::Identity());
+    const Mat3& R = R_[0];
+    g0_ = kinv_.topLeftCorner<3, 3>();
+    g1_ = R * kinv_.bottomLeftCorner<3, 3>() + kinv_.topRightCorner<3, 3>() * R.transpose();
+    g2_ = R * kinv_.bottomRightCorner<3, 3>() * R.transpose();
+    mp_inv_ = Mp_[0].inverse();
+  }
+}
+
+// The fast path's solve for one slider on a free rod (setup); Q as rate()'s.
+void SliderChordFlow::solve_one(double s, Eigen::VectorXd& z) const {
+  const Vec6 Qr = Q_.head<6>();
+  const Vec6 y = kinv_ * Qr;
+  const Mat3 SR = s * R_[0];
+  const Vec3 b = y.head<3>() + SR * y.tail<3>();
+  const Mat3 T = (mp_inv_ + g0_ + s * g1_ + (s * s) * g2_).inverse();
+  const Vec3& n = n_[0];
+  const Vec3 Tn = T * n;
+  const double sddot = (Q_[6] - Tn.dot(b)) / n.dot(Tn);
+  const Vec3 f = T * b + sddot * Tn;
+  Vec6 Jf;
+  Jf.head<3>() = f;
+  Jf.tail<3>() = SR.transpose() * f;
+  z.head<6>() = y - kinv_ * Jf;
+  z[6] = sddot;
 }
 
 // A(s) = M_rod + sum_j J_j^T M_p J_j with J_j = [I, s_j R_j, n_j (column of s_j)].
@@ -159,8 +189,12 @@ void SliderChordFlow::rate(const Eigen::VectorXd& y, Eigen::VectorXd& dy) {
     }
     Q_[nr_ + j] += n_[js].dot(f);
   }
-  mass_matrix(y);
-  solve_mass_matrix(A_, Q_, z_);
+  if (free_ && k == 1) {
+    solve_one(y[nr_], z_);
+  } else {
+    mass_matrix(y);
+    solve_mass_matrix(A_, Q_, z_);
+  }
   if (free_) dy.head<6>() = z_.head<6>();
   for (int j = 0; j < k; ++j) {
     dy[nr_ + j] = y[nr_ + k + j];
@@ -184,13 +218,18 @@ void SliderChordFlow::rk4(const Eigen::VectorXd& y, double h, Eigen::VectorXd& o
 // n there, over the slider's generalised mass.
 double SliderChordFlow::bound(const Eigen::VectorXd& y, double tau) {
   const int k = static_cast<int>(sliders_.size());
-  mass_matrix(y);
+  const bool one = free_ && k == 1;
+  if (!one) mass_matrix(y);
   double rate = 0;
   for (int j = 0; j < k; ++j) {
     const auto js = static_cast<size_t>(j);
     Q_.setZero();
     Q_[nr_ + j] = 1;
-    solve_mass_matrix(A_, Q_, z_);
+    if (one) {
+      solve_one(y[nr_], z_);
+    } else {
+      solve_mass_matrix(A_, Q_, z_);
+    }
     const double inv_mass = z_[nr_ + j];  // 1/kg: the slider's own entry of A^-1
     const double reach = std::abs(y[nr_ + j]) + std::abs(y[nr_ + k + j]) * tau;
     for (const double s : {reach, -reach}) {

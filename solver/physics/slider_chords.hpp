@@ -61,6 +61,7 @@ class SliderChordFlow {
   void rate(const Eigen::VectorXd& y, Eigen::VectorXd& dy);
   void rk4(const Eigen::VectorXd& y, double h, Eigen::VectorXd& out);
   double bound(const Eigen::VectorXd& y, double tau);
+  void solve_one(double s, Eigen::VectorXd& z) const;
   void sides(const Eigen::VectorXd& y, std::vector<int>& out) const;
 
   const model::Model& m_;
@@ -75,6 +76,9 @@ class SliderChordFlow {
   std::vector<Mat3> R_;             // P U / |u|: ndot = R w
   std::vector<Mat3> Mp_;            // kg, point mass matrices
   Mat6 rod_mass_ = Mat6::Zero();
+  // One slider on a free rod: K^-1, G0..G2 and M_p^-1 (setup, solve_one).
+  Mat6 kinv_ = Mat6::Zero();
+  Mat3 g0_ = Mat3::Zero(), g1_ = Mat3::Zero(), g2_ = Mat3::Zero(), mp_inv_ = Mat3::Zero();
   // Work storage, sized once.
   Eigen::VectorXd y_, y1_, ymid_, tmp_, k1_, k2_, k3_, k4_, Q_, z_;
   Eigen::MatrixXd A_;

@@ -9,8 +9,6 @@ namespace vivfarm::physics {
 
 using model::EndRef;
 
-Vec3 slider_direction(const Vec3& d, const Vec3& e) { return (d - d.dot(e) * e).normalized(); }
-
 System::System(const model::Model& m) : model_(m), current_(m.current) {
   line_work_.resize(m.lines.size());
   viv_memory_.resize(m.lines.size());
@@ -27,7 +25,7 @@ System::System(const model::Model& m) : model_(m), current_(m.current) {
   point_v_.assign(m.points.size(), Vec3::Zero());
   point_force_.assign(m.points.size(), Vec3::Zero());
   point_mass_.assign(m.points.size(), Mat3::Zero());
-  slider_n_.assign(m.sliders.size(), Vec3::UnitY());
+  slider_frame_.assign(m.sliders.size(), SliderFrame{});
   slider_chords_ = find_slider_chords(m);
   is_slider_chord_.assign(m.lines.size(), 0);
   for (const auto& c : slider_chords_) is_slider_chord_[static_cast<size_t>(c.line)] = 1;
@@ -63,7 +61,7 @@ StateVec System::initial_state() const {
             const auto& s = m.sliders[static_cast<size_t>(p.slider)];
             const auto& rod = m.rods[static_cast<size_t>(s.rod)];
             const Vec3 e_ax = (rod.r_b0 - rod.r_a0).normalized();
-            return 0.5 * (rod.r_a0 + rod.r_b0) + s.s0 * slider_direction(s.ref_dir, e_ax);
+            return 0.5 * (rod.r_a0 + rod.r_b0) + s.s0 * slider_frame(s.ref_dir, e_ax).n;
           }
           return p.r0;
         }
@@ -115,17 +113,11 @@ void System::unpack(const StateVec& x) {
     if (p.slider >= 0) {
       const auto& s = m.sliders[static_cast<size_t>(p.slider)];
       const auto& kin = rod_kin_[static_cast<size_t>(s.rod)];
-      const Vec3 d = s.ref_dir;
-      const Vec3 u = d - d.dot(kin.e) * kin.e;
-      const double un = u.norm();
-      const Vec3 n = u / un;
-      const Vec3 edot = kin.w.cross(kin.e);
-      const Vec3 udot = -d.dot(edot) * kin.e - d.dot(kin.e) * edot;
-      const Vec3 ndot = (udot - n * n.dot(udot)) / un;
+      auto& f = slider_frame_[static_cast<size_t>(p.slider)];
+      f = slider_frame(s.ref_dir, kin.e);
       const double sv = x[s.state_offset], sd = x[nv + s.state_offset];
-      slider_n_[static_cast<size_t>(p.slider)] = n;
-      point_r_[k] = kin.c + sv * n;
-      point_v_[k] = kin.v + sd * n + sv * ndot;
+      point_r_[k] = kin.c + sv * f.n;
+      point_v_[k] = kin.v + sd * f.n + sv * (f.R * kin.w);
     } else if (p.state_offset >= 0) {
       point_r_[k] = x.segment<3>(p.state_offset);
       point_v_[k] = x.segment<3>(nv + p.state_offset);
@@ -268,7 +260,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       // A fixed rod: the slider is a one-degree-of-freedom oscillator along n.
       for (int j : sl) {
         const auto& s = m.sliders[static_cast<size_t>(j)];
-        const Vec3& n = slider_n_[static_cast<size_t>(j)];
+        const Vec3& n = slider_frame_[static_cast<size_t>(j)].n;
         const auto pk = static_cast<size_t>(s.point);
         dxdt[s.state_offset] = sdot_scale * x[nv + s.state_offset];
         dxdt[nv + s.state_offset] = n.dot(point_force_[pk]) / n.dot(point_mass_[pk] * n);
@@ -285,22 +277,21 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       const auto pk = static_cast<size_t>(s.point);
       const Vec3 d = s.ref_dir;
       const Vec3& e = kin.e;
-      const Vec3 u = d - d.dot(e) * e;
-      const double un = u.norm();
-      const Vec3& n = slider_n_[static_cast<size_t>(sl[j])];
-      const Mat3 P = Mat3::Identity() - n * n.transpose();
+      const SliderFrame& fr = slider_frame_[static_cast<size_t>(sl[j])];
+      const Vec3& n = fr.n;
+      const Mat3& P = fr.P;
+      const double un = fr.u_norm;
       const Vec3 edot = kin.w.cross(e);
-      const Vec3 udot = -d.dot(edot) * e - d.dot(e) * edot;
-      const Vec3 ndot = P * udot / un;
-      // u'' = U alpha + u''_v, with U = -e (e x d)^T + (d.e) [e]x  (from e'' = alpha x e + w x (w x e)).
+      const Vec3 udot = fr.U * kin.w;
+      const Vec3 ndot = fr.R * kin.w;
+      // u'' = U alpha + u''_v (from e'' = alpha x e + w x (w x e)).
       const Vec3 eddot_v = kin.w.cross(edot);
-      const Mat3 U = -e * e.cross(d).transpose() + d.dot(e) * skew(e);
       const Vec3 uddot_v = -d.dot(eddot_v) * e - 2 * d.dot(edot) * edot - d.dot(e) * eddot_v;
       const Vec3 nddot_v = P * uddot_v / un - 2 * ndot * n.dot(udot) / un - n * ndot.dot(udot) / un;
       const double sv = x[s.state_offset], sd = x[nv + s.state_offset];
       Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, nz);
       J.block<3, 3>(0, 0) = Mat3::Identity();
-      J.block<3, 3>(0, 3) = sv * P * U / un;
+      J.block<3, 3>(0, 3) = sv * fr.R;
       J.col(6 + static_cast<int>(j)) = n;
       // In the split cable flow one sdot ndot of the Coriolis pair belongs to
       // the chords' flow, which moves s (physics/slider_chords.hpp).

@@ -14,6 +14,7 @@
 #include "physics/rigid_rod.hpp"
 #include "physics/carried_points.hpp"
 #include "physics/slider_chords.hpp"
+#include "physics/slider_frame.hpp"
 
 namespace vivfarm::physics {
 
@@ -85,7 +86,7 @@ class System {
   std::vector<Vec3> point_r_, point_v_;
   std::vector<Vec3> point_force_;
   std::vector<Mat3> point_mass_;
-  std::vector<Vec3> slider_n_;   // current n of each slider
+  std::vector<SliderFrame> slider_frame_;  // of each slider, at the last unpack
   std::vector<std::vector<int>> rod_sliders_;  // sliders on each rod
   std::vector<SliderChord> slider_chords_;
   std::vector<SliderChordFlow> chord_flows_;   // one per rod with sliders
@@ -97,8 +98,5 @@ class System {
   std::vector<Mat6> rod_mass_alone_;           // per rod, without carried points
   CablePower power_;
 };
-
-// n = normalize(d - (d.e) e): the slider direction for rod axis e.
-Vec3 slider_direction(const Vec3& d, const Vec3& e);
 
 }  // namespace vivfarm::physics
