@@ -14,6 +14,9 @@ std::vector<CarriedPoint> find_carried_points(const model::Model& m) {
   for (size_t k = 0; k < m.points.size(); ++k) {
     const auto& p = m.points[k];
     if (p.state_offset < 0 || p.slider >= 0) continue;
+    // A massless connection point is not a BNES mass: its chords' flow would
+    // have no inertia on the point's side.
+    if (!(p.mass + m.env.rho_w * p.volume * p.Ca > 0)) continue;
     const auto at_point = [&](const EndRef& e) {
       return (e.kind == EndRef::Kind::FreePoint || e.kind == EndRef::Kind::FixedPoint) && e.index == static_cast<int>(k);
     };

@@ -29,8 +29,8 @@
 
 namespace vivfarm::physics {
 
-// A free point (no slider, no other lines) whose lines are one-segment chords
-// without bending from the ends of one free rod.
+// A free point with mass (no slider, no other lines) whose lines are
+// one-segment chords without bending from the ends of one free rod.
 struct CarriedPoint {
   int point = 0;                 // index into Model::points
   int rod = 0;                   // index into Model::rods
