@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physics/kinked_substeps.hpp"
 #include "physics/slider_chords.hpp"
 
 namespace vivfarm::physics {
@@ -63,12 +64,6 @@ namespace {
 // chords (about 250 bounces in 1 s) keeps its energy to 5e-3 at 0.25, 1.3e-1
 // at 0.5 and 6e-1 at 1.0 (verify_momentum_test).
 constexpr double kSubstepRate = 0.25;
-
-bool crossed(const std::vector<int>& a, const std::vector<int>& b) {
-  for (size_t i = 0; i < a.size(); ++i)
-    if (a[i] != 0 && b[i] != 0 && a[i] != b[i]) return true;
-  return false;
-}
 
 }  // namespace
 
@@ -175,35 +170,11 @@ int CarriedPointFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_ma
   const auto sub_step = [&](const Vec12& at, double span) {
     return span / std::max(1, static_cast<int>(std::ceil(bound(at, span) * span / kSubstepRate)));
   };
-  double h_max = sub_step(y, tau);
-  int substeps = 0;
-  double left = tau;
-  sides(y, side0_);
-  while (left > 1e-12 * tau) {
-    double h = std::min(h_max, left);
-    if (left - h < 1e-9 * tau) h = left;
-    rk4(y, h, y1);
-    sides(y1, side1_);
-    if (crossed(side0_, side1_)) {
-      double lo = 0, hi = h;
-      for (int it = 0; it < 50; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        rk4(y, mid, ymid);
-        sides(ymid, side1_);
-        (crossed(side0_, side1_) ? hi : lo) = mid;
-      }
-      h = hi;
-      rk4(y, h, y1);
-      sides(y1, side1_);
-    }
-    const bool changed = side0_ != side1_;
-    y = y1;
-    side0_.swap(side1_);
-    left -= h;
-    ++substeps;
-    // A chord that has just gone taut or slack changes the bound.
-    if (changed && left > 1e-12 * tau) h_max = sub_step(y, left);
-  }
+  // A chord that has just gone taut or slack changes the bound.
+  const int substeps = kinked_substeps(
+      y, y1, ymid, tau, sub_step(y, tau), [this](const Vec12& at, double h, Vec12& out) { rk4(at, h, out); },
+      [this](const Vec12& at, std::vector<int>& out) { sides(at, out); },
+      [&](const Vec12& at, double left, double) { return sub_step(at, left); }, side0_, side1_);
   x.segment<6>(nv + rod.state_offset) = y.segment<6>(0);
   x.segment<3>(pt.state_offset) = y.segment<3>(6);
   x.segment<3>(nv + pt.state_offset) = y.segment<3>(9);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physics/kinked_substeps.hpp"
 #include "physics/slider_frame.hpp"
 
 namespace vivfarm::physics {
@@ -41,12 +42,6 @@ namespace {
 // Sub-steps of RK4 per unit of rate * tau: |h omega| <= 0.25 keeps its phase
 // error per step below (h omega)^4 / 120 = 3e-5 on the contact's oscillation.
 constexpr double kSubstepRate = 0.25;
-
-bool crossed(const std::vector<int>& a, const std::vector<int>& b) {
-  for (size_t i = 0; i < a.size(); ++i)
-    if (a[i] != 0 && b[i] != 0 && a[i] != b[i]) return true;
-  return false;
-}
 
 }  // namespace
 
@@ -266,33 +261,11 @@ int SliderChordFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_mas
                              const std::vector<Mat3>& point_mass) {
   setup(x, rod_mass, point_mass);
   const int n_sub = std::max(1, static_cast<int>(std::ceil(bound(y_, tau) * tau / kSubstepRate)));
-  const double h_max = tau / n_sub;
-  int substeps = 0;
-  double left = tau;
-  sides(y_, side0_);
-  while (left > 1e-12 * tau) {
-    double h = std::min(h_max, left);
-    if (left - h < 1e-9 * tau) h = left;
-    rk4(y_, h, y1_);
-    sides(y1_, side1_);
-    if (crossed(side0_, side1_)) {
-      // Bisect for the sub-step that ends just past the first kink.
-      double lo = 0, hi = h;
-      for (int it = 0; it < 50; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        rk4(y_, mid, ymid_);
-        sides(ymid_, side1_);
-        (crossed(side0_, side1_) ? hi : lo) = mid;
-      }
-      h = hi;
-      rk4(y_, h, y1_);
-      sides(y1_, side1_);
-    }
-    y_.swap(y1_);
-    side0_.swap(side1_);
-    left -= h;
-    ++substeps;
-  }
+  // The bound covers the whole of tau (it reaches as far as the slider can go).
+  const int substeps = kinked_substeps(
+      y_, y1_, ymid_, tau, tau / n_sub, [this](const Eigen::VectorXd& y, double h, Eigen::VectorXd& out) { rk4(y, h, out); },
+      [this](const Eigen::VectorXd& y, std::vector<int>& out) { sides(y, out); },
+      [](const Eigen::VectorXd&, double, double h_max) { return h_max; }, side0_, side1_);
   const auto& rod = m_.rods[static_cast<size_t>(rod_)];
   const int nv = m_.n_pos;
   const int k = static_cast<int>(sliders_.size());
