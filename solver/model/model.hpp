@@ -21,6 +21,7 @@ struct EndRef {
   Kind kind = Kind::FixedPoint;
   int index = 0;  // into Model::points or Model::rods
   bool on_rod() const { return kind == Kind::RodA || kind == Kind::RodB; }
+  bool at_point(int point) const { return !on_rod() && index == point; }
 };
 
 struct LineModel {

@@ -198,7 +198,7 @@ Expected<Model> build_model(const deck::Deck& deck, const current::CurrentField&
     double attached_mass = 0;
     for (const auto& l : m.lines)
       for (const auto* e : {&l.end_a, &l.end_b})
-        if (!e->on_rod() && e->index == static_cast<int>(k)) attached_mass += 0.5 * l.w * l.seg_length;
+        if (e->at_point(static_cast<int>(k))) attached_mass += 0.5 * l.w * l.seg_length;
     if (p.mass + m.env.rho_w * p.volume * p.Ca + attached_mass <= 0)
       return Error{where(deck.points[k].loc) + ": free point " + std::to_string(p.deck_id) + " has no mass (neither its own nor of attached lines)"};
   }

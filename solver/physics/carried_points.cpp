@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "physics/chord_points.hpp"
 #include "physics/kinked_substeps.hpp"
 #include "physics/slider_chords.hpp"
 
@@ -11,34 +12,29 @@ namespace vivfarm::physics {
 using model::EndRef;
 
 std::vector<CarriedPoint> find_carried_points(const model::Model& m) {
+  // Among the masses on chords (free, no slider, with mass, every line a
+  // one-segment chord without bending), those whose chords all go to the ends
+  // of one free rod.
   std::vector<CarriedPoint> out;
-  for (size_t k = 0; k < m.points.size(); ++k) {
-    const auto& p = m.points[k];
-    if (p.state_offset < 0 || p.slider >= 0) continue;
-    // A massless connection point is not a BNES mass: its chords' flow would
-    // have no inertia on the point's side.
-    if (!(p.mass + m.env.rho_w * p.volume * p.Ca > 0)) continue;
-    const auto at_point = [&](const EndRef& e) {
-      return (e.kind == EndRef::Kind::FreePoint || e.kind == EndRef::Kind::FixedPoint) && e.index == static_cast<int>(k);
-    };
+  for (const auto& chord_point : find_chord_points(m)) {
     CarriedPoint cp;
-    cp.point = static_cast<int>(k);
+    cp.point = chord_point.point;
     cp.rod = -1;
     bool ok = true;
     for (size_t j = 0; j < m.lines.size() && ok; ++j) {
       const auto& line = m.lines[j];
-      const bool a = at_point(line.end_a), b = at_point(line.end_b);
+      const bool a = line.end_a.at_point(cp.point), b = line.end_b.at_point(cp.point);
       if (!a && !b) continue;
       const EndRef& other = a ? line.end_b : line.end_a;
-      ok = line.n_segs == 1 && !(line.EI > 0) && !(a && b) && other.on_rod() &&
-           m.rods[static_cast<size_t>(other.index)].state_offset >= 0 && (cp.rod < 0 || cp.rod == other.index);
+      ok = !(a && b) && other.on_rod() && m.rods[static_cast<size_t>(other.index)].state_offset >= 0 &&
+           (cp.rod < 0 || cp.rod == other.index);
       if (!ok) break;
       cp.rod = other.index;
       cp.lines.push_back(static_cast<int>(j));
       const double half = 0.5 * m.rods[static_cast<size_t>(other.index)].length;
       cp.arms.push_back(other.kind == EndRef::Kind::RodA ? -half : half);
     }
-    if (ok && !cp.lines.empty()) out.push_back(std::move(cp));
+    if (ok) out.push_back(std::move(cp));
   }
   return out;
 }

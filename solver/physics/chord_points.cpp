@@ -14,10 +14,7 @@ std::vector<ChordPoint> find_chord_points(const model::Model& m) {
     if (p.state_offset < 0 || p.slider >= 0) continue;
     const double m_eff = p.mass + m.env.rho_w * p.volume * p.Ca;  // kg
     if (!(m_eff > 0)) continue;
-    const auto at_point = [&](const EndRef& e) {
-      return (e.kind == EndRef::Kind::FreePoint || e.kind == EndRef::Kind::FixedPoint) &&
-             e.index == static_cast<int>(k);
-    };
+    const auto at_point = [&](const EndRef& e) { return e.at_point(static_cast<int>(k)); };
     ChordPoint cp;
     cp.point = static_cast<int>(k);
     bool ok = true;

@@ -16,8 +16,8 @@ struct ChordPoint {
   double rate = 0;           // 1/s, bound on |lambda| of the point's own modes, all chords taut
 };
 
-// Free points without a slider whose every line is a one-segment line without
-// bending (a chord).
+// Free points with mass, without a slider, whose every line is a one-segment
+// line without bending (a chord).
 std::vector<ChordPoint> find_chord_points(const model::Model& m);
 
 }  // namespace vivfarm::physics

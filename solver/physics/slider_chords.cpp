@@ -17,9 +17,7 @@ std::vector<SliderChord> find_slider_chords(const model::Model& m) {
     if (line.n_segs != 1) continue;
     for (size_t j = 0; j < m.sliders.size(); ++j) {
       const auto& s = m.sliders[j];
-      const auto is_point = [&](const EndRef& e) {
-        return (e.kind == EndRef::Kind::FreePoint || e.kind == EndRef::Kind::FixedPoint) && e.index == s.point;
-      };
+      const auto is_point = [&](const EndRef& e) { return e.at_point(s.point); };
       const auto is_rod = [&](const EndRef& e) { return e.on_rod() && e.index == s.rod; };
       SliderChord c;
       c.line = static_cast<int>(k);
