@@ -51,7 +51,7 @@ AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms
   p.bnes = bnes;
   physics::EvalOptions opt;
   opt.rms_memory = rms_memory;
-  opt.split_slider_chords = opt.carry_chord_points = split;
+  opt.split_chords = split;
   p.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt);
   // BNES masses on chords that stay in the step: tension-only chords at
   // natural length or slack (as at t = 0) do not show in the Jacobian. Once

@@ -23,8 +23,7 @@ class Lsrk54Split final : public Stepper {
   void step(physics::System& sys, double t, StateVec& x) override {
     const double h = settings_.dt;
     auto first = eval_options(true), later = eval_options(false);
-    first.split_slider_chords = later.split_slider_chords = true;
-    first.carry_chord_points = later.carry_chord_points = true;
+    first.split_chords = later.split_chords = true;
     // The chords' flow uses the generalised mass of the last evaluation.
     if (!primed_) {
       sys.derivative(t, x, f_, later);

@@ -27,15 +27,14 @@ System::System(const model::Model& m) : model_(m), current_(m.current) {
   point_mass_.assign(m.points.size(), Mat3::Zero());
   slider_frame_.assign(m.sliders.size(), SliderFrame{});
   slider_chords_ = find_slider_chords(m);
-  is_slider_chord_.assign(m.lines.size(), 0);
-  for (const auto& c : slider_chords_) is_slider_chord_[static_cast<size_t>(c.line)] = 1;
+  is_split_chord_.assign(m.lines.size(), 0);
+  for (const auto& c : slider_chords_) is_split_chord_[static_cast<size_t>(c.line)] = 1;
   for (size_t r = 0; r < m.rods.size(); ++r)
     if (!rod_sliders_[r].empty()) chord_flows_.emplace_back(m, static_cast<int>(r), rod_sliders_[r], slider_chords_);
   carried_of_point_.assign(m.points.size(), -1);
-  is_carried_chord_.assign(m.lines.size(), 0);
   for (auto& cp : find_carried_points(m)) {
     carried_of_point_[static_cast<size_t>(cp.point)] = static_cast<int>(carried_flows_.size());
-    for (const int j : cp.lines) is_carried_chord_[static_cast<size_t>(j)] = 1;
+    for (const int j : cp.lines) is_split_chord_[static_cast<size_t>(j)] = 1;
     carried_flows_.emplace_back(m, std::move(cp));
   }
   carried_q_.assign(carried_flows_.size(), Vec3::Zero());
@@ -179,7 +178,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     auto& w = line_work_[k];
     lo.memory_state = m.viv_memory_in_state ? x.data() + m.memory_offset() + 2 * line.phase_offset : nullptr;
     lo.rms_memory = opt.rms_memory;
-    lo.axial = !(opt.split_slider_chords && is_slider_chord_[k]) && !(opt.carry_chord_points && is_carried_chord_[k]);
+    lo.axial = !(opt.split_chords && is_split_chord_[k]);
     evaluate_line(line, m, current_, x.data() + nph + line.phase_offset, viv_memory_[k], lo, w);
     if (m.viv_memory_in_state) {
       const int off = m.memory_offset() + 2 * line.phase_offset;
@@ -233,15 +232,15 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
 
   for (size_t k = 0; k < m.points.size(); ++k) {
     const auto& p = m.points[k];
-    if (p.state_offset < 0 || (opt.carry_chord_points && carried_of_point_[k] >= 0)) continue;
+    if (p.state_offset < 0 || (opt.split_chords && carried_of_point_[k] >= 0)) continue;
     dxdt.segment<3>(p.state_offset) = point_v_[k];
     dxdt.segment<3>(nv + p.state_offset) = point_mass_[k].inverse() * point_force_[k];
   }
 
-  // The rods' own mass matrices, for the chords' flows; then, in the split
-  // cable flow, each carried point becomes part of its rod.
-  for (size_t k = 0; k < m.rods.size(); ++k) rod_mass_alone_[k] = rod_loads_[k].mass;
-  if (opt.carry_chord_points) {
+  // In the split cable flow: the rods' own mass matrices, for the chords'
+  // flows; then each carried point becomes part of its rod.
+  if (opt.split_chords) {
+    for (size_t k = 0; k < m.rods.size(); ++k) rod_mass_alone_[k] = rod_loads_[k].mass;
     for (const auto& flow : carried_flows_) {
       const auto& cp = flow.point();
       const auto rk = static_cast<size_t>(cp.rod), pk = static_cast<size_t>(cp.point);
@@ -255,7 +254,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     const auto& rod = m.rods[k];
     const auto& kin = rod_kin_[k];
     const auto& sl = rod_sliders_[k];
-    const double sdot_scale = opt.split_slider_chords ? 0.0 : 1.0;  // s is held in the split cable flow
+    const double sdot_scale = opt.split_chords ? 0.0 : 1.0;  // s is held in the split cable flow
     if (rod.state_offset < 0) {
       // A fixed rod: the slider is a one-degree-of-freedom oscillator along n.
       for (int j : sl) {
@@ -295,7 +294,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       J.col(6 + static_cast<int>(j)) = n;
       // In the split cable flow one sdot ndot of the Coriolis pair belongs to
       // the chords' flow, which moves s (physics/slider_chords.hpp).
-      const Vec3 h = (opt.split_slider_chords ? 1.0 : 2.0) * sd * ndot + sv * nddot_v;
+      const Vec3 h = (opt.split_chords ? 1.0 : 2.0) * sd * ndot + sv * nddot_v;
       const Mat3& Mp = point_mass_[pk];
       A += J.transpose() * Mp * J;
       b += J.transpose() * (point_force_[pk] - Mp * h);
@@ -314,7 +313,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
 
   // Carried points move with their rods: a_p = a_c + alpha_perp x rho + w x (w x rho),
   // and q = M_p a_p - f_p is the force the rod exerts on the point to carry it.
-  if (opt.carry_chord_points) {
+  if (opt.split_chords) {
     for (size_t i = 0; i < carried_flows_.size(); ++i) {
       const auto& cp = carried_flows_[i].point();
       const auto& rod = m.rods[static_cast<size_t>(cp.rod)];

@@ -26,13 +26,11 @@ struct EvalOptions {
   double rms_weight = 0;         // 1/n_m: dt / T_rms
   bool advance_memory = false;   // once per accepted step (MoorDyn's form of the mean squares)
   double rms_memory = 0.05;      // s, T_rms (continuous form)
-  // The splitting scheme's cable flow: slider chords carry no tension here and
-  // slider offsets s are held (their flow is advance_chord_flows).
-  bool split_slider_chords = false;
-  // The splitting scheme's cable flow for BNES masses on chords without a
-  // slider: each such point rides rigidly on its rod, chords slack (their flow
-  // is also advance_chord_flows; physics/carried_points.hpp).
-  bool carry_chord_points = false;
+  // The splitting scheme's cable flow: the BNES chords (of sliders and of
+  // carried points) carry no tension here, slider offsets s are held, and each
+  // carried point rides rigidly on its rod (physics/carried_points.hpp); the
+  // chords' own flow is advance_chord_flows.
+  bool split_chords = false;
 };
 
 // y-power sums over cable-line nodes at the last evaluation, W.
@@ -69,7 +67,8 @@ class System {
   // The BNES chords' own flow over tau seconds: the slider chords
   // (physics/slider_chords.hpp) and the chords of carried points
   // (physics/carried_points.hpp); sub-stepped, rod positions held, with the
-  // mass matrices (and carrying forces) of the last derivative() call.
+  // mass matrices (and carrying forces) of the last derivative() call, which
+  // must have been made with split_chords.
   // Returns the sub-steps taken.
   int advance_chord_flows(StateVec& x, double tau);
   bool has_carried_points() const { return !carried_flows_.empty(); }
@@ -90,12 +89,11 @@ class System {
   std::vector<std::vector<int>> rod_sliders_;  // sliders on each rod
   std::vector<SliderChord> slider_chords_;
   std::vector<SliderChordFlow> chord_flows_;   // one per rod with sliders
-  std::vector<char> is_slider_chord_;          // per line
   std::vector<CarriedPointFlow> carried_flows_;
   std::vector<int> carried_of_point_;          // per point: index into carried_flows_, or -1
-  std::vector<char> is_carried_chord_;         // per line
+  std::vector<char> is_split_chord_;           // per line: a slider's or a carried point's chord
   std::vector<Vec3> carried_q_;                // N, the carrying force on each carried point
-  std::vector<Mat6> rod_mass_alone_;           // per rod, without carried points
+  std::vector<Mat6> rod_mass_alone_;           // per rod, without carried points (split evaluations)
   CablePower power_;
 };
 

@@ -236,7 +236,7 @@ TEST(SliderMomentum, CarriedPointFlowsAddUpToTheFullEquations) {
     x.segment<3>(m.points[0].state_offset) = Vec3(0.01, 0.02, kZc + dz);
     x.segment<3>(nv + m.points[0].state_offset) = Vec3(0.1, 0.5, -0.2);
     physics::EvalOptions full, cable;
-    cable.split_slider_chords = cable.carry_chord_points = true;
+    cable.split_chords = true;
     StateVec f, fa;
     rig.sys().derivative(0, x, f, full);
     rig.sys().derivative(0, x, fa, cable);
