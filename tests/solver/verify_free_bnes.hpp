@@ -1,10 +1,12 @@
 // The paper's BNES free in space (no gravity, no water): a rod, a mass on two
-// chords, with or without the slider; and its momenta and energy from the
-// state alone. Shared by the momentum and multirate tests.
+// chords, with or without the slider; its momenta and energy from the state
+// alone, and how far a scheme lets them drift. Shared by the momentum, auto
+// step and carried-point tests.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "verify_support.hpp"
 
@@ -80,6 +82,34 @@ inline DeckText free_bnes(bool slider, double EA = kEA, double BA = 0) {
   d.lines = {line_row(1, "chord", "R1A", "1", kL0, 1), line_row(2, "chord", "R1B", "1", kL0, 1)};
   if (slider) d.sliders = {"1 1 1 y"};
   d.options = {"rk4 tScheme", "0.0001 dtM", "50 WtrDpth", "0 WtrDnsty", "0 g", "0 Currents", "0 TmaxIC"};
+  return d;
+}
+
+// The largest departures from the start while `scheme` steps x at dt over t_end.
+struct Drifts {
+  Mechanics start;
+  double P = 0;            // kg m/s, max |P - P0|
+  Vec3 H = Vec3::Zero();   // kg m^2/s, max |H_i - H0_i| per component
+  double H_norm = 0;       // kg m^2/s, max |H - H0|
+  double energy = 0;       // J, max |E - E0|
+  double rod_swing = 0;    // kg m/s, max |P_rod - P_rod0|
+};
+
+inline Drifts drifts(Rig& rig, const std::string& scheme, double dt, double t_end, StateVec& x, double EA = kEA) {
+  const auto& m = rig.model();
+  auto st = stepper(scheme, dt);
+  Drifts d;
+  d.start = mechanics(m, x, EA);
+  const Mechanics& m0 = d.start;
+  for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
+    st->step(rig.sys(), (k - 1) * dt, x);
+    const Mechanics mk = mechanics(m, x, EA);
+    d.P = std::max(d.P, (mk.P - m0.P).norm());
+    d.H = d.H.cwiseMax((mk.H - m0.H).cwiseAbs());
+    d.H_norm = std::max(d.H_norm, (mk.H - m0.H).norm());
+    d.energy = std::max(d.energy, std::abs(mk.energy - m0.energy));
+    d.rod_swing = std::max(d.rod_swing, (mk.P_rod - m0.P_rod).norm());
+  }
   return d;
 }
 

@@ -29,20 +29,11 @@ TEST(SliderMomentum, FreeRodAndMassExchangeMomentumAndConserveIt) {
     x[nv + m.sliders[0].state_offset] = 0.5;
 
     const double dt = steps[run], t_end = 1.0;  // s: the rod turns ~0.85 rad
-    auto rk4 = stepper("rk4", dt);
-    const Mechanics m0 = mechanics(m, x);
+    const Drifts d = drifts(rig, "rk4", dt, t_end, x);
+    const Mechanics& m0 = d.start;
     const double P_scale = m0.P.norm();
-    double dP = 0, dH = 0, dE = 0, rod_swing = 0;
-    Vec3 H_drift = Vec3::Zero();
-    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
-      rk4->step(rig.sys(), (k - 1) * dt, x);
-      const Mechanics mk = mechanics(m, x);
-      dP = std::max(dP, (mk.P - m0.P).norm());
-      dH = std::max(dH, std::abs(mk.H.y() - m0.H.y()));
-      dE = std::max(dE, std::abs(mk.energy - m0.energy));
-      rod_swing = std::max(rod_swing, (mk.P_rod - m0.P_rod).norm());
-      H_drift = H_drift.cwiseMax((mk.H - m0.H).cwiseAbs());
-    }
+    const double dP = d.P, dH = d.H.y(), dE = d.energy, rod_swing = d.rod_swing;
+    const Vec3& H_drift = d.H;
     dE_at[run] = dE / m0.energy;
     std::printf("dt %.0e: |P0| %.4f kg m/s, the rod's share swings by %.4f, the total drifts by %.2e; "
                 "H_y drifts %.2e of |H| %.4f kg m^2/s; energy drifts %.2e of %.4f J\n",
@@ -85,17 +76,9 @@ TEST(SliderMomentum, SplitSchemeConservesMomentumWithStiffChordsAtTheCablesStep)
     x[m.sliders[0].state_offset] = 0.0;       // m: in the dead band, chords slack
     x[nv + m.sliders[0].state_offset] = 0.5;  // m/s: it reaches the walls and bounces
     const double dt = steps[run], t_end = 1.0;  // s
-    auto split = stepper("lsrk54-split", dt);
-    const Mechanics m0 = mechanics(m, x, EA);
-    double dP = 0, dH = 0, dE = 0, rod_swing = 0;
-    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
-      split->step(rig.sys(), (k - 1) * dt, x);
-      const Mechanics mk = mechanics(m, x, EA);
-      dP = std::max(dP, (mk.P - m0.P).norm());
-      dH = std::max(dH, std::abs(mk.H.y() - m0.H.y()));
-      dE = std::max(dE, std::abs(mk.energy - m0.energy));
-      rod_swing = std::max(rod_swing, (mk.P_rod - m0.P_rod).norm());
-    }
+    const Drifts d = drifts(rig, "lsrk54-split", dt, t_end, x, EA);
+    const Mechanics& m0 = d.start;
+    const double dP = d.P, dH = d.H.y(), dE = d.energy, rod_swing = d.rod_swing;
     dE_at[run] = dE / m0.energy;
     std::printf("split, EA 1e10, dt %.3g: |P0| %.4f, rod share swings by %.4f, P drift %.2e; H_y drift %.2e of "
                 "%.4f; energy drift %.2e of %.4f J\n",
@@ -134,17 +117,9 @@ TEST(SliderMomentum, FreePointOnChordsConservesEveryMomentum) {
     x.segment<3>(nv + m.rods[0].state_offset + 3) = Vec3(0.8, 0.3, 0.0);
     x.segment<3>(nv + m.points[0].state_offset) = Vec3(0.1, 0.5, -0.2);
     const double dt = steps[run], t_end = 1.0;  // s
-    auto rk4 = stepper("rk4", dt);
-    const Mechanics m0 = mechanics(m, x);
-    double dP = 0, dH = 0, dE = 0, rod_swing = 0;
-    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
-      rk4->step(rig.sys(), (k - 1) * dt, x);
-      const Mechanics mk = mechanics(m, x);
-      dP = std::max(dP, (mk.P - m0.P).norm());
-      dH = std::max(dH, (mk.H - m0.H).norm());
-      dE = std::max(dE, std::abs(mk.energy - m0.energy));
-      rod_swing = std::max(rod_swing, (mk.P_rod - m0.P_rod).norm());
-    }
+    const Drifts d = drifts(rig, "rk4", dt, t_end, x);
+    const Mechanics& m0 = d.start;
+    const double dP = d.P, dH = d.H_norm, dE = d.energy, rod_swing = d.rod_swing;
     dE_at[run] = dE / m0.energy;
     std::printf("no slider, dt %.1e: |P0| %.4f, rod share swings by %.4f, P drift %.2e; |H| drift %.2e of %.4f; "
                 "energy drift %.2e of %.4f J\n",
@@ -182,17 +157,9 @@ TEST(SliderMomentum, SplitSchemeCarriesAFreePointOnStiffChordsAndConservesEveryM
     x.segment<3>(m.points[0].state_offset) = Vec3(0, 0.02, kZc);  // m: inside both chords' reach, slack
     x.segment<3>(nv + m.points[0].state_offset) = Vec3(0.1, 0.5, -0.2);  // m/s: it bounces off them
     const double dt = steps[run], t_end = 1.0;  // s
-    auto split = stepper("lsrk54-split", dt);
-    const Mechanics m0 = mechanics(m, x, EA);
-    double dP = 0, dH = 0, dE = 0, rod_swing = 0;
-    for (int k = 1; k * dt <= t_end + 1e-12; ++k) {
-      split->step(rig.sys(), (k - 1) * dt, x);
-      const Mechanics mk = mechanics(m, x, EA);
-      dP = std::max(dP, (mk.P - m0.P).norm());
-      dH = std::max(dH, (mk.H - m0.H).norm());
-      dE = std::max(dE, std::abs(mk.energy - m0.energy));
-      rod_swing = std::max(rod_swing, (mk.P_rod - m0.P_rod).norm());
-    }
+    const Drifts d = drifts(rig, "lsrk54-split", dt, t_end, x, EA);
+    const Mechanics& m0 = d.start;
+    const double dP = d.P, dH = d.H_norm, dE = d.energy, rod_swing = d.rod_swing;
     dE_at[run] = dE / m0.energy;
     std::printf("split, no slider, EA 1e10, dt %.3g: |P0| %.4f, rod share swings by %.4f, P drift %.2e; |H| drift "
                 "%.2e of %.4f; energy drift %.2e of %.4f J\n",
