@@ -53,16 +53,6 @@ void carry_point(const RodKinematics& k, const Vec3& p, const Mat3& M_p, const V
   loads.force.tail<3>() -= DP.transpose() * g;
 }
 
-namespace {
-
-// As for the slider chords, RK4 at |h omega| <= 0.25. It sets the energy of
-// the bounces against the chords: a mass rattling between undamped EA 1e10 N
-// chords (about 250 bounces in 1 s) keeps its energy to 5e-3 at 0.25, 1.3e-1
-// at 0.5 and 6e-1 at 1.0 (verify_momentum_test).
-constexpr double kSubstepRate = 0.25;
-
-}  // namespace
-
 CarriedPointFlow::CarriedPointFlow(const model::Model& m, CarriedPoint cp)
     : m_(m), cp_(std::move(cp)), end_mobility_(cp_.lines.size(), Mat3::Zero()) {}
 
@@ -130,7 +120,7 @@ void CarriedPointFlow::sides(const Vec12& y, std::vector<int>& out) const {
   for (size_t j = 0; j < cp_.lines.size(); ++j) {
     const double lu = m_.lines[static_cast<size_t>(cp_.lines[j])].seg_length;
     const double gap = (y.segment<3>(6) - c_ - cp_.arms[j] * e_).norm() - lu;
-    out.push_back(std::abs(gap) < 1e-14 * lu ? 0 : (gap > 0 ? 1 : -1));
+    out.push_back(kink_side(gap, lu));
   }
 }
 
@@ -164,7 +154,7 @@ int CarriedPointFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_ma
   y.segment<3>(6) = x.segment<3>(pt.state_offset);
   y.segment<3>(9) = x.segment<3>(nv + pt.state_offset);
   const auto sub_step = [&](const Vec12& at, double span) {
-    return span / std::max(1, static_cast<int>(std::ceil(bound(at, span) * span / kSubstepRate)));
+    return span / std::max(1, static_cast<int>(std::ceil(bound(at, span) * span / kChordSubstepRate)));
   };
   // A chord that has just gone taut or slack changes the bound.
   const int substeps = kinked_substeps(

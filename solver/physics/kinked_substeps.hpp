@@ -7,10 +7,22 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
 namespace vivfarm::physics {
+
+// The chords' flows take RK4 sub-steps at |h omega| <= this. It keeps the phase
+// error per sub-step on a contact's oscillation below (h omega)^4 / 120 = 3e-5,
+// and sets the energy of the bounces against the chords: a free mass rattling
+// between undamped EA 1e10 N chords (about 250 bounces in 1 s) keeps its
+// energy to 5e-3 at 0.25, 1.3e-1 at 0.5 and 6e-1 at 1.0 (verify_momentum_test).
+inline constexpr double kChordSubstepRate = 0.25;
+
+// A chord's side of its kink from its stretch gap = l_s - l: stretched (+1),
+// slack (-1), or within rounding of its natural length l (0).
+inline int kink_side(double gap, double l) { return std::abs(gap) < 1e-14 * l ? 0 : (gap > 0 ? 1 : -1); }
 
 inline bool crossed_kink(const std::vector<int>& a, const std::vector<int>& b) {
   for (size_t i = 0; i < a.size(); ++i)

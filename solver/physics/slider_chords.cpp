@@ -35,14 +35,6 @@ std::vector<SliderChord> find_slider_chords(const model::Model& m) {
   return out;
 }
 
-namespace {
-
-// Sub-steps of RK4 per unit of rate * tau: |h omega| <= 0.25 keeps its phase
-// error per step below (h omega)^4 / 120 = 3e-5 on the contact's oscillation.
-constexpr double kSubstepRate = 0.25;
-
-}  // namespace
-
 SliderChordFlow::SliderChordFlow(const model::Model& m, int rod, std::vector<int> sliders,
                                  const std::vector<SliderChord>& chords)
     : m_(m), rod_(rod), sliders_(std::move(sliders)) {
@@ -251,14 +243,14 @@ void SliderChordFlow::sides(const Eigen::VectorXd& y, std::vector<int>& out) con
   for (const auto& l : links_) {
     const double lu = m_.lines[static_cast<size_t>(l.line)].seg_length;
     const double gap = (y[nr_ + l.slot] * n_[static_cast<size_t>(l.slot)] - l.arm * e_).norm() - lu;
-    out.push_back(std::abs(gap) < 1e-14 * lu ? 0 : (gap > 0 ? 1 : -1));
+    out.push_back(kink_side(gap, lu));
   }
 }
 
 int SliderChordFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_mass,
                              const std::vector<Mat3>& point_mass) {
   setup(x, rod_mass, point_mass);
-  const int n_sub = std::max(1, static_cast<int>(std::ceil(bound(y_, tau) * tau / kSubstepRate)));
+  const int n_sub = std::max(1, static_cast<int>(std::ceil(bound(y_, tau) * tau / kChordSubstepRate)));
   // The bound covers the whole of tau (it reaches as far as the slider can go).
   const int substeps = kinked_substeps(
       y_, y1_, ymid_, tau, tau / n_sub, [this](const Eigen::VectorXd& y, double h, Eigen::VectorXd& out) { rk4(y, h, out); },
