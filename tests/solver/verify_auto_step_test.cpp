@@ -2,7 +2,9 @@
 // stable where the Jacobian at t = 0 cannot see the fastest modes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "current/current_reader.hpp"
 #include "deck/deck_override.hpp"
@@ -112,6 +114,16 @@ TEST(AutoStep, CarriesAMassOnChordsFromAFreeRodInTheSplit) {
   EXPECT_LT(ok.energy_growth, 1e-6);
 }
 
+// The example deck with its three BNES chords' EA set and BA by the paper's
+// rule, max(EA / 1e6, 300) N s.
+deck::Deck with_chord_ea(deck::Deck deck, double EA) {
+  for (const char* t : {"bungee1", "bungee2", "bungee3"}) {
+    EXPECT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".EA", EA).ok());
+    EXPECT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".BA", std::max(EA / 1e6, 300.0)).ok());
+  }
+  return deck;
+}
+
 // With sliders, auto splits their chords off: the step is 0.6 of the split
 // cable flow's stable step whatever the chords' EA, and the paper's deck with
 // EA 1e10 N chords runs at it. The same step without the split (lsrk54 with the
@@ -124,11 +136,7 @@ TEST(AutoStep, WithSlidersSplitsTheChordsAndTakesTheCablesStep) {
   double dt_at[2] = {0, 0};
   const double EA[2] = {1e6, 1e10};  // N; BA = max(EA / 1e6, 300), the paper's rule
   for (int run = 0; run < 2; ++run) {
-    deck::Deck deck = *d;
-    for (const char* t : {"bungee1", "bungee2", "bungee3"}) {
-      ASSERT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".EA", EA[run]).ok());
-      ASSERT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".BA", std::max(EA[run] / 1e6, 300.0)).ok());
-    }
+    const deck::Deck deck = with_chord_ea(*d, EA[run]);
     Rig rig(deck);
     ASSERT_TRUE(rig.ok()) << rig.error();
     rig.model().viv_memory_in_state = true;
@@ -148,11 +156,7 @@ TEST(AutoStep, WithSlidersSplitsTheChordsAndTakesTheCablesStep) {
   // (the bare cable's rho(J) is 8617 1/s, docs/solver-model.md).
   EXPECT_NEAR(dt_at[1] / dt_at[0], 1.0, 0.01);
   // And the EA 1e10 deck runs at it: 2 s of P1 (the current ramps up over 2 s).
-  deck::Deck deck = *d;
-  for (const char* t : {"bungee1", "bungee2", "bungee3"}) {
-    ASSERT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".EA", 1e10).ok());
-    ASSERT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".BA", 1e4).ok());
-  }
+  const deck::Deck deck = with_chord_ea(*d, 1e10);  // BA 1e4 N s
   auto cur = current::read_deck_current(deck);
   ASSERT_TRUE(cur.ok()) << cur.error().message;
   solver::RunSettings rs;
@@ -212,12 +216,8 @@ double worst_y(const std::vector<std::vector<double>>& y, const std::vector<std:
 TEST(AutoStep, WithoutSlidersCarriesTheChordMassesAtTheCablesStep) {
   auto d = deck::read_deck_file(std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1/cable_bnes3.dat");
   ASSERT_TRUE(d.ok()) << d.error().message;
-  deck::Deck deck = *d;
+  deck::Deck deck = with_chord_ea(*d, 1e10);  // BA 1e4 N s
   deck.sliders.clear();
-  for (const char* t : {"bungee1", "bungee2", "bungee3"}) {
-    ASSERT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".EA", 1e10).ok());
-    ASSERT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".BA", 1e4).ok());
-  }
   auto cur = current::read_deck_current(deck);
   ASSERT_TRUE(cur.ok()) << cur.error().message;
   Rig rig(deck, *cur);
