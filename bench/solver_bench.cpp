@@ -20,13 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "bench_decks.hpp"
 #include "current/current_reader.hpp"
-#include "deck/deck_override.hpp"
 #include "deck/deck_reader.hpp"
 #include "run/simulate.hpp"
 
 namespace {
 
+using vivfarm::bench::with_chords;
 using vivfarm::current::CurrentField;
 using vivfarm::deck::Deck;
 using vivfarm::solver::RunResult;
@@ -80,16 +81,6 @@ Candidate parse_candidate(const std::string& text) {
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
-Deck with_chords(Deck d, const std::vector<double>& mass, const std::vector<double>& ea) {
-  for (int k = 0; k < 3; ++k) {
-    const std::string t = "line_type.bungee" + std::to_string(k + 1);
-    (void)vivfarm::deck::apply_override(d, t + ".EA", ea[k]);
-    (void)vivfarm::deck::apply_override(d, t + ".BA", std::max(ea[k] / 1e6, 300.0));
-    if (!mass.empty()) (void)vivfarm::deck::apply_override(d, "point." + std::to_string(k + 3) + ".mass", mass[k]);
-  }
-  return d;
-}
-
 std::vector<double> ranks(const std::vector<double>& v) {
   std::vector<size_t> idx(v.size());
   std::iota(idx.begin(), idx.end(), 0);
@@ -120,15 +111,21 @@ int main(int argc, char** argv) {
   int designs = 20;
   bool quick = false;
   double fine_dt = 2.5e-5;
+  double floor_eps = 1e-4;
   std::string dir = std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1";
   app.add_option("--designs", designs, "designs drawn for the ranking study (0 skips it)");
   app.add_option("--fine-dt", fine_dt, "step of the fine RK4 reference (rk4c: RK4 on the auto model), s");
   app.add_option("--decks", dir, "folder with cable_baseline.dat, cable_bnes3.dat and the P1 current");
+  app.add_option("--floor-eps", floor_eps,
+                 "the ranking's floor: the fine reference with the current x 1 + this (the issue's 1e-4)")
+      ->check(CLI::PositiveNumber);
+  bool ranking_only = false;
+  app.add_flag("--ranking-only", ranking_only, "skip the bare cable and the three EA cases");
   app.add_flag("--quick", quick, "one fine reference per case, no convergence study, no ranking");
   std::vector<std::string> candidate_text{"auto"};
   bool per_design = false;
   app.add_option("--candidate", candidate_text, "schemes to measure on the BNES cases, SCHEME or SCHEME:DT (default: auto)");
-  app.add_flag("--per-design", per_design, "print every design's objectives (fine, fine with current x 1+1e-4, each candidate)");
+  app.add_flag("--per-design", per_design, "print every design's objectives (fine, the floor's run, each candidate)");
   CLI11_PARSE(app, argc, argv);
   std::vector<Candidate> candidates;
   try {
@@ -151,76 +148,81 @@ int main(int argc, char** argv) {
   }
   const CurrentField P1 = *cur, P1_up = cur->scaled(1 + 1e-4), P1_dn = cur->scaled(1 - 1e-4);
 
-  std::printf("case                       scheme   dt [s]     steps   wall [s]   max rel. error vs fine RK4\n");
-  // Bare cable: converged value by halving the fine step until metrics move < 0.2 %.
-  {
-    const Metrics a = run(*base, P1, "auto", std::nullopt);
-    double h = 1e-4;
-    Metrics ref = run(*base, P1, "rk4c", h);
-    while (!quick) {
-      const Metrics finer = run(*base, P1, "rk4c", h / 2);
-      double moved = 0;
-      for (int k = 0; k < 5; ++k) moved = std::max(moved, rel(finer.J[k], ref.J[k]));
-      ref = finer;
-      h /= 2;
-      if (moved < 0.002 || h < 1e-5) break;
-    }
-    double err = 0;
-    std::printf("bare cable P1              auto     %-9.3g %7lld   %7.3f   ", a.dt, a.steps, a.wall);
-    for (int k = 0; k < 5; ++k) {
-      err = std::max(err, rel(a.J[k], ref.J[k]));
-      std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
-    }
-    std::printf("(ref dt %.3g)\n", h);
-  }
-  // One BNES case: auto against the fine reference, and (unless --quick) the
-  // fine reference's own spread under currents x 1 +- 1e-4 and at half its step.
-  const auto bnes_case = [&](const char* label, const Deck& d, double h_fine) {
-    const Metrics ref = run(d, P1, "rk4c", h_fine);
-    std::vector<Metrics> runs;
-    for (const auto& c : candidates) {
-      const Metrics a = run(d, P1, c.scheme, c.dt);
-      std::printf("%-27s %-8s %-9.3g %7lld   %7.3f   ", label, c.label.c_str(), a.dt, a.steps, a.wall);
-      for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
-      std::printf("\n");
-      runs.push_back(a);
-    }
-    if (quick) return;
-    const Metrics up = run(d, P1_up, "rk4c", h_fine), dn = run(d, P1_dn, "rk4c", h_fine);
-    const Metrics half = run(d, P1, "rk4c", h_fine / 2);
-    std::printf("    fine spread (current x 1 +- 1e-4):                       ");
-    for (int k = 0; k < 5; ++k)
-      std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
-    std::printf("\n    fine reference at half its step, moved by:               ");
-    for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(half.J[k], ref.J[k]));
-    std::printf("\n");
-    for (size_t c = 0; c < candidates.size(); ++c) {
-      std::printf("    %-8s error within that spread:                       ", candidates[c].label.c_str());
-      for (int k = 0; k < 5; ++k) {
-        const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
-        std::printf("%s %-5s  ", kNames[k], rel(runs[c].J[k], ref.J[k]) <= spread ? "yes" : "NO");
+  if (!ranking_only) {
+    std::printf("case                       scheme   dt [s]     steps   wall [s]   max rel. error vs fine RK4\n");
+    // Bare cable: converged value by halving the fine step until metrics move < 0.2 %.
+    {
+      const Metrics a = run(*base, P1, "auto", std::nullopt);
+      double h = 1e-4;
+      Metrics ref = run(*base, P1, "rk4c", h);
+      while (!quick) {
+        const Metrics finer = run(*base, P1, "rk4c", h / 2);
+        double moved = 0;
+        for (int k = 0; k < 5; ++k) moved = std::max(moved, rel(finer.J[k], ref.J[k]));
+        ref = finer;
+        h /= 2;
+        if (moved < 0.002 || h < 1e-5) break;
       }
-      std::printf("\n");
+      double err = 0;
+      std::printf("bare cable P1              auto     %-9.3g %7lld   %7.3f   ", a.dt, a.steps, a.wall);
+      for (int k = 0; k < 5; ++k) {
+        err = std::max(err, rel(a.J[k], ref.J[k]));
+        std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
+      }
+      std::printf("(ref dt %.3g)\n", h);
     }
-    std::printf("    fine reference (dt %.2g s) wall %.2f s, %lld steps\n", h_fine, ref.wall, ref.steps);
-  };
-  char label[64];
-  for (double ea : {1e6, 1e8, 1e10}) {
-    std::snprintf(label, sizeof label, "BNES sliders EA %.0e", ea);
-    bnes_case(label, with_chords(*bnes, {}, {ea, ea, ea}), fine_dt);
-  }
-  // Without the SLIDERS section (MoorDyn's model: free points on chords), where
-  // auto steps for the taut chords (physics/chord_points). The fine step must
-  // resolve the taut chords themselves: 1e-5 s at EA 1e10.
-  for (double ea : {1e8, 1e10}) {
-    Deck d = with_chords(*bnes, {}, {ea, ea, ea});
-    d.sliders.clear();
-    std::snprintf(label, sizeof label, "BNES chords EA %.0e", ea);
-    bnes_case(label, d, ea > 1e9 ? 1e-5 : fine_dt);
+    // One BNES case: auto against the fine reference, and (unless --quick) the
+    // fine reference's own spread under currents x 1 +- 1e-4 and at half its step.
+    const auto bnes_case = [&](const char* label, const Deck& d, double h_fine) {
+      const Metrics ref = run(d, P1, "rk4c", h_fine);
+      std::vector<Metrics> runs;
+      for (const auto& c : candidates) {
+        const Metrics a = run(d, P1, c.scheme, c.dt);
+        std::printf("%-27s %-8s %-9.3g %7lld   %7.3f   ", label, c.label.c_str(), a.dt, a.steps, a.wall);
+        for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(a.J[k], ref.J[k]));
+        std::printf("\n");
+        runs.push_back(a);
+      }
+      if (quick) return;
+      const Metrics up = run(d, P1_up, "rk4c", h_fine), dn = run(d, P1_dn, "rk4c", h_fine);
+      const Metrics half = run(d, P1, "rk4c", h_fine / 2);
+      std::printf("    fine spread (current x 1 +- 1e-4):                       ");
+      for (int k = 0; k < 5; ++k)
+        std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
+      std::printf("\n    fine reference at half its step, moved by:               ");
+      for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(half.J[k], ref.J[k]));
+      std::printf("\n");
+      for (size_t c = 0; c < candidates.size(); ++c) {
+        std::printf("    %-8s error within that spread:                       ", candidates[c].label.c_str());
+        for (int k = 0; k < 5; ++k) {
+          const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
+          std::printf("%s %-5s  ", kNames[k], rel(runs[c].J[k], ref.J[k]) <= spread ? "yes" : "NO");
+        }
+        std::printf("\n");
+      }
+      std::printf("    fine reference (dt %.2g s) wall %.2f s, %lld steps\n", h_fine, ref.wall, ref.steps);
+    };
+    char label[64];
+    for (double ea : {1e6, 1e8, 1e10}) {
+      std::snprintf(label, sizeof label, "BNES sliders EA %.0e", ea);
+      bnes_case(label, with_chords(*bnes, {}, {ea, ea, ea}), fine_dt);
+    }
+    // Without the SLIDERS section (MoorDyn's model: free points on chords), where
+    // auto steps for the taut chords (physics/chord_points). The fine step must
+    // resolve the taut chords themselves: 1e-5 s at EA 1e10.
+    for (double ea : {1e8, 1e10}) {
+      Deck d = with_chords(*bnes, {}, {ea, ea, ea});
+      d.sliders.clear();
+      std::snprintf(label, sizeof label, "BNES chords EA %.0e", ea);
+      bnes_case(label, d, ea > 1e9 ? 1e-5 : fine_dt);
+    }
   }
   if (quick || designs <= 0) return 0;
 
   // Ranking study: designs drawn uniformly (seeded) from the paper's space.
+  const CurrentField P1_floor = cur->scaled(1 + floor_eps);
+  char floor_name[32];
+  std::snprintf(floor_name, sizeof floor_name, "fine(1+%.0e)", floor_eps);
   std::mt19937_64 rng(20261213);
   std::uniform_real_distribution<double> u(0, 1);
   const size_t nc = candidates.size();
@@ -232,7 +234,7 @@ int main(int argc, char** argv) {
     for (auto& x : mass) x = 3 + 2 * u(rng);
     for (auto& x : ea) x = std::pow(10.0, 6 + 4 * u(rng));
     const Deck d = with_chords(*bnes, mass, ea);
-    const Metrics f = run(d, P1, "rk4c", fine_dt), s = run(d, P1_up, "rk4c", fine_dt);
+    const Metrics f = run(d, P1, "rk4c", fine_dt), s = run(d, P1_floor, "rk4c", fine_dt);
     std::vector<Metrics> a;
     for (const auto& c : candidates) a.push_back(run(d, P1, c.scheme, c.dt));
     for (int k = 0; k < 5; ++k) {
@@ -248,7 +250,7 @@ int main(int argc, char** argv) {
         std::printf("\n");
       };
       row("fine", f);
-      row("fine(1+1e-4)", s);
+      row(floor_name, s);
       for (size_t c = 0; c < nc; ++c) row(candidates[c].label.c_str(), a[c]);
       std::fflush(stdout);
     }
@@ -258,8 +260,8 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 5; ++k)
     for (int i = 0; i < designs; ++i) es[k].push_back(rel(Js[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
   for (size_t c = 0; c < nc; ++c) {
-    std::printf("\n%d designs, %s: objective  median rel. err  Spearman  | fine vs fine(current x 1+1e-4): median  Spearman\n",
-                designs, candidates[c].label.c_str());
+    std::printf("\n%d designs, %s: objective  median rel. err  Spearman  | fine vs %s: median  Spearman\n",
+                designs, candidates[c].label.c_str(), floor_name);
     for (int k = 0; k < 5; ++k) {
       std::vector<double> ea;
       for (int i = 0; i < designs; ++i) ea.push_back(rel(Ja[c][k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
@@ -267,7 +269,7 @@ int main(int argc, char** argv) {
       // then no worse than fine vs fine.
       const double med_a = median(ea), med_s = median(es[k]), rho_a = spearman(Ja[c][k], Jf[k]), rho_s = spearman(Js[k], Jf[k]);
       const bool med_ok = med_a <= std::max(0.02, med_s), rho_ok = rho_a >= std::min(0.95, rho_s);
-      // Paired per design: how often the candidate is no farther from fine than fine(1+1e-4) is;
+      // Paired per design: how often the candidate is no farther from fine than the floor's run is;
       // about half of the designs for a candidate as faithful as that perturbation.
       int no_farther = 0;
       for (int i = 0; i < designs; ++i) {
@@ -275,9 +277,9 @@ int main(int argc, char** argv) {
         no_farther += std::abs(Ja[c][k][ii] - Jf[k][ii]) <= std::abs(Js[k][ii] - Jf[k][ii]);
       }
       std::printf("  %-9s            %6.2f%%       %.3f     |  %6.2f%%   %.3f    median %s, Spearman %s; "
-                  "no farther than fine(1+1e-4) in %d/%d\n",
+                  "no farther than %s in %d/%d\n",
                   kNames[k], 100 * med_a, rho_a, 100 * med_s, rho_s, med_ok ? "ok" : "NOT MET", rho_ok ? "ok" : "NOT MET",
-                  no_farther, designs);
+                  floor_name, no_farther, designs);
     }
   }
   return 0;
