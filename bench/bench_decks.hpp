@@ -2,11 +2,15 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "current/current_reader.hpp"
 #include "deck/deck.hpp"
 #include "deck/deck_override.hpp"
+#include "deck/deck_reader.hpp"
 
 namespace vivfarm::bench {
 
@@ -21,6 +25,28 @@ inline deck::Deck with_chords(deck::Deck d, const std::vector<double>& mass, con
       (void)deck::apply_override(d, "point." + std::to_string(k + 3) + ".mass", mass[static_cast<size_t>(k)]);
   }
   return d;
+}
+
+// The example decks of one current profile: the bare cable, the BNES deck and
+// the current found beside them. Prints why and returns nothing when one is unreadable.
+struct ExampleDecks {
+  deck::Deck base, bnes;
+  current::CurrentField current;
+};
+
+inline std::optional<ExampleDecks> read_example_decks(const std::string& dir) {
+  auto base = deck::read_deck_file(dir + "/cable_baseline.dat");
+  auto bnes = deck::read_deck_file(dir + "/cable_bnes3.dat");
+  if (!base || !bnes) {
+    std::fprintf(stderr, "cannot read decks in %s\n", dir.c_str());
+    return std::nullopt;
+  }
+  auto cur = current::read_deck_current(*base);
+  if (!cur) {
+    std::fprintf(stderr, "%s\n", cur.error().message.c_str());
+    return std::nullopt;
+  }
+  return ExampleDecks{std::move(*base), std::move(*bnes), std::move(*cur)};
 }
 
 }  // namespace vivfarm::bench

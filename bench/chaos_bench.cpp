@@ -26,8 +26,6 @@
 #include <unistd.h>
 
 #include "bench_decks.hpp"
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
 #include "run/simulate.hpp"
 
 namespace {
@@ -167,17 +165,11 @@ int main(int argc, char** argv) {
   app.add_option("--decks", dir, "folder with cable_baseline.dat, cable_bnes3.dat and the P1 current");
   CLI11_PARSE(app, argc, argv);
 
-  auto base = vivfarm::deck::read_deck_file(dir + "/cable_baseline.dat");
-  auto bnes = vivfarm::deck::read_deck_file(dir + "/cable_bnes3.dat");
-  if (!base || !bnes) {
-    std::fprintf(stderr, "cannot read decks in %s\n", dir.c_str());
-    return 2;
-  }
-  auto cur = vivfarm::current::read_deck_current(*base);
-  if (!cur) {
-    std::fprintf(stderr, "%s\n", cur.error().message.c_str());
-    return 2;
-  }
+  auto decks = vivfarm::bench::read_example_decks(dir);
+  if (!decks) return 2;
+  const Deck* const base = &decks->base;
+  const Deck* const bnes = &decks->bnes;
+  const CurrentField* const cur = &decks->current;
   const fs::path work = fs::temp_directory_path() / ("vivfarm-chaos-" + std::to_string(::getpid()));
 
   std::printf("Against the fine reference (rk4c, dt %.3g s), over %.3g s of P1. Parting: first time the\n"

@@ -21,8 +21,6 @@
 #include <vector>
 
 #include "bench_decks.hpp"
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
 #include "run/simulate.hpp"
 
 namespace {
@@ -135,17 +133,11 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  auto base = vivfarm::deck::read_deck_file(dir + "/cable_baseline.dat");
-  auto bnes = vivfarm::deck::read_deck_file(dir + "/cable_bnes3.dat");
-  if (!base || !bnes) {
-    std::fprintf(stderr, "cannot read decks in %s\n", dir.c_str());
-    return 2;
-  }
-  auto cur = vivfarm::current::read_deck_current(*base);
-  if (!cur) {
-    std::fprintf(stderr, "%s\n", cur.error().message.c_str());
-    return 2;
-  }
+  auto decks = vivfarm::bench::read_example_decks(dir);
+  if (!decks) return 2;
+  const Deck* const base = &decks->base;
+  const Deck* const bnes = &decks->bnes;
+  const CurrentField* const cur = &decks->current;
   const CurrentField P1 = *cur, P1_up = cur->scaled(1 + 1e-4), P1_dn = cur->scaled(1 - 1e-4);
 
   if (!ranking_only) {
