@@ -1,7 +1,7 @@
 // The bare cable is a well-posed problem (docs/solver-model.md, "How fast nearby
 // runs part"): on the example bare cable under P1, changing the current in its
 // twelfth digit moves auto's objectives over 10 s by about 1e-7 (E_VIV 1.2e-7,
-// E_drag 1.0e-7, P2P at most 1e-6, measured), where the BNES decks move by 1-40 %.
+// E_drag 1.0e-7, P2P at most 1e-6, measured), where the BNES decks move by 1.5-41 %.
 // The bound, 1e-4, is a hundredth of the 1 % the benchmark holds auto to on this
 // deck: a model or scheme change that made the bare cable sensitive would break
 // that accuracy claim, and this test.
