@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,13 +17,19 @@ namespace vivfarm::bench {
 
 // The paper's design space on cable_bnes3.dat: chord k+1's EA (BA = max(EA/1e6, 300),
 // the paper's rule) and, when given, mass k+1 (points 3-5).
+// A deck without those line types or points is a broken benchmark: it stops there.
 inline deck::Deck with_chords(deck::Deck d, const std::vector<double>& mass, const std::vector<double>& ea) {
+  const auto set = [&d](const std::string& path, double value) {
+    if (const auto st = deck::apply_override(d, path, value); !st) {
+      std::fprintf(stderr, "benchmark deck: %s\n", st.error().message.c_str());
+      std::exit(2);
+    }
+  };
   for (int k = 0; k < 3; ++k) {
     const std::string t = "line_type.bungee" + std::to_string(k + 1);
-    (void)deck::apply_override(d, t + ".EA", ea[static_cast<size_t>(k)]);
-    (void)deck::apply_override(d, t + ".BA", std::max(ea[static_cast<size_t>(k)] / 1e6, 300.0));
-    if (!mass.empty())
-      (void)deck::apply_override(d, "point." + std::to_string(k + 3) + ".mass", mass[static_cast<size_t>(k)]);
+    set(t + ".EA", ea[static_cast<size_t>(k)]);
+    set(t + ".BA", std::max(ea[static_cast<size_t>(k)] / 1e6, 300.0));
+    if (!mass.empty()) set("point." + std::to_string(k + 3) + ".mass", mass[static_cast<size_t>(k)]);
   }
   return d;
 }

@@ -2,6 +2,7 @@
 // fine-step RK4 reference of the same model (issue: performance and accuracy).
 //
 //   build/bench/solver_bench [--designs 20] [--quick] [--candidate SCHEME[:DT]]... [--per-design]
+//                            [--ranking-only] [--floor-eps 1e-4]
 //
 // Cases: the bare cable under P1, and the cable with three BNES on sliders
 // under P1 with chord EA 1e6, 1e8, 1e10 (BA = max(EA/1e6, 300)); then N designs
