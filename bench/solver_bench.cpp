@@ -2,7 +2,7 @@
 // fine-step RK4 reference of the same model (issue: performance and accuracy).
 //
 //   build/bench/solver_bench [--designs 20] [--quick] [--candidate SCHEME[:DT]]... [--per-design]
-//                            [--ranking-only] [--floor-eps 1e-4]
+//                            [--ranking-only] [--floor-eps 1e-4] [--extra-floors 1e-6,1e-8,...]
 //
 // Cases: the bare cable under P1, and the cable with three BNES on sliders
 // under P1 with chord EA 1e6, 1e8, 1e10 (BA = max(EA/1e6, 300)); then N designs
@@ -103,6 +103,47 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+
+// With several floor draws: the floors' own median errors and Spearman correlations (their
+// range), and each candidate's rank per design among the floors' errors (how many floors are
+// closer to the fine reference, ties counted half). A candidate as faithful as the model's
+// own sensitivity is exchangeable with the floors: mean rank E/2 for E floors, standard
+// error sqrt(((E+1)^2 - 1) / 12 / designs); z is the mean's distance from E/2 in those units.
+void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vector<std::vector<std::vector<double>>>& Ja,
+                       const std::vector<std::vector<double>>& Jf,
+                       const std::vector<std::vector<std::vector<double>>>& Jx) {
+  const size_t E = Jx.size(), n = Jf[0].size();
+  std::printf("\n%zu floor draws: objective  floors' median error (min-max)  floors' Spearman (min-max)\n", E);
+  for (int k = 0; k < 5; ++k) {
+    double m_lo = 1e300, m_hi = 0, r_lo = 1, r_hi = -1;
+    for (size_t e = 0; e < E; ++e) {
+      std::vector<double> err;
+      for (size_t i = 0; i < n; ++i) err.push_back(rel(Jx[e][k][i], Jf[k][i]));
+      m_lo = std::min(m_lo, median(err));
+      m_hi = std::max(m_hi, median(err));
+      r_lo = std::min(r_lo, spearman(Jx[e][k], Jf[k]));
+      r_hi = std::max(r_hi, spearman(Jx[e][k], Jf[k]));
+    }
+    std::printf("  %-9s  %6.2f - %6.2f %%   %6.3f - %6.3f\n", kNames[k], 100 * m_lo, 100 * m_hi, r_lo, r_hi);
+  }
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    std::printf("%s: objective  mean rank per design among the %zu floors (exchangeable: %.1f)  z\n",
+                candidates[c].label.c_str(), E, 0.5 * static_cast<double>(E));
+    for (int k = 0; k < 5; ++k) {
+      double sum = 0;
+      for (size_t i = 0; i < n; ++i) {
+        const double a = std::abs(Ja[c][k][i] - Jf[k][i]);
+        for (size_t e = 0; e < E; ++e) {
+          const double f = std::abs(Jx[e][k][i] - Jf[k][i]);
+          sum += f < a ? 1.0 : (f == a ? 0.5 : 0.0);
+        }
+      }
+      const double mean = sum / static_cast<double>(n), mu = 0.5 * static_cast<double>(E);
+      const double se = std::sqrt((static_cast<double>((E + 1) * (E + 1)) - 1) / 12 / static_cast<double>(n));
+      std::printf("  %-9s  %5.2f  %+5.2f\n", kNames[k], mean, (mean - mu) / se);
+    }
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,6 +158,12 @@ int main(int argc, char** argv) {
   app.add_option("--decks", dir, "folder with cable_baseline.dat, cable_bnes3.dat and the P1 current");
   app.add_option("--floor-eps", floor_eps,
                  "the ranking's floor: the fine reference with the current x 1 + this (the issue's 1e-4)")
+      ->check(CLI::PositiveNumber);
+  std::vector<double> extra_floors;
+  app.add_option("--extra-floors", extra_floors,
+                 "more floor draws for the ranking (e.g. 1e-6,1e-8,1e-12): prints each candidate's rank per design "
+                 "among all the floors' errors")
+      ->delimiter(',')
       ->check(CLI::PositiveNumber);
   bool ranking_only = false;
   app.add_flag("--ranking-only", ranking_only, "skip the bare cable and the three EA cases");
@@ -221,6 +268,10 @@ int main(int argc, char** argv) {
   const size_t nc = candidates.size();
   std::vector<std::vector<std::vector<double>>> Ja(nc, std::vector<std::vector<double>>(5));
   std::vector<std::vector<double>> Jf(5), Js(5);
+  // Every floor draw's objectives: [floor][objective][design]; floor 0 is --floor-eps.
+  std::vector<double> floor_eps_all{floor_eps};
+  floor_eps_all.insert(floor_eps_all.end(), extra_floors.begin(), extra_floors.end());
+  std::vector<std::vector<std::vector<double>>> Jx(floor_eps_all.size(), std::vector<std::vector<double>>(5));
   if (per_design) std::printf("\ndesign  masses [kg]  log10 EA  run: |E_drag| |E_VIV| P2P1 P2P2 P2P3\n");
   for (int i = 0; i < designs; ++i) {
     std::vector<double> mass(3), ea(3);
@@ -228,12 +279,14 @@ int main(int argc, char** argv) {
     for (auto& x : ea) x = std::pow(10.0, 6 + 4 * u(rng));
     const Deck d = with_chords(*bnes, mass, ea);
     const Metrics f = run(d, P1, "rk4c", fine_dt), s = run(d, P1_floor, "rk4c", fine_dt);
-    std::vector<Metrics> a;
+    std::vector<Metrics> a, x{s};
     for (const auto& c : candidates) a.push_back(run(d, P1, c.scheme, c.dt));
+    for (double e : extra_floors) x.push_back(run(d, cur->scaled(1 + e), "rk4c", fine_dt));
     for (int k = 0; k < 5; ++k) {
       for (size_t c = 0; c < nc; ++c) Ja[c][k].push_back(a[c].J[k]);
       Jf[k].push_back(f.J[k]);
       Js[k].push_back(s.J[k]);
+      for (size_t e = 0; e < x.size(); ++e) Jx[e][k].push_back(x[e].J[k]);
     }
     if (per_design) {
       const auto row = [&](const char* who, const Metrics& r) {
@@ -243,7 +296,11 @@ int main(int argc, char** argv) {
         std::printf("\n");
       };
       row("fine", f);
-      row(floor_name, s);
+      for (size_t e = 0; e < x.size(); ++e) {
+        char name[32];
+        std::snprintf(name, sizeof name, "fine(1+%.0e)", floor_eps_all[e]);
+        row(name, x[e]);
+      }
       for (size_t c = 0; c < nc; ++c) row(candidates[c].label.c_str(), a[c]);
       std::fflush(stdout);
     }
@@ -275,5 +332,6 @@ int main(int argc, char** argv) {
                   floor_name, no_farther, designs);
     }
   }
+  if (!extra_floors.empty()) print_floor_ranks(candidates, Ja, Jf, Jx);
   return 0;
 }
