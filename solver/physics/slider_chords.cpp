@@ -40,6 +40,7 @@ SliderChordFlow::SliderChordFlow(const model::Model& m, int rod, std::vector<int
     : m_(m), rod_(rod), sliders_(std::move(sliders)) {
   const auto& r = m.rods[static_cast<size_t>(rod)];
   free_ = r.state_offset >= 0;
+  one_on_free_ = free_ && sliders_.size() == 1;
   nr_ = free_ ? 6 : 0;
   for (const auto& ch : chords) {
     const auto at = std::find(sliders_.begin(), sliders_.end(), ch.slider);
@@ -82,7 +83,7 @@ void SliderChordFlow::setup(const Eigen::VectorXd& x, const Mat6& rod_mass, cons
     y_[nr_ + j] = x[s.state_offset];
     y_[nr_ + k + j] = x[nv + s.state_offset];
   }
-  if (free_ && k == 1) {
+  if (one_on_free_) {
     // One slider on a free rod (every BNES): A(s) z = Q by elimination through
     // the point, with the rod's inverse mass matrix K^-1 once per advance.
     // With J_r = [I, s R] the rod's columns of J and f = M_p a_p the point's
@@ -174,7 +175,7 @@ void SliderChordFlow::rate(const Eigen::VectorXd& y, Eigen::VectorXd& dy) {
     }
     Q_[nr_ + j] += n_[js].dot(f);
   }
-  if (free_ && k == 1) {
+  if (one_on_free_) {
     solve_one(y[nr_], z_);
   } else {
     mass_matrix(y);
@@ -203,14 +204,13 @@ void SliderChordFlow::rk4(const Eigen::VectorXd& y, double h, Eigen::VectorXd& o
 // n there, over the slider's generalised mass.
 double SliderChordFlow::bound(const Eigen::VectorXd& y, double tau) {
   const int k = static_cast<int>(sliders_.size());
-  const bool one = free_ && k == 1;
-  if (!one) mass_matrix(y);
+  if (!one_on_free_) mass_matrix(y);
   double rate = 0;
   for (int j = 0; j < k; ++j) {
     const auto js = static_cast<size_t>(j);
     Q_.setZero();
     Q_[nr_ + j] = 1;
-    if (one) {
+    if (one_on_free_) {
       solve_one(y[nr_], z_);
     } else {
       solve_mass_matrix(A_, Q_, z_);

@@ -67,6 +67,7 @@ class SliderChordFlow {
   const model::Model& m_;
   int rod_ = 0;
   bool free_ = false;
+  bool one_on_free_ = false;        // one slider on a free rod: solve_one instead of the 7x7
   int nr_ = 0;                      // 6 for a free rod, else 0
   std::vector<int> sliders_;        // indices into Model::sliders
   std::vector<Link> links_;
