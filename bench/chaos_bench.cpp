@@ -167,9 +167,7 @@ int main(int argc, char** argv) {
 
   auto decks = vivfarm::bench::read_example_decks(dir);
   if (!decks) return 2;
-  const Deck* const base = &decks->base;
-  const Deck* const bnes = &decks->bnes;
-  const CurrentField* const cur = &decks->current;
+  const CurrentField& P1 = decks->current;
   const fs::path work = fs::temp_directory_path() / ("vivfarm-chaos-" + std::to_string(::getpid()));
 
   std::printf("Against the fine reference (rk4c, dt %.3g s), over %.3g s of P1. Parting: first time the\n"
@@ -180,24 +178,24 @@ int main(int argc, char** argv) {
   std::printf("%-18s %-16s   [s]     [s]     [s]     [s]     [1/s]              "
               "|E_drag| |E_VIV| P2P1  P2P2  P2P3\n", "", "");
   const auto study = [&](const char* label, const Deck& d) {
-    const Series ref = run(d, *cur, "rk4c", fine_dt, t_end, work / "ref");
+    const Series ref = run(d, P1, "rk4c", fine_dt, t_end, work / "ref");
     if (!ref.ok) return;
     for (double eps : {1e-4, 1e-8, 1e-12}) {
-      const Series s = run(d, cur->scaled(1 + eps), "rk4c", fine_dt, t_end, work / "eps");
+      const Series s = run(d, P1.scaled(1 + eps), "rk4c", fine_dt, t_end, work / "eps");
       char who[32];
       std::snprintf(who, sizeof who, "current x 1+%.0e", eps);
       if (s.ok) print_row(label, who, ref, s);
     }
-    const Series a = run(d, *cur, "auto", std::nullopt, t_end, work / "auto");
+    const Series a = run(d, P1, "auto", std::nullopt, t_end, work / "auto");
     char who[32];
     std::snprintf(who, sizeof who, "auto, dt %.3g", a.dt);
     if (a.ok) print_row(label, who, ref, a);
   };
-  study("bare cable", *base);
+  study("bare cable", decks->base);
   char label[32];
   for (double ea : {1e6, 1e8, 1e10}) {
     std::snprintf(label, sizeof label, "sliders EA %.0e", ea);
-    study(label, vivfarm::bench::with_chords(*bnes, {}, {ea, ea, ea}));
+    study(label, vivfarm::bench::with_chords(decks->bnes, {}, {ea, ea, ea}));
   }
   fs::remove_all(work);
   return 0;

@@ -103,7 +103,6 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-
 // With several floor draws: the floors' own median errors and Spearman correlations (their
 // range), and each candidate's rank per design among the floors' errors (how many floors are
 // closer to the fine reference, ties counted half). A candidate as faithful as the model's
@@ -119,10 +118,11 @@ void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vect
     for (size_t e = 0; e < E; ++e) {
       std::vector<double> err;
       for (size_t i = 0; i < n; ++i) err.push_back(rel(Jx[e][k][i], Jf[k][i]));
-      m_lo = std::min(m_lo, median(err));
-      m_hi = std::max(m_hi, median(err));
-      r_lo = std::min(r_lo, spearman(Jx[e][k], Jf[k]));
-      r_hi = std::max(r_hi, spearman(Jx[e][k], Jf[k]));
+      const double med = median(err), rho = spearman(Jx[e][k], Jf[k]);
+      m_lo = std::min(m_lo, med);
+      m_hi = std::max(m_hi, med);
+      r_lo = std::min(r_lo, rho);
+      r_hi = std::max(r_hi, rho);
     }
     std::printf("  %-9s  %6.2f - %6.2f %%   %6.3f - %6.3f\n", kNames[k], 100 * m_lo, 100 * m_hi, r_lo, r_hi);
   }
@@ -144,6 +144,7 @@ void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vect
     }
   }
 }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -183,20 +184,20 @@ int main(int argc, char** argv) {
 
   auto decks = vivfarm::bench::read_example_decks(dir);
   if (!decks) return 2;
-  const Deck* const base = &decks->base;
-  const Deck* const bnes = &decks->bnes;
-  const CurrentField* const cur = &decks->current;
-  const CurrentField P1 = *cur, P1_up = cur->scaled(1 + 1e-4), P1_dn = cur->scaled(1 - 1e-4);
+  const Deck& base = decks->base;
+  const Deck& bnes = decks->bnes;
+  const CurrentField& P1 = decks->current;
+  const CurrentField P1_up = P1.scaled(1 + 1e-4), P1_dn = P1.scaled(1 - 1e-4);
 
   if (!ranking_only) {
     std::printf("case                       scheme   dt [s]     steps   wall [s]   max rel. error vs fine RK4\n");
     // Bare cable: converged value by halving the fine step until metrics move < 0.2 %.
     {
-      const Metrics a = run(*base, P1, "auto", std::nullopt);
+      const Metrics a = run(base, P1, "auto", std::nullopt);
       double h = 1e-4;
-      Metrics ref = run(*base, P1, "rk4c", h);
+      Metrics ref = run(base, P1, "rk4c", h);
       while (!quick) {
-        const Metrics finer = run(*base, P1, "rk4c", h / 2);
+        const Metrics finer = run(base, P1, "rk4c", h / 2);
         double moved = 0;
         for (int k = 0; k < 5; ++k) moved = std::max(moved, rel(finer.J[k], ref.J[k]));
         ref = finer;
@@ -245,13 +246,13 @@ int main(int argc, char** argv) {
     char label[64];
     for (double ea : {1e6, 1e8, 1e10}) {
       std::snprintf(label, sizeof label, "BNES sliders EA %.0e", ea);
-      bnes_case(label, with_chords(*bnes, {}, {ea, ea, ea}), fine_dt);
+      bnes_case(label, with_chords(bnes, {}, {ea, ea, ea}), fine_dt);
     }
     // Without the SLIDERS section (MoorDyn's model: free points on chords), where
     // auto steps for the taut chords (physics/chord_points). The fine step must
     // resolve the taut chords themselves: 1e-5 s at EA 1e10.
     for (double ea : {1e8, 1e10}) {
-      Deck d = with_chords(*bnes, {}, {ea, ea, ea});
+      Deck d = with_chords(bnes, {}, {ea, ea, ea});
       d.sliders.clear();
       std::snprintf(label, sizeof label, "BNES chords EA %.0e", ea);
       bnes_case(label, d, ea > 1e9 ? 1e-5 : fine_dt);
@@ -260,14 +261,14 @@ int main(int argc, char** argv) {
   if (quick || designs <= 0) return 0;
 
   // Ranking study: designs drawn uniformly (seeded) from the paper's space.
-  const CurrentField P1_floor = cur->scaled(1 + floor_eps);
+  const CurrentField P1_floor = P1.scaled(1 + floor_eps);
   char floor_name[32];
   std::snprintf(floor_name, sizeof floor_name, "fine(1+%.0e)", floor_eps);
   std::mt19937_64 rng(20261213);
   std::uniform_real_distribution<double> u(0, 1);
   const size_t nc = candidates.size();
   std::vector<std::vector<std::vector<double>>> Ja(nc, std::vector<std::vector<double>>(5));
-  std::vector<std::vector<double>> Jf(5), Js(5);
+  std::vector<std::vector<double>> Jf(5);
   // Every floor draw's objectives: [floor][objective][design]; floor 0 is --floor-eps.
   std::vector<double> floor_eps_all{floor_eps};
   floor_eps_all.insert(floor_eps_all.end(), extra_floors.begin(), extra_floors.end());
@@ -277,15 +278,14 @@ int main(int argc, char** argv) {
     std::vector<double> mass(3), ea(3);
     for (auto& x : mass) x = 3 + 2 * u(rng);
     for (auto& x : ea) x = std::pow(10.0, 6 + 4 * u(rng));
-    const Deck d = with_chords(*bnes, mass, ea);
+    const Deck d = with_chords(bnes, mass, ea);
     const Metrics f = run(d, P1, "rk4c", fine_dt), s = run(d, P1_floor, "rk4c", fine_dt);
     std::vector<Metrics> a, x{s};
     for (const auto& c : candidates) a.push_back(run(d, P1, c.scheme, c.dt));
-    for (double e : extra_floors) x.push_back(run(d, cur->scaled(1 + e), "rk4c", fine_dt));
+    for (double e : extra_floors) x.push_back(run(d, P1.scaled(1 + e), "rk4c", fine_dt));
     for (int k = 0; k < 5; ++k) {
       for (size_t c = 0; c < nc; ++c) Ja[c][k].push_back(a[c].J[k]);
       Jf[k].push_back(f.J[k]);
-      Js[k].push_back(s.J[k]);
       for (size_t e = 0; e < x.size(); ++e) Jx[e][k].push_back(x[e].J[k]);
     }
     if (per_design) {
@@ -306,6 +306,7 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "  design %d/%d done (fine %.2f s)\n", i + 1, designs, f.wall);
   }
+  const auto& Js = Jx[0];  // the floor's objectives (--floor-eps)
   std::vector<std::vector<double>> es(5);
   for (int k = 0; k < 5; ++k)
     for (int i = 0; i < designs; ++i) es[k].push_back(rel(Js[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
