@@ -4,7 +4,7 @@ foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE vivfarm_solver spdlog::spdlog nlohmann_json::nlohmann_json
-    CLI11::CLI11 vivfarm_warnings)
+    CLI11::CLI11 Threads::Threads vivfarm_warnings)
   foreach(lib vivfarm_study vivfarm_storage vivfarm_farm)
     if(TARGET ${lib})
       target_link_libraries(${name} PRIVATE ${lib})

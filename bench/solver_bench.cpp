@@ -2,7 +2,7 @@
 // fine-step RK4 reference of the same model (issue: performance and accuracy).
 //
 //   build/bench/solver_bench [--designs 20] [--quick] [--candidate SCHEME[:DT]]... [--per-design]
-//                            [--ranking-only] [--floor-eps 1e-4] [--extra-floors 1e-6,1e-8,...]
+//                            [--ranking-only] [--floor-eps 1e-4] [--extra-floors 1e-6,1e-8,...] [--jobs 1]
 //
 // Cases: the bare cable under P1, and the cable with three BNES on sliders
 // under P1 with chord EA 1e6, 1e8, 1e10 (BA = max(EA/1e6, 300)); then N designs
@@ -13,12 +13,15 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
 #include <random>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench_decks.hpp"
@@ -103,6 +106,87 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The issue's bar for one objective: the candidate's median error against the fine reference
+// at most max(2 %, the floor's), and its Spearman correlation at least min(0.95, the floor's).
+struct BarCheck {
+  double med_a, med_s, rho_a, rho_s;
+  bool med_ok, rho_ok;
+};
+
+BarCheck bar_check(const std::vector<double>& cand, const std::vector<double>& floor, const std::vector<double>& fine) {
+  std::vector<double> ea, es;
+  for (size_t i = 0; i < fine.size(); ++i) {
+    ea.push_back(rel(cand[i], fine[i]));
+    es.push_back(rel(floor[i], fine[i]));
+  }
+  BarCheck b{median(ea), median(es), spearman(cand, fine), spearman(floor, fine), false, false};
+  b.med_ok = b.med_a <= std::max(0.02, b.med_s);
+  b.rho_ok = b.rho_a >= std::min(0.95, b.rho_s);
+  return b;
+}
+
+// How many of the bar's ten checks (median and Spearman, five objectives) a candidate meets
+// against one floor; each argument is [objective][design].
+int checks_met(const std::vector<std::vector<double>>& cand, const std::vector<std::vector<double>>& floor,
+               const std::vector<std::vector<double>>& fine) {
+  int met = 0;
+  for (int k = 0; k < 5; ++k) {
+    const BarCheck b = bar_check(cand[k], floor[k], fine[k]);
+    met += b.med_ok + b.rho_ok;
+  }
+  return met;
+}
+
+// The bar between draws: each floor taken as a candidate against every other floor, and each
+// candidate against every floor. A candidate exchangeable with the floors meets, on average, as
+// many checks as one floor meets against another.
+void print_checks_between_draws(const std::vector<Candidate>& candidates,
+                                const std::vector<std::vector<std::vector<double>>>& Ja,
+                                const std::vector<std::vector<double>>& Jf,
+                                const std::vector<std::vector<std::vector<double>>>& Jx,
+                                const std::vector<double>& floor_eps_all) {
+  const size_t E = Jx.size();
+  std::printf("\nthe issue's bar between draws: checks met of 10, row taken as the candidate, column as the floor\n");
+  std::printf("%-14s", "");
+  for (size_t b = 0; b < E; ++b) std::printf(" %7.0e", floor_eps_all[b]);
+  std::printf("   mean\n");
+  double pair_sum = 0;
+  int pair_all10 = 0;
+  for (size_t a = 0; a < E; ++a) {
+    char name[32];
+    std::snprintf(name, sizeof name, "fine(1+%.0e)", floor_eps_all[a]);
+    std::printf("%-14s", name);
+    double row = 0;
+    for (size_t b = 0; b < E; ++b) {
+      if (a == b) {
+        std::printf(" %7s", "-");
+        continue;
+      }
+      const int m = checks_met(Jx[a], Jx[b], Jf);
+      row += m;
+      pair_all10 += m == 10;
+      std::printf(" %7d", m);
+    }
+    pair_sum += row;
+    std::printf("   %.2f\n", row / static_cast<double>(E - 1));
+  }
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    std::printf("%-14s", candidates[c].label.c_str());
+    double row = 0;
+    int all10 = 0;
+    for (size_t b = 0; b < E; ++b) {
+      const int m = checks_met(Ja[c], Jx[b], Jf);
+      row += m;
+      all10 += m == 10;
+      std::printf(" %7d", m);
+    }
+    std::printf("   %.2f  (all ten against %d of %zu floors)\n", row / static_cast<double>(E), all10, E);
+  }
+  const double pairs = static_cast<double>(E * (E - 1));
+  std::printf("floor against floor: mean %.2f checks of 10; all ten in %d of %.0f ordered pairs\n", pair_sum / pairs,
+              pair_all10, pairs);
+}
+
 // With several floor draws: the floors' own median errors and Spearman correlations (their
 // range), and each candidate's rank per design among the floors' errors (how many floors are
 // closer to the fine reference, ties counted half). A candidate as faithful as the model's
@@ -166,6 +250,9 @@ int main(int argc, char** argv) {
                  "among all the floors' errors")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
+  int jobs = 1;
+  app.add_option("--jobs", jobs, "designs of the ranking study run at once (wall times of its runs then share the cores)")
+      ->check(CLI::PositiveNumber);
   bool ranking_only = false;
   app.add_flag("--ranking-only", ranking_only, "skip the bare cable and the three EA cases");
   app.add_flag("--quick", quick, "one fine reference per case, no convergence study, no ranking");
@@ -226,21 +313,29 @@ int main(int argc, char** argv) {
       }
       if (quick) return;
       const Metrics up = run(d, P1_up, "rk4c", h_fine), dn = run(d, P1_dn, "rk4c", h_fine);
+      // Two controls of the same model: the fine reference at half its step, and under a
+      // current changed by one part in 1e12 (a few thousand ulp), far below the spread's 1e-4.
       const Metrics half = run(d, P1, "rk4c", h_fine / 2);
+      const Metrics tiny = run(d, P1.scaled(1 + 1e-12), "rk4c", h_fine);
       std::printf("    fine spread (current x 1 +- 1e-4):                       ");
       for (int k = 0; k < 5; ++k)
         std::printf("%s %.2f%%  ", kNames[k], 100 * std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k])));
       std::printf("\n    fine reference at half its step, moved by:               ");
       for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(half.J[k], ref.J[k]));
+      std::printf("\n    fine reference, current x 1 + 1e-12, moved by:           ");
+      for (int k = 0; k < 5; ++k) std::printf("%s %.2f%%  ", kNames[k], 100 * rel(tiny.J[k], ref.J[k]));
       std::printf("\n");
-      for (size_t c = 0; c < candidates.size(); ++c) {
-        std::printf("    %-8s error within that spread:                       ", candidates[c].label.c_str());
+      const auto within = [&](const char* who, const Metrics& r) {
+        std::printf("    %-13s error within that spread:                  ", who);
         for (int k = 0; k < 5; ++k) {
           const double spread = std::max(rel(up.J[k], ref.J[k]), rel(dn.J[k], ref.J[k]));
-          std::printf("%s %-5s  ", kNames[k], rel(runs[c].J[k], ref.J[k]) <= spread ? "yes" : "NO");
+          std::printf("%s %-5s  ", kNames[k], rel(r.J[k], ref.J[k]) <= spread ? "yes" : "NO");
         }
         std::printf("\n");
-      }
+      };
+      for (size_t c = 0; c < candidates.size(); ++c) within(candidates[c].label.c_str(), runs[c]);
+      within("fine dt/2", half);
+      within("fine(1+1e-12)", tiny);
       std::printf("    fine reference (dt %.2g s) wall %.2f s, %lld steps\n", h_fine, ref.wall, ref.steps);
     };
     char label[64];
@@ -261,7 +356,6 @@ int main(int argc, char** argv) {
   if (quick || designs <= 0) return 0;
 
   // Ranking study: designs drawn uniformly (seeded) from the paper's space.
-  const CurrentField P1_floor = P1.scaled(1 + floor_eps);
   char floor_name[32];
   std::snprintf(floor_name, sizeof floor_name, "fine(1+%.0e)", floor_eps);
   std::mt19937_64 rng(20261213);
@@ -273,53 +367,65 @@ int main(int argc, char** argv) {
   std::vector<double> floor_eps_all{floor_eps};
   floor_eps_all.insert(floor_eps_all.end(), extra_floors.begin(), extra_floors.end());
   std::vector<std::vector<std::vector<double>>> Jx(floor_eps_all.size(), std::vector<std::vector<double>>(5));
+  // Designs are drawn in order first, so that --jobs does not change which designs are run.
+  struct Design {
+    std::vector<double> mass, ea;
+    Metrics fine;
+    std::vector<Metrics> floors, cands;
+  };
+  std::vector<Design> ds(static_cast<size_t>(std::max(designs, 0)));
+  for (auto& dz : ds) {
+    dz.mass.resize(3);
+    dz.ea.resize(3);
+    for (auto& x : dz.mass) x = 3 + 2 * u(rng);
+    for (auto& x : dz.ea) x = std::pow(10.0, 6 + 4 * u(rng));
+  }
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex print_mutex;
+  const auto work = [&] {
+    for (size_t i = next++; i < ds.size(); i = next++) {
+      Design& dz = ds[i];
+      const Deck d = with_chords(bnes, dz.mass, dz.ea);
+      dz.fine = run(d, P1, "rk4c", fine_dt);
+      for (double e : floor_eps_all) dz.floors.push_back(run(d, P1.scaled(1 + e), "rk4c", fine_dt));
+      for (const auto& c : candidates) dz.cands.push_back(run(d, P1, c.scheme, c.dt));
+      const std::lock_guard<std::mutex> lock(print_mutex);
+      std::fprintf(stderr, "  design %zu done, %zu/%zu (fine %.2f s)\n", i + 1, ++done, ds.size(), dz.fine.wall);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < jobs; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
   if (per_design) std::printf("\ndesign  masses [kg]  log10 EA  run: |E_drag| |E_VIV| P2P1 P2P2 P2P3\n");
-  for (int i = 0; i < designs; ++i) {
-    std::vector<double> mass(3), ea(3);
-    for (auto& x : mass) x = 3 + 2 * u(rng);
-    for (auto& x : ea) x = std::pow(10.0, 6 + 4 * u(rng));
-    const Deck d = with_chords(bnes, mass, ea);
-    const Metrics f = run(d, P1, "rk4c", fine_dt), s = run(d, P1_floor, "rk4c", fine_dt);
-    std::vector<Metrics> a, x{s};
-    for (const auto& c : candidates) a.push_back(run(d, P1, c.scheme, c.dt));
-    for (double e : extra_floors) x.push_back(run(d, P1.scaled(1 + e), "rk4c", fine_dt));
+  for (size_t i = 0; i < ds.size(); ++i) {
+    const Design& dz = ds[i];
     for (int k = 0; k < 5; ++k) {
-      for (size_t c = 0; c < nc; ++c) Ja[c][k].push_back(a[c].J[k]);
-      Jf[k].push_back(f.J[k]);
-      for (size_t e = 0; e < x.size(); ++e) Jx[e][k].push_back(x[e].J[k]);
+      for (size_t c = 0; c < nc; ++c) Ja[c][k].push_back(dz.cands[c].J[k]);
+      Jf[k].push_back(dz.fine.J[k]);
+      for (size_t e = 0; e < dz.floors.size(); ++e) Jx[e][k].push_back(dz.floors[e].J[k]);
     }
-    if (per_design) {
-      const auto row = [&](const char* who, const Metrics& r) {
-        std::printf("%3d  %.2f %.2f %.2f  %.2f %.2f %.2f  %-14s", i + 1, mass[0], mass[1], mass[2], std::log10(ea[0]),
-                    std::log10(ea[1]), std::log10(ea[2]), who);
-        for (int k = 0; k < 5; ++k) std::printf(" %.6g", r.J[k]);
-        std::printf("\n");
-      };
-      row("fine", f);
-      for (size_t e = 0; e < x.size(); ++e) {
-        char name[32];
-        std::snprintf(name, sizeof name, "fine(1+%.0e)", floor_eps_all[e]);
-        row(name, x[e]);
-      }
-      for (size_t c = 0; c < nc; ++c) row(candidates[c].label.c_str(), a[c]);
-      std::fflush(stdout);
+    if (!per_design) continue;
+    const auto row = [&](const char* who, const Metrics& r) {
+      std::printf("%3zu  %.2f %.2f %.2f  %.2f %.2f %.2f  %-14s", i + 1, dz.mass[0], dz.mass[1], dz.mass[2],
+                  std::log10(dz.ea[0]), std::log10(dz.ea[1]), std::log10(dz.ea[2]), who);
+      for (int k = 0; k < 5; ++k) std::printf(" %.6g", r.J[k]);
+      std::printf("\n");
+    };
+    row("fine", dz.fine);
+    for (size_t e = 0; e < dz.floors.size(); ++e) {
+      char name[32];
+      std::snprintf(name, sizeof name, "fine(1+%.0e)", floor_eps_all[e]);
+      row(name, dz.floors[e]);
     }
-    std::fprintf(stderr, "  design %d/%d done (fine %.2f s)\n", i + 1, designs, f.wall);
+    for (size_t c = 0; c < nc; ++c) row(candidates[c].label.c_str(), dz.cands[c]);
   }
   const auto& Js = Jx[0];  // the floor's objectives (--floor-eps)
-  std::vector<std::vector<double>> es(5);
-  for (int k = 0; k < 5; ++k)
-    for (int i = 0; i < designs; ++i) es[k].push_back(rel(Js[k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
   for (size_t c = 0; c < nc; ++c) {
     std::printf("\n%d designs, %s: objective  median rel. err  Spearman  | fine vs %s: median  Spearman\n",
                 designs, candidates[c].label.c_str(), floor_name);
     for (int k = 0; k < 5; ++k) {
-      std::vector<double> ea;
-      for (int i = 0; i < designs; ++i) ea.push_back(rel(Ja[c][k][static_cast<size_t>(i)], Jf[k][static_cast<size_t>(i)]));
-      // The issue's bar: median <= 2 % and Spearman >= 0.95, unless fine vs fine does worse;
-      // then no worse than fine vs fine.
-      const double med_a = median(ea), med_s = median(es[k]), rho_a = spearman(Ja[c][k], Jf[k]), rho_s = spearman(Js[k], Jf[k]);
-      const bool med_ok = med_a <= std::max(0.02, med_s), rho_ok = rho_a >= std::min(0.95, rho_s);
+      const BarCheck b = bar_check(Ja[c][k], Js[k], Jf[k]);
       // Paired per design: how often the candidate is no farther from fine than the floor's run is;
       // about half of the designs for a candidate as faithful as that perturbation.
       int no_farther = 0;
@@ -329,10 +435,11 @@ int main(int argc, char** argv) {
       }
       std::printf("  %-9s            %6.2f%%       %.3f     |  %6.2f%%   %.3f    median %s, Spearman %s; "
                   "no farther than %s in %d/%d\n",
-                  kNames[k], 100 * med_a, rho_a, 100 * med_s, rho_s, med_ok ? "ok" : "NOT MET", rho_ok ? "ok" : "NOT MET",
-                  floor_name, no_farther, designs);
+                  kNames[k], 100 * b.med_a, b.rho_a, 100 * b.med_s, b.rho_s, b.med_ok ? "ok" : "NOT MET",
+                  b.rho_ok ? "ok" : "NOT MET", floor_name, no_farther, designs);
     }
   }
+  if (!extra_floors.empty()) print_checks_between_draws(candidates, Ja, Jf, Jx, floor_eps_all);
   if (!extra_floors.empty()) print_floor_ranks(candidates, Ja, Jf, Jx);
   return 0;
 }
