@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cctype>
 
+#include "integrate/damping_split.hpp"
 #include "integrate/stepper.hpp"
 
 namespace vivfarm::integrate {
@@ -96,7 +97,7 @@ std::string scheme_key(const std::string& scheme) {
 
 bool carries_viv_memory(const std::string& scheme) {
   const std::string n = scheme_key(scheme);
-  return n == "auto" || n == "rk4c" || n == "lsrk54" || n == "lsrk54-split";
+  return n == "auto" || n == "rk4c" || n == "lsrk54" || n == "lsrk54-split" || n == "lsrk54-damp";
 }
 
 Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s) {
@@ -107,7 +108,9 @@ Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepS
   if (n == "rk4c") return make_rk4(s);
   if (n == "lsrk54") return make_lsrk54(s);
   if (n == "lsrk54-split") return make_lsrk54_split(s);
-  return Error{"unknown time scheme '" + scheme + "' (supported: rk4, rk2, euler, rk4c, lsrk54, lsrk54-split, auto)"};
+  if (n == "lsrk54-damp") return make_lsrk54_damp(s);
+  return Error{"unknown time scheme '" + scheme +
+               "' (supported: rk4, rk2, euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto)"};
 }
 
 }  // namespace vivfarm::integrate

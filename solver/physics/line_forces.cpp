@@ -18,6 +18,8 @@ void LineWork::resize(int n) {
   phase_rate.assign(static_cast<size_t>(n > 1 ? n - 1 : 0), 0.0);
   mass.assign(nodes, Mat3::Zero());
   acc.assign(nodes, Vec3::Zero());
+  damping_acc.assign(nodes, Vec3::Zero());
+  damping_force.assign(nodes, Vec3::Zero());
   crossflow.assign(nodes, Vec3::Zero());
   vp_mag.assign(nodes, 0.0);
   cos_phase.assign(nodes, 1.0);
@@ -88,7 +90,7 @@ void add_bending(const model::LineModel& line, LineWork& w) {
 // MoorDyn's (stored once per step, with the previous evaluation's acceleration)
 // and the continuous one (d ms/dt = (y^2 - ms)/T as state, this evaluation's acceleration).
 void update_lift_phases(const model::LineModel& line, std::vector<VivNodeMemory>& memory,
-                        const LineEvalOptions& opt, LineWork& w) {
+                        const LineEvalOptions& opt, bool split_damping, LineWork& w) {
   const int N = line.n_segs;
   const double inv_T = 1.0 / opt.rms_memory;
   const double rate_scale = 2 * kPi / line.d;
@@ -107,7 +109,7 @@ void update_lift_phases(const model::LineModel& line, std::vector<VivNodeMemory>
     const double yd = rd[i].dot(c);
     double ydd, ms_yd, ms_ydd;
     if (opt.memory_state) {
-      ydd = acc[i].dot(c);
+      ydd = split_damping ? (acc[i] + w.damping_acc[i]).dot(c) : acc[i].dot(c);
       ms_yd = opt.memory_state[2 * k];
       ms_ydd = opt.memory_state[2 * k + 1];
       memory_rate[2 * k] = (yd * yd - ms_yd) * inv_T;
@@ -166,8 +168,12 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
 
   for (int i = 0; i <= N; ++i) force[i].setZero();
 
+  const bool split_damping = opt.axial && !opt.axial_damping && line.viv && opt.viv_on;
+  if (split_damping)
+    for (int i = 0; i <= N; ++i) w.damping_force[i].setZero();
   // Axial spring (tension only) and damping on the strain rate, per segment.
-  const double EA_l = opt.axial ? line.EA / l : 0.0, BA_l = opt.axial ? line.BA / l : 0.0;
+  const double EA_l = opt.axial ? line.EA / l : 0.0;
+  const double BA_l = opt.axial && opt.axial_damping ? line.BA / l : 0.0;
   for (int i = 0; i < N; ++i) {
     const Vec3 dr = r[i + 1] - r[i];
     const double ls = dr.norm();
@@ -179,6 +185,11 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
     const Vec3 f = T * qs[i];
     force[i] += f;
     force[i + 1] -= f;
+    if (split_damping) {
+      const Vec3 fd = (line.BA / l * ldot) * qs[i];
+      w.damping_force[i] += fd;
+      w.damping_force[i + 1] -= fd;
+    }
   }
 
   if (has_ei) add_bending(line, w);
@@ -270,8 +281,15 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
       const Vec3& F = force[i];
       acc[i] = (F - ratio * qi.dot(F) * qi) * inv_ma;
     }
+    if (split_damping) {
+      for (int i = 1; i < N; ++i) {
+        const Vec3& qi = q[i];
+        const Vec3& F = w.damping_force[i];
+        w.damping_acc[i] = (F - ratio * qi.dot(F) * qi) * inv_ma;
+      }
+    }
   }
-  if (viv) update_lift_phases(line, memory, opt, w);
+  if (viv) update_lift_phases(line, memory, opt, split_damping, w);
 }
 
 }  // namespace vivfarm::physics

@@ -179,6 +179,7 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     lo.memory_state = m.viv_memory_in_state ? x.data() + m.memory_offset() + 2 * line.phase_offset : nullptr;
     lo.rms_memory = opt.rms_memory;
     lo.axial = !(opt.split_chords && is_split_chord_[k]);
+    lo.axial_damping = !(opt.damping_off && (*opt.damping_off)[k]);
     evaluate_line(line, m, current_, x.data() + nph + line.phase_offset, viv_memory_[k], lo, w);
     if (m.viv_memory_in_state) {
       const int off = m.memory_offset() + 2 * line.phase_offset;

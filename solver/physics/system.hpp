@@ -31,6 +31,9 @@ struct EvalOptions {
   // carried point rides rigidly on its rod (physics/carried_points.hpp); the
   // chords' own flow is advance_chord_flows.
   bool split_chords = false;
+  // Per line: 1 where its axial damping is left out (the damping split's
+  // explicit flow, integrate/damping_split.cpp, which applies it implicitly).
+  const std::vector<char>* damping_off = nullptr;
 };
 
 // y-power sums over cable-line nodes at the last evaluation, W.
