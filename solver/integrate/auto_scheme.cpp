@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "integrate/damping_split.hpp"
 #include "physics/carried_points.hpp"
 #include "physics/chord_points.hpp"
 
@@ -95,6 +96,23 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
     p = candidate(sys, x0, rms_memory, true, bnes, chord_points, carried);
   } else {
     p = candidate(sys, x0, rms_memory, false, bnes, chord_points, carried);
+    if (!bnes) {
+      // lsrk54-damp: the rest's Jacobian, whose largest eigenvalues are then
+      // oscillatory (lsrk54's imaginary limit), bounded by the taut axial modes.
+      const auto split_lines = damping_split_lines(m);
+      if (std::any_of(split_lines.begin(), split_lines.end(), [](char c) { return c != 0; })) {
+        physics::EvalOptions opt;
+        opt.rms_memory = rms_memory;
+        opt.damping_off = &split_lines;
+        AutoPlan d;
+        d.damp = true;
+        d.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt);
+        d.axial_bound = axial_mode_bound(m);
+        const double rate = std::max(d.spectral_radius, d.axial_bound);
+        d.dt = rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / rate : p.dt;
+        if (d.dt >= kDampSplitGain * p.dt) p = d;
+      }
+    }
     if (!carried.empty()) {
       const AutoPlan s = candidate(sys, x0, rms_memory, true, bnes, chord_points, carried);
       if (p.dt < kCarrySplitRatio * s.dt) p = s;
@@ -106,13 +124,20 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
 
 std::string describe_auto_plan(const AutoPlan& p) {
   char buf[360], bnes[80] = "";
-  const char* scheme = p.split ? "lsrk54-split (BNES chords sub-stepped in a flow of their own)" : "lsrk54";
+  const char* scheme = p.split  ? "lsrk54-split (BNES chords sub-stepped in a flow of their own)"
+                       : p.damp ? "lsrk54-damp (the lines' axial damping applied implicitly)"
+                                : "lsrk54";
   if (p.bnes) std::snprintf(bnes, sizeof bnes, "; BNES masses: %.2g of the cable's stable step", kBnesStepFraction);
   if (p.chord_rate > 0)
     std::snprintf(buf, sizeof buf,
                   "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "
                   "not carried by a free rod, up to %.4g 1/s%s)",
                   scheme, p.dt, p.spectral_radius, p.chord_rate, bnes);
+  else if (p.damp)
+    std::snprintf(buf, sizeof buf,
+                  "%s with continuous VIV memory, dt %.4g s (rho(J) without the damping = %.4g 1/s; taut axial modes "
+                  "up to %.4g 1/s)",
+                  scheme, p.dt, p.spectral_radius, p.axial_bound);
   else
     std::snprintf(buf, sizeof buf, "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", scheme, p.dt,
                   p.spectral_radius, bnes);
@@ -136,7 +161,9 @@ class AutoScheme final : public Stepper {
 
 std::unique_ptr<Stepper> make_auto_stepper(StepSettings s, const AutoPlan& plan) {
   s.dt = plan.dt;
-  return std::make_unique<AutoScheme>(s, plan.split ? make_lsrk54_split(s) : make_lsrk54(s));
+  return std::make_unique<AutoScheme>(s, plan.split  ? make_lsrk54_split(s)
+                                         : plan.damp ? make_lsrk54_damp(s)
+                                                     : make_lsrk54(s));
 }
 
 }  // namespace vivfarm::integrate

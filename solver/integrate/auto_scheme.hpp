@@ -33,6 +33,10 @@
 
 namespace vivfarm::integrate {
 
+// Without BNES, auto splits the axial damping off (lsrk54-damp) when that
+// lengthens the step by at least this factor (the split's damping flow costs
+// about a tenth of a step, measured on the example bare cable).
+inline constexpr double kDampSplitGain = 1.2;
 // Fraction of the RK4 stability limit used (docs/solver-model.md: how it was chosen).
 inline constexpr double kAutoStabilityFraction = 0.8;
 // With BNES masses, the fraction of the cable's stable step taken (measured).
@@ -57,6 +61,8 @@ struct AutoPlan {
   double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
   bool bnes = false;          // BNES masses present (sliders or chord points)
   bool split = false;         // sliders or carried points: lsrk54-split, the chords in a flow of their own
+  bool damp = false;          // no BNES: lsrk54-damp, the lines' axial damping applied implicitly
+  double axial_bound = 0;     // 1/s, with damp: the taut lines' elastic axial modes
 };
 
 // Estimates rho(J) at (0, x0); an explicit dt overrides the choice of step.

@@ -8,6 +8,9 @@
 // damping in the explicit flow.
 #include <Eigen/Dense>
 
+#include <algorithm>
+#include <cmath>
+
 #include "integrate/damping_split.hpp"
 #include "integrate/low_storage_rk.hpp"
 
@@ -31,13 +34,7 @@ class Lsrk54Damp final : public Stepper {
 
   void step(physics::System& sys, double t, StateVec& x) override {
     const auto& m = sys.model();
-    if (split_.empty()) {
-      split_.assign(m.lines.size(), 0);
-      for (size_t k = 0; k < m.lines.size(); ++k) {
-        const auto& line = m.lines[k];
-        split_[k] = line.BA != 0 && line.n_segs > 1 && end_is_fixed(m, line.end_a) && end_is_fixed(m, line.end_b);
-      }
-    }
+    if (split_.empty()) split_ = damping_split_lines(m);
     const double h = settings_.dt;
     damp(sys, x, 0.5 * h);
     auto first = eval_options(true), later = eval_options(false);
@@ -109,5 +106,24 @@ class Lsrk54Damp final : public Stepper {
 }  // namespace
 
 std::unique_ptr<Stepper> make_lsrk54_damp(StepSettings s) { return std::make_unique<Lsrk54Damp>(s); }
+
+std::vector<char> damping_split_lines(const model::Model& m) {
+  std::vector<char> split(m.lines.size(), 0);
+  for (size_t k = 0; k < m.lines.size(); ++k) {
+    const auto& line = m.lines[k];
+    split[k] = line.BA != 0 && line.n_segs > 1 && end_is_fixed(m, line.end_a) && end_is_fixed(m, line.end_b);
+  }
+  return split;
+}
+
+double axial_mode_bound(const model::Model& m) {
+  double bound = 0;
+  for (const auto& line : m.lines) {
+    const double l = line.seg_length;
+    const double m_ax = (line.w + m.env.rho_w * line.area * line.CaAx) * l;
+    if (line.EA > 0 && m_ax > 0) bound = std::max(bound, 2 * std::sqrt(line.EA / (l * m_ax)));
+  }
+  return bound;
+}
 
 }  // namespace vivfarm::integrate
