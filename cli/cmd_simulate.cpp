@@ -190,8 +190,9 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--dt", args->dt, "time step, s (default: the deck's dtM, or the auto scheme's choice)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--scheme", args->scheme,
-                  "time scheme: rk4, rk2, euler (MoorDyn's VIV memory), rk4c, lsrk54, lsrk54-split (the continuous VIV "
-                  "memory; -split sub-steps the BNES chords), or auto (lsrk54, or lsrk54-split with BNES sliders or stiff "
+                  "time scheme: rk4, rk2, euler (MoorDyn's VIV memory), rk4c, lsrk54, lsrk54-split, lsrk54-damp (the "
+                  "continuous VIV memory; -split sub-steps the BNES chords, -damp applies fixed-ended lines' axial damping "
+                  "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
                   "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme");
   cmd->add_option("--sensors", args->sensors, "P2P sensing depths at t = 0, m")->delimiter(',')->default_str("-5,-10,-19");
   cmd->add_option("--window", args->window, "P2P time window TA,TB, s")->delimiter(',')->expected(2)->default_str("0,10");

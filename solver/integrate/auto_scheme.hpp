@@ -34,9 +34,9 @@
 namespace vivfarm::integrate {
 
 // Without BNES, auto splits the axial damping off (lsrk54-damp) when that
-// lengthens the step by at least this factor (the split's damping flow costs
-// about a tenth of a step, measured on the example bare cable).
-inline constexpr double kDampSplitGain = 1.2;
+// lengthens the step by at least this factor: a step of the split costs 1.24
+// of lsrk54's (instructions per step on the example bare cable, callgrind).
+inline constexpr double kDampSplitGain = 1.3;
 // Fraction of the RK4 stability limit used (docs/solver-model.md: how it was chosen).
 inline constexpr double kAutoStabilityFraction = 0.8;
 // With BNES masses, the fraction of the cable's stable step taken (measured).

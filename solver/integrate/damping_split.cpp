@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "integrate/damping_split.hpp"
@@ -47,59 +48,72 @@ class Lsrk54Damp final : public Stepper {
 
  private:
   // v <- (M + tau/2 C)^-1 (M - tau/2 C) v on each split line, positions held.
+  // C couples neighbours through each segment's projector P_s = e_s e_s^T (rank
+  // one), so the block-tridiagonal elimination needs only scalars e^T D^-1 e.
   void damp(physics::System& sys, StateVec& x, double tau) {
     const auto& m = sys.model();
-    sys.kinematics(x);
+    if (ends_.empty()) {
+      sys.kinematics(x);  // the fixed ends' positions, which never change
+      ends_.resize(m.lines.size());
+      for (size_t k = 0; k < m.lines.size(); ++k) {
+        const auto& w = sys.lines()[k];
+        ends_[k] = {w.r.front(), w.r.back()};
+      }
+    }
     const int nv = m.n_pos;
     for (size_t k = 0; k < m.lines.size(); ++k) {
       if (!split_[k]) continue;
       const auto& line = m.lines[k];
-      const auto& w = sys.lines()[k];
-      const int N = line.n_segs, n = N - 1;  // internal nodes 1..N-1
+      const int N = line.n_segs, n = N - 1;  // internal nodes 1..N-1 are rows 0..n-1
       const double c = line.BA / line.seg_length;
+      const double alpha = 0.5 * tau * c;
       const double m_i = line.w * line.seg_length, v_i = line.area * line.seg_length;
       const double ma = m_i + m.env.rho_w * v_i * line.Ca, mb = m.env.rho_w * v_i * (line.CaAx - line.Ca);
-      qs_.resize(static_cast<size_t>(N));
-      for (int s = 0; s < N; ++s) qs_[static_cast<size_t>(s)] = (w.r[s + 1] - w.r[s]).normalized();
-      // Block rows i = 0..n-1 (node i+1): diag D_i, off-diagonal E_i = -c P_{i+1} to node i+2,
-      // with P_s = qs_s qs_s^T; C v at node j: c (P_{j-1} (v_j - v_{j-1}) - P_j (v_{j+1} - v_j)).
-      diag_.resize(static_cast<size_t>(n));
+      r_.resize(static_cast<size_t>(N + 1));
+      e_.resize(static_cast<size_t>(N));
+      dinv_.resize(static_cast<size_t>(n));
       rhs_.resize(static_cast<size_t>(n));
-      vel_.resize(static_cast<size_t>(n));
-      for (int i = 0; i < n; ++i) vel_[static_cast<size_t>(i)] = x.segment<3>(nv + line.state_offset + 3 * i);
-      const auto P = [&](int s) -> Mat3 { return qs_[static_cast<size_t>(s)] * qs_[static_cast<size_t>(s)].transpose(); };
-      for (int i = 0; i < n; ++i) {
-        const int j = i + 1;  // node index
-        const Vec3 q = (w.r[j + 1] - w.r[j - 1]).normalized();
-        const Mat3 M = ma * Mat3::Identity() + mb * (q * q.transpose());
-        const Mat3 Pa = P(j - 1), Pb = P(j);
-        const Vec3& vj = vel_[static_cast<size_t>(i)];
-        const Vec3 vm = i > 0 ? vel_[static_cast<size_t>(i - 1)] : Vec3::Zero();
-        const Vec3 vp = i < n - 1 ? vel_[static_cast<size_t>(i + 1)] : Vec3::Zero();
-        const Vec3 Cv = c * (Pa * (vj - vm) - Pb * (vp - vj));
-        rhs_[static_cast<size_t>(i)] = M * vj - 0.5 * tau * Cv;
-        diag_[static_cast<size_t>(i)] = M + 0.5 * tau * c * (Pa + Pb);
+      vel_.resize(static_cast<size_t>(n + 2));  // with the fixed ends' zero velocity at 0 and n+1
+      r_[0] = ends_[k][0];
+      r_[static_cast<size_t>(N)] = ends_[k][1];
+      for (int j = 1; j < N; ++j) r_[static_cast<size_t>(j)] = x.segment<3>(line.state_offset + 3 * (j - 1));
+      for (int s = 0; s < N; ++s) e_[static_cast<size_t>(s)] = (r_[static_cast<size_t>(s) + 1] - r_[static_cast<size_t>(s)]).normalized();
+      vel_[0].setZero();
+      vel_[static_cast<size_t>(n + 1)].setZero();
+      for (int j = 1; j < N; ++j) vel_[static_cast<size_t>(j)] = x.segment<3>(nv + line.state_offset + 3 * (j - 1));
+      // Segment s's strain rate e_s . (v_{s+1} - v_s); C v at node j = c (e_{j-1} g_{j-1} - e_j g_j).
+      for (int j = 1; j < N; ++j) {
+        const auto js = static_cast<size_t>(j);
+        const Vec3& ea = e_[js - 1];
+        const Vec3& eb = e_[js];
+        const double ga = ea.dot(vel_[js] - vel_[js - 1]), gb = eb.dot(vel_[js + 1] - vel_[js]);
+        const Vec3 q = (r_[js + 1] - r_[js - 1]).normalized();
+        Mat3 D = ma * Mat3::Identity() + mb * (q * q.transpose());
+        rhs_[js - 1] = D * vel_[js] - alpha * (ea * ga - eb * gb);
+        D += alpha * (ea * ea.transpose() + eb * eb.transpose());
+        if (j > 1) {
+          // Eliminate row j-2's coupling through segment j-1: -alpha e e^T on both sides.
+          const Vec3 y = dinv_[js - 2] * ea;
+          D -= (alpha * alpha * ea.dot(y)) * (ea * ea.transpose());
+          rhs_[js - 1] += (alpha * y.dot(rhs_[js - 2])) * ea;
+        }
+        dinv_[js - 1] = D.inverse();
       }
-      // Block Thomas: the off-diagonal between rows i and i+1 is -0.5 tau c P_{i+1} (symmetric).
-      for (int i = 1; i < n; ++i) {
-        const Mat3 E = -0.5 * tau * c * P(i);
-        const Mat3 L = E * diag_[static_cast<size_t>(i - 1)].inverse();
-        diag_[static_cast<size_t>(i)] -= L * E;
-        rhs_[static_cast<size_t>(i)] -= L * rhs_[static_cast<size_t>(i - 1)];
+      // Back substitution: v_j = D_j^-1 (rhs_j + alpha e_j (e_j . v_{j+1})).
+      vel_[static_cast<size_t>(n)] = dinv_[static_cast<size_t>(n - 1)] * rhs_[static_cast<size_t>(n - 1)];
+      for (int j = n - 1; j >= 1; --j) {
+        const auto js = static_cast<size_t>(j);
+        const Vec3& eb = e_[js];
+        vel_[js] = dinv_[js - 1] * (rhs_[js - 1] + (alpha * eb.dot(vel_[js + 1])) * eb);
       }
-      vel_[static_cast<size_t>(n - 1)] = diag_[static_cast<size_t>(n - 1)].inverse() * rhs_[static_cast<size_t>(n - 1)];
-      for (int i = n - 2; i >= 0; --i) {
-        const Mat3 E = -0.5 * tau * c * P(i + 1);
-        vel_[static_cast<size_t>(i)] =
-            diag_[static_cast<size_t>(i)].inverse() * (rhs_[static_cast<size_t>(i)] - E * vel_[static_cast<size_t>(i + 1)]);
-      }
-      for (int i = 0; i < n; ++i) x.segment<3>(nv + line.state_offset + 3 * i) = vel_[static_cast<size_t>(i)];
+      for (int j = 1; j < N; ++j) x.segment<3>(nv + line.state_offset + 3 * (j - 1)) = vel_[static_cast<size_t>(j)];
     }
   }
 
   std::vector<char> split_;
-  std::vector<Vec3> qs_, rhs_, vel_;
-  std::vector<Mat3> diag_;
+  std::vector<std::array<Vec3, 2>> ends_;  // per line: the fixed end nodes' positions
+  std::vector<Vec3> r_, e_, rhs_, vel_;
+  std::vector<Mat3> dinv_;
   StateVec f_, dy_;
 };
 
