@@ -34,7 +34,7 @@
 namespace vivfarm::integrate {
 
 // Without BNES, auto splits the axial damping off (lsrk54-damp) when that
-// lengthens the step by at least this factor: a step of the split costs 1.24
+// lengthens the step by at least this factor: a step of the split costs 1.20
 // of lsrk54's (instructions per step on the example bare cable, callgrind).
 inline constexpr double kDampSplitGain = 1.3;
 // Fraction of the RK4 stability limit used (docs/solver-model.md: how it was chosen).

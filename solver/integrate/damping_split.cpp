@@ -55,6 +55,7 @@ class Lsrk54Damp final : public Stepper {
     if (ends_.empty()) {
       sys.kinematics(x);  // the fixed ends' positions, which never change
       ends_.resize(m.lines.size());
+      factors_.resize(m.lines.size());
       for (size_t k = 0; k < m.lines.size(); ++k) {
         const auto& w = sys.lines()[k];
         ends_[k] = {w.r.front(), w.r.back()};
@@ -65,55 +66,87 @@ class Lsrk54Damp final : public Stepper {
       if (!split_[k]) continue;
       const auto& line = m.lines[k];
       const int N = line.n_segs, n = N - 1;  // internal nodes 1..N-1 are rows 0..n-1
-      const double c = line.BA / line.seg_length;
-      const double alpha = 0.5 * tau * c;
-      const double m_i = line.w * line.seg_length, v_i = line.area * line.seg_length;
-      const double ma = m_i + m.env.rho_w * v_i * line.Ca, mb = m.env.rho_w * v_i * (line.CaAx - line.Ca);
-      r_.resize(static_cast<size_t>(N + 1));
-      e_.resize(static_cast<size_t>(N));
-      dinv_.resize(static_cast<size_t>(n));
+      const double alpha = 0.5 * tau * line.BA / line.seg_length;
+      Factor& f = factors_[k];
+      // A step's closing half and the next step's opening half see the same positions
+      // and tau: the elimination is made once for both.
+      if (!f.holds(x, line.state_offset, n, tau)) factor(m, line, k, x, tau, alpha);
       rhs_.resize(static_cast<size_t>(n));
       vel_.resize(static_cast<size_t>(n + 2));  // with the fixed ends' zero velocity at 0 and n+1
-      r_[0] = ends_[k][0];
-      r_[static_cast<size_t>(N)] = ends_[k][1];
-      for (int j = 1; j < N; ++j) r_[static_cast<size_t>(j)] = x.segment<3>(line.state_offset + 3 * (j - 1));
-      for (int s = 0; s < N; ++s) e_[static_cast<size_t>(s)] = (r_[static_cast<size_t>(s) + 1] - r_[static_cast<size_t>(s)]).normalized();
       vel_[0].setZero();
       vel_[static_cast<size_t>(n + 1)].setZero();
       for (int j = 1; j < N; ++j) vel_[static_cast<size_t>(j)] = x.segment<3>(nv + line.state_offset + 3 * (j - 1));
       // Segment s's strain rate e_s . (v_{s+1} - v_s); C v at node j = c (e_{j-1} g_{j-1} - e_j g_j).
       for (int j = 1; j < N; ++j) {
         const auto js = static_cast<size_t>(j);
-        const Vec3& ea = e_[js - 1];
-        const Vec3& eb = e_[js];
+        const Vec3& ea = f.e[js - 1];
+        const Vec3& eb = f.e[js];
         const double ga = ea.dot(vel_[js] - vel_[js - 1]), gb = eb.dot(vel_[js + 1] - vel_[js]);
-        const Vec3 q = (r_[js + 1] - r_[js - 1]).normalized();
-        Mat3 D = ma * Mat3::Identity() + mb * (q * q.transpose());
-        rhs_[js - 1] = D * vel_[js] - alpha * (ea * ga - eb * gb);
-        D += alpha * (ea * ea.transpose() + eb * eb.transpose());
-        if (j > 1) {
-          // Eliminate row j-2's coupling through segment j-1: -alpha e e^T on both sides.
-          const Vec3 y = dinv_[js - 2] * ea;
-          D -= (alpha * alpha * ea.dot(y)) * (ea * ea.transpose());
-          rhs_[js - 1] += (alpha * y.dot(rhs_[js - 2])) * ea;
-        }
-        dinv_[js - 1] = D.inverse();
+        rhs_[js - 1] = f.M[js - 1] * vel_[js] - alpha * (ea * ga - eb * gb);
+        if (j > 1) rhs_[js - 1] += (alpha * f.y[js - 1].dot(rhs_[js - 2])) * ea;
       }
       // Back substitution: v_j = D_j^-1 (rhs_j + alpha e_j (e_j . v_{j+1})).
-      vel_[static_cast<size_t>(n)] = dinv_[static_cast<size_t>(n - 1)] * rhs_[static_cast<size_t>(n - 1)];
+      vel_[static_cast<size_t>(n)] = f.dinv[static_cast<size_t>(n - 1)] * rhs_[static_cast<size_t>(n - 1)];
       for (int j = n - 1; j >= 1; --j) {
         const auto js = static_cast<size_t>(j);
-        const Vec3& eb = e_[js];
-        vel_[js] = dinv_[js - 1] * (rhs_[js - 1] + (alpha * eb.dot(vel_[js + 1])) * eb);
+        const Vec3& eb = f.e[js];
+        vel_[js] = f.dinv[js - 1] * (rhs_[js - 1] + (alpha * eb.dot(vel_[js + 1])) * eb);
       }
       for (int j = 1; j < N; ++j) x.segment<3>(nv + line.state_offset + 3 * (j - 1)) = vel_[static_cast<size_t>(j)];
     }
   }
 
+  // The elimination of (M + tau/2 C) for one line at the positions in x: each row's mass
+  // matrix M, the eliminated rows' inverses, and y_j = D_{j-1}^-1 e_{j-1}, which couples
+  // row j to the row before it (-alpha e e^T on both sides of the diagonal).
+  struct Factor {
+    std::vector<Vec3> r, e, y;
+    std::vector<Mat3> M, dinv;
+    double tau = -1;
+    bool holds(const StateVec& x, int offset, int n, double t) const {
+      if (t != tau || static_cast<int>(r.size()) != n + 2) return false;
+      for (int j = 1; j <= n; ++j)
+        if (r[static_cast<size_t>(j)] != x.segment<3>(offset + 3 * (j - 1))) return false;
+      return true;
+    }
+  };
+
+  void factor(const model::Model& m, const model::LineModel& line, size_t k, const StateVec& x, double tau,
+              double alpha) {
+    const int N = line.n_segs, n = N - 1;
+    const double m_i = line.w * line.seg_length, v_i = line.area * line.seg_length;
+    const double ma = m_i + m.env.rho_w * v_i * line.Ca, mb = m.env.rho_w * v_i * (line.CaAx - line.Ca);
+    Factor& f = factors_[k];
+    f.tau = tau;
+    f.r.resize(static_cast<size_t>(N + 1));
+    f.e.resize(static_cast<size_t>(N));
+    f.y.resize(static_cast<size_t>(n));
+    f.M.resize(static_cast<size_t>(n));
+    f.dinv.resize(static_cast<size_t>(n));
+    f.r[0] = ends_[k][0];
+    f.r[static_cast<size_t>(N)] = ends_[k][1];
+    for (int j = 1; j < N; ++j) f.r[static_cast<size_t>(j)] = x.segment<3>(line.state_offset + 3 * (j - 1));
+    for (int s = 0; s < N; ++s)
+      f.e[static_cast<size_t>(s)] = (f.r[static_cast<size_t>(s) + 1] - f.r[static_cast<size_t>(s)]).normalized();
+    for (int j = 1; j < N; ++j) {
+      const auto js = static_cast<size_t>(j);
+      const Vec3& ea = f.e[js - 1];
+      const Vec3& eb = f.e[js];
+      const Vec3 q = (f.r[js + 1] - f.r[js - 1]).normalized();
+      f.M[js - 1] = ma * Mat3::Identity() + mb * (q * q.transpose());
+      Mat3 D = f.M[js - 1] + alpha * (ea * ea.transpose() + eb * eb.transpose());
+      if (j > 1) {
+        f.y[js - 1] = f.dinv[js - 2] * ea;
+        D -= (alpha * alpha * ea.dot(f.y[js - 1])) * (ea * ea.transpose());
+      }
+      f.dinv[js - 1] = D.inverse();
+    }
+  }
+
   std::vector<char> split_;
   std::vector<std::array<Vec3, 2>> ends_;  // per line: the fixed end nodes' positions
-  std::vector<Vec3> r_, e_, rhs_, vel_;
-  std::vector<Mat3> dinv_;
+  std::vector<Factor> factors_;            // per line
+  std::vector<Vec3> rhs_, vel_;
   StateVec f_, dy_;
 };
 
