@@ -14,6 +14,7 @@
 
 #include "integrate/damping_split.hpp"
 #include "integrate/low_storage_rk.hpp"
+#include "physics/line_forces.hpp"
 
 namespace vivfarm::integrate {
 
@@ -114,8 +115,7 @@ class Lsrk54Damp final : public Stepper {
   void factor(const model::Model& m, const model::LineModel& line, size_t k, const StateVec& x, double tau,
               double alpha) {
     const int N = line.n_segs, n = N - 1;
-    const double m_i = line.w * line.seg_length, v_i = line.area * line.seg_length;
-    const double ma = m_i + m.env.rho_w * v_i * line.Ca, mb = m.env.rho_w * v_i * (line.CaAx - line.Ca);
+    const physics::NodeMass nm = physics::node_mass(line, m.env.rho_w, line.seg_length);
     Factor& f = factors_[k];
     f.tau = tau;
     f.r.resize(static_cast<size_t>(N + 1));
@@ -133,7 +133,7 @@ class Lsrk54Damp final : public Stepper {
       const Vec3& ea = f.e[js - 1];
       const Vec3& eb = f.e[js];
       const Vec3 q = (f.r[js + 1] - f.r[js - 1]).normalized();
-      f.M[js - 1] = ma * Mat3::Identity() + mb * (q * q.transpose());
+      f.M[js - 1] = nm.a * Mat3::Identity() + nm.b * (q * q.transpose());
       Mat3 D = f.M[js - 1] + alpha * (ea * ea.transpose() + eb * eb.transpose());
       if (j > 1) {
         f.y[js - 1] = f.dinv[js - 2] * ea;

@@ -215,12 +215,10 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
     const double m_i = line.w * len;                      // kg
     const double v_i = A * len;                           // m^3
     const Vec3 qi = q[i];
-    // M = a I + b q q^T: transverse added mass Ca, tangential CaAx.
     if (i == 0 || i == N) {
       // End nodes hand their mass to the point or rod they hang on.
-      const double ma = m_i + rho_w * v_i * line.Ca;
-      const double mb = rho_w * v_i * (line.CaAx - line.Ca);
-      w.mass[i] = ma * Mat3::Identity() + mb * (qi * qi.transpose());
+      const NodeMass nm = node_mass(line, rho_w, len);
+      w.mass[i] = nm.a * Mat3::Identity() + nm.b * (qi * qi.transpose());
     }
 
     Vec3 F = force[i];
@@ -271,23 +269,13 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
 
   // Internal nodes: a = M^-1 F with M = a I + b q q^T, inverted in closed form.
   {
-    const double m_i = line.w * l, v_i = A * l;
-    const double ma = m_i + rho_w * v_i * line.Ca;
-    const double mb = rho_w * v_i * (line.CaAx - line.Ca);
-    const double ratio = mb / (ma + mb), inv_ma = 1.0 / ma;
+    const NodeMass nm = node_mass(line, rho_w, l);
+    const double ratio = nm.b / (nm.a + nm.b), inv_ma = 1.0 / nm.a;
+    const auto solve = [&](const Vec3& qi, const Vec3& F) -> Vec3 { return (F - ratio * qi.dot(F) * qi) * inv_ma; };
     Vec3* const acc = w.acc.data();
-    for (int i = 1; i < N; ++i) {
-      const Vec3& qi = q[i];
-      const Vec3& F = force[i];
-      acc[i] = (F - ratio * qi.dot(F) * qi) * inv_ma;
-    }
-    if (split_damping) {
-      for (int i = 1; i < N; ++i) {
-        const Vec3& qi = q[i];
-        const Vec3& F = w.damping_force[i];
-        w.damping_acc[i] = (F - ratio * qi.dot(F) * qi) * inv_ma;
-      }
-    }
+    for (int i = 1; i < N; ++i) acc[i] = solve(q[i], force[i]);
+    if (split_damping)
+      for (int i = 1; i < N; ++i) w.damping_acc[i] = solve(q[i], w.damping_force[i]);
   }
   if (viv) update_lift_phases(line, memory, opt, split_damping, w);
 }

@@ -68,6 +68,16 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
                    std::vector<VivNodeMemory>& memory, const LineEvalOptions& opt,
                    LineWork& work);
 
+// A line node's mass matrix M = a I + b q q^T for a node standing for `len` m of
+// the line (its own mass and the added mass: transverse Ca, tangential CaAx), kg.
+struct NodeMass {
+  double a, b;
+};
+inline NodeMass node_mass(const model::LineModel& line, double rho_w, double len) {
+  const double m_i = line.w * len, v_i = line.area * len;
+  return {m_i + rho_w * v_i * line.Ca, rho_w * v_i * (line.CaAx - line.Ca)};
+}
+
 // Curvature (1/m) at a node from two unit tangents and the length they span,
 // as MoorDyn computes it: 4/length * sqrt((1 - q1.q2)/2).
 double curvature(double length, const Vec3& q1, const Vec3& q2);
