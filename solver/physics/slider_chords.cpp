@@ -5,6 +5,7 @@
 
 #include "physics/kinked_substeps.hpp"
 #include "physics/slider_frame.hpp"
+#include "physics/slider_mass.hpp"
 
 namespace vivfarm::physics {
 
@@ -63,9 +64,15 @@ SliderChordFlow::SliderChordFlow(const model::Model& m, int rod, std::vector<int
 void SliderChordFlow::setup(const Eigen::VectorXd& x, const Mat6& rod_mass, const std::vector<Mat3>& point_mass) {
   const auto& rod = m_.rods[static_cast<size_t>(rod_)];
   const int nv = m_.n_pos;
+  // A step's closing half and the next step's opening half see the same rod
+  // mass, axis and point mass (the flow moves neither the rod's axis nor the
+  // cable flow's masses), so the elimination below is made once for both.
+  bool same = elimination_ready_;
   if (free_) {
     c_ = x.segment<3>(rod.state_offset);
-    e_ = x.segment<3>(rod.state_offset + 3).normalized();
+    const Vec3 e = x.segment<3>(rod.state_offset + 3).normalized();
+    same = same && e == e_ && rod_mass == rod_mass_;
+    e_ = e;
     rod_mass_ = rod_mass;
     y_.head<6>() = x.segment<6>(nv + rod.state_offset);
   } else {
@@ -76,27 +83,33 @@ void SliderChordFlow::setup(const Eigen::VectorXd& x, const Mat6& rod_mass, cons
   for (int j = 0; j < k; ++j) {
     const auto js = static_cast<size_t>(j);
     const auto& s = m_.sliders[static_cast<size_t>(sliders_[js])];
-    const SliderFrame f = slider_frame(s.ref_dir, e_);
-    n_[js] = f.n;
-    R_[js] = f.R;
-    Mp_[js] = point_mass[static_cast<size_t>(s.point)];
+    if (!same) {
+      const SliderFrame f = slider_frame(s.ref_dir, e_);
+      n_[js] = f.n;
+      R_[js] = f.R;
+    }
+    const Mat3& Mp = point_mass[static_cast<size_t>(s.point)];
+    same = same && Mp == Mp_[js];
+    Mp_[js] = Mp;
     y_[nr_ + j] = x[s.state_offset];
     y_[nr_ + k + j] = x[nv + s.state_offset];
   }
-  if (one_on_free_) {
+  if (one_on_free_ && !same) {
     // One slider on a free rod (every BNES): A(s) z = Q by elimination through
     // the point, with the rod's inverse mass matrix K^-1 once per advance.
     // With J_r = [I, s R] the rod's columns of J and f = M_p a_p the point's
     // load: z_r = K^-1 (Q_r - J_r^T f), f = T (b + n sddot), b = J_r K^-1 Q_r,
     // T = (M_p^-1 + G(s))^-1, G(s) = J_r K^-1 J_r^T = G0 + s G1 + s^2 G2, and
     // sddot = (Q_s - n.T b) / (n.T n) from n.f = Q_s.
-    kinv_ = Eigen::LLT<Mat6>(rod_mass_).solve(Mat6::Identity());
+    const Eigen::LLT<Mat6> llt(rod_mass_);
+    for (int c = 0; c < 6; ++c) kinv_.col(c) = llt.solve(Vec6::Unit(c));
     const Mat3& R = R_[0];
     g0_ = kinv_.topLeftCorner<3, 3>();
     g1_ = R * kinv_.bottomLeftCorner<3, 3>() + kinv_.topRightCorner<3, 3>() * R.transpose();
     g2_ = R * kinv_.bottomRightCorner<3, 3>() * R.transpose();
     mp_inv_ = Mp_[0].inverse();
   }
+  elimination_ready_ = true;
 }
 
 // The fast path's solve for one slider on a free rod (setup); Q as rate()'s.
@@ -110,10 +123,10 @@ void SliderChordFlow::solve_one(double s, Eigen::VectorXd& z) const {
   const Vec3 Tn = T * n;
   const double sddot = (Q_[6] - Tn.dot(b)) / n.dot(Tn);
   const Vec3 f = T * b + sddot * Tn;
-  Vec6 Jf;
-  Jf.head<3>() = f;
-  Jf.tail<3>() = SR.transpose() * f;
-  z.head<6>() = y - kinv_ * Jf;
+  Vec6 r = Qr;
+  r.head<3>() -= f;
+  r.tail<3>() -= SR.transpose() * f;
+  z.head<6>() = kinv_ * r;
   z[6] = sddot;
 }
 
@@ -128,20 +141,7 @@ void SliderChordFlow::mass_matrix(const Eigen::VectorXd& y) {
   A_.topLeftCorner<6, 6>() = rod_mass_;
   for (int j = 0; j < k; ++j) {
     const auto js = static_cast<size_t>(j);
-    const Mat3& M = Mp_[js];
-    const Mat3 SR = y[nr_ + j] * R_[js];
-    const Mat3 MSR = M * SR;
-    const Vec3 Mn = M * n_[js];
-    A_.block<3, 3>(0, 0) += M;
-    A_.block<3, 3>(0, 3) += MSR;
-    A_.block<3, 3>(3, 0) += MSR.transpose();
-    A_.block<3, 3>(3, 3) += SR.transpose() * MSR;
-    A_.block<3, 1>(0, 6 + j) += Mn;
-    A_.block<1, 3>(6 + j, 0) += Mn.transpose();
-    const Vec3 SRtMn = SR.transpose() * Mn;
-    A_.block<3, 1>(3, 6 + j) += SRtMn;
-    A_.block<1, 3>(6 + j, 3) += SRtMn.transpose();
-    A_(6 + j, 6 + j) += n_[js].dot(Mn);
+    add_slider_mass(A_, 6 + j, Mp_[js], y[nr_ + j] * R_[js], n_[js]);
   }
 }
 

@@ -80,6 +80,7 @@ class SliderChordFlow {
   // One slider on a free rod: K^-1, G0..G2 and M_p^-1 (setup, solve_one).
   Mat6 kinv_ = Mat6::Zero();
   Mat3 g0_ = Mat3::Zero(), g1_ = Mat3::Zero(), g2_ = Mat3::Zero(), mp_inv_ = Mat3::Zero();
+  bool elimination_ready_ = false;  // kinv_ .. mp_inv_ hold for rod_mass_, e_ and Mp_[0]
   // Work storage, sized once.
   Eigen::VectorXd y_, y1_, ymid_, tmp_, k1_, k2_, k3_, k4_, Q_, z_;
   Eigen::MatrixXd A_;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "physics/point_loads.hpp"
+#include "physics/slider_mass.hpp"
 
 namespace vivfarm::physics {
 
@@ -39,6 +40,9 @@ System::System(const model::Model& m) : model_(m), current_(m.current) {
   }
   carried_q_.assign(carried_flows_.size(), Vec3::Zero());
   rod_mass_alone_.assign(m.rods.size(), Mat6::Zero());
+  rod_A_.resize(m.rods.size());
+  rod_b_.resize(m.rods.size());
+  rod_z_.resize(m.rods.size());
 }
 
 void System::reset_viv_memory() {
@@ -268,8 +272,11 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       continue;
     }
     const int nz = 6 + static_cast<int>(sl.size());
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(nz, nz);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(nz);
+    Eigen::MatrixXd& A = rod_A_[k];
+    Eigen::VectorXd& b = rod_b_[k];
+    Eigen::VectorXd& z = rod_z_[k];
+    A.setZero(nz, nz);
+    b.setZero(nz);
     A.topLeftCorner<6, 6>() = rod_loads_[k].mass;
     b.head<6>() = rod_loads_[k].force;
     for (size_t j = 0; j < sl.size(); ++j) {
@@ -289,18 +296,16 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       const Vec3 uddot_v = -d.dot(eddot_v) * e - 2 * d.dot(edot) * edot - d.dot(e) * eddot_v;
       const Vec3 nddot_v = P * uddot_v / un - 2 * ndot * n.dot(udot) / un - n * ndot.dot(udot) / un;
       const double sv = x[s.state_offset], sd = x[nv + s.state_offset];
-      Eigen::Matrix<double, 3, Eigen::Dynamic> J = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, nz);
-      J.block<3, 3>(0, 0) = Mat3::Identity();
-      J.block<3, 3>(0, 3) = sv * fr.R;
-      J.col(6 + static_cast<int>(j)) = n;
-      // In the split cable flow one sdot ndot of the Coriolis pair belongs to
-      // the chords' flow, which moves s (physics/slider_chords.hpp).
+      // a_p = J z + h, J = [I, s R, n] (physics/slider_mass.hpp). In the split
+      // cable flow one sdot ndot of the Coriolis pair belongs to the chords'
+      // flow, which moves s (physics/slider_chords.hpp).
       const Vec3 h = (opt.split_chords ? 1.0 : 2.0) * sd * ndot + sv * nddot_v;
       const Mat3& Mp = point_mass_[pk];
-      A += J.transpose() * Mp * J;
-      b += J.transpose() * (point_force_[pk] - Mp * h);
+      const Mat3 SR = sv * fr.R;
+      const int col = 6 + static_cast<int>(j);
+      add_slider_mass(A, col, Mp, SR, n);
+      add_slider_load(b, col, SR, n, Vec3(point_force_[pk] - Mp * h));
     }
-    Eigen::VectorXd z;
     solve_mass_matrix(A, b, z);
     dxdt.segment<3>(rod.state_offset) = kin.v;
     dxdt.segment<3>(rod.state_offset + 3) = kin.w.cross(kin.e);
