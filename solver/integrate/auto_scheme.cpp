@@ -108,8 +108,14 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
         d.damp = true;
         d.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt);
         d.axial_bound = axial_mode_bound(m);
-        const double rate = std::max(d.spectral_radius, d.axial_bound);
-        d.dt = rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / rate : p.dt;
+        // With every line split (both ends fixed, no free bodies) the bound is
+        // Gershgorin's on the whole elastic axial spectrum, and the rest's
+        // stiffness adds to it in omega^2: the step may come closer to the limit.
+        const bool all_split = std::all_of(split_lines.begin(), split_lines.end(), [](char c) { return c != 0; });
+        const double rate = all_split ? std::hypot(d.spectral_radius, d.axial_bound)
+                                      : std::max(d.spectral_radius, d.axial_bound);
+        const double fraction = all_split ? kDampBoundFraction : kAutoStabilityFraction;
+        d.dt = rate > 0 ? fraction * kLsrk54ImagStabilityLimit / rate : p.dt;
         if (d.dt >= kDampSplitGain * p.dt) p = d;
       }
     }

@@ -39,6 +39,11 @@ namespace vivfarm::integrate {
 inline constexpr double kDampSplitGain = 1.3;
 // Fraction of the RK4 stability limit used (docs/solver-model.md: how it was chosen).
 inline constexpr double kAutoStabilityFraction = 0.8;
+// lsrk54-damp when every line is split: the fraction of lsrk54's imaginary
+// limit over hypot(rho(J) of the rest, the axial bound), a bound rather than an
+// estimate. On the example bare cable the split holds its results to 0.03 % up
+// to 7.7e-4 s, loses 2 % of E_drag at 8.5e-4 s and diverges at 1.1e-3 s; 0.9 is 6.8e-4 s.
+inline constexpr double kDampBoundFraction = 0.9;
 // With BNES masses, the fraction of the cable's stable step taken (measured).
 inline constexpr double kBnesStepFraction = 0.6;
 // Stability boundaries on the negative real axis, |h lambda|: RK4, and lsrk54

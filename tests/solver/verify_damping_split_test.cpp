@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "current/current_reader.hpp"
 #include "deck/deck_reader.hpp"
+#include "integrate/auto_scheme.hpp"
+#include "integrate/damping_split.hpp"
 #include "run/simulate.hpp"
 #include "verify_support.hpp"
 
@@ -55,9 +58,29 @@ TEST(DampingSplit, ConvergesToTheUnsplitModelAtSecondOrder) {
   EXPECT_LT(err.back(), 1e-3 * ref.cwiseAbs().maxCoeff());  // and it converges to the same model
 }
 
+// Auto's step for lsrk54-damp rests on axial_mode_bound, 2 sqrt(EA / (l m_ax)):
+// Gershgorin's bound on a uniform chain's axial modes between fixed ends, whose
+// highest mode with N segments is 2 sqrt(k / m) sin((N - 1) pi / (2 N)). The
+// deck above is taut at t = 0 (2.7 % strain), so the Jacobian shows that mode:
+// with the damping off, rho(J) lies between the chain's mode and the bound.
+TEST(DampingSplit, TheAxialBoundCoversATautLinesModes) {
+  Rig rig(damped_deck(), current::CurrentField::steady({-25, 0}, {{1.0, 0.6, 0}, {1.0, 0.6, 0}}));
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  const auto split = integrate::damping_split_lines(rig.model());
+  ASSERT_EQ(split, std::vector<char>{1});
+  physics::EvalOptions opt;
+  opt.damping_off = &split;
+  const double rho = integrate::estimate_spectral_radius(rig.sys(), 0.0, rig.sys().initial_state(), opt);
+  const double bound = integrate::axial_mode_bound(rig.model());
+  const double chain = bound * std::sin(9 * M_PI / 20);  // N = 10
+  std::printf("rho(J) without damping %.2f 1/s, chain's top mode %.2f, bound %.2f\n", rho, chain, bound);
+  EXPECT_LE(rho, bound);
+  EXPECT_GE(rho, 0.99 * chain);  // the power iteration's estimate (geometric mean of its late iterates)
+}
+
 // The example bare cable under P1, 2 s: its step limit is the axial damping
 // (rho(J) = 8617 1/s, so lsrk54 is unstable above 4.6567 / 8617 = 5.4e-4 s).
-solver::RunResult bare_cable(const std::string& scheme, double dt) {
+solver::RunResult bare_cable(const std::string& scheme, std::optional<double> dt) {
   const std::string dir = std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1";
   auto d = deck::read_deck_file(dir + "/cable_baseline.dat");
   EXPECT_TRUE(d.ok());
@@ -83,6 +106,14 @@ TEST(DampingSplit, StableAndAccurateWhereLsrk54Diverges) {
   EXPECT_NEAR(split.E_VIV, fine.E_VIV, 0.01 * std::abs(fine.E_VIV));
   EXPECT_NEAR(split.E_drag, fine.E_drag, 0.01 * std::abs(fine.E_drag));
   for (size_t k = 0; k < fine.P2P.size(); ++k) EXPECT_NEAR(split.P2P[k], fine.P2P[k], 0.01 * fine.P2P[k]) << k;
+  // And auto, which takes this scheme here at 0.9 of lsrk54's imaginary limit over
+  // hypot(rho(J) of the rest at t = 0, 878 1/s; the bound, 4328 1/s) = 4416 1/s: 6.8e-4 s.
+  const auto aut = bare_cable("auto", std::nullopt);
+  ASSERT_EQ(aut.status, solver::RunStatus::Ok);
+  EXPECT_NEAR(aut.dt, integrate::kDampBoundFraction * integrate::kLsrk54ImagStabilityLimit / 4416.0, 1e-6);
+  EXPECT_NEAR(aut.E_VIV, fine.E_VIV, 0.01 * std::abs(fine.E_VIV));
+  EXPECT_NEAR(aut.E_drag, fine.E_drag, 0.01 * std::abs(fine.E_drag));
+  for (size_t k = 0; k < fine.P2P.size(); ++k) EXPECT_NEAR(aut.P2P[k], fine.P2P[k], 0.01 * fine.P2P[k]) << k;
 }
 
 }  // namespace
