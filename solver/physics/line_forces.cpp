@@ -24,6 +24,7 @@ void LineWork::resize(int n) {
   vp_mag.assign(nodes, 0.0);
   cos_phase.assign(nodes, 1.0);
   sin_phase.assign(nodes, 0.0);
+  phase_trig.assign(nodes, PhaseTrig{});
   memory_rate.assign(static_cast<size_t>(n > 1 ? 2 * (n - 1) : 0), 0.0);
 }
 
@@ -203,11 +204,12 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
   Vec3* const drag = w.drag.data();
   Vec3* const lift = w.lift.data();
   if (viv) {
-    // The lift phases' sine and cosine in one pass (glibc's sincos: the values of
-    // std::sin and std::cos), so that the node loop below has no calls in it.
+    // The lift phases' sine and cosine in one pass (physics/phase_trig.hpp), so
+    // that the node loop below has no calls in it.
     double* const cph = w.cos_phase.data();
     double* const sph = w.sin_phase.data();
-    for (int i = 1; i < N; ++i) ::sincos(phi[i - 1], &sph[i], &cph[i]);
+    PhaseTrig* const trig = w.phase_trig.data();
+    for (int i = 1; i < N; ++i) trig[i].eval(phi[i - 1], sph[i], cph[i]);
   }
   for (int i = 0; i <= N; ++i) {
     // A node stands for half of each adjacent segment; all fully submerged.

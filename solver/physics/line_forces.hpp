@@ -9,6 +9,7 @@
 
 #include "model/model.hpp"
 #include "physics/current_snapshot.hpp"
+#include "physics/phase_trig.hpp"
 
 namespace vivfarm::physics {
 
@@ -42,6 +43,7 @@ struct LineWork {
   std::vector<Vec3> crossflow;   // -, cross-flow unit vector q x v_p/|v_p| per node
   std::vector<double> vp_mag;    // m/s, normal relative flow speed per node
   std::vector<double> cos_phase, sin_phase;  // -, of each internal node's lift phase
+  std::vector<PhaseTrig> phase_trig;         // per node, the phases' reference sine and cosine
   std::vector<double> memory_rate;  // d(ms_yd, ms_ydd)/dt per internal node, when in the state
   bool clamped_a = false, clamped_b = false;  // end tangent imposed by a rod
   Vec3 end_moment_a = Vec3::Zero(), end_moment_b = Vec3::Zero();  // N m, bending moment on the rod
