@@ -24,6 +24,11 @@ struct VivNodeMemory {
   Vec3 acc_prev = Vec3::Zero();  // m/s^2, node acceleration of the previous evaluation
 };
 
+// A line node's mass matrix, M = a I + b q q^T (kg) with q the node's tangent.
+struct NodeMass {
+  double a, b;
+};
+
 // Work arrays and results of one line evaluation. Sized once (resize()).
 struct LineWork {
   std::vector<Vec3> r, rd;       // m, m/s: node positions and velocities (0..N)
@@ -72,9 +77,6 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
 
 // A line node's mass matrix M = a I + b q q^T for a node standing for `len` m of
 // the line (its own mass and the added mass: transverse Ca, tangential CaAx), kg.
-struct NodeMass {
-  double a, b;
-};
 inline NodeMass node_mass(const model::LineModel& line, double rho_w, double len) {
   const double m_i = line.w * len, v_i = line.area * len;
   return {m_i + rho_w * v_i * line.Ca, rho_w * v_i * (line.CaAx - line.Ca)};

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "physics/point_loads.hpp"
-#include "physics/slider_mass.hpp"
 
 namespace vivfarm::physics {
 
@@ -253,69 +252,8 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     }
   }
 
-  // Free rods, each solved together with the sliders riding on it:
-  // unknowns z = [a_c (3), alpha (3), sddot_1..k]; a_p = J z + h for each slider point.
-  for (size_t k = 0; k < m.rods.size(); ++k) {
-    const auto& rod = m.rods[k];
-    const auto& kin = rod_kin_[k];
-    const auto& sl = rod_sliders_[k];
-    const double sdot_scale = opt.split_chords ? 0.0 : 1.0;  // s is held in the split cable flow
-    if (rod.state_offset < 0) {
-      // A fixed rod: the slider is a one-degree-of-freedom oscillator along n.
-      for (int j : sl) {
-        const auto& s = m.sliders[static_cast<size_t>(j)];
-        const Vec3& n = slider_frame_[static_cast<size_t>(j)].n;
-        const auto pk = static_cast<size_t>(s.point);
-        dxdt[s.state_offset] = sdot_scale * x[nv + s.state_offset];
-        dxdt[nv + s.state_offset] = n.dot(point_force_[pk]) / n.dot(point_mass_[pk] * n);
-      }
-      continue;
-    }
-    const int nz = 6 + static_cast<int>(sl.size());
-    Eigen::MatrixXd& A = rod_A_[k];
-    Eigen::VectorXd& b = rod_b_[k];
-    Eigen::VectorXd& z = rod_z_[k];
-    A.setZero(nz, nz);
-    b.setZero(nz);
-    A.topLeftCorner<6, 6>() = rod_loads_[k].mass;
-    b.head<6>() = rod_loads_[k].force;
-    for (size_t j = 0; j < sl.size(); ++j) {
-      const auto& s = m.sliders[static_cast<size_t>(sl[j])];
-      const auto pk = static_cast<size_t>(s.point);
-      const Vec3 d = s.ref_dir;
-      const Vec3& e = kin.e;
-      const SliderFrame& fr = slider_frame_[static_cast<size_t>(sl[j])];
-      const Vec3& n = fr.n;
-      const Mat3& P = fr.P;
-      const double un = fr.u_norm;
-      const Vec3 edot = kin.w.cross(e);
-      const Vec3 udot = fr.U * kin.w;
-      const Vec3 ndot = fr.R * kin.w;
-      // u'' = U alpha + u''_v (from e'' = alpha x e + w x (w x e)).
-      const Vec3 eddot_v = kin.w.cross(edot);
-      const Vec3 uddot_v = -d.dot(eddot_v) * e - 2 * d.dot(edot) * edot - d.dot(e) * eddot_v;
-      const Vec3 nddot_v = P * uddot_v / un - 2 * ndot * n.dot(udot) / un - n * ndot.dot(udot) / un;
-      const double sv = x[s.state_offset], sd = x[nv + s.state_offset];
-      // a_p = J z + h, J = [I, s R, n] (physics/slider_mass.hpp). In the split
-      // cable flow one sdot ndot of the Coriolis pair belongs to the chords'
-      // flow, which moves s (physics/slider_chords.hpp).
-      const Vec3 h = (opt.split_chords ? 1.0 : 2.0) * sd * ndot + sv * nddot_v;
-      const Mat3& Mp = point_mass_[pk];
-      const Mat3 SR = sv * fr.R;
-      const int col = 6 + static_cast<int>(j);
-      add_slider_mass(A, col, Mp, SR, n);
-      add_slider_load(b, col, SR, n, Vec3(point_force_[pk] - Mp * h));
-    }
-    solve_mass_matrix(A, b, z);
-    dxdt.segment<3>(rod.state_offset) = kin.v;
-    dxdt.segment<3>(rod.state_offset + 3) = kin.w.cross(kin.e);
-    dxdt.segment<6>(nv + rod.state_offset) = z.head<6>();
-    for (size_t j = 0; j < sl.size(); ++j) {
-      const auto& s = m.sliders[static_cast<size_t>(sl[j])];
-      dxdt[s.state_offset] = sdot_scale * x[nv + s.state_offset];
-      dxdt[nv + s.state_offset] = z[6 + static_cast<int>(j)];
-    }
-  }
+  // Free rods, each solved together with the sliders riding on it (system_rods.cpp).
+  for (size_t k = 0; k < m.rods.size(); ++k) solve_rod(k, x, dxdt, opt);
 
   // Carried points move with their rods: a_p = a_c + alpha_perp x rho + w x (w x rho),
   // and q = M_p a_p - f_p is the force the rod exerts on the point to carry it.

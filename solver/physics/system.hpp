@@ -78,6 +78,8 @@ class System {
 
  private:
   void unpack(const StateVec& x);
+  // The accelerations of rod k and its sliders into dxdt (system_rods.cpp).
+  void solve_rod(size_t k, const StateVec& x, StateVec& dxdt, const EvalOptions& opt);
 
   const model::Model& model_;
   CurrentSnapshot current_;
@@ -97,7 +99,7 @@ class System {
   std::vector<char> is_split_chord_;           // per line: a slider's or a carried point's chord
   std::vector<Vec3> carried_q_;                // N, the carrying force on each carried point
   std::vector<Mat6> rod_mass_alone_;           // per rod, without carried points (split evaluations)
-  // per free rod, the solve of its generalised mass with its sliders (kept to avoid allocations)
+  // per free rod with two or more sliders, its generalised mass and load (kept: no allocations)
   std::vector<Eigen::MatrixXd> rod_A_;
   std::vector<Eigen::VectorXd> rod_b_, rod_z_;
   CablePower power_;
