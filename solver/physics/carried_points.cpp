@@ -115,12 +115,11 @@ double CarriedPointFlow::bound(const Vec12& y, double tau) const {
 
 // Which chords are stretched (+1), slack (-1) or within rounding of their
 // natural length (0); a sub-step that crosses a kink is cut to end on it.
-void CarriedPointFlow::sides(const Vec12& y, std::vector<int>& out) const {
+void CarriedPointFlow::stretches(const Vec12& y, std::vector<double>& out) const {
   out.clear();
   for (size_t j = 0; j < cp_.lines.size(); ++j) {
     const double lu = m_.lines[static_cast<size_t>(cp_.lines[j])].seg_length;
-    const double gap = (y.segment<3>(6) - c_ - cp_.arms[j] * e_).norm() - lu;
-    out.push_back(kink_side(gap, lu));
+    out.push_back(((y.segment<3>(6) - c_ - cp_.arms[j] * e_).norm() - lu) / lu);
   }
 }
 
@@ -159,8 +158,8 @@ int CarriedPointFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_ma
   // A chord that has just gone taut or slack changes the bound.
   const int substeps = kinked_substeps(
       y, y1, ymid, tau, sub_step(y, tau), [this](const Vec12& at, double h, Vec12& out) { rk4(at, h, out); },
-      [this](const Vec12& at, std::vector<int>& out) { sides(at, out); },
-      [&](const Vec12& at, double left, double) { return sub_step(at, left); }, side0_, side1_);
+      [this](const Vec12& at, std::vector<double>& out) { stretches(at, out); },
+      [&](const Vec12& at, double left, double) { return sub_step(at, left); }, stretch0_, stretch1_);
   x.segment<6>(nv + rod.state_offset) = y.segment<6>(0);
   x.segment<3>(pt.state_offset) = y.segment<3>(6);
   x.segment<3>(nv + pt.state_offset) = y.segment<3>(9);

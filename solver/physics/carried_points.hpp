@@ -64,7 +64,7 @@ class CarriedPointFlow {
   void rate(const Vec12& y, Vec12& dy) const;
   void rk4(const Vec12& y, double h, Vec12& out) const;
   double bound(const Vec12& y, double tau) const;
-  void sides(const Vec12& y, std::vector<int>& out) const;
+  void stretches(const Vec12& y, std::vector<double>& out) const;
 
   const model::Model& m_;
   CarriedPoint cp_;
@@ -74,7 +74,7 @@ class CarriedPointFlow {
   Mat3 point_inv_ = Mat3::Identity();
   std::vector<Mat3> end_mobility_;  // 1/kg, the rod's at each chord's end
   double max_mobility_ = 0;         // 1/kg, the pair's largest
-  std::vector<int> side0_, side1_;
+  std::vector<double> stretch0_, stretch1_;  // the chords' stretches
 };
 
 }  // namespace vivfarm::physics

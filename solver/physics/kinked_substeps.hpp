@@ -1,13 +1,14 @@
 // RK4 sub-steps through a force law with kinks: the BNES chords' tension has
 // one at each chord's natural length. Each chord's side (stretched +1, slack -1,
 // within rounding of its natural length 0) is watched; a sub-step that would
-// cross a kink is cut by bisection to end just past it, so that every sub-step
+// cross a kink is cut to end on it or just past it, so that every sub-step
 // integrates a smooth law. Shared by the chords' flows of sliders
 // (slider_chords) and of carried points (carried_points).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -20,47 +21,89 @@ namespace vivfarm::physics {
 // energy to 5e-3 at 0.25, 1.3e-1 at 0.5 and 6e-1 at 1.0 (verify_momentum_test).
 inline constexpr double kChordSubstepRate = 0.25;
 
-// A chord's side of its kink from its stretch gap = l_s - l: stretched (+1),
-// slack (-1), or within rounding of its natural length l (0).
-inline int kink_side(double gap, double l) { return std::abs(gap) < 1e-14 * l ? 0 : (gap > 0 ? 1 : -1); }
+// A chord's side of its kink from its relative stretch (l_s - l) / l:
+// stretched (+1), slack (-1), or within rounding of its natural length (0).
+inline int kink_side(double stretch) { return std::abs(stretch) < 1e-14 ? 0 : (stretch > 0 ? 1 : -1); }
 
-inline bool crossed_kink(const std::vector<int>& a, const std::vector<int>& b) {
-  for (size_t i = 0; i < a.size(); ++i)
-    if (a[i] != 0 && b[i] != 0 && a[i] != b[i]) return true;
+// Whether some chord went from one side of its kink to the other.
+inline bool crossed_kink(const std::vector<double>& a, const std::vector<double>& b) {
+  for (size_t i = 0; i < a.size(); ++i) {
+    const int sa = kink_side(a[i]), sb = kink_side(b[i]);
+    if (sa != 0 && sb != 0 && sa != sb) return true;
+  }
   return false;
 }
 
-// Advances y over tau. rk4(y, h, out) takes one sub-step, sides(y, out) fills
-// the chords' sides, and next_h(y, left, h_max) gives the sub-step length after
-// a chord has changed side (left: the time still to go). y1, ymid, side0 and
-// side1 are work storage. Returns the sub-steps taken.
-template <class Y, class Rk4, class Sides, class NextH>
-int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, Sides&& sides, NextH&& next_h,
-                    std::vector<int>& side0, std::vector<int>& side1) {
+inline bool same_sides(const std::vector<double>& a, const std::vector<double>& b) {
+  for (size_t i = 0; i < a.size(); ++i)
+    if (kink_side(a[i]) != kink_side(b[i])) return false;
+  return true;
+}
+
+// Advances y over tau. rk4(y, h, out) takes one sub-step, stretches(y, out)
+// fills the chords' relative stretches, and next_h(y, left, h_max) gives the
+// sub-step length after a chord has changed side (left: the time still to go).
+// y1, ymid, g0 and g1 are work storage. Returns the sub-steps taken.
+//
+// A sub-step that crosses a kink is cut where the first chord reaches it: the
+// root of F(h) = min over the chords that crossed of side_i * stretch_i(y(h)),
+// positive before the kink and negative past it, by regula falsi with the
+// Illinois modification, to within 1e-13 of the sub-step or of a stretch within
+// rounding of zero. The cut sub-step ends on the kink or just past it.
+template <class Y, class Rk4, class Stretches, class NextH>
+int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, Stretches&& stretches, NextH&& next_h,
+                    std::vector<double>& g0, std::vector<double>& g1) {
   int substeps = 0;
   double left = tau;
-  sides(y, side0);
+  stretches(y, g0);
+  std::vector<std::pair<size_t, int>> crossing;  // chord, its side at the sub-step's start
+  const auto F = [&](const std::vector<double>& g) {
+    double f = std::numeric_limits<double>::infinity();
+    for (const auto& [i, side] : crossing) f = std::min(f, side * g[i]);
+    return f;
+  };
   while (left > 1e-12 * tau) {
     double h = std::min(h_max, left);
     if (left - h < 1e-9 * tau) h = left;
     rk4(y, h, y1);
-    sides(y1, side1);
-    if (crossed_kink(side0, side1)) {
-      // Bisect for the sub-step that ends just past the first kink.
-      double lo = 0, hi = h;
-      for (int it = 0; it < 50; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        rk4(y, mid, ymid);
-        sides(ymid, side1);
-        (crossed_kink(side0, side1) ? hi : lo) = mid;
+    stretches(y1, g1);
+    if (crossed_kink(g0, g1)) {
+      crossing.clear();
+      for (size_t i = 0; i < g0.size(); ++i) {
+        const int s0 = kink_side(g0[i]), s1 = kink_side(g1[i]);
+        if (s0 != 0 && s1 != 0 && s0 != s1) crossing.emplace_back(i, s0);
       }
-      h = hi;
+      double a = 0, fa = F(g0), b = h, fb = F(g1);
+      int kept = 0;  // which end the last iterate replaced: -1 b, +1 a
+      for (int it = 0; it < 200 && b - a > 1e-13 * h; ++it) {
+        double c = (fa * b - fb * a) / (fa - fb);
+        if (!(c > a && c < b)) c = 0.5 * (a + b);
+        rk4(y, c, ymid);
+        stretches(ymid, g1);
+        const double fc = F(g1);
+        if (kink_side(fc) == 0) {  // on the kink, within rounding
+          b = c;
+          break;
+        }
+        if (fc < 0) {
+          b = c;
+          fb = fc;
+          if (kept == -1) fa *= 0.5;
+          kept = -1;
+        } else {
+          a = c;
+          fa = fc;
+          if (kept == 1) fb *= 0.5;
+          kept = 1;
+        }
+      }
+      h = b;
       rk4(y, h, y1);
-      sides(y1, side1);
+      stretches(y1, g1);
     }
-    const bool changed = side0 != side1;
+    const bool changed = !same_sides(g0, g1);
     std::swap(y, y1);
-    side0.swap(side1);
+    g0.swap(g1);
     left -= h;
     ++substeps;
     if (changed && left > 1e-12 * tau) h_max = next_h(y, left, h_max);

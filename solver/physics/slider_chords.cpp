@@ -235,15 +235,14 @@ double SliderChordFlow::bound(const Eigen::VectorXd& y, double tau) {
   return rate;
 }
 
-// Which chords are stretched (+1), slack (-1), or within rounding of their
-// natural length (0). The chords' force has a kink there; a sub-step that
-// crosses it is cut to end on it, so that every sub-step integrates a smooth law.
-void SliderChordFlow::sides(const Eigen::VectorXd& y, std::vector<int>& out) const {
+// Each chord's relative stretch (l_s - l) / l. The chords' force has a kink at
+// zero; a sub-step that crosses it is cut to end on it (physics/kinked_substeps.hpp),
+// so that every sub-step integrates a smooth law.
+void SliderChordFlow::stretches(const Eigen::VectorXd& y, std::vector<double>& out) const {
   out.clear();
   for (const auto& l : links_) {
     const double lu = m_.lines[static_cast<size_t>(l.line)].seg_length;
-    const double gap = (y[nr_ + l.slot] * n_[static_cast<size_t>(l.slot)] - l.arm * e_).norm() - lu;
-    out.push_back(kink_side(gap, lu));
+    out.push_back(((y[nr_ + l.slot] * n_[static_cast<size_t>(l.slot)] - l.arm * e_).norm() - lu) / lu);
   }
 }
 
@@ -254,8 +253,8 @@ int SliderChordFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_mas
   // The bound covers the whole of tau (it reaches as far as the slider can go).
   const int substeps = kinked_substeps(
       y_, y1_, ymid_, tau, tau / n_sub, [this](const Eigen::VectorXd& y, double h, Eigen::VectorXd& out) { rk4(y, h, out); },
-      [this](const Eigen::VectorXd& y, std::vector<int>& out) { sides(y, out); },
-      [](const Eigen::VectorXd&, double, double h_max) { return h_max; }, side0_, side1_);
+      [this](const Eigen::VectorXd& y, std::vector<double>& out) { stretches(y, out); },
+      [](const Eigen::VectorXd&, double, double h_max) { return h_max; }, stretch0_, stretch1_);
   const auto& rod = m_.rods[static_cast<size_t>(rod_)];
   const int nv = m_.n_pos;
   const int k = static_cast<int>(sliders_.size());

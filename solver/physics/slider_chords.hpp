@@ -62,7 +62,7 @@ class SliderChordFlow {
   void rk4(const Eigen::VectorXd& y, double h, Eigen::VectorXd& out);
   double bound(const Eigen::VectorXd& y, double tau);
   void solve_one(double s, Eigen::VectorXd& z) const;
-  void sides(const Eigen::VectorXd& y, std::vector<int>& out) const;
+  void stretches(const Eigen::VectorXd& y, std::vector<double>& out) const;
 
   const model::Model& m_;
   int rod_ = 0;
@@ -85,7 +85,7 @@ class SliderChordFlow {
   Eigen::VectorXd y_, y1_, ymid_, tmp_, k1_, k2_, k3_, k4_, Q_, z_;
   Eigen::MatrixXd A_;
   std::vector<Vec3> f_;
-  std::vector<int> side0_, side1_;
+  std::vector<double> stretch0_, stretch1_;  // the chords' stretches
 };
 
 }  // namespace vivfarm::physics
