@@ -18,7 +18,6 @@ void LineWork::resize(int n) {
   phase_rate.assign(static_cast<size_t>(n > 1 ? n - 1 : 0), 0.0);
   mass.assign(nodes, Mat3::Zero());
   acc.assign(nodes, Vec3::Zero());
-  damping_acc.assign(nodes, Vec3::Zero());
   damping_force.assign(nodes, Vec3::Zero());
   crossflow.assign(nodes, Vec3::Zero());
   vp_mag.assign(nodes, 0.0);
@@ -90,8 +89,9 @@ void add_bending(const model::LineModel& line, LineWork& w) {
 // phi_y = atan2(-ydd/rms(ydd), yd/rms(yd)). Two forms of the running mean squares:
 // MoorDyn's (stored once per step, with the previous evaluation's acceleration)
 // and the continuous one (d ms/dt = (y^2 - ms)/T as state, this evaluation's acceleration).
+// inv_ma is 1 / a of the internal nodes' mass matrix a I + b q q^T.
 void update_lift_phases(const model::LineModel& line, std::vector<VivNodeMemory>& memory,
-                        const LineEvalOptions& opt, bool split_damping, LineWork& w) {
+                        const LineEvalOptions& opt, bool split_damping, double inv_ma, LineWork& w) {
   const int N = line.n_segs;
   const double inv_T = 1.0 / opt.rms_memory;
   const double rate_scale = 2 * kPi / line.d;
@@ -110,7 +110,9 @@ void update_lift_phases(const model::LineModel& line, std::vector<VivNodeMemory>
     const double yd = rd[i].dot(c);
     double ydd, ms_yd, ms_ydd;
     if (opt.memory_state) {
-      ydd = split_damping ? (acc[i] + w.damping_acc[i]).dot(c) : acc[i].dot(c);
+      // With the damping split off, its share of the acceleration along c: c is
+      // normal to the tangent q, so (M^-1 F_d).c = F_d.c / a (M = a I + b q q^T).
+      ydd = split_damping ? acc[i].dot(c) + inv_ma * w.damping_force[i].dot(c) : acc[i].dot(c);
       ms_yd = opt.memory_state[2 * k];
       ms_ydd = opt.memory_state[2 * k + 1];
       memory_rate[2 * k] = (yd * yd - ms_yd) * inv_T;
@@ -276,10 +278,8 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
     const auto solve = [&](const Vec3& qi, const Vec3& F) -> Vec3 { return (F - ratio * qi.dot(F) * qi) * inv_ma; };
     Vec3* const acc = w.acc.data();
     for (int i = 1; i < N; ++i) acc[i] = solve(q[i], force[i]);
-    if (split_damping)
-      for (int i = 1; i < N; ++i) w.damping_acc[i] = solve(q[i], w.damping_force[i]);
+    if (viv) update_lift_phases(line, memory, opt, split_damping, inv_ma, w);
   }
-  if (viv) update_lift_phases(line, memory, opt, split_damping, w);
 }
 
 }  // namespace vivfarm::physics

@@ -41,10 +41,9 @@ struct LineWork {
   std::vector<double> phase_rate;  // rad/s, d(phi)/dt of internal nodes (1..N-1 -> 0..N-2)
   std::vector<Mat3> mass;        // kg, mass matrices incl. added mass of the END nodes (0, N)
   std::vector<Vec3> acc;         // m/s^2, accelerations of internal nodes (0 and N unused)
-  // m/s^2, with the axial damping split off: the part of each internal node's acceleration
-  // that the damping gives, which Thorsen's yddot still sees (it is the node's whole acceleration).
-  std::vector<Vec3> damping_acc;
-  std::vector<Vec3> damping_force;  // N, the split-off damping on each node
+  // N, with the axial damping split off: the split-off damping on each node, whose share of
+  // the acceleration Thorsen's yddot still sees (it is the node's whole acceleration).
+  std::vector<Vec3> damping_force;
   std::vector<Vec3> crossflow;   // -, cross-flow unit vector q x v_p/|v_p| per node
   std::vector<double> vp_mag;    // m/s, normal relative flow speed per node
   std::vector<double> cos_phase, sin_phase;  // -, of each internal node's lift phase
