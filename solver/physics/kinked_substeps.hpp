@@ -25,15 +25,6 @@ inline constexpr double kChordSubstepRate = 0.25;
 // stretched (+1), slack (-1), or within rounding of its natural length (0).
 inline int kink_side(double stretch) { return std::abs(stretch) < 1e-14 ? 0 : (stretch > 0 ? 1 : -1); }
 
-// Whether some chord went from one side of its kink to the other.
-inline bool crossed_kink(const std::vector<double>& a, const std::vector<double>& b) {
-  for (size_t i = 0; i < a.size(); ++i) {
-    const int sa = kink_side(a[i]), sb = kink_side(b[i]);
-    if (sa != 0 && sb != 0 && sa != sb) return true;
-  }
-  return false;
-}
-
 inline bool same_sides(const std::vector<double>& a, const std::vector<double>& b) {
   for (size_t i = 0; i < a.size(); ++i)
     if (kink_side(a[i]) != kink_side(b[i])) return false;
@@ -56,7 +47,17 @@ int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, S
   int substeps = 0;
   double left = tau;
   stretches(y, g0);
-  std::vector<std::pair<size_t, int>> crossing;  // chord, its side at the sub-step's start
+  // The chords that went from one side of their kink to the other over a sub-step,
+  // each with its side at the sub-step's start.
+  std::vector<std::pair<size_t, int>> crossing;
+  const auto find_crossing = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    crossing.clear();
+    for (size_t i = 0; i < a.size(); ++i) {
+      const int sa = kink_side(a[i]), sb = kink_side(b[i]);
+      if (sa != 0 && sb != 0 && sa != sb) crossing.emplace_back(i, sa);
+    }
+    return !crossing.empty();
+  };
   const auto F = [&](const std::vector<double>& g) {
     double f = std::numeric_limits<double>::infinity();
     for (const auto& [i, side] : crossing) f = std::min(f, side * g[i]);
@@ -67,12 +68,7 @@ int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, S
     if (left - h < 1e-9 * tau) h = left;
     rk4(y, h, y1);
     stretches(y1, g1);
-    if (crossed_kink(g0, g1)) {
-      crossing.clear();
-      for (size_t i = 0; i < g0.size(); ++i) {
-        const int s0 = kink_side(g0[i]), s1 = kink_side(g1[i]);
-        if (s0 != 0 && s1 != 0 && s0 != s1) crossing.emplace_back(i, s0);
-      }
+    if (find_crossing(g0, g1)) {
       double a = 0, fa = F(g0), b = h, fb = F(g1);
       int kept = 0;  // which end the last iterate replaced: -1 b, +1 a
       for (int it = 0; it < 200 && b - a > 1e-13 * h; ++it) {

@@ -275,9 +275,8 @@ void evaluate_line(const model::LineModel& line, const model::Model& m, const Cu
   {
     const NodeMass nm = node_mass(line, rho_w, l);
     const double ratio = nm.b / (nm.a + nm.b), inv_ma = 1.0 / nm.a;
-    const auto solve = [&](const Vec3& qi, const Vec3& F) -> Vec3 { return (F - ratio * qi.dot(F) * qi) * inv_ma; };
     Vec3* const acc = w.acc.data();
-    for (int i = 1; i < N; ++i) acc[i] = solve(q[i], force[i]);
+    for (int i = 1; i < N; ++i) acc[i] = (force[i] - ratio * q[i].dot(force[i]) * q[i]) * inv_ma;
     if (viv) update_lift_phases(line, memory, opt, split_damping, inv_ma, w);
   }
 }

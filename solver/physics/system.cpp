@@ -39,9 +39,6 @@ System::System(const model::Model& m) : model_(m), current_(m.current) {
   }
   carried_q_.assign(carried_flows_.size(), Vec3::Zero());
   rod_mass_alone_.assign(m.rods.size(), Mat6::Zero());
-  rod_A_.resize(m.rods.size());
-  rod_b_.resize(m.rods.size());
-  rod_z_.resize(m.rods.size());
 }
 
 void System::reset_viv_memory() {

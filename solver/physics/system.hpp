@@ -99,9 +99,6 @@ class System {
   std::vector<char> is_split_chord_;           // per line: a slider's or a carried point's chord
   std::vector<Vec3> carried_q_;                // N, the carrying force on each carried point
   std::vector<Mat6> rod_mass_alone_;           // per rod, without carried points (split evaluations)
-  // per free rod with two or more sliders, its generalised mass and load (kept: no allocations)
-  std::vector<Eigen::MatrixXd> rod_A_;
-  std::vector<Eigen::VectorXd> rod_b_, rod_z_;
   CablePower power_;
 };
 

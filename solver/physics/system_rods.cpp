@@ -83,13 +83,11 @@ void System::solve_rod(size_t k, const StateVec& x, StateVec& dxdt, const EvalOp
     store(Eigen::Matrix<double, 7, 1>(A.llt().solve(b)));
   } else {
     const auto nz = static_cast<Eigen::Index>(6 + sl.size());
-    Eigen::MatrixXd& A = rod_A_[k];
-    Eigen::VectorXd& b = rod_b_[k];
-    A.resize(nz, nz);
-    b.resize(nz);
+    Eigen::MatrixXd A(nz, nz);
+    Eigen::VectorXd b(nz), z;
     assemble(A, b);
-    solve_mass_matrix(A, b, rod_z_[k]);
-    store(rod_z_[k]);
+    solve_mass_matrix(A, b, z);
+    store(z);
   }
 }
 
