@@ -127,6 +127,12 @@ TEST(DeckWriter, OverriddenDeckWritesTheNewValues) {
 
 TEST(DeckDifference, SeesEachKindOfChange) {
   const Deck d = read_file_ok(reference_deck("p1_bnes_ea1e6"));
+  // The edits below index into the deck: stop here if it did not read.
+  ASSERT_GE(d.line_types.size(), 2u);
+  ASSERT_GE(d.lines.size(), 5u);
+  ASSERT_FALSE(d.points.empty());
+  ASSERT_FALSE(d.outputs.empty());
+  ASSERT_FALSE(d.rods.empty());
   Deck e = d;
   e.line_types[1].EA = 2e6;
   EXPECT_EQ(deck_difference(d, e), "line_types[1].EA: 1e+06 vs 2e+06");
