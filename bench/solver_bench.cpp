@@ -25,10 +25,12 @@
 #include <vector>
 
 #include "bench_decks.hpp"
+#include "bench_stats.hpp"
 #include "run/simulate.hpp"
 
 namespace {
 
+using vivfarm::bench::median;
 using vivfarm::bench::with_chords;
 using vivfarm::current::CurrentField;
 using vivfarm::deck::Deck;
@@ -98,12 +100,6 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b) {
   double d2 = 0;
   for (size_t i = 0; i < a.size(); ++i) d2 += (ra[i] - rb[i]) * (ra[i] - rb[i]);
   return 1.0 - 6.0 * d2 / (n * (n * n - 1));
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 // The bar for one objective: the candidate's median error against the fine reference

@@ -21,10 +21,12 @@
 #include <vector>
 
 #include "bench_decks.hpp"
+#include "bench_stats.hpp"
 #include "run/simulate.hpp"
 
 namespace {
 
+using vivfarm::bench::quantile;
 using vivfarm::current::CurrentField;
 using vivfarm::deck::Deck;
 
@@ -73,14 +75,6 @@ double probe_seconds() {
   for (int k = 0; k < 16; ++k) sum += y[k];
   if (!(sum > 0)) std::exit(3);  // uses the result, so the loop stays
   return t;
-}
-
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<size_t>(pos);
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 void summary(const char* label, const std::vector<Timing>& runs, const std::vector<double>& probes, double fastest,
