@@ -3,11 +3,14 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "number_checks.hpp"
 #include "current/current_reader.hpp"
 #include "deck/deck_reader.hpp"
 #include "run/simulate.hpp"
@@ -30,7 +33,7 @@ struct SimulateArgs {
   std::string rod_moments = "carried";
   std::string db;                 // with case_id: re-run one case of a study
   std::int64_t case_id = -1;
-  bool t_end_given = false, scheme_given = false, sensors_given = false, window_given = false;
+  bool t_end_given = false, dt_given = false, scheme_given = false, sensors_given = false, window_given = false;
 };
 
 // The deck, current and settings of one stored case, so it re-runs alone.
@@ -110,6 +113,7 @@ int run_simulate(const SimulateArgs& a) {
     s.sensor_z = a.sensors;
     s.window_a = a.window[0];
     s.window_b = a.window[1];
+    // The default window is [0, 10] s; a shorter run cuts it at its end.
   }
   for (const auto& w : the_deck.warnings) spdlog::warn("{}", w);
   if (a.t_end_given) s.t_end = a.t_end;
@@ -119,13 +123,21 @@ int run_simulate(const SimulateArgs& a) {
     s.window_a = a.window[0];
     s.window_b = a.window[1];
   }
-  if (a.dt > 0) s.dt = a.dt;
+  if (a.dt_given) s.dt = a.dt;
   s.rod_end_moments = a.rod_moments == "carried";
+  if (!a.out_dir.empty()) {  // an I/O failure (exit 1), found before the run rather than after it
+    std::error_code ec;
+    std::filesystem::create_directories(a.out_dir, ec);
+    if (ec) {
+      std::cerr << "vivfarm simulate: cannot create output folder " << a.out_dir << ": " << ec.message() << "\n";
+      return kExitFailure;
+    }
+  }
   s.out_dir = a.out_dir;
   s.write_metric_series = !a.out_dir.empty();
   const std::string label = a.case_id >= 0 ? a.db + " case " + std::to_string(a.case_id) : a.deck;
   double next_report = 0;
-  if (!a.json) {
+  if (!a.json && isatty(STDERR_FILENO)) {
     s.progress = [&](double t) {
       if (t >= next_report) {
         std::fprintf(stderr, "\r  t = %6.2f / %.2f s", t, s.t_end);
@@ -135,7 +147,7 @@ int run_simulate(const SimulateArgs& a) {
     };
   }
   auto res = solver::simulate(the_deck, field, s);
-  if (!a.json) std::fprintf(stderr, "\n");
+  if (s.progress) std::fprintf(stderr, "\n");
   if (!res) {
     std::cerr << "vivfarm simulate: " << label << ": " << res.error().message << "\n";
     return kExitBadInput;
@@ -161,7 +173,7 @@ int run_simulate(const SimulateArgs& a) {
     j["dt"] = r.dt;
     j["steps"] = r.steps;
     j["t_end"] = r.t_end;
-    j["window"] = a.window;
+    j["window"] = {r.window_a, r.window_b};
     j["wall_s"] = r.wall_s;
     std::cout << j.dump(1) << "\n";
   } else {
@@ -171,7 +183,8 @@ int run_simulate(const SimulateArgs& a) {
     for (size_t k = 0; k < r.P2P.size(); ++k)
       std::printf("P2P(%+g m)  %.6g m   (line %d node %d, z0 %.4g m)\n", r.sensors[k].z_target, r.P2P[k],
                   r.sensors[k].line_id, r.sensors[k].node, r.sensors[k].z0);
-    std::printf("scheme   %s, dt %.3g s, %lld steps, %.3f s wall\n", r.scheme.c_str(), r.dt,
+    std::printf("window   %g to %g s\n", r.window_a, r.window_b);
+    std::printf("scheme   %s, dt %.9g s, %lld steps, %.3f s wall\n", r.scheme.c_str(), r.dt,
                 static_cast<long long>(r.steps), r.wall_s);
   }
   return r.status == solver::RunStatus::Diverged ? kExitDiverged : kExitOk;
@@ -186,25 +199,34 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--current", args->current,
                   "current file (default: current_profile.txt / current_profile_dynamic.txt beside the deck, as MoorDyn finds it)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--t-end", args->t_end, "simulated time, s")->default_val(10.0)->check(CLI::PositiveNumber);
-  cmd->add_option("--dt", args->dt, "time step, s (default: the deck's dtM, or the auto scheme's choice)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--t-end", args->t_end, "simulated time, s")->default_val(10.0)->check(positive_number("s"));
+  cmd->add_option("--dt", args->dt,
+                  "time step, s (default: the deck's dtM, or the auto scheme's choice); shortened, if need be, "
+                  "so that t-end is a whole number of steps")
+      ->check(positive_number("s"));
   cmd->add_option("--scheme", args->scheme,
                   "time scheme: rk4, rk2, euler (MoorDyn's VIV memory), rk4c, lsrk54, lsrk54-split, lsrk54-damp (the "
                   "continuous VIV memory; -split sub-steps the BNES chords, -damp applies fixed-ended lines' axial damping "
                   "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
                   "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme");
-  cmd->add_option("--sensors", args->sensors, "P2P sensing depths at t = 0, m")->delimiter(',')->default_str("-5,-10,-19");
-  cmd->add_option("--window", args->window, "P2P time window TA,TB, s")->delimiter(',')->expected(2)->default_str("0,10");
+  cmd->add_option("--sensors", args->sensors,
+                  "P2P sensing depths at t = 0, m: each takes the nearest cable node, which must not be a fixed end")
+      ->delimiter(',')
+      ->default_str("-5,-10,-19");
+  cmd->add_option("--window", args->window, "P2P time window TA,TB, s, 0 <= TA < TB, TA before t-end (TB is cut at t-end)")
+      ->delimiter(',')
+      ->expected(2)
+      ->default_str("0,10");
   cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");
   cmd->add_option("--rod-moments", args->rod_moments,
                   "carried: clamped lines pass their bending moment to rods (default); moordyn: drop it, as MoorDyn v2.7.1 does")
       ->check(CLI::IsMember({"carried", "moordyn"}))
       ->default_str("carried");
   cmd->add_flag("--json", args->json, "print one JSON object on stdout");
-  cmd->footer("Exit codes: 0 ok, 2 bad input, 3 the simulation diverged.");
+  cmd->footer("Exit codes: 0 ok, 1 the output folder cannot be written, 2 bad input, 3 the simulation diverged.");
   cmd->callback([args, cmd, &exit_code] {
     args->t_end_given = cmd->count("--t-end") > 0;
+    args->dt_given = cmd->count("--dt") > 0;
     args->scheme_given = cmd->count("--scheme") > 0;
     args->sensors_given = cmd->count("--sensors") > 0;
     args->window_given = cmd->count("--window") > 0;

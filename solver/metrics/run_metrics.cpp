@@ -1,8 +1,29 @@
 #include "metrics/run_metrics.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace vivfarm::metrics {
+
+namespace {
+
+// True when node `node` of line `k` is an end held by a fixed point or a fixed rod.
+bool node_is_fixed(const model::Model& m, size_t k, int node) {
+  const auto& line = m.lines[k];
+  if (node != 0 && node != line.n_segs) return false;
+  const model::EndRef& end = node == 0 ? line.end_a : line.end_b;
+  if (end.on_rod()) return !m.rods[static_cast<size_t>(end.index)].free;
+  return end.kind == model::EndRef::Kind::FixedPoint;
+}
+
+std::string metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
 
 std::vector<SensorNode> find_sensors(const physics::System& sys, const std::vector<double>& z_targets) {
   std::vector<SensorNode> out;
@@ -15,7 +36,11 @@ std::vector<SensorNode> find_sensors(const physics::System& sys, const std::vect
       const auto& r = sys.lines()[k].r;
       for (size_t i = 0; i < r.size(); ++i) {
         const double d = std::abs(r[i].z() - z);
-        if (d < best_d - 1e-12) {
+        // Nearer, or as near and free where the node so far is a fixed end.
+        const bool tie_freer = std::abs(d - best_d) <= 1e-12 && best.line >= 0 &&
+                               node_is_fixed(m, static_cast<size_t>(best.line), best.node) &&
+                               !node_is_fixed(m, k, static_cast<int>(i));
+        if (d < best_d - 1e-12 || tie_freer) {
           best_d = d;
           best = {static_cast<int>(k), static_cast<int>(i), z, r[i].z()};
         }
@@ -24,6 +49,28 @@ std::vector<SensorNode> find_sensors(const physics::System& sys, const std::vect
     out.push_back(best);
   }
   return out;
+}
+
+
+std::string sensor_problem(const physics::System& sys, const SensorNode& s) {
+  if (s.line < 0) return {};  // no cable line: nothing to measure, P2P stays 0
+  const auto& m = sys.model();
+  double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
+  for (size_t k = 0; k < m.lines.size(); ++k) {
+    if (!m.lines[k].is_cable) continue;
+    for (const auto& r : sys.lines()[k].r) {
+      z_lo = std::min(z_lo, r.z());
+      z_hi = std::max(z_hi, r.z());
+    }
+  }
+  const std::string at = "sensor at z = " + metres(s.z_target) + " m: ";
+  if (s.z_target < z_lo - 1e-9 || s.z_target > z_hi + 1e-9)
+    return at + "outside the cable, which spans z = " + metres(z_lo) + " to " + metres(z_hi) + " m at t = 0";
+  const auto k = static_cast<size_t>(s.line);
+  if (node_is_fixed(m, k, s.node))
+    return at + "the nearest cable node (line " + std::to_string(m.lines[k].deck_id) + " node " + std::to_string(s.node) +
+           ", z = " + metres(s.z0) + " m) is held fixed, so its peak-to-peak would be 0; choose a depth nearer a free node";
+  return {};
 }
 
 RunMetrics::RunMetrics(std::vector<SensorNode> sensors, double window_a, double window_b)

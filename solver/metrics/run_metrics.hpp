@@ -4,6 +4,7 @@
 #pragma once
 
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "physics/system.hpp"
@@ -17,8 +18,13 @@ struct SensorNode {
   double z0 = 0;    // m, node depth at t = 0
 };
 
-// The cable node nearest each target depth at t = 0 (first in line order on ties).
+// The cable node nearest each target depth at t = 0: on ties the first in line order, free
+// nodes before fixed ends.
 std::vector<SensorNode> find_sensors(const physics::System& sys, const std::vector<double>& z_targets);
+
+// Why a sensor cannot measure anything ("" when it can): its depth lies outside the cable's
+// vertical extent at t = 0, or its nearest node is an end held by a fixed point or rod.
+std::string sensor_problem(const physics::System& sys, const SensorNode& s);
 
 class RunMetrics {
  public:

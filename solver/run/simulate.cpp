@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "integrate/auto_scheme.hpp"
 #include "integrate/stepper.hpp"
@@ -29,6 +31,28 @@ std::string check_state(const model::Model& m, const physics::StateVec& x) {
   return {};
 }
 
+std::string seconds(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// The run's own numbers: finite, a positive span, and a P2P window that starts inside the run.
+std::optional<Error> check_settings(const RunSettings& s) {
+  if (!std::isfinite(s.t_end) || !(s.t_end > 0)) return Error{"t_end must be a positive number of seconds, got " + seconds(s.t_end)};
+  if (s.dt && (!std::isfinite(*s.dt) || !(*s.dt > 0)))
+    return Error{"the time step must be a positive number of seconds, got " + seconds(*s.dt)};
+  if (!std::isfinite(s.viv_rms_memory) || !(s.viv_rms_memory > 0)) return Error{"the VIV RMS memory must be positive"};
+  if (!std::isfinite(s.window_a) || !std::isfinite(s.window_b) || s.window_a < 0 || !(s.window_a < s.window_b))
+    return Error{"the P2P window must be TA,TB with 0 <= TA < TB, got " + seconds(s.window_a) + "," + seconds(s.window_b)};
+  if (!(s.window_a < s.t_end))
+    return Error{"the P2P window starts at " + seconds(s.window_a) + " s, not before the run ends (t_end " +
+                 seconds(s.t_end) + " s)"};
+  for (double z : s.sensor_z)
+    if (!std::isfinite(z)) return Error{"a sensor depth must be a finite number of metres, got " + seconds(z)};
+  return std::nullopt;
+}
+
 }  // namespace
 
 Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
@@ -38,9 +62,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   if (!built) return built.error();
   built->rod_end_moments = settings.rod_end_moments;
   const model::Model& m = *built;
-  if (!(settings.t_end > 0)) return Error{"t_end must be positive"};
-  if (!(settings.viv_rms_memory > 0)) return Error{"the VIV RMS memory must be positive"};
-  if (settings.window_b < settings.window_a) return Error{"the P2P window must have t_a <= t_b"};
+  if (auto bad = check_settings(settings)) return *bad;
 
   const std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
   const bool is_auto = integrate::scheme_key(scheme) == "auto";
@@ -76,6 +98,10 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   res.scheme_detail = plan_text.empty() ? stepper->name() : plan_text;
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
+  for (const auto& s : sensors) {
+    const std::string why = metrics::sensor_problem(sys, s);
+    if (!why.empty()) return Error{why};
+  }
   for (const auto& s : sensors) {
     SensorInfo info;
     info.z_target = s.z_target;
@@ -145,7 +171,10 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   }
   for (auto& o : observers) o->finish();
   res.steps = static_cast<std::int64_t>(std::llround(t / ss.dt));
-  res.t_end = t;
+  // The steps end at t_end to rounding; report the time asked for when the run got there.
+  res.t_end = res.status == RunStatus::Ok ? settings.t_end : t;
+  res.window_a = settings.window_a;
+  res.window_b = std::min(settings.window_b, res.t_end);
   res.E_VIV = run_metrics.E_VIV();
   res.E_drag = run_metrics.E_drag();
   res.P2P = run_metrics.P2P();

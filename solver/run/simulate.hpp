@@ -52,6 +52,7 @@ struct RunResult {
   double dt = 0;                   // s, time step actually used
   std::int64_t steps = 0;          // accepted steps
   double t_end = 0;                // s, simulated time reached
+  double window_a = 0, window_b = 0;  // s, the P2P window applied (its end cut at t_end)
   double wall_s = 0;               // s, wall time of the time loop and setup
 };
 

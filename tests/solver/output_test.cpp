@@ -285,7 +285,8 @@ TEST_F(RunOutputs, MetricSeriesEndsAtTheRunResult) {
     const auto v = numbers_of(rows[1 + k], ',');
     ASSERT_EQ(v.size(), 8u) << rows[1 + k];
     EXPECT_DOUBLE_EQ(v[0], kTimes[k]);
-    // Sensor z = -2 is node 0 of line 1 (first in line order among equals), fixed.
+    // Sensor z = -2 is node 1 of line 1 (the first free node among equals: node 0 is a
+    // fixed end), in static equilibrium with every force along x.
     EXPECT_EQ(v[5], 0.0);
     // Sensor z = -18 is node 2 of line 2 (z = -24 + 2 * 3 m); its y is the line file's.
     const double y_line = numbers_of(line_rows[2 + k])[node2y];

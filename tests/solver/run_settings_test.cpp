@@ -1,0 +1,92 @@
+// What simulate() refuses before it runs, and the window it reports. On the example bare cable
+// (examples/decks/p1/cable_baseline.dat: a vertical cable from the anchor, a fixed point at
+// z = -25 m, to the fairlead, a fixed point at z = 0, 40 segments): a sensor outside that span,
+// or nearest one of its fixed ends, would report a P2P of 0 whatever the cable does; a window
+// that starts at or after the run's end would report 0 too.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "current/current_reader.hpp"
+#include "deck/deck_reader.hpp"
+#include "run/simulate.hpp"
+
+namespace vivfarm::solver {
+namespace {
+
+class RunSettingsCheck : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto d = deck::read_deck_file(std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1/cable_baseline.dat");
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    deck_ = *d;
+    auto c = current::read_deck_current(deck_);
+    ASSERT_TRUE(c.ok()) << c.error().message;
+    current_ = *c;
+    settings_.t_end = 0.01;  // 100 steps of the deck's dtM
+  }
+  // The error simulate() returns, or "" when it runs.
+  std::string refusal() {
+    const auto r = simulate(deck_, current_, settings_);
+    return r ? std::string() : r.error().message;
+  }
+  deck::Deck deck_;
+  current::CurrentField current_;
+  RunSettings settings_;
+};
+
+TEST_F(RunSettingsCheck, TheDefaultsRun) { EXPECT_EQ(refusal(), ""); }
+
+TEST_F(RunSettingsCheck, SensorAboveTheFairleadIsRefusedWithTheCablesSpan) {
+  settings_.sensor_z = {5.0, -10.0, -19.0};
+  const std::string why = refusal();
+  EXPECT_NE(why.find("sensor at z = 5 m"), std::string::npos) << why;
+  EXPECT_NE(why.find("spans z = -25 to 0 m"), std::string::npos) << why;
+}
+
+TEST_F(RunSettingsCheck, SensorNearestTheAnchorIsRefusedAsFixed) {
+  settings_.sensor_z = {-5.0, -10.0, -24.9};  // the anchor is 0.1 m away, the next node farther
+  const std::string why = refusal();
+  EXPECT_NE(why.find("line 1 node 0"), std::string::npos) << why;
+  EXPECT_NE(why.find("held fixed"), std::string::npos) << why;
+}
+
+TEST_F(RunSettingsCheck, NonFiniteNumbersAreRefused) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  settings_.sensor_z = {nan, -10.0, -19.0};
+  EXPECT_NE(refusal().find("sensor depth"), std::string::npos);
+  settings_.sensor_z = {-5.0, -10.0, -19.0};
+  settings_.dt = nan;
+  EXPECT_NE(refusal().find("time step"), std::string::npos);
+  settings_.dt.reset();
+  settings_.t_end = std::numeric_limits<double>::infinity();
+  EXPECT_NE(refusal().find("t_end"), std::string::npos);
+}
+
+TEST_F(RunSettingsCheck, WindowsThatMeasureNothingAreRefused) {
+  settings_.window_a = 0.01;  // starts at the run's end
+  settings_.window_b = 1.0;
+  EXPECT_NE(refusal().find("not before the run ends"), std::string::npos);
+  settings_.window_a = 0.005;  // empty
+  settings_.window_b = 0.005;
+  EXPECT_NE(refusal().find("0 <= TA < TB"), std::string::npos);
+  settings_.window_a = -1.0;
+  settings_.window_b = 0.005;
+  EXPECT_NE(refusal().find("0 <= TA < TB"), std::string::npos);
+}
+
+TEST_F(RunSettingsCheck, TheReportedWindowAndEndAreTheOnesApplied) {
+  // The default window, 0 to 10 s, on a run of 0.01 s: cut at the run's end. The step, 1e-4 s,
+  // sums to 0.01 only to rounding; the time asked for is reported.
+  const auto r = simulate(deck_, current_, settings_);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->t_end, 0.01);
+  EXPECT_EQ(r->window_a, 0.0);
+  EXPECT_EQ(r->window_b, 0.01);
+  EXPECT_EQ(r->steps, 100);
+}
+
+}  // namespace
+}  // namespace vivfarm::solver
