@@ -202,6 +202,8 @@ int print_summary(const RunArgs& a) {
     return kExitFailure;
   }
   storage::StateCounts counts;
+  bool baseline_failed = false;
+  long long designs_done = 0;
   for (const auto& c : snapshot->cases) {
     switch (c.state) {
       case storage::CaseState::pending: ++counts.pending; break;
@@ -209,6 +211,8 @@ int print_summary(const RunArgs& a) {
       case storage::CaseState::done: ++counts.done; break;
       case storage::CaseState::failed: ++counts.failed; break;
     }
+    if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = true;
+    if (!c.definition.is_baseline && c.state == storage::CaseState::done) ++designs_done;
   }
   const storage::StudyFront front = storage::rebuild_front(snapshot->cases, snapshot->results);
   std::printf("\nstudy %s: %lld cases, %lld done, %lld failed, %lld not run\n", a.db.c_str(),
@@ -248,7 +252,17 @@ int print_summary(const RunArgs& a) {
     std::printf("selected design (* above): case %lld\n", static_cast<long long>(*front.selected));
   }
   std::printf("export: vivfarm export pareto --db %s -o front.csv\n", a.db.c_str());
-  return counts.pending + counts.leased == 0 ? kExitOk : kExitFailure;
+  if (counts.pending + counts.leased != 0) return kExitFailure;
+  // Complete, but nothing to compare: say so on stderr and in the exit code.
+  if (baseline_failed || designs_done == 0) {
+    std::fflush(stdout);
+    std::cerr << "vivfarm run: the study is complete but "
+              << (baseline_failed ? "its baseline failed, so no design can be measured against it"
+                                  : "no design case succeeded")
+              << "; the failures are listed above\n";
+    return kExitFailure;
+  }
+  return kExitOk;
 }
 
 int run_study(const RunArgs& a_in) {
@@ -281,6 +295,7 @@ int run_study(const RunArgs& a_in) {
     for (Child& w : workers) stop_child(w, kTermBound);
     stop_child(coordinator, kTermBound);
     close(log_fd);
+    fs::remove(endpoint_file, ec);  // its coordinator is gone
   };
 
   // The coordinator writes its endpoint once it listens (tcp://...:* picks a port).
@@ -362,6 +377,7 @@ int run_study(const RunArgs& a_in) {
   // Workers leave by themselves once told the study is complete.
   for (Child& w : workers) stop_child(w, kWorkerExitBound);
   close(log_fd);
+  fs::remove(endpoint_file, ec);  // its coordinator is gone
   if (coordinator_code != 0) {
     std::cerr << "vivfarm run: the coordinator failed (exit code " << coordinator_code
               << "); see " << a.log << ". Run the same command again to resume.\n";
@@ -397,8 +413,10 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
   cmd->footer(
       "Progress goes to stderr; the summary and the Pareto front (selected design marked *)\n"
       "to stdout. Interrupting (Ctrl-C) stops every child; the same command resumes.\n"
-      "Exit codes: 0 the study is complete, 1 runtime failure (coordinator failed, interrupted,\n"
-      "database), 2 bad input (spec, deck, or --db holding another study). docs/protocol.md.");
+      "Exit codes: 0 the study is complete, with its baseline and at least one design done;\n"
+      "1 runtime failure (coordinator failed, interrupted, database) or a complete study whose\n"
+      "baseline or every design failed; 2 bad input (spec, deck, or --db holding another\n"
+      "study). docs/protocol.md.");
   cmd->callback([args, &exit_code] { exit_code = run_study(*args); });
 });
 

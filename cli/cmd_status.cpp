@@ -45,6 +45,7 @@ int status_from_db(const StatusArgs& a) {
   storage::StateCounts counts;
   const storage::CaseRecord* selected = nullptr;
   bool baseline_done = false;
+  const storage::CaseRecord* baseline_failed = nullptr;
   const storage::StudyFront front = storage::rebuild_front(snapshot->cases, snapshot->results);
   for (const storage::CaseRecord& c : snapshot->cases) {
     switch (c.state) {
@@ -54,6 +55,7 @@ int status_from_db(const StatusArgs& a) {
       case storage::CaseState::failed: ++counts.failed; break;
     }
     if (c.definition.is_baseline && c.state == storage::CaseState::done) baseline_done = true;
+    if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = &c;
     if (front.selected && c.definition.id == *front.selected) selected = &c;
   }
   if (a.json) {
@@ -64,6 +66,7 @@ int status_from_db(const StatusArgs& a) {
                     {"running", counts.leased}, {"pending", counts.pending}};
     out["complete"] = counts.pending == 0 && counts.leased == 0;
     out["baseline_done"] = baseline_done;
+    out["baseline_failed"] = baseline_failed != nullptr;
     out["front_size"] = front.archive.size();
     if (selected != nullptr) {
       out["selected"] = {{"case_id", selected->definition.id},
@@ -81,7 +84,12 @@ int status_from_db(const StatusArgs& a) {
               static_cast<long long>(counts.failed), static_cast<long long>(counts.leased),
               static_cast<long long>(counts.pending),
               counts.pending == 0 && counts.leased == 0 ? " (complete)" : "");
-  std::printf("  baseline  %s\n", baseline_done ? "done" : "not done yet");
+  if (baseline_failed != nullptr) {
+    std::printf("  baseline  failed (%s): %s\n", baseline_failed->failure_kind.c_str(),
+                baseline_failed->failure_message.c_str());
+  } else {
+    std::printf("  baseline  %s\n", baseline_done ? "done" : "not done yet");
+  }
   std::printf("  front     %zu designs\n", front.archive.size());
   if (selected != nullptr) {
     std::printf("  selected  case %lld %s\n", static_cast<long long>(selected->definition.id),

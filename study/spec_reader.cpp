@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "integrate/stepper.hpp"
 #include "study/derived_fields.hpp"
 #include "study/spec_table.hpp"
 #include "study/text_file.hpp"
@@ -53,7 +54,8 @@ void read_settings(SpecTable& top, StudySpec& spec, const std::string& source) {
       if (!(*s.dt > 0) || *s.dt > s.t_end) t.fail("dt", "must be > 0 s and at most t_end");
     }
     s.scheme = t.string("scheme", std::string("auto"));
-    if (s.scheme.empty()) t.fail("scheme", "must not be empty");
+    if (!integrate::is_known_scheme(s.scheme))
+      t.fail("scheme", "unknown time scheme \"" + s.scheme + "\" (supported: " + integrate::kKnownSchemes + ")");
     t.reject_unknown_keys();
   }
   s.window = {0.0, std::min(10.0, s.t_end)};

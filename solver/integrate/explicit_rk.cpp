@@ -109,8 +109,13 @@ Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepS
   if (n == "lsrk54") return make_lsrk54(s);
   if (n == "lsrk54-split") return make_lsrk54_split(s);
   if (n == "lsrk54-damp") return make_lsrk54_damp(s);
-  return Error{"unknown time scheme '" + scheme +
-               "' (supported: rk4, rk2, euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto)"};
+  return Error{"unknown time scheme '" + scheme + "' (supported: " + kKnownSchemes + ")"};
+}
+
+bool is_known_scheme(const std::string& scheme) {
+  const std::string n = scheme_key(scheme);
+  return n == "auto" || n == "rk4" || n == "rk2" || n == "heun" || n == "euler" || n == "rk4c" || n == "lsrk54" ||
+         n == "lsrk54-split" || n == "lsrk54-damp";
 }
 
 }  // namespace vivfarm::integrate

@@ -25,7 +25,11 @@ std::string check_state(const model::Model& m, const physics::StateVec& x) {
   if (!x.allFinite()) return "state became non-finite (NaN or Inf)";
   const double bound = kRunawayDepths * std::max(m.env.depth, 1.0);
   if (m.n_pos > 0) {
-    if (x.head(m.n_pos).cwiseAbs().maxCoeff() > bound) return "runaway displacement (beyond " + std::to_string(bound) + " m)";
+    if (x.head(m.n_pos).cwiseAbs().maxCoeff() > bound) {
+      char text[64];
+      std::snprintf(text, sizeof text, "runaway displacement (beyond %g m)", bound);
+      return text;
+    }
     if (x.segment(m.n_pos, m.n_pos).cwiseAbs().maxCoeff() > kRunawaySpeed) return "runaway velocity (beyond 1000 m/s)";
   }
   return {};

@@ -121,5 +121,30 @@ TEST(RunStudyProcess, RunRefusesADatabaseHoldingAnotherStudy) {
             2);
 }
 
+TEST(RunStudyProcess, ACompleteStudyWhoseBaselineFailedExitsOne) {
+  // RK4 at 1e-2 s on the example cable, whose Jacobian's spectral radius is about 8,600 1/s
+  // (docs/solver-model.md, "The auto scheme"): h rho is about 86, far past RK4's real-axis
+  // limit of 2.785, so the baseline and every design diverge within a few steps.
+  TempDir dir;
+  TestStudyOptions options;
+  options.n_designs = 2;
+  options.t_end = 0.05;
+  options.scheme = "rk4";
+  options.dt = 0.01;
+  const fs::path spec = write_test_spec(dir.path(), options);
+  const fs::path db = dir.path() / "study.db";
+  ChildProcess run({"run", spec.string(), "--db", db.string(), "--workers", "1"}, dir.path() / "run.log");
+  auto code = run.wait_for(kRunBound);
+  ASSERT_TRUE(code.has_value()) << run.log_text();
+  EXPECT_EQ(*code, 1) << run.log_text();
+  EXPECT_NE(run.log_text().find("its baseline failed"), std::string::npos) << run.log_text();
+  EXPECT_FALSE(fs::exists(db.string() + ".endpoint")) << "the endpoint of a coordinator that is gone";
+  auto reader = storage::StudyDb::open_read_only(db.string());
+  ASSERT_TRUE(reader);
+  auto counts = reader->state_counts();
+  ASSERT_TRUE(counts);
+  EXPECT_EQ(counts->failed, 3);
+}
+
 }  // namespace
 }  // namespace vivfarm::farm_test

@@ -139,6 +139,13 @@ TEST(SpecReader, WindowMustLieWithinTheRun) {
   EXPECT_EQ(spec->settings.window, (std::array<double, 2>{0, 2}));  // default clipped to t_end
 }
 
+TEST(SpecReader, UnknownSchemeIsNamedWithItsLine) {
+  // Line 5: "[simulation]" is line 4. Caught here, not by every case failing at run time.
+  expect_error(parse_study_spec(minimal("[simulation]\nscheme = \"rk5\"\n"), "t.toml"),
+               "t.toml:5: [simulation] key 'scheme': unknown time scheme \"rk5\"");
+  EXPECT_TRUE(parse_study_spec(minimal("[simulation]\nscheme = \"RK4\"\n"), "t.toml").ok());
+}
+
 TEST(SpecReader, TileGroupMustBeUsedAndNotLargerThanTheEnsemble) {
   expect_error(parse_study_spec(minimal() + "[sampling.tiles]\nmas = 5\n", "t.toml"),
                "group 'mas' is not the group of any");
