@@ -6,7 +6,11 @@
 # again resumes the study where it stopped. Guide: deploy/slurm/README.md.
 #
 #   VIVFARM_DB=$PWD/p1.db VIVFARM_SPEC=examples/studies/p1.toml \
-#     sbatch -p PARTITION -n 64 deploy/slurm/vivfarm.sbatch
+#     sbatch --job-name=vivfarm-p1 --dependency=singleton -p PARTITION -n 64 \
+#     deploy/slurm/vivfarm.sbatch
+#
+# Clean stop: scancel --batch --signal=TERM JOBID (the time limit's path);
+# plain scancel JOBID is the hard stop (srun SIGKILLs the workers).
 #
 # The #SBATCH lines are defaults; options given to sbatch override them.
 #SBATCH --job-name=vivfarm
@@ -18,13 +22,16 @@
 #
 # Environment (the submit environment reaches the job; sbatch --export=ALL):
 #   VIVFARM_DB          study database (required); a relative path is taken from
-#                       the submit folder. Must be reachable from the job's first node.
+#                       the submit folder. Must be reachable from the job's first node;
+#                       while the job runs, open it on that node only (README.md).
 #   VIVFARM_SPEC        study spec; the study is created from it when VIVFARM_DB is missing
 #   VIVFARM_BIN         the vivfarm program (default: `vivfarm` on PATH, else
 #                       build/bin/vivfarm under the submit folder)
-#   VIVFARM_HOST        address workers use to reach the coordinator (default: `hostname`
-#                       of the first node)
-#   VIVFARM_BIND_ADDR   interface the coordinator listens on (default: * = all)
+#   VIVFARM_HOST        address workers use to reach the coordinator when it listens on
+#                       every interface (default: `hostname` of the first node); with one
+#                       interface bound the workers get that interface's address instead
+#   VIVFARM_BIND_ADDR   interface the coordinator listens on (default: * = all), an
+#                       interface name (e.g. ib0) or one of the node's addresses
 #   VIVFARM_PORT        TCP port of the coordinator (default: * = a free port)
 #   VIVFARM_WORKERS     worker tasks (default: SLURM_NTASKS)
 #   VIVFARM_JOBS        solver threads per worker (default: SLURM_CPUS_PER_TASK, else 1)
@@ -35,6 +42,8 @@
 #                             is complete, before they are stopped (default: 30)
 #   VIVFARM_WORKER_RESTARTS   times the worker step is started again when it ends while
 #                             cases remain (default: 2)
+#   VIVFARM_JOIN_TIMEOUT      s for a first worker to join the coordinator, else the job
+#                             stops with exit code 2 (default: 120; 0 = no check)
 #
 # Exit code: 0 the study is complete; 1 it is not (stopped, time limit, failure):
 # submit the same job again to resume it; 2 bad settings.
@@ -43,6 +52,7 @@ set -uo pipefail
 readonly STARTUP_BOUND_S=60   # s for the coordinator to be listening
 readonly STOP_BOUND_S=20      # s for a process to leave after SIGTERM, before SIGKILL
 readonly POLL_S=1             # s between looks at the coordinator and the workers
+readonly JOIN_POLL_S=2        # s between asks of the coordinator whether a worker joined
 
 say() { echo "vivfarm.sbatch: $*"; }
 fail() { say "$1" >&2; exit "${2:-1}"; }
@@ -72,6 +82,8 @@ log_dir=${VIVFARM_LOG_DIR:-$submit_dir}
 log_level=${VIVFARM_LOG_LEVEL:-info}
 grace_s=${VIVFARM_WORKER_GRACE:-30}
 restarts_left=${VIVFARM_WORKER_RESTARTS:-2}
+join_bound_s=${VIVFARM_JOIN_TIMEOUT:-120}
+case $join_bound_s in '' | *[!0-9]*) fail "VIVFARM_JOIN_TIMEOUT=$join_bound_s: not a whole number of seconds" 2 ;; esac
 read -r -a coordinator_extra <<< "${VIVFARM_COORDINATOR_ARGS:-}"
 coordinator_log=$log_dir/vivfarm-$job_id-coordinator.log
 bound_file=$db.bound-$job_id       # the coordinator writes the endpoint it bound here
@@ -122,6 +134,7 @@ stop_workers() {
   stop_pid "$workers_pid" "worker step"
 }
 
+# shellcheck disable=SC2317  # run by the EXIT trap
 on_exit() {
   stop_workers
   stop_pid "$coordinator_pid" "coordinator"
@@ -131,8 +144,9 @@ on_exit() {
   fi
 }
 trap on_exit EXIT
-# scancel, or the time limit coming (--signal=B:TERM@120): stop cleanly; a
-# resubmission resumes the study.
+# scancel --batch --signal=TERM, or the time limit coming (--signal=B:TERM@120):
+# stop cleanly; a resubmission resumes the study. (A plain scancel also lands
+# here, but Slurm has already sent every process of the job its SIGTERM.)
 trap 'stopping=1; say "signal received; stopping (submit the same job again to resume)"' TERM INT
 
 say "job $job_id on $(hostname): study $db, $workers workers x $jobs solver threads"
@@ -167,9 +181,28 @@ until [ -s "$bound_file" ]; do
   sleep 0.1
   waited=$((waited + 1))
 done
-bound=$(cat "$bound_file")
-worker_endpoint=tcp://$host:${bound##*:}
-echo "$worker_endpoint" > "$endpoint_file"
+bound=$(cat "$bound_file")        # tcp://ADDRESS:PORT, the address resolved from bind_addr
+bound_port=${bound##*:}
+bound_host=${bound#tcp://}
+bound_host=${bound_host%:*}
+case $bound_host in
+  0.0.0.0 | '*' | '[::]')
+    # Every interface: the workers need a name or address of this node.
+    worker_endpoint=tcp://$host:$bound_port
+    status_endpoint=tcp://127.0.0.1:$bound_port
+    join_hint="the compute nodes cannot resolve $host, or it leads them to no address of
+$(hostname) they reach (set VIVFARM_HOST to one that does, or VIVFARM_BIND_ADDR to the interface they share);" ;;
+  *)
+    # One interface (VIVFARM_BIND_ADDR=ib0, or an address): only its address answers.
+    [ -z "${VIVFARM_HOST:-}" ] || [ "$VIVFARM_HOST" = "$bound_host" ] ||
+      say "VIVFARM_HOST=$VIVFARM_HOST ignored: the coordinator listens on $bound_host only"
+    worker_endpoint=tcp://$bound_host:$bound_port
+    status_endpoint=$worker_endpoint
+    join_hint="the interface VIVFARM_BIND_ADDR=$bind_addr ($bound_host) is not reachable from
+the compute nodes (pick the interface of the network they share);" ;;
+esac
+# 0600: the port is no secret (it is in the logs), but there is no need to publish it.
+(umask 077 && rm -f "$endpoint_file" && echo "$worker_endpoint" > "$endpoint_file")
 say "coordinator listening on $bound; workers connect to $worker_endpoint"
 
 start_workers() {
@@ -183,9 +216,42 @@ start_workers() {
 }
 start_workers
 
+# A worker that cannot reach the coordinator retries for ever: make sure one joins.
+workers_joined() {
+  local live
+  live=$("$bin" status --connect "$status_endpoint" --json --timeout 5 2> /dev/null) || return 1
+  case $live in *'"workers_alive": '[1-9]*) return 0 ;; *) return 1 ;; esac
+}
+no_worker_joined() {
+  say "no worker joined the coordinator within ${join_bound_s} s; stopping (exit 2).
+The workers were told to connect to $worker_endpoint; their lines above show their attempts.
+Likely causes: $join_hint
+or a firewall blocks TCP port $bound_port between the nodes (set VIVFARM_PORT to an allowed port).
+See deploy/slurm/README.md, Environment." >&2
+  stop_workers
+  workers_pid=""
+  stop_pid "$coordinator_pid" "coordinator"
+  coordinator_pid=""
+  exit 2
+}
+joined=0
+[ "$join_bound_s" -gt 0 ] || joined=1
+join_deadline=$((SECONDS + join_bound_s))
+next_join_poll=$SECONDS
+
 # The coordinator leaves by itself once every case has an outcome
 # (--exit-when-done); the workers leave once it tells them so (--until-done).
 while running "$coordinator_pid" && [ $stopping -eq 0 ]; do
+  if [ $joined -eq 0 ] && [ $SECONDS -ge $next_join_poll ]; then
+    if workers_joined; then
+      joined=1
+      say "a worker joined the coordinator at $worker_endpoint"
+    elif [ $SECONDS -ge $join_deadline ]; then
+      [ $stopping -ne 0 ] || no_worker_joined
+    else
+      next_join_poll=$((SECONDS + JOIN_POLL_S))
+    fi
+  fi
   if ! running "$workers_pid"; then
     wait "$workers_pid" 2> /dev/null
     code=$?

@@ -4,16 +4,21 @@
 #   slurm_demo_test.sh VIVFARM_BIN SOURCE_DIR SPEC
 #
 # 1. starts munged, slurmctld and slurmd on 127.0.0.1 (deploy/slurm/local-cluster.sh);
-# 2. creates the study from SPEC, submits it with sbatch, and cancels the job
-#    once some but not all cases are recorded;
-# 3. submits the same job again, which resumes the study and completes it,
-#    keeping every outcome the first job recorded (check_kept.py);
-# 4. checks the job states, that the workers ran as tasks of a job step, that
+# 2. creates the study from SPEC, submits it with sbatch (coordinator bound to the
+#    interface lo, a VIVFARM_HOST that must be ignored) and, once some but not all
+#    cases are recorded, stops it the clean way, `scancel --batch --signal=TERM`
+#    (the time limit's path): the workers stop by themselves, srun kills nothing;
+# 3. submits a job whose workers are told an endpoint they cannot reach, with a
+#    short VIVFARM_JOIN_TIMEOUT: it must stop with exit code 2, naming that endpoint;
+# 4. submits the same job again with no VIVFARM_HOST/BIND_ADDR (bind *, `hostname`),
+#    which resumes the study and completes it, keeping every outcome the first job
+#    recorded (check_kept.py);
+# 5. checks the job states, that the workers ran as tasks of a job step, that
 #    every case has exactly one outcome, and that the exported front is the
 #    brute-force front of the exported results (check_front.py);
-# 5. submits it a third time: the study is complete, the job ends at once and
+# 6. submits it once more: the study is complete, the job ends at once and
 #    changes nothing;
-# 6. on exit, whatever happened, stops exactly the daemons it started, by PID.
+# 7. on exit, whatever happened, stops exactly the daemons it started, by PID.
 #
 # VIVFARM_SLURM_TEST_KEEP=1 keeps its folder (jobs' output, logs, exports).
 # Without root, slurm-wlm or munge it fails (exit 1) and says why: a cluster
@@ -79,12 +84,14 @@ bash "$src/deploy/slurm/local-cluster.sh" start "$cluster" > /dev/null ||
 "$bin" study create "$spec" --db "$db" > "$work/create.out" || fail "study create failed"
 cases=$("$bin" status --db "$db" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["cases"]["total"])')
 tasks=$(scontrol show node localhost | sed -n 's/.*CPUTot=\([0-9]*\).*/\1/p')
-[ -n "$tasks" ] && [ "$tasks" -ge 1 ] || fail "cannot read the node's CPU count"
+{ [ -n "$tasks" ] && [ "$tasks" -ge 1 ]; } || fail "cannot read the node's CPU count"
 say "study of $cases cases in $db; $tasks worker tasks per job"
 
-# Everything on loopback: the coordinator listens on 127.0.0.1, workers connect there.
-export VIVFARM_DB=$db VIVFARM_BIN=$bin VIVFARM_HOST=127.0.0.1 VIVFARM_BIND_ADDR=127.0.0.1 \
-  VIVFARM_LOG_DIR=$work VIVFARM_WORKER_GRACE=10
+# VIVFARM_HOST and VIVFARM_BIND_ADDR are set per job below; without them the
+# coordinator listens on every interface and workers use `hostname`, which
+# local-cluster.sh start has checked is in /etc/hosts (127.0.0.1).
+unset VIVFARM_HOST VIVFARM_BIND_ADDR VIVFARM_PORT VIVFARM_JOIN_TIMEOUT
+export VIVFARM_DB=$db VIVFARM_BIN=$bin VIVFARM_LOG_DIR=$work VIVFARM_WORKER_GRACE=10
 
 # submit [VAR=VALUE...]: the study's job, with these settings on top of the environment.
 submit() {
@@ -115,32 +122,62 @@ done_count() {
     echo 0
 }
 
-# First job: cancelled part way, as a time limit or an operator would. One
-# worker only, so that the study is still far from complete when the cancel lands.
+# First job: stopped part way, as the time limit (--signal=B:TERM@120) or an
+# operator's clean stop would. One worker only, so that the study is still far
+# from complete when the signal lands. Bound to the interface lo (127.0.0.1):
+# the workers must get that address, not VIVFARM_HOST (127.0.0.2 is refused there).
 deadline=$((started + WAIT_BOUND_S))
-job1=$(submit VIVFARM_WORKERS=1)
-say "submitted job $job1 (1 worker)"
-until [ "$(done_count)" -ge 2 ]; do
-  [ $SECONDS -lt $deadline ] || fail "job $job1 recorded no results within ${WAIT_BOUND_S} s of test"
+job1=$(submit VIVFARM_WORKERS=1 VIVFARM_BIND_ADDR=lo VIVFARM_HOST=127.0.0.2)
+say "submitted job $job1 (1 worker, bound to lo)"
+out1=$work/job-$job1.out
+# Its script has seen the worker join (the join check) and cases are recorded.
+until [ "$(done_count)" -ge 2 ] && grep -q "a worker joined the coordinator" "$out1" 2> /dev/null; do
+  [ $SECONDS -lt $deadline ] || fail "job $job1 recorded no results, or saw no worker join, within ${WAIT_BOUND_S} s of test"
   state=$(job_field "$job1" JobState)
   case $state in PENDING | RUNNING | CONFIGURING | "") ;; *) fail "job $job1 ended early ($state)" ;; esac
   sleep 0.2
 done
-scancel "$job1"
+mode=$(stat -c %a "$db.endpoint" 2> /dev/null) || fail "job $job1 wrote no $db.endpoint"
+[ "$mode" = 600 ] || fail "$db.endpoint has mode $mode, not 600"
+scancel --batch --signal=TERM "$job1"
 state1=$(wait_job "$job1")
 recorded=$(done_count)
-say "job $job1 cancelled ($state1) with $recorded of $cases cases recorded"
-[ "$state1" = "CANCELLED" ] || fail "job $job1 ended $state1, not CANCELLED"
+say "job $job1 stopped ($state1, exit $(job_field "$job1" ExitCode)) with $recorded of $cases cases recorded"
+# The script exits 1 (not complete, resubmit): Slurm calls that FAILED, as at a time limit.
+{ [ "$state1" = "FAILED" ] && [ "$(job_field "$job1" ExitCode)" = "1:0" ]; } ||
+  fail "job $job1 ended $state1, exit $(job_field "$job1" ExitCode), not FAILED 1:0"
 [ "$recorded" -lt "$cases" ] ||
-  fail "job $job1 finished the study before it was cancelled: nothing left to resume (SPEC too short for this machine)"
-grep -q "signal received; stopping" "$work/job-$job1.out" ||
-  fail "job $job1's script did not see the cancellation"
+  fail "job $job1 finished the study before it was stopped: nothing left to resume (SPEC too short for this machine)"
+grep -q "signal received; stopping" "$out1" || fail "job $job1's script did not see the signal"
+grep -q "workers connect to tcp://127\.0\.0\.1:" "$out1" ||
+  fail "job $job1 bound to lo did not send the workers to its bound address 127.0.0.1"
+grep -q "VIVFARM_HOST=127.0.0.2 ignored" "$out1" || fail "job $job1 did not say VIVFARM_HOST is ignored"
+grep -q "a worker joined the coordinator" "$out1" || fail "job $job1 did not see its worker join"
+grep -Eq "^ *0: .*worker .*: stopping \(" "$out1" ||
+  fail "job $job1's worker did not stop by itself on the step's SIGTERM"
+! grep -q "forcing job termination" "$out1" ||
+  fail "job $job1: srun killed the workers (forcing job termination) instead of a clean stop"
+[ ! -e "$db.endpoint" ] || fail "job $job1 left $db.endpoint behind"
 "$bin" export results --db "$db" -o "$work/results-cancelled.csv" > /dev/null ||
   fail "export results after the cancel failed"
 
-# Second job: the same submission resumes the study and completes it.
+# A job whose workers cannot reach the coordinator (a TCP connect to the
+# broadcast address fails in the kernel; nothing leaves the machine) must give
+# up after VIVFARM_JOIN_TIMEOUT, with exit code 2, and change nothing.
+jobx=$(submit VIVFARM_WORKERS=1 VIVFARM_HOST=255.255.255.255 VIVFARM_JOIN_TIMEOUT=5)
+statex=$(wait_job "$jobx")
+outx=$work/job-$jobx.out
+say "job $jobx (unreachable endpoint) ended $statex, exit $(job_field "$jobx" ExitCode)"
+{ [ "$statex" = "FAILED" ] && [ "$(job_field "$jobx" ExitCode)" = "2:0" ]; } ||
+  fail "job $jobx with an unreachable endpoint ended $statex, exit $(job_field "$jobx" ExitCode), not FAILED 2:0"
+grep -q "no worker joined the coordinator within 5 s" "$outx" || fail "job $jobx did not report that no worker joined"
+grep -q "told to connect to tcp://255\.255\.255\.255:" "$outx" || fail "job $jobx did not name the workers' endpoint"
+[ "$(done_count)" -eq "$recorded" ] || fail "job $jobx changed the study"
+
+# Second job: the same submission, with the defaults (bind *, `hostname`),
+# resumes the study and completes it.
 job2=$(submit)
-say "submitted job $job2 (resume)"
+say "submitted job $job2 (resume, default host and bind)"
 state2=$(wait_job "$job2")
 say "job $job2 ended $state2, exit $(job_field "$job2" ExitCode)"
 [ "$state2" = "COMPLETED" ] || fail "job $job2 ended $state2, not COMPLETED"
@@ -150,9 +187,10 @@ grep -q "resuming the study in $db" "$out2" || fail "job $job2 did not resume th
 grep -q "study complete" "$out2" || fail "job $job2 did not report the study complete"
 # srun --label prefixes each worker task's lines with its task number.
 for ((t = 0; t < tasks; t++)); do
-  grep -Eq "^ *$t: .*worker .*ready on tcp://127\.0\.0\.1:" "$out2" ||
-    fail "job $job2: no worker ran as task $t of the srun step"
+  grep -Eq "^ *$t: .*worker .*ready on tcp://$(hostname):" "$out2" ||
+    fail "job $job2: no worker ran as task $t of the srun step, connected to tcp://$(hostname):PORT"
 done
+grep -q "a worker joined the coordinator" "$out2" || fail "job $job2 did not see a worker join"
 # The resumed coordinator starts from what the cancelled job committed.
 coordinator_log=$work/vivfarm-$job2-coordinator.log
 opened=$(grep -o "($cases cases: [0-9]* done, [0-9]* failed" "$coordinator_log" | head -n 1)
@@ -176,7 +214,7 @@ python3 "$here/check_front.py" "$work/results.csv" "$work/pareto.csv" "$cases" |
 python3 "$here/check_kept.py" "$work/results-cancelled.csv" "$work/results.csv" ||
   fail "the resume lost, changed or re-ran outcomes recorded before it (above)"
 
-# Third job: nothing is left to run.
+# Last job: nothing is left to run.
 job3=$(submit)
 state3=$(wait_job "$job3")
 say "job $job3 ended $state3, exit $(job_field "$job3" ExitCode)"
@@ -186,4 +224,4 @@ grep -q "the study is already complete; nothing to run" "$work/job-$job3.out" ||
 [ ! -e "$work/vivfarm-$job3-coordinator.log" ] || fail "job $job3 started a coordinator"
 "$bin" export results --db "$db" -o "$work/results-again.csv" > /dev/null || fail "export results failed"
 cmp -s "$work/results.csv" "$work/results-again.csv" || fail "job $job3 changed the study's results"
-say "passed: $cases cases over two jobs ($recorded recorded before the cancel), a third one idle"
+say "passed: $cases cases over two jobs ($recorded recorded before the clean stop), one that no worker joined, one idle"
