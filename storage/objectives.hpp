@@ -1,4 +1,4 @@
-// The objective vector J of spec/solver.md section 6, all minimised, and its
+// The objective vector J of docs/model-equations.md section 6, all minimised, and its
 // normalisation against the baseline.
 #pragma once
 

@@ -65,7 +65,7 @@ class ParetoArchive {
   std::vector<double> values_;     // member i's vector at [i*dimension_, (i+1)*dimension_)
 };
 
-// Selected design (spec/solver.md section 6): the member whose vector divided
+// Selected design (docs/model-equations.md section 6): the member whose vector divided
 // component-wise by `reference` has the smallest Euclidean norm; ties go to the
 // lowest case id. A reference component that is zero or not finite is taken
 // as 1 (the ratio is undefined there; the component then counts unscaled).

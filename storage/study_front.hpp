@@ -14,7 +14,7 @@
 namespace vivfarm::storage {
 
 // The front is over design cases: the baseline is the reference every design
-// is measured against, not a candidate (spec/solver.md sections 5 and 6).
+// is measured against, not a candidate (docs/model-equations.md sections 5 and 6).
 struct StudyFront {
   ParetoArchive archive{kObjectiveCount};
   std::optional<Objectives> baseline;     // J of the baseline, once its result is in

@@ -53,7 +53,7 @@ struct CaseRecord {
   std::string failure_worker;          // worker that reported the failure; may be empty
 };
 
-// The paper's metrics (spec/solver.md section 6) of one run.
+// The paper's metrics (docs/model-equations.md section 6) of one run.
 struct CaseMetrics {
   double e_viv = 0.0;                 // J: VIV energy input E_VIV(t_b), signed
   double e_drag = 0.0;                // J: drag energy E_drag(t_b), signed

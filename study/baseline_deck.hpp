@@ -1,4 +1,4 @@
-// The baseline of a study (spec/solver.md section 5): the same deck without its
+// The baseline of a study (docs/model-equations.md section 5): the same deck without its
 // BNES masses, chords and sliders. The rods stay, as plain splices of the cable.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Where the BNES devices of a deck are (spec/solver.md section 3): each is a
+// Where the BNES devices of a deck are (docs/model-equations.md section 3): each is a
 // free point mass, the chords that tie it to the ends of a rod spliced into the
 // cable, and the sliders that bind it to that rod. The baseline deck removes
 // all three; mass matching needs to tell them from the cable.

@@ -1,4 +1,4 @@
-// The mass accounting behind the baseline comparison (spec/solver.md section 5,
+// The mass accounting behind the baseline comparison (docs/model-equations.md section 5,
 // the paper's section 4.1) and mass matching.
 //
 // A deck's mass is what moves: every line (mass per length x unstretched

@@ -43,7 +43,7 @@ struct CaseDef {
   bool is_baseline() const { return deck_ref == kDeckRefBaseline; }
 };
 
-// The objective names of spec/solver.md section 6, in J's order.
+// The objective names of docs/model-equations.md section 6, in J's order.
 const std::vector<std::string>& objective_names();
 
 }  // namespace vivfarm::study

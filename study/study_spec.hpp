@@ -46,7 +46,7 @@ struct FixedField {
   SpecLoc loc;
 };
 
-// How each case is simulated and measured (spec/solver.md section 6).
+// How each case is simulated and measured (docs/model-equations.md section 6).
 struct StudySettings {
   double t_end = 10.0;                           // s, simulated time
   std::optional<double> dt;                      // s; unset: the scheme chooses
@@ -67,7 +67,7 @@ struct StudySpec {
   std::vector<DesignVariable> variables;  // spec order = sampling order
   std::vector<DerivedField> derived;      // spec order = override order
   std::vector<FixedField> fixed;          // spec order = override order
-  bool mass_matching = false;       // spec/solver.md section 5
+  bool mass_matching = false;       // docs/model-equations.md section 5
   std::optional<std::vector<int>> bnes_points;  // unset: detect BNES masses in the deck
   std::string source;               // spec file name, for messages
   std::string text;                 // spec text as given

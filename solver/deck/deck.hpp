@@ -104,7 +104,7 @@ struct Line {
 };
 
 // vivfarm extension: a free point constrained to slide along one rod-local
-// transverse direction n = normalize(d - (d.e) e) (solver.md section 3).
+// transverse direction n = normalize(d - (d.e) e) (docs/model-equations.md section 3).
 struct Slider {
   int id = 0;
   int point_id = 0;

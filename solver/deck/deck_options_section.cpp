@@ -67,7 +67,7 @@ Status parse_options(const Section& s, const std::string& file, Deck& deck) {
     if (Status st = read_option(row, deck); !st) return st;
   }
   // MoorDyn-C picks its step from a CFL factor when dtM is absent, and that step
-  // is unstable for cable decks (solver.md section 9): the deck must say.
+  // is unstable for cable decks (docs/model-equations.md section 9): the deck must say.
   if (deck.options.given.count("dtM") == 0)
     return text::expected_error(file, s.line, "option dtM (time step) in OPTIONS", "none");
   return ok_status();

@@ -14,7 +14,7 @@ namespace vivfarm::farm_test {
 
 using Objectives5 = std::array<double, 5>;
 
-// J = [|E_drag|, |E_VIV|, P2P1, P2P2, P2P3] (spec/solver.md section 6).
+// J = [|E_drag|, |E_VIV|, P2P1, P2P2, P2P3] (docs/model-equations.md section 6).
 inline Objectives5 objectives(const storage::CaseMetrics& m) {
   return {std::abs(m.e_drag), std::abs(m.e_viv), m.p2p[0], m.p2p[1], m.p2p[2]};
 }

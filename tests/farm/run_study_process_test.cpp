@@ -82,7 +82,7 @@ TEST(RunStudyProcess, EveryCaseDoneOnceAndTheExportedFrontIsTheBruteForceFront) 
   ASSERT_FALSE(expected.empty());
 
   // The selected design: the front member nearest the origin once each
-  // objective is divided by the baseline's (spec/solver.md section 6).
+  // objective is divided by the baseline's (docs/model-equations.md section 6).
   std::int64_t nearest = -1;
   double best = INFINITY;
   for (const auto& [id, j] : designs) {

@@ -1,5 +1,5 @@
 // Current files and CurrentField: the reference P1 profile against its formula
-// (solver.md section 5), linear interpolation in z and t, clamping in z, the
+// (docs/model-equations.md section 5), linear interpolation in z and t, clamping in z, the
 // periodic time axis (section 9), and the file errors.
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@ namespace {
 
 const std::filesystem::path kRef = std::filesystem::path(VIVFARM_SHARED_DIR) / "reference";
 
-// P1: U = 2.0 exp(z/40) min(t/2, 1) (0.85 + 0.15 sin(2 pi t / 5)), ux only (solver.md 5).
+// P1: U = 2.0 exp(z/40) min(t/2, 1) (0.85 + 0.15 sin(2 pi t / 5)), ux only (docs/model-equations.md section 5).
 double p1(double z, double t) {
   return 2.0 * std::exp(z / 40) * std::min(t / 2, 1.0) *
          (0.85 + 0.15 * std::sin(2 * std::numbers::pi * t / 5));

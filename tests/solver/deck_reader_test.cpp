@@ -308,7 +308,7 @@ TEST(DeckReaderForms, LineTypeColumnCounts) {
   const Deck eleven = read_ok(small_deck_with("71e3 1.2 1.0 0.0 0.0", "71e3 1.2 1.0 0.0 0.0 0.9"));
   EXPECT_TRUE(eleven.line_types[0].has_viv);
   EXPECT_DOUBLE_EQ(eleven.line_types[0].Cl, 0.9);
-  EXPECT_DOUBLE_EQ(eleven.line_types[0].dF, 0.08);  // spec section 1 default
+  EXPECT_DOUBLE_EQ(eleven.line_types[0].dF, 0.08);  // docs/model-equations.md section 1 default
   EXPECT_DOUBLE_EQ(eleven.line_types[0].cF, 0.18);
   const Deck thirteen =
       read_ok(small_deck_with("71e3 1.2 1.0 0.0 0.0", "71e3 1.2 1.0 0.0 0.0 0.9 0.1 0.2"));

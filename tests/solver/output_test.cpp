@@ -244,7 +244,7 @@ TEST_F(RunOutputs, LineFileHasMoorDynColumnsAndKnownValues) {
       EXPECT_EQ(v[col(n + "Uy")], 0.0) << n;
       EXPECT_EQ(v[col(n + "Uz")], 0.0) << n;
     }
-    // Lift acts on internal nodes only (solver.md section 9).
+    // Lift acts on internal nodes only (docs/model-equations.md section 9).
     for (const char* c : {"Node0Vx", "Node0Vy", "Node0Vz", "Node4Vx", "Node4Vy", "Node4Vz"}) EXPECT_EQ(v[col(c)], 0.0) << c;
     for (int j = 1; j <= 4; ++j) {
       const std::string s = "Seg" + std::to_string(j);

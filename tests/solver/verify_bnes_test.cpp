@@ -13,7 +13,7 @@
 namespace vivfarm::verify {
 namespace {
 
-// The paper's geometry (solver.md section 3): l0 = 0.5 m, 2L = 0.99807 m,
+// The paper's geometry (docs/model-equations.md section 3): l0 = 0.5 m, 2L = 0.99807 m,
 // phi0 = acos(L / l0) = 3.56 deg, y0 = 0.031049 m; a 4 kg mass.
 constexpr double kL = 0.499035;   // m
 constexpr double kL0 = 0.5;       // m
@@ -86,7 +86,7 @@ TEST_P(BnesStillRod, SliderForceFollowsEq3AcrossTheStroke) {
   StillRodBnes b(GetParam(), EA, BA, 0.031049457);
   ASSERT_TRUE(b.rig.ok()) << b.rig.error();
   const double y0 = b.law.y0();
-  ASSERT_NEAR(y0, 0.031049, 1e-6);  // solver.md section 3
+  ASSERT_NEAR(y0, 0.031049, 1e-6);  // docs/model-equations.md section 3
   EXPECT_NEAR(b.rig.model().sliders[0].s0, 0.031049457, 1e-12);
   int outside = 0, inside = 0;
   for (double y = -0.08; y <= 0.0801; y += 0.0025) {

@@ -104,7 +104,7 @@ TEST(Convergence, StateConvergesAtEachSchemesOrder) {
 }
 
 TEST(Convergence, MetricsConvergeAtTheirQuadraturesOrder) {
-  // E_drag is the trapezoid rule over the solver's steps (solver.md section 6):
+  // E_drag is the trapezoid rule over the solver's steps (docs/model-equations.md section 6):
   // O(dt^2) however accurate the state, so its observed order under RK4 is 2
   // (error ratio 4). P2P is the extreme of the accepted states; here the
   // sensor's y rises over the whole second (checked below: P2P = y(T) - y(0)),
@@ -133,7 +133,7 @@ TEST(Convergence, MetricsConvergeAtTheirQuadraturesOrder) {
 
 TEST(Convergence, VivMetricsConvergeAtFirstOrder) {
   // With VIV the running mean squares advance once per step with weight
-  // dt / T_rms (an explicit Euler step of the memory, solver.md section 4)
+  // dt / T_rms (an explicit Euler step of the memory, docs/model-equations.md section 4)
   // and use the previous evaluation's acceleration: both O(dt), so the whole
   // run is first order in dt whatever the scheme (error ratio 2).
   const std::vector<double> h{1e-3, 5e-4, 2.5e-4};

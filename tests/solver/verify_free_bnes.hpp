@@ -28,7 +28,7 @@ struct Mechanics {
 // From the state alone: rod centre c, axis e, velocities v, w; the mass either
 // on the slider, at p = c + s n(e) moving at v + sdot n + s ndot, or a free
 // point with its own state. The rod is a solid cylinder (inertia
-// m (r^2/4 + l^2/12) across, m r^2/2 along its axis; solver.md's rod).
+// m (r^2/4 + l^2/12) across, m r^2/2 along its axis; docs/model-equations.md section 2.8).
 inline Mechanics mechanics(const model::Model& m, const StateVec& x, double EA = kEA) {
   const auto& rod = m.rods[0];
   const int nv = m.n_pos;

@@ -72,7 +72,7 @@ TEST(Examples, CurrentFilesAreWhatTheGeneratorWrites) {
 }
 
 TEST(Examples, CurrentFilesFollowTheSpecFormulas) {
-  // spec/solver.md section 5: U = Upeak s(z) g(t); at t = 2 s, g = 0.85 + 0.15 sin(0.8 pi).
+  // docs/model-equations.md section 5: U = Upeak s(z) g(t); at t = 2 s, g = 0.85 + 0.15 sin(0.8 pi).
   const double g2 = 0.85 + 0.15 * std::sin(0.8 * std::numbers::pi);
   struct Profile {
     const char* folder;
@@ -105,7 +105,7 @@ TEST(Examples, BnesDeckHasThreeSlidersAlongY) {
     EXPECT_EQ(s.rod_id, 1 + j);
     EXPECT_EQ(s.ref_dir, (deck::Vec3{0, 1, 0}));
   }
-  // solver.md section 3: y0 = sqrt(l0^2 - L^2) with l0 = 0.5 m, 2L = 0.99807 m.
+  // docs/model-equations.md section 3: y0 = sqrt(l0^2 - L^2) with l0 = 0.5 m, 2L = 0.99807 m.
   const double y0 = std::sqrt(0.25 - 0.499035 * 0.499035);
   const double zc[3] = {-6.5, -12.5, -14.5};  // m, BNES 1 (top) to 3 (bottom)
   for (int j = 0; j < 3; ++j) {
