@@ -10,6 +10,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "number_checks.hpp"
 #include "deck/deck_writer.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_deck.hpp"
@@ -56,9 +57,9 @@ void print_state(const storage::CaseRecord& record,
 
 int run_case_show(const CaseShowArgs& a) {
   auto db = storage::StudyDb::open_read_only(a.db);
-  if (!db) {
+  if (!db) {  // not a study database: bad input, as for status and export
     std::cerr << "vivfarm case show: " << db.error().message << "\n";
-    return kExitFailure;
+    return kExitBadInput;
   }
   auto stored_def = db->load_definition();
   if (!stored_def) {
@@ -114,10 +115,9 @@ const RegisterCommand reg(25, "case", [](CLI::App& app, int& exit_code) {
   auto* show = group->add_subcommand(
       "show", "Print a case's design values and deck overrides (and with --deck its whole deck)");
   show->add_option("--db", args->db, "study database file")->required()->check(CLI::ExistingFile);
-  show->add_option("id", args->id, "case id (0 is the baseline)")->required()->check(
-      CLI::NonNegativeNumber);
+  show->add_option("id", args->id, "case id (0 is the baseline)")->required()->check(non_negative_number(""));
   show->add_flag("--deck", args->deck, "also print the full MoorDyn deck the case runs");
-  show->footer("Exit codes: 0 ok, 1 the database cannot be read, 2 no such case.");
+  show->footer("Exit codes: 0 ok, 1 the database's contents cannot be read, 2 not a study database or no such case.");
   show->callback([args, &exit_code] { exit_code = run_case_show(*args); });
 });
 

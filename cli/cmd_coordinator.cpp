@@ -14,6 +14,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "endpoint_check.hpp"
 #include "coordinator.hpp"
 #include "storage/study_db.hpp"
 
@@ -99,7 +100,8 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--bind", args->bind,
                   "endpoint to listen on; tcp://HOST:* takes a free port (printed on stdout)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(zmq_endpoint(true));
   cmd->add_option("--endpoint-file", args->endpoint_file,
                   "also write the bound endpoint to this file once listening");
   cmd->add_flag("--exit-when-done", args->exit_when_done,

@@ -41,6 +41,10 @@ int run_export(storage::ExportKind kind, const ExportArgs& a) {
     std::cout.flush();
     return std::cout ? kExitOk : kExitFailure;
   }
+  if (std::filesystem::is_directory(a.output, ec)) {
+    std::cerr << "vivfarm export: " << a.output << " is a folder; give a file name for the CSV\n";
+    return kExitBadInput;
+  }
   // Bad study files are bad input; anything after a successful open is a runtime failure.
   if (auto probe = storage::StudyDb::open_read_only(a.db); !probe) {
     std::cerr << "vivfarm export: " << probe.error().message << "\n";

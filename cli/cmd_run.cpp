@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "endpoint_check.hpp"
 #include "protocol.hpp"
 #include "status_client.hpp"
 #include "storage/objectives.hpp"
@@ -403,7 +404,8 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--bind", args->bind, "coordinator endpoint (tcp://127.0.0.1:* = any free port)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(zmq_endpoint(true));
   cmd->add_option("--log", args->log, "where the children's logs go (default: DB.log)");
   cmd->add_option("--case-wall-limit", args->wall_limit_s,
                   "s of wall time per case before it counts as timed out; 0 = none")

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "endpoint_check.hpp"
 #include "status_client.hpp"
 #include "storage/study_db.hpp"
 #include "storage/study_front.hpp"
@@ -164,9 +165,11 @@ const RegisterCommand reg(50, "status", [](CLI::App& app, int& exit_code) {
   auto args = std::make_shared<StatusArgs>();
   auto* cmd = app.add_subcommand(
       "status", "Show a study's progress, from its database or from its running coordinator");
-  auto* db = cmd->add_option("--db", args->db, "study database, read-only (safe while a coordinator runs)");
+  auto* db = cmd->add_option("--db", args->db,
+                             "study database, read-only (safe while a coordinator runs, on the coordinator's host)");
   auto* connect = cmd->add_option("--connect", args->connect,
-                                  "a running coordinator's endpoint, for its live view");
+                                  "a running coordinator's endpoint, for its live view")
+                      ->check(zmq_endpoint(false));
   db->excludes(connect);
   cmd->add_flag("--json", args->json, "print one JSON object instead of a table");
   cmd->add_option("--timeout", args->timeout_s, "s to wait for the coordinator's answer")

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "command_registry.hpp"
+#include "endpoint_check.hpp"
 #include "protocol.hpp"
 #include "worker.hpp"
 
@@ -55,7 +56,8 @@ const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
       "worker", "Run cases for a coordinator (ZeroMQ DEALER) with the embedded solver");
   cmd->add_option("--connect", args->connect, "coordinator endpoint, e.g. tcp://127.0.0.1:5555")
-      ->required();
+      ->required()
+      ->check(zmq_endpoint(false));
   cmd->add_option("--jobs", args->jobs, "solver threads (cases run at once)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024));

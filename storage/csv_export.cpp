@@ -124,6 +124,9 @@ Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind ki
   auto snapshot = db->load_snapshot();
   if (!snapshot) return snapshot.error();
 
+  if (std::error_code dir_ec; std::filesystem::is_directory(csv_path, dir_ec))
+    return Error{"export " + csv_path + ": is a folder; give a file name (e.g. " +
+                 (std::filesystem::path(csv_path) / "front.csv").string() + ")"};
   const std::string tmp = csv_path + ".tmp." + std::to_string(::getpid());
   std::int64_t rows = 0;
   {

@@ -34,9 +34,12 @@ Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLa
                      const std::string& deck_name) {
   auto check = [&](const std::string& target, const SpecLoc& loc, const char* what) -> Status {
     auto field = deck::read_field(deck, target);
-    if (!field) {
+    // Writing the deck's own value back finds what only a write refuses (a fixed point's mass).
+    deck::Deck copy = deck;
+    Status writable = field ? deck::apply_override(copy, target, *field) : Status(field.error());
+    if (!writable) {
       return Error{loc.where() + ": " + what + " target '" + target + "' in deck " + deck_name +
-                   ": " + field.error().message};
+                   ": " + writable.error().message};
     }
     return ok_status();
   };

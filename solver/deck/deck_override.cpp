@@ -85,6 +85,13 @@ const std::vector<Field<Point>>& point_fields() {
   return f;
 }
 
+// A fixed point's mass, volume, drag area and added mass act on nothing: an override of them
+// would be a design variable without effect.
+bool inert_on(const Point& p, std::string_view field) {
+  return p.attachment == Attachment::Fixed &&
+         (field == "mass" || field == "volume" || field == "CdA" || field == "Ca");
+}
+
 const std::vector<Field<Line>>& line_fields() {
   using T = Line;
   static const std::vector<Field<T>> f = {
@@ -227,7 +234,12 @@ Expected<double> access_path(Deck& deck, std::string_view path, const double* va
   const auto id = text::parse_int(t->key);
   if (!id) return path_error(path, "expected a whole-number " + t->kind + " id, got '" + t->key + "'");
   if (t->kind == "point") {
-    if (Point* p = deck.find_point(*id)) return access(*p, point_fields(), path, "point", t->field, value);
+    if (Point* p = deck.find_point(*id)) {
+      if (value != nullptr && inert_on(*p, t->field))
+        return path_error(path, "point " + t->key + " is Fixed, so its " + t->field +
+                                    " has no effect (only a Free point's does)");
+      return access(*p, point_fields(), path, "point", t->field, value);
+    }
     return path_error(path, "no point " + t->key + " (" + id_list(deck.points, "point") + ")");
   }
   if (t->kind == "rod") {
@@ -262,7 +274,9 @@ std::vector<std::string> override_paths(const Deck& deck) {
   };
   for (const LineType& t : deck.line_types) add("line_type." + t.name + ".", line_type_fields());
   for (const RodType& t : deck.rod_types) add("rod_type." + t.name + ".", rod_type_fields());
-  for (const Point& p : deck.points) add("point." + std::to_string(p.id) + ".", point_fields());
+  for (const Point& p : deck.points)
+    for (const auto& f : point_fields())
+      if (!inert_on(p, f.name)) out.push_back("point." + std::to_string(p.id) + "." + std::string(f.name));
   for (const Line& l : deck.lines) add("line." + std::to_string(l.id) + ".", line_fields());
   for (const Rod& r : deck.rods) add("rod." + std::to_string(r.id) + ".", rod_fields());
   for (const OptionSpec& s : option_table())

@@ -60,8 +60,9 @@ TEST(DeckOverride, ReadsTheValuesOfTheFile) {
 TEST(DeckOverride, EveryPathWritesAValueThatReadsBack) {
   const Deck original = bnes_deck();
   const std::vector<std::string> paths = override_paths(original);
-  // 2 line types x 12 + 1 rod type x 6 + 5 points x 7 + 10 lines x 2 + 3 rods x 7 + options.
-  EXPECT_EQ(paths.size(), 24u + 6u + 35u + 20u + 21u + 17u);
+  // 2 line types x 12 + 1 rod type x 6 + 3 free points x 7 + 2 fixed points x 3 (x, y, z: their
+  // mass, volume, CdA and Ca act on nothing) + 10 lines x 2 + 3 rods x 7 + options.
+  EXPECT_EQ(paths.size(), 24u + 6u + 21u + 6u + 20u + 21u + 17u);
   for (const std::string& path : paths) {
     Deck d = original;
     const double before = read_ok(d, path);
@@ -116,6 +117,11 @@ TEST(DeckOverride, RefusesWhatTheReaderRefuses) {
   EXPECT_TRUE(has(override_error(d, "option.dtM", 0), "option dtM (time step) must be a value > 0"));
   EXPECT_TRUE(has(override_error(d, "rod.1.zb", -14.000965), "rod ends A and B would coincide"));
   EXPECT_TRUE(has(override_error(d, "point.3.mass", std::nan("")), "expected a finite value"));
+  // Point 1 is the Fixed anchor: its mass would be a design variable without effect.
+  EXPECT_EQ(override_error(d, "point.1.mass", 4),
+            "override path 'point.1.mass': point 1 is Fixed, so its mass has no effect (only a Free "
+            "point's does)");
+  EXPECT_EQ(read_ok(d, "point.1.mass"), 0);  // reading it is fine
   EXPECT_EQ(deck_difference(before, d), "");  // refused overrides change nothing
 }
 

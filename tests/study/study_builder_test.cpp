@@ -224,6 +224,19 @@ TEST(StudyBuilder, TargetMissingFromTheDeckIsNamedWithTheSpecLine) {
       << study.error().message;
 }
 
+TEST(StudyBuilder, AFixedPointsMassIsNoDesignVariable) {
+  // cable_bnes3.dat: point 1 is the Fixed anchor; its mass acts on nothing.
+  const fs::path spec = write_spec("inert.toml",
+                                   "[sampling]\nn_designs = 4\n"
+                                   "[[variable]]\nname = \"M0\"\ntarget = \"point.1.mass\"\n"
+                                   "min = 3\nmax = 5\n");
+  auto study = create_study(spec);
+  ASSERT_FALSE(study.ok());
+  EXPECT_NE(study.error().message.find("inert.toml:6: [[variable]] target 'point.1.mass'"), std::string::npos)
+      << study.error().message;
+  EXPECT_NE(study.error().message.find("point 1 is Fixed"), std::string::npos) << study.error().message;
+}
+
 TEST(StudyBuilder, MassMatchingOwnsTheCableMassPerLength) {
   const fs::path spec = write_spec("owned.toml",
                                    "mass_matching = true\n[sampling]\nn_designs = 4\n"
