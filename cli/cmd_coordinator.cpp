@@ -14,6 +14,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "number_checks.hpp"
 #include "endpoint_check.hpp"
 #include "coordinator.hpp"
 #include "storage/study_db.hpp"
@@ -109,16 +110,16 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--case-wall-limit", args->wall_limit_s,
                   "s of wall time a worker gives one case before reporting it timed out; 0 = none")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number("s"));
   cmd->add_option("--same-failure-limit", args->same_failure_limit,
                   "a case failing this many times the same way (diverged, invalid, timeout) is "
                   "recorded failed")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000000));
   cmd->add_option("--worker-loss-limit", args->worker_loss_limit,
                   "a case whose worker is lost this many times is recorded failed (worker_lost)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 1000000));
   cmd->add_flag("--fsync", args->fsync,
                 "fsync every commit (survives power loss; default survives any process crash)");
   cmd->footer(

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "number_checks.hpp"
 #include "endpoint_check.hpp"
 #include "protocol.hpp"
 #include "status_client.hpp"
@@ -410,7 +411,7 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--case-wall-limit", args->wall_limit_s,
                   "s of wall time per case before it counts as timed out; 0 = none")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number("s"));
   cmd->add_flag("--force", args->force, "replace an existing database (its results are lost)");
   cmd->footer(
       "Progress goes to stderr; the summary and the Pareto front (selected design marked *)\n"

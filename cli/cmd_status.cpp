@@ -12,6 +12,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "number_checks.hpp"
 #include "endpoint_check.hpp"
 #include "status_client.hpp"
 #include "storage/study_db.hpp"
@@ -174,10 +175,13 @@ const RegisterCommand reg(50, "status", [](CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", args->json, "print one JSON object instead of a table");
   cmd->add_option("--timeout", args->timeout_s, "s to wait for the coordinator's answer")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number("s"));
   cmd->footer(
       "From --db: cases done/running/pending/failed, the front size and the selected design.\n"
       "From --connect: also workers alive, solver threads, results/s, ETA and rejected frames.\n"
+      "Running counts the cases handed to workers: being solved, or queued in a worker's\n"
+      "prefetch. In the database of a stopped coordinator they stay running until it resumes\n"
+      "and hands them out again.\n"
       "Exit codes: 0 ok, 1 no answer from the coordinator or unreadable database contents,\n"
       "2 bad input (neither --db nor --connect, no such database).");
   cmd->callback([args, &exit_code] {
