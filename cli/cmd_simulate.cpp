@@ -5,7 +5,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 
@@ -124,12 +126,20 @@ int run_simulate(const SimulateArgs& a) {
     s.window_b = a.window[1];
   }
   if (a.dt_given) s.dt = a.dt;
+  // Sensors the user chose must measure something; the defaults only warn on a deck they do
+  // not fit.
+  s.sensors_must_measure = a.sensors_given || a.case_id >= 0;
   s.rod_end_moments = a.rod_moments == "carried";
   if (!a.out_dir.empty()) {  // an I/O failure (exit 1), found before the run rather than after it
     std::error_code ec;
     std::filesystem::create_directories(a.out_dir, ec);
     if (ec) {
       std::cerr << "vivfarm simulate: cannot create output folder " << a.out_dir << ": " << ec.message() << "\n";
+      return kExitFailure;
+    }
+    if (access(a.out_dir.c_str(), W_OK | X_OK) != 0) {
+      std::cerr << "vivfarm simulate: cannot write into output folder " << a.out_dir << ": " << std::strerror(errno)
+                << "\n";
       return kExitFailure;
     }
   }
@@ -153,6 +163,7 @@ int run_simulate(const SimulateArgs& a) {
     return kExitBadInput;
   }
   const auto& r = *res;
+  for (const auto& w : r.warnings) spdlog::warn("{} (a default sensor; choose others with --sensors)", w);
   if (a.json) {
     nlohmann::json j;
     j["deck"] = label;
@@ -175,6 +186,7 @@ int run_simulate(const SimulateArgs& a) {
     j["t_end"] = r.t_end;
     j["window"] = {r.window_a, r.window_b};
     j["wall_s"] = r.wall_s;
+    j["warnings"] = r.warnings;
     std::cout << j.dump(1) << "\n";
   } else {
     std::printf("status   %s\n", status_name(r.status));
@@ -210,7 +222,8 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
                   "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme");
   cmd->add_option("--sensors", args->sensors,
-                  "P2P sensing depths at t = 0, m: each takes the nearest cable node, which must not be a fixed end")
+                  "P2P sensing depths at t = 0, m: each takes the nearest cable node; a depth outside the cable or "
+                  "nearest a fixed end is refused (with the defaults, a warning)")
       ->delimiter(',')
       ->default_str("-5,-10,-19");
   cmd->add_option("--window", args->window, "P2P time window TA,TB, s, 0 <= TA < TB, TA before t-end (TB is cut at t-end)")
@@ -223,7 +236,8 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"carried", "moordyn"}))
       ->default_str("carried");
   cmd->add_flag("--json", args->json, "print one JSON object on stdout");
-  cmd->footer("Exit codes: 0 ok, 1 the output folder cannot be written, 2 bad input, 3 the simulation diverged.");
+  cmd->footer(
+      "Exit codes: 0 ok, 1 the output folder cannot be created or written, 2 bad input, 3 the simulation diverged.");
   cmd->callback([args, cmd, &exit_code] {
     args->t_end_given = cmd->count("--t-end") > 0;
     args->dt_given = cmd->count("--dt") > 0;

@@ -25,7 +25,7 @@ inline CLI::Validator zmq_endpoint(bool bind) {
         for (char c : port)
           if (!std::isdigit(static_cast<unsigned char>(c))) return bad;
         const long n = std::stol(port);
-        return n >= 1 && n <= 65535 ? std::string() : bad;
+        return n >= (bind ? 0 : 1) && n <= 65535 ? std::string() : bad;  // a bind on port 0 takes any free port
       },
       bind ? "ENDPOINT (bind)" : "ENDPOINT");
 }

@@ -55,7 +55,7 @@ void read_settings(SpecTable& top, StudySpec& spec, const std::string& source) {
     }
     s.scheme = t.string("scheme", std::string("auto"));
     if (!integrate::is_known_scheme(s.scheme))
-      t.fail("scheme", "unknown time scheme \"" + s.scheme + "\" (supported: " + integrate::kKnownSchemes + ")");
+      t.fail("scheme", "unknown time scheme '" + s.scheme + "' (supported: " + integrate::kKnownSchemes + ")");
     t.reject_unknown_keys();
   }
   s.window = {0.0, std::min(10.0, s.t_end)};

@@ -7,7 +7,9 @@
 #include "deck/deck_override.hpp"
 #include "deck/deck_reader.hpp"
 #include "deck/deck_writer.hpp"
+#include "run/simulate.hpp"
 #include "study/baseline_deck.hpp"
+#include "study/case_deck.hpp"
 #include "study/derived_fields.hpp"
 #include "study/latin_hypercube.hpp"
 #include "study/spec_reader.hpp"
@@ -105,9 +107,8 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
   const std::filesystem::path cur_path = current_path(spec, spec_dir, deck_path, kind);
   auto current_text = read_text_file(cur_path, "current file");
   if (!current_text) return Error{spec.source + ": current: " + current_text.error().message};
-  if (auto field = current::read_current_text(*current_text, kind, cur_path.string()); !field) {
-    return Error{spec.source + ": current: " + field.error().message};
-  }
+  auto field = current::read_current_text(*current_text, kind, cur_path.string());
+  if (!field) return Error{spec.source + ": current: " + field.error().message};
 
   auto layout = find_bnes(*deck, spec.bnes_points, deck_path.string());
   if (!layout) return layout.error();
@@ -126,6 +127,16 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
       !reread) {
     return Error{"baseline deck derived from " + deck_path.string() +
                  " does not read back: " + reread.error().message};
+  } else {
+    // A sensor that measures nothing would fail every case at run time: refuse it here.
+    const solver::RunSettings settings = run_settings(spec.settings);
+    for (const auto& [d, which] : {std::pair<const deck::Deck&, const char*>{with_fixed, "study deck"},
+                                   std::pair<const deck::Deck&, const char*>{*reread, "baseline deck"}}) {
+      auto problems = solver::sensor_problems(d, *field, settings);
+      if (!problems) return Error{spec.source + ": " + which + ": " + problems.error().message};
+      if (!problems->empty())
+        return Error{spec.source + ": [metrics] sensors_z: " + problems->front() + " (in the " + which + ")"};
+    }
   }
 
   StudyDefinition def;

@@ -45,8 +45,9 @@
 #   VIVFARM_JOIN_TIMEOUT      s for a first worker to join the coordinator, else the job
 #                             stops with exit code 2 (default: 120; 0 = no check)
 #
-# Exit code: 0 the study is complete; 1 it is not (stopped, time limit, failure):
-# submit the same job again to resume it; 2 bad settings.
+# Exit code: 0 the study is complete (with its baseline and a design done); 1 it is not
+# (stopped, time limit, failure: submit the same job again to resume it), or it is complete
+# but its baseline or every design failed; 2 bad settings.
 set -uo pipefail
 
 readonly STARTUP_BOUND_S=60   # s for the coordinator to be listening
@@ -80,10 +81,14 @@ cpus_per_task=${SLURM_CPUS_PER_TASK:-1}
 jobs=${VIVFARM_JOBS:-$cpus_per_task}
 log_dir=${VIVFARM_LOG_DIR:-$submit_dir}
 log_level=${VIVFARM_LOG_LEVEL:-info}
-grace_s=${VIVFARM_WORKER_GRACE:-30}
-restarts_left=${VIVFARM_WORKER_RESTARTS:-2}
-join_bound_s=${VIVFARM_JOIN_TIMEOUT:-120}
-case $join_bound_s in '' | *[!0-9]*) fail "VIVFARM_JOIN_TIMEOUT=$join_bound_s: not a whole number of seconds" 2 ;; esac
+# A whole number, read in base 10 (a leading 0 must not make it octal).
+whole() {
+  case $2 in '' | *[!0-9]*) fail "$1=$2: not a whole number" 2 ;; esac
+  echo $((10#$2))
+}
+grace_s=$(whole VIVFARM_WORKER_GRACE "${VIVFARM_WORKER_GRACE:-30}") || exit 2
+restarts_left=$(whole VIVFARM_WORKER_RESTARTS "${VIVFARM_WORKER_RESTARTS:-2}") || exit 2
+join_bound_s=$(whole VIVFARM_JOIN_TIMEOUT "${VIVFARM_JOIN_TIMEOUT:-120}") || exit 2
 read -r -a coordinator_extra <<< "${VIVFARM_COORDINATOR_ARGS:-}"
 coordinator_log=$log_dir/vivfarm-$job_id-coordinator.log
 bound_file=$db.bound-$job_id       # the coordinator writes the endpoint it bound here
@@ -96,6 +101,27 @@ stopping=0
 
 study_complete() {
   "$bin" status --db "$db" --json 2> /dev/null | grep -q '"complete": true'
+}
+
+# A complete study can be compared: its baseline is done, and at least one design (as
+# `vivfarm run` requires for exit 0).
+study_comparable() {
+  local live done_cases
+  live=$("$bin" status --db "$db" --json 2> /dev/null) || return 1
+  case $live in *'"baseline_done": true'*) ;; *) return 1 ;; esac
+  done_cases=$(printf '%s\n' "$live" | grep -o '"done": [0-9]*' | head -n 1 | grep -o '[0-9]*$')
+  [ "${done_cases:-0}" -ge 2 ]
+}
+
+# Exit code of a complete study: 0, or 1 when its baseline or every design failed.
+finish_complete() {
+  if study_comparable; then
+    say "$1; export with: vivfarm export pareto --db $db -o front.csv"
+    exit 0
+  fi
+  say "$1, but its baseline or every design failed, so no design can be measured against it
+(vivfarm status --db $db lists the failures)" >&2
+  exit 1
 }
 
 running() { [ -n "$1" ] && kill -0 "$1" 2> /dev/null; }
@@ -161,8 +187,7 @@ else
 fi
 "$bin" status --db "$db" || fail "cannot read the study in $db"
 if study_complete; then
-  say "the study is already complete; nothing to run"
-  exit 0
+  finish_complete "the study is already complete; nothing to run"
 fi
 
 mkdir -p "$log_dir"
@@ -287,8 +312,7 @@ coordinator_pid=""
 
 "$bin" status --db "$db"
 if study_complete; then
-  say "study complete; export with: vivfarm export pareto --db $db -o front.csv"
-  exit 0
+  finish_complete "study complete"
 fi
 say "the study is not complete; submit the same job again to resume it"
 exit 1

@@ -85,11 +85,24 @@ const std::vector<Field<Point>>& point_fields() {
   return f;
 }
 
-// A fixed point's mass, volume, drag area and added mass act on nothing: an override of them
-// would be a design variable without effect.
+// Only a Free point moves by its own loads: the mass, volume, drag area and added mass of any
+// other point act on nothing, and an override of them would be a design variable without
+// effect. Field names compare as find_field compares them (case-insensitive).
 bool inert_on(const Point& p, std::string_view field) {
-  return p.attachment == Attachment::Fixed &&
-         (field == "mass" || field == "volume" || field == "CdA" || field == "Ca");
+  return p.attachment != Attachment::Free &&
+         (text::iequals(field, "mass") || text::iequals(field, "volume") || text::iequals(field, "CdA") ||
+          text::iequals(field, "Ca"));
+}
+
+std::string attachment_name(Attachment a) {
+  switch (a) {
+    case Attachment::Fixed: return "Fixed";
+    case Attachment::Free: return "Free";
+    case Attachment::Coupled: return "Coupled";
+    case Attachment::Pinned: return "Pinned";
+    case Attachment::Body: return "on a body";
+  }
+  return "not Free";
 }
 
 const std::vector<Field<Line>>& line_fields() {
@@ -236,7 +249,7 @@ Expected<double> access_path(Deck& deck, std::string_view path, const double* va
   if (t->kind == "point") {
     if (Point* p = deck.find_point(*id)) {
       if (value != nullptr && inert_on(*p, t->field))
-        return path_error(path, "point " + t->key + " is Fixed, so its " + t->field +
+        return path_error(path, "point " + t->key + " is " + attachment_name(p->attachment) + ", so its " + t->field +
                                     " has no effect (only a Free point's does)");
       return access(*p, point_fields(), path, "point", t->field, value);
     }

@@ -55,7 +55,7 @@ std::string scheme_key(const std::string& scheme);
 // Whether simulate() knows a scheme name (case-insensitive; "auto" included), and the names
 // it knows, for messages.
 bool is_known_scheme(const std::string& scheme);
-inline constexpr const char* kKnownSchemes = "rk4, rk2, euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto";
+inline constexpr const char* kKnownSchemes = "rk4, rk2 (or heun), euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto";
 
 // Whether a scheme integrates Thorsen's mean squares as state (the continuous
 // form: auto, rk4c, lsrk54, lsrk54-split) rather than MoorDyn's per-step update.

@@ -59,6 +59,25 @@ std::optional<Error> check_settings(const RunSettings& s) {
 
 }  // namespace
 
+Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const current::CurrentField& current,
+                                                   const RunSettings& settings) {
+  auto built = model::build_model(deck, current);
+  if (!built) return built.error();
+  if (auto bad = check_settings(settings)) return *bad;
+  const std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
+  built->viv_memory_in_state = integrate::carries_viv_memory(scheme);
+  // The state the run starts from, made as simulate() makes it.
+  physics::System sys(*built);
+  physics::StateVec x;
+  const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
+  make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
+  sys.kinematics(x);
+  std::vector<std::string> out;
+  for (const auto& s : metrics::find_sensors(sys, settings.sensor_z))
+    if (std::string why = metrics::sensor_problem(sys, s); !why.empty()) out.push_back(std::move(why));
+  return out;
+}
+
 Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
                              const RunSettings& settings) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -104,7 +123,9 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
   for (const auto& s : sensors) {
     const std::string why = metrics::sensor_problem(sys, s);
-    if (!why.empty()) return Error{why};
+    if (why.empty()) continue;
+    if (settings.sensors_must_measure) return Error{why};
+    res.warnings.push_back(why);
   }
   for (const auto& s : sensors) {
     SensorInfo info;
@@ -178,7 +199,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   // The steps end at t_end to rounding; report the time asked for when the run got there.
   res.t_end = res.status == RunStatus::Ok ? settings.t_end : t;
   res.window_a = settings.window_a;
-  res.window_b = std::min(settings.window_b, res.t_end);
+  res.window_b = std::max(res.window_a, std::min(settings.window_b, res.t_end));  // empty if the run stopped first
   res.E_VIV = run_metrics.E_VIV();
   res.E_drag = run_metrics.E_drag();
   res.P2P = run_metrics.P2P();

@@ -26,6 +26,9 @@ struct RunSettings {
   bool rod_end_moments = true;
   std::filesystem::path out_dir;                // MoorDyn-style .out files when non-empty
   bool write_metric_series = false;             // metric time series CSV into out_dir
+  // A sensor that cannot measure anything (metrics::sensor_problem): true, the run is refused;
+  // false, it runs and the problem is a warning in the result (P2P 0 at that sensor).
+  bool sensors_must_measure = true;
   // Called now and then with simulated time (s); return false to cancel.
   std::function<bool(double t)> progress;
 };
@@ -53,6 +56,7 @@ struct RunResult {
   std::int64_t steps = 0;          // accepted steps
   double t_end = 0;                // s, simulated time reached
   double window_a = 0, window_b = 0;  // s, the P2P window applied (its end cut at t_end)
+  std::vector<std::string> warnings;  // sensors that measure nothing, when allowed
   double wall_s = 0;               // s, wall time of the time loop and setup
 };
 
@@ -60,5 +64,10 @@ struct RunResult {
 // inconsistent deck); numerical blow-up is a RunResult with status Diverged.
 Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
                              const RunSettings& settings);
+
+// Why each sensor of `settings` would measure nothing in a run of this deck (empty when all
+// can), from the state the run would start from; for checking a study before its cases run.
+Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const current::CurrentField& current,
+                                                   const RunSettings& settings);
 
 }  // namespace vivfarm::solver

@@ -122,6 +122,7 @@ TEST(DeckOverride, RefusesWhatTheReaderRefuses) {
             "override path 'point.1.mass': point 1 is Fixed, so its mass has no effect (only a Free "
             "point's does)");
   EXPECT_EQ(read_ok(d, "point.1.mass"), 0);  // reading it is fine
+  EXPECT_TRUE(has(override_error(d, "point.2.CDA", 1), "point 2 is Fixed"));  // names ignore case
   EXPECT_EQ(deck_difference(before, d), "");  // refused overrides change nothing
 }
 

@@ -53,6 +53,21 @@ TEST_F(RunSettingsCheck, SensorNearestTheAnchorIsRefusedAsFixed) {
   EXPECT_NE(why.find("held fixed"), std::string::npos) << why;
 }
 
+TEST_F(RunSettingsCheck, WhenAllowedASensorThatMeasuresNothingIsAWarningAndItsP2PIsZero) {
+  settings_.sensor_z = {-5.0, -10.0, -25.0};  // the anchor's depth
+  settings_.sensors_must_measure = false;
+  const auto r = simulate(deck_, current_, settings_);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->warnings.size(), 1u);
+  EXPECT_NE(r->warnings[0].find("held fixed"), std::string::npos) << r->warnings[0];
+  EXPECT_EQ(r->P2P.at(2), 0.0);  // a fixed node's y does not move
+  EXPECT_GT(r->P2P.at(0), 0.0);
+  // The study's check sees the same, before any run.
+  const auto problems = sensor_problems(deck_, current_, settings_);
+  ASSERT_TRUE(problems.ok()) << problems.error().message;
+  EXPECT_EQ(*problems, r->warnings);
+}
+
 TEST_F(RunSettingsCheck, NonFiniteNumbersAreRefused) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   settings_.sensor_z = {nan, -10.0, -19.0};
@@ -86,6 +101,7 @@ TEST_F(RunSettingsCheck, TheReportedWindowAndEndAreTheOnesApplied) {
   EXPECT_EQ(r->window_a, 0.0);
   EXPECT_EQ(r->window_b, 0.01);
   EXPECT_EQ(r->steps, 100);
+  EXPECT_TRUE(r->warnings.empty());
 }
 
 }  // namespace

@@ -142,7 +142,7 @@ TEST(SpecReader, WindowMustLieWithinTheRun) {
 TEST(SpecReader, UnknownSchemeIsNamedWithItsLine) {
   // Line 5: "[simulation]" is line 4. Caught here, not by every case failing at run time.
   expect_error(parse_study_spec(minimal("[simulation]\nscheme = \"rk5\"\n"), "t.toml"),
-               "t.toml:5: [simulation] key 'scheme': unknown time scheme \"rk5\"");
+               "t.toml:5: [simulation] key 'scheme': unknown time scheme 'rk5'");
   EXPECT_TRUE(parse_study_spec(minimal("[simulation]\nscheme = \"RK4\"\n"), "t.toml").ok());
 }
 

@@ -237,6 +237,20 @@ TEST(StudyBuilder, AFixedPointsMassIsNoDesignVariable) {
   EXPECT_NE(study.error().message.find("point 1 is Fixed"), std::string::npos) << study.error().message;
 }
 
+TEST(StudyBuilder, ASensorThatMeasuresNothingIsRefusedBeforeAnyCaseRuns) {
+  // cable_bnes3.dat spans z = -25 (the anchor) to 0 (the fairlead): -30 m lies below it.
+  const fs::path spec = write_spec("sensors.toml",
+                                   "[metrics]\nsensors_z = [-5, -10, -30]\n"
+                                   "[sampling]\nn_designs = 4\n"
+                                   "[[variable]]\nname = \"M1\"\ntarget = \"point.3.mass\"\n"
+                                   "min = 3\nmax = 5\n");
+  auto study = create_study(spec);
+  ASSERT_FALSE(study.ok());
+  EXPECT_NE(study.error().message.find("[metrics] sensors_z: sensor at z = -30 m: outside the cable"),
+            std::string::npos)
+      << study.error().message;
+}
+
 TEST(StudyBuilder, MassMatchingOwnsTheCableMassPerLength) {
   const fs::path spec = write_spec("owned.toml",
                                    "mass_matching = true\n[sampling]\nn_designs = 4\n"
