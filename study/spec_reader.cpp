@@ -92,6 +92,7 @@ void read_sampling(SpecTable& top, StudySpec& spec, const std::string& source) {
                            std::to_string(n) + ")");
       }
       spec.tiles[group] = static_cast<int>(count);
+      spec.tile_locs[group] = {source, tt.line_of(group)};
     }
   }
   t.reject_unknown_keys();
@@ -181,8 +182,9 @@ void check_consistency(const StudySpec& spec, const std::string& source) {
     bool used = false;
     for (const auto& v : spec.variables) used = used || v.group == group;
     if (!used) {
-      throw SpecError{source + ": [sampling.tiles] group '" + group +
-                      "' is not the group of any [[variable]]"};
+      const auto at = spec.tile_locs.find(group);
+      throw SpecError{(at != spec.tile_locs.end() ? at->second.where() : source) + ": [sampling.tiles] group '" +
+                      group + "' is not the group of any [[variable]]"};
     }
   }
 }
@@ -213,6 +215,7 @@ Expected<StudySpec> parse_study_spec(std::string_view text, std::string_view sou
       spec.seed = static_cast<std::uint64_t>(seed);
     }
     spec.deck = top.string("deck");
+    spec.deck_loc = {source, top.line_of("deck")};
     spec.current = top.string("current", std::string());
     if (top.has("current_kind")) {
       std::int64_t kind = top.integer("current_kind");
@@ -228,6 +231,7 @@ Expected<StudySpec> parse_study_spec(std::string_view text, std::string_view sou
         ids.push_back(static_cast<int>(*id));
       }
       spec.bnes_points = std::move(ids);
+      spec.bnes_loc = {source, top.line_of("bnes")};
     }
     read_settings(top, spec, source);
     read_sampling(top, spec, source);

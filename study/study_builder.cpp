@@ -25,6 +25,9 @@ const std::vector<std::string>& objective_names() {
 
 namespace {
 
+// "file:line" of a key of the spec, or the spec's name when the line is not known.
+std::string where(const StudySpec& spec, const SpecLoc& loc) { return loc.file.empty() ? spec.source : loc.where(); }
+
 std::vector<Override> fixed_overrides(const StudySpec& spec) {
   std::vector<Override> out;
   for (const FixedField& f : spec.fixed) out.emplace_back(f.target, f.value);
@@ -93,7 +96,7 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
                                        std::uint64_t seed) {
   const std::filesystem::path deck_path = (spec_dir / spec.deck).lexically_normal();
   auto deck_text = read_text_file(deck_path, "deck");
-  if (!deck_text) return Error{spec.source + ": deck: " + deck_text.error().message};
+  if (!deck_text) return Error{where(spec, spec.deck_loc) + ": deck: " + deck_text.error().message};
   auto deck = deck::read_deck_text(*deck_text, deck_path.string());
   if (!deck) return deck.error();
 
@@ -111,7 +114,8 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
   if (!field) return Error{spec.source + ": current: " + field.error().message};
 
   auto layout = find_bnes(*deck, spec.bnes_points, deck_path.string());
-  if (!layout) return layout.error();
+  if (!layout) return Error{(spec.bnes_points ? where(spec, spec.bnes_loc) + ": bnes: " : std::string()) +
+                            layout.error().message};
   if (auto checked = check_targets(spec, *deck, *layout, deck_path.string()); !checked) {
     return checked.error();
   }

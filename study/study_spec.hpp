@@ -71,6 +71,9 @@ struct StudySpec {
   std::optional<std::vector<int>> bnes_points;  // unset: detect BNES masses in the deck
   std::string source;               // spec file name, for messages
   std::string text;                 // spec text as given
+  // Where keys checked after parsing are written, for messages.
+  SpecLoc deck_loc, bnes_loc;
+  std::map<std::string, SpecLoc> tile_locs;  // [sampling.tiles] group -> its line
 };
 
 }  // namespace vivfarm::study

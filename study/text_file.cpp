@@ -10,7 +10,11 @@ namespace vivfarm::study {
 Expected<std::string> read_text_file(const std::filesystem::path& file, const char* what) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {
-    return Error{std::string(what) + " " + file.string() + ": no such file"};
+    // The path as resolved, when the one given was relative to something else.
+    const std::filesystem::path full = std::filesystem::absolute(file, ec).lexically_normal();
+    const std::string named = file.string() + (full != file ? " (" + full.string() + ")" : "");
+    return Error{std::string(what) + " " + named +
+                 (std::filesystem::is_directory(file, ec) ? ": is a folder, not a file" : ": no such file")};
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) {

@@ -147,8 +147,9 @@ TEST(SpecReader, UnknownSchemeIsNamedWithItsLine) {
 }
 
 TEST(SpecReader, TileGroupMustBeUsedAndNotLargerThanTheEnsemble) {
+  // Line 12: minimal() is 10 lines, then the table's header.
   expect_error(parse_study_spec(minimal() + "[sampling.tiles]\nmas = 5\n", "t.toml"),
-               "group 'mas' is not the group of any");
+               "t.toml:12: [sampling.tiles] group 'mas' is not the group of any");
   std::string text = minimal();
   text.insert(text.find("[[variable]]"), "[sampling.tiles]\nmass = 11\n");
   expect_error(parse_study_spec(text + "group = \"mass\"\n", "t.toml"),

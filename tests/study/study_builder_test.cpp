@@ -270,7 +270,10 @@ TEST(StudyBuilder, MissingDeckIsNamed) {
                                         "target = \"point.3.mass\"\nmin = 1\nmax = 2\n";
   auto study = create_study(dir / "nodeck.toml");
   ASSERT_FALSE(study.ok());
-  EXPECT_NE(study.error().message.find("absent.dat: no such file"), std::string::npos)
+  // Named with the spec's line, resolved beside the spec (an absolute folder here).
+  EXPECT_NE(study.error().message.find("nodeck.toml:2: deck: deck " + (dir / "absent.dat").lexically_normal().string() +
+                                       ": no such file"),
+            std::string::npos)
       << study.error().message;
 }
 
