@@ -14,6 +14,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "study_token.hpp"
 #include "number_checks.hpp"
 #include "endpoint_check.hpp"
 #include "coordinator.hpp"
@@ -34,6 +35,7 @@ struct CoordinatorArgs {
   double wall_limit_s = proto::kDefaultCaseWallLimitS;
   int same_failure_limit = 2;
   int worker_loss_limit = 3;
+  std::string token_file;
 };
 
 // Written to a temporary name and renamed, so a reader never sees half of it.
@@ -70,6 +72,12 @@ int run_coordinator(const CoordinatorArgs& a) {
   config.policy.same_failure_limit = a.same_failure_limit;
   config.policy.worker_loss_limit = a.worker_loss_limit;
   if (a.fsync) config.durability = storage::Durability::power_loss;
+  auto token = study_token(a.token_file);
+  if (!token) {
+    std::cerr << "vivfarm coordinator: " << token.error().message << "\n";
+    return kExitBadInput;
+  }
+  config.token = *token;
   auto opened = coordinator::Coordinator::open(config);
   if (!opened) {
     std::cerr << "vivfarm " << opened.error().message << "\n";
@@ -120,6 +128,9 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
                   "a case whose worker is lost this many times is recorded failed (worker_lost)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--token-file", args->token_file,
+                  "a file whose first line is the study's token: only workers that present it get cases "
+                  "(default: the VIVFARM_TOKEN environment variable; neither: any worker may join)");
   cmd->add_flag("--fsync", args->fsync,
                 "fsync every commit (survives power loss; default survives any process crash)");
   cmd->footer(

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "study_token.hpp"
 #include "number_checks.hpp"
 #include "endpoint_check.hpp"
 #include "protocol.hpp"
@@ -284,6 +285,10 @@ int run_study(const RunArgs& a_in) {
   std::signal(SIGINT, on_run_signal);
   std::signal(SIGTERM, on_run_signal);
 
+  // Its own workers only: a fresh token (unless one is set) reaches the children through
+  // their environment, never their command lines.
+  if (const char* set = std::getenv(kTokenVariable); set == nullptr || *set == '\0')
+    setenv(kTokenVariable, new_token().c_str(), 1);
   std::vector<std::string> coordinator_args{
       "coordinator", "--db", a.db, "--bind", a.bind, "--exit-when-done", "--endpoint-file",
       endpoint_file, "--case-wall-limit", std::to_string(a.wall_limit_s)};

@@ -128,7 +128,8 @@ int status_live(const StatusArgs& a) {
     out["rejected_frames"] = {{"malformed", r.malformed()},
                               {"oversized", r.oversized()},
                               {"wrong_version", r.wrong_version()},
-                              {"unexpected", r.unexpected()}};
+                              {"unexpected", r.unexpected()},
+                              {"unauthorized", r.unauthorized()}};
     out["duplicates"] = s.duplicates();
     out["retries"] = s.retries();
     out["uptime_s"] = s.uptime_s();
@@ -151,11 +152,12 @@ int status_live(const StatusArgs& a) {
               static_cast<unsigned long long>(s.front_size()),
               s.selected_case() >= 0 ? ("case " + std::to_string(s.selected_case())).c_str()
                                      : "none yet");
-  std::printf("  rejected  %llu malformed, %llu oversized, %llu wrong version, %llu unexpected\n",
+  std::printf("  rejected  %llu malformed, %llu oversized, %llu wrong version, %llu unexpected, %llu unauthorized\n",
               static_cast<unsigned long long>(r.malformed()),
               static_cast<unsigned long long>(r.oversized()),
               static_cast<unsigned long long>(r.wrong_version()),
-              static_cast<unsigned long long>(r.unexpected()));
+              static_cast<unsigned long long>(r.unexpected()),
+              static_cast<unsigned long long>(r.unauthorized()));
   std::printf("  ignored   %llu late or duplicate outcomes; %llu cases retried\n",
               static_cast<unsigned long long>(s.duplicates()),
               static_cast<unsigned long long>(s.retries()));

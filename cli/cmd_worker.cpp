@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "command_registry.hpp"
+#include "study_token.hpp"
 #include "endpoint_check.hpp"
 #include "protocol.hpp"
 #include "worker.hpp"
@@ -27,6 +28,7 @@ struct WorkerArgs {
   int prefetch = proto::kDefaultPrefetch;
   std::string name;
   bool until_done = false;
+  std::string token_file;
 };
 
 int run_worker(const WorkerArgs& a) {
@@ -36,6 +38,12 @@ int run_worker(const WorkerArgs& a) {
   config.prefetch = a.prefetch;
   config.name = a.name;
   config.until_done = a.until_done;
+  auto token = study_token(a.token_file);
+  if (!token) {
+    std::cerr << "vivfarm worker: " << token.error().message << "\n";
+    return kExitBadInput;
+  }
+  config.token = *token;
   auto made = worker::Worker::create(config);
   if (!made) {
     std::cerr << "vivfarm " << made.error().message << "\n";
@@ -68,11 +76,14 @@ const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--name", args->name, "name in logs and the database (default host:pid)");
   cmd->add_flag("--until-done", args->until_done,
                 "exit when the coordinator reports the study complete");
+  cmd->add_option("--token-file", args->token_file,
+                  "a file whose first line is the coordinator's token (default: the VIVFARM_TOKEN environment "
+                  "variable)");
   cmd->footer(
       "The worker never touches the database. If the coordinator goes away it reconnects\n"
       "with back-off (100 ms doubling to 4 s) and re-sends outcomes not yet acknowledged.\n"
       "Exit codes: 0 stopped by SIGINT/SIGTERM or the study is complete (--until-done),\n"
-      "1 refused by the coordinator (protocol version) or transport failure, 2 bad arguments.\n"
+      "1 refused by the coordinator (protocol version, token) or transport failure, 2 bad arguments.\n"
       "See docs/protocol.md.");
   cmd->callback([args, &exit_code] { exit_code = run_worker(*args); });
 });

@@ -30,6 +30,10 @@ struct CoordinatorConfig {
   std::int64_t farewell_ms = (proto::kPeerTimeout + proto::kReconnectBackoffMax).count();
   std::size_t max_messages_per_commit = 2048;  // bounds a batch (and the ack delay)
   storage::Durability durability = storage::Durability::process_crash;
+  // A shared secret: when set, only a worker whose Ready carries it is given cases, and
+  // outcomes, credit and text requests from any other peer are not taken (it is asked to
+  // rejoin). "" = any worker that can reach the endpoint may join.
+  std::string token;
 };
 
 // Frames refused since start, by reason (also in the live status).
@@ -38,7 +42,8 @@ struct RejectedFrames {
   std::uint64_t oversized = 0;
   std::uint64_t wrong_version = 0;
   std::uint64_t unexpected = 0;
-  std::uint64_t total() const { return malformed + oversized + wrong_version + unexpected; }
+  std::uint64_t unauthorized = 0;
+  std::uint64_t total() const { return malformed + oversized + wrong_version + unexpected + unauthorized; }
 };
 
 class Coordinator {

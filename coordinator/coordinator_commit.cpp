@@ -116,6 +116,7 @@ wire::StatusReply Coordinator::Impl::status_reply() {
   r->set_malformed(rejected.malformed);
   r->set_oversized(rejected.oversized);
   r->set_wrong_version(rejected.wrong_version);
+  r->set_unauthorized(rejected.unauthorized);
   r->set_unexpected(rejected.unexpected);
   reply.set_duplicates(duplicates);
   reply.set_front_size(front.archive.size());

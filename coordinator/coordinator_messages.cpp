@@ -29,6 +29,14 @@ std::optional<FailureKind> failure_of(const wire::CaseOutcome& outcome) {
   }
 }
 
+// Compares two secrets in a time that does not depend on where they first differ.
+bool same_secret(const std::string& given, const std::string& expected) {
+  unsigned char diff = given.size() == expected.size() ? 0 : 1;
+  for (std::size_t i = 0; i < given.size(); ++i)
+    diff |= static_cast<unsigned char>(given[i] ^ expected[i % std::max<std::size_t>(expected.size(), 1)]);
+  return diff == 0;
+}
+
 }  // namespace
 
 void Coordinator::Impl::send(const WorkerId& peer, wire::Envelope& envelope) {
@@ -87,9 +95,28 @@ void Coordinator::Impl::receive(std::vector<zmq::message_t>& frames) {
 void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envelope) {
   const bool known = scheduler.knows(peer);
   if (known) scheduler.heard_from(peer);
+  // With a token, work is taken only from peers whose Ready carried it: any other is asked to
+  // rejoin (a worker of this study then sends Ready, with the token, and re-sends its outbox).
+  const bool work = envelope.has_outcome() || envelope.has_credit() || envelope.has_text_request();
+  if (!config.token.empty() && !known && work) {
+    ++rejected.unauthorized;
+    wire::Envelope rejoin = proto::make_envelope();
+    rejoin.mutable_rejoin();
+    send(peer, rejoin);
+    return;
+  }
   switch (envelope.body_case()) {
     case wire::Envelope::kReady: {
       const wire::Ready& ready = envelope.ready();
+      if (!config.token.empty() && !same_secret(ready.token(), config.token)) {
+        ++rejected.unauthorized;
+        spdlog::warn("coordinator: refused worker {}: {} token", ready.worker_name(),
+                     ready.token().empty() ? "no" : "a wrong");
+        refuse(peer, wire::REFUSAL_UNAUTHORIZED,
+               ready.token().empty() ? "this coordinator needs the study's token (VIVFARM_TOKEN or --token-file)"
+                                     : "wrong token for this coordinator");
+        return;
+      }
       const int jobs = static_cast<int>(std::min(ready.jobs(), kMaxJobs));
       const int credit = static_cast<int>(std::min(ready.credit(), kMaxCredit));
       scheduler.worker_ready(peer, ready.worker_name(), jobs, credit);

@@ -80,6 +80,7 @@ void Worker::Impl::announce() {
   ready.mutable_ready()->set_worker_name(config.name);
   ready.mutable_ready()->set_jobs(static_cast<std::uint32_t>(config.jobs));
   ready.mutable_ready()->set_credit(static_cast<std::uint32_t>(std::max(0, slots - held)));
+  ready.mutable_ready()->set_token(config.token);
   send(ready);
   last_ready = std::chrono::steady_clock::now();
   for (auto& [key, entry] : outbox) {

@@ -22,6 +22,7 @@ struct WorkerConfig {
   std::string name;             // in logs and the database; "" = host:pid
   bool until_done = false;      // return from run() when the coordinator says the study is complete
   CaseRunner runner;            // empty = solver_case_runner()
+  std::string token;            // the coordinator's shared secret, when it has one
 };
 
 struct WorkerCounters {

@@ -75,6 +75,12 @@ void Worker::Impl::on_frame(const zmq::message_t& frame) {
         spdlog::error("{}", fatal->message);
         return;
       }
+      if (refusal.reason() == wire::REFUSAL_UNAUTHORIZED) {
+        fatal = Error{"worker " + config.name + ": the coordinator at " + config.connect +
+                      " refused this worker: " + refusal.message()};
+        spdlog::error("{}", fatal->message);
+        return;
+      }
       spdlog::warn("worker {}: the coordinator refused a message: {}", config.name,
                    refusal.message());
       return;

@@ -33,6 +33,8 @@
 #   VIVFARM_BIND_ADDR   interface the coordinator listens on (default: * = all), an
 #                       interface name (e.g. ib0) or one of the node's addresses
 #   VIVFARM_PORT        TCP port of the coordinator (default: * = a free port)
+#   VIVFARM_TOKEN       the secret the job's workers present (default: 128 random bits
+#                       drawn for the job; docs/protocol.md, "Token")
 #   VIVFARM_WORKERS     worker tasks (default: SLURM_NTASKS)
 #   VIVFARM_JOBS        solver threads per worker (default: SLURM_CPUS_PER_TASK, else 1)
 #   VIVFARM_LOG_DIR     folder of the coordinator's log (default: the submit folder)
@@ -192,6 +194,12 @@ fi
 
 mkdir -p "$log_dir"
 rm -f "$bound_file"
+# The job's token (docs/protocol.md, "Token"): only the job's own workers get cases. It
+# reaches the coordinator and the worker step through the environment, never a command line.
+if [ -z "${VIVFARM_TOKEN:-}" ]; then
+  VIVFARM_TOKEN=$(od -An -N16 -tx1 /dev/urandom | tr -d ' \n') || fail "cannot draw a token from /dev/urandom"
+fi
+export VIVFARM_TOKEN
 "$bin" --log-level "$log_level" coordinator --db "$db" --bind "tcp://$bind_addr:$port" \
   --exit-when-done --endpoint-file "$bound_file" ${coordinator_extra[@]+"${coordinator_extra[@]}"} \
   < /dev/null >> "$coordinator_log" 2>&1 &
@@ -232,7 +240,7 @@ say "coordinator listening on $bound; workers connect to $worker_endpoint"
 
 start_workers() {
   # Slurm 22.05's srun does not take --cpus-per-task from the allocation: pass it.
-  srun --ntasks="$workers" --cpus-per-task="$cpus_per_task" --exact --label --kill-on-bad-exit=0 \
+  srun --ntasks="$workers" --cpus-per-task="$cpus_per_task" --exact --label --kill-on-bad-exit=0 --export=ALL \
     --job-name="$step_name" \
     "$bin" --log-level "$log_level" worker --connect "$worker_endpoint" --jobs "$jobs" --until-done \
     < /dev/null &

@@ -15,6 +15,7 @@
 #include "farm_study.hpp"
 #include "frame_codec.hpp"
 #include "protocol.hpp"
+#include "status_client.hpp"
 #include "storage/study_front.hpp"
 #include "worker.hpp"
 
@@ -62,7 +63,7 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
 
   std::atomic<bool> stop_coordinator{false}, stop_worker{false};
   Runner coordinator_run([&] { return coord.run(stop_coordinator); });
-  auto made = worker::Worker::create({endpoint, 2, 1, "w-test", true, {}});
+  auto made = worker::Worker::create({endpoint, 2, 1, "w-test", true, {}, {}});
   ASSERT_TRUE(made) << made.error().message;
   worker::Worker w = std::move(*made);
   Runner worker_run([&] { return w.run(stop_worker); });
@@ -95,6 +96,80 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
   const auto ids = front.archive.case_ids();
   EXPECT_EQ(std::set<std::int64_t>(ids.begin(), ids.end()), expected);
   EXPECT_FALSE(expected.empty());
+}
+
+TEST(CoordinatorWorker, WithATokenOnlyAWorkerThatPresentsItGivesOutcomes) {
+  TempDir dir;
+  const fs::path db = dir.path() / "study.db";
+  TestStudyOptions options;
+  options.n_designs = 2;
+  create_study_db(write_test_spec(dir.path(), options), db);
+  auto config = local_config(db);
+  config.token = "s3cret";
+  config.exit_when_done = true;
+  config.farewell_ms = 200;
+  auto opened = coordinator::Coordinator::open(config);
+  ASSERT_TRUE(opened) << opened.error().message;
+  coordinator::Coordinator coord = std::move(*opened);
+  const std::string endpoint = coord.endpoint();
+  std::atomic<bool> stop_coordinator{false}, stop_worker{false};
+  Runner coordinator_run([&] { return coord.run(stop_coordinator); });
+
+  // Workers with a wrong token, and with none, are refused and stop with an error.
+  for (const std::string& token : {std::string("guess"), std::string()}) {
+    auto made = worker::Worker::create({endpoint, 1, 1, "w-" + token, false, {}, token});
+    ASSERT_TRUE(made) << made.error().message;
+    worker::Worker w = std::move(*made);
+    Runner refused([&] { return w.run(stop_worker); });
+    ASSERT_TRUE(refused.finished_within(std::chrono::seconds(20)));
+    const Status st = refused.get();
+    ASSERT_FALSE(st);
+    EXPECT_NE(st.error().message.find(token.empty() ? "needs the study's token" : "wrong token"), std::string::npos)
+        << st.error().message;
+    EXPECT_EQ(w.counters().cases_received, 0u);
+  }
+
+  // An outcome from a peer that never gave the token is not taken, whatever it claims.
+  auto live = coordinator::request_live_status(endpoint, std::chrono::seconds(5));
+  ASSERT_TRUE(live) << live.error().message;
+  zmq::context_t context(1);
+  zmq::socket_t forger(context, zmq::socket_type::dealer);
+  forger.set(zmq::sockopt::linger, 0);
+  forger.connect(endpoint);
+  wire::Envelope forged = proto::make_envelope();
+  wire::CaseOutcome* outcome = forged.mutable_outcome();
+  outcome->set_study_key(live->study_key());
+  outcome->set_case_id(1);
+  outcome->set_attempt(1);
+  outcome->set_kind(wire::OUTCOME_OK);
+  for (int k = 0; k < 3; ++k) outcome->mutable_metrics()->add_p2p(0.0);  // a perfect, made-up design
+  const std::string payload = proto::encode_frame(forged);
+  forger.send(zmq::buffer(payload), zmq::send_flags::none);
+  zmq::message_t reply;
+  forger.set(zmq::sockopt::rcvtimeo, 5000);
+  ASSERT_TRUE(forger.recv(reply));
+  const proto::DecodedFrame answer =
+      proto::decode_frame(std::string_view(static_cast<const char*>(reply.data()), reply.size()));
+  ASSERT_TRUE(answer.ok());
+  EXPECT_TRUE(answer.envelope.has_rejoin()) << "asked to rejoin, not acknowledged";
+
+  // The worker with the token runs the whole study; every result is its own.
+  auto made = worker::Worker::create({endpoint, 1, 1, "w-good", true, {}, "s3cret"});
+  ASSERT_TRUE(made) << made.error().message;
+  worker::Worker good = std::move(*made);
+  Runner good_run([&] { return good.run(stop_worker); });
+  const bool done = coordinator_run.finished_within(kStudyTimeout);
+  stop_coordinator = true;
+  ASSERT_TRUE(done);
+  EXPECT_TRUE(coordinator_run.get());
+  ASSERT_TRUE(good_run.finished_within(std::chrono::seconds(20)));
+  EXPECT_TRUE(good_run.get());
+  auto reader = storage::StudyDb::open_read_only(db.string());
+  ASSERT_TRUE(reader);
+  auto snapshot = reader->load_snapshot();
+  ASSERT_TRUE(snapshot);
+  ASSERT_EQ(snapshot->results.size(), 3u);
+  for (const auto& r : snapshot->results) EXPECT_EQ(r.worker, "w-good") << "case " << r.case_id;
 }
 
 }  // namespace

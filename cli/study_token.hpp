@@ -1,0 +1,42 @@
+// The shared secret a coordinator asks of its workers (docs/protocol.md, "Token"): from
+// --token-file, else from the environment variable VIVFARM_TOKEN, else none. It never goes
+// on a command line, where other users of the machine could read it.
+#pragma once
+
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "common/expected.hpp"
+
+namespace vivfarm::cli {
+
+inline constexpr const char* kTokenVariable = "VIVFARM_TOKEN";
+
+inline Expected<std::string> study_token(const std::string& token_file) {
+  if (token_file.empty()) {
+    const char* env = std::getenv(kTokenVariable);
+    return std::string(env != nullptr ? env : "");
+  }
+  std::ifstream in(token_file);
+  std::string token;
+  if (!in || !std::getline(in, token)) return Error{"token file " + token_file + ": cannot read it"};
+  while (!token.empty() && (token.back() == '\r' || token.back() == ' ' || token.back() == '\t')) token.pop_back();
+  if (token.empty()) return Error{"token file " + token_file + ": its first line is empty"};
+  return token;
+}
+
+// 128 random bits as 32 hex digits, for a study run on one machine.
+inline std::string new_token() {
+  std::random_device random;
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (int i = 0; i < 8; ++i) {
+    const unsigned v = random() & 0xffffu;
+    for (int k = 12; k >= 0; k -= 4) out.push_back(kHex[(v >> k) & 0xfu]);
+  }
+  return out;
+}
+
+}  // namespace vivfarm::cli
