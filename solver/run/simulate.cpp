@@ -71,8 +71,9 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const
   physics::StateVec x;
   const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
   make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
-  sys.kinematics(x);
   std::vector<std::string> out;
+  if (!x.allFinite()) return out;  // a relaxation that blew up: the run itself reports it
+  sys.kinematics(x);
   for (const auto& s : metrics::find_sensors(sys, settings.sensor_z))
     if (std::string why = metrics::sensor_problem(sys, s); !why.empty()) out.push_back(std::move(why));
   return out;
