@@ -14,15 +14,22 @@ namespace vivfarm::cli {
 
 inline constexpr const char* kTokenVariable = "VIVFARM_TOKEN";
 
+// Blanks and a CR at the end do not count, from a file or the environment alike.
+inline std::string trimmed(std::string token) {
+  while (!token.empty() && (token.back() == '\r' || token.back() == ' ' || token.back() == '\t')) token.pop_back();
+  return token;
+}
+
 inline Expected<std::string> study_token(const std::string& token_file) {
   if (token_file.empty()) {
     const char* env = std::getenv(kTokenVariable);
-    return std::string(env != nullptr ? env : "");
+    return trimmed(env != nullptr ? env : "");
   }
   std::ifstream in(token_file);
+  if (!in) return Error{"token file " + token_file + ": cannot open it"};
   std::string token;
-  if (!in || !std::getline(in, token)) return Error{"token file " + token_file + ": cannot read it"};
-  while (!token.empty() && (token.back() == '\r' || token.back() == ' ' || token.back() == '\t')) token.pop_back();
+  std::getline(in, token);
+  token = trimmed(token);
   if (token.empty()) return Error{"token file " + token_file + ": its first line is empty"};
   return token;
 }

@@ -1,5 +1,7 @@
 #include "case_book.hpp"
 
+#include <algorithm>
+
 namespace vivfarm::coordinator {
 
 namespace {
@@ -78,12 +80,18 @@ bool CaseBook::exhausted(const CaseEntry& entry, FailureKind kind) const {
   return seen >= limit || entry.attempts >= policy_.attempt_limit;
 }
 
-FailureAction CaseBook::fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker) {
+FailureAction CaseBook::fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker,
+                             std::uint32_t attempt) {
   auto it = cases_.find(case_id);
   if (it == cases_.end()) return FailureAction::Ignore;
   CaseEntry& entry = it->second;
   if (entry.stage == CaseStage::Done || entry.stage == CaseStage::Failed) {
     return FailureAction::Ignore;
+  }
+  if (attempt != 0) {
+    auto& seen = entry.failed_attempts;
+    if (std::find(seen.begin(), seen.end(), attempt) != seen.end()) return FailureAction::Ignore;
+    seen.push_back(attempt);
   }
   ++entry.failures[slot(kind)];
   entry.last_failure = kind;

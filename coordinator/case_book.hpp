@@ -35,6 +35,7 @@ struct CaseEntry {
   std::optional<FailureKind> last_failure;
   WorkerId holder;                // when Leased
   TimeMs deadline = 0;            // when Leased
+  std::vector<std::uint32_t> failed_attempts;  // attempts whose reported failure was counted
 };
 
 // What to do with a case after a failure or a lost lease.
@@ -67,8 +68,10 @@ class CaseBook {
   bool finish(std::int64_t case_id);
 
   // A failure reported for the case by `worker`, or (worker empty) a lease
-  // taken back by the coordinator.
-  FailureAction fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker);
+  // taken back by the coordinator. A second report of the same `attempt` (a worker
+  // re-sending an outcome it had no acknowledgement for) is ignored; 0 = not known.
+  FailureAction fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker,
+                     std::uint32_t attempt = 0);
 
   // Leased cases whose deadline is at or before `now`, ascending deadline.
   std::vector<std::int64_t> overdue(TimeMs now) const;

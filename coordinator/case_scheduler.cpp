@@ -34,7 +34,7 @@ std::vector<Assignment> CaseScheduler::assign() {
 }
 
 OutcomeDecision CaseScheduler::on_outcome(const WorkerId& from, std::int64_t case_id,
-                                          std::optional<FailureKind> failure) {
+                                          std::optional<FailureKind> failure, std::uint32_t attempt) {
   OutcomeDecision decision;
   const CaseEntry* entry = book_.find(case_id);
   if (entry == nullptr) return decision;
@@ -46,7 +46,7 @@ OutcomeDecision CaseScheduler::on_outcome(const WorkerId& from, std::int64_t cas
     decision.verdict = OutcomeDecision::Verdict::Record;
     return decision;
   }
-  const FailureAction action = book_.fail(case_id, *failure, from);
+  const FailureAction action = book_.fail(case_id, *failure, from, attempt);
   if (action == FailureAction::Ignore) return decision;
   if (action != FailureAction::Counted && !holder.empty()) roster_.release(holder, case_id);
   if (action == FailureAction::Requeue) ++retries_;

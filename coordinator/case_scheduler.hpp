@@ -61,9 +61,11 @@ class CaseScheduler {
   // --- cases ---
   // Hands pending cases to workers with credit, in turn, lowest id first.
   std::vector<Assignment> assign();
-  // An outcome for `case_id` from worker `from`; failure unset means success.
+  // An outcome for `case_id` from worker `from`; failure unset means success. `attempt` is
+  // the lease the outcome answers (0: not known): a failure of one attempt counts once,
+  // however often it is re-sent.
   OutcomeDecision on_outcome(const WorkerId& from, std::int64_t case_id,
-                             std::optional<FailureKind> failure);
+                             std::optional<FailureKind> failure, std::uint32_t attempt = 0);
   // Drops workers silent for longer than the peer timeout and takes back
   // their cases (WorkerLost), then takes back overdue leases (Timeout).
   Expiry expire();

@@ -3,6 +3,7 @@
 // its commit step (coordinator_commit.cpp). One thread.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -72,6 +73,7 @@ struct Coordinator::Impl {
 
   RateMeter rate;
   RejectedFrames rejected;
+  std::chrono::steady_clock::time_point last_refusal_log{};  // refused Readies: one log line a second
   std::uint64_t duplicates = 0;  // late or duplicate outcomes, and foreign ones
   std::unordered_map<WorkerId, TimeMs> last_sent;
   std::unordered_set<WorkerId> told_complete;

@@ -29,6 +29,14 @@ std::optional<FailureKind> failure_of(const wire::CaseOutcome& outcome) {
   }
 }
 
+// A peer-given name for a log line: at most 64 characters, non-printable ones as '?'.
+std::string printable(const std::string& name) {
+  std::string out = name.substr(0, 64);
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
+  return name.size() > 64 ? out + "..." : out;
+}
+
 // Compares two secrets in a time that does not depend on where they first differ.
 bool same_secret(const std::string& given, const std::string& expected) {
   unsigned char diff = given.size() == expected.size() ? 0 : 1;
@@ -99,7 +107,7 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
   // rejoin (a worker of this study then sends Ready, with the token, and re-sends its outbox).
   const bool work = envelope.has_outcome() || envelope.has_credit() || envelope.has_text_request();
   if (!config.token.empty() && !known && work) {
-    ++rejected.unauthorized;
+    // Not counted: a worker of this study meets it after every coordinator restart.
     wire::Envelope rejoin = proto::make_envelope();
     rejoin.mutable_rejoin();
     send(peer, rejoin);
@@ -110,8 +118,15 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
       const wire::Ready& ready = envelope.ready();
       if (!config.token.empty() && !same_secret(ready.token(), config.token)) {
         ++rejected.unauthorized;
-        spdlog::warn("coordinator: refused worker {}: {} token", ready.worker_name(),
-                     ready.token().empty() ? "no" : "a wrong");
+        // At most one line a second, the peer's name cut and made printable: a stranger
+        // sending Ready after Ready must not fill the disk the database is on.
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_refusal_log >= std::chrono::seconds(1)) {
+          last_refusal_log = now;
+          spdlog::warn("coordinator: refused a worker ('{}'): {} token ({} refused so far)",
+                       printable(ready.worker_name()), ready.token().empty() ? "no" : "a wrong",
+                       rejected.unauthorized);
+        }
         refuse(peer, wire::REFUSAL_UNAUTHORIZED,
                ready.token().empty() ? "this coordinator needs the study's token (VIVFARM_TOKEN or --token-file)"
                                      : "wrong token for this coordinator");
@@ -191,7 +206,7 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
   const std::string worker_name =
       !outcome.worker_name().empty() ? outcome.worker_name()
                                      : (worker != nullptr ? worker->name : std::string{});
-  const OutcomeDecision decision = scheduler.on_outcome(peer, outcome.case_id(), failure);
+  const OutcomeDecision decision = scheduler.on_outcome(peer, outcome.case_id(), failure, outcome.attempt());
   switch (decision.verdict) {
     case OutcomeDecision::Verdict::Ignore:
       ++duplicates;

@@ -47,6 +47,27 @@ TEST_F(SchedulerTest, BaselineGoesFirstAndWorkersTakeTurns) {
   EXPECT_EQ(more[0].worker, "B");
 }
 
+TEST_F(SchedulerTest, AFailureReSentForTheSameAttemptCountsOnce) {
+  // A worker re-sends an outcome it has no acknowledgement for (after a Rejoin, say). With
+  // the default same-failure limit of 2, counting the copy would fail the case for good
+  // after a single divergence.
+  CaseScheduler s = make(1);
+  s.worker_ready("A", "a:1", 1, 1);
+  auto given = s.assign();
+  ASSERT_EQ(given.size(), 1u);
+  const auto attempt = static_cast<std::uint32_t>(given[0].attempt);
+  EXPECT_EQ(s.on_outcome("A", 0, FailureKind::Diverged, attempt).setback.action, FailureAction::Requeue);
+  EXPECT_EQ(s.on_outcome("A", 0, FailureKind::Diverged, attempt).verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.find_case(0)->stage, CaseStage::Pending);
+  // The next attempt's failure is a second one, and the limit is reached.
+  s.add_credit("A", 1);
+  auto again = s.assign();
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].attempt, 2);
+  EXPECT_EQ(s.on_outcome("A", 0, FailureKind::Diverged, 2).setback.action, FailureAction::Fail);
+  EXPECT_EQ(s.find_case(0)->stage, CaseStage::Failed);
+}
+
 TEST_F(SchedulerTest, ResultIsRecordedOnceLateAndDuplicateChangeNothing) {
   CaseScheduler s = make(2);
   s.worker_ready("A", "a:1", 1, 1);
