@@ -118,7 +118,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   sys.kinematics(x);
 
   RunResult res;
-  res.scheme = stepper->name();
+  // rk4c is RK4's stepper on the continuous VIV memory: a different model form, named apart.
+  res.scheme = !is_auto && integrate::scheme_key(scheme) == "rk4c" ? "rk4c" : stepper->name();
   res.scheme_detail = plan_text.empty() ? stepper->name() : plan_text;
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
