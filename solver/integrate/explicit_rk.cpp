@@ -113,9 +113,8 @@ Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepS
 }
 
 bool is_known_scheme(const std::string& scheme) {
-  const std::string n = scheme_key(scheme);
-  return n == "auto" || n == "rk4" || n == "rk2" || n == "heun" || n == "euler" || n == "rk4c" || n == "lsrk54" ||
-         n == "lsrk54-split" || n == "lsrk54-damp";
+  // make_stepper holds the one list of names; auto is planned per run instead.
+  return scheme_key(scheme) == "auto" || make_stepper(scheme, StepSettings{}).ok();
 }
 
 }  // namespace vivfarm::integrate

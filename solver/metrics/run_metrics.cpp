@@ -51,9 +51,7 @@ std::vector<SensorNode> find_sensors(const physics::System& sys, const std::vect
   return out;
 }
 
-
-std::string sensor_problem(const physics::System& sys, const SensorNode& s) {
-  if (s.line < 0) return {};  // no cable line: nothing to measure, P2P stays 0
+std::vector<std::string> sensor_problems(const physics::System& sys, const std::vector<SensorNode>& sensors) {
   const auto& m = sys.model();
   double z_lo = std::numeric_limits<double>::infinity(), z_hi = -z_lo;
   for (size_t k = 0; k < m.lines.size(); ++k) {
@@ -63,14 +61,19 @@ std::string sensor_problem(const physics::System& sys, const SensorNode& s) {
       z_hi = std::max(z_hi, r.z());
     }
   }
-  const std::string at = "sensor at z = " + metres(s.z_target) + " m: ";
-  if (s.z_target < z_lo - 1e-9 || s.z_target > z_hi + 1e-9)
-    return at + "outside the cable, which spans z = " + metres(z_lo) + " to " + metres(z_hi) + " m at t = 0";
-  const auto k = static_cast<size_t>(s.line);
-  if (node_is_fixed(m, k, s.node))
-    return at + "the nearest cable node (line " + std::to_string(m.lines[k].deck_id) + " node " + std::to_string(s.node) +
-           ", z = " + metres(s.z0) + " m) is held fixed, so its peak-to-peak would be 0; choose a depth nearer a free node";
-  return {};
+  std::vector<std::string> out;
+  for (const SensorNode& s : sensors) {
+    if (s.line < 0) continue;  // no cable line: nothing to measure, P2P stays 0
+    const std::string at = "sensor at z = " + metres(s.z_target) + " m: ";
+    const auto k = static_cast<size_t>(s.line);
+    if (s.z_target < z_lo - 1e-9 || s.z_target > z_hi + 1e-9)
+      out.push_back(at + "outside the cable, which spans z = " + metres(z_lo) + " to " + metres(z_hi) + " m at t = 0");
+    else if (node_is_fixed(m, k, s.node))
+      out.push_back(at + "the nearest cable node (line " + std::to_string(m.lines[k].deck_id) + " node " +
+                    std::to_string(s.node) + ", z = " + metres(s.z0) +
+                    " m) is held fixed, so its peak-to-peak would be 0; choose a depth nearer a free node");
+  }
+  return out;
 }
 
 RunMetrics::RunMetrics(std::vector<SensorNode> sensors, double window_a, double window_b)

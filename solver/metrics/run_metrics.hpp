@@ -22,9 +22,10 @@ struct SensorNode {
 // nodes before fixed ends.
 std::vector<SensorNode> find_sensors(const physics::System& sys, const std::vector<double>& z_targets);
 
-// Why a sensor cannot measure anything ("" when it can): its depth lies outside the cable's
-// vertical extent at t = 0, or its nearest node is an end held by a fixed point or rod.
-std::string sensor_problem(const physics::System& sys, const SensorNode& s);
+// Why each sensor that cannot measure anything cannot (none when all can): its depth lies
+// outside the cable's vertical extent at t = 0, or its nearest node is an end held by a
+// fixed point or rod.
+std::vector<std::string> sensor_problems(const physics::System& sys, const std::vector<SensorNode>& sensors);
 
 class RunMetrics {
  public:

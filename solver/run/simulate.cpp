@@ -57,46 +57,55 @@ std::optional<Error> check_settings(const RunSettings& s) {
   return std::nullopt;
 }
 
+std::string scheme_of(const deck::Deck& deck, const RunSettings& settings) {
+  return settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
+}
+
+// The model a run of these settings steps (the settings checked first).
+Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentField& current,
+                                 const RunSettings& settings) {
+  auto built = model::build_model(deck, current);
+  if (!built) return built.error();
+  if (auto bad = check_settings(settings)) return *bad;
+  built->rod_end_moments = settings.rod_end_moments;
+  built->viv_memory_in_state = integrate::carries_viv_memory(scheme_of(deck, settings));
+  return built;
+}
+
+// The state a run starts from: the deck's initial condition, relaxed at its dtM.
+void start_state(physics::System& sys, const deck::Deck& deck, const RunSettings& settings, physics::StateVec& x) {
+  const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
+  make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
+}
+
 }  // namespace
 
 Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const current::CurrentField& current,
                                                    const RunSettings& settings) {
-  auto built = model::build_model(deck, current);
+  auto built = run_model(deck, current, settings);
   if (!built) return built.error();
-  if (auto bad = check_settings(settings)) return *bad;
-  const std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
-  built->viv_memory_in_state = integrate::carries_viv_memory(scheme);
-  // The state the run starts from, made as simulate() makes it.
   physics::System sys(*built);
   physics::StateVec x;
-  const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
-  make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
-  std::vector<std::string> out;
-  if (!x.allFinite()) return out;  // a relaxation that blew up: the run itself reports it
+  start_state(sys, deck, settings, x);
+  if (!x.allFinite()) return std::vector<std::string>{};  // a relaxation that blew up: the run reports it
   sys.kinematics(x);
-  for (const auto& s : metrics::find_sensors(sys, settings.sensor_z))
-    if (std::string why = metrics::sensor_problem(sys, s); !why.empty()) out.push_back(std::move(why));
-  return out;
+  return metrics::sensor_problems(sys, metrics::find_sensors(sys, settings.sensor_z));
 }
 
 Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
                              const RunSettings& settings) {
   const auto wall0 = std::chrono::steady_clock::now();
-  auto built = model::build_model(deck, current);
+  auto built = run_model(deck, current, settings);
   if (!built) return built.error();
-  built->rod_end_moments = settings.rod_end_moments;
   const model::Model& m = *built;
-  if (auto bad = check_settings(settings)) return *bad;
 
-  const std::string scheme = settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
+  const std::string scheme = scheme_of(deck, settings);
   const bool is_auto = integrate::scheme_key(scheme) == "auto";
-  built->viv_memory_in_state = integrate::carries_viv_memory(scheme);
   integrate::StepSettings ss;
   ss.rms_memory = settings.viv_rms_memory;
   physics::System sys(m);
   physics::StateVec x;
-  const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
-  make_initial_state(sys, deck.options, dt_ic, ss.rms_memory, x);
+  start_state(sys, deck, settings, x);
   std::unique_ptr<integrate::Stepper> stepper;
   std::string plan_text;
   // Whole steps that end exactly at t_end, so E(t_end) and the window end are exact.
@@ -123,12 +132,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   res.scheme_detail = plan_text.empty() ? stepper->name() : plan_text;
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
-  for (const auto& s : sensors) {
-    const std::string why = metrics::sensor_problem(sys, s);
-    if (why.empty()) continue;
-    if (settings.sensors_must_measure) return Error{why};
-    res.warnings.push_back(why);
-  }
+  res.warnings = metrics::sensor_problems(sys, sensors);
+  if (settings.sensors_must_measure && !res.warnings.empty()) return Error{res.warnings.front()};
   for (const auto& s : sensors) {
     SensorInfo info;
     info.z_target = s.z_target;

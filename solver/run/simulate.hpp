@@ -26,7 +26,7 @@ struct RunSettings {
   bool rod_end_moments = true;
   std::filesystem::path out_dir;                // MoorDyn-style .out files when non-empty
   bool write_metric_series = false;             // metric time series CSV into out_dir
-  // A sensor that cannot measure anything (metrics::sensor_problem): true, the run is refused;
+  // A sensor that cannot measure anything (metrics::sensor_problems): true, the run is refused;
   // false, it runs and the problem is a warning in the result (P2P 0 at that sensor).
   bool sensors_must_measure = true;
   // Called now and then with simulated time (s); return false to cancel.
