@@ -110,13 +110,16 @@ struct BarCheck {
   bool med_ok, rho_ok;
 };
 
+// The median over designs of a run's relative error against the fine reference.
+double median_error(const std::vector<double>& run, const std::vector<double>& fine) {
+  std::vector<double> err;
+  for (size_t i = 0; i < fine.size(); ++i) err.push_back(rel(run[i], fine[i]));
+  return median(err);
+}
+
 BarCheck bar_check(const std::vector<double>& cand, const std::vector<double>& floor, const std::vector<double>& fine) {
-  std::vector<double> ea, es;
-  for (size_t i = 0; i < fine.size(); ++i) {
-    ea.push_back(rel(cand[i], fine[i]));
-    es.push_back(rel(floor[i], fine[i]));
-  }
-  BarCheck b{median(ea), median(es), spearman(cand, fine), spearman(floor, fine), false, false};
+  BarCheck b{median_error(cand, fine), median_error(floor, fine), spearman(cand, fine), spearman(floor, fine), false,
+             false};
   b.med_ok = b.med_a <= std::max(0.02, b.med_s);
   b.rho_ok = b.rho_a >= std::min(0.95, b.rho_s);
   return b;
@@ -197,9 +200,7 @@ void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vect
   for (int k = 0; k < 5; ++k) {
     double m_lo = 1e300, m_hi = 0, r_lo = 1, r_hi = -1;
     for (size_t e = 0; e < E; ++e) {
-      std::vector<double> err;
-      for (size_t i = 0; i < n; ++i) err.push_back(rel(Jx[e][k][i], Jf[k][i]));
-      const double med = median(err), rho = spearman(Jx[e][k], Jf[k]);
+      const double med = median_error(Jx[e][k], Jf[k]), rho = spearman(Jx[e][k], Jf[k]);
       m_lo = std::min(m_lo, med);
       m_hi = std::max(m_hi, med);
       r_lo = std::min(r_lo, rho);
@@ -210,9 +211,12 @@ void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vect
     else
       std::printf("  %-9s  %6.2f - %6.2f %%   %6.3f - %6.3f\n", kNames[k], 100 * m_lo, 100 * m_hi, r_lo, r_hi);
   }
-  // z of one candidate's errors ([objective][design]) ranked per design among the floors'
-  // errors, leaving out floor `skip` (E when none is).
-  const auto rank_z = [&](const std::vector<std::vector<double>>& cand, int k, size_t skip, double& mean) {
+  // One candidate's errors ([objective][design]) ranked per design among the floors' errors,
+  // leaving out floor `skip` (E when none is): the mean rank and its z.
+  struct RankZ {
+    double mean, z;
+  };
+  const auto rank_z = [&](const std::vector<std::vector<double>>& cand, int k, size_t skip) {
     double sum = 0;
     for (size_t i = 0; i < n; ++i) {
       const double a = std::abs(cand[k][i] - Jf[k][i]);
@@ -223,26 +227,22 @@ void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vect
       }
     }
     const double others = static_cast<double>(skip < E ? E - 1 : E);
-    mean = sum / static_cast<double>(n);
+    const double mean = sum / static_cast<double>(n);
     const double se = std::sqrt(((others + 1) * (others + 1) - 1) / 12 / static_cast<double>(n));
-    return (mean - 0.5 * others) / se;
+    return RankZ{mean, (mean - 0.5 * others) / se};
   };
   // The same z for each floor taken as the candidate against the other floors: what z an
   // exchangeable candidate reaches on these designs (the designs are shared, so the floors'
   // z spread wider than a standard normal's when a few designs have heavy tails).
   std::vector<std::vector<double>> floor_z(5);
   for (int k = 0; k < 5; ++k)
-    for (size_t e = 0; e < E; ++e) {
-      double mean = 0;
-      floor_z[static_cast<size_t>(k)].push_back(rank_z(Jx[e], k, e, mean));
-    }
+    for (size_t e = 0; e < E; ++e) floor_z[static_cast<size_t>(k)].push_back(rank_z(Jx[e], k, e).z);
   for (size_t c = 0; c < candidates.size(); ++c) {
     std::printf("%s: objective  mean rank per design among the %zu floors (exchangeable: %.1f)  z  "
                 "| each floor against the other %zu: z min-max, floors with z at least the candidate's\n",
                 candidates[c].label.c_str(), E, 0.5 * static_cast<double>(E), E - 1);
     for (int k = 0; k < 5; ++k) {
-      double mean = 0;
-      const double z = rank_z(Ja[c], k, E, mean);
+      const auto [mean, z] = rank_z(Ja[c], k, E);
       const auto& fz = floor_z[static_cast<size_t>(k)];
       const auto above = std::count_if(fz.begin(), fz.end(), [z](double f) { return f >= z; });
       std::printf("  %-9s  %5.2f  %+5.2f  | %+5.2f to %+5.2f, %td of %zu\n", kNames[k], mean, z,

@@ -115,7 +115,6 @@ int run_simulate(const SimulateArgs& a) {
     s.sensor_z = a.sensors;
     s.window_a = a.window[0];
     s.window_b = a.window[1];
-    // The default window is [0, 10] s; a shorter run cuts it at its end.
   }
   for (const auto& w : the_deck.warnings) spdlog::warn("{}", w);
   if (a.t_end_given) s.t_end = a.t_end;

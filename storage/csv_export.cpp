@@ -124,9 +124,6 @@ Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind ki
   auto snapshot = db->load_snapshot();
   if (!snapshot) return snapshot.error();
 
-  if (std::error_code dir_ec; std::filesystem::is_directory(csv_path, dir_ec))
-    return Error{"export " + csv_path + ": is a folder; give a file name (e.g. " +
-                 (std::filesystem::path(csv_path) / "front.csv").string() + ")"};
   const std::string tmp = csv_path + ".tmp." + std::to_string(::getpid());
   std::int64_t rows = 0;
   {
@@ -143,8 +140,9 @@ Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind ki
   std::error_code ec;
   std::filesystem::rename(tmp, csv_path, ec);
   if (ec) {
+    const std::string why = ec.message();  // before the clean-up reuses ec
     std::filesystem::remove(tmp, ec);
-    return Error{"export " + csv_path + ": cannot move " + tmp + " into place: " + ec.message()};
+    return Error{"export " + csv_path + ": cannot move " + tmp + " into place: " + why};
   }
   return rows;
 }
