@@ -212,55 +212,43 @@ fs::path write_spec(const std::string& name, const std::string& body) {
   return file;
 }
 
-TEST(StudyBuilder, TargetMissingFromTheDeckIsNamedWithTheSpecLine) {
-  const fs::path spec = write_spec("missing.toml",
-                                   "[sampling]\nn_designs = 4\n"
-                                   "[[variable]]\nname = \"M9\"\ntarget = \"point.9.mass\"\n"
-                                   "min = 3\nmax = 5\n");
+// The error create_study gives for `spec` ("" when it succeeds, which fails the test).
+std::string create_error(const fs::path& spec) {
   auto study = create_study(spec);
-  ASSERT_FALSE(study.ok());
-  EXPECT_NE(study.error().message.find("missing.toml:6: [[variable]] target 'point.9.mass'"),
-            std::string::npos)
-      << study.error().message;
+  EXPECT_FALSE(study.ok()) << spec << " was accepted";
+  return study.ok() ? std::string() : study.error().message;
+}
+
+// A [sampling] of 4 designs and one [[variable]] on `target`, min 3, max 5 (its target on
+// the spec's sixth line when nothing comes before it).
+std::string one_variable(const std::string& name, const std::string& target) {
+  return "[sampling]\nn_designs = 4\n[[variable]]\nname = \"" + name + "\"\ntarget = \"" + target +
+         "\"\nmin = 3\nmax = 5\n";
+}
+
+TEST(StudyBuilder, TargetMissingFromTheDeckIsNamedWithTheSpecLine) {
+  const std::string why = create_error(write_spec("missing.toml", one_variable("M9", "point.9.mass")));
+  EXPECT_NE(why.find("missing.toml:6: [[variable]] target 'point.9.mass'"), std::string::npos) << why;
 }
 
 TEST(StudyBuilder, AFixedPointsMassIsNoDesignVariable) {
   // cable_bnes3.dat: point 1 is the Fixed anchor; its mass acts on nothing.
-  const fs::path spec = write_spec("inert.toml",
-                                   "[sampling]\nn_designs = 4\n"
-                                   "[[variable]]\nname = \"M0\"\ntarget = \"point.1.mass\"\n"
-                                   "min = 3\nmax = 5\n");
-  auto study = create_study(spec);
-  ASSERT_FALSE(study.ok());
-  EXPECT_NE(study.error().message.find("inert.toml:6: [[variable]] target 'point.1.mass'"), std::string::npos)
-      << study.error().message;
-  EXPECT_NE(study.error().message.find("point 1 is Fixed"), std::string::npos) << study.error().message;
+  const std::string why = create_error(write_spec("inert.toml", one_variable("M0", "point.1.mass")));
+  EXPECT_NE(why.find("inert.toml:6: [[variable]] target 'point.1.mass'"), std::string::npos) << why;
+  EXPECT_NE(why.find("point 1 is Fixed"), std::string::npos) << why;
 }
 
 TEST(StudyBuilder, ASensorThatMeasuresNothingIsRefusedBeforeAnyCaseRuns) {
   // cable_bnes3.dat spans z = -25 (the anchor) to 0 (the fairlead): -30 m lies below it.
-  const fs::path spec = write_spec("sensors.toml",
-                                   "[metrics]\nsensors_z = [-5, -10, -30]\n"
-                                   "[sampling]\nn_designs = 4\n"
-                                   "[[variable]]\nname = \"M1\"\ntarget = \"point.3.mass\"\n"
-                                   "min = 3\nmax = 5\n");
-  auto study = create_study(spec);
-  ASSERT_FALSE(study.ok());
-  EXPECT_NE(study.error().message.find("[metrics] sensors_z: sensor at z = -30 m: outside the cable"),
-            std::string::npos)
-      << study.error().message;
+  const std::string why = create_error(
+      write_spec("sensors.toml", "[metrics]\nsensors_z = [-5, -10, -30]\n" + one_variable("M1", "point.3.mass")));
+  EXPECT_NE(why.find("[metrics] sensors_z: sensor at z = -30 m: outside the cable"), std::string::npos) << why;
 }
 
 TEST(StudyBuilder, MassMatchingOwnsTheCableMassPerLength) {
-  const fs::path spec = write_spec("owned.toml",
-                                   "mass_matching = true\n[sampling]\nn_designs = 4\n"
-                                   "[[variable]]\nname = \"W\"\n"
-                                   "target = \"line_type.cable.mass_per_length\"\n"
-                                   "min = 3\nmax = 5\n");
-  auto study = create_study(spec);
-  ASSERT_FALSE(study.ok());
-  EXPECT_NE(study.error().message.find("which mass_matching sets"), std::string::npos)
-      << study.error().message;
+  const std::string why = create_error(
+      write_spec("owned.toml", "mass_matching = true\n" + one_variable("W", "line_type.cable.mass_per_length")));
+  EXPECT_NE(why.find("which mass_matching sets"), std::string::npos) << why;
 }
 
 TEST(StudyBuilder, MissingDeckIsNamed) {
