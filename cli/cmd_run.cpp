@@ -204,16 +204,10 @@ int print_summary(const RunArgs& a) {
     std::cerr << "vivfarm run: " << snapshot.error().message << "\n";
     return kExitFailure;
   }
-  storage::StateCounts counts;
+  const storage::StateCounts counts = storage::count_states(snapshot->cases);
   bool baseline_failed = false;
   long long designs_done = 0;
   for (const auto& c : snapshot->cases) {
-    switch (c.state) {
-      case storage::CaseState::pending: ++counts.pending; break;
-      case storage::CaseState::leased: ++counts.leased; break;
-      case storage::CaseState::done: ++counts.done; break;
-      case storage::CaseState::failed: ++counts.failed; break;
-    }
     if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = true;
     if (!c.definition.is_baseline && c.state == storage::CaseState::done) ++designs_done;
   }
@@ -380,7 +374,9 @@ int run_study(const RunArgs& a_in) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
   }
-  if (tty) std::fprintf(stderr, "\n");
+  // The last progress line can be a moment old; the summary below has the
+  // final counts, so on a terminal the line is cleared rather than left.
+  if (tty) std::fprintf(stderr, "\r\033[K");
   // Workers leave by themselves once told the study is complete.
   for (Child& w : workers) stop_child(w, kWorkerExitBound);
   close(log_fd);

@@ -158,7 +158,9 @@ int run_simulate(const SimulateArgs& a) {
   auto res = solver::simulate(the_deck, field, s);
   if (s.progress) std::fprintf(stderr, "\n");
   if (!res) {
-    std::cerr << "vivfarm simulate: " << label << ": " << res.error().message << "\n";
+    // Errors located in the deck already start with its path.
+    const std::string& message = res.error().message;
+    std::cerr << "vivfarm simulate: " << (message.rfind(label, 0) == 0 ? "" : label + ": ") << message << "\n";
     return kExitBadInput;
   }
   const auto& r = *res;
@@ -185,7 +187,9 @@ int run_simulate(const SimulateArgs& a) {
     j["t_end"] = r.t_end;
     j["window"] = {r.window_a, r.window_b};
     j["wall_s"] = r.wall_s;
-    j["warnings"] = r.warnings;
+    std::vector<std::string> warnings = the_deck.warnings;  // the deck's, then the run's
+    warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+    j["warnings"] = warnings;
     std::cout << j.dump(1) << "\n";
   } else {
     std::printf("status   %s\n", status_name(r.status));
@@ -216,7 +220,7 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "so that t-end is a whole number of steps")
       ->check(positive_number("s"));
   cmd->add_option("--scheme", args->scheme,
-                  "time scheme: rk4, rk2, euler (MoorDyn's VIV memory), rk4c, lsrk54, lsrk54-split, lsrk54-damp (the "
+                  "time scheme: rk4, rk2 (midpoint), euler (as MoorDyn steps them), heun (two-stage; MoorDyn's VIV memory), rk4c, lsrk54, lsrk54-split, lsrk54-damp (the "
                   "continuous VIV memory; -split sub-steps the BNES chords, -damp applies fixed-ended lines' axial damping "
                   "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
                   "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme");

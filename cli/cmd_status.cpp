@@ -44,18 +44,12 @@ int status_from_db(const StatusArgs& a) {
     std::cerr << "vivfarm status: " << snapshot.error().message << "\n";
     return kExitFailure;
   }
-  storage::StateCounts counts;
+  const storage::StateCounts counts = storage::count_states(snapshot->cases);
   const storage::CaseRecord* selected = nullptr;
   bool baseline_done = false;
   const storage::CaseRecord* baseline_failed = nullptr;
   const storage::StudyFront front = storage::rebuild_front(snapshot->cases, snapshot->results);
   for (const storage::CaseRecord& c : snapshot->cases) {
-    switch (c.state) {
-      case storage::CaseState::pending: ++counts.pending; break;
-      case storage::CaseState::leased: ++counts.leased; break;
-      case storage::CaseState::done: ++counts.done; break;
-      case storage::CaseState::failed: ++counts.failed; break;
-    }
     if (c.definition.is_baseline && c.state == storage::CaseState::done) baseline_done = true;
     if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = &c;
     if (front.selected && c.definition.id == *front.selected) selected = &c;

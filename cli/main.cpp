@@ -1,8 +1,10 @@
 // vivfarm: one program, one subcommand per job (simulate, study, run, ...).
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <memory>
 
 #include "command_registry.hpp"
 
@@ -15,6 +17,10 @@ std::vector<CommandEntry>& command_registry() {
 
 int main(int argc, char** argv) {
   using namespace vivfarm::cli;
+  // Log lines go to stderr, so that stdout holds only what a command prints
+  // (one JSON object with --json, a CSV to '-').
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("", std::make_shared<spdlog::sinks::stderr_color_sink_mt>()));
   CLI::App app{"vivfarm: VIV of subsea cables with BNES attachments, simulated and optimised as a job farm"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "vivfarm 0.1.0");

@@ -24,4 +24,19 @@ const char* to_string(EventOutcome outcome) {
   return "unknown";
 }
 
+void StateCounts::add(CaseState state) {
+  switch (state) {
+    case CaseState::pending: ++pending; break;
+    case CaseState::leased: ++leased; break;
+    case CaseState::done: ++done; break;
+    case CaseState::failed: ++failed; break;
+  }
+}
+
+StateCounts count_states(const std::vector<CaseRecord>& cases) {
+  StateCounts counts;
+  for (const CaseRecord& c : cases) counts.add(c.state);
+  return counts;
+}
+
 }  // namespace vivfarm::storage

@@ -107,6 +107,10 @@ struct StateCounts {
   std::int64_t done = 0;
   std::int64_t failed = 0;
   std::int64_t total() const { return pending + leased + done + failed; }
+  void add(CaseState state);
 };
+
+// How many of these cases are in each state.
+StateCounts count_states(const std::vector<CaseRecord>& cases);
 
 }  // namespace vivfarm::storage

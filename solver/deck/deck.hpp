@@ -116,7 +116,8 @@ struct Slider {
 // The OPTIONS section. Defaults are MoorDyn v2's; `given` records which
 // keywords the deck set (canonical names), `unknown` what the solver ignores.
 struct Options {
-  double dtM = 0.001;            // s, coupling/integration time step
+  double dtM = 0.001;            // s, integration time step (from CFL when not given)
+  double CFL = 0.5;              // -, MoorDyn's Courant factor, used only when dtM is not given
   std::string tScheme = "RK2";   // MoorDyn scheme name as written
   double g = 9.80665;            // m/s^2
   double WtrDpth = 0;            // m, positive; 0 means "not given"
@@ -135,6 +136,7 @@ struct Options {
   double StatDynFricScale = 1.0; // -, static/kinetic friction ratio
   int writeLog = 0;
   std::map<std::string, std::string> given;     // canonical keyword -> raw value text
+  std::map<std::string, SourceLoc> given_at;    // canonical keyword -> the row that gave it
   std::map<std::string, SourceLoc> unknown;     // keyword as written -> where
 };
 

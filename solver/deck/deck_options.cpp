@@ -47,6 +47,7 @@ std::vector<OptionSpec> make_table() {
   t.push_back(scheme);
   // "DT" is MoorDyn v1's name for dtM, still accepted by v2.
   t.push_back(real("dtM", {"DT"}, &Options::dtM, 0, true, "time step"));
+  t.push_back(real("CFL", {}, &Options::CFL, 0, true, "Courant factor for the time step"));
   t.push_back(real("WtrDpth", {"depth", "WaterDepth"}, &Options::WtrDpth, 0, false,
                    "water depth"));
   t.push_back(real("WtrDnsty", {"rho", "rhoW", "rho_w"}, &Options::WtrDnsty, 0, false,
@@ -85,7 +86,6 @@ struct IgnoredOption {
 };
 
 constexpr IgnoredOption kIgnored[] = {
-    {"CFL", "dtM sets the time step"},
     {"dtWave", "there are no waves"},
     {"waveKin_rampT", "there are no waves"},
     {"UnifyCurrentGrid", "there are no waves"},

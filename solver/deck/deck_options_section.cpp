@@ -56,6 +56,7 @@ Status read_option(const Row& row, Deck& deck) {
       o.*spec->integer = static_cast<int>(*number);
   }
   o.given[name] = value;
+  o.given_at[name] = row.loc();
   return ok_status();
 }
 
@@ -66,10 +67,6 @@ Status parse_options(const Section& s, const std::string& file, Deck& deck) {
     if (row.size() < 2) return row.expected("an option row 'value keyword'", row.text());
     if (Status st = read_option(row, deck); !st) return st;
   }
-  // MoorDyn-C picks its step from a CFL factor when dtM is absent, and that step
-  // is unstable for cable decks (docs/model-equations.md section 9): the deck must say.
-  if (deck.options.given.count("dtM") == 0)
-    return text::expected_error(file, s.line, "option dtM (time step) in OPTIONS", "none");
   return ok_status();
 }
 

@@ -64,6 +64,10 @@ Status parse_options(const Section& s, const std::string& file, Deck& deck);
 // Needs lines, rods, points and bodies already read, to check the objects named.
 Status parse_outputs(const Section& s, const std::string& file, Deck& deck);
 
+// Without dtM, the step from CFL (default 0.5) as MoorDyn sets it; warns when CFL
+// is given beside dtM (ignored). Needs lines and line types read and checked.
+Status derive_time_step(Deck& deck, const std::string& file, int options_line);
+
 // Cross-section checks: types, points, rods and bodies referenced exist;
 // sliders hold free points on free rods.
 Status check_references(const Deck& deck);

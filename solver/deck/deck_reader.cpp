@@ -48,6 +48,24 @@ void deepen_to_points(Deck& deck) {
             " m, as MoorDyn does"));
 }
 
+// Coupled objects are moved by a host program (OpenFAST, a driver); vivfarm has
+// none, so they stay where the deck puts them, as fixed ones, which is what
+// MoorDyn does when its caller passes the deck's positions at rest.
+void note_coupled(Deck& deck) {
+  auto note = [&](const SourceLoc& loc, const std::string& what) {
+    deck.warnings.push_back(text::located(
+        loc.file, loc.line,
+        what + " is coupled (moved by a host program, which vivfarm does not have): it is held "
+               "where the deck puts it, as a fixed one"));
+  };
+  for (const Body& b : deck.bodies)
+    if (b.attachment == Attachment::Coupled) note(b.loc, "body " + std::to_string(b.id));
+  for (const Rod& r : deck.rods)
+    if (r.attachment == Attachment::Coupled) note(r.loc, "rod " + std::to_string(r.id));
+  for (const Point& p : deck.points)
+    if (p.attachment == Attachment::Coupled) note(p.loc, "point " + std::to_string(p.id));
+}
+
 }  // namespace
 
 Expected<Deck> read_deck_text(std::string_view text, const std::string& name) {
@@ -65,10 +83,12 @@ Expected<Deck> read_deck_text(std::string_view text, const std::string& name) {
   if (deck.lines.empty())
     return text::expected_error(name, lines_sec ? lines_sec->line : 0,
                                 "a LINES section with at least one line", "none");
-  if (find_section(*sectioned, SectionKind::Options) == nullptr)
-    return text::expected_error(name, 0, "an OPTIONS section (it must give dtM)", "none");
   if (Status s = check_references(deck); !s) return s.error();
+  const Section* options_sec = find_section(*sectioned, SectionKind::Options);
+  if (Status s = derive_time_step(deck, name, options_sec ? options_sec->line : 0); !s)
+    return s.error();
   deepen_to_points(deck);
+  note_coupled(deck);
   if (const Section* out = find_section(*sectioned, SectionKind::Outputs))
     if (Status s = parse_outputs(*out, name, deck); !s) return s.error();
   return deck;

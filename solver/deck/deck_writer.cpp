@@ -148,8 +148,11 @@ void write_options(std::string& out, const Deck& d) {
   std::vector<std::pair<std::string, std::string>> rows;
   for (const OptionSpec& spec : option_table()) {
     const std::string value = option_text(d.options, spec);
-    if (d.options.given.count(std::string(spec.name)) == 0 && value == option_text(defaults, spec))
-      continue;
+    const bool given = d.options.given.count(std::string(spec.name)) > 0;
+    if (!given && value == option_text(defaults, spec)) continue;
+    // A step derived from CFL is derived again when the deck is read, from the
+    // line types as they are then (a study may have changed EA).
+    if (!given && spec.name == "dtM") continue;
     rows.emplace_back(value, std::string(spec.name));
   }
   std::size_t width = 0;

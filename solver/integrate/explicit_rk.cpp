@@ -50,10 +50,32 @@ class Rk4 final : public Stepper {
   StateVec k1_, k2_, k3_, k4_, tmp_;
 };
 
+// MoorDyn's RK2 (its default scheme): the midpoint method. MoorDyn stores the
+// VIV mean squares at the first stage, which reaches the step's start time.
 class Rk2 final : public Stepper {
  public:
   explicit Rk2(StepSettings s) : Stepper(s) {}
   std::string name() const override { return "rk2"; }
+  void step(physics::System& sys, double t, StateVec& x) override {
+    const double h = settings_.dt;
+    sys.derivative(t, x, k1_, eval_options(true));
+    start_power_ = sys.cable_power();
+    tmp_ = x + 0.5 * h * k1_;
+    sys.derivative(t + 0.5 * h, tmp_, k2_, eval_options(false));
+    x += h * k2_;
+    normalize_rod_axes(sys.model(), x);
+  }
+
+ private:
+  StateVec k1_, k2_, tmp_;
+};
+
+// Heun's two-stage method (explicit trapezoid). Not MoorDyn's "heun", which makes
+// one evaluation per step from the previous step's derivative.
+class Heun final : public Stepper {
+ public:
+  explicit Heun(StepSettings s) : Stepper(s) {}
+  std::string name() const override { return "heun"; }
   void step(physics::System& sys, double t, StateVec& x) override {
     const double h = settings_.dt;
     sys.derivative(t, x, k1_, eval_options(true));
@@ -87,6 +109,7 @@ class Euler final : public Stepper {
 
 std::unique_ptr<Stepper> make_rk4(StepSettings s) { return std::make_unique<Rk4>(s); }
 std::unique_ptr<Stepper> make_rk2(StepSettings s) { return std::make_unique<Rk2>(s); }
+std::unique_ptr<Stepper> make_heun(StepSettings s) { return std::make_unique<Heun>(s); }
 std::unique_ptr<Stepper> make_euler(StepSettings s) { return std::make_unique<Euler>(s); }
 
 std::string scheme_key(const std::string& scheme) {
@@ -103,7 +126,8 @@ bool carries_viv_memory(const std::string& scheme) {
 Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s) {
   const std::string n = scheme_key(scheme);
   if (n == "rk4") return make_rk4(s);
-  if (n == "rk2" || n == "heun") return make_rk2(s);
+  if (n == "rk2") return make_rk2(s);
+  if (n == "heun") return make_heun(s);
   if (n == "euler") return make_euler(s);
   if (n == "rk4c") return make_rk4(s);
   if (n == "lsrk54") return make_lsrk54(s);

@@ -38,8 +38,10 @@ class Stepper {
 
 // "rk4": classic 4-stage Runge-Kutta over the whole state, as MoorDyn steps it.
 std::unique_ptr<Stepper> make_rk4(StepSettings s);
-// "rk2": Heun's two-stage method. "euler": forward Euler.
+// "rk2": the midpoint method, as MoorDyn steps it. "heun": Heun's two-stage
+// method (not MoorDyn's one-evaluation heun). "euler": forward Euler.
 std::unique_ptr<Stepper> make_rk2(StepSettings s);
+std::unique_ptr<Stepper> make_heun(StepSettings s);
 std::unique_ptr<Stepper> make_euler(StepSettings s);
 // "lsrk54": Carpenter-Kennedy five-stage fourth-order low-storage Runge-Kutta
 // (larger real stability interval per evaluation than RK4; used by auto).
@@ -55,13 +57,13 @@ std::string scheme_key(const std::string& scheme);
 // Whether simulate() knows a scheme name (case-insensitive; "auto" included), and the names
 // it knows, for messages.
 bool is_known_scheme(const std::string& scheme);
-inline constexpr const char* kKnownSchemes = "rk4, rk2 (or heun), euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto";
+inline constexpr const char* kKnownSchemes = "rk4, rk2, heun, euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto";
 
 // Whether a scheme integrates Thorsen's mean squares as state (the continuous
 // form: auto, rk4c, lsrk54, lsrk54-split) rather than MoorDyn's per-step update.
 bool carries_viv_memory(const std::string& scheme);
 
-// The stepper of a scheme name (case-insensitive: rk4, rk2, euler; rk4c and
+// The stepper of a scheme name (case-insensitive: rk4, rk2, heun, euler; rk4c and
 // lsrk54 are RK4 and lsrk54 for runs with the VIV mean squares as state).
 Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s);
 

@@ -56,16 +56,17 @@ Expected<Model> build_model(const deck::Deck& deck, const current::CurrentField&
       for (const auto& b : deck.bodies)
         if (b.id == p.body_id) body = &b;
       if (!body) return Error{where(p.loc) + ": point " + std::to_string(p.id) + " is attached to body " + std::to_string(p.body_id) + ", which the deck does not define"};
-      if (body->attachment != deck::Attachment::Fixed)
-        return Error{where(body->loc) + ": only fixed bodies are simulated (body " + std::to_string(body->id) + ")"};
+      // A coupled body has no host program to move it: it is held at its deck pose.
+      if (body->attachment != deck::Attachment::Fixed && body->attachment != deck::Attachment::Coupled)
+        return Error{where(body->loc) + ": only fixed (or coupled, held) bodies are simulated (body " + std::to_string(body->id) + ")"};
       // Fixed body: rotate the body-frame position by roll, pitch, yaw (deg) and translate.
       const double d2r = std::numbers::pi / 180;
       const auto& ps = body->pose;
       const Eigen::Matrix3d R = (Eigen::AngleAxisd(ps[5] * d2r, Vec3::UnitZ()) * Eigen::AngleAxisd(ps[4] * d2r, Vec3::UnitY()) *
                                  Eigen::AngleAxisd(ps[3] * d2r, Vec3::UnitX())).toRotationMatrix();
       pm.r0 = Vec3(ps[0], ps[1], ps[2]) + R * to_vec(p.pos);
-    } else if (p.attachment != deck::Attachment::Fixed) {
-      return Error{where(p.loc) + ": point " + std::to_string(p.id) + ": only Fixed, Free and fixed-body points are simulated (coupled points need a host program)"};
+    } else if (p.attachment != deck::Attachment::Fixed && p.attachment != deck::Attachment::Coupled) {
+      return Error{where(p.loc) + ": point " + std::to_string(p.id) + ": only Fixed, Free, Coupled (held) and body points are simulated"};
     }
     if (p.attachment != deck::Attachment::Body) pm.r0 = to_vec(p.pos);
     pm.mass = p.mass;
@@ -79,8 +80,8 @@ Expected<Model> build_model(const deck::Deck& deck, const current::CurrentField&
     RodModel rm;
     rm.deck_id = r.id;
     if (r.attachment == deck::Attachment::Free) rm.free = true;
-    else if (r.attachment != deck::Attachment::Fixed)
-      return Error{where(r.loc) + ": rod " + std::to_string(r.id) + ": only Fixed and Free rods are simulated"};
+    else if (r.attachment != deck::Attachment::Fixed && r.attachment != deck::Attachment::Coupled)
+      return Error{where(r.loc) + ": rod " + std::to_string(r.id) + ": only Fixed, Free and Coupled (held) rods are simulated"};
     const auto* type = deck.find_rod_type(r.type);
     if (!type) return Error{where(r.loc) + ": rod " + std::to_string(r.id) + " uses rod type '" + r.type + "', which ROD TYPES does not define"};
     rm.r_a0 = to_vec(r.end_a);

@@ -67,6 +67,16 @@ Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentF
   auto built = model::build_model(deck, current);
   if (!built) return built.error();
   if (auto bad = check_settings(settings)) return *bad;
+  if (const std::string scheme = scheme_of(deck, settings); !integrate::is_known_scheme(scheme)) {
+    // Refused before the initial condition is relaxed, naming where the deck says it.
+    if (!settings.scheme.empty()) return Error{"unknown time scheme '" + scheme + "' (supported: " + integrate::kKnownSchemes + ")"};
+    const auto at = deck.options.given_at.find("tScheme");
+    const std::string where = at == deck.options.given_at.end()
+                                  ? deck.path.string()
+                                  : at->second.file + ":" + std::to_string(at->second.line);
+    return Error{where + ": expected tScheme to be one that vivfarm steps (" + integrate::kKnownSchemes +
+                 "; MoorDyn's others are not supported), got '" + scheme + "'; or choose one with --scheme"};
+  }
   built->rod_end_moments = settings.rod_end_moments;
   built->viv_memory_in_state = integrate::carries_viv_memory(scheme_of(deck, settings));
   return built;

@@ -61,8 +61,9 @@ TEST(DeckOverride, EveryPathWritesAValueThatReadsBack) {
   const Deck original = bnes_deck();
   const std::vector<std::string> paths = override_paths(original);
   // 2 line types x 12 + 1 rod type x 6 + 3 free points x 7 + 2 fixed points x 3 (x, y, z: their
-  // mass, volume, CdA and Ca act on nothing) + 10 lines x 2 + 3 rods x 7 + options.
-  EXPECT_EQ(paths.size(), 24u + 6u + 21u + 6u + 20u + 21u + 17u);
+  // mass, volume, CdA and Ca act on nothing) + 10 lines x 2 + 3 rods x 7 + 18 numeric options
+  // (deck_options.cpp's table less tScheme).
+  EXPECT_EQ(paths.size(), 24u + 6u + 21u + 6u + 20u + 21u + 18u);
   for (const std::string& path : paths) {
     Deck d = original;
     const double before = read_ok(d, path);
@@ -142,7 +143,7 @@ TEST(DeckOverride, UnknownPathsSayWhatIsValid) {
   EXPECT_EQ(override_error(d, "point.three.mass", 1),
             "override path 'point.three.mass': expected a whole-number point id, got 'three'");
   EXPECT_TRUE(has(override_error(d, "option.tScheme", 1),
-                  "expected a numeric option keyword (writeLog, dtM, WtrDpth"));
+                  "expected a numeric option keyword (writeLog, dtM, CFL, WtrDpth"));
   EXPECT_TRUE(has(override_error(d, "option.Frobnicate", 1), "expected a numeric option keyword"));
   EXPECT_TRUE(has(override_error(d, "point.3", 1), "expected one of"));
   Expected<double> r = read_field(d, "rod.4.xa");

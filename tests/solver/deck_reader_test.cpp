@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "decks/deck_fixtures.hpp"
 #include "deck/deck_reader.hpp"
@@ -298,7 +299,10 @@ TEST(DeckReaderForms, AttachmentWordsAndAliases) {
   EXPECT_EQ(o.tScheme, "RK2");
   EXPECT_EQ(o.given.count("WtrDpth"), 1u);  // canonical names, whatever alias was used
   EXPECT_EQ(d.outputs.size(), 8u);
-  EXPECT_TRUE(d.warnings.empty()) << d.warnings.front();
+  // The one kind of warning here: each coupled object (body 2, rod 5, points 3 and 5)
+  // is held where the deck puts it.
+  ASSERT_EQ(d.warnings.size(), 4u);
+  for (const std::string& w : d.warnings) EXPECT_TRUE(has(w, "is coupled (moved by a host program")) << w;
 }
 
 TEST(DeckReaderForms, LineTypeColumnCounts) {
@@ -333,12 +337,57 @@ TEST(DeckReaderForms, NumberForms) {
 }
 
 TEST(DeckReaderForms, UnknownOptionIsAWarning) {
-  const Deck d = read_ok(small_deck_with("25 WtrDpth\n", "25 WtrDpth\n0.5 CFL\n7 Frobnicate\n"));
+  const Deck d = read_ok(small_deck_with("25 WtrDpth\n", "25 WtrDpth\n0.1 dtWave\n7 Frobnicate\n"));
   ASSERT_EQ(d.warnings.size(), 2u);
-  EXPECT_TRUE(has(d.warnings[0], "t.dat:32: option 'CFL' is not used by vivfarm")) << d.warnings[0];
+  EXPECT_TRUE(has(d.warnings[0], "t.dat:32: option 'dtWave' is not used by vivfarm")) << d.warnings[0];
   EXPECT_TRUE(has(d.warnings[1], "t.dat:33: unknown option keyword 'Frobnicate'")) << d.warnings[1];
   EXPECT_EQ(d.options.unknown.count("Frobnicate"), 1u);
-  EXPECT_EQ(d.options.unknown.at("CFL").line, 32);
+  EXPECT_EQ(d.options.unknown.at("dtWave").line, 32);
+}
+
+// Without dtM the step is MoorDyn v2's CFL step (MoorDyn2.cpp, Init): CFL times the
+// shortest line-segment period 2 pi (L/N) sqrt(w/EA). In the small deck that is a
+// chord: L/N 0.5 m, w 1e-6 kg/m, EA 1e6 N, so the period is 2 pi 0.5 1e-6 s; the
+// cable's segments (0.6 m, 4.73 kg/m, 9e6 N) take 2.7e-3 s.
+constexpr double kChordPeriod = 2.0 * std::numbers::pi * 0.5 * 1e-6;
+
+TEST(DeckReaderTimeStep, WithoutDtMTheStepIsMoorDynsCflStep) {
+  const Deck d = read_ok(small_deck_with("0.0001 dtM\n", ""));
+  EXPECT_NEAR(d.options.dtM, 0.5 * kChordPeriod, 1e-15 * kChordPeriod);  // CFL's default, 0.5
+  EXPECT_EQ(d.options.given.count("dtM"), 0u);
+  ASSERT_EQ(d.warnings.size(), 1u);
+  EXPECT_TRUE(has(d.warnings[0], "t.dat:29: dtM is not given: the time step is MoorDyn's CFL step, CFL 0.5"))
+      << d.warnings[0];
+  EXPECT_TRUE(has(d.warnings[0], "of line 3 = ")) << d.warnings[0];
+
+  const Deck c = read_ok(small_deck_with("0.0001 dtM\n", "0.1 cfl\n"));  // any case, as MoorDyn
+  EXPECT_NEAR(c.options.dtM, 0.1 * kChordPeriod, 1e-15 * kChordPeriod);
+
+  // No OPTIONS section at all: MoorDyn's defaults, the same CFL step.
+  std::string no_options(kSmallDeck);
+  no_options.erase(no_options.find("---------------------- OPTIONS"),
+                   no_options.find("---------------------- OUTPUTS") -
+                       no_options.find("---------------------- OPTIONS"));
+  EXPECT_NEAR(read_ok(no_options).options.dtM, 0.5 * kChordPeriod, 1e-15 * kChordPeriod);
+}
+
+TEST(DeckReaderTimeStep, DtMWinsOverCflWithAWarning) {
+  const Deck d = read_ok(small_deck_with("0.0001 dtM\n", "0.0001 dtM\n0.2 CFL\n"));
+  EXPECT_EQ(d.options.dtM, 1e-4);
+  ASSERT_EQ(d.warnings.size(), 1u);
+  EXPECT_TRUE(has(d.warnings[0], "t.dat:29: option CFL is ignored: dtM sets the time step")) << d.warnings[0];
+  EXPECT_TRUE(has(read_error(small_deck_with("0.0001 dtM\n", "0 CFL\n")),
+                  "t.dat:30: expected option CFL (Courant factor for the time step) to be a value > 0, got '0'"));
+}
+
+TEST(DeckReaderTimeStep, AMasslessLineWithoutDtMIsRefused) {
+  // MoorDyn's CFL step would be 0 and it would hang (docs/model-equations.md section 9).
+  std::string deck = small_deck_with("0.0001 dtM\n", "");
+  deck.replace(deck.find("chord 0.0001 1e-6"), 17, "chord 0.0001 0");
+  EXPECT_TRUE(has(read_error(deck),
+                  "t.dat:29: expected option dtM (time step) in OPTIONS: without it the step is MoorDyn's "
+                  "CFL step, and line 3 (type chord, Mass/m 0) makes that step 0"))
+      << read_error(deck);
 }
 
 TEST(DeckReaderForms, RepeatedOptionWarnsAndTheLaterWins) {
@@ -428,7 +477,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadDeck{"1 cable 1 R1B", "1 cable 1 R1C", "t.dat:25: expected a line end: a point id (3, P3, Point3, C3) or a rod end (R1A, R1B) for AttachB, got 'R1C'"},
         BadDeck{"3 chord R1A 3", "3 chord 3 3", "t.dat:27: expected AttachB different from AttachA, got '3'"},
         BadDeck{"0 0 -12.000965 0 0 -12.999035", "0 0 -12 0 0 -12", "t.dat:15: expected rod ends A and B at different positions"},
-        BadDeck{"0.0001 dtM\n", "", "t.dat:29: expected option dtM (time step) in OPTIONS, got 'none'"},
         BadDeck{"0.0001 dtM", "0 dtM", "t.dat:30: expected option dtM (time step) to be a value > 0, got '0'"},
         BadDeck{"25 WtrDpth", "deep WtrDpth", "t.dat:31: expected option WtrDpth (water depth) as a number, got 'deep'"},
         BadDeck{"25 WtrDpth", "WtrDpth", "t.dat:31: expected an option row 'value keyword', got 'WtrDpth'"},
@@ -447,12 +495,6 @@ INSTANTIATE_TEST_SUITE_P(
                 "", "t.dat:23: expected two header rows (column names, units) after the LINES line"}));
 
 TEST(DeckReaderErrors, MissingSections) {
-  // No OPTIONS at all: MoorDyn's defaults would pick an unstable CFL step.
-  std::string no_options(kSmallDeck);
-  no_options.erase(no_options.find("---------------------- OPTIONS"),
-                   no_options.find("---------------------- OUTPUTS") -
-                       no_options.find("---------------------- OPTIONS"));
-  EXPECT_TRUE(has(read_error(no_options), "t.dat: expected an OPTIONS section")) << read_error(no_options);
   // A LINES section without rows.
   std::string no_lines(kSmallDeck);
   const std::size_t a = no_lines.find("1 cable 1 R1B"), b = no_lines.find("-------------------- OPTIONS");

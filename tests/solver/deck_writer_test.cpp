@@ -2,6 +2,9 @@
 // decks, a deck with sliders and one using every attachment form.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
 #include "decks/deck_fixtures.hpp"
 #include "deck/deck_override.hpp"
 #include "deck/deck_reader.hpp"
@@ -25,7 +28,13 @@ std::string round_trip_difference(const Deck& d) {
   const std::string text = write_deck(d);
   Expected<Deck> back = read_deck_text(text, "written.dat");
   if (!back) return "the written deck does not read: " + back.error().message + "\n" + text;
-  if (!back->warnings.empty()) return "the written deck warns: " + back->warnings.front();
+  // The same warnings as the original (coupled objects held), with the new file name.
+  const auto after_location = [](const std::string& w) { return w.substr(w.find(": ")); };
+  if (back->warnings.size() != d.warnings.size())
+    return "the written deck warns: " + (back->warnings.empty() ? "nothing" : back->warnings.front());
+  for (std::size_t i = 0; i < d.warnings.size(); ++i)
+    if (after_location(back->warnings[i]) != after_location(d.warnings[i]))
+      return "the written deck warns: " + back->warnings[i];
   return deck_difference(d, *back);
 }
 
@@ -123,6 +132,23 @@ TEST(DeckWriter, OverriddenDeckWritesTheNewValues) {
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(back->line_types[1].EA, 2.5e7);
   EXPECT_EQ(back->options.dtM, 5e-5);
+}
+
+TEST(DeckWriter, AStepFromCflIsDerivedAgainFromTheWrittenLineTypes) {
+  // Without dtM the step is CFL x 2 pi (L/N) sqrt(w/EA) of the stiffest segment
+  // (deck_reader_test): a chord, L/N 0.5 m, w 1e-6 kg/m. At EA 1e8 instead of 1e6
+  // it is ten times shorter, so the written deck must not carry the old step.
+  std::string text(kSmallDeck);
+  text.erase(text.find("0.0001 dtM\n"), 11);
+  Expected<Deck> d = read_deck_text(text, "t.dat");
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  ASSERT_TRUE(apply_override(*d, "line_type.chord.EA", 1e8).ok());
+  const std::string written = write_deck(*d);
+  EXPECT_EQ(written.find("dtM"), std::string::npos) << written;
+  Expected<Deck> back = read_deck_text(written, "written.dat");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  const double period = 2.0 * std::numbers::pi * 0.5 * std::sqrt(1e-6 / 1e8);
+  EXPECT_NEAR(back->options.dtM, 0.5 * period, 1e-15 * period);
 }
 
 TEST(DeckDifference, SeesEachKindOfChange) {

@@ -89,6 +89,7 @@ TEST(Convergence, StateConvergesAtEachSchemesOrder) {
   const std::vector<Case> cases{{"rk4", 4, {4e-3, 2e-3, 1e-3, 5e-4}},
                                 {"lsrk54", 4, {4e-3, 2e-3, 1e-3, 5e-4}},
                                 {"rk2", 2, {2e-3, 1e-3, 5e-4}},
+                                {"heun", 2, {2e-3, 1e-3, 5e-4}},
                                 {"euler", 1, {1e-4, 5e-5, 2.5e-5}}};  // Euler: stable below ~1.5e-4
   for (const auto& c : cases) {
     std::vector<double> err;
@@ -100,6 +101,37 @@ TEST(Convergence, StateConvergesAtEachSchemesOrder) {
       // Measured: RK4 3.85-3.99 (ratios 14.5-15.9), lsrk54 3.95-4.07, RK2 1.91-2.01, Euler 1.00.
       EXPECT_NEAR(p, c.order, 0.5) << c.scheme << " at h " << c.h[i];
     }
+  }
+}
+
+TEST(Convergence, Rk2IsMoorDynsMidpointAndHeunTheTrapezoid) {
+  // On this cable's linear part every two-stage second-order method has the same
+  // update, so the orders above cannot tell them apart. One step of each from a
+  // state in motion, against the stage formulas evaluated here: rk2 is MoorDyn's
+  // RK2 (Time.cpp), x + h f(t + h/2, x + h/2 f(t, x)); heun is
+  // x + h/2 (f(t, x) + f(t + h, x + h f(t, x))).
+  Rig rig(cable_deck(false), steady_current());
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  const double h = 2e-3, t = 0.3;
+  StateVec x = rig.sys().initial_state();
+  auto warm = stepper("rk4", 1e-3);
+  for (int k = 0; k < 300; ++k) warm->step(rig.sys(), k * 1e-3, x);  // to t = 0.3 s, moving
+  physics::EvalOptions o;
+  o.viv_on = false;
+  StateVec k1, k2;
+  rig.sys().derivative(t, x, k1, o);
+  rig.sys().derivative(t + 0.5 * h, StateVec(x + 0.5 * h * k1), k2, o);
+  const StateVec midpoint = x + h * k2;
+  rig.sys().derivative(t + h, StateVec(x + h * k1), k2, o);
+  const StateVec trapezoid = x + 0.5 * h * (k1 + k2);
+  // The two differ by far more than rounding, so each comparison below can fail.
+  const double apart = (midpoint - trapezoid).cwiseAbs().maxCoeff();
+  std::printf("midpoint and trapezoid one step apart by %.3e (state units)\n", apart);
+  EXPECT_GT(apart, 1e-9);
+  for (const auto& [scheme, expected] : {std::pair{"rk2", &midpoint}, std::pair{"heun", &trapezoid}}) {
+    StateVec y = x;
+    stepper(scheme, h)->step(rig.sys(), t, y);
+    EXPECT_LT((y - *expected).cwiseAbs().maxCoeff(), 1e-6 * apart) << scheme;
   }
 }
 

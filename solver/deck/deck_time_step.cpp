@@ -1,0 +1,50 @@
+// The time step of a deck without dtM, as MoorDyn v2 sets it (MoorDyn2.cpp,
+// Init): CFL times the shortest line-segment period 2 pi (L/N) sqrt(w/EA), w the
+// line type's mass per length without added mass. Points, rods and bodies set
+// no shorter step there. With dtM given, MoorDyn ignores CFL.
+#include <cmath>
+#include <numbers>
+
+#include "deck/deck_parse.hpp"
+#include "deck/deck_text.hpp"
+
+namespace vivfarm::deck {
+
+Status derive_time_step(Deck& deck, const std::string& file, int options_line) {
+  Options& o = deck.options;
+  if (o.given.count("dtM") > 0) {
+    if (o.given.count("CFL") > 0)
+      deck.warnings.push_back(text::located(
+          file, options_line, "option CFL is ignored: dtM sets the time step, as in MoorDyn"));
+    return ok_status();
+  }
+  const Line* shortest = nullptr;
+  double period = 0;
+  for (const Line& line : deck.lines) {
+    const LineType* type = deck.find_line_type(line.type);
+    if (type == nullptr) continue;  // check_references has refused it already
+    const double seg = line.unstretched_length / line.num_segs;
+    const double p = 2.0 * std::numbers::pi * seg * std::sqrt(type->mass_per_length / type->EA);
+    if (shortest == nullptr || p < period) {
+      shortest = &line;
+      period = p;
+    }
+  }
+  if (shortest == nullptr || period <= 0)
+    return text::expected_error(
+        file, options_line,
+        "option dtM (time step) in OPTIONS: without it the step is MoorDyn's CFL step, and line " +
+            std::to_string(shortest ? shortest->id : 0) + " (type " +
+            (shortest ? shortest->type : std::string("?")) +
+            ", Mass/m 0) makes that step 0",
+        "none");
+  o.dtM = o.CFL * period;
+  deck.warnings.push_back(text::located(
+      file, options_line,
+      "dtM is not given: the time step is MoorDyn's CFL step, CFL " + text::format_real(o.CFL) +
+          " x 2 pi (L/N) sqrt(w/EA) of line " + std::to_string(shortest->id) + " = " +
+          text::format_real(o.dtM) + " s (it can be unstable for a cable; --scheme auto picks a stable step)"));
+  return ok_status();
+}
+
+}  // namespace vivfarm::deck

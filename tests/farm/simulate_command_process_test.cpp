@@ -1,0 +1,102 @@
+// `vivfarm simulate` as a process: with --json, stdout is one JSON object and
+// log lines go to stderr; the exit codes say ok (0), bad input (2), diverged (3).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "farm_study.hpp"
+
+namespace vivfarm::farm_test {
+namespace {
+
+const fs::path kExampleDeck = fs::path(VIVFARM_SOURCE_DIR) / "examples" / "decks" / "p1" / "cable_baseline.dat";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The example bare-cable deck (and its current beside it) in `dir`, with the
+// OPTIONS row `row` replaced by `with` (rows as the file writes them).
+fs::path example_deck_with(const fs::path& dir, const std::string& row, const std::string& with) {
+  std::string text = slurp(kExampleDeck);
+  const std::size_t at = text.find(row);
+  if (at == std::string::npos) throw std::logic_error("row not in the example deck: " + row);
+  text.replace(at, row.size(), with);
+  const fs::path deck = dir / "cable.dat";
+  std::ofstream(deck) << text;
+  fs::copy_file(kExampleDeck.parent_path() / "current_profile_dynamic.txt", dir / "current_profile_dynamic.txt",
+                fs::copy_options::overwrite_existing);
+  return deck;
+}
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+Outcome simulate(const fs::path& dir, const std::string& args) {
+  const fs::path out = dir / "out.txt", err = dir / "err.txt";
+  const std::string command = std::string(VIVFARM_BIN) + " simulate " + args + " > " + out.string() + " 2> " + err.string();
+  const int status = std::system(command.c_str());
+  Outcome o;
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = slurp(out);
+  o.err = slurp(err);
+  return o;
+}
+
+TEST(SimulateCommand, WithJsonStdoutIsOneJsonObjectWhenTheDeckWarns) {
+  TempDir dir;
+  // CFL beside dtM is ignored, with a warning (as MoorDyn ignores it).
+  const fs::path deck = example_deck_with(dir.path(), "0.0001   dtM\n", "0.0001   dtM\n0.5 CFL\n");
+  const Outcome o = simulate(dir.path(), deck.string() + " --t-end 0.05 --window 0,0.05 --json");
+  ASSERT_EQ(o.code, 0) << o.err;
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(o.out)) << "stdout is not one JSON object:\n" << o.out;
+  EXPECT_EQ(j.at("status"), "ok");
+  EXPECT_EQ(j.at("dt"), 1e-4);
+  EXPECT_EQ(j.at("P2P").size(), 3u);
+  ASSERT_EQ(j.at("warnings").size(), 1u) << j.dump();
+  const std::string warning = j.at("warnings")[0];
+  EXPECT_NE(warning.find("cable.dat:16: option CFL is ignored"), std::string::npos) << warning;
+  EXPECT_NE(o.err.find("option CFL is ignored"), std::string::npos) << o.err;  // logged on stderr
+}
+
+TEST(SimulateCommand, WithoutDtMTheDeckRunsAtMoorDynsCflStepAndThisCableDiverges) {
+  TempDir dir;
+  const fs::path deck = example_deck_with(dir.path(), "0.0001   dtM\n", "");
+  const Outcome o = simulate(dir.path(), deck.string() + " --t-end 0.1 --window 0,0.1 --json");
+  // MoorDyn's default CFL 0.5 times 2 pi (L/N) sqrt(w/EA) of the cable's segments (25.5 m in
+  // 40, 4.73 kg/m, 9e6 N), shortened to whole steps in 0.1 s. RK4 at that step blows up within
+  // 0.01 s, as MoorDyn does (docs/model-equations.md section 9).
+  const double cfl_step = 0.5 * 2 * std::numbers::pi * (25.5 / 40) * std::sqrt(4.73 / 9e6);
+  ASSERT_EQ(o.code, 3) << o.out << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j.at("status"), "diverged");
+  EXPECT_DOUBLE_EQ(j.at("dt").get<double>(), 0.1 / std::ceil(0.1 / cfl_step));
+  EXPECT_LT(j.at("t_diverged").get<double>(), 0.01);
+  EXPECT_NE(o.err.find("dtM is not given: the time step is MoorDyn's CFL step, CFL 0.5"), std::string::npos) << o.err;
+}
+
+TEST(SimulateCommand, ADeckSchemeVivfarmDoesNotStepIsBadInputAtItsLine) {
+  TempDir dir;
+  const fs::path deck = example_deck_with(dir.path(), "rk4      tScheme\n", "Midpoint25 tScheme\n");
+  const Outcome o = simulate(dir.path(), deck.string() + " --t-end 0.05 --window 0,0.05");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("cable.dat:18: expected tScheme to be one that vivfarm steps"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("got 'Midpoint25'"), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("cable.dat: " + dir.path().string()), std::string::npos) << "the path twice: " << o.err;
+}
+
+}  // namespace
+}  // namespace vivfarm::farm_test
