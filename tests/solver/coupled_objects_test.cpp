@@ -53,5 +53,41 @@ TEST(CoupledObjects, ACoupledFairleadRunsAsAFixedOneAndIsNamedInAWarning) {
   }
 }
 
+// The cable's top end on a body (its point at the body's origin) or on a rod's end A,
+// the body or rod being `attachment`.
+std::string deck_with_top_on(const std::string& holder, const std::string& attachment) {
+  DeckText d;
+  d.line_types = {line_type("cable", 0.076, 4.73, 9e6, -1, 71e3, 1.2, 1.0, 0, 0) + " 0.8"};
+  d.points = {point_row(1, "Fixed", {0, 0, -25}, 0, 0, 0, 0)};
+  if (holder == "body") {
+    d.bodies = {"1 " + attachment + " 1 0 0 0 0 0 0 0 0 0 0 0"};
+    d.points.push_back(point_row(2, "Body1", {0, 0, 0}, 0, 0, 0, 0));
+    d.lines = {line_row(1, "cable", "1", "2", 25.5, 20)};
+  } else {
+    d.rod_types = {"stub 0.1 10 1 1 0 0"};
+    d.rods = {rod_row(1, "stub", attachment, {1, 0, 0}, {1, 0, 1}, 1)};
+    d.lines = {line_row(1, "cable", "1", "R1A", 25.5, 20)};
+  }
+  d.options = {"rk4 tScheme", "1e-4 dtM", "25 WtrDpth", "1 Currents", "0 TmaxIC"};
+  return d.str();
+}
+
+TEST(CoupledObjects, ACoupledBodyOrRodRunsAsAFixedOne) {
+  for (const char* holder : {"body", "rod"}) {
+    const solver::RunResult fixed = run(deck_with_top_on(holder, "Fixed"));
+    ASSERT_GT(std::abs(fixed.E_drag), 0.0) << holder;
+    const std::string text = deck_with_top_on(holder, "Coupled");
+    auto deck = deck::read_deck_text(text, "c.dat");
+    ASSERT_TRUE(deck.ok()) << holder << ": " << deck.error().message;
+    ASSERT_EQ(deck->warnings.size(), 1u) << holder;
+    EXPECT_NE(deck->warnings[0].find(std::string(holder) + " 1 is coupled"), std::string::npos) << deck->warnings[0];
+    const solver::RunResult coupled = run(text);
+    EXPECT_EQ(coupled.E_drag, fixed.E_drag) << holder;
+    EXPECT_EQ(coupled.P2P, fixed.P2P) << holder;
+  }
+  // A body point at the body's origin, the body at (1, 0, 0): the fairlead of the deck above.
+  EXPECT_EQ(run(deck_with_top_on("body", "Fixed")).E_drag, run(deck_with_fairlead("Fixed")).E_drag);
+}
+
 }  // namespace
 }  // namespace vivfarm::verify

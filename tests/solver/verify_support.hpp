@@ -32,7 +32,7 @@ inline std::string num(double v) {
 // A MoorDyn v2 deck assembled section by section. Rows are written as given;
 // each section gets MoorDyn's dashed title line and two header rows.
 struct DeckText {
-  std::vector<std::string> line_types, rod_types, rods, points, lines, sliders;
+  std::vector<std::string> line_types, rod_types, bodies, rods, points, lines, sliders;
   std::vector<std::string> options;  // "value keyword"
 
   std::string str() const {
@@ -49,6 +49,8 @@ struct DeckText {
             "(name) (m) (kg/m) (N) (N-s/-) (N-m^2) (-) (-) (-) (-)", line_types);
     section("ROD TYPES", "TypeName Diam Mass/m Cd Ca CdEnd CaEnd",
             "(name) (m) (kg/m) (-) (-) (-) (-)", rod_types);
+    section("BODIES", "ID Attachment X0 Y0 Z0 r0 p0 y0 Mass CG I Volume CdA Ca",
+            "(#) (word) (m) (m) (m) (deg) (deg) (deg) (kg) (m) (kg-m^2) (m^3) (m^2) (-)", bodies);
     section("RODS", "ID RodType Attachment Xa Ya Za Xb Yb Zb NumSegs RodOutputs",
             "(#) (name) (word/ID) (m) (m) (m) (m) (m) (m) (-) (-)", rods);
     section("POINTS", "ID Attachment X Y Z Mass Volume CdA Ca",
