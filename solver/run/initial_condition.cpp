@@ -1,5 +1,6 @@
 #include "run/initial_condition.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -17,22 +18,21 @@ std::vector<double> end_tensions(const physics::System& sys) {
   return out;
 }
 
-}  // namespace
-
-RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt, double dt,
-                                    double rms_memory, physics::StateVec& x) {
-  RelaxationReport rep;
-  x = sys.initial_state();
-  if (!(opt.TmaxIC > 0)) return rep;
-  rep.relaxed = true;
+std::unique_ptr<integrate::Stepper> relaxation_stepper(double dt, double rms_memory, double drag_scale) {
   integrate::StepSettings s;
   s.dt = dt;
   s.rms_memory = rms_memory;
   s.viv_on = false;
-  s.drag_scale = opt.CdScaleIC;
-  auto stepper = integrate::make_rk4(s);
+  s.drag_scale = drag_scale;
+  return integrate::make_rk4(s);
+}
+
+// ICgenDynamic 1 (MoorDyn's legacy): the motion itself, drag scaled by CdScaleIC,
+// until every line-end force has settled to threshIC over three checks dtIC apart.
+void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
+                   physics::StateVec& x, RelaxationReport& rep) {
+  auto stepper = relaxation_stepper(dt, rms_memory, opt.CdScaleIC);
   const int steps_per_check = std::max(1, static_cast<int>(std::lround(opt.dtIC / dt)));
-  const auto phases = x.segment(2 * sys.model().n_pos, sys.model().n_phase).eval();
   std::vector<std::vector<double>> history;
   physics::StateVec dx;
   double t = 0;
@@ -59,6 +59,76 @@ RelaxationReport make_initial_state(physics::System& sys, const deck::Options& o
     }
   }
   rep.t_used = t;
+}
+
+// ICgenDynamic 0 (MoorDyn's default, a stationary solver): the static equilibrium
+// in the current at t = 0, by kinetic damping (Barnes 1977): the motion at the
+// run's step with drag as in the run, every velocity set to zero whenever the
+// kinetic energy (its unweighted proxy v.v) has passed a peak. Each reset removes
+// all kinetic energy, so undamped structures settle too. Checked on the positions
+// averaged over each block of steps (a stiff mode's ringing averages out): converged
+// when, at rest there, the RMS of the accelerations (m/s^2, and rad/s^2 for rods) is
+// below threshIC g. The RMS rather than the largest: near a free end the bending
+// curvature, from sqrt(1 - q1.q2) as MoorDyn computes it, is rounded at small angles,
+// and that alone leaves ~1e-3 m/s^2 at the last nodes of a 40-segment cantilever.
+void relax_static(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
+                  physics::StateVec& x, RelaxationReport& rep) {
+  auto stepper = relaxation_stepper(dt, rms_memory, 1.0);
+  const int n_pos = sys.model().n_pos;
+  constexpr int kStepsPerCheck = 200;
+  const double bound = opt.threshIC * opt.g;
+  physics::StateVec dx, mean, sum = x;  // positions summed over the block so far
+  int in_sum = 1;
+  double kinetic_before = 0;
+  double t = 0;
+  long steps = 0;
+  while (true) {
+    if (steps % kStepsPerCheck == 0) {
+      mean = sum / static_cast<double>(in_sum);
+      mean.segment(n_pos, n_pos).setZero();
+      for (const auto& rod : sys.model().rods)  // a mean of unit axes, made unit again
+        if (rod.state_offset >= 0) mean.segment<3>(rod.state_offset + 3).normalize();
+      sys.derivative(0.0, mean, dx, {false, 1.0, 0.0, false});
+      rep.residual = std::sqrt(dx.segment(n_pos, n_pos).squaredNorm() / n_pos);
+      if (rep.residual < bound) {
+        rep.converged = true;
+        x = mean;
+        break;
+      }
+      sum.setZero();
+      in_sum = 0;
+    }
+    if (t >= opt.TmaxIC - 0.5 * dt) break;
+    stepper->step(sys, 0.0, x);  // the current frozen at t = 0
+    t += dt;
+    ++steps;
+    const double kinetic = x.segment(n_pos, n_pos).squaredNorm();
+    if (kinetic < kinetic_before) {
+      x.segment(n_pos, n_pos).setZero();
+      kinetic_before = 0;
+    } else {
+      kinetic_before = kinetic;
+    }
+    sum += x;
+    ++in_sum;
+  }
+  rep.t_used = t;
+}
+
+}  // namespace
+
+RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt, double dt,
+                                    double rms_memory, physics::StateVec& x) {
+  RelaxationReport rep;
+  x = sys.initial_state();
+  if (!(opt.TmaxIC > 0)) return rep;
+  rep.relaxed = true;
+  rep.stationary = opt.ICgenDynamic == 0;
+  const auto phases = x.segment(2 * sys.model().n_pos, sys.model().n_phase).eval();
+  if (rep.stationary)
+    relax_static(sys, opt, dt, rms_memory, x, rep);
+  else
+    relax_dynamic(sys, opt, dt, rms_memory, x, rep);
   // Start the run at rest in the relaxed shape, lift phases as at t = 0.
   const auto& m = sys.model();
   x.segment(m.n_pos, m.n_pos).setZero();

@@ -1,7 +1,10 @@
 // The state at t = 0, as MoorDyn makes it: with TmaxIC = 0 the deck's geometry
-// at rest; otherwise a dynamic relaxation in the current at t = 0 with VIV off
-// and drag scaled by CdScaleIC, stopped when every line-end tension has
-// changed by less than threshIC (relative) over three checks dtIC apart.
+// at rest; otherwise a relaxation in the current at t = 0 with VIV off, for at
+// most TmaxIC s of pseudo-time. ICgenDynamic 1: a dynamic relaxation with drag
+// scaled by CdScaleIC, stopped when every line-end tension has changed by less
+// than threshIC (relative) over three checks dtIC apart. ICgenDynamic 0 (the
+// default, MoorDyn's stationary solver): the static equilibrium by kinetic
+// damping, stopped when no acceleration at rest exceeds threshIC g.
 #pragma once
 
 #include "deck/deck.hpp"
@@ -11,8 +14,10 @@ namespace vivfarm::solver {
 
 struct RelaxationReport {
   bool relaxed = false;     // a relaxation ran
+  bool stationary = false;  // ICgenDynamic 0: the static solver
   bool converged = false;
   double t_used = 0;        // s of relaxation
+  double residual = 0;      // static solver: the largest acceleration at rest when it stopped
 };
 
 RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt, double dt,

@@ -83,9 +83,22 @@ Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentF
 }
 
 // The state a run starts from: the deck's initial condition, relaxed at its dtM.
-void start_state(physics::System& sys, const deck::Deck& deck, const RunSettings& settings, physics::StateVec& x) {
+RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const RunSettings& settings,
+                             physics::StateVec& x) {
   const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
-  make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
+  return make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
+}
+
+// What to tell the user when the relaxation stopped at TmaxIC short of its criterion.
+std::string relaxation_warning(const RelaxationReport& rep, const deck::Options& o) {
+  if (!rep.relaxed || rep.converged) return "";
+  if (rep.stationary)
+    return "the initial relaxation (ICgenDynamic 0, the static solver) reached TmaxIC = " + seconds(o.TmaxIC) +
+           " with an acceleration at rest of " + seconds(rep.residual) + " m/s^2, above threshIC g = " +
+           seconds(o.threshIC * o.g) + "; the run starts from the shape reached (raise TmaxIC)";
+  return "the initial relaxation (ICgenDynamic 1, dynamic) reached TmaxIC = " + seconds(o.TmaxIC) +
+         " before the line-end tensions settled to threshIC; the run starts from the shape reached, at rest "
+         "(raise TmaxIC or CdScaleIC, or use ICgenDynamic 0)";
 }
 
 }  // namespace
@@ -115,7 +128,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   ss.rms_memory = settings.viv_rms_memory;
   physics::System sys(m);
   physics::StateVec x;
-  start_state(sys, deck, settings, x);
+  const RelaxationReport relaxation = start_state(sys, deck, settings, x);
   std::unique_ptr<integrate::Stepper> stepper;
   std::string plan_text;
   // Whole steps that end exactly at t_end, so E(t_end) and the window end are exact.
@@ -143,6 +156,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
   res.warnings = metrics::sensor_problems(sys, sensors);
+  res.relaxation_warning = relaxation_warning(relaxation, deck.options);
   if (settings.sensors_must_measure && !res.warnings.empty()) return Error{res.warnings.front()};
   for (const auto& s : sensors) {
     SensorInfo info;

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "verify_relax.hpp"
+#include "run/initial_condition.hpp"
 #include "verify_support.hpp"
 
 namespace vivfarm::verify {
@@ -23,9 +23,15 @@ constexpr double kD = 0.05;    // m
 constexpr double kW = 20.0;    // kg/m
 constexpr double kEA = 1.0e5;  // N
 
-std::vector<std::string> still_water_options() {
+// Relaxed by the solver's static initial condition (ICgenDynamic 0: kinetic damping) for at most
+// `t_max` s, until the RMS acceleration at rest is below 1e-9 m/s^2 (threshIC g).
+std::vector<std::string> still_water_options(double t_max) {
   return {"rk4 tScheme", "0.002 dtM", "100 WtrDpth", num(kRho) + " WtrDnsty", num(kG) + " g",
-          "0 Currents", "0 TmaxIC"};
+          "0 Currents", num(t_max) + " TmaxIC", "0 ICgenDynamic", num(1e-9 / kG) + " threshIC"};
+}
+
+solver::RelaxationReport relax(Rig& rig, StateVec& x) {
+  return solver::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
 }
 
 double wet_weight_per_length() { return (kW - kRho * kPi / 4 * kD * kD) * kG; }  // N/m
@@ -44,12 +50,12 @@ TEST(StaticTension, VerticalLineCarriesItsWetWeightAndTheEndMass) {
   d.points = {point_row(1, "Fixed", {0, 0, -2}, 0, 0, 0, 0),
               point_row(2, "Free", {0, 0, -2 - L}, M, V, 0, 0)};
   d.lines = {line_row(1, "chain", "1", "2", L, N)};
-  d.options = still_water_options();
+  d.options = still_water_options(200);
   Rig rig(d.str());
   ASSERT_TRUE(rig.ok()) << rig.error();
-  StateVec x = rig.sys().initial_state();
-  const RelaxResult r = relax(rig.sys(), x, 0.002, 200.0, 1e-9);
-  ASSERT_TRUE(r.converged) << "residual " << r.max_residual << " m/s^2 after " << r.t << " s";
+  StateVec x;
+  const auto r = relax(rig, x);
+  ASSERT_TRUE(r.converged) << "residual " << r.residual << " m/s^2 after " << r.t_used << " s";
 
   // Segment j carries everything below its own length: the end mass and
   // nodes j+1..N, i.e. line length L - l/2 - j l (node N stands for half a
@@ -138,12 +144,12 @@ TEST(StaticTension, CatenaryBetweenTwoSupportsMatchesTheChainAndTheElasticCatena
   d.points = {point_row(1, "Fixed", {-X / 2, 0, z0}, 0, 0, 0, 0),
               point_row(2, "Fixed", {X / 2, 0, z0}, 0, 0, 0, 0)};
   d.lines = {line_row(1, "chain", "1", "2", L, N)};
-  d.options = still_water_options();
+  d.options = still_water_options(400);
   Rig rig(d.str());
   ASSERT_TRUE(rig.ok()) << rig.error();
-  StateVec x = rig.sys().initial_state();  // straight and slack: it falls into the catenary
-  const RelaxResult r = relax(rig.sys(), x, 0.002, 400.0, 1e-9);
-  ASSERT_TRUE(r.converged) << "residual " << r.max_residual << " m/s^2 after " << r.t << " s";
+  StateVec x;  // from straight and slack: it falls into the catenary
+  const auto r = relax(rig, x);
+  ASSERT_TRUE(r.converged) << "residual " << r.residual << " m/s^2 after " << r.t_used << " s";
 
   const auto& line = rig.model().lines[0];
   const auto& w = rig.sys().lines()[0];
