@@ -4,6 +4,7 @@
 // ends with a summary and the Pareto front. No child outlives it: each is
 // stopped by its pid, and each dies with its parent (PR_SET_PDEATHSIG).
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 #include <fcntl.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -159,6 +160,7 @@ int ensure_study(const RunArgs& a) {
     std::cerr << "vivfarm run: " << study.error().message << "\n";
     return kExitBadInput;
   }
+  for (const auto& w : study->facts.deck_warnings) spdlog::warn("{}", w);
   auto db = storage::StudyDb::create(a.db, study::to_storage(study->definition),
                                      study::to_storage(study->cases), a.force);
   if (!db) {

@@ -43,6 +43,7 @@ int run_study_create(const StudyCreateArgs& a) {
     std::cerr << "vivfarm study create: " << study.error().message << "\n";
     return kExitBadInput;
   }
+  for (const auto& w : study->facts.deck_warnings) spdlog::warn("{}", w);
   const study::StudyDefinition& def = study->definition;
   auto db = storage::StudyDb::create(a.db, study::to_storage(def), study::to_storage(study->cases),
                                      a.force);

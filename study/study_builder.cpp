@@ -230,6 +230,7 @@ Expected<Study> create_study(const std::filesystem::path& spec_file) {
 
   auto deck = deck::read_deck_text(def->deck_text, def->deck_name);
   if (!deck) return deck.error();
+  study.facts.deck_warnings = deck->warnings;
   auto baseline = deck::read_deck_text(def->baseline_deck_text, def->deck_name + " (baseline)");
   if (!baseline) return baseline.error();
   auto layout = find_bnes(*deck, spec->bnes_points, def->deck_name);

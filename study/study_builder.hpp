@@ -37,6 +37,7 @@ struct StudyFacts {
   MassBudget deck_mass;        // the study deck with the fixed fields, before mass matching
   MassBudget baseline_mass;    // the baseline deck
   bool seed_drawn = false;     // the spec gave no seed; one was drawn
+  std::vector<std::string> deck_warnings;  // the study deck's, as the reader gives them
 };
 
 struct Study {

@@ -265,6 +265,28 @@ TEST(StudyBuilder, MissingDeckIsNamed) {
       << study.error().message;
 }
 
+TEST(StudyBuilder, TheStudyDecksWarningsReachTheUser) {
+  // The example deck with a CFL row beside its dtM: the reader warns (CFL is ignored), and
+  // create_study hands the warning on for `study create` and `run` to print.
+  const fs::path dir = write_spec("x.toml", "").parent_path();
+  std::string deck = *read_text_file(kSource / "examples/decks/p1/cable_bnes3.dat", "deck");
+  deck.replace(deck.find("dtM"), 3, "dtM\n0.5 CFL");
+  std::ofstream(dir / "cfl.dat") << deck;
+  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", dir / "current_profile_dynamic.txt",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "cfl.toml") << "name = \"t\"\nseed = 1\ndeck = \"cfl.dat\"\n" << one_variable("M1", "point.3.mass");
+  auto study = create_study(dir / "cfl.toml");
+  ASSERT_TRUE(study.ok()) << study.error().message;
+  ASSERT_EQ(study->facts.deck_warnings.size(), 1u);
+  EXPECT_NE(study->facts.deck_warnings[0].find("cfl.dat:"), std::string::npos) << study->facts.deck_warnings[0];
+  EXPECT_NE(study->facts.deck_warnings[0].find("option CFL is ignored"), std::string::npos)
+      << study->facts.deck_warnings[0];
+  // The example deck itself reads without a warning.
+  auto plain = create_study(write_spec("plain.toml", one_variable("M1", "point.3.mass")));
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  EXPECT_TRUE(plain->facts.deck_warnings.empty()) << plain->facts.deck_warnings.front();
+}
+
 TEST(StudyBuilder, SeedIsDrawnWhenTheSpecHasNone) {
   const fs::path spec = write_spec("noseed.toml",
                                    "[sampling]\nn_designs = 3\n[[variable]]\nname = \"M1\"\n"
