@@ -164,7 +164,7 @@ int run_simulate(const SimulateArgs& a) {
     return kExitBadInput;
   }
   const auto& r = *res;
-  if (!r.relaxation_warning.empty()) spdlog::warn("{}", r.relaxation_warning);
+  for (const auto& w : r.notes) spdlog::warn("{}", w);
   for (const auto& w : r.warnings) spdlog::warn("{} (a default sensor; choose others with --sensors)", w);
   if (a.json) {
     nlohmann::json j;
@@ -189,7 +189,7 @@ int run_simulate(const SimulateArgs& a) {
     j["window"] = {r.window_a, r.window_b};
     j["wall_s"] = r.wall_s;
     std::vector<std::string> warnings = the_deck.warnings;  // the deck's, then the run's
-    if (!r.relaxation_warning.empty()) warnings.push_back(r.relaxation_warning);
+    warnings.insert(warnings.end(), r.notes.begin(), r.notes.end());
     warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
     j["warnings"] = warnings;
     std::cout << j.dump(1) << "\n";

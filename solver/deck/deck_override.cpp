@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "deck/deck_options.hpp"
+#include "deck/deck_parse.hpp"
 #include "deck/deck_text.hpp"
 
 namespace vivfarm::deck {
@@ -271,6 +272,12 @@ Status apply_override(Deck& deck, std::string_view path, double value) {
   Deck changed = deck;
   Expected<double> r = access_path(changed, path, &value);
   if (!r) return r.error();
+  // A step derived from CFL follows what it is derived from (EA, Mass/m, lengths, CFL).
+  if (changed.options.given.count("dtM") == 0) {
+    Expected<CflStep> step = cfl_time_step(changed);
+    if (!step) return Error{"override path '" + std::string(path) + "': expected " + step.error().message};
+    changed.options.dtM = step->dt;
+  }
   deck = std::move(changed);
   return ok_status();
 }

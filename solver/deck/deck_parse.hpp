@@ -64,8 +64,15 @@ Status parse_options(const Section& s, const std::string& file, Deck& deck);
 // Needs lines, rods, points and bodies already read, to check the objects named.
 Status parse_outputs(const Section& s, const std::string& file, Deck& deck);
 
-// Without dtM, the step from CFL (default 0.5) as MoorDyn sets it; warns when CFL
-// is given beside dtM (ignored). Needs lines and line types read and checked.
+// MoorDyn's CFL step of a deck: CFL times the shortest line-segment period, and
+// the line that sets it; an error (unlocated) when that step would be 0.
+struct CflStep {
+  double dt = 0;               // s
+  const Line* line = nullptr;  // the line whose segments set it
+};
+Expected<CflStep> cfl_time_step(const Deck& deck);
+// Without dtM, the step from CFL (default 0.5) as MoorDyn sets it, with a warning;
+// warns when CFL is given beside dtM (ignored). Needs lines and line types read and checked.
 Status derive_time_step(Deck& deck, const std::string& file, int options_line);
 
 // Cross-section checks: types, points, rods and bodies referenced exist;

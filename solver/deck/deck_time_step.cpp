@@ -10,39 +10,42 @@
 
 namespace vivfarm::deck {
 
-Status derive_time_step(Deck& deck, const std::string& file, int options_line) {
-  Options& o = deck.options;
-  if (o.given.count("dtM") > 0) {
-    if (o.given.count("CFL") > 0)
-      deck.warnings.push_back(text::located(
-          file, options_line, "option CFL is ignored: dtM sets the time step, as in MoorDyn"));
-    return ok_status();
-  }
-  const Line* shortest = nullptr;
+Expected<CflStep> cfl_time_step(const Deck& deck) {
+  CflStep step;
   double period = 0;
   for (const Line& line : deck.lines) {
     const LineType* type = deck.find_line_type(line.type);
-    if (type == nullptr) continue;  // check_references has refused it already
+    if (type == nullptr || line.num_segs < 1) continue;  // refused elsewhere
     const double seg = line.unstretched_length / line.num_segs;
     const double p = 2.0 * std::numbers::pi * seg * std::sqrt(type->mass_per_length / type->EA);
-    if (shortest == nullptr || p < period) {
-      shortest = &line;
+    if (step.line == nullptr || p < period) {
+      step.line = &line;
       period = p;
     }
   }
-  if (shortest == nullptr || period <= 0)
-    return text::expected_error(
-        file, options_line,
-        "option dtM (time step) in OPTIONS: without it the step is MoorDyn's CFL step, and line " +
-            std::to_string(shortest ? shortest->id : 0) + " (type " +
-            (shortest ? shortest->type : std::string("?")) +
-            ", Mass/m 0) makes that step 0",
-        "none");
-  o.dtM = o.CFL * period;
+  if (step.line == nullptr || !(period > 0))
+    return Error{"option dtM (time step) in OPTIONS: without it the step is MoorDyn's CFL step, and line " +
+                 std::to_string(step.line ? step.line->id : 0) + " (type " +
+                 (step.line ? step.line->type : std::string("?")) + ", Mass/m 0) makes that step 0"};
+  step.dt = deck.options.CFL * period;
+  return step;
+}
+
+Status derive_time_step(Deck& deck, const std::string& file, int options_line) {
+  Options& o = deck.options;
+  if (o.given.count("dtM") > 0) {
+    if (const auto cfl = o.given_at.find("CFL"); cfl != o.given_at.end())
+      deck.warnings.push_back(text::located(cfl->second.file, cfl->second.line,
+                                            "option CFL is ignored: dtM sets the time step, as in MoorDyn"));
+    return ok_status();
+  }
+  Expected<CflStep> step = cfl_time_step(deck);
+  if (!step) return text::expected_error(file, options_line, step.error().message, "none");
+  o.dtM = step->dt;
   deck.warnings.push_back(text::located(
       file, options_line,
       "dtM is not given: the time step is MoorDyn's CFL step, CFL " + text::format_real(o.CFL) +
-          " x 2 pi (L/N) sqrt(w/EA) of line " + std::to_string(shortest->id) + " = " +
+          " x 2 pi (L/N) sqrt(w/EA) of line " + std::to_string(step->line->id) + " = " +
           text::format_real(o.dtM) + " s (it can be unstable for a cable; --scheme auto picks a stable step)"));
   return ok_status();
 }

@@ -5,13 +5,14 @@
 #include <cstdio>
 
 #include "integrate/damping_split.hpp"
+#include "integrate/low_storage_rk.hpp"
 #include "physics/carried_points.hpp"
 #include "physics/chord_points.hpp"
 
 namespace vivfarm::integrate {
 
 double estimate_spectral_radius(physics::System& sys, double t, const physics::StateVec& x,
-                                const physics::EvalOptions& opt, int iterations) {
+                                const physics::EvalOptions& opt, int iterations, double* direction) {
   const auto n = x.size();
   physics::StateVec f0, f1, v(n);
   // A fixed, deterministic start vector with components in every direction.
@@ -22,7 +23,7 @@ double estimate_spectral_radius(physics::System& sys, double t, const physics::S
   // Geometric mean of |J v_k| over the later iterations: robust to complex
   // pairs (the iterate rotates) and to the slow transients of near-defective
   // (critically damped) axial modes, which a single ratio overestimates.
-  double log_sum = 0;
+  double log_sum = 0, cos_sum = 0;
   int counted = 0;
   for (int it = 0; it < iterations; ++it) {
     const double eps = 1e-7 * xscale;
@@ -30,13 +31,16 @@ double estimate_spectral_radius(physics::System& sys, double t, const physics::S
     physics::StateVec jv = (f1 - f0) / eps;
     const double norm = jv.norm();
     if (!(norm > 0)) break;
+    const double cosine = v.dot(jv) / norm;  // v is a unit vector
     v = jv / norm;
     if (it >= iterations / 2) {
       log_sum += std::log(norm);
+      cos_sum += cosine;
       ++counted;
     }
   }
   const double rho = counted > 0 ? std::exp(log_sum / counted) : 0.0;
+  if (direction != nullptr) *direction = counted > 0 ? cos_sum / counted : 0.0;
   return rho;
 }
 
@@ -53,7 +57,14 @@ AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms
   physics::EvalOptions opt;
   opt.rms_memory = rms_memory;
   opt.split_chords = split;
-  p.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt);
+  double direction = 0;
+  p.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt, 200, &direction);
+  // The cable's step: kAutoStabilityFraction of lsrk54's real-axis limit (measured
+  // on the study decks, whose largest eigenvalues are the damped axial modes), but
+  // no more than kDirectionMargin of the stability radius along the direction those
+  // eigenvalues point: an undamped line's are an imaginary pair, where the radius is
+  // 3.34, and a BA 0 line diverged at the real-axis step.
+  p.direction = direction;
   // BNES masses on chords that stay in the step: tension-only chords at
   // natural length or slack (as at t = 0) do not show in the Jacobian. Once
   // taut their modes are lightly damped oscillations, which meet lsrk54's
@@ -69,10 +80,18 @@ AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms
   // the coupling of the masses and the cable coarse (measured over 20 designs,
   // docs/solver-model.md), so auto takes kBnesStepFraction of it, or the
   // chords' step where that is smaller.
-  const double dt_cable = p.spectral_radius > 0
-                              ? kAutoStabilityFraction * kLsrk54RealStabilityLimit / p.spectral_radius *
-                                    (bnes ? kBnesStepFraction : 1.0)
-                              : 1e-3;
+  const double angle = std::acos(std::clamp(direction, -1.0, 0.0));  // pi/2 (imaginary) to pi (real)
+  double limit =
+      std::min(kAutoStabilityFraction * kLsrk54RealStabilityLimit, kDirectionMargin * lsrk54_stability_radius(angle));
+  double rate = p.spectral_radius;
+  if (direction > -kOscillatoryDirection) {
+    // Oscillatory: power iteration underestimates such a spectrum (an undamped chain, BA 0:
+    // rho(J) 199 1/s where its top axial mode is 283 1/s and lsrk54 breaks at 242), so the
+    // taut lines' axial modes bound it too (Gershgorin, as for lsrk54-damp).
+    rate = std::max(rate, axial_mode_bound(sys.model()));
+    p.axial_bound = axial_mode_bound(sys.model());
+  }
+  const double dt_cable = rate > 0 ? limit / rate * (bnes ? kBnesStepFraction : 1.0) : 1e-3;
   const double dt_chords = p.chord_rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / p.chord_rate
                                             : dt_cable;
   p.dt = std::min(dt_cable, dt_chords);
@@ -144,6 +163,11 @@ std::string describe_auto_plan(const AutoPlan& p) {
                   "%s with continuous VIV memory, dt %.4g s (rho(J) without the damping = %.4g 1/s; taut axial modes "
                   "up to %.4g 1/s)",
                   scheme, p.dt, p.spectral_radius, p.axial_bound);
+  else if (p.axial_bound > 0)
+    std::snprintf(buf, sizeof buf,
+                  "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s, oscillatory; taut axial modes up to "
+                  "%.4g 1/s%s)",
+                  scheme, p.dt, p.spectral_radius, p.axial_bound, bnes);
   else
     std::snprintf(buf, sizeof buf, "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", scheme, p.dt,
                   p.spectral_radius, bnes);

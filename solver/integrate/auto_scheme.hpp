@@ -63,6 +63,7 @@ inline constexpr double kCarrySplitRatio = 0.5;
 struct AutoPlan {
   double dt = 0;              // s, the step
   double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
+  double direction = -1;      // mean cosine of their argument (-1 negative real, 0 imaginary)
   double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
   bool bnes = false;          // BNES masses present (sliders or chord points)
   bool split = false;         // sliders or carried points: lsrk54-split, the chords in a flow of their own
@@ -78,7 +79,19 @@ std::unique_ptr<Stepper> make_auto_stepper(StepSettings s, const AutoPlan& plan)
 std::string describe_auto_plan(const AutoPlan& plan);
 
 // Power iteration for the largest |eigenvalue| of d f / d x at (t, x), 1/s.
+// `direction`, if given, receives the mean cosine between each iterate and its
+// image: near -1 when the largest eigenvalues are negative real (damped), near 0
+// when they are an imaginary pair (undamped oscillation), cos(arg lambda) between.
 double estimate_spectral_radius(physics::System& sys, double t, const physics::StateVec& x,
-                                const physics::EvalOptions& opt, int iterations = 200);
+                                const physics::EvalOptions& opt, int iterations = 200,
+                                double* direction = nullptr);
+// The most of lsrk54's stability radius along the direction of the largest
+// eigenvalues that auto's step takes (the real-axis rule, kAutoStabilityFraction,
+// is the smaller on the study decks: 0.8 x 4.6567 against 0.9 x 4.34 at 165 deg).
+inline constexpr double kDirectionMargin = 0.9;
+// Largest eigenvalues this far from the negative real axis (mean cosine above minus
+// this) are taken as oscillatory, and the lines' axial-mode bound joins rho(J). The
+// study decks' are at -0.96 to -0.97; an undamped chain's at 0.00.
+inline constexpr double kOscillatoryDirection = 0.8;
 
 }  // namespace vivfarm::integrate

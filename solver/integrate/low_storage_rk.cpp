@@ -7,6 +7,8 @@
 // (docs/solver-model.md: how auto was chosen).
 #include "integrate/low_storage_rk.hpp"
 
+#include <complex>
+
 namespace vivfarm::integrate {
 
 using physics::StateVec;
@@ -55,5 +57,22 @@ physics::CablePower lsrk54_stages(physics::System& sys, double t, double h, Stat
 }
 
 std::unique_ptr<Stepper> make_lsrk54(StepSettings s) { return std::make_unique<Lsrk54>(s); }
+
+double lsrk54_stability_radius(double angle) {
+  const std::complex<double> ray = std::polar(1.0, angle);
+  const auto amplification = [&](double r) {  // |R(r e^{i angle})|: the scheme applied to y' = lambda y
+    const std::complex<double> z = r * ray;
+    std::complex<double> y = 1.0, dy = 0.0;
+    for (int i = 0; i < 5; ++i) {
+      dy = kA[i] * dy + z * y;
+      y += kB[i] * dy;
+    }
+    return std::abs(y);
+  };
+  constexpr double kStep = 1e-4;
+  double r = 0;
+  while (r < 10 && amplification(r + kStep) <= 1.0 + 1e-12) r += kStep;
+  return r;
+}
 
 }  // namespace vivfarm::integrate

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "integrate/auto_scheme.hpp"
 #include "integrate/stepper.hpp"
 
 namespace vivfarm::solver {
@@ -31,6 +32,7 @@ std::unique_ptr<integrate::Stepper> relaxation_stepper(double dt, double rms_mem
 // until every line-end force has settled to threshIC over three checks dtIC apart.
 void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
                    physics::StateVec& x, RelaxationReport& rep) {
+  rep.dt = dt;
   auto stepper = relaxation_stepper(dt, rms_memory, opt.CdScaleIC);
   const int steps_per_check = std::max(1, static_cast<int>(std::lround(opt.dtIC / dt)));
   std::vector<std::vector<double>> history;
@@ -40,6 +42,10 @@ void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, do
     for (int k = 0; k < steps_per_check && t < opt.TmaxIC - 0.5 * dt; ++k) {
       stepper->step(sys, 0.0, x);  // the current frozen at t = 0
       t += dt;
+    }
+    if (!x.allFinite()) {
+      rep.diverged = true;
+      break;
     }
     sys.derivative(0.0, x, dx, {false, opt.CdScaleIC, 0.0, false});
     history.push_back(end_tensions(sys));
@@ -62,46 +68,53 @@ void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, do
 }
 
 // ICgenDynamic 0 (MoorDyn's default, a stationary solver): the static equilibrium
-// in the current at t = 0, by kinetic damping (Barnes 1977): the motion at the
-// run's step with drag as in the run, every velocity set to zero whenever the
-// kinetic energy (its unweighted proxy v.v) has passed a peak. Each reset removes
-// all kinetic energy, so undamped structures settle too. Checked on the positions
-// averaged over each block of steps (a stiff mode's ringing averages out): converged
-// when, at rest there, the RMS of the accelerations (m/s^2, and rad/s^2 for rods) is
-// below threshIC g. The RMS rather than the largest: near a free end the bending
-// curvature, from sqrt(1 - q1.q2) as MoorDyn computes it, is rounded at small angles,
-// and that alone leaves ~1e-3 m/s^2 at the last nodes of a 40-segment cantilever.
-void relax_static(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
-                  physics::StateVec& x, RelaxationReport& rep) {
-  auto stepper = relaxation_stepper(dt, rms_memory, 1.0);
+// in the current at t = 0, by kinetic damping (Barnes 1977): the motion, with drag
+// as in the run, every velocity set to zero whenever the kinetic energy (its
+// unweighted proxy v.v) has passed a peak. Each reset removes all kinetic energy,
+// so undamped structures settle too. The pseudo-time is stepped by the auto scheme
+// at its own stable step: the path does not matter, only where it ends, and dtM may
+// be a CFL step that is unstable (or needlessly short).
+// Checked every block of steps at the block's mean positions (a stiff mode's ringing
+// averages out), at rest: converged when the RMS acceleration there has fallen to
+// threshIC times the RMS acceleration of the starting state (all m/s^2, and rad/s^2
+// for rods). The RMS, not the largest: near a free end the bending curvature,
+// sqrt(1 - q1.q2) as MoorDyn computes it, is rounded at small angles, which alone
+// leaves ~1e-3 m/s^2 at the last nodes of a 40-segment cantilever.
+void relax_static(physics::System& sys, const deck::Options& opt, double rms_memory, physics::StateVec& x,
+                  RelaxationReport& rep) {
   const int n_pos = sys.model().n_pos;
-  constexpr int kStepsPerCheck = 200;
-  const double bound = opt.threshIC * opt.g;
-  physics::StateVec dx, mean, sum = x;  // positions summed over the block so far
-  int in_sum = 1;
+  const auto rms_at_rest = [&](const physics::StateVec& state) {
+    physics::StateVec rest = state, dx;
+    rest.segment(n_pos, n_pos).setZero();
+    sys.derivative(0.0, rest, dx, {false, 1.0, 0.0, false});
+    return std::sqrt(dx.segment(n_pos, n_pos).squaredNorm() / n_pos);
+  };
+  if (n_pos == 0) {  // nothing moves: the deck's geometry is the state
+    rep.converged = true;
+    return;
+  }
+  const integrate::AutoPlan plan = integrate::plan_auto_scheme(sys, x, std::nullopt, rms_memory);
+  integrate::StepSettings ss;
+  ss.dt = plan.dt;
+  ss.rms_memory = rms_memory;
+  ss.viv_on = false;
+  rep.dt = plan.dt;
+  auto stepper = integrate::make_auto_stepper(ss, plan);
+  constexpr int steps_per_check = 200;
+  rep.initial_residual = rms_at_rest(x);
+  const double bound = opt.threshIC * rep.initial_residual;
+  rep.residual = rep.initial_residual;
+  physics::StateVec mean, sum = physics::StateVec::Zero(x.size());
+  int in_sum = 0;
   double kinetic_before = 0;
   double t = 0;
-  long steps = 0;
-  while (true) {
-    if (steps % kStepsPerCheck == 0) {
-      mean = sum / static_cast<double>(in_sum);
-      mean.segment(n_pos, n_pos).setZero();
-      for (const auto& rod : sys.model().rods)  // a mean of unit axes, made unit again
-        if (rod.state_offset >= 0) mean.segment<3>(rod.state_offset + 3).normalize();
-      sys.derivative(0.0, mean, dx, {false, 1.0, 0.0, false});
-      rep.residual = std::sqrt(dx.segment(n_pos, n_pos).squaredNorm() / n_pos);
-      if (rep.residual < bound) {
-        rep.converged = true;
-        x = mean;
-        break;
-      }
-      sum.setZero();
-      in_sum = 0;
-    }
-    if (t >= opt.TmaxIC - 0.5 * dt) break;
+  for (long steps = 1; t < opt.TmaxIC - 0.5 * plan.dt; ++steps) {
     stepper->step(sys, 0.0, x);  // the current frozen at t = 0
-    t += dt;
-    ++steps;
+    t += plan.dt;
+    if (!x.allFinite()) {
+      rep.diverged = true;
+      break;
+    }
     const double kinetic = x.segment(n_pos, n_pos).squaredNorm();
     if (kinetic < kinetic_before) {
       x.segment(n_pos, n_pos).setZero();
@@ -111,6 +124,18 @@ void relax_static(physics::System& sys, const deck::Options& opt, double dt, dou
     }
     sum += x;
     ++in_sum;
+    if (steps % steps_per_check != 0) continue;
+    mean = sum / static_cast<double>(in_sum);
+    for (const auto& rod : sys.model().rods)  // a mean of unit axes, made unit again
+      if (rod.state_offset >= 0) mean.segment<3>(rod.state_offset + 3).normalize();
+    rep.residual = rms_at_rest(mean);
+    if (rep.residual <= bound) {
+      rep.converged = true;
+      x = mean;
+      break;
+    }
+    sum.setZero();
+    in_sum = 0;
   }
   rep.t_used = t;
 }
@@ -126,7 +151,7 @@ RelaxationReport make_initial_state(physics::System& sys, const deck::Options& o
   rep.stationary = opt.ICgenDynamic == 0;
   const auto phases = x.segment(2 * sys.model().n_pos, sys.model().n_phase).eval();
   if (rep.stationary)
-    relax_static(sys, opt, dt, rms_memory, x, rep);
+    relax_static(sys, opt, rms_memory, x, rep);
   else
     relax_dynamic(sys, opt, dt, rms_memory, x, rep);
   // Start the run at rest in the relaxed shape, lift phases as at t = 0.

@@ -2,9 +2,11 @@
 // at rest; otherwise a relaxation in the current at t = 0 with VIV off, for at
 // most TmaxIC s of pseudo-time. ICgenDynamic 1: a dynamic relaxation with drag
 // scaled by CdScaleIC, stopped when every line-end tension has changed by less
-// than threshIC (relative) over three checks dtIC apart. ICgenDynamic 0 (the
-// default, MoorDyn's stationary solver): the static equilibrium by kinetic
-// damping, stopped when no acceleration at rest exceeds threshIC g.
+// than threshIC (relative) over three checks dtIC apart, stepped at dtM.
+// ICgenDynamic 0 (the default, MoorDyn's stationary solver): the static
+// equilibrium by kinetic damping, stepped by the auto scheme at its own step,
+// stopped when the RMS acceleration at rest has fallen to threshIC times the
+// starting state's.
 #pragma once
 
 #include "deck/deck.hpp"
@@ -16,8 +18,11 @@ struct RelaxationReport {
   bool relaxed = false;     // a relaxation ran
   bool stationary = false;  // ICgenDynamic 0: the static solver
   bool converged = false;
+  bool diverged = false;    // the state became non-finite; the run starts from it and reports it
   double t_used = 0;        // s of relaxation
-  double residual = 0;      // static solver: the largest acceleration at rest when it stopped
+  double dt = 0;            // s, the relaxation's step
+  double initial_residual = 0;  // static solver: RMS acceleration at rest of the start, m/s^2
+  double residual = 0;          // static solver: the same when it stopped
 };
 
 RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt, double dt,

@@ -89,16 +89,32 @@ RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const
   return make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
 }
 
-// What to tell the user when the relaxation stopped at TmaxIC short of its criterion.
+// What to tell the user when the relaxation blew up or stopped at TmaxIC short of its criterion.
 std::string relaxation_warning(const RelaxationReport& rep, const deck::Options& o) {
   if (!rep.relaxed || rep.converged) return "";
+  const std::string which = rep.stationary ? "the initial relaxation (ICgenDynamic 0, the static solver)"
+                                           : "the initial relaxation (ICgenDynamic 1, dynamic, at dtM)";
+  if (rep.diverged)
+    return which + " became non-finite after " + seconds(rep.t_used) + " s at a step of " + seconds(rep.dt) +
+           " s; the run starts from it and stops at once";
   if (rep.stationary)
-    return "the initial relaxation (ICgenDynamic 0, the static solver) reached TmaxIC = " + seconds(o.TmaxIC) +
-           " with an acceleration at rest of " + seconds(rep.residual) + " m/s^2, above threshIC g = " +
-           seconds(o.threshIC * o.g) + "; the run starts from the shape reached (raise TmaxIC)";
-  return "the initial relaxation (ICgenDynamic 1, dynamic) reached TmaxIC = " + seconds(o.TmaxIC) +
-         " before the line-end tensions settled to threshIC; the run starts from the shape reached, at rest "
+    return which + " reached TmaxIC = " + seconds(o.TmaxIC) + " s with an RMS acceleration at rest of " +
+           seconds(rep.residual) + " m/s^2, " + seconds(rep.residual / rep.initial_residual) +
+           " of the start's, short of threshIC = " + seconds(o.threshIC) +
+           "; the run starts from the shape reached (raise TmaxIC, or check that the deck has a static "
+           "equilibrium: a slack line hanging straight has none)";
+  return which + " reached TmaxIC = " + seconds(o.TmaxIC) +
+         " s before the line-end tensions settled to threshIC; the run starts from the shape reached, at rest "
          "(raise TmaxIC or CdScaleIC, or use ICgenDynamic 0)";
+}
+
+// MoorDyn's "heun" is a one-evaluation scheme; the deck's heun runs a two-stage one.
+std::string scheme_note(const deck::Deck& deck, const RunSettings& settings) {
+  if (!settings.scheme.empty() || integrate::scheme_key(deck.options.tScheme) != "heun") return "";
+  const auto at = deck.options.given_at.find("tScheme");
+  const std::string where =
+      at == deck.options.given_at.end() ? deck.path.string() : at->second.file + ":" + std::to_string(at->second.line);
+  return where + ": tScheme heun runs Heun's two-stage method here, not MoorDyn's one-evaluation heun";
 }
 
 }  // namespace
@@ -156,7 +172,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
   res.warnings = metrics::sensor_problems(sys, sensors);
-  res.relaxation_warning = relaxation_warning(relaxation, deck.options);
+  for (const std::string& note : {relaxation_warning(relaxation, deck.options), scheme_note(deck, settings)})
+    if (!note.empty()) res.notes.push_back(note);
   if (settings.sensors_must_measure && !res.warnings.empty()) return Error{res.warnings.front()};
   for (const auto& s : sensors) {
     SensorInfo info;

@@ -57,7 +57,7 @@ struct RunResult {
   double t_end = 0;                // s, simulated time reached
   double window_a = 0, window_b = 0;  // s, the P2P window applied (its end cut at t_end)
   std::vector<std::string> warnings;  // sensors that measure nothing, when allowed
-  std::string relaxation_warning;     // the initial relaxation stopped short of equilibrium; "" if not
+  std::vector<std::string> notes;     // other warnings: the initial relaxation, the deck's scheme
   double wall_s = 0;               // s, wall time of the time loop and setup
 };
 

@@ -57,7 +57,7 @@ Outcome simulate(const fs::path& dir, const std::string& args) {
 
 TEST(SimulateCommand, WithJsonStdoutIsOneJsonObjectWhenTheDeckWarns) {
   TempDir dir;
-  // CFL beside dtM is ignored, with a warning (as MoorDyn ignores it).
+  // CFL beside dtM is ignored, with a warning at its row, 20 (as MoorDyn ignores it).
   const fs::path deck = example_deck_with(dir.path(), "0.0001   dtM\n", "0.0001   dtM\n0.5 CFL\n");
   const Outcome o = simulate(dir.path(), deck.string() + " --t-end 0.05 --window 0,0.05 --json");
   ASSERT_EQ(o.code, 0) << o.err;
@@ -68,7 +68,7 @@ TEST(SimulateCommand, WithJsonStdoutIsOneJsonObjectWhenTheDeckWarns) {
   EXPECT_EQ(j.at("P2P").size(), 3u);
   ASSERT_EQ(j.at("warnings").size(), 1u) << j.dump();
   const std::string warning = j.at("warnings")[0];
-  EXPECT_NE(warning.find("cable.dat:16: option CFL is ignored"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("cable.dat:20: option CFL is ignored"), std::string::npos) << warning;
   EXPECT_NE(o.err.find("option CFL is ignored"), std::string::npos) << o.err;  // logged on stderr
 }
 

@@ -375,7 +375,7 @@ TEST(DeckReaderTimeStep, DtMWinsOverCflWithAWarning) {
   const Deck d = read_ok(small_deck_with("0.0001 dtM\n", "0.0001 dtM\n0.2 CFL\n"));
   EXPECT_EQ(d.options.dtM, 1e-4);
   ASSERT_EQ(d.warnings.size(), 1u);
-  EXPECT_TRUE(has(d.warnings[0], "t.dat:29: option CFL is ignored: dtM sets the time step")) << d.warnings[0];
+  EXPECT_TRUE(has(d.warnings[0], "t.dat:31: option CFL is ignored: dtM sets the time step")) << d.warnings[0];
   EXPECT_TRUE(has(read_error(small_deck_with("0.0001 dtM\n", "0 CFL\n")),
                   "t.dat:30: expected option CFL (Courant factor for the time step) to be a value > 0, got '0'"));
 }

@@ -29,7 +29,10 @@ std::string round_trip_difference(const Deck& d) {
   Expected<Deck> back = read_deck_text(text, "written.dat");
   if (!back) return "the written deck does not read: " + back.error().message + "\n" + text;
   // The same warnings as the original (coupled objects held), with the new file name.
-  const auto after_location = [](const std::string& w) { return w.substr(w.find(": ")); };
+  const auto after_location = [](const std::string& w) {
+    const std::size_t at = w.find(": ");
+    return at == std::string::npos ? w : w.substr(at);
+  };
   if (back->warnings.size() != d.warnings.size())
     return "the written deck warns: " + (back->warnings.empty() ? "nothing" : back->warnings.front());
   for (std::size_t i = 0; i < d.warnings.size(); ++i)
@@ -143,12 +146,26 @@ TEST(DeckWriter, AStepFromCflIsDerivedAgainFromTheWrittenLineTypes) {
   Expected<Deck> d = read_deck_text(text, "t.dat");
   ASSERT_TRUE(d.ok()) << d.error().message;
   ASSERT_TRUE(apply_override(*d, "line_type.chord.EA", 1e8).ok());
+  const double period = 2.0 * std::numbers::pi * 0.5 * std::sqrt(1e-6 / 1e8);
+  // In memory too (a worker overrides the stored deck and runs it unwritten).
+  EXPECT_NEAR(d->options.dtM, 0.5 * period, 1e-15 * period);
   const std::string written = write_deck(*d);
   EXPECT_EQ(written.find("dtM"), std::string::npos) << written;
   Expected<Deck> back = read_deck_text(written, "written.dat");
   ASSERT_TRUE(back.ok()) << back.error().message;
-  const double period = 2.0 * std::numbers::pi * 0.5 * std::sqrt(1e-6 / 1e8);
   EXPECT_NEAR(back->options.dtM, 0.5 * period, 1e-15 * period);
+  // So does an override of CFL itself, and a massless chord is refused as the reader refuses it.
+  ASSERT_TRUE(apply_override(*d, "option.CFL", 0.1).ok());
+  EXPECT_NEAR(d->options.dtM, 0.1 * period, 1e-15 * period);
+  const Status massless = apply_override(*d, "line_type.chord.mass_per_length", 0);
+  ASSERT_FALSE(massless.ok());
+  EXPECT_NE(massless.error().message.find("line 3 (type chord, Mass/m 0) makes that step 0"), std::string::npos)
+      << massless.error().message;
+  // With dtM given, an override leaves it alone.
+  Expected<Deck> given = read_deck_text(std::string(kSmallDeck), "t.dat");
+  ASSERT_TRUE(given.ok());
+  ASSERT_TRUE(apply_override(*given, "line_type.chord.EA", 1e8).ok());
+  EXPECT_EQ(given->options.dtM, 1e-4);
 }
 
 TEST(DeckDifference, SeesEachKindOfChange) {

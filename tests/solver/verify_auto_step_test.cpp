@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <optional>
 #include <string>
 
 #include "current/current_reader.hpp"
 #include "deck/deck_override.hpp"
 #include "deck/deck_reader.hpp"
 #include "integrate/auto_scheme.hpp"
+#include "integrate/low_storage_rk.hpp"
 #include "run/initial_condition.hpp"
 #include "run/simulate.hpp"
 #include "verify_free_bnes.hpp"
@@ -252,6 +255,57 @@ TEST(AutoStep, WithoutSlidersCarriesTheChordMassesAtTheCablesStep) {
   // sets for the y series against MoorDyn.
   EXPECT_LT(worst_y(split, fine, 1.0), 0.005);
   EXPECT_LT(worst_y(split, fine, 2.0), 0.05);
+}
+
+}  // namespace
+}  // namespace vivfarm::verify
+
+namespace vivfarm::verify {
+namespace {
+
+// An undamped chain (BA 0, no drag) taut under a 50 kg end mass: its largest
+// eigenvalues are an imaginary pair, where lsrk54 is stable to |h omega| 3.3407,
+// not to the real axis' 4.6567 (both from its stability polynomial).
+std::string undamped_chain() {
+  DeckText d;
+  d.line_types = {line_type("chain", 0.05, 20, 1e5, 0, 0, 0, 1.0, 0, 0)};
+  d.points = {point_row(1, "Fixed", {0, 0, -2}, 0, 0, 0, 0), point_row(2, "Free", {0, 0, -12}, 50, 0.01, 0, 0)};
+  d.lines = {line_row(1, "chain", "1", "2", 10, 20)};
+  d.options = {"rk4 tScheme", "0.002 dtM", "100 WtrDpth", "0 Currents", "0 TmaxIC"};
+  return d.str();
+}
+
+TEST(AutoStep, Lsrk54sStabilityRadiusIsItsPolynomials) {
+  EXPECT_NEAR(integrate::lsrk54_stability_radius(std::numbers::pi), integrate::kLsrk54RealStabilityLimit, 2e-4);
+  EXPECT_NEAR(integrate::lsrk54_stability_radius(std::numbers::pi / 2), integrate::kLsrk54ImagStabilityLimit, 2e-4);
+}
+
+TEST(AutoStep, AnUndampedChainStepsWithinTheImaginaryLimit) {
+  auto deck = deck::read_deck_text(undamped_chain(), "chain.dat");
+  ASSERT_TRUE(deck.ok()) << deck.error().message;
+  const auto run = [&](const std::string& scheme, std::optional<double> dt) {
+    solver::RunSettings s;
+    s.t_end = 10;
+    s.window_b = 10;
+    s.sensor_z = {-7};
+    s.scheme = scheme;
+    s.dt = dt;
+    auto r = solver::simulate(*deck, current::CurrentField{}, s);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    return r.ok() ? *r : solver::RunResult{};
+  };
+  const solver::RunResult a = run("auto", std::nullopt);
+  std::printf("auto: %s\n", a.scheme_detail.c_str());
+  EXPECT_EQ(a.status, solver::RunStatus::Ok);
+  // The chain's top axial mode, 2 sqrt(EA / (l m)) with l 0.5 m and m 10 kg: 283 1/s; the
+  // step stays within 0.9 of the imaginary limit over it.
+  const double top_mode = 2 * std::sqrt(1e5 / (0.5 * 10));
+  EXPECT_LE(a.dt, integrate::kDirectionMargin * integrate::kLsrk54ImagStabilityLimit / top_mode * (1 + 1e-12));
+  // The step of the real-axis rule on its rho(J) (198.8 1/s) is unstable here: auto's step
+  // before the rule looked at the eigenvalues' direction.
+  const solver::RunResult real_rule = run("lsrk54", integrate::kAutoStabilityFraction *
+                                                        integrate::kLsrk54RealStabilityLimit / 198.8);
+  EXPECT_EQ(real_rule.status, solver::RunStatus::Diverged);
 }
 
 }  // namespace
