@@ -71,17 +71,18 @@ void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, do
 // in the current at t = 0, by kinetic damping (Barnes 1977): the motion, with drag
 // as in the run, every velocity set to zero whenever the kinetic energy (its
 // unweighted proxy v.v) has passed a peak. Each reset removes all kinetic energy,
-// so undamped structures settle too. The pseudo-time is stepped by the auto scheme
-// at its own stable step: the path does not matter, only where it ends, and dtM may
-// be a CFL step that is unstable (or needlessly short).
+// so undamped structures settle too. The pseudo-time is stepped by RK4 at the
+// deck's dtM, as MoorDyn relaxes; when the deck gives no dtM (its step would be the
+// CFL step, which can be unstable or needlessly short) by the auto scheme at its
+// own stable step. The path does not matter, only where it ends.
 // Checked every block of steps at the block's mean positions (a stiff mode's ringing
 // averages out), at rest: converged when the RMS acceleration there has fallen to
 // threshIC times the RMS acceleration of the starting state (all m/s^2, and rad/s^2
 // for rods). The RMS, not the largest: near a free end the bending curvature,
 // sqrt(1 - q1.q2) as MoorDyn computes it, is rounded at small angles, which alone
 // leaves ~1e-3 m/s^2 at the last nodes of a 40-segment cantilever.
-void relax_static(physics::System& sys, const deck::Options& opt, double rms_memory, physics::StateVec& x,
-                  RelaxationReport& rep) {
+void relax_static(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
+                  physics::StateVec& x, RelaxationReport& rep) {
   const int n_pos = sys.model().n_pos;
   const auto rms_at_rest = [&](const physics::StateVec& state) {
     physics::StateVec rest = state, dx;
@@ -93,13 +94,19 @@ void relax_static(physics::System& sys, const deck::Options& opt, double rms_mem
     rep.converged = true;
     return;
   }
-  const integrate::AutoPlan plan = integrate::plan_auto_scheme(sys, x, std::nullopt, rms_memory);
-  integrate::StepSettings ss;
-  ss.dt = plan.dt;
-  ss.rms_memory = rms_memory;
-  ss.viv_on = false;
-  rep.dt = plan.dt;
-  auto stepper = integrate::make_auto_stepper(ss, plan);
+  std::unique_ptr<integrate::Stepper> stepper;
+  if (opt.given.count("dtM") > 0) {
+    stepper = relaxation_stepper(dt, rms_memory, 1.0);
+  } else {
+    const integrate::AutoPlan plan = integrate::plan_auto_scheme(sys, x, std::nullopt, rms_memory);
+    dt = plan.dt;
+    integrate::StepSettings ss;
+    ss.dt = dt;
+    ss.rms_memory = rms_memory;
+    ss.viv_on = false;
+    stepper = integrate::make_auto_stepper(ss, plan);
+  }
+  rep.dt = dt;
   constexpr int steps_per_check = 200;
   rep.initial_residual = rms_at_rest(x);
   const double bound = opt.threshIC * rep.initial_residual;
@@ -108,9 +115,9 @@ void relax_static(physics::System& sys, const deck::Options& opt, double rms_mem
   int in_sum = 0;
   double kinetic_before = 0;
   double t = 0;
-  for (long steps = 1; t < opt.TmaxIC - 0.5 * plan.dt; ++steps) {
+  for (long steps = 1; t < opt.TmaxIC - 0.5 * dt; ++steps) {
     stepper->step(sys, 0.0, x);  // the current frozen at t = 0
-    t += plan.dt;
+    t += dt;
     if (!x.allFinite()) {
       rep.diverged = true;
       break;
@@ -151,7 +158,7 @@ RelaxationReport make_initial_state(physics::System& sys, const deck::Options& o
   rep.stationary = opt.ICgenDynamic == 0;
   const auto phases = x.segment(2 * sys.model().n_pos, sys.model().n_phase).eval();
   if (rep.stationary)
-    relax_static(sys, opt, rms_memory, x, rep);
+    relax_static(sys, opt, dt, rms_memory, x, rep);
   else
     relax_dynamic(sys, opt, dt, rms_memory, x, rep);
   // Start the run at rest in the relaxed shape, lift phases as at t = 0.

@@ -4,8 +4,8 @@
 // scaled by CdScaleIC, stopped when every line-end tension has changed by less
 // than threshIC (relative) over three checks dtIC apart, stepped at dtM.
 // ICgenDynamic 0 (the default, MoorDyn's stationary solver): the static
-// equilibrium by kinetic damping, stepped by the auto scheme at its own step,
-// stopped when the RMS acceleration at rest has fallen to threshIC times the
+// equilibrium by kinetic damping, stepped by RK4 at dtM (by the auto scheme at
+// its own step when the deck gives no dtM), stopped when the RMS acceleration at rest has fallen to threshIC times the
 // starting state's.
 #pragma once
 
