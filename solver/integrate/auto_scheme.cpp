@@ -84,7 +84,7 @@ AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms
   double limit =
       std::min(kAutoStabilityFraction * kLsrk54RealStabilityLimit, kDirectionMargin * lsrk54_stability_radius(angle));
   double rate = p.spectral_radius;
-  if (direction > -kOscillatoryDirection) {
+  if (!bnes && direction > -kOscillatoryDirection) {  // (BNES chords have their own bound, chord_rate)
     // Oscillatory: power iteration underestimates such a spectrum (an undamped chain, BA 0:
     // rho(J) 199 1/s where its top axial mode is 283 1/s and lsrk54 breaks at 242), so the
     // taut lines' axial modes bound it too (Gershgorin, as for lsrk54-damp).

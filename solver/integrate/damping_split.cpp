@@ -166,7 +166,6 @@ std::vector<char> damping_split_lines(const model::Model& m) {
 double axial_mode_bound(const model::Model& m) {
   double bound = 0;
   for (const auto& line : m.lines) {
-    if (line.n_segs < 2) continue;  // no internal node: no mode of its own (a chord's is its point's)
     const double l = line.seg_length;
     const double m_ax = (line.w + m.env.rho_w * line.area * line.CaAx) * l;
     if (line.EA > 0 && m_ax > 0) bound = std::max(bound, 2 * std::sqrt(line.EA / (l * m_ax)));

@@ -77,8 +77,8 @@ void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, do
 // own stable step. The path does not matter, only where it ends.
 // Checked every block of steps at the block's mean positions (a stiff mode's ringing
 // averages out), at rest: converged when the RMS acceleration there has fallen to
-// threshIC times the RMS acceleration of the starting state (all m/s^2, and rad/s^2
-// for rods). The RMS, not the largest: near a free end the bending curvature,
+// threshIC times the RMS acceleration of the starting state, or of g if that is
+// less (all m/s^2, and rad/s^2 for rods), or below 1e-9 m/s^2. The RMS, not the largest: near a free end the bending curvature,
 // sqrt(1 - q1.q2) as MoorDyn computes it, is rounded at small angles, which alone
 // leaves ~1e-3 m/s^2 at the last nodes of a 40-segment cantilever.
 void relax_static(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
@@ -109,7 +109,17 @@ void relax_static(physics::System& sys, const deck::Options& opt, double dt, dou
   rep.dt = dt;
   constexpr int steps_per_check = 200;
   rep.initial_residual = rms_at_rest(x);
-  const double bound = opt.threshIC * rep.initial_residual;
+  // Relative to the start's residual, but to no more than g (one stiff light scalar far from
+  // rest must not loosen the test for the rest), and to no less than kAtRest (a start already
+  // at rest, whose residual is round-off, converges).
+  constexpr double kAtRest = 1e-9;  // m/s^2
+  const double scale = opt.g > 0 ? std::min(rep.initial_residual, opt.g) : rep.initial_residual;
+  const double bound = std::max(opt.threshIC * scale, kAtRest);
+  if (rep.initial_residual <= bound) {
+    rep.residual = rep.initial_residual;
+    rep.converged = true;
+    return;
+  }
   rep.residual = rep.initial_residual;
   physics::StateVec mean, sum = physics::StateVec::Zero(x.size());
   int in_sum = 0;

@@ -49,5 +49,46 @@ TEST(Relaxation, StaticAndDynamicReachTheSameShapeOfTheBnesCable) {
   EXPECT_LT(apart, 1e-3 * moved);
 }
 
+// The static solver's stopping rule (residual relative to the start's, capped at g,
+// floored at 1e-9 m/s^2) on two edge cases.
+solver::RelaxationReport relax_text(const std::string& text) {
+  Rig rig(text);
+  EXPECT_TRUE(rig.ok()) << rig.error();
+  if (!rig.ok()) return {};
+  StateVec x;
+  return solver::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
+}
+
+TEST(Relaxation, AStartAlreadyAtRestHasConvergedAtOnce) {
+  // A taut straight line between fixed points, no gravity, no current: at rest as it stands
+  // (its residual is round-off), which a test relative to that residual alone never meets.
+  DeckText d;
+  d.line_types = {line_type("rope", 0.05, 20, 1e6, -1, 0, 1.2, 1.0, 0, 0)};
+  d.points = {point_row(1, "Fixed", {0, 0, -20}, 0, 0, 0, 0), point_row(2, "Fixed", {0, 0, -1}, 0, 0, 0, 0)};
+  d.lines = {line_row(1, "rope", "1", "2", 18.9, 10)};
+  d.options = {"rk4 tScheme", "1e-4 dtM", "25 WtrDpth", "0 g", "0 Currents", "10 TmaxIC", "0 ICgenDynamic"};
+  const auto r = relax_text(d.str());
+  EXPECT_TRUE(r.converged) << "residual " << r.residual << " after " << r.t_used << " s";
+  EXPECT_EQ(r.t_used, 0.0);
+  EXPECT_LT(r.initial_residual, 1e-9);
+}
+
+TEST(Relaxation, OneStiffLightScalarDoesNotLoosenTheTest) {
+  // A slack cable hanging straight in still water (no static equilibrium: it never settles)
+  // beside a 1 kg point on a one-segment line stretched 11 % (1e6 N on the point and the line's
+  // end node, ~3 kg: an RMS of 2.9e4 m/s^2 over the 120 position scalars at the start). Relative to that
+  // start alone, the cable's residual (~0.1 m/s^2) passed at the first check; capped at g it does not.
+  DeckText d;
+  d.line_types = {line_type("cable", 0.076, 4.73, 9e6, -1, 71e3, 1.2, 1.0, 0, 0)};
+  d.points = {point_row(1, "Fixed", {0, 0, -25}, 0, 0, 0, 0), point_row(2, "Fixed", {0, 0, 0}, 0, 0, 0, 0),
+              point_row(3, "Fixed", {5, 0, -10}, 0, 0, 0, 0), point_row(4, "Free", {6, 0, -10}, 1, 0, 0, 0)};
+  d.lines = {line_row(1, "cable", "1", "2", 25.5, 40), line_row(2, "cable", "3", "4", 0.9, 1)};
+  d.options = {"rk4 tScheme", "1e-4 dtM", "25 WtrDpth", "0 Currents", "1 TmaxIC", "0 ICgenDynamic"};
+  const auto r = relax_text(d.str());
+  EXPECT_GT(r.initial_residual, 1e4);
+  EXPECT_FALSE(r.converged) << "accepted after " << r.t_used << " s at residual " << r.residual;
+  EXPECT_NEAR(r.t_used, 1.0, 1e-3);
+}
+
 }  // namespace
 }  // namespace vivfarm::verify
