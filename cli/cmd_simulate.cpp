@@ -218,7 +218,7 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--t-end", args->t_end, "simulated time, s")->default_val(10.0)->check(positive_number("s"));
   cmd->add_option("--dt", args->dt,
-                  "time step, s (default: the deck's dtM, or the auto scheme's choice); shortened, if need be, "
+                  "time step, s (default: the deck's dtM, MoorDyn's CFL step when it gives none, or the auto scheme's choice); shortened, if need be, "
                   "so that t-end is a whole number of steps")
       ->check(positive_number("s"));
   cmd->add_option("--scheme", args->scheme,

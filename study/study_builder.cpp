@@ -93,7 +93,7 @@ std::filesystem::path current_path(const StudySpec& spec, const std::filesystem:
 
 Expected<StudyDefinition> define_study(const StudySpec& spec,
                                        const std::filesystem::path& spec_dir,
-                                       std::uint64_t seed) {
+                                       std::uint64_t seed, std::vector<std::string>* notes) {
   const std::filesystem::path deck_path = (spec_dir / spec.deck).lexically_normal();
   auto deck_text = read_text_file(deck_path, "deck");
   if (!deck_text) return Error{where(spec, spec.deck_loc) + ": deck: " + deck_text.error().message};
@@ -136,7 +136,10 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
     const solver::RunSettings settings = run_settings(spec.settings);
     for (const auto& [d, which] : {std::pair<const deck::Deck&, const char*>{with_fixed, "study deck"},
                                    std::pair<const deck::Deck&, const char*>{*reread, "baseline deck"}}) {
-      auto problems = solver::sensor_problems(d, *field, settings);
+      std::vector<std::string> start;
+      auto problems = solver::sensor_problems(d, *field, settings, notes != nullptr ? &start : nullptr);
+      if (notes != nullptr)
+        for (const std::string& note : start) notes->push_back(std::string(which) + ": " + note);
       if (!problems) return Error{spec.source + ": " + which + ": " + problems.error().message};
       if (!problems->empty())
         return Error{spec.source + ": [metrics] sensors_z: " + problems->front() + " (in the " + which + ")"};
@@ -223,7 +226,8 @@ Expected<Study> create_study(const std::filesystem::path& spec_file) {
     seed = ((static_cast<std::uint64_t>(device()) << 32) ^ device()) >> 1;
     study.facts.seed_drawn = true;
   }
-  auto def = define_study(*spec, spec_file.parent_path(), seed);
+  std::vector<std::string> start_notes;  // what each case's run would warn of its start
+  auto def = define_study(*spec, spec_file.parent_path(), seed, &start_notes);
   if (!def) return def.error();
   auto cases = build_ensemble(*spec, *def);
   if (!cases) return cases.error();
@@ -231,6 +235,7 @@ Expected<Study> create_study(const std::filesystem::path& spec_file) {
   auto deck = deck::read_deck_text(def->deck_text, def->deck_name);
   if (!deck) return deck.error();
   study.facts.deck_warnings = deck->warnings;
+  study.facts.deck_warnings.insert(study.facts.deck_warnings.end(), start_notes.begin(), start_notes.end());
   auto baseline = deck::read_deck_text(def->baseline_deck_text, def->deck_name + " (baseline)");
   if (!baseline) return baseline.error();
   auto layout = find_bnes(*deck, spec->bnes_points, def->deck_name);

@@ -23,9 +23,11 @@ namespace vivfarm::study {
 // Reads the deck and the current file the spec names (paths relative to
 // `spec_dir`; the current defaults to MoorDyn's file name beside the deck),
 // checks every target against the deck and derives the baseline deck text.
+// `notes`, if given, receives what a run of the study deck and of the baseline deck
+// would warn of its start (solver::sensor_problems), prefixed with which deck.
 Expected<StudyDefinition> define_study(const StudySpec& spec,
                                        const std::filesystem::path& spec_dir,
-                                       std::uint64_t seed);
+                                       std::uint64_t seed, std::vector<std::string>* notes = nullptr);
 
 // The baseline (id 0) then designs 1..n_designs, sampled with `definition.seed`.
 Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
@@ -37,7 +39,7 @@ struct StudyFacts {
   MassBudget deck_mass;        // the study deck with the fixed fields, before mass matching
   MassBudget baseline_mass;    // the baseline deck
   bool seed_drawn = false;     // the spec gave no seed; one was drawn
-  std::vector<std::string> deck_warnings;  // the study deck's, as the reader gives them
+  std::vector<std::string> deck_warnings;  // the study deck's (the reader's), then its runs' start notes
 };
 
 struct Study {

@@ -1,5 +1,6 @@
 #include "run/simulate.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -117,15 +118,24 @@ std::string scheme_note(const deck::Deck& deck, const RunSettings& settings) {
   return where + ": tScheme heun runs Heun's two-stage method here, not MoorDyn's one-evaluation heun";
 }
 
+// What a run warns of its start ("" entries when there is nothing to say).
+std::array<std::string, 2> start_notes(const RelaxationReport& relaxation, const deck::Deck& deck,
+                                       const RunSettings& settings) {
+  return {relaxation_warning(relaxation, deck.options), scheme_note(deck, settings)};
+}
+
 }  // namespace
 
 Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const current::CurrentField& current,
-                                                   const RunSettings& settings) {
+                                                   const RunSettings& settings, std::vector<std::string>* notes) {
   auto built = run_model(deck, current, settings);
   if (!built) return built.error();
   physics::System sys(*built);
   physics::StateVec x;
-  start_state(sys, deck, settings, x);
+  const RelaxationReport relaxation = start_state(sys, deck, settings, x);
+  if (notes != nullptr)
+    for (const std::string& note : start_notes(relaxation, deck, settings))
+      if (!note.empty()) notes->push_back(note);
   if (!x.allFinite()) return std::vector<std::string>{};  // a relaxation that blew up: the run reports it
   sys.kinematics(x);
   return metrics::sensor_problems(sys, metrics::find_sensors(sys, settings.sensor_z));
@@ -172,7 +182,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
   res.warnings = metrics::sensor_problems(sys, sensors);
-  for (const std::string& note : {relaxation_warning(relaxation, deck.options), scheme_note(deck, settings)})
+  for (const std::string& note : start_notes(relaxation, deck, settings))
     if (!note.empty()) res.notes.push_back(note);
   if (settings.sensors_must_measure && !res.warnings.empty()) return Error{res.warnings.front()};
   for (const auto& s : sensors) {

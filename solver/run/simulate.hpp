@@ -68,7 +68,10 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
 
 // Why each sensor of `settings` would measure nothing in a run of this deck (empty when all
 // can), from the state the run would start from; for checking a study before its cases run.
+// `notes`, if given, receives what the run would warn of its start (an initial relaxation
+// that stopped short or blew up; a deck scheme that is not MoorDyn's).
 Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const current::CurrentField& current,
-                                                   const RunSettings& settings);
+                                                   const RunSettings& settings,
+                                                   std::vector<std::string>* notes = nullptr);
 
 }  // namespace vivfarm::solver

@@ -287,6 +287,27 @@ TEST(StudyBuilder, TheStudyDecksWarningsReachTheUser) {
   EXPECT_TRUE(plain->facts.deck_warnings.empty()) << plain->facts.deck_warnings.front();
 }
 
+TEST(StudyBuilder, AnInitialRelaxationThatStopsShortIsToldAtCreation) {
+  // The example deck with TmaxIC 0.5 s: its slack cable in still water at t = 0 has no static
+  // equilibrium, so every case's relaxation would stop at TmaxIC. Said once, at creation, for
+  // the study deck and for the baseline, rather than never (the workers keep no warnings).
+  const fs::path dir = write_spec("x.toml", "").parent_path();
+  std::string deck = *read_text_file(kSource / "examples/decks/p1/cable_bnes3.dat", "deck");
+  const std::size_t at = deck.find("TmaxIC");
+  deck.replace(deck.rfind('\n', at) + 1, at - deck.rfind('\n', at) - 1, "0.5      ");
+  std::ofstream(dir / "relax.dat") << deck;
+  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", dir / "current_profile_dynamic.txt",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir / "relax.toml") << "name = \"t\"\nseed = 1\ndeck = \"relax.dat\"\n" << one_variable("M1", "point.3.mass");
+  auto study = create_study(dir / "relax.toml");
+  ASSERT_TRUE(study.ok()) << study.error().message;
+  const auto& w = study->facts.deck_warnings;
+  ASSERT_EQ(w.size(), 2u) << (w.empty() ? "" : w.front());
+  EXPECT_EQ(w[0].rfind("study deck: the initial relaxation", 0), 0u) << w[0];
+  EXPECT_EQ(w[1].rfind("baseline deck: the initial relaxation", 0), 0u) << w[1];
+  EXPECT_NE(w[0].find("reached TmaxIC = 0.5 s"), std::string::npos) << w[0];
+}
+
 TEST(StudyBuilder, SeedIsDrawnWhenTheSpecHasNone) {
   const fs::path spec = write_spec("noseed.toml",
                                    "[sampling]\nn_designs = 3\n[[variable]]\nname = \"M1\"\n"
