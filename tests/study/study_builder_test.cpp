@@ -265,17 +265,26 @@ TEST(StudyBuilder, MissingDeckIsNamed) {
       << study.error().message;
 }
 
+// The example deck with three BNES, as text to edit.
+std::string example_bnes_deck() { return *read_text_file(kSource / "examples/decks/p1/cable_bnes3.dat", "deck"); }
+
+// `deck` written as NAME.dat beside the P1 current, and a spec NAME.toml of one variable on it.
+fs::path spec_for_deck(const std::string& name, const std::string& deck) {
+  const fs::path dir = write_spec("x.toml", "").parent_path();
+  std::ofstream(dir / (name + ".dat")) << deck;
+  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", dir / "current_profile_dynamic.txt",
+                fs::copy_options::overwrite_existing);
+  std::ofstream(dir / (name + ".toml")) << "name = \"t\"\nseed = 1\ndeck = \"" << name << ".dat\"\n"
+                                        << one_variable("M1", "point.3.mass");
+  return dir / (name + ".toml");
+}
+
 TEST(StudyBuilder, TheStudyDecksWarningsReachTheUser) {
   // The example deck with a CFL row beside its dtM: the reader warns (CFL is ignored), and
   // create_study hands the warning on for `study create` and `run` to print.
-  const fs::path dir = write_spec("x.toml", "").parent_path();
-  std::string deck = *read_text_file(kSource / "examples/decks/p1/cable_bnes3.dat", "deck");
+  std::string deck = example_bnes_deck();
   deck.replace(deck.find("dtM"), 3, "dtM\n0.5 CFL");
-  std::ofstream(dir / "cfl.dat") << deck;
-  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", dir / "current_profile_dynamic.txt",
-                fs::copy_options::overwrite_existing);
-  std::ofstream(dir / "cfl.toml") << "name = \"t\"\nseed = 1\ndeck = \"cfl.dat\"\n" << one_variable("M1", "point.3.mass");
-  auto study = create_study(dir / "cfl.toml");
+  auto study = create_study(spec_for_deck("cfl", deck));
   ASSERT_TRUE(study.ok()) << study.error().message;
   ASSERT_EQ(study->facts.deck_warnings.size(), 1u);
   EXPECT_NE(study->facts.deck_warnings[0].find("cfl.dat:"), std::string::npos) << study->facts.deck_warnings[0];
@@ -291,15 +300,10 @@ TEST(StudyBuilder, AnInitialRelaxationThatStopsShortIsToldAtCreation) {
   // The example deck with TmaxIC 0.5 s: its slack cable in still water at t = 0 has no static
   // equilibrium, so every case's relaxation would stop at TmaxIC. Said once, at creation, for
   // the study deck and for the baseline, rather than never (the workers keep no warnings).
-  const fs::path dir = write_spec("x.toml", "").parent_path();
-  std::string deck = *read_text_file(kSource / "examples/decks/p1/cable_bnes3.dat", "deck");
+  std::string deck = example_bnes_deck();
   const std::size_t at = deck.find("TmaxIC");
   deck.replace(deck.rfind('\n', at) + 1, at - deck.rfind('\n', at) - 1, "0.5      ");
-  std::ofstream(dir / "relax.dat") << deck;
-  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", dir / "current_profile_dynamic.txt",
-                fs::copy_options::overwrite_existing);
-  std::ofstream(dir / "relax.toml") << "name = \"t\"\nseed = 1\ndeck = \"relax.dat\"\n" << one_variable("M1", "point.3.mass");
-  auto study = create_study(dir / "relax.toml");
+  auto study = create_study(spec_for_deck("relax", deck));
   ASSERT_TRUE(study.ok()) << study.error().message;
   const auto& w = study->facts.deck_warnings;
   ASSERT_EQ(w.size(), 2u) << (w.empty() ? "" : w.front());
