@@ -59,12 +59,6 @@ AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms
   opt.split_chords = split;
   double direction = 0;
   p.spectral_radius = estimate_spectral_radius(sys, 0.0, x0, opt, 200, &direction);
-  // The cable's step: kAutoStabilityFraction of lsrk54's real-axis limit (measured
-  // on the study decks, whose largest eigenvalues are the damped axial modes), but
-  // no more than kDirectionMargin of the stability radius along the direction those
-  // eigenvalues point: an undamped line's are an imaginary pair, where the radius is
-  // 3.34, and a BA 0 line diverged at the real-axis step.
-  p.direction = direction;
   // BNES masses on chords that stay in the step: tension-only chords at
   // natural length or slack (as at t = 0) do not show in the Jacobian. Once
   // taut their modes are lightly damped oscillations, which meet lsrk54's
@@ -80,16 +74,21 @@ AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms
   // the coupling of the masses and the cable coarse (measured over 20 designs,
   // docs/solver-model.md), so auto takes kBnesStepFraction of it, or the
   // chords' step where that is smaller.
+  // The cable's step: kAutoStabilityFraction of lsrk54's real-axis limit (measured
+  // on the study decks, whose largest eigenvalues are the damped axial modes), but
+  // no more than kDirectionMargin of the stability radius along the direction those
+  // eigenvalues point: an undamped line's are an imaginary pair, where the radius is
+  // 3.34, and a BA 0 line diverged at the real-axis step.
   const double angle = std::acos(std::clamp(direction, -1.0, 0.0));  // pi/2 (imaginary) to pi (real)
-  double limit =
+  const double limit =
       std::min(kAutoStabilityFraction * kLsrk54RealStabilityLimit, kDirectionMargin * lsrk54_stability_radius(angle));
   double rate = p.spectral_radius;
   if (!bnes && direction > -kOscillatoryDirection) {  // (BNES chords have their own bound, chord_rate)
     // Oscillatory: power iteration underestimates such a spectrum (an undamped chain, BA 0:
     // rho(J) 199 1/s where its top axial mode is 283 1/s and lsrk54 breaks at 242), so the
     // taut lines' axial modes bound it too (Gershgorin, as for lsrk54-damp).
-    rate = std::max(rate, axial_mode_bound(sys.model()));
     p.axial_bound = axial_mode_bound(sys.model());
+    rate = std::max(rate, p.axial_bound);
   }
   const double dt_cable = rate > 0 ? limit / rate * (bnes ? kBnesStepFraction : 1.0) : 1e-3;
   const double dt_chords = p.chord_rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / p.chord_rate

@@ -63,7 +63,6 @@ inline constexpr double kCarrySplitRatio = 0.5;
 struct AutoPlan {
   double dt = 0;              // s, the step
   double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
-  double direction = -1;      // mean cosine of their argument (-1 negative real, 0 imaginary)
   double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
   bool bnes = false;          // BNES masses present (sliders or chord points)
   bool split = false;         // sliders or carried points: lsrk54-split, the chords in a flow of their own

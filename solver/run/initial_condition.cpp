@@ -78,9 +78,10 @@ void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, do
 // Checked every block of steps at the block's mean positions (a stiff mode's ringing
 // averages out), at rest: converged when the RMS acceleration there has fallen to
 // threshIC times the RMS acceleration of the starting state, or of g if that is
-// less (all m/s^2, and rad/s^2 for rods), or below 1e-9 m/s^2. The RMS, not the largest: near a free end the bending curvature,
-// sqrt(1 - q1.q2) as MoorDyn computes it, is rounded at small angles, which alone
-// leaves ~1e-3 m/s^2 at the last nodes of a 40-segment cantilever.
+// less (all m/s^2, and rad/s^2 for rods), or below 1e-9 m/s^2. The RMS, not the
+// largest: near a free end the bending curvature, sqrt(1 - q1.q2) as MoorDyn
+// computes it, is rounded at small angles, which alone leaves ~1e-3 m/s^2 at the
+// last nodes of a 40-segment cantilever.
 void relax_static(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
                   physics::StateVec& x, RelaxationReport& rep) {
   const int n_pos = sys.model().n_pos;

@@ -5,8 +5,8 @@
 // than threshIC (relative) over three checks dtIC apart, stepped at dtM.
 // ICgenDynamic 0 (the default, MoorDyn's stationary solver): the static
 // equilibrium by kinetic damping, stepped by RK4 at dtM (by the auto scheme at
-// its own step when the deck gives no dtM), stopped when the RMS acceleration at rest has fallen to threshIC times the
-// starting state's.
+// its own step when the deck gives no dtM), stopped when the RMS acceleration
+// at rest has fallen to threshIC times the starting state's (or g's, if less).
 #pragma once
 
 #include "deck/deck.hpp"

@@ -1,6 +1,5 @@
 #include "run/simulate.hpp"
 
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,6 +61,13 @@ std::string scheme_of(const deck::Deck& deck, const RunSettings& settings) {
   return settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
 }
 
+// "file:line" of the deck row that gave an option, or the deck's path if none did.
+std::string option_row(const deck::Deck& deck, const std::string& keyword) {
+  const auto at = deck.options.given_at.find(keyword);
+  return at == deck.options.given_at.end() ? deck.path.string()
+                                           : at->second.file + ":" + std::to_string(at->second.line);
+}
+
 // The model a run of these settings steps (the settings checked first).
 Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentField& current,
                                  const RunSettings& settings) {
@@ -71,11 +77,7 @@ Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentF
   if (const std::string scheme = scheme_of(deck, settings); !integrate::is_known_scheme(scheme)) {
     // Refused before the initial condition is relaxed, naming where the deck says it.
     if (!settings.scheme.empty()) return Error{"unknown time scheme '" + scheme + "' (supported: " + integrate::kKnownSchemes + ")"};
-    const auto at = deck.options.given_at.find("tScheme");
-    const std::string where = at == deck.options.given_at.end()
-                                  ? deck.path.string()
-                                  : at->second.file + ":" + std::to_string(at->second.line);
-    return Error{where + ": expected tScheme to be one that vivfarm steps (" + integrate::kKnownSchemes +
+    return Error{option_row(deck, "tScheme") + ": expected tScheme to be one that vivfarm steps (" + integrate::kKnownSchemes +
                  "; MoorDyn's others are not supported), got '" + scheme + "'; or choose one with --scheme"};
   }
   built->rod_end_moments = settings.rod_end_moments;
@@ -112,16 +114,16 @@ std::string relaxation_warning(const RelaxationReport& rep, const deck::Options&
 // MoorDyn's "heun" is a one-evaluation scheme; the deck's heun runs a two-stage one.
 std::string scheme_note(const deck::Deck& deck, const RunSettings& settings) {
   if (!settings.scheme.empty() || integrate::scheme_key(deck.options.tScheme) != "heun") return "";
-  const auto at = deck.options.given_at.find("tScheme");
-  const std::string where =
-      at == deck.options.given_at.end() ? deck.path.string() : at->second.file + ":" + std::to_string(at->second.line);
-  return where + ": tScheme heun runs Heun's two-stage method here, not MoorDyn's one-evaluation heun";
+  return option_row(deck, "tScheme") + ": tScheme heun runs Heun's two-stage method here, not MoorDyn's one-evaluation heun";
 }
 
-// What a run warns of its start ("" entries when there is nothing to say).
-std::array<std::string, 2> start_notes(const RelaxationReport& relaxation, const deck::Deck& deck,
-                                       const RunSettings& settings) {
-  return {relaxation_warning(relaxation, deck.options), scheme_note(deck, settings)};
+// What a run warns of its start.
+std::vector<std::string> start_notes(const RelaxationReport& relaxation, const deck::Deck& deck,
+                                     const RunSettings& settings) {
+  std::vector<std::string> notes;
+  for (std::string note : {relaxation_warning(relaxation, deck.options), scheme_note(deck, settings)})
+    if (!note.empty()) notes.push_back(std::move(note));
+  return notes;
 }
 
 }  // namespace
@@ -133,9 +135,7 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const
   physics::System sys(*built);
   physics::StateVec x;
   const RelaxationReport relaxation = start_state(sys, deck, settings, x);
-  if (notes != nullptr)
-    for (const std::string& note : start_notes(relaxation, deck, settings))
-      if (!note.empty()) notes->push_back(note);
+  if (notes != nullptr) *notes = start_notes(relaxation, deck, settings);
   if (!x.allFinite()) return std::vector<std::string>{};  // a relaxation that blew up: the run reports it
   sys.kinematics(x);
   return metrics::sensor_problems(sys, metrics::find_sensors(sys, settings.sensor_z));
@@ -182,8 +182,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
   res.warnings = metrics::sensor_problems(sys, sensors);
-  for (const std::string& note : start_notes(relaxation, deck, settings))
-    if (!note.empty()) res.notes.push_back(note);
+  res.notes = start_notes(relaxation, deck, settings);
   if (settings.sensors_must_measure && !res.warnings.empty()) return Error{res.warnings.front()};
   for (const auto& s : sensors) {
     SensorInfo info;
