@@ -234,8 +234,6 @@ Expected<Study> create_study(const std::filesystem::path& spec_file) {
 
   auto deck = deck::read_deck_text(def->deck_text, def->deck_name);
   if (!deck) return deck.error();
-  study.facts.deck_warnings = deck->warnings;
-  study.facts.deck_warnings.insert(study.facts.deck_warnings.end(), start_notes.begin(), start_notes.end());
   auto baseline = deck::read_deck_text(def->baseline_deck_text, def->deck_name + " (baseline)");
   if (!baseline) return baseline.error();
   auto layout = find_bnes(*deck, spec->bnes_points, def->deck_name);
@@ -243,6 +241,9 @@ Expected<Study> create_study(const std::filesystem::path& spec_file) {
   if (auto applied = apply_overrides(*deck, fixed_overrides(*spec), spec->source); !applied) {
     return applied.error();
   }
+  // After the fixed overrides, so that a step they derive again is quoted as run.
+  study.facts.deck_warnings = deck->warnings;
+  study.facts.deck_warnings.insert(study.facts.deck_warnings.end(), start_notes.begin(), start_notes.end());
   auto deck_mass = mass_budget(*deck, *layout, def->deck_name);
   if (!deck_mass) return deck_mass.error();
   auto baseline_mass = mass_budget(*baseline, BnesLayout{}, def->deck_name + " (baseline)");

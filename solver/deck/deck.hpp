@@ -138,6 +138,10 @@ struct Options {
   std::map<std::string, std::string> given;     // canonical keyword -> raw value text
   std::map<std::string, SourceLoc> given_at;    // canonical keyword -> the row that gave it
   std::map<std::string, SourceLoc> unknown;     // keyword as written -> where
+  // When dtM is derived from CFL: the index in Deck::warnings of the note that
+  // quotes it, so that an override deriving it again can say the new step.
+  std::optional<std::size_t> derived_dtM_note;
+  SourceLoc derived_dtM_at;     // the row that note names
 };
 
 struct Deck {

@@ -274,9 +274,8 @@ Status apply_override(Deck& deck, std::string_view path, double value) {
   if (!r) return r.error();
   // A step derived from CFL follows what it is derived from (EA, Mass/m, lengths, CFL).
   if (changed.options.given.count("dtM") == 0) {
-    Expected<CflStep> step = cfl_time_step(changed);
-    if (!step) return Error{"override path '" + std::string(path) + "': expected " + step.error().message};
-    changed.options.dtM = step->dt;
+    if (Status s = apply_cfl_time_step(changed); !s)
+      return Error{"override path '" + std::string(path) + "': expected " + s.error().message};
   }
   deck = std::move(changed);
   return ok_status();

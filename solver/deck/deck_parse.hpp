@@ -71,6 +71,8 @@ struct CflStep {
   const Line* line = nullptr;  // the line whose segments set it
 };
 Expected<CflStep> cfl_time_step(const Deck& deck);
+// Sets dtM to that step and says so in the deck's note on it (made by derive_time_step).
+Status apply_cfl_time_step(Deck& deck);
 // Without dtM, the step from CFL (default 0.5) as MoorDyn sets it, with a warning;
 // warns when CFL is given beside dtM (ignored). Needs lines and line types read and checked.
 Status derive_time_step(Deck& deck, const std::string& file, int options_line);

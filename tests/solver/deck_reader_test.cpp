@@ -7,7 +7,9 @@
 #include <numbers>
 
 #include "decks/deck_fixtures.hpp"
+#include "deck/deck_override.hpp"
 #include "deck/deck_reader.hpp"
+#include "deck/deck_text.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -369,6 +371,18 @@ TEST(DeckReaderTimeStep, WithoutDtMTheStepIsMoorDynsCflStep) {
                    no_options.find("---------------------- OUTPUTS") -
                        no_options.find("---------------------- OPTIONS"));
   EXPECT_NEAR(read_ok(no_options).options.dtM, 0.5 * kChordPeriod, 1e-15 * kChordPeriod);
+}
+
+TEST(DeckReaderTimeStep, AnOverrideDerivesTheStepAgainAndItsWarningSaysSo) {
+  Deck d = read_ok(small_deck_with("0.0001 dtM\n", ""));
+  const std::string before = d.warnings.at(0);
+  // Four times the chord's EA halves its period 2 pi (L/N) sqrt(w/EA).
+  ASSERT_TRUE(apply_override(d, "line_type.chord.EA", 4e6).ok());
+  EXPECT_NEAR(d.options.dtM, 0.25 * kChordPeriod, 1e-15 * kChordPeriod);
+  ASSERT_EQ(d.warnings.size(), 1u);
+  EXPECT_NE(d.warnings[0], before);
+  EXPECT_TRUE(has(d.warnings[0], "t.dat:29: dtM is not given")) << d.warnings[0];
+  EXPECT_TRUE(has(d.warnings[0], "= " + text::format_real(d.options.dtM) + " s")) << d.warnings[0];
 }
 
 TEST(DeckReaderTimeStep, DtMWinsOverCflWithAWarning) {
