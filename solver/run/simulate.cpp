@@ -126,6 +126,49 @@ std::vector<std::string> start_notes(const RelaxationReport& relaxation, const d
   return notes;
 }
 
+// The steps of a run: the scheme's stepper at a step that ends exactly at t_end, and how many.
+struct StepPlan {
+  std::unique_ptr<integrate::Stepper> stepper;
+  std::string text;            // auto's plan, empty for a named scheme
+  std::int64_t steps = 0;
+};
+
+// More steps than this is a t_end or dt that cannot be meant (at a microsecond a step it is
+// eleven days of wall time); it also keeps the step count exact in a double.
+constexpr double kMaxSteps = 1e12;
+
+Expected<StepPlan> plan_steps(physics::System& sys, const physics::StateVec& x, const deck::Deck& deck,
+                              const RunSettings& settings, integrate::StepSettings& ss) {
+  const std::string scheme = scheme_of(deck, settings);
+  std::optional<integrate::AutoPlan> plan;
+  double dt = 0;
+  if (integrate::scheme_key(scheme) == "auto") {
+    plan = integrate::plan_auto_scheme(sys, x, settings.dt, ss.rms_memory);
+    dt = plan->dt;
+  } else {
+    dt = settings.dt.value_or(deck.options.dtM);
+    if (!(dt > 0)) return Error{"the time step must be positive (dtM in OPTIONS or --dt)"};
+  }
+  // Whole steps that end exactly at t_end, so E(t_end) and the window end are exact.
+  const double whole = std::max(1.0, std::ceil(settings.t_end / dt - 1e-9));
+  if (!(whole <= kMaxSteps))
+    return Error{"t_end " + seconds(settings.t_end) + " s at a step of " + seconds(dt) + " s is " + seconds(whole) +
+                 " steps, more than " + seconds(kMaxSteps) + "; shorten t_end"};
+  StepPlan out;
+  out.steps = static_cast<std::int64_t>(whole);
+  ss.dt = settings.t_end / whole;
+  if (plan) {
+    plan->dt = ss.dt;
+    out.text = integrate::describe_auto_plan(*plan);
+    out.stepper = integrate::make_auto_stepper(ss, *plan);
+  } else {
+    auto made = integrate::make_stepper(scheme, ss);
+    if (!made) return made.error();
+    out.stepper = std::move(*made);
+  }
+  return out;
+}
+
 }  // namespace
 
 Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const current::CurrentField& current,
@@ -137,6 +180,9 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const
   const RelaxationReport relaxation = start_state(sys, deck, settings, x);
   if (notes != nullptr) *notes = start_notes(relaxation, deck, settings);
   if (!x.allFinite()) return std::vector<std::string>{};  // a relaxation that blew up: the run reports it
+  integrate::StepSettings ss;
+  ss.rms_memory = settings.viv_rms_memory;
+  if (auto steps = plan_steps(sys, x, deck, settings, ss); !steps) return steps.error();
   sys.kinematics(x);
   return metrics::sensor_problems(sys, metrics::find_sensors(sys, settings.sensor_z));
 }
@@ -148,36 +194,21 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   if (!built) return built.error();
   const model::Model& m = *built;
 
-  const std::string scheme = scheme_of(deck, settings);
-  const bool is_auto = integrate::scheme_key(scheme) == "auto";
   integrate::StepSettings ss;
   ss.rms_memory = settings.viv_rms_memory;
   physics::System sys(m);
   physics::StateVec x;
   const RelaxationReport relaxation = start_state(sys, deck, settings, x);
-  std::unique_ptr<integrate::Stepper> stepper;
-  std::string plan_text;
-  // Whole steps that end exactly at t_end, so E(t_end) and the window end are exact.
-  const auto fit_to_end = [&](double dt) { return settings.t_end / std::ceil(settings.t_end / dt - 1e-9); };
-  if (is_auto) {
-    auto plan = integrate::plan_auto_scheme(sys, x, settings.dt, ss.rms_memory);
-    plan.dt = fit_to_end(plan.dt);
-    ss.dt = plan.dt;
-    plan_text = integrate::describe_auto_plan(plan);
-    stepper = integrate::make_auto_stepper(ss, plan);
-  } else {
-    ss.dt = settings.dt.value_or(deck.options.dtM);
-    if (!(ss.dt > 0)) return Error{"the time step must be positive (dtM in OPTIONS or --dt)"};
-    ss.dt = fit_to_end(ss.dt);
-    auto made = integrate::make_stepper(scheme, ss);
-    if (!made) return made.error();
-    stepper = std::move(*made);
-  }
+  auto planned = plan_steps(sys, x, deck, settings, ss);
+  if (!planned) return planned.error();
+  std::unique_ptr<integrate::Stepper> stepper = std::move(planned->stepper);
+  const std::string& plan_text = planned->text;
+  const std::int64_t n_steps = planned->steps;
   sys.kinematics(x);
 
   RunResult res;
   // rk4c is RK4's stepper on the continuous VIV memory: a different model form, named apart.
-  res.scheme = !is_auto && integrate::scheme_key(scheme) == "rk4c" ? "rk4c" : stepper->name();
+  res.scheme = integrate::scheme_key(scheme_of(deck, settings)) == "rk4c" ? "rk4c" : stepper->name();
   res.scheme_detail = plan_text.empty() ? stepper->name() : plan_text;
   res.dt = ss.dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
@@ -203,7 +234,6 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   const double dt_out = deck.options.dtOut > 0 ? deck.options.dtOut : ss.dt;
   const auto out_every = std::max<std::int64_t>(1, std::llround(dt_out / ss.dt));
 
-  const auto n_steps = static_cast<std::int64_t>(std::ceil(settings.t_end / ss.dt - 1e-9));
   const auto progress_every = std::max<std::int64_t>(1, n_steps / 100);
   double t = 0;
   physics::StateVec dx, x_start;

@@ -80,6 +80,23 @@ TEST_F(RunSettingsCheck, NonFiniteNumbersAreRefused) {
   EXPECT_NE(refusal().find("t_end"), std::string::npos);
 }
 
+TEST_F(RunSettingsCheck, ARunOfMoreThan1e12StepsIsRefusedAndAShortOneTakesOneStep) {
+  // 1e19 s at the deck's dtM of 1e-4 s is 1e23 steps: refused, by simulate and by the study's
+  // check, rather than run as 0 steps (t_end / dt overflowed the step count).
+  settings_.t_end = 1e19;
+  EXPECT_NE(refusal().find("steps, more than 1e+12"), std::string::npos) << refusal();
+  const auto problems = sensor_problems(deck_, current_, settings_);
+  ASSERT_FALSE(problems.ok());
+  EXPECT_NE(problems.error().message.find("shorten t_end"), std::string::npos);
+  // A run far shorter than dtM is one step of t_end (not 0 steps at an infinite step).
+  settings_.t_end = 1e-13;
+  settings_.window_b = 1e-13;
+  const auto r = simulate(deck_, current_, settings_);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->steps, 1);
+  EXPECT_EQ(r->dt, 1e-13);
+}
+
 TEST_F(RunSettingsCheck, WindowsThatMeasureNothingAreRefused) {
   settings_.window_a = 0.01;  // starts at the run's end
   settings_.window_b = 1.0;
