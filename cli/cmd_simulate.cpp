@@ -204,6 +204,9 @@ int run_simulate(const SimulateArgs& a) {
     std::printf("scheme   %s, dt %.9g s, %lld steps, %.3f s wall\n", r.scheme.c_str(), r.dt,
                 static_cast<long long>(r.steps), r.wall_s);
   }
+  // The results are printed; output files that could not be written make it a failure.
+  for (const auto& e : r.output_errors) std::cerr << "vivfarm simulate: " << e << "\n";
+  if (!r.output_errors.empty()) return kExitFailure;
   return r.status == solver::RunStatus::Diverged ? kExitDiverged : kExitOk;
 }
 
@@ -242,7 +245,7 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
       ->default_str("carried");
   cmd->add_flag("--json", args->json, "print one JSON object on stdout");
   cmd->footer(
-      "Exit codes: 0 ok, 1 the output folder cannot be created or written, 2 bad input, 3 the simulation diverged.");
+      "Exit codes: 0 ok, 1 the output folder or an output file cannot be created or written (or stdout fails), 2 bad input, 3 the simulation diverged.");
   cmd->callback([args, cmd, &exit_code] {
     args->t_end_given = cmd->count("--t-end") > 0;
     args->dt_given = cmd->count("--dt") > 0;

@@ -4,6 +4,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
 #include <memory>
 
 #include "command_registry.hpp"
@@ -40,6 +44,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitBadInput;
+  }
+  // What a command printed must have reached stdout (a full disk, a closed pipe).
+  std::cout.flush();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0 || !std::cout) {
+    std::cerr << "vivfarm: cannot write to standard output: " << std::strerror(errno) << "\n";
+    if (exit_code == kExitOk) return kExitFailure;
   }
   return exit_code;
 }

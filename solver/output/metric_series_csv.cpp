@@ -61,7 +61,7 @@ class MetricSeriesCsv final : public StepObserver {
     sink_.append(row_);
   }
 
-  void finish() override { sink_.close(); }
+  Status finish() override { return sink_.close(); }
 
  private:
   TextSink sink_;

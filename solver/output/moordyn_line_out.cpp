@@ -96,7 +96,7 @@ class LineOutFile final : public StepObserver {
     sink_.append(row_);
   }
 
-  void finish() override { sink_.close(); }
+  Status finish() override { return sink_.close(); }
 
  private:
   TextSink sink_;

@@ -28,7 +28,7 @@ class MainOutFile final : public StepObserver {
     sink_.append(row_);
   }
 
-  void finish() override { sink_.close(); }
+  Status finish() override { return sink_.close(); }
 
  private:
   TextSink sink_;

@@ -20,7 +20,7 @@ TextSink::TextSink(std::filesystem::path path, std::FILE* file) : path_(std::mov
   buffer_.reserve(kDrainBytes + 4096);
 }
 
-TextSink::~TextSink() { close(); }
+TextSink::~TextSink() { (void)close(); }
 
 Expected<TextSink> TextSink::open(const std::filesystem::path& path) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
@@ -37,14 +37,24 @@ void TextSink::append(std::string_view text) {
 
 void TextSink::drain() {
   if (!file_ || buffer_.empty()) return;
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get()) != buffer_.size()) ok_ = false;
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get()) != buffer_.size()) fail();
   buffer_.clear();
 }
 
-void TextSink::close() {
-  if (!file_) return;
-  drain();
-  if (std::fclose(file_.release()) != 0) ok_ = false;
+void TextSink::fail() {
+  if (ok_) write_errno_ = errno;
+  ok_ = false;
+}
+
+Status TextSink::close() {
+  if (file_) {
+    drain();
+    if (std::fflush(file_.get()) != 0) fail();
+    if (std::fclose(file_.release()) != 0) fail();
+  }
+  if (ok_) return ok_status();
+  return Error{"cannot write output file " + path_.string() + ": " +
+               (write_errno_ != 0 ? std::strerror(write_errno_) : "write failed")};
 }
 
 }  // namespace vivfarm::solver::output

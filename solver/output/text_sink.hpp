@@ -1,7 +1,7 @@
 // An output file written in large blocks: rows are appended to a memory
 // buffer and reach the disk when the buffer passes its threshold and at
 // close(). Opening fails as a value naming the path; a later write failure
-// is remembered (ok() turns false) because observers have no error channel.
+// is remembered (ok() turns false) and returned by close().
 #pragma once
 
 #include <cstdio>
@@ -24,7 +24,8 @@ class TextSink {
 
   void append(std::string_view text);
   // Writes what is buffered and closes the file; later appends are dropped.
-  void close();
+  // An error naming the path if any write since opening failed (disk full).
+  Status close();
   bool ok() const { return ok_; }
   const std::filesystem::path& path() const { return path_; }
 
@@ -34,11 +35,13 @@ class TextSink {
   };
   TextSink(std::filesystem::path path, std::FILE* file);
   void drain();
+  void fail();
 
   std::filesystem::path path_;
   std::unique_ptr<std::FILE, FileCloser> file_;
   std::string buffer_;
   bool ok_ = true;
+  int write_errno_ = 0;  // errno of the first failed write
 };
 
 }  // namespace vivfarm::solver::output

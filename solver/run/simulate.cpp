@@ -281,7 +281,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     run_metrics.sample(t, sys.cable_power(), sys);
     for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
   }
-  for (auto& o : observers) o->finish();
+  for (auto& o : observers)
+    if (Status done = o->finish(); !done) res.output_errors.push_back(done.error().message);
   res.steps = static_cast<std::int64_t>(std::llround(t / ss.dt));
   // The steps end at t_end to rounding; report the time asked for when the run got there.
   res.t_end = res.status == RunStatus::Ok ? settings.t_end : t;

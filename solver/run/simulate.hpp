@@ -58,6 +58,7 @@ struct RunResult {
   double window_a = 0, window_b = 0;  // s, the P2P window applied (its end cut at t_end)
   std::vector<std::string> warnings;  // sensors that measure nothing, when allowed
   std::vector<std::string> notes;     // other warnings: the initial relaxation, the deck's scheme
+  std::vector<std::string> output_errors;  // output files that could not be written (disk full)
   double wall_s = 0;               // s, wall time of the time loop and setup
 };
 

@@ -2,6 +2,7 @@
 // Called outside the stepping of the physics, never inside an evaluation.
 #pragma once
 
+#include "common/expected.hpp"
 #include "metrics/run_metrics.hpp"
 #include "physics/system.hpp"
 
@@ -13,7 +14,8 @@ class StepObserver {
   // sys holds the evaluation at (t, x): kinematics, forces, cable power.
   virtual void on_sample(double t, const physics::System& sys, const physics::StateVec& x,
                          const metrics::RunMetrics& metrics) = 0;
-  virtual void finish() {}
+  // After the last sample; an error (a file that could not be written) is the caller's to report.
+  virtual Status finish() { return ok_status(); }
 };
 
 }  // namespace vivfarm::solver

@@ -98,5 +98,28 @@ TEST(SimulateCommand, ADeckSchemeVivfarmDoesNotStepIsBadInputAtItsLine) {
   EXPECT_EQ(o.err.find("cable.dat: " + dir.path().string()), std::string::npos) << "the path twice: " << o.err;
 }
 
+// A full disk (Linux's /dev/full refuses every write with ENOSPC): the results or files
+// that did not reach it make the run a runtime failure, exit 1, rather than a success.
+TEST(SimulateCommand, OutputThatCannotBeWrittenIsAFailure) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this machine";
+  TempDir dir;
+  const std::string run = std::string(VIVFARM_BIN) + " simulate " + kExampleDeck.string() + " --t-end 0.05 --window 0,0.05";
+  const fs::path err = dir.path() / "err.txt";
+  int status = std::system((run + " --json > /dev/full 2> " + err.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1) << slurp(err);
+  EXPECT_NE(slurp(err).find("cannot write to standard output"), std::string::npos) << slurp(err);
+
+  const fs::path out = dir.path() / "out";
+  fs::create_directories(out);
+  fs::create_symlink("/dev/full", out / "cable_baseline.out");  // the run's main .out file
+  const Outcome o = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --window 0,0.05 --out " + out.string());
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_NE(o.err.find("cannot write output file " + (out / "cable_baseline.out").string() + ": No space left"),
+            std::string::npos)
+      << o.err;
+  EXPECT_NE(o.out.find("E_VIV"), std::string::npos) << "the results are still printed: " << o.out;
+}
+
 }  // namespace
 }  // namespace vivfarm::farm_test
