@@ -133,7 +133,35 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
-// Creates the study, or checks that an existing database holds this spec's study.
+// What in the stored study differs from `rebuilt` (the spec built again with the stored
+// seed), as words for the user; empty when they define the same study.
+std::string study_difference(const storage::StudyDefinition& stored, const std::vector<storage::CaseRecord>& cases,
+                             const study::Study& rebuilt) {
+  const storage::StudyDefinition now = study::to_storage(rebuilt.definition);
+  std::vector<std::string> parts;
+  if (stored.seed != now.seed) parts.push_back("the seed");
+  if (stored.deck_text != now.deck_text) parts.push_back("the study deck");
+  if (stored.baseline_deck_text != now.baseline_deck_text) parts.push_back("the baseline deck");
+  if (stored.current_text != now.current_text || stored.current_kind != now.current_kind) parts.push_back("the current");
+  if (stored.settings_json != now.settings_json) parts.push_back("the simulation settings");
+  if (stored.variable_names != now.variable_names) parts.push_back("the design variables");
+  if (stored.objective_names != now.objective_names) parts.push_back("the objectives");
+  bool same_cases = cases.size() == rebuilt.cases.size();
+  for (std::size_t k = 0; same_cases && k < cases.size(); ++k) {
+    const storage::CaseDefinition& a = cases[k].definition;
+    const storage::CaseDefinition b = study::to_storage(rebuilt.cases[k]);
+    same_cases = a.id == b.id && a.is_baseline == b.is_baseline && a.design_json == b.design_json &&
+                 a.overrides_json == b.overrides_json;
+  }
+  if (!same_cases) parts.push_back("the cases");
+  std::string out;
+  for (std::size_t k = 0; k < parts.size(); ++k) out += (k == 0 ? "" : k + 1 == parts.size() ? " and " : ", ") + parts[k];
+  return out;
+}
+
+// Creates the study, or checks that an existing database holds this spec's study: the
+// same study built again from the spec and the files it names (its text may differ in
+// comments and layout).
 int ensure_study(const RunArgs& a) {
   std::error_code ec;
   if (fs::exists(a.db, ec) && !a.force) {
@@ -143,16 +171,31 @@ int ensure_study(const RunArgs& a) {
       return kExitBadInput;
     }
     auto definition = db->load_definition();
-    if (!definition) {
-      std::cerr << "vivfarm run: " << definition.error().message << "\n";
+    auto cases = definition ? db->load_cases() : Expected<std::vector<storage::CaseRecord>>(definition.error());
+    auto counts = cases ? db->state_counts() : Expected<storage::StateCounts>(cases.error());
+    if (!counts) {
+      std::cerr << "vivfarm run: " << counts.error().message << "\n";
       return kExitFailure;
     }
-    if (definition->spec_text != read_text(a.spec)) {
-      std::cerr << "vivfarm run: " << a.db << " holds another study (created from "
-                << definition->spec_name << "); use another --db, or --force to replace it\n";
+    const bool same_text = definition->spec_text == read_text(a.spec);
+    auto rebuilt = study::create_study(a.spec, definition->seed);
+    if (!rebuilt) {
+      if (!same_text) {
+        std::cerr << "vivfarm run: " << rebuilt.error().message << "\n";
+        return kExitBadInput;
+      }
+      // The spec is the stored one; what it names may have moved. The stored study is complete.
+      spdlog::warn("the spec cannot be built again ({}); resuming the study as stored", rebuilt.error().message);
+    } else if (const std::string differs = study_difference(*definition, *cases, *rebuilt); !differs.empty()) {
+      const std::int64_t finished = counts->done + counts->failed;
+      std::cerr << "vivfarm run: " << a.db << " holds another study (created from " << definition->spec_name
+                << "): " << differs << " of " << a.spec << (same_text ? " (the files it names changed)" : "")
+                << " differ from it; use another --db, or --force to replace it and lose its " << finished
+                << " finished cases\n";
       return kExitBadInput;
     }
-    std::printf("resuming the study in %s\n", a.db.c_str());
+    std::printf("resuming the study in %s%s\n", a.db.c_str(),
+                same_text ? "" : " (the spec's text differs from the stored one; the study it defines does not)");
     return kExitOk;
   }
   auto study = study::create_study(a.spec);
@@ -399,7 +442,7 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--db", args->db,
-                  "study database; created from SPEC if missing, resumed if it holds SPEC's study")
+                  "study database; created from SPEC if missing, resumed if it holds the study SPEC builds (its deck, current, settings and cases; comments may differ)")
       ->required();
   cmd->add_option("--workers", args->workers, "worker processes to start")
       ->capture_default_str()

@@ -214,13 +214,15 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
   return cases;
 }
 
-Expected<Study> create_study(const std::filesystem::path& spec_file) {
+Expected<Study> create_study(const std::filesystem::path& spec_file, std::optional<std::uint64_t> seed_if_unset) {
   auto spec = read_study_spec(spec_file);
   if (!spec) return spec.error();
   Study study;
   std::uint64_t seed = 0;
   if (spec->seed) {
     seed = *spec->seed;
+  } else if (seed_if_unset) {
+    seed = *seed_if_unset;
   } else {
     std::random_device device;
     seed = ((static_cast<std::uint64_t>(device()) << 32) ^ device()) >> 1;

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "common/expected.hpp"
@@ -51,6 +52,8 @@ struct Study {
 // Reads the spec file and builds the whole study. Without a seed in the spec,
 // one is drawn from std::random_device (63 bits, so it can be written back
 // into a spec) and stored in the definition.
-Expected<Study> create_study(const std::filesystem::path& spec_file);
+// `seed_if_unset`, if given, is used instead of drawing one (to rebuild a stored study).
+Expected<Study> create_study(const std::filesystem::path& spec_file,
+                             std::optional<std::uint64_t> seed_if_unset = std::nullopt);
 
 }  // namespace vivfarm::study

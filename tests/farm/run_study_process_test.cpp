@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "child_process.hpp"
 #include "csv_table.hpp"
@@ -12,6 +14,13 @@
 
 namespace vivfarm::farm_test {
 namespace {
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 constexpr auto kRunBound = std::chrono::seconds(240);
 constexpr auto kQuickBound = std::chrono::seconds(60);
@@ -119,6 +128,49 @@ TEST(RunStudyProcess, RunRefusesADatabaseHoldingAnotherStudy) {
   EXPECT_EQ(run_vivfarm({"run", other_spec.string(), "--db", db.string(), "--workers", "1"},
                         dir.path() / "run.log", kQuickBound),
             2);
+  EXPECT_NE(text_of(dir.path() / "run.log").find("the seed and the cases of"), std::string::npos)
+      << text_of(dir.path() / "run.log");
+}
+
+// The stored study is compared with the spec built again, not with its text: a comment
+// resumes it; the same text naming a deck that changed on disk does not.
+TEST(RunStudyProcess, RunResumesASpecThatDiffersOnlyInCommentsAndRefusesAChangedDeck) {
+  TempDir dir;
+  TestStudyOptions o;
+  o.n_designs = 2;
+  const fs::path db = dir.path() / "study.db";
+  create_study_db(write_test_spec(dir.path(), o), db);
+  const fs::path commented = dir.path() / "commented.toml";
+  std::ofstream(commented) << "# the same study, annotated\n" << test_spec_text(o) << "# end\n";
+  EXPECT_EQ(run_vivfarm({"run", commented.string(), "--db", db.string(), "--workers", "1"}, dir.path() / "run.log",
+                        kQuickBound),
+            0)
+      << text_of(dir.path() / "run.log");
+  EXPECT_NE(text_of(dir.path() / "run.log").find("resuming the study in"), std::string::npos);
+
+  // The same spec text, naming a copy of the deck in which one line type's EA changed.
+  const fs::path deck_dir = dir.path() / "deck";
+  fs::create_directories(deck_dir);
+  const fs::path example = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1";
+  fs::copy_file(example / "current_profile_dynamic.txt", deck_dir / "current_profile_dynamic.txt");
+  std::string deck = text_of(example / "cable_bnes3.dat");
+  std::string spec = test_spec_text(o);
+  spec.replace(spec.find(example.string()), example.string().size(), deck_dir.string());
+  const fs::path moved_spec = dir.path() / "moved.toml";
+  std::ofstream(moved_spec) << spec;
+  std::ofstream(deck_dir / "cable_bnes3.dat") << deck;
+  const fs::path db2 = dir.path() / "study2.db";
+  create_study_db(moved_spec, db2);
+  const std::string ea = " 9e6 ";  // the cable's EA as the example deck writes it
+  ASSERT_NE(deck.find(ea), std::string::npos);
+  deck.replace(deck.find(ea), ea.size(), " 9.1e6 ");
+  std::ofstream(deck_dir / "cable_bnes3.dat") << deck;
+  EXPECT_EQ(run_vivfarm({"run", moved_spec.string(), "--db", db2.string(), "--workers", "1"},
+                        dir.path() / "run2.log", kQuickBound),
+            2);
+  EXPECT_NE(text_of(dir.path() / "run2.log").find("the study deck"), std::string::npos)
+      << text_of(dir.path() / "run2.log");
+  EXPECT_NE(text_of(dir.path() / "run2.log").find("(the files it names changed)"), std::string::npos);
 }
 
 TEST(RunStudyProcess, ACompleteStudyWhoseBaselineFailedExitsOne) {
