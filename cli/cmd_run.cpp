@@ -108,22 +108,29 @@ bool reaped(Child& child, int* code) {
   return true;
 }
 
-// Waits for the child up to `bound`; SIGTERM, then SIGKILL if it is still there.
-void stop_child(Child& child, std::chrono::seconds bound) {
+// Waits for the children together up to `bound` (cut short by an interrupt); then SIGTERM,
+// and SIGKILL for any still there after kTermBound.
+void stop_children(const std::vector<Child*>& children, std::chrono::seconds bound) {
   int code = 0;
-  auto wait_until = [&](Clock::time_point deadline) {
-    while (Clock::now() < deadline) {
-      if (reaped(child, &code)) return true;
+  auto all_ended_by = [&](Clock::time_point deadline, bool interruptible) {
+    for (;;) {
+      bool all = true;
+      for (Child* c : children) all = reaped(*c, &code) && all;
+      if (all) return true;
+      if (Clock::now() >= deadline || (interruptible && g_interrupted.load())) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    return reaped(child, &code);
   };
-  if (wait_until(Clock::now() + bound)) return;
-  kill(child.pid, SIGTERM);
-  if (wait_until(Clock::now() + kTermBound)) return;
-  kill(child.pid, SIGKILL);
-  waitpid(child.pid, nullptr, 0);
-  child.pid = -1;
+  if (all_ended_by(Clock::now() + bound, true)) return;
+  for (Child* c : children)
+    if (c->running()) kill(c->pid, SIGTERM);
+  if (all_ended_by(Clock::now() + kTermBound, false)) return;
+  for (Child* c : children) {
+    if (!c->running()) continue;
+    kill(c->pid, SIGKILL);
+    waitpid(c->pid, nullptr, 0);
+    c->pid = -1;
+  }
 }
 
 std::string read_text(const fs::path& path) {
@@ -224,7 +231,7 @@ void print_progress(const wire::StatusReply& s, bool tty) {
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.resize(kBar, '.');
   char eta[32];
-  if (s.eta_s() >= 0) {
+  if (s.eta_s() >= 0 && s.workers_alive() > 0) {
     std::snprintf(eta, sizeof eta, "%.0f s", s.eta_s());
   } else {
     std::snprintf(eta, sizeof eta, "?");
@@ -333,13 +340,17 @@ int run_study(const RunArgs& a_in) {
       endpoint_file, "--case-wall-limit", std::to_string(a.wall_limit_s)};
   Child coordinator{spawn(exe, coordinator_args, log_fd), "coordinator"};
   std::vector<Child> workers;
+  auto worker_children = [&] {
+    std::vector<Child*> out;
+    for (Child& w : workers) out.push_back(&w);
+    return out;
+  };
   auto stop_all = [&] {
-    for (Child& w : workers) {
-      if (w.running()) kill(w.pid, SIGTERM);
-    }
-    if (coordinator.running()) kill(coordinator.pid, SIGTERM);
-    for (Child& w : workers) stop_child(w, kTermBound);
-    stop_child(coordinator, kTermBound);
+    std::vector<Child*> all = worker_children();
+    all.push_back(&coordinator);
+    for (Child* c : all)
+      if (c->running()) kill(c->pid, SIGTERM);
+    stop_children(all, kTermBound);
     close(log_fd);
     fs::remove(endpoint_file, ec);  // its coordinator is gone
   };
@@ -405,11 +416,25 @@ int run_study(const RunArgs& a_in) {
         ++workers_told_done;
         continue;
       }
-      if (restarts_left-- > 0) {
+      if (restarts_left > 0) {
+        --restarts_left;
         std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n",
                      w.role.c_str(), worker_code);
         w.pid = spawn(exe, worker_args, log_fd);
+      } else {
+        std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); no restarts left\n", w.role.c_str(), worker_code);
       }
+    }
+    // No worker left and none to start, while the study is not complete (no worker was told
+    // so): the coordinator would wait for workers forever.
+    const bool any_running = std::any_of(workers.begin(), workers.end(), [](const Child& w) { return w.running(); });
+    if (!any_running && workers_told_done == 0) {
+      std::cerr << "\nvivfarm run: every worker died and the " << 3 * a.workers
+                << " restarts are used up (see " << a.log
+                << ": workers that die on every case, out of memory for one, use them up); stopping. "
+                   "The same command resumes.\n";
+      stop_all();
+      return kExitFailure;
     }
     if (auto s = coordinator::request_live_status(endpoint, std::chrono::milliseconds(500)); s) {
       if (tty || Clock::now() - last_line > std::chrono::seconds(5)) {
@@ -422,8 +447,12 @@ int run_study(const RunArgs& a_in) {
   // The last progress line can be a moment old; the summary below has the
   // final counts, so on a terminal the line is cleared rather than left.
   if (tty) std::fprintf(stderr, "\r\033[K");
-  // Workers leave by themselves once told the study is complete.
-  for (Child& w : workers) stop_child(w, kWorkerExitBound);
+  // Workers leave by themselves once told the study is complete; after a coordinator that
+  // failed they would wait for it, so they are stopped at once.
+  if (coordinator_code != 0)
+    for (Child& w : workers)
+      if (w.running()) kill(w.pid, SIGTERM);
+  stop_children(worker_children(), coordinator_code != 0 ? kTermBound : kWorkerExitBound);
   close(log_fd);
   fs::remove(endpoint_file, ec);  // its coordinator is gone
   if (coordinator_code != 0) {

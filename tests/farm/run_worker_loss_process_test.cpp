@@ -1,0 +1,87 @@
+// `vivfarm run` when its workers keep dying (kill -9 of each worker it starts): it restarts
+// them three times per worker, then stops the coordinator and exits 1, rather than waiting
+// for ever on a study no worker is left to finish.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "child_process.hpp"
+#include "farm_study.hpp"
+
+namespace vivfarm::farm_test {
+namespace {
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// The pids of live processes whose command line holds `word` (from /proc): children of
+// `parent` only, unless it is 0.
+std::vector<pid_t> children_running(pid_t parent, const std::string& word) {
+  std::vector<pid_t> out;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string stat = text_of(entry.path() / "stat");
+    // pid (comm) state ppid ...: the fields after the last ')'.
+    const std::size_t close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(stat.substr(close + 1));
+    char state = 0;
+    pid_t ppid = 0;
+    fields >> state >> ppid;
+    if ((parent != 0 && ppid != parent) || state == 'Z') continue;
+    std::string cmdline = text_of(entry.path() / "cmdline");
+    for (char& c : cmdline)
+      if (c == '\0') c = ' ';
+    if (cmdline.find(word) != std::string::npos) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+TEST(RunWorkerLoss, WhenEveryRestartIsUsedUpRunStopsAndExitsOne) {
+  TempDir dir;
+  TestStudyOptions o;
+  o.n_designs = 16;
+  o.t_end = 2.0;  // about 0.4 s a case: the study outlasts the kills below
+  const fs::path spec = write_test_spec(dir.path(), o);
+  const fs::path db = dir.path() / "study.db";
+  const fs::path log = dir.path() / "run.log";
+  ChildProcess run({"run", spec.string(), "--db", db.string(), "--workers", "1"}, log);
+
+  // One worker and 3 restarts: the fourth kill leaves none.
+  int kills = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+  while (kills < 4 && run.running() && std::chrono::steady_clock::now() < deadline) {
+    const std::vector<pid_t> workers = children_running(run.pid(), " worker ");
+    if (workers.empty()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let it connect and take a case
+    ::kill(workers.front(), SIGKILL);
+    ++kills;
+    while (run.running() && !children_running(run.pid(), " worker ").empty() &&
+           children_running(run.pid(), " worker ").front() == workers.front())
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(kills, 4) << text_of(log);
+  const auto code = run.wait_for(std::chrono::seconds(30));
+  ASSERT_TRUE(code.has_value()) << "run did not stop after its last worker died:\n" << text_of(log);
+  EXPECT_EQ(*code, 1) << text_of(log);
+  EXPECT_NE(text_of(log).find("every worker died and the 3 restarts are used up"), std::string::npos)
+      << text_of(log);
+  // Its coordinator went with it.
+  EXPECT_TRUE(children_running(0, "coordinator --db " + db.string()).empty());
+}
+
+}  // namespace
+}  // namespace vivfarm::farm_test
