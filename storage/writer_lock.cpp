@@ -7,17 +7,28 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <utility>
 
 namespace vivfarm::storage {
+
+std::string WriterLock::lock_path(const std::string& db_path) {
+  std::error_code ec;
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(db_path, ec);
+  return (ec ? db_path : resolved.string()) + ".writer.lock";
+}
 
 Expected<WriterLock> WriterLock::acquire(const std::string& db_path) {
   const std::string path = lock_path(db_path);
   // O_CLOEXEC: a child the writer spawns must not keep the study locked.
   int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
-    return Error{"study database " + db_path + ": cannot open writer lock " + path + ": " +
-                 std::strerror(errno)};
+    const int err = errno;
+    const std::filesystem::path folder = std::filesystem::path(db_path).parent_path();
+    std::error_code ec;
+    if (err == ENOENT && !folder.empty() && !std::filesystem::is_directory(folder, ec))
+      return Error{"study database " + db_path + ": no folder " + folder.string() + " to hold it"};
+    return Error{"study database " + db_path + ": cannot open writer lock " + path + ": " + std::strerror(err)};
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     int err = errno;

@@ -1,5 +1,5 @@
 // The one-writer rule of a study, enforced: the writer holds an exclusive
-// flock(2) on "<db>.writer.lock" for as long as it is open. The kernel drops
+// flock(2) on "<db>.writer.lock" (beside the resolved path) for as long as it is open. The kernel drops
 // the lock when the process dies (kill -9 included), so a restarted
 // coordinator never finds a stale lock. The lock file itself stays; it holds
 // only the pid and host of the last writer, for messages.
@@ -23,7 +23,10 @@ class WriterLock {
   WriterLock& operator=(const WriterLock&) = delete;
   ~WriterLock();
 
-  static std::string lock_path(const std::string& db_path) { return db_path + ".writer.lock"; }
+  // "<db>.writer.lock" beside the file the path leads to: symbolic links and relative paths
+  // are resolved, so that every path to one database takes one lock (hard links and a
+  // second mount of the folder still look like other databases).
+  static std::string lock_path(const std::string& db_path);
 
  private:
   explicit WriterLock(int fd) : fd_(fd) {}

@@ -124,6 +124,31 @@ TEST(StudyDbLifecycle, OneWriterAtATime) {
   EXPECT_TRUE(StudyDb::open(path)) << "the lock goes with the writer";
 }
 
+TEST(StudyDbLifecycle, OneWriterWhateverThePathToTheFile) {
+  // A symbolic link to the database, or a path through another folder, is the same study:
+  // a second writer by either is refused (two coordinators would compute every case twice).
+  TempDir dir;
+  const std::string path = dir.file("study.db");
+  auto writer = StudyDb::create(path, sample_definition(), sample_cases(1), false);
+  ASSERT_TRUE(writer);
+  const std::string link = dir.file("link.db");
+  std::filesystem::create_symlink(path, link);
+  std::filesystem::create_directories(dir.file("sub"));
+  for (const std::string& other : {link, dir.file("sub") + "/../study.db"}) {
+    auto second = StudyDb::open(other);
+    ASSERT_FALSE(second) << other;
+    EXPECT_TRUE(mentions(second.error(), "already open for writing")) << second.error().message;
+  }
+}
+
+TEST(StudyDbLifecycle, AMissingFolderIsNamed) {
+  TempDir dir;
+  const std::string path = dir.file("no_such_folder") + "/study.db";
+  auto db = StudyDb::create(path, sample_definition(), sample_cases(1), false);
+  ASSERT_FALSE(db);
+  EXPECT_TRUE(mentions(db.error(), "no folder " + dir.file("no_such_folder"))) << db.error().message;
+}
+
 TEST(StudyDbLifecycle, ReadOnlyRefusesWrites) {
   TempDir dir;
   const std::string path = dir.file("study.db");
