@@ -118,7 +118,7 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--case-wall-limit", args->wall_limit_s,
                   "s of wall time a worker gives one case before reporting it timed out; 0 = none")
       ->capture_default_str()
-      ->check(non_negative_number("s"));
+      ->check(wall_limit_number());
   cmd->add_option("--same-failure-limit", args->same_failure_limit,
                   "a case failing this many times the same way (diverged, invalid, timeout) is "
                   "recorded failed")

@@ -486,7 +486,7 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--case-wall-limit", args->wall_limit_s,
                   "s of wall time per case before it counts as timed out; 0 = none")
       ->capture_default_str()
-      ->check(non_negative_number("s"));
+      ->check(wall_limit_number());
   cmd->add_flag("--force", args->force, "replace an existing database (its results are lost)");
   cmd->footer(
       "Progress goes to stderr; the summary and the Pareto front (selected design marked *)\n"

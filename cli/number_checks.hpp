@@ -10,15 +10,17 @@
 
 namespace vivfarm::cli {
 
-// A finite number above `min` (strictly, or at least it); the text names what is expected.
-inline CLI::Validator finite_number(double min, bool strict, const std::string& what) {
+// A finite number above `min` (strictly, or at least it) and at most `max`; the text names
+// what is expected.
+inline CLI::Validator finite_number(double min, bool strict, const std::string& what,
+                                    double max = HUGE_VAL) {
   return CLI::Validator(
-      [min, strict, what](std::string& text) -> std::string {
+      [min, strict, what, max](std::string& text) -> std::string {
         const char* begin = text.c_str();
         char* end = nullptr;
         const double v = std::strtod(begin, &end);
         const bool parsed = end != begin && *end == '\0';
-        if (!parsed || !std::isfinite(v) || (strict ? !(v > min) : !(v >= min)))
+        if (!parsed || !std::isfinite(v) || (strict ? !(v > min) : !(v >= min)) || v > max)
           return "expected " + what + ", got '" + text + "'";
         return {};
       },
@@ -31,6 +33,11 @@ inline CLI::Validator positive_number(const std::string& unit) {
 
 inline CLI::Validator non_negative_number(const std::string& unit) {
   return finite_number(0, false, "a number >= 0" + (unit.empty() ? "" : " (" + unit + ")"));
+}
+
+// A case's wall-time limit: 0 (none) up to 1e9 s (31 years; a lease in ms stays exact).
+inline CLI::Validator wall_limit_number() {
+  return finite_number(0, false, "a number of seconds from 0 (no limit) to 1e9", 1e9);
 }
 
 }  // namespace vivfarm::cli

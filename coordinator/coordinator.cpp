@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "coordinator_impl.hpp"
@@ -29,6 +30,10 @@ CaseStanding standing_of(const storage::CaseRecord& record) {
   return standing;
 }
 
+// Far beyond any run, and far enough from the type's end that now + it cannot overflow.
+constexpr TimeMs kUnboundedLeaseMs = std::numeric_limits<TimeMs>::max() / 4;
+constexpr double kMaxCaseWallLimitS = 1e9;
+
 }  // namespace
 
 Coordinator::Impl::Impl(CoordinatorConfig config_in, storage::StudyDb db_in,
@@ -41,11 +46,14 @@ Coordinator::Impl::Impl(CoordinatorConfig config_in, storage::StudyDb db_in,
 
 Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   CoordinatorConfig config = config_in;
-  if (config.case_wall_limit_s > 0) {
-    config.policy.lease_duration_ms =
-        static_cast<TimeMs>(std::ceil(config.case_wall_limit_s * 1000.0)) +
-        proto::kLeaseGrace.count();
-  }
+  if (!(config.case_wall_limit_s >= 0 && config.case_wall_limit_s <= kMaxCaseWallLimitS))
+    return Error{"coordinator: the case wall limit must be 0 (none) to 1e9 s"};
+  // A lease outlasts the worker's own limit by the grace, so that the worker reports first.
+  // Without a limit a lease is taken back only when its worker is lost.
+  config.policy.lease_duration_ms =
+      config.case_wall_limit_s > 0
+          ? static_cast<TimeMs>(std::ceil(config.case_wall_limit_s * 1000.0)) + proto::kLeaseGrace.count()
+          : kUnboundedLeaseMs;
   storage::WriterOptions options;
   options.durability = config.durability;
   auto db = storage::StudyDb::open(config.db_path, options);

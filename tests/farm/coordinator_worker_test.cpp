@@ -98,6 +98,57 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
   EXPECT_FALSE(expected.empty());
 }
 
+// --case-wall-limit 0 means no limit: a lease is then never taken back for time (it was the
+// default's 3600 s + 30 s, so a case of more than an hour failed as timeout). A limit beyond
+// 1e9 s is refused (its lease in ms overflowed).
+TEST(CoordinatorWorker, WithoutAWallLimitALeaseHasNoDeadlineToSpeakOf) {
+  TempDir dir;
+  const fs::path db = dir.path() / "study.db";
+  TestStudyOptions options;
+  options.n_designs = 2;
+  options.t_end = 2.0;  // a few tenths of a second a case: long enough to see its lease
+  create_study_db(write_test_spec(dir.path(), options), db);
+  auto config = local_config(db);
+  config.case_wall_limit_s = 1e17;
+  ASSERT_FALSE(coordinator::Coordinator::open(config));
+  config.case_wall_limit_s = 0;
+  config.exit_when_done = true;
+  config.farewell_ms = 200;
+  auto opened = coordinator::Coordinator::open(config);
+  ASSERT_TRUE(opened) << opened.error().message;
+  coordinator::Coordinator coord = std::move(*opened);
+  std::atomic<bool> stop_coordinator{false}, stop_worker{false};
+  Runner coordinator_run([&] { return coord.run(stop_coordinator); });
+  auto made = worker::Worker::create({coord.endpoint(), 1, 1, "w-nolimit", true, {}, {}});
+  ASSERT_TRUE(made) << made.error().message;
+  worker::Worker w = std::move(*made);
+  Runner worker_run([&] { return w.run(stop_worker); });
+
+  std::int64_t seen_deadline = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (seen_deadline == 0 && std::chrono::steady_clock::now() < until) {
+    auto reader = storage::StudyDb::open_read_only(db.string());
+    ASSERT_TRUE(reader) << reader.error().message;
+    auto cases = reader->load_cases();
+    ASSERT_TRUE(cases) << cases.error().message;
+    for (const auto& c : *cases)
+      if (c.state == storage::CaseState::leased) seen_deadline = c.lease_deadline_ms;
+    if (seen_deadline == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const std::int64_t now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                                  std::chrono::system_clock::now().time_since_epoch())
+                                  .count();
+  ASSERT_GT(seen_deadline, 0) << "no case was seen leased";
+  // Beyond 1e9 s from now (the largest limit one can give); the default would be 3630 s.
+  EXPECT_GT(seen_deadline - now_ms, std::int64_t{1000} * 1'000'000'000);
+  EXPECT_TRUE(coordinator_run.finished_within(kStudyTimeout));
+  stop_coordinator = true;
+  stop_worker = true;
+  EXPECT_TRUE(coordinator_run.get());
+  ASSERT_TRUE(worker_run.finished_within(std::chrono::seconds(20)));
+  EXPECT_TRUE(worker_run.get());
+}
+
 TEST(CoordinatorWorker, WithATokenOnlyAWorkerThatPresentsItGivesOutcomes) {
   TempDir dir;
   const fs::path db = dir.path() / "study.db";
