@@ -192,7 +192,7 @@ int run_simulate(const SimulateArgs& a) {
     warnings.insert(warnings.end(), r.notes.begin(), r.notes.end());
     warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
     j["warnings"] = warnings;
-    std::cout << j.dump(1) << "\n";
+    std::cout << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::printf("status   %s\n", status_name(r.status));
     if (r.status == solver::RunStatus::Diverged) std::printf("diverged at t = %.6g s: %s\n", r.t_diverged, r.reason.c_str());

@@ -71,7 +71,7 @@ int status_from_db(const StatusArgs& a) {
     } else {
       out["selected"] = nullptr;
     }
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return kExitOk;
   }
   std::printf("study %s\n", a.db.c_str());
@@ -127,7 +127,7 @@ int status_live(const StatusArgs& a) {
     out["duplicates"] = s.duplicates();
     out["retries"] = s.retries();
     out["uptime_s"] = s.uptime_s();
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return kExitOk;
   }
   std::printf("coordinator %s (up %.1f s)\n", a.connect.c_str(), s.uptime_s());

@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitBadInput;
+  } catch (const std::exception& e) {
+    // Every expected failure is a value with a message; this is a fault, said plainly.
+    std::cerr << "vivfarm: internal error: " << e.what() << "\n";
+    return kExitFailure;
   }
   // What a command printed must have reached stdout (a full disk, a closed pipe).
   std::cout.flush();

@@ -173,6 +173,21 @@ TEST(RunStudyProcess, RunResumesASpecThatDiffersOnlyInCommentsAndRefusesAChanged
   EXPECT_NE(text_of(dir.path() / "run2.log").find("(the files it names changed)"), std::string::npos);
 }
 
+TEST(RunStudyProcess, StatusJsonOfADatabaseWhosePathIsNotUtf8IsStillJson) {
+  // A file name is bytes; JSON is UTF-8. The path is written with U+FFFD for what does not
+  // decode (the program aborted on an uncaught exception, exit 134).
+  TempDir dir;
+  TestStudyOptions o;
+  o.n_designs = 1;
+  const fs::path db = dir.path() / "bad\xff.db";
+  create_study_db(write_test_spec(dir.path(), o), db);
+  const fs::path out = dir.path() / "status.json";
+  ASSERT_EQ(run_vivfarm({"status", "--db", db.string(), "--json"}, out, kQuickBound), 0) << text_of(out);
+  const std::string text = text_of(out);
+  EXPECT_NE(text.find("\"db\": \""), std::string::npos) << text;
+  EXPECT_NE(text.find("bad\xef\xbf\xbd.db"), std::string::npos) << text;  // U+FFFD in UTF-8
+}
+
 TEST(RunStudyProcess, ACompleteStudyWhoseBaselineFailedExitsOne) {
   // RK4 at 1e-2 s on the example cable, whose Jacobian's spectral radius is about 8,600 1/s
   // (docs/solver-model.md, "The auto scheme"): h rho is about 86, far past RK4's real-axis
