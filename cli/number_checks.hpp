@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace vivfarm::cli {
 
@@ -33,6 +34,38 @@ inline CLI::Validator positive_number(const std::string& unit) {
 
 inline CLI::Validator non_negative_number(const std::string& unit) {
   return finite_number(0, false, "a number >= 0" + (unit.empty() ? "" : " (" + unit + ")"));
+}
+
+// "a,b,c" as finite numbers, every item given: CLI11's own split drops empty items, so that
+// "-5,,-19" silently became two. An error text, or empty when `out` holds the numbers.
+inline std::string split_numbers(const std::string& text, std::vector<double>& out) {
+  out.clear();
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = text.find(',', begin);
+    const std::string item = text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    const char* first = item.c_str();
+    char* last = nullptr;
+    const double v = std::strtod(first, &last);
+    if (item.empty() || last == first || *last != '\0' || !std::isfinite(v))
+      return "expected comma-separated finite numbers, got '" + item + "' in '" + text + "'";
+    out.push_back(v);
+    if (end == std::string::npos) return {};
+    begin = end + 1;
+  }
+}
+
+// A list of `count` numbers (any count when 0), for an option read as text.
+inline CLI::Validator number_list(std::size_t count, const std::string& what) {
+  return CLI::Validator(
+      [count, what](std::string& text) -> std::string {
+        std::vector<double> v;
+        std::string bad = split_numbers(text, v);
+        if (bad.empty() && count > 0 && v.size() != count)
+          bad = "expected " + what + ", got " + std::to_string(v.size()) + " number(s) in '" + text + "'";
+        return bad;
+      },
+      what);
 }
 
 // A case's wall-time limit: 0 (none) up to 1e9 s (31 years; a lease in ms stays exact).

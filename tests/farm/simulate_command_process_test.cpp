@@ -98,6 +98,21 @@ TEST(SimulateCommand, ADeckSchemeVivfarmDoesNotStepIsBadInputAtItsLine) {
   EXPECT_EQ(o.err.find("cable.dat: " + dir.path().string()), std::string::npos) << "the path twice: " << o.err;
 }
 
+// Every item of --sensors and --window is a number: an empty one is bad input naming the
+// option (CLI11's split dropped it, so "-5,,-19" ran two sensors, and "" ran one at z = 0).
+TEST(SimulateCommand, ListsWithAnEmptyItemAreBadInput) {
+  TempDir dir;
+  for (const std::string bad : {"--sensors ''", "--sensors -5,,-19", "--sensors -5,-10,", "--window 0,,0.05",
+                                 "--window 0", "--window 0,0.01,0.05"}) {
+    const Outcome o = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 " + bad);
+    EXPECT_EQ(o.code, 2) << bad << ": " << o.out << o.err;
+    EXPECT_NE(o.err.find(bad.substr(0, bad.find(' ')) + ": expected"), std::string::npos) << o.err;
+  }
+  const Outcome o = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --window 0,0.05 --sensors -12 --json");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out).at("P2P").size(), 1u);
+}
+
 // A full disk (Linux's /dev/full refuses every write with ENOSPC): the results or files
 // that did not reach it make the run a runtime failure, exit 1, rather than a success.
 TEST(SimulateCommand, OutputThatCannotBeWrittenIsAFailure) {
