@@ -215,11 +215,21 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SimulateArgs>();
   auto* cmd = app.add_subcommand("simulate", "Run one MoorDyn deck and print the VIV/drag energy and P2P metrics");
   cmd->add_option("deck", args->deck, "MoorDyn v2 input file (.dat)")->check(CLI::ExistingFile);
-  cmd->add_option("--db", args->db, "study database: with --case, re-run one stored case alone")->check(CLI::ExistingFile);
-  cmd->add_option("--case", args->case_id, "case id in --db (0 = the baseline); the study's settings apply unless given here");
+  auto* db = cmd->add_option("--db", args->db, "study database: with --case, re-run one stored case alone (no DECK)")
+                 ->check(CLI::ExistingFile);
+  auto* case_id = cmd->add_option("--case", args->case_id,
+                                  "case id in --db (0 = the baseline), run on the study's stored deck and current; the "
+                                  "study's settings apply unless given here")
+                      ->check(finite_number(0, false, "a case id >= 0"));
+  case_id->needs(db);
+  db->needs(case_id);
+  auto* deck = cmd->get_option("deck");
+  case_id->excludes(deck);
+  deck->excludes(case_id);
   cmd->add_option("--current", args->current,
                   "current file (default: current_profile.txt / current_profile_dynamic.txt beside the deck, as MoorDyn finds it)")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)
+      ->excludes(case_id);
   cmd->add_option("--t-end", args->t_end, "simulated time, s")->default_val(10.0)->check(positive_number("s"));
   cmd->add_option("--dt", args->dt,
                   "time step, s (default: the deck's dtM, MoorDyn's CFL step when it gives none, or the auto scheme's choice); shortened, if need be, "

@@ -113,6 +113,22 @@ TEST(SimulateCommand, ListsWithAnEmptyItemAreBadInput) {
   EXPECT_EQ(nlohmann::json::parse(o.out).at("P2P").size(), 1u);
 }
 
+// A stored case runs on the study's deck and current: a DECK or --current beside --case, and
+// --db or --case alone, are refused rather than ignored.
+TEST(SimulateCommand, OptionsThatAStoredCaseWouldIgnoreAreBadInput) {
+  TempDir dir;
+  const std::string db = (dir.path() / "any.db").string();
+  std::ofstream(db) << "not opened: the arguments are refused first";
+  const std::string deck = kExampleDeck.string();
+  const std::string current = (kExampleDeck.parent_path() / "current_profile_dynamic.txt").string();
+  for (const std::string& args : {"--db " + db + " --case 1 --current " + current, "--db " + db + " " + deck,
+                                 "--case 1 " + deck, "--db " + db + " --case -3"}) {
+    const Outcome o = simulate(dir.path(), args);
+    EXPECT_EQ(o.code, 2) << args << ": " << o.err;
+    EXPECT_EQ(o.out, "") << args;
+  }
+}
+
 // A full disk (Linux's /dev/full refuses every write with ENOSPC): the results or files
 // that did not reach it make the run a runtime failure, exit 1, rather than a success.
 TEST(SimulateCommand, OutputThatCannotBeWrittenIsAFailure) {
