@@ -108,7 +108,8 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--db", args->db, "study database (made by `vivfarm study create`)")
       ->required();
   cmd->add_option("--bind", args->bind,
-                  "endpoint to listen on; tcp://HOST:* takes a free port (printed on stdout)")
+                  "endpoint to listen on: tcp://ADDRESS:PORT, ADDRESS an IP address, * (all) or an interface name (not a "
+                  "host name); PORT * takes a free port (printed on stdout)")
       ->capture_default_str()
       ->check(zmq_endpoint(true));
   cmd->add_option("--endpoint-file", args->endpoint_file,

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -87,7 +88,11 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     impl->router.bind(config.bind);
     impl->endpoint = impl->router.get(zmq::sockopt::last_endpoint);
   } catch (const zmq::error_t& e) {
-    return Error{"coordinator: cannot bind " + config.bind + ": " + e.what()};
+    // ZeroMQ binds to an address or an interface; a host name reads as an unknown interface.
+    const std::string hint = e.num() == ENODEV ? " (a bind takes an IP address, * or an interface name such as "
+                                                 "eth0, not a host name: e.g. tcp://127.0.0.1:* or tcp://*:5555)"
+                                               : "";
+    return Error{"coordinator: cannot bind " + config.bind + ": " + e.what() + hint};
   }
   const CaseCounts& counts = impl->scheduler.counts();
   spdlog::info("coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "

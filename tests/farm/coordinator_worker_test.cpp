@@ -98,6 +98,21 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
   EXPECT_FALSE(expected.empty());
 }
 
+TEST(CoordinatorWorker, ABindToAHostNameSaysWhatABindTakes) {
+  // libzmq reads the host of a bind as an interface name: "localhost" fails with ENODEV,
+  // "No such device", which alone does not tell a user what to write instead.
+  TempDir dir;
+  const fs::path db = dir.path() / "study.db";
+  TestStudyOptions options;
+  options.n_designs = 1;
+  create_study_db(write_test_spec(dir.path(), options), db);
+  auto config = local_config(db);
+  config.bind = "tcp://localhost:*";
+  auto opened = coordinator::Coordinator::open(config);
+  ASSERT_FALSE(opened);
+  EXPECT_NE(opened.error().message.find("not a host name"), std::string::npos) << opened.error().message;
+}
+
 // --case-wall-limit 0 means no limit: a lease is then never taken back for time (it was the
 // default's 3600 s + 30 s, so a case of more than an hour failed as timeout). A limit beyond
 // 1e9 s is refused (its lease in ms overflowed).
