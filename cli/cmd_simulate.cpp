@@ -110,6 +110,9 @@ int run_simulate(const SimulateArgs& a) {
         return kExitBadInput;
       }
       field = *cur;
+      if (!a.current.empty() && the_deck.options.Currents == 0)
+        the_deck.warnings.push_back(a.current + ": the deck's Currents is 0 (no current, to MoorDyn); --current "
+                                    "applies this file as a depth- and time-dependent (Currents 2) profile");
     }
     s.t_end = a.t_end;
     s.scheme = a.scheme;

@@ -129,6 +129,17 @@ TEST(SimulateCommand, OptionsThatAStoredCaseWouldIgnoreAreBadInput) {
   }
 }
 
+TEST(SimulateCommand, ACurrentFileGivenToADeckWithoutCurrentsIsAppliedWithAWarning) {
+  TempDir dir;
+  const fs::path deck = example_deck_with(dir.path(), "2        Currents\n", "0        Currents\n");
+  const std::string current = (dir.path() / "current_profile_dynamic.txt").string();
+  const Outcome o = simulate(dir.path(), deck.string() + " --t-end 0.05 --window 0,0.05 --json --current " + current);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j.at("warnings").size(), 1u) << j.dump();
+  EXPECT_NE(j.at("warnings")[0].get<std::string>().find("the deck's Currents is 0"), std::string::npos);
+}
+
 // A full disk (Linux's /dev/full refuses every write with ENOSPC): the results or files
 // that did not reach it make the run a runtime failure, exit 1, rather than a success.
 TEST(SimulateCommand, OutputThatCannotBeWrittenIsAFailure) {
