@@ -62,11 +62,13 @@ void read_settings(SpecTable& top, StudySpec& spec, const std::string& source) {
   if (const toml::table* metrics = top.subtable("metrics")) {
     SpecTable t(*metrics, source, "[metrics]");
     auto z = t.numbers("sensors_z", 3, {s.sensor_z.begin(), s.sensor_z.end()});
+    spec.sensors_loc = {source, t.line_of("sensors_z")};
     for (int i = 0; i < 3; ++i) s.sensor_z[i] = z[i];
     auto w = t.numbers("window", 2, {s.window[0], s.window[1]});
     if (!(w[0] >= 0 && w[0] < w[1] && w[1] <= s.t_end)) {
-      t.fail("window", "must be [t_a, t_b] with 0 <= t_a < t_b <= t_end (" +
-                           std::to_string(s.t_end) + " s)");
+      std::ostringstream t_end;
+      t_end << s.t_end;
+      t.fail("window", "must be [t_a, t_b] with 0 <= t_a < t_b <= t_end (" + t_end.str() + " s)");
     }
     s.window = {w[0], w[1]};
     t.reject_unknown_keys();
@@ -217,6 +219,7 @@ Expected<StudySpec> parse_study_spec(std::string_view text, std::string_view sou
     spec.deck = top.string("deck");
     spec.deck_loc = {source, top.line_of("deck")};
     spec.current = top.string("current", std::string());
+    spec.current_loc = {source, top.line_of(top.has("current") ? "current" : top.has("current_kind") ? "current_kind" : "deck")};
     if (top.has("current_kind")) {
       std::int64_t kind = top.integer("current_kind");
       if (kind != 1 && kind != 2) top.fail("current_kind", "expected 1 (steady) or 2 (dynamic)");

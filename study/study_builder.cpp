@@ -102,16 +102,16 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
 
   const int kind = spec.current_kind.value_or(deck->options.Currents);
   if (kind != 1 && kind != 2) {
-    return Error{spec.source + ": deck " + deck_path.string() + " has Currents " +
+    return Error{where(spec, spec.current_loc) + ": deck " + deck_path.string() + " has Currents " +
                  std::to_string(deck->options.Currents) +
                  "; a study needs a current: Currents 1 or 2 in the deck, or current_kind "
                  "in the spec"};
   }
   const std::filesystem::path cur_path = current_path(spec, spec_dir, deck_path, kind);
   auto current_text = read_text_file(cur_path, "current file");
-  if (!current_text) return Error{spec.source + ": current: " + current_text.error().message};
+  if (!current_text) return Error{where(spec, spec.current_loc) + ": current: " + current_text.error().message};
   auto field = current::read_current_text(*current_text, kind, cur_path.string());
-  if (!field) return Error{spec.source + ": current: " + field.error().message};
+  if (!field) return Error{where(spec, spec.current_loc) + ": current: " + field.error().message};
 
   auto layout = find_bnes(*deck, spec.bnes_points, deck_path.string());
   if (!layout) return Error{(spec.bnes_points ? where(spec, spec.bnes_loc) + ": bnes: " : std::string()) +
@@ -142,7 +142,7 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
         for (const std::string& note : start) notes->push_back(std::string(which) + ": " + note);
       if (!problems) return Error{spec.source + ": " + which + ": " + problems.error().message};
       if (!problems->empty())
-        return Error{spec.source + ": [metrics] sensors_z: " + problems->front() + " (in the " + which + ")"};
+        return Error{where(spec, spec.sensors_loc) + ": [metrics] sensors_z: " + problems->front() + " (in the " + which + ")"};
     }
   }
 

@@ -73,6 +73,8 @@ struct StudySpec {
   std::string text;                 // spec text as given
   // Where keys checked after parsing are written, for messages.
   SpecLoc deck_loc, bnes_loc;
+  SpecLoc current_loc;   // `current`, else `current_kind`, else `deck` (where the current comes from)
+  SpecLoc sensors_loc;   // [metrics] sensors_z, or the [metrics] table, or none
   std::map<std::string, SpecLoc> tile_locs;  // [sampling.tiles] group -> its line
 };
 

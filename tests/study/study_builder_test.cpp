@@ -242,7 +242,15 @@ TEST(StudyBuilder, ASensorThatMeasuresNothingIsRefusedBeforeAnyCaseRuns) {
   // cable_bnes3.dat spans z = -25 (the anchor) to 0 (the fairlead): -30 m lies below it.
   const std::string why = create_error(
       write_spec("sensors.toml", "[metrics]\nsensors_z = [-5, -10, -30]\n" + one_variable("M1", "point.3.mass")));
-  EXPECT_NE(why.find("[metrics] sensors_z: sensor at z = -30 m: outside the cable"), std::string::npos) << why;
+  EXPECT_NE(why.find("sensors.toml:5: [metrics] sensors_z: sensor at z = -30 m: outside the cable"), std::string::npos)
+      << why;
+}
+
+TEST(StudyBuilder, AMissingCurrentFileIsNamedAtTheSpecLineThatChoseIt) {
+  // current_kind 1 asks for current_profile.txt beside the deck, which examples/decks/p1 has not.
+  const std::string why = create_error(write_spec("kind1.toml", "current_kind = 1\n" + one_variable("M1", "point.3.mass")));
+  EXPECT_NE(why.find("kind1.toml:4: current: "), std::string::npos) << why;
+  EXPECT_NE(why.find("current_profile.txt"), std::string::npos) << why;
 }
 
 TEST(StudyBuilder, MassMatchingOwnsTheCableMassPerLength) {
