@@ -133,6 +133,15 @@ void stop_children(const std::vector<Child*>& children, std::chrono::seconds bou
   }
 }
 
+// The last non-empty line of a log (what a child said before it stopped), or "".
+std::string last_line(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
@@ -361,8 +370,9 @@ int run_study(const RunArgs& a_in) {
   int code = 0;
   while (endpoint.empty()) {
     if (reaped(coordinator, &code)) {
-      std::cerr << "vivfarm run: the coordinator exited (code " << code
-                << ") before listening; see " << a.log << "\n";
+      std::cerr << "vivfarm run: the coordinator exited (code " << code << ") before listening";
+      if (const std::string why = last_line(a.log); !why.empty()) std::cerr << ": " << why;
+      std::cerr << "; see " << a.log << "\n";
       stop_all();
       return kExitFailure;
     }

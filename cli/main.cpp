@@ -39,6 +39,23 @@ int main(int argc, char** argv) {
   for (auto& entry : entries) entry.setup(app, exit_code);
 
   app.parse_complete_callback([&] { spdlog::set_level(spdlog::level::from_str(log_level)); });
+  // A first word that names no command: CLI11 says only "A subcommand is required".
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == "--log-level") {
+      ++i;
+      continue;
+    }
+    if (word.empty() || word[0] == '-') continue;
+    const bool known = std::any_of(entries.begin(), entries.end(), [&](const CommandEntry& e) { return e.name == word; });
+    if (!known) {
+      std::string names;
+      for (const auto& e : entries) names += (names.empty() ? "" : ", ") + e.name;
+      std::cerr << "vivfarm: unknown command '" << word << "' (commands: " << names << "; see vivfarm --help)\n";
+      return kExitBadInput;
+    }
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -128,13 +130,20 @@ Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind ki
   std::int64_t rows = 0;
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error{"export " + csv_path + ": cannot write " + tmp};
+    if (!out) {
+      const int err = errno;
+      const std::filesystem::path folder = std::filesystem::path(csv_path).parent_path();
+      std::error_code ec;
+      if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
+        return Error{"export " + csv_path + ": no folder " + folder.string()};
+      return Error{"export " + csv_path + ": cannot write " + tmp + ": " + std::strerror(err)};
+    }
     rows = write_export_csv(*snapshot, kind, out);
     out.flush();
     if (!out) {
       std::error_code ec;
       std::filesystem::remove(tmp, ec);
-      return Error{"export " + csv_path + ": write failed on " + tmp};
+      return Error{"export " + csv_path + ": write failed on " + tmp + " (disk full?)"};
     }
   }
   std::error_code ec;
