@@ -39,6 +39,7 @@ OutcomeDecision CaseScheduler::on_outcome(const WorkerId& from, std::int64_t cas
   const CaseEntry* entry = book_.find(case_id);
   if (entry == nullptr) return decision;
   const WorkerId holder = entry->stage == CaseStage::Leased ? entry->holder : WorkerId{};
+  decision.leased_here = !holder.empty();
   if (!failure) {
     if (!book_.finish(case_id)) return decision;
     // Whoever held it (perhaps another worker, after a take-back) holds it no more.

@@ -38,6 +38,9 @@ struct OutcomeDecision {
     Ignore,    // late, duplicate, or an unknown case: changes nothing
   } verdict = Verdict::Ignore;
   CaseSetback setback;
+  // The case was leased when the outcome came: work this coordinator handed out (an outcome
+  // re-sent from before a restart finds its case pending, and is no measure of throughput).
+  bool leased_here = false;
 };
 
 // Workers dropped as silent and leases taken back, found by expire().

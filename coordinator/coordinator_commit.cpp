@@ -4,6 +4,7 @@
 // new cases sent.
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <variant>
 
@@ -60,9 +61,12 @@ Status Coordinator::Impl::commit_and_reply() {
       storage::offer_result(front, result, catalog.is_baseline(result.case_id));
       spdlog::debug("coordinator: case {} done on {}", result.case_id, result.worker);
     }
-    rate.record(now, report->results_recorded + report->failures_recorded);
+    // The rate is of work handed out here; outcomes re-sent from before a restart would
+    // make the first seconds' ETA far too short.
+    rate.record(now, std::max<std::int64_t>(0, report->results_recorded + report->failures_recorded - carried_outcomes));
     batch.clear();
     result_events.clear();
+    carried_outcomes = 0;
   }
   for (const PendingAck& pending : acks) {
     wire::Envelope envelope = proto::make_envelope();

@@ -68,6 +68,7 @@ struct Coordinator::Impl {
   // What the current batch will commit, and what to send once it is committed.
   storage::CaseUpdateBatch batch;
   std::vector<std::size_t> result_events;  // indices in batch of results
+  std::int64_t carried_outcomes = 0;       // of the batch's outcomes, those re-sent from before a restart
   std::vector<PendingAck> acks;
   std::vector<Assignment> to_send;
 

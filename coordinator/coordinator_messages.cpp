@@ -207,6 +207,10 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
       !outcome.worker_name().empty() ? outcome.worker_name()
                                      : (worker != nullptr ? worker->name : std::string{});
   const OutcomeDecision decision = scheduler.on_outcome(peer, outcome.case_id(), failure, outcome.attempt());
+  const bool final_outcome = decision.verdict == OutcomeDecision::Verdict::Record ||
+                             (decision.verdict == OutcomeDecision::Verdict::Setback &&
+                              decision.setback.action == FailureAction::Fail);
+  if (final_outcome && !decision.leased_here) ++carried_outcomes;
   switch (decision.verdict) {
     case OutcomeDecision::Verdict::Ignore:
       ++duplicates;

@@ -14,8 +14,12 @@ class RateMeter {
  public:
   explicit RateMeter(TimeMs window_ms = 60000) : window_ms_(window_ms) {}
 
+  // Measures from `now` (when the work began) rather than from the first event, so that
+  // the first events after a start do not read as the rate.
+  void start(TimeMs now) { first_ = now; }
+
   void record(TimeMs now, std::int64_t count = 1);
-  // Events per second over the window (or since the first event, if younger).
+  // Events per second over the window (or since the start or the first event, if younger).
   double per_second(TimeMs now);
   // Seconds to finish `remaining` at the current rate; -1 when the rate is 0.
   double eta_s(TimeMs now, std::int64_t remaining);

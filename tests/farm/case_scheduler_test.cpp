@@ -232,7 +232,20 @@ TEST_F(SchedulerTest, ResumeKeepsFinalCasesVoidsLeasesAndRemembersTheLastFailure
   EXPECT_EQ(given[0].attempt, 3);  // two stored leases before this one
   EXPECT_EQ(given[1].case_id, 2);
   // Case 2 diverged once before the restart: once more ends it.
-  EXPECT_EQ(s.on_outcome("A", 2, FailureKind::Diverged).setback.action, FailureAction::Fail);
+  const OutcomeDecision second = s.on_outcome("A", 2, FailureKind::Diverged);
+  EXPECT_EQ(second.setback.action, FailureAction::Fail);
+  EXPECT_TRUE(second.leased_here);
+}
+
+TEST_F(SchedulerTest, AnOutcomeReSentFromBeforeARestartIsRecordedButNotLeasedHere) {
+  // The stored lease of case 1 was voided; its worker's result arrives before any new lease.
+  CaseScheduler s(policy_, [this] { return now_; });
+  s.add_case(0, {CaseStage::Done, 1, std::nullopt});
+  s.add_case(1, {CaseStage::Leased, 1, std::nullopt});
+  s.worker_ready("A", "a:1", 1, 1);
+  const OutcomeDecision carried = s.on_outcome("A", 1, std::nullopt);
+  EXPECT_EQ(carried.verdict, OutcomeDecision::Verdict::Record);
+  EXPECT_FALSE(carried.leased_here);
 }
 
 }  // namespace

@@ -19,5 +19,17 @@ TEST(RateMeter, RateOverTheWindowAndEta) {
   EXPECT_EQ(meter.eta_s(40000, 0), 0.0);  // nothing left: done
 }
 
+TEST(RateMeter, AStartedMeterMeasuresFromItsStart) {
+  // Two outcomes 9.9 s after the start are 0.2 a second, not 2 (one second's worth from the
+  // first event, which is what a meter without a start reads).
+  RateMeter started(60000);
+  started.start(0);
+  started.record(9900, 2);
+  EXPECT_DOUBLE_EQ(started.per_second(10000), 0.2);
+  RateMeter unstarted(60000);
+  unstarted.record(9900, 2);
+  EXPECT_DOUBLE_EQ(unstarted.per_second(10000), 2.0);
+}
+
 }  // namespace
 }  // namespace vivfarm::coordinator
