@@ -237,6 +237,21 @@ TEST_F(SchedulerTest, ResumeKeepsFinalCasesVoidsLeasesAndRemembersTheLastFailure
   EXPECT_TRUE(second.leased_here);
 }
 
+TEST_F(SchedulerTest, AFailureReSentToARestartedCoordinatorCountsOnce) {
+  // Case 2 was stored pending after its first lease failed (diverged): that failure is
+  // counted. Its worker, not acknowledged before the crash, sends it again for attempt 1.
+  CaseScheduler s(policy_, [this] { return now_; });
+  s.add_case(0, {CaseStage::Done, 1, std::nullopt});
+  s.add_case(2, {CaseStage::Pending, 1, FailureKind::Diverged});
+  s.worker_ready("A", "a:1", 1, 1);
+  EXPECT_EQ(s.on_outcome("A", 2, FailureKind::Diverged, 1).verdict, OutcomeDecision::Verdict::Ignore);
+  auto given = s.assign();
+  ASSERT_EQ(given.size(), 1u);
+  EXPECT_EQ(given[0].attempt, 2);
+  // The second real divergence is the limit's second (same_failure_limit 2).
+  EXPECT_EQ(s.on_outcome("A", 2, FailureKind::Diverged, 2).setback.action, FailureAction::Fail);
+}
+
 TEST_F(SchedulerTest, AnOutcomeReSentFromBeforeARestartIsRecordedButNotLeasedHere) {
   // The stored lease of case 1 was voided; its worker's result arrives before any new lease.
   CaseScheduler s(policy_, [this] { return now_; });
