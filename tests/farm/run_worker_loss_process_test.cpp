@@ -69,9 +69,12 @@ TEST(RunWorkerLoss, WhenEveryRestartIsUsedUpRunStopsAndExitsOne) {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let it connect and take a case
     ::kill(workers.front(), SIGKILL);
     ++kills;
-    while (run.running() && !children_running(run.pid(), " worker ").empty() &&
-           children_running(run.pid(), " worker ").front() == workers.front())
+    // Until the killed worker is gone (reaped, or replaced by a new one).
+    for (;;) {
+      const std::vector<pid_t> now = children_running(run.pid(), " worker ");
+      if (!run.running() || now.empty() || now.front() != workers.front()) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
   }
   ASSERT_EQ(kills, 4) << text_of(log);
   const auto code = run.wait_for(std::chrono::seconds(30));
