@@ -102,10 +102,7 @@ TEST(CoordinatorWorker, ABindToAHostNameSaysWhatABindTakes) {
   // libzmq reads the host of a bind as an interface name: "localhost" fails with ENODEV,
   // "No such device", which alone does not tell a user what to write instead.
   TempDir dir;
-  const fs::path db = dir.path() / "study.db";
-  TestStudyOptions options;
-  options.n_designs = 1;
-  create_study_db(write_test_spec(dir.path(), options), db);
+  const fs::path db = stored_study(dir.path(), 1);
   auto config = local_config(db);
   config.bind = "tcp://localhost:*";
   auto opened = coordinator::Coordinator::open(config);
@@ -166,10 +163,7 @@ TEST(CoordinatorWorker, WithoutAWallLimitALeaseHasNoDeadlineToSpeakOf) {
 
 TEST(CoordinatorWorker, WithATokenOnlyAWorkerThatPresentsItGivesOutcomes) {
   TempDir dir;
-  const fs::path db = dir.path() / "study.db";
-  TestStudyOptions options;
-  options.n_designs = 2;
-  create_study_db(write_test_spec(dir.path(), options), db);
+  const fs::path db = stored_study(dir.path(), 2);
   auto config = local_config(db);
   config.token = "s3cret";
   config.exit_when_done = true;

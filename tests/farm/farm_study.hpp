@@ -105,4 +105,22 @@ inline void create_study_db(const fs::path& spec, const fs::path& db) {
   ASSERT_TRUE(db_made) << db_made.error().message;
 }
 
+// A study of `n_designs` designs (the test spec's other defaults) written to dir/study.toml
+// and stored at dir/`db_name`; returns the database's path.
+inline fs::path stored_study(const fs::path& dir, int n_designs, const std::string& db_name = "study.db") {
+  TestStudyOptions o;
+  o.n_designs = n_designs;
+  const fs::path db = dir / db_name;
+  create_study_db(write_test_spec(dir, o), db);
+  return db;
+}
+
+// A whole file's text ("" if it cannot be read): a log, a CSV, a command's output.
+inline std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 }  // namespace vivfarm::farm_test

@@ -15,12 +15,6 @@
 namespace vivfarm::farm_test {
 namespace {
 
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 constexpr auto kRunBound = std::chrono::seconds(240);
 constexpr auto kQuickBound = std::chrono::seconds(60);
@@ -128,8 +122,8 @@ TEST(RunStudyProcess, RunRefusesADatabaseHoldingAnotherStudy) {
   EXPECT_EQ(run_vivfarm({"run", other_spec.string(), "--db", db.string(), "--workers", "1"},
                         dir.path() / "run.log", kQuickBound),
             2);
-  EXPECT_NE(text_of(dir.path() / "run.log").find("the seed and the cases of"), std::string::npos)
-      << text_of(dir.path() / "run.log");
+  EXPECT_NE(file_text(dir.path() / "run.log").find("the seed and the cases of"), std::string::npos)
+      << file_text(dir.path() / "run.log");
 }
 
 // The stored study is compared with the spec built again, not with its text: a comment
@@ -145,15 +139,15 @@ TEST(RunStudyProcess, RunResumesASpecThatDiffersOnlyInCommentsAndRefusesAChanged
   EXPECT_EQ(run_vivfarm({"run", commented.string(), "--db", db.string(), "--workers", "1"}, dir.path() / "run.log",
                         kQuickBound),
             0)
-      << text_of(dir.path() / "run.log");
-  EXPECT_NE(text_of(dir.path() / "run.log").find("resuming the study in"), std::string::npos);
+      << file_text(dir.path() / "run.log");
+  EXPECT_NE(file_text(dir.path() / "run.log").find("resuming the study in"), std::string::npos);
 
   // The same spec text, naming a copy of the deck in which one line type's EA changed.
   const fs::path deck_dir = dir.path() / "deck";
   fs::create_directories(deck_dir);
   const fs::path example = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1";
   fs::copy_file(example / "current_profile_dynamic.txt", deck_dir / "current_profile_dynamic.txt");
-  std::string deck = text_of(example / "cable_bnes3.dat");
+  std::string deck = file_text(example / "cable_bnes3.dat");
   std::string spec = test_spec_text(o);
   spec.replace(spec.find(example.string()), example.string().size(), deck_dir.string());
   const fs::path moved_spec = dir.path() / "moved.toml";
@@ -168,22 +162,19 @@ TEST(RunStudyProcess, RunResumesASpecThatDiffersOnlyInCommentsAndRefusesAChanged
   EXPECT_EQ(run_vivfarm({"run", moved_spec.string(), "--db", db2.string(), "--workers", "1"},
                         dir.path() / "run2.log", kQuickBound),
             2);
-  EXPECT_NE(text_of(dir.path() / "run2.log").find("the study deck"), std::string::npos)
-      << text_of(dir.path() / "run2.log");
-  EXPECT_NE(text_of(dir.path() / "run2.log").find("(the files it names changed)"), std::string::npos);
+  EXPECT_NE(file_text(dir.path() / "run2.log").find("the study deck"), std::string::npos)
+      << file_text(dir.path() / "run2.log");
+  EXPECT_NE(file_text(dir.path() / "run2.log").find("(the files it names changed)"), std::string::npos);
 }
 
 TEST(RunStudyProcess, StatusJsonOfADatabaseWhosePathIsNotUtf8IsStillJson) {
   // A file name is bytes; JSON is UTF-8. The path is written with U+FFFD for what does not
   // decode (the program aborted on an uncaught exception, exit 134).
   TempDir dir;
-  TestStudyOptions o;
-  o.n_designs = 1;
-  const fs::path db = dir.path() / "bad\xff.db";
-  create_study_db(write_test_spec(dir.path(), o), db);
+  const fs::path db = stored_study(dir.path(), 1, "bad\xff.db");
   const fs::path out = dir.path() / "status.json";
-  ASSERT_EQ(run_vivfarm({"status", "--db", db.string(), "--json"}, out, kQuickBound), 0) << text_of(out);
-  const std::string text = text_of(out);
+  ASSERT_EQ(run_vivfarm({"status", "--db", db.string(), "--json"}, out, kQuickBound), 0) << file_text(out);
+  const std::string text = file_text(out);
   EXPECT_NE(text.find("\"db\": \""), std::string::npos) << text;
   EXPECT_NE(text.find("bad\xef\xbf\xbd.db"), std::string::npos) << text;  // U+FFFD in UTF-8
 }

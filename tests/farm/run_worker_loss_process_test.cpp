@@ -16,12 +16,6 @@
 namespace vivfarm::farm_test {
 namespace {
 
-std::string text_of(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The pids of live processes whose command line holds `word` (from /proc): children of
 // `parent` only, unless it is 0.
@@ -30,7 +24,7 @@ std::vector<pid_t> children_running(pid_t parent, const std::string& word) {
   for (const auto& entry : fs::directory_iterator("/proc")) {
     const std::string name = entry.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::string stat = text_of(entry.path() / "stat");
+    std::string stat = file_text(entry.path() / "stat");
     // pid (comm) state ppid ...: the fields after the last ')'.
     const std::size_t close = stat.rfind(')');
     if (close == std::string::npos) continue;
@@ -39,7 +33,7 @@ std::vector<pid_t> children_running(pid_t parent, const std::string& word) {
     pid_t ppid = 0;
     fields >> state >> ppid;
     if ((parent != 0 && ppid != parent) || state == 'Z') continue;
-    std::string cmdline = text_of(entry.path() / "cmdline");
+    std::string cmdline = file_text(entry.path() / "cmdline");
     for (char& c : cmdline)
       if (c == '\0') c = ' ';
     if (cmdline.find(word) != std::string::npos) out.push_back(static_cast<pid_t>(std::stol(name)));
@@ -76,12 +70,12 @@ TEST(RunWorkerLoss, WhenEveryRestartIsUsedUpRunStopsAndExitsOne) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
-  ASSERT_EQ(kills, 4) << text_of(log);
+  ASSERT_EQ(kills, 4) << file_text(log);
   const auto code = run.wait_for(std::chrono::seconds(30));
-  ASSERT_TRUE(code.has_value()) << "run did not stop after its last worker died:\n" << text_of(log);
-  EXPECT_EQ(*code, 1) << text_of(log);
-  EXPECT_NE(text_of(log).find("every worker died and the 3 restarts are used up"), std::string::npos)
-      << text_of(log);
+  ASSERT_TRUE(code.has_value()) << "run did not stop after its last worker died:\n" << file_text(log);
+  EXPECT_EQ(*code, 1) << file_text(log);
+  EXPECT_NE(file_text(log).find("every worker died and the 3 restarts are used up"), std::string::npos)
+      << file_text(log);
   // Its coordinator went with it.
   EXPECT_TRUE(children_running(0, "coordinator --db " + db.string()).empty());
 }

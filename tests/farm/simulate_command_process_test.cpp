@@ -18,17 +18,11 @@ namespace {
 
 const fs::path kExampleDeck = fs::path(VIVFARM_SOURCE_DIR) / "examples" / "decks" / "p1" / "cable_baseline.dat";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The example bare-cable deck (and its current beside it) in `dir`, with the
 // OPTIONS row `row` replaced by `with` (rows as the file writes them).
 fs::path example_deck_with(const fs::path& dir, const std::string& row, const std::string& with) {
-  std::string text = slurp(kExampleDeck);
+  std::string text = file_text(kExampleDeck);
   const std::size_t at = text.find(row);
   if (at == std::string::npos) throw std::logic_error("row not in the example deck: " + row);
   text.replace(at, row.size(), with);
@@ -50,8 +44,8 @@ Outcome simulate(const fs::path& dir, const std::string& args) {
   const int status = std::system(command.c_str());
   Outcome o;
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = slurp(out);
-  o.err = slurp(err);
+  o.out = file_text(out);
+  o.err = file_text(err);
   return o;
 }
 
@@ -149,8 +143,8 @@ TEST(SimulateCommand, OutputThatCannotBeWrittenIsAFailure) {
   const fs::path err = dir.path() / "err.txt";
   int status = std::system((run + " --json > /dev/full 2> " + err.string()).c_str());
   ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 1) << slurp(err);
-  EXPECT_NE(slurp(err).find("cannot write to standard output"), std::string::npos) << slurp(err);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << file_text(err);
+  EXPECT_NE(file_text(err).find("cannot write to standard output"), std::string::npos) << file_text(err);
 
   const fs::path out = dir.path() / "out";
   fs::create_directories(out);
