@@ -26,8 +26,9 @@ void CaseBook::add(std::int64_t case_id, const CaseStanding& standing) {
   entry.last_failure = standing.last_failure;
   if (standing.last_failure) entry.failures[slot(*standing.last_failure)] = 1;
   // Stored pending after `attempts` leases: the last lease's outcome was committed (a lease
-  // is stored as leased, and only a setback makes it pending again). A worker re-sending
-  // that failure to a restarted coordinator is then not counted a second time.
+  // is stored as leased, and only a setback makes it pending again; the coordinator reads the
+  // stages before it voids stored leases). A worker re-sending that failure to a restarted
+  // coordinator is then not counted a second time.
   if (standing.stage == CaseStage::Pending && standing.attempts > 0 && standing.last_failure)
     entry.failed_attempts.push_back(static_cast<std::uint32_t>(standing.attempts));
   auto [it, inserted] = cases_.insert_or_assign(case_id, entry);

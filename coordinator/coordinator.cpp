@@ -59,10 +59,13 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   options.durability = config.durability;
   auto db = storage::StudyDb::open(config.db_path, options);
   if (!db) return Error{"coordinator: " + db.error().message};
-  auto reset = db->reset_leases();
-  if (!reset) return Error{"coordinator: " + config.db_path + ": " + reset.error().message};
+  // The snapshot is read before the stored leases are voided, so that the scheduler sees
+  // which cases were leased (their last lease's outcome never committed) and which were
+  // pending after a committed setback (CaseBook::add).
   auto snapshot = db->load_snapshot();
   if (!snapshot) return Error{"coordinator: " + config.db_path + ": " + snapshot.error().message};
+  auto reset = db->reset_leases();
+  if (!reset) return Error{"coordinator: " + config.db_path + ": " + reset.error().message};
 
   auto catalog = StudyCatalog::build(snapshot->definition, snapshot->cases,
                                      config.case_wall_limit_s);

@@ -252,6 +252,17 @@ TEST_F(SchedulerTest, AFailureReSentToARestartedCoordinatorCountsOnce) {
   EXPECT_EQ(s.on_outcome("A", 2, FailureKind::Diverged, 2).setback.action, FailureAction::Fail);
 }
 
+TEST_F(SchedulerTest, AFailureOfALeaseThatWasNeverCommittedCounts) {
+  // Case 2 diverged at attempt 1 (committed) and was stored leased as attempt 2 when the
+  // coordinator stopped (the coordinator reads the stages before it voids the leases): the
+  // failure of attempt 2 that its worker now sends is new, and the second of the limit.
+  CaseScheduler s(policy_, [this] { return now_; });
+  s.add_case(0, {CaseStage::Done, 1, std::nullopt});
+  s.add_case(2, {CaseStage::Leased, 2, FailureKind::Diverged});
+  s.worker_ready("A", "a:1", 1, 1);
+  EXPECT_EQ(s.on_outcome("A", 2, FailureKind::Diverged, 2).setback.action, FailureAction::Fail);
+}
+
 TEST_F(SchedulerTest, AnOutcomeReSentFromBeforeARestartIsRecordedButNotLeasedHere) {
   // The stored lease of case 1 was voided; its worker's result arrives before any new lease.
   CaseScheduler s(policy_, [this] { return now_; });
