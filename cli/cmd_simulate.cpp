@@ -30,7 +30,7 @@ struct SimulateArgs {
   std::string scheme;
   std::vector<double> sensors{-5.0, -10.0, -19.0};
   std::vector<double> window{0.0, 10.0};
-  std::string sensors_text, window_text;  // as given, before split_numbers
+  std::vector<std::string> sensors_text, window_text;  // as given (A,B or A B), before split_numbers
   std::string out_dir;
   bool json = false;
   std::string rod_moments = "carried";
@@ -247,9 +247,9 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "P2P sensing depths at t = 0, m, comma-separated: each takes the nearest cable node; a depth "
                   "outside the cable or nearest a fixed end is refused (with the defaults, a warning)")
       ->check(number_list(0, "depths Z1,Z2,... in m"))
-      ->default_str("-5,-10,-19");
+      ->default_str("-5,-10,-19");  // each token checked; tokens may also be given apart (-5 -10)
   cmd->add_option("--window", args->window_text, "P2P time window TA,TB, s, 0 <= TA < TB, TA before t-end (TB is cut at t-end)")
-      ->check(number_list(2, "two times TA,TB in s"))
+      ->check(number_list(0, "times TA,TB in s"))
       ->default_str("0,10");
   cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");
   cmd->add_option("--rod-moments", args->rod_moments,
@@ -265,9 +265,16 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
     args->scheme_given = cmd->count("--scheme") > 0;
     args->sensors_given = cmd->count("--sensors") > 0;
     args->window_given = cmd->count("--window") > 0;
-    // Checked by number_list when parsed.
-    if (args->sensors_given) split_numbers(args->sensors_text, args->sensors);
-    if (args->window_given) split_numbers(args->window_text, args->window);
+    // Each token was checked by number_list when parsed; together they are one list.
+    if (args->sensors_given) split_numbers(join_tokens(args->sensors_text), args->sensors);
+    if (args->window_given) {
+      split_numbers(join_tokens(args->window_text), args->window);
+      if (args->window.size() != 2) {
+        std::cerr << "--window: expected two times TA,TB in s, got " << args->window.size() << " number(s)\n";
+        exit_code = kExitBadInput;
+        return;
+      }
+    }
     exit_code = run_simulate(*args);
   });
 });

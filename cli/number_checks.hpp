@@ -55,6 +55,13 @@ inline std::string split_numbers(const std::string& text, std::vector<double>& o
   }
 }
 
+// Tokens of one option (given as A,B or A B, or the option repeated), as one "A,B" list.
+inline std::string join_tokens(const std::vector<std::string>& tokens) {
+  std::string out;
+  for (const std::string& t : tokens) out += (out.empty() ? "" : ",") + t;
+  return out;
+}
+
 // A list of `count` numbers (any count when 0), for an option read as text.
 inline CLI::Validator number_list(std::size_t count, const std::string& what) {
   return CLI::Validator(

@@ -105,6 +105,14 @@ TEST(SimulateCommand, ListsWithAnEmptyItemAreBadInput) {
   const Outcome o = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --window 0,0.05 --sensors -12 --json");
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(nlohmann::json::parse(o.out).at("P2P").size(), 1u);
+  // The forms a vector option took before stay: numbers apart, or the option repeated.
+  for (const char* apart : {"--sensors -5 -12 --window 0 0.05", "--sensors -5 --sensors -12 --window 0,0.05"}) {
+    const Outcome a = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --json " + apart);
+    ASSERT_EQ(a.code, 0) << apart << ": " << a.err;
+    const nlohmann::json j = nlohmann::json::parse(a.out);
+    EXPECT_EQ(j.at("P2P").size(), 2u) << apart;
+    EXPECT_EQ(j.at("window")[1], 0.05) << apart;
+  }
 }
 
 // A stored case runs on the study's deck and current: a DECK or --current beside --case, and
