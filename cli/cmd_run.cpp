@@ -196,12 +196,14 @@ int ensure_study(const RunArgs& a) {
     const bool same_text = definition->spec_text == read_text(a.spec);
     auto rebuilt = study::create_study(a.spec, definition->seed);
     if (!rebuilt) {
-      if (!same_text) {
+      // The spec is the stored one and only files it names are gone (moved, cleaned up): the
+      // stored study is complete without them. Any other failure is a file that changed.
+      const auto missing = same_text ? study::missing_inputs(a.spec) : std::vector<fs::path>{};
+      if (missing.empty()) {
         std::cerr << "vivfarm run: " << rebuilt.error().message << "\n";
         return kExitBadInput;
       }
-      // The spec is the stored one; what it names may have moved. The stored study is complete.
-      spdlog::warn("the spec cannot be built again ({}); resuming the study as stored", rebuilt.error().message);
+      spdlog::warn("{} is gone; resuming the study as stored in {}", missing.front().string(), a.db);
     } else if (const std::string differs = study_difference(*definition, *cases, *rebuilt); !differs.empty()) {
       const std::int64_t finished = counts->done + counts->failed;
       std::cerr << "vivfarm run: " << a.db << " holds another study (created from " << definition->spec_name

@@ -214,6 +214,32 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
   return cases;
 }
 
+std::vector<std::filesystem::path> missing_inputs(const std::filesystem::path& spec_file) {
+  std::vector<std::filesystem::path> missing;
+  auto spec = read_study_spec(spec_file);
+  if (!spec) return missing;
+  const std::filesystem::path dir = spec_file.parent_path();
+  const std::filesystem::path deck_path = (dir / spec->deck).lexically_normal();
+  std::error_code ec;
+  if (!std::filesystem::exists(deck_path, ec)) {
+    missing.push_back(deck_path);
+    return missing;  // the current's default name depends on the deck's Currents
+  }
+  if (!spec->current.empty()) {
+    if (const auto cur = current_path(*spec, dir, deck_path, 0); !std::filesystem::exists(cur, ec))
+      missing.push_back(cur);
+    return missing;
+  }
+  auto deck_text = read_text_file(deck_path, "deck");
+  auto deck = deck_text ? deck::read_deck_text(*deck_text, deck_path.string()) : Expected<deck::Deck>(deck_text.error());
+  if (!deck) return missing;
+  const int kind = spec->current_kind.value_or(deck->options.Currents);
+  if (kind != 1 && kind != 2) return missing;
+  if (const auto cur = current_path(*spec, dir, deck_path, kind); !std::filesystem::exists(cur, ec))
+    missing.push_back(cur);
+  return missing;
+}
+
 Expected<Study> create_study(const std::filesystem::path& spec_file, std::optional<std::uint64_t> seed_if_unset) {
   auto spec = read_study_spec(spec_file);
   if (!spec) return spec.error();

@@ -52,6 +52,10 @@ struct Study {
 // Reads the spec file and builds the whole study. Without a seed in the spec,
 // one is drawn from std::random_device (63 bits, so it can be written back
 // into a spec) and stored in the definition.
+// The files the spec names (its deck, and the current file it or the deck implies) that do
+// not exist; empty when all do, or when the spec itself cannot be read.
+std::vector<std::filesystem::path> missing_inputs(const std::filesystem::path& spec_file);
+
 // `seed_if_unset`, if given, is used instead of drawing one (to rebuild a stored study).
 Expected<Study> create_study(const std::filesystem::path& spec_file,
                              std::optional<std::uint64_t> seed_if_unset = std::nullopt);

@@ -165,6 +165,23 @@ TEST(RunStudyProcess, RunResumesASpecThatDiffersOnlyInCommentsAndRefusesAChanged
   EXPECT_NE(file_text(dir.path() / "run2.log").find("the study deck"), std::string::npos)
       << file_text(dir.path() / "run2.log");
   EXPECT_NE(file_text(dir.path() / "run2.log").find("(the files it names changed)"), std::string::npos);
+
+  // A deck that no longer reads (EA < 0) is a change too, not a reason to resume as stored.
+  deck.replace(deck.find(" 9.1e6 "), 7, " -9e6 ");
+  std::ofstream(deck_dir / "cable_bnes3.dat") << deck;
+  EXPECT_EQ(run_vivfarm({"run", moved_spec.string(), "--db", db2.string(), "--workers", "1"},
+                        dir.path() / "run3.log", kQuickBound),
+            2)
+      << file_text(dir.path() / "run3.log");
+  // A deck that is gone is not needed: the stored study is complete without it.
+  fs::remove(deck_dir / "cable_bnes3.dat");
+  EXPECT_EQ(run_vivfarm({"run", moved_spec.string(), "--db", db2.string(), "--workers", "1"},
+                        dir.path() / "run4.log", kQuickBound),
+            0)
+      << file_text(dir.path() / "run4.log");
+  EXPECT_NE(file_text(dir.path() / "run4.log").find("cable_bnes3.dat is gone; resuming the study as stored"),
+            std::string::npos)
+      << file_text(dir.path() / "run4.log");
 }
 
 TEST(RunStudyProcess, StatusJsonOfADatabaseWhosePathIsNotUtf8IsStillJson) {
