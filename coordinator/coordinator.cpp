@@ -118,7 +118,6 @@ RejectedFrames Coordinator::rejected() const { return impl_->rejected; }
 wire::StatusReply Coordinator::status() { return impl_->status_reply(); }
 
 Status Coordinator::run(const std::atomic<bool>& stop) {
-  impl_->rate.start(impl_->scheduler.now());
   try {
     while (!stop.load()) {
       if (auto served = impl_->serve_once(static_cast<int>(kTickMs)); !served) return served;

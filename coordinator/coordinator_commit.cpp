@@ -77,6 +77,9 @@ Status Coordinator::Impl::commit_and_reply() {
     send(pending.peer, envelope);
   }
   acks.clear();
+  // The rate is measured from the first case handed out (workers may join long after the
+  // coordinator starts).
+  if (!to_send.empty()) rate.start(scheduler.now());
   for (const Assignment& a : to_send) {
     wire::Envelope envelope = proto::make_envelope();
     *envelope.mutable_assignment() = catalog.assignment(a.case_id, a.attempt);

@@ -15,8 +15,11 @@ class RateMeter {
   explicit RateMeter(TimeMs window_ms = 60000) : window_ms_(window_ms) {}
 
   // Measures from `now` (when the work began) rather than from the first event, so that
-  // the first events after a start do not read as the rate.
-  void start(TimeMs now) { first_ = now; }
+  // the first events after a start do not read as the rate. The first start or event fixes
+  // the origin; later starts change nothing.
+  void start(TimeMs now) {
+    if (first_ < 0) first_ = now;
+  }
 
   void record(TimeMs now, std::int64_t count = 1);
   // Events per second over the window (or since the start or the first event, if younger).

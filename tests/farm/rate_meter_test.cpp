@@ -24,6 +24,7 @@ TEST(RateMeter, AStartedMeterMeasuresFromItsStart) {
   // first event, which is what a meter without a start reads).
   RateMeter started(60000);
   started.start(0);
+  started.start(5000);  // the first start holds
   started.record(9900, 2);
   EXPECT_DOUBLE_EQ(started.per_second(10000), 0.2);
   RateMeter unstarted(60000);
