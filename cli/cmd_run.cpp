@@ -133,13 +133,23 @@ void stop_children(const std::vector<Child*>& children, std::chrono::seconds bou
   }
 }
 
-// The last non-empty line of a log (what a child said before it stopped), or "".
-std::string last_line(const fs::path& path) {
+// The last non-empty line of a log written after byte `from` (what a child of this run
+// said before it stopped, not an earlier run's), or "".
+std::string last_line(const fs::path& path, std::streamoff from) {
   std::ifstream in(path);
+  in.seekg(from);
   std::string line, last;
   while (std::getline(in, line))
     if (!line.empty()) last = line;
   return last;
+}
+
+// A double as text that reads back to the same value (std::to_string keeps 6 decimals:
+// a limit of 1e-7 s became "0.000000", which means none).
+std::string exact_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
 }
 
 std::string read_text(const fs::path& path) {
@@ -331,6 +341,7 @@ int run_study(const RunArgs& a_in) {
   if (int made = ensure_study(a); made != kExitOk) return made;
 
   const int log_fd = open(a.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  const std::streamoff log_start = log_fd >= 0 ? static_cast<std::streamoff>(lseek(log_fd, 0, SEEK_END)) : 0;
   if (log_fd < 0) {
     std::cerr << "vivfarm run: cannot open the log " << a.log << "\n";
     return kExitFailure;
@@ -348,7 +359,7 @@ int run_study(const RunArgs& a_in) {
     setenv(kTokenVariable, new_token().c_str(), 1);
   std::vector<std::string> coordinator_args{
       "coordinator", "--db", a.db, "--bind", a.bind, "--exit-when-done", "--endpoint-file",
-      endpoint_file, "--case-wall-limit", std::to_string(a.wall_limit_s)};
+      endpoint_file, "--case-wall-limit", exact_text(a.wall_limit_s)};
   Child coordinator{spawn(exe, coordinator_args, log_fd), "coordinator"};
   std::vector<Child> workers;
   auto worker_children = [&] {
@@ -373,7 +384,7 @@ int run_study(const RunArgs& a_in) {
   while (endpoint.empty()) {
     if (reaped(coordinator, &code)) {
       std::cerr << "vivfarm run: the coordinator exited (code " << code << ") before listening";
-      if (const std::string why = last_line(a.log); !why.empty()) std::cerr << ": " << why;
+      if (const std::string why = last_line(a.log, log_start); !why.empty()) std::cerr << ": " << why;
       std::cerr << "; see " << a.log << "\n";
       stop_all();
       return kExitFailure;

@@ -46,7 +46,9 @@ int main(int argc, char** argv) {
       ++i;
       continue;
     }
-    if (word.empty() || word[0] == '-') continue;
+    // Another option before the command: CLI11 names it if it is wrong.
+    if (word.rfind("--log-level=", 0) == 0) continue;
+    if (!word.empty() && word[0] == '-') break;
     const bool known = std::any_of(entries.begin(), entries.end(), [&](const CommandEntry& e) { return e.name == word; });
     if (!known) {
       std::string names;
@@ -68,8 +70,13 @@ int main(int argc, char** argv) {
   }
   // What a command printed must have reached stdout (a full disk, a closed pipe).
   std::cout.flush();
-  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0 || !std::cout) {
-    std::cerr << "vivfarm: cannot write to standard output: " << std::strerror(errno) << "\n";
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int flush_errno = errno;  // the reason only when this flush failed; an earlier one is not known
+  if (!flushed || std::ferror(stdout) != 0 || !std::cout) {
+    std::cerr << "vivfarm: cannot write to standard output"
+              << (!flushed && flush_errno != 0 ? std::string(": ") + std::strerror(flush_errno) : std::string(""))
+              << "\n";
     if (exit_code == kExitOk) return kExitFailure;
   }
   return exit_code;

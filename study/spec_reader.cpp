@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <cctype>
+#include <charconv>
 #include <map>
 #include <set>
 #include <sstream>
@@ -66,9 +67,9 @@ void read_settings(SpecTable& top, StudySpec& spec, const std::string& source) {
     for (int i = 0; i < 3; ++i) s.sensor_z[i] = z[i];
     auto w = t.numbers("window", 2, {s.window[0], s.window[1]});
     if (!(w[0] >= 0 && w[0] < w[1] && w[1] <= s.t_end)) {
-      std::ostringstream t_end;
-      t_end << s.t_end;
-      t.fail("window", "must be [t_a, t_b] with 0 <= t_a < t_b <= t_end (" + t_end.str() + " s)");
+      char t_end[32];  // the shortest text that reads back to t_end
+      const auto written = std::to_chars(t_end, t_end + sizeof t_end, s.t_end);
+      t.fail("window", "must be [t_a, t_b] with 0 <= t_a < t_b <= t_end (" + std::string(t_end, written.ptr) + " s)");
     }
     s.window = {w[0], w[1]};
     t.reject_unknown_keys();

@@ -153,7 +153,7 @@ Expected<StepPlan> plan_steps(physics::System& sys, const physics::StateVec& x, 
   const double whole = std::max(1.0, std::ceil(settings.t_end / dt - 1e-9));
   if (!(whole <= kMaxSteps))
     return Error{"t_end " + seconds(settings.t_end) + " s at a step of " + seconds(dt) + " s is " + seconds(whole) +
-                 " steps, more than " + seconds(kMaxSteps) + "; shorten t_end"};
+                 " steps, more than " + seconds(kMaxSteps) + "; shorten t_end or lengthen the step"};
   StepPlan out;
   out.steps = static_cast<std::int64_t>(whole);
   ss.dt = settings.t_end / whole;

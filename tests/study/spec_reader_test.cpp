@@ -133,6 +133,7 @@ TEST(SpecReader, DerivedExpressionIsCheckedAgainstTheVariables) {
 TEST(SpecReader, WindowMustLieWithinTheRun) {
   std::string text = minimal("[simulation]\nt_end = 2\n[metrics]\nwindow = [0, 10]\n");
   expect_error(parse_study_spec(text, "t.toml"), "key 'window'");
+  expect_error(parse_study_spec(text, "t.toml"), "<= t_end (2 s)");  // t_end as written, not 2.000000
   std::string fine = minimal("[simulation]\nt_end = 2\n");
   auto spec = parse_study_spec(fine, "t.toml");
   ASSERT_TRUE(spec.ok()) << spec.error().message;
