@@ -434,10 +434,14 @@ int run_study(const RunArgs& a_in) {
     for (Child& w : workers) {
       int worker_code = 0;
       if (!w.running() || !reaped(w, &worker_code)) continue;
-      // Exit 0 is a worker told the study is complete; anything else died.
+      // Exit 0 is a worker told the study is complete, or one stopped by a signal from
+      // outside (it also exits 0): the coordinator says which. Anything else died.
       if (worker_code == 0) {
-        ++workers_told_done;
-        continue;
+        const auto s = coordinator::request_live_status(endpoint, std::chrono::milliseconds(1000));
+        if (!s || s->done() + s->failed() >= s->cases_total()) {
+          ++workers_told_done;
+          continue;
+        }
       }
       if (restarts_left > 0) {
         --restarts_left;

@@ -44,8 +44,8 @@ std::vector<pid_t> children_running(pid_t parent, const std::string& word) {
 TEST(RunWorkerLoss, WhenEveryRestartIsUsedUpRunStopsAndExitsOne) {
   TempDir dir;
   TestStudyOptions o;
-  o.n_designs = 16;
-  o.t_end = 2.0;  // about 0.4 s a case: the study outlasts the kills below
+  o.n_designs = 40;
+  o.t_end = 2.0;  // about 0.4 s a case here: the study outlasts the kills below by far
   const fs::path spec = write_test_spec(dir.path(), o);
   const fs::path db = dir.path() / "study.db";
   const fs::path log = dir.path() / "run.log";
