@@ -14,6 +14,10 @@ namespace vivfarm::integrate {
 double estimate_spectral_radius(physics::System& sys, double t, const physics::StateVec& x,
                                 const physics::EvalOptions& opt, int iterations, double* direction) {
   const auto n = x.size();
+  if (n == 0) {  // nothing moves (every node held): no mode to bound the step
+    if (direction != nullptr) *direction = 0.0;
+    return 0.0;
+  }
   physics::StateVec f0, f1, v(n);
   // A fixed, deterministic start vector with components in every direction.
   for (Eigen::Index i = 0; i < n; ++i) v[i] = 1.0 + 0.5 * std::sin(1.7 * static_cast<double>(i) + 0.3);

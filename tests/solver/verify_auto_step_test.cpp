@@ -308,5 +308,29 @@ TEST(AutoStep, AnUndampedChainStepsWithinTheImaginaryLimit) {
   EXPECT_EQ(real_rule.status, solver::RunStatus::Diverged);
 }
 
+TEST(AutoStep, AModelWithNothingFreeRuns) {
+  // One segment between two fixed points: the state is empty, there is no mode to bound the
+  // step (the power iteration read an empty vector), and nothing moves.
+  DeckText d;
+  d.line_types = {line_type("chain", 0.05, 20, 1e5, 0, 0, 0, 1.0, 0, 0)};
+  d.points = {point_row(1, "Fixed", {0, 0, -2}, 0, 0, 0, 0), point_row(2, "Fixed", {0, 0, -12}, 0, 0, 0, 0)};
+  d.lines = {line_row(1, "chain", "1", "2", 10, 1)};
+  d.options = {"rk4 tScheme", "0.002 dtM", "100 WtrDpth", "0 Currents", "0 TmaxIC"};
+  auto deck = deck::read_deck_text(d.str(), "held.dat");
+  ASSERT_TRUE(deck.ok()) << deck.error().message;
+  solver::RunSettings s;
+  s.t_end = 0.5;
+  s.window_b = 0.5;
+  s.scheme = "auto";
+  s.sensors_must_measure = false;  // every node is held: the sensors warn
+  auto r = solver::simulate(*deck, current::CurrentField{}, s);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->status, solver::RunStatus::Ok);
+  EXPECT_GE(r->steps, 1);
+  EXPECT_TRUE(std::isfinite(r->dt) && r->dt > 0) << r->dt;
+  EXPECT_EQ(r->E_VIV, 0.0);
+  EXPECT_EQ(r->E_drag, 0.0);
+}
+
 }  // namespace
 }  // namespace vivfarm::verify
