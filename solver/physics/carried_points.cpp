@@ -153,7 +153,7 @@ int CarriedPointFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_ma
   y.segment<3>(6) = x.segment<3>(pt.state_offset);
   y.segment<3>(9) = x.segment<3>(nv + pt.state_offset);
   const auto sub_step = [&](const Vec12& at, double span) {
-    return span / std::max(1, static_cast<int>(std::ceil(bound(at, span) * span / kChordSubstepRate)));
+    return span / chord_substeps_for(bound(at, span) * span);
   };
   // A chord that has just gone taut or slack changes the bound.
   const int substeps = kinked_substeps(

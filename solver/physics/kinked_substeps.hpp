@@ -21,6 +21,21 @@ namespace vivfarm::physics {
 // energy to 5e-3 at 0.25, 1.3e-1 at 0.5 and 6e-1 at 1.0 (verify_momentum_test).
 inline constexpr double kChordSubstepRate = 0.25;
 
+// More sub-steps than this in one step means chords far too stiff for their masses (a
+// chord of 1e-9 m on a few kg takes millions) or a state gone non-finite: the flow gives up
+// and leaves the state non-finite, which the run reports as diverged. The study decks take
+// under a hundred.
+inline constexpr int kMaxChordSubsteps = 100000;
+
+// Sub-steps of a rate bound times a span, at least 1 and at most kMaxChordSubsteps
+// (a huge or NaN bound would overflow the int).
+inline int chord_substeps_for(double bound_times_span) {
+  const double n = std::ceil(bound_times_span / kChordSubstepRate);
+  if (std::isnan(n)) return kMaxChordSubsteps;
+  if (n < 1) return 1;
+  return static_cast<int>(std::min(n, static_cast<double>(kMaxChordSubsteps)));
+}
+
 // A chord's side of its kink from its relative stretch (l_s - l) / l:
 // stretched (+1), slack (-1), or within rounding of its natural length (0).
 inline int kink_side(double stretch) { return std::abs(stretch) < 1e-14 ? 0 : (stretch > 0 ? 1 : -1); }
@@ -64,6 +79,10 @@ int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, S
     return f;
   };
   while (left > 1e-12 * tau) {
+    if (substeps >= kMaxChordSubsteps || !(h_max > 0)) {
+      y.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return substeps;
+    }
     double h = std::min(h_max, left);
     if (left - h < 1e-9 * tau) h = left;
     rk4(y, h, y1);

@@ -249,7 +249,7 @@ void SliderChordFlow::stretches(const Eigen::VectorXd& y, std::vector<double>& o
 int SliderChordFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_mass,
                              const std::vector<Mat3>& point_mass) {
   setup(x, rod_mass, point_mass);
-  const int n_sub = std::max(1, static_cast<int>(std::ceil(bound(y_, tau) * tau / kChordSubstepRate)));
+  const int n_sub = chord_substeps_for(bound(y_, tau) * tau);
   // The bound covers the whole of tau (it reaches as far as the slider can go).
   const int substeps = kinked_substeps(
       y_, y1_, ymid_, tau, tau / n_sub, [this](const Eigen::VectorXd& y, double h, Eigen::VectorXd& out) { rk4(y, h, out); },

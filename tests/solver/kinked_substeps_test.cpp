@@ -49,5 +49,23 @@ TEST(KinkedSubsteps, CutsEachSubstepAtTheKinkAndFollowsTheExactMotion) {
   EXPECT_LE(rk4_calls, 2 * substeps + 2 * 12);
 }
 
+TEST(KinkedSubsteps, AStepNeedingMoreThanTheCapGivesUpWithANonFiniteState) {
+  // A step that would take a million sub-steps (a 1e-9 m chord on a few kg looped for
+  // minutes) stops at kMaxChordSubsteps and leaves the state NaN, which the run reports.
+  Eigen::Vector2d y(1.0, 0.0), y1, ymid;
+  std::vector<double> g0, g1;
+  const auto drift = [](const Eigen::Vector2d& at, double h, Eigen::Vector2d& out) { out = at + Eigen::Vector2d(h, 0); };
+  const auto no_chords = [](const Eigen::Vector2d&, std::vector<double>& out) { out.clear(); };
+  const auto same_h = [](const Eigen::Vector2d&, double, double h) { return h; };
+  const int taken = kinked_substeps(y, y1, ymid, 1.0, 1e-6, drift, no_chords, same_h, g0, g1);
+  EXPECT_EQ(taken, kMaxChordSubsteps);
+  EXPECT_TRUE(std::isnan(y[0]) && std::isnan(y[1]));
+  // The count for a rate bound times a span: at least 1, at most the cap, the cap for NaN.
+  EXPECT_EQ(chord_substeps_for(0.0), 1);
+  EXPECT_EQ(chord_substeps_for(1.0), 4);  // 1 / kChordSubstepRate
+  EXPECT_EQ(chord_substeps_for(1e300), kMaxChordSubsteps);
+  EXPECT_EQ(chord_substeps_for(std::nan("")), kMaxChordSubsteps);
+}
+
 }  // namespace
 }  // namespace vivfarm::physics
