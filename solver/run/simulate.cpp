@@ -151,9 +151,17 @@ Expected<StepPlan> plan_steps(physics::System& sys, const physics::StateVec& x, 
   }
   // Whole steps that end exactly at t_end, so E(t_end) and the window end are exact.
   const double whole = std::max(1.0, std::ceil(settings.t_end / dt - 1e-9));
-  if (!(whole <= kMaxSteps))
-    return Error{"t_end " + seconds(settings.t_end) + " s at a step of " + seconds(dt) + " s is " + seconds(whole) +
-                 " steps, more than " + seconds(kMaxSteps) + "; shorten t_end or lengthen the step"};
+  if (!(whole <= kMaxSteps)) {
+    // Named where the step comes from: the deck's dtM row, --dt, or auto's stable step.
+    const std::string count = " is " + seconds(whole) + " steps, more than " + seconds(kMaxSteps) + "; shorten t_end";
+    const std::string span = "t_end " + seconds(settings.t_end) + " s at ";
+    if (plan)
+      return Error{span + "the auto scheme's stable step of " + seconds(dt) +
+                   " s (set by the model's fastest mode: check the deck's stiffnesses and masses and the current's "
+                   "speeds)" + count};
+    if (settings.dt) return Error{span + "--dt " + seconds(dt) + " s" + count + " or lengthen --dt"};
+    return Error{option_row(deck, "dtM") + ": " + span + "dtM " + seconds(dt) + " s" + count + " or lengthen dtM"};
+  }
   StepPlan out;
   out.steps = static_cast<std::int64_t>(whole);
   ss.dt = settings.t_end / whole;

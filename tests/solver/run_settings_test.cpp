@@ -85,6 +85,8 @@ TEST_F(RunSettingsCheck, ARunOfMoreThan1e12StepsIsRefusedAndAShortOneTakesOneSte
   // check, rather than run as 0 steps (t_end / dt overflowed the step count).
   settings_.t_end = 1e19;
   EXPECT_NE(refusal().find("steps, more than 1e+12"), std::string::npos) << refusal();
+  EXPECT_NE(refusal().find("cable_baseline.dat:19: t_end 1e+19 s at dtM 0.0001 s"), std::string::npos)
+      << "named at the deck's dtM row (line 19): " << refusal();
   const auto problems = sensor_problems(deck_, current_, settings_);
   ASSERT_FALSE(problems.ok());
   EXPECT_NE(problems.error().message.find("shorten t_end"), std::string::npos);
