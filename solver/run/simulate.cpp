@@ -16,6 +16,10 @@
 namespace vivfarm::solver {
 namespace {
 
+// More steps than this is a t_end or dt that cannot be meant (at a microsecond a step it is
+// eleven days of wall time); it also keeps the step count exact in a double.
+constexpr double kMaxSteps = 1e12;
+
 // A run is diverged when the state stops being finite, a node wanders farther
 // than this many water depths from the origin, or moves faster than this speed.
 constexpr double kRunawayDepths = 20.0;
@@ -80,6 +84,12 @@ Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentF
     return Error{option_row(deck, "tScheme") + ": expected tScheme to be one that vivfarm steps (" + integrate::kKnownSchemes +
                  "; MoorDyn's others are not supported), got '" + scheme + "'; or choose one with --scheme"};
   }
+  // The relaxation steps at dtM up to TmaxIC: more steps than a run may take is a TmaxIC
+  // (or dtM) that cannot be meant, refused at its row rather than run for ever.
+  if (const deck::Options& o = deck.options; o.TmaxIC > 0 && o.dtM > 0 && !(o.TmaxIC / o.dtM <= kMaxSteps))
+    return Error{option_row(deck, "TmaxIC") + ": TmaxIC " + seconds(o.TmaxIC) + " s at dtM " + seconds(o.dtM) +
+                 " s takes more than " + seconds(kMaxSteps) +
+                 " relaxation steps; shorten TmaxIC (0: start from the deck's geometry at rest)"};
   built->rod_end_moments = settings.rod_end_moments;
   built->viv_memory_in_state = integrate::carries_viv_memory(scheme_of(deck, settings));
   return built;
@@ -132,10 +142,6 @@ struct StepPlan {
   std::string text;            // auto's plan, empty for a named scheme
   std::int64_t steps = 0;
 };
-
-// More steps than this is a t_end or dt that cannot be meant (at a microsecond a step it is
-// eleven days of wall time); it also keeps the step count exact in a double.
-constexpr double kMaxSteps = 1e12;
 
 Expected<StepPlan> plan_steps(physics::System& sys, const physics::StateVec& x, const deck::Deck& deck,
                               const RunSettings& settings, integrate::StepSettings& ss) {

@@ -99,6 +99,14 @@ TEST_F(RunSettingsCheck, ARunOfMoreThan1e12StepsIsRefusedAndAShortOneTakesOneSte
   EXPECT_EQ(r->dt, 1e-13);
 }
 
+TEST_F(RunSettingsCheck, ARelaxationOfMoreThan1e12StepsIsRefusedAtTheTmaxICRow) {
+  deck_.options.TmaxIC = 1e308;  // at dtM 1e-4 s: 1e312 steps, which never end
+  const std::string why = refusal();
+  EXPECT_NE(why.find("TmaxIC 1e+308 s at dtM 0.0001 s takes more than 1e+12 relaxation steps"), std::string::npos)
+      << why;
+  EXPECT_NE(why.find("cable_baseline.dat:"), std::string::npos) << why;
+}
+
 TEST_F(RunSettingsCheck, WindowsThatMeasureNothingAreRefused) {
   settings_.window_a = 0.01;  // starts at the run's end
   settings_.window_b = 1.0;
