@@ -27,13 +27,13 @@ inline constexpr double kChordSubstepRate = 0.25;
 // under a hundred.
 inline constexpr int kMaxChordSubsteps = 100000;
 
-// Sub-steps of a rate bound times a span, at least 1 and at most kMaxChordSubsteps
-// (a huge or NaN bound would overflow the int).
+// Sub-steps of a rate bound times a span: at least 1; one more than kMaxChordSubsteps for a
+// bound that needs more than that, or is NaN, so that kinked_substeps gives up rather than
+// take too long sub-steps (and a huge bound does not overflow the int).
 inline int chord_substeps_for(double bound_times_span) {
   const double n = std::ceil(bound_times_span / kChordSubstepRate);
-  if (std::isnan(n)) return kMaxChordSubsteps;
-  if (n < 1) return 1;
-  return static_cast<int>(std::min(n, static_cast<double>(kMaxChordSubsteps)));
+  if (!(n <= kMaxChordSubsteps)) return kMaxChordSubsteps + 1;
+  return n < 1 ? 1 : static_cast<int>(n);
 }
 
 // A chord's side of its kink from its relative stretch (l_s - l) / l:
@@ -79,7 +79,7 @@ int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, S
     return f;
   };
   while (left > 1e-12 * tau) {
-    if (substeps >= kMaxChordSubsteps || !(h_max > 0)) {
+    if (substeps >= kMaxChordSubsteps || !(h_max > 0) || h_max * (kMaxChordSubsteps + 1) <= left * (1 + 1e-12)) {
       y.setConstant(std::numeric_limits<double>::quiet_NaN());
       return substeps;
     }

@@ -33,6 +33,10 @@ std::unique_ptr<integrate::Stepper> relaxation_stepper(double dt, double rms_mem
 void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
                    physics::StateVec& x, RelaxationReport& rep) {
   rep.dt = dt;
+  if (!(opt.TmaxIC / dt <= kMaxRelaxationSteps)) {
+    rep.too_long = true;
+    return;
+  }
   auto stepper = relaxation_stepper(dt, rms_memory, opt.CdScaleIC);
   const int steps_per_check = std::max(1, static_cast<int>(std::lround(opt.dtIC / dt)));
   std::vector<std::vector<double>> history;
@@ -108,6 +112,10 @@ void relax_static(physics::System& sys, const deck::Options& opt, double dt, dou
     stepper = integrate::make_auto_stepper(ss, plan);
   }
   rep.dt = dt;
+  if (!(opt.TmaxIC / dt <= kMaxRelaxationSteps)) {
+    rep.too_long = true;
+    return;
+  }
   constexpr int steps_per_check = 200;
   rep.initial_residual = rms_at_rest(x);
   // Relative to the start's residual, but to no more than g (one stiff light scalar far from

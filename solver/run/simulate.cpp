@@ -84,12 +84,6 @@ Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentF
     return Error{option_row(deck, "tScheme") + ": expected tScheme to be one that vivfarm steps (" + integrate::kKnownSchemes +
                  "; MoorDyn's others are not supported), got '" + scheme + "'; or choose one with --scheme"};
   }
-  // The relaxation steps at dtM up to TmaxIC: more steps than a run may take is a TmaxIC
-  // (or dtM) that cannot be meant, refused at its row rather than run for ever.
-  if (const deck::Options& o = deck.options; o.TmaxIC > 0 && o.dtM > 0 && !(o.TmaxIC / o.dtM <= kMaxSteps))
-    return Error{option_row(deck, "TmaxIC") + ": TmaxIC " + seconds(o.TmaxIC) + " s at dtM " + seconds(o.dtM) +
-                 " s takes more than " + seconds(kMaxSteps) +
-                 " relaxation steps; shorten TmaxIC (0: start from the deck's geometry at rest)"};
   built->rod_end_moments = settings.rod_end_moments;
   built->viv_memory_in_state = integrate::carries_viv_memory(scheme_of(deck, settings));
   return built;
@@ -100,6 +94,13 @@ RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const
                              physics::StateVec& x) {
   const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
   return make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
+}
+
+// A relaxation too long to run (RelaxationReport::too_long), refused at the TmaxIC row.
+Error relaxation_too_long(const RelaxationReport& rep, const deck::Deck& deck) {
+  return Error{option_row(deck, "TmaxIC") + ": TmaxIC " + seconds(deck.options.TmaxIC) + " s at the relaxation's step of " +
+               seconds(rep.dt) + " s takes more than " + seconds(kMaxRelaxationSteps) +
+               " steps; shorten TmaxIC (0: start from the deck's geometry at rest)"};
 }
 
 // What to tell the user when the relaxation blew up or stopped at TmaxIC short of its criterion.
@@ -161,11 +162,11 @@ Expected<StepPlan> plan_steps(physics::System& sys, const physics::StateVec& x, 
     // Named where the step comes from: the deck's dtM row, --dt, or auto's stable step.
     const std::string count = " is " + seconds(whole) + " steps, more than " + seconds(kMaxSteps) + "; shorten t_end";
     const std::string span = "t_end " + seconds(settings.t_end) + " s at ";
+    if (settings.dt) return Error{span + "--dt " + seconds(dt) + " s" + count + " or lengthen --dt"};
     if (plan)
       return Error{span + "the auto scheme's stable step of " + seconds(dt) +
                    " s (set by the model's fastest mode: check the deck's stiffnesses and masses and the current's "
                    "speeds)" + count};
-    if (settings.dt) return Error{span + "--dt " + seconds(dt) + " s" + count + " or lengthen --dt"};
     return Error{option_row(deck, "dtM") + ": " + span + "dtM " + seconds(dt) + " s" + count + " or lengthen dtM"};
   }
   StepPlan out;
@@ -192,6 +193,7 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const
   physics::System sys(*built);
   physics::StateVec x;
   const RelaxationReport relaxation = start_state(sys, deck, settings, x);
+  if (relaxation.too_long) return relaxation_too_long(relaxation, deck);
   if (notes != nullptr) *notes = start_notes(relaxation, deck, settings);
   if (!x.allFinite()) return std::vector<std::string>{};  // a relaxation that blew up: the run reports it
   integrate::StepSettings ss;
@@ -213,6 +215,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   physics::System sys(m);
   physics::StateVec x;
   const RelaxationReport relaxation = start_state(sys, deck, settings, x);
+  if (relaxation.too_long) return relaxation_too_long(relaxation, deck);
   auto planned = plan_steps(sys, x, deck, settings, ss);
   if (!planned) return planned.error();
   std::unique_ptr<integrate::Stepper> stepper = std::move(planned->stepper);
