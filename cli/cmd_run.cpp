@@ -209,8 +209,12 @@ int ensure_study(const RunArgs& a) {
       // The spec is the stored one and only files it names are gone (moved, cleaned up): the
       // stored study is complete without them. Any other failure is a file that changed.
       const auto missing = same_text ? study::missing_inputs(a.spec) : std::vector<fs::path>{};
-      if (missing.empty()) {
-        std::cerr << "vivfarm run: " << rebuilt.error().message << "\n";
+      const auto changed = study::changed_inputs(a.spec, definition->deck_text, definition->current_text,
+                                                 definition->current_kind);
+      if (missing.empty() || !changed.empty()) {
+        std::cerr << "vivfarm run: " << rebuilt.error().message
+                  << (changed.empty() ? "" : " (" + changed.front().string() + " changed since the study was created)")
+                  << "\n";
         return kExitBadInput;
       }
       spdlog::warn("{} is gone; resuming the study as stored in {}", missing.front().string(), a.db);
@@ -413,6 +417,7 @@ int run_study(const RunArgs& a_in) {
   int restarts_left = 3 * a.workers;
   int coordinator_code = -1;
   int workers_told_done = 0;  // workers that left because the study is complete
+  std::vector<Child*> exits_to_confirm;  // workers that exited 0, until the coordinator says why
   bool coordinator_stopped = false;
   while (coordinator_code < 0) {
     // Every worker has heard the study is complete: the coordinator's
@@ -431,31 +436,42 @@ int run_study(const RunArgs& a_in) {
       coordinator_code = code;
       break;
     }
+    const auto restart = [&](Child& w, int worker_code) {
+      if (restarts_left > 0) {
+        --restarts_left;
+        std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n", w.role.c_str(), worker_code);
+        w.pid = spawn(exe, worker_args, log_fd);
+      } else {
+        std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); no restarts left\n", w.role.c_str(), worker_code);
+      }
+    };
     for (Child& w : workers) {
       int worker_code = 0;
       if (!w.running() || !reaped(w, &worker_code)) continue;
       // Exit 0 is a worker told the study is complete, or one stopped by a signal from
-      // outside (it also exits 0): the coordinator says which. Anything else died.
-      if (worker_code == 0) {
-        const auto s = coordinator::request_live_status(endpoint, std::chrono::milliseconds(1000));
-        if (!s || s->done() + s->failed() >= s->cases_total()) {
-          ++workers_told_done;
-          continue;
+      // outside (it also exits 0): the coordinator says which, below. Anything else died.
+      if (worker_code == 0)
+        exits_to_confirm.push_back(&w);
+      else
+        restart(w, worker_code);
+    }
+    if (!exits_to_confirm.empty()) {
+      // Unanswered (a busy coordinator): asked again on the next pass.
+      if (const auto s = coordinator::request_live_status(endpoint, std::chrono::milliseconds(1000)); s) {
+        const bool complete = s->done() + s->failed() >= s->cases_total();
+        for (Child* w : exits_to_confirm) {
+          if (complete)
+            ++workers_told_done;
+          else
+            restart(*w, 0);
         }
-      }
-      if (restarts_left > 0) {
-        --restarts_left;
-        std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n",
-                     w.role.c_str(), worker_code);
-        w.pid = spawn(exe, worker_args, log_fd);
-      } else {
-        std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); no restarts left\n", w.role.c_str(), worker_code);
+        exits_to_confirm.clear();
       }
     }
     // No worker left and none to start, while the study is not complete (no worker was told
     // so): the coordinator would wait for workers forever.
     const bool any_running = std::any_of(workers.begin(), workers.end(), [](const Child& w) { return w.running(); });
-    if (!any_running && workers_told_done == 0) {
+    if (!any_running && workers_told_done == 0 && exits_to_confirm.empty()) {
       std::cerr << "\nvivfarm run: every worker died and the " << 3 * a.workers
                 << " restarts are used up (see " << a.log
                 << ": workers that die on every case, out of memory for one, use them up); stopping. "

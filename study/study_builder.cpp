@@ -240,6 +240,24 @@ std::vector<std::filesystem::path> missing_inputs(const std::filesystem::path& s
   return missing;
 }
 
+std::vector<std::filesystem::path> changed_inputs(const std::filesystem::path& spec_file, const std::string& deck_text,
+                                                  const std::string& current_text, int current_kind) {
+  std::vector<std::filesystem::path> changed;
+  auto spec = read_study_spec(spec_file);
+  if (!spec) return changed;
+  const std::filesystem::path dir = spec_file.parent_path();
+  const std::filesystem::path deck_path = (dir / spec->deck).lexically_normal();
+  const auto differs = [&](const std::filesystem::path& path, const std::string& stored) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return;
+    auto text = read_text_file(path, "file");
+    if (!text || *text != stored) changed.push_back(path);
+  };
+  differs(deck_path, deck_text);
+  differs(current_path(*spec, dir, deck_path, current_kind), current_text);
+  return changed;
+}
+
 Expected<Study> create_study(const std::filesystem::path& spec_file, std::optional<std::uint64_t> seed_if_unset) {
   auto spec = read_study_spec(spec_file);
   if (!spec) return spec.error();

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "common/expected.hpp"
@@ -52,12 +53,17 @@ struct Study {
 // Reads the spec file and builds the whole study. Without a seed in the spec,
 // one is drawn from std::random_device (63 bits, so it can be written back
 // into a spec) and stored in the definition.
+// `seed_if_unset`, if given, is used instead of drawing one (to rebuild a stored study).
+Expected<Study> create_study(const std::filesystem::path& spec_file,
+                             std::optional<std::uint64_t> seed_if_unset = std::nullopt);
+
 // The files the spec names (its deck, and the current file it or the deck implies) that do
 // not exist; empty when all do, or when the spec itself cannot be read.
 std::vector<std::filesystem::path> missing_inputs(const std::filesystem::path& spec_file);
 
-// `seed_if_unset`, if given, is used instead of drawing one (to rebuild a stored study).
-Expected<Study> create_study(const std::filesystem::path& spec_file,
-                             std::optional<std::uint64_t> seed_if_unset = std::nullopt);
+// Of the files the spec names, those that exist and no longer hold the stored texts (the
+// study deck, and the current file of kind `current_kind`).
+std::vector<std::filesystem::path> changed_inputs(const std::filesystem::path& spec_file, const std::string& deck_text,
+                                                  const std::string& current_text, int current_kind);
 
 }  // namespace vivfarm::study

@@ -173,6 +173,17 @@ TEST(RunStudyProcess, RunResumesASpecThatDiffersOnlyInCommentsAndRefusesAChanged
                         dir.path() / "run3.log", kQuickBound),
             2)
       << file_text(dir.path() / "run3.log");
+  // A changed deck with its current gone is still a changed deck.
+  deck.replace(deck.find(" -9e6 "), 6, " 9.1e6 ");
+  std::ofstream(deck_dir / "cable_bnes3.dat") << deck;
+  fs::remove(deck_dir / "current_profile_dynamic.txt");
+  EXPECT_EQ(run_vivfarm({"run", moved_spec.string(), "--db", db2.string(), "--workers", "1"},
+                        dir.path() / "run3b.log", kQuickBound),
+            2)
+      << file_text(dir.path() / "run3b.log");
+  EXPECT_NE(file_text(dir.path() / "run3b.log").find("cable_bnes3.dat changed since the study was created"),
+            std::string::npos)
+      << file_text(dir.path() / "run3b.log");
   // A deck that is gone is not needed: the stored study is complete without it.
   fs::remove(deck_dir / "cable_bnes3.dat");
   EXPECT_EQ(run_vivfarm({"run", moved_spec.string(), "--db", db2.string(), "--workers", "1"},

@@ -80,5 +80,37 @@ TEST(RunWorkerLoss, WhenEveryRestartIsUsedUpRunStopsAndExitsOne) {
   EXPECT_TRUE(children_running(0, "coordinator --db " + db.string()).empty());
 }
 
+TEST(RunWorkerLoss, AWorkerStoppedFromOutsideIsReplacedAndTheStudyCompletes) {
+  // A worker stopped by SIGTERM exits 0, as one told the study is complete does; run asks the
+  // coordinator which it was, and replaces it (with one worker, counting it "done" stopped
+  // the coordinator with cases not run).
+  TempDir dir;
+  TestStudyOptions o;
+  o.n_designs = 8;
+  o.t_end = 1.0;
+  const fs::path spec = write_test_spec(dir.path(), o);
+  const fs::path db = dir.path() / "study.db";
+  const fs::path log = dir.path() / "run.log";
+  ChildProcess run({"run", spec.string(), "--db", db.string(), "--workers", "1"}, log);
+  std::vector<pid_t> workers;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (workers.empty() && run.running() && std::chrono::steady_clock::now() < deadline) {
+    workers = children_running(run.pid(), " worker ");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(workers.empty()) << file_text(log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // connected, a case in hand
+  ::kill(workers.front(), SIGTERM);
+  const auto code = run.wait_for(std::chrono::seconds(120));
+  ASSERT_TRUE(code.has_value()) << file_text(log);
+  EXPECT_EQ(*code, 0) << file_text(log);
+  EXPECT_NE(file_text(log).find("worker 1 exited (code 0); starting another"), std::string::npos) << file_text(log);
+  auto reader = storage::StudyDb::open_read_only(db.string());
+  ASSERT_TRUE(reader) << reader.error().message;
+  auto counts = reader->state_counts();
+  ASSERT_TRUE(counts);
+  EXPECT_EQ(counts->done, o.n_designs + 1);
+}
+
 }  // namespace
 }  // namespace vivfarm::farm_test
