@@ -244,8 +244,9 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
                   "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme");
   cmd->add_option("--sensors", args->sensors_text,
-                  "P2P sensing depths at t = 0, m, comma-separated: each takes the nearest cable node; a depth "
-                  "outside the cable or nearest a fixed end is refused (with the defaults, a warning)")
+                  "P2P sensing depths at t = 0, m, comma-separated (or apart; it takes the words after it, so give "
+                  "DECK first): each takes the nearest cable node; a depth outside the cable or nearest a fixed end is "
+                  "refused (with the defaults, a warning)")
       ->check(number_list(0, "depths Z1,Z2,... in m"))
       ->default_str("-5,-10,-19");  // each token checked; tokens may also be given apart (-5 -10)
   cmd->add_option("--window", args->window_text, "P2P time window TA,TB, s, 0 <= TA < TB, TA before t-end (TB is cut at t-end)")
