@@ -49,7 +49,8 @@ inline bool same_sides(const std::vector<double>& a, const std::vector<double>& 
 // Advances y over tau. rk4(y, h, out) takes one sub-step, stretches(y, out)
 // fills the chords' relative stretches, and next_h(y, left, h_max) gives the
 // sub-step length after a chord has changed side (left: the time still to go).
-// y1, ymid, g0 and g1 are work storage. Returns the sub-steps taken.
+// y1, ymid, g0 and g1 are work storage. Returns the sub-steps taken, or -1 when the step
+// needs more than kMaxChordSubsteps (y is then NaN).
 //
 // A sub-step that crosses a kink is cut where the first chord reaches it: the
 // root of F(h) = min over the chords that crossed of side_i * stretch_i(y(h)),
@@ -81,7 +82,7 @@ int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, S
   while (left > 1e-12 * tau) {
     if (substeps >= kMaxChordSubsteps || !(h_max > 0) || h_max * (kMaxChordSubsteps + 1) <= left * (1 + 1e-12)) {
       y.setConstant(std::numeric_limits<double>::quiet_NaN());
-      return substeps;
+      return -1;  // gave up
     }
     double h = std::min(h_max, left);
     if (left - h < 1e-9 * tau) h = left;

@@ -273,12 +273,18 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
 
 int System::advance_chord_flows(StateVec& x, double tau) {
   int substeps = 0;
-  for (auto& flow : chord_flows_) substeps += flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(flow.rod())], point_mass_);
+  const auto count = [&](int n) {
+    if (n < 0)
+      chord_substeps_ran_out_ = true;  // the flow left its part of x NaN
+    else
+      substeps += n;
+  };
+  for (auto& flow : chord_flows_) count(flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(flow.rod())], point_mass_));
   for (size_t i = 0; i < carried_flows_.size(); ++i) {
     auto& flow = carried_flows_[i];
     const auto& cp = flow.point();
-    substeps += flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(cp.rod)], point_mass_[static_cast<size_t>(cp.point)],
-                             carried_q_[i]);
+    count(flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(cp.rod)], point_mass_[static_cast<size_t>(cp.point)],
+                       carried_q_[i]));
   }
   return substeps;
 }

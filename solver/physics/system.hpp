@@ -74,6 +74,8 @@ class System {
   // must have been made with split_chords.
   // Returns the sub-steps taken.
   int advance_chord_flows(StateVec& x, double tau);
+  // A chord flow needed more than kMaxChordSubsteps in one step and gave up (x went NaN).
+  bool chord_substeps_ran_out() const { return chord_substeps_ran_out_; }
   bool has_carried_points() const { return !carried_flows_.empty(); }
 
  private:
@@ -99,6 +101,7 @@ class System {
   std::vector<char> is_split_chord_;           // per line: a slider's or a carried point's chord
   std::vector<Vec3> carried_q_;                // N, the carrying force on each carried point
   std::vector<Mat6> rod_mass_alone_;           // per rod, without carried points (split evaluations)
+  bool chord_substeps_ran_out_ = false;
   CablePower power_;
 };
 

@@ -11,6 +11,7 @@
 #include "metrics/run_metrics.hpp"
 #include "model/model_builder.hpp"
 #include "output/run_outputs.hpp"
+#include "physics/kinked_substeps.hpp"
 #include "run/initial_condition.hpp"
 
 namespace vivfarm::solver {
@@ -276,7 +277,11 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
       sys.kinematics(x);
       for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
     }
-    const std::string why = check_state(m, x);
+    std::string why = check_state(m, x);
+    if (!why.empty() && sys.chord_substeps_ran_out())
+      why = "the BNES chords needed more than " + std::to_string(physics::kMaxChordSubsteps) +
+            " sub-steps in one step (a chord far too stiff or too short for the masses it holds) and the state "
+            "became non-finite";
     if (!why.empty()) {
       res.status = RunStatus::Diverged;
       res.t_diverged = t;

@@ -58,7 +58,7 @@ TEST(KinkedSubsteps, AStepNeedingMoreThanTheCapGivesUpWithANonFiniteState) {
   const auto no_chords = [](const Eigen::Vector2d&, std::vector<double>& out) { out.clear(); };
   const auto same_h = [](const Eigen::Vector2d&, double, double h) { return h; };
   const int taken = kinked_substeps(y, y1, ymid, 1.0, 1e-6, drift, no_chords, same_h, g0, g1);
-  EXPECT_EQ(taken, 0);  // seen from the sub-step length, before any sub-step
+  EXPECT_EQ(taken, -1);  // gave up, seen from the sub-step length before any sub-step
   EXPECT_TRUE(std::isnan(y[0]) && std::isnan(y[1]));
   // The count for a rate bound times a span: at least 1; past the cap (or NaN) one more than
   // it, and a step given that sub-step length gives up at once, not after the cap's sub-steps
@@ -71,7 +71,7 @@ TEST(KinkedSubsteps, AStepNeedingMoreThanTheCapGivesUpWithANonFiniteState) {
   Eigen::Vector2d z(1.0, 0.0);
   const int given_up =
       kinked_substeps(z, y1, ymid, 1.0, 1.0 / chord_substeps_for(1e300), drift, no_chords, same_h, g0, g1);
-  EXPECT_EQ(given_up, 0);
+  EXPECT_EQ(given_up, -1);
   EXPECT_TRUE(std::isnan(z[0]));
   // At the cap itself the step is taken whole.
   Eigen::Vector2d w(1.0, 0.0);

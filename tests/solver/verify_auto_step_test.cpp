@@ -332,5 +332,25 @@ TEST(AutoStep, AModelWithNothingFreeRuns) {
   EXPECT_EQ(r->E_drag, 0.0);
 }
 
+TEST(AutoStep, AChordFarTooShortForItsMassDivergesAndSaysWhy) {
+  // cable_bnes3.dat with one chord of 1e-9 m instead of 0.5 m: its rate sqrt(EA / (l0 m)),
+  // about 1.6e7 1/s, needs millions of sub-steps in one cable step. The split flow gives up
+  // at kMaxChordSubsteps (it looped for minutes) and the run says why it diverged.
+  auto d = deck::read_deck_file(std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1/cable_bnes3.dat");
+  ASSERT_TRUE(d.ok()) << d.error().message;
+  deck::Deck deck = *d;
+  auto chord = std::find_if(deck.lines.begin(), deck.lines.end(), [](const deck::Line& l) { return l.type == "bungee1"; });
+  ASSERT_NE(chord, deck.lines.end());
+  chord->unstretched_length = 1e-9;
+  solver::RunSettings s;
+  s.t_end = 0.01;
+  s.window_b = 0.01;
+  s.scheme = "auto";
+  auto r = solver::simulate(deck, current::CurrentField{}, s);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->status, solver::RunStatus::Diverged);
+  EXPECT_NE(r->reason.find("needed more than 100000 sub-steps"), std::string::npos) << r->reason;
+}
+
 }  // namespace
 }  // namespace vivfarm::verify
