@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "deck/deck_override.hpp"
 #include "integrate/stepper.hpp"
 #include "study/derived_fields.hpp"
 #include "study/spec_table.hpp"
@@ -117,7 +118,7 @@ void read_variables(SpecTable& top, StudySpec& spec, const std::string& source) 
       t.fail("name", "'" + v.name + "' must be an identifier (letters, digits, _)");
     }
     if (!names.insert(v.name).second) t.fail("name", "'" + v.name + "' is used twice");
-    v.target = t.string("target");
+    v.target = deck::canonical_path(t.string("target"));  // one spelling per field
     v.min = t.number("min");
     v.max = t.number("max");
     if (!(v.min < v.max)) t.fail("max", "must be greater than min");
@@ -145,7 +146,7 @@ void read_derived_and_fixed(SpecTable& top, StudySpec& spec, const std::string& 
                   "[[derived]] #" + std::to_string(index));
       DerivedField d;
       d.loc = t.loc();
-      d.target = t.string("target");
+      d.target = deck::canonical_path(t.string("target"));  // one spelling per field
       d.expr = t.string("expr");
       t.reject_unknown_keys();
       spec.derived.push_back(std::move(d));
@@ -159,7 +160,7 @@ void read_derived_and_fixed(SpecTable& top, StudySpec& spec, const std::string& 
                   "[[fixed]] #" + std::to_string(index));
       FixedField f;
       f.loc = t.loc();
-      f.target = t.string("target");
+      f.target = deck::canonical_path(t.string("target"));  // one spelling per field
       f.value = t.number("value");
       t.reject_unknown_keys();
       spec.fixed.push_back(std::move(f));

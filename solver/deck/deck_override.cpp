@@ -281,6 +281,31 @@ Status apply_override(Deck& deck, std::string_view path, double value) {
   return ok_status();
 }
 
+std::string canonical_path(std::string_view path) {
+  const std::string as_given(path);
+  if (path.substr(0, 7) == "option.") {
+    const OptionSpec* spec = find_option(path.substr(7));
+    return spec != nullptr ? "option." + std::string(spec->name) : as_given;
+  }
+  const std::optional<Target> t = split_path(path);
+  if (!t) return as_given;
+  const auto field_of = [&](const auto& fields) -> std::optional<std::string> {
+    const auto* f = find_field(fields, t->field);
+    return f != nullptr ? std::optional<std::string>(std::string(f->name)) : std::nullopt;
+  };
+  std::optional<std::string> field;
+  std::string key = t->key;
+  if (t->kind == "line_type") field = field_of(line_type_fields());
+  if (t->kind == "rod_type") field = field_of(rod_type_fields());
+  if (t->kind == "point" || t->kind == "line" || t->kind == "rod") {
+    const auto id = text::parse_int(t->key);
+    if (!id) return as_given;
+    key = std::to_string(*id);
+    field = t->kind == "point" ? field_of(point_fields()) : t->kind == "line" ? field_of(line_fields()) : field_of(rod_fields());
+  }
+  return field ? t->kind + "." + key + "." + *field : as_given;
+}
+
 Expected<double> read_field(const Deck& deck, std::string_view path) {
   // access_path only reads when given no value.
   return access_path(const_cast<Deck&>(deck), path, nullptr);

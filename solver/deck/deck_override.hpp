@@ -20,6 +20,11 @@
 namespace vivfarm::deck {
 
 Status apply_override(Deck& deck, std::string_view path, double value);
+
+// The one spelling of a path: the field's own name (any case or alias matches it), an id
+// as a plain integer (point.03 is point.3), an option by its canonical keyword; so that two
+// spellings of one field compare equal. Unchanged when the path does not parse.
+std::string canonical_path(std::string_view path);
 Expected<double> read_field(const Deck& deck, std::string_view path);
 
 // Every path the deck has, in deck order (for listings and tests).

@@ -157,5 +157,18 @@ TEST(SpecReader, TileGroupMustBeUsedAndNotLargerThanTheEnsemble) {
                "between 1 and n_designs (10)");
 }
 
+TEST(SpecReader, TwoSpellingsOfOneTargetAreOneTarget) {
+  // Field names match in any case and ids parse as integers, so point.03.MASS is point.3.mass:
+  // a second variable on it is refused as a second writer (it overwrote the first's value).
+  for (const std::string other : {"point.03.mass", "point.3.MASS", "point.+3.Mass"}) {
+    const std::string text = minimal() + "[[variable]]\nname = \"M2\"\ntarget = \"" + other +
+                             "\"\nmin = 3\nmax = 5\n";
+    expect_error(parse_study_spec(text, "t.toml"), "target 'point.3.mass' is already set at t.toml:");
+  }
+  auto spec = parse_study_spec(minimal("[[fixed]]\ntarget = \"line.5.UnstrLen\"\nvalue = 25.5\n"), "t.toml");
+  ASSERT_TRUE(spec.ok()) << spec.error().message;
+  EXPECT_EQ(spec->fixed.at(0).target, "line.5.unstretched_length");  // an alias, stored in its one spelling
+}
+
 }  // namespace
 }  // namespace vivfarm::study
