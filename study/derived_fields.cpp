@@ -20,6 +20,27 @@ DerivedEvaluator::DerivedEvaluator(DerivedEvaluator&&) noexcept = default;
 DerivedEvaluator& DerivedEvaluator::operator=(DerivedEvaluator&&) noexcept = default;
 DerivedEvaluator::~DerivedEvaluator() = default;
 
+namespace {
+
+// Why `expr` is not a plain expression of one value: an assignment ('=' that is not part of
+// '==', '<=', '>=' or '!='); "" when it is none.
+std::string not_one_value(const std::string& expr) {
+  for (std::size_t i = 0; i < expr.size(); ++i) {
+    if (expr[i] != '=') continue;
+    const char before = i > 0 ? expr[i - 1] : ' ';
+    const char after = i + 1 < expr.size() ? expr[i + 1] : ' ';
+    if (after == '=') {
+      ++i;  // '=='
+      continue;
+    }
+    if (before == '<' || before == '>' || before == '!') continue;
+    return "expected an expression of the variables, got an assignment (a design variable is not set here)";
+  }
+  return "";
+}
+
+}  // namespace
+
 Expected<DerivedEvaluator> DerivedEvaluator::compile(
     const std::vector<DerivedField>& fields, const std::vector<std::string>& variable_names) {
   auto impl = std::make_unique<Impl>();
@@ -34,9 +55,18 @@ Expected<DerivedEvaluator> DerivedEvaluator::compile(
       for (std::size_t v = 0; v < variable_names.size(); ++v) {
         parser.DefineVar(variable_names[v], &impl->slots[v]);
       }
+      // An expression computes one value from the variables: muParser's assignments (=, +=, ...)
+      // would change a design variable for the fields after it, and a comma list keeps only
+      // its last value.
+      if (const std::string why = not_one_value(field.expr); !why.empty())
+        return Error{field.loc.where() + ": [[derived]] target '" + field.target + "': expr '" + field.expr +
+                     "': " + why};
       parser.SetExpr(field.expr);
       // Parses now, so that a bad expression or an unknown name is a spec error.
       (void)parser.Eval();
+      if (parser.GetNumResults() != 1)
+        return Error{field.loc.where() + ": [[derived]] target '" + field.target + "': expr '" + field.expr +
+                     "': expected one value, got a list of " + std::to_string(parser.GetNumResults())};
     } catch (const mu::Parser::exception_type& e) {
       std::string names;
       for (const auto& name : variable_names) names += (names.empty() ? "" : ", ") + name;

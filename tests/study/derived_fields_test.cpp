@@ -41,6 +41,20 @@ TEST(DerivedFields, UnknownNameIsASpecErrorWithItsLine) {
   EXPECT_NE(eval.error().message.find("EA4"), std::string::npos) << eval.error().message;
 }
 
+TEST(DerivedFields, AnExpressionIsOneValueNeitherAnAssignmentNorAList) {
+  // muParser evaluates "EA1=5" by setting EA1 (the fields after it then saw 5, not the
+  // design's EA1) and "1,2" as a list whose last value it returns.
+  for (const std::string expr : {"EA1=5", "EA1 += 1", "1,2"}) {
+    auto eval = DerivedEvaluator::compile({rule(expr), rule("EA1")}, {"EA1"});
+    ASSERT_FALSE(eval.ok()) << expr;
+    EXPECT_NE(eval.error().message.find("p1.toml:40"), std::string::npos) << eval.error().message;
+  }
+  // Comparisons are expressions of one value.
+  auto eval = DerivedEvaluator::compile({rule("(EA1 >= 1e8) * 2 + (EA1 == 5) + (EA1 != 5) + (EA1 <= 0)")}, {"EA1"});
+  ASSERT_TRUE(eval.ok()) << eval.error().message;
+  EXPECT_EQ((*eval->evaluate({{"EA1", 1e9}}))[0], 3.0);
+}
+
 TEST(DerivedFields, SyntaxErrorIsASpecError) {
   auto eval = DerivedEvaluator::compile({rule("max(EA1/1e6, ")}, {"EA1"});
   ASSERT_FALSE(eval.ok());
