@@ -82,7 +82,9 @@ void read_sampling(SpecTable& top, StudySpec& spec, const std::string& source) {
   if (!sampling) top.fail("sampling", "missing (required): [sampling] with n_designs");
   SpecTable t(*sampling, source, "[sampling]");
   std::int64_t n = t.integer("n_designs");
-  if (n < 1 || n > 100'000'000) t.fail("n_designs", "must be between 1 and 1e8");
+  // Building a study keeps every case in memory (about 3.6 kB each, 1 s per 10,000 here):
+  // a million is minutes and gigabytes; the paper's studies have 10,000.
+  if (n < 1 || n > 1'000'000) t.fail("n_designs", "must be between 1 and 1e6");
   spec.n_designs = static_cast<int>(n);
   std::string method = t.string("method", std::string("lhs"));
   if (method != "lhs") t.fail("method", "only \"lhs\" (Latin Hypercube) is supported");

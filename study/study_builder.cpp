@@ -1,10 +1,12 @@
 #include "study/study_builder.hpp"
 
+#include <map>
 #include <random>
 #include <set>
 
 #include "current/current_reader.hpp"
 #include "deck/deck_override.hpp"
+#include "deck/deck_text.hpp"
 #include "deck/deck_reader.hpp"
 #include "deck/deck_writer.hpp"
 #include "run/simulate.hpp"
@@ -27,6 +29,24 @@ namespace {
 
 // "file:line" of a key of the spec, or the spec's name when the line is not known.
 std::string where(const StudySpec& spec, const SpecLoc& loc) { return loc.file.empty() ? spec.source : loc.where(); }
+
+// Applies `overrides` in order; one the deck refuses is named at the spec line that writes
+// its target ([[variable]], [[derived]] or [[fixed]]), with the value `who` gave it.
+Status apply_at_lines(const StudySpec& spec, deck::Deck& deck, const std::vector<Override>& overrides,
+                      const std::string& who) {
+  std::map<std::string, SpecLoc> written_at;
+  for (const auto& v : spec.variables) written_at[v.target] = v.loc;
+  for (const auto& f : spec.derived) written_at[f.target] = f.loc;
+  for (const auto& f : spec.fixed) written_at[f.target] = f.loc;
+  for (const auto& [path, value] : overrides) {
+    if (Status applied = deck::apply_override(deck, path, value); !applied) {
+      const auto at = written_at.find(path);
+      return Error{(at != written_at.end() ? where(spec, at->second) : spec.source) + ": " + who + " sets '" + path +
+                   "' to " + deck::text::format_real(value) + ", which the deck refuses: " + applied.error().message};
+    }
+  }
+  return ok_status();
+}
 
 std::vector<Override> fixed_overrides(const StudySpec& spec) {
   std::vector<Override> out;
@@ -121,10 +141,8 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
   }
 
   deck::Deck with_fixed = *deck;
-  if (auto applied = apply_overrides(with_fixed, fixed_overrides(spec), spec.source + ": [[fixed]]");
-      !applied) {
+  if (Status applied = apply_at_lines(spec, with_fixed, fixed_overrides(spec), "[[fixed]]"); !applied)
     return applied.error();
-  }
   const std::string baseline_text = deck::write_deck(make_baseline_deck(with_fixed, *layout));
   // The stored text is what the baseline case runs: it must read back.
   if (auto reread = deck::read_deck_text(baseline_text, deck_path.string() + " (baseline)");
@@ -189,7 +207,7 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
   for (std::size_t d = 0; d < sampled.values.size(); ++d) {
     CaseDef c;
     c.id = static_cast<std::int64_t>(d) + 1;
-    const std::string context = "study " + def.name + " case " + std::to_string(c.id);
+    const std::string context = spec.source + ": study " + def.name + " case " + std::to_string(c.id);
     c.overrides = fixed;
     for (std::size_t v = 0; v < spec.variables.size(); ++v) {
       c.design[spec.variables[v].name] = sampled.values[d][v];
@@ -201,9 +219,9 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
       c.overrides.emplace_back(spec.derived[f].target, (*values)[f]);
     }
     deck::Deck design = *deck;
-    if (auto applied = apply_overrides(design, c.overrides, context); !applied) {
+    if (Status applied = apply_at_lines(spec, design, c.overrides, "study " + def.name + " case " + std::to_string(c.id));
+        !applied)
       return applied.error();
-    }
     if (spec.mass_matching) {
       auto match = match_mass(design, *layout, baseline_mass->total(), context);
       if (!match) return match.error();
@@ -284,7 +302,7 @@ Expected<Study> create_study(const std::filesystem::path& spec_file, std::option
   if (!baseline) return baseline.error();
   auto layout = find_bnes(*deck, spec->bnes_points, def->deck_name);
   if (!layout) return layout.error();
-  if (auto applied = apply_overrides(*deck, fixed_overrides(*spec), spec->source); !applied) {
+  if (auto applied = apply_at_lines(*spec, *deck, fixed_overrides(*spec), "[[fixed]]"); !applied) {
     return applied.error();
   }
   // After the fixed overrides, so that a step they derive again is quoted as run.

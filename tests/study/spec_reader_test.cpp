@@ -157,6 +157,15 @@ TEST(SpecReader, TileGroupMustBeUsedAndNotLargerThanTheEnsemble) {
                "between 1 and n_designs (10)");
 }
 
+TEST(SpecReader, MoreThanAMillionDesignsAreRefused) {
+  // 500,000 took over 20 s and 860 MB to create; 1e8, the old bound, ran out of memory.
+  std::string text = minimal();
+  text.replace(text.find("n_designs = 10"), 14, "n_designs = 1000001");
+  expect_error(parse_study_spec(text, "t.toml"), "n_designs");
+  text.replace(text.find("n_designs = 1000001"), 19, "n_designs = 1000000");
+  EXPECT_TRUE(parse_study_spec(text, "t.toml").ok());
+}
+
 TEST(SpecReader, TwoSpellingsOfOneTargetAreOneTarget) {
   // Field names match in any case and ids parse as integers, so point.03.MASS is point.3.mass:
   // a second variable on it is refused as a second writer (it overwrote the first's value).

@@ -231,6 +231,23 @@ TEST(StudyBuilder, TargetMissingFromTheDeckIsNamedWithTheSpecLine) {
   EXPECT_NE(why.find("missing.toml:6: [[variable]] target 'point.9.mass'"), std::string::npos) << why;
 }
 
+TEST(StudyBuilder, AValueACaseDrawsThatTheDeckRefusesIsNamedAtItsSpecLine) {
+  // A mass range below 0: every draw is refused by the deck (mass >= 0). The error named
+  // neither the spec file nor the line of the variable.
+  std::string body = one_variable("M1", "point.3.mass");
+  body.replace(body.find("min = 3"), 7, "min = -5");
+  body.replace(body.find("max = 5"), 7, "max = -3");
+  const std::string why = create_error(write_spec("negative.toml", body));
+  EXPECT_NE(why.find("negative.toml:6: study t case 1 sets 'point.3.mass' to -"), std::string::npos) << why;
+  EXPECT_NE(why.find("expected a value >= 0"), std::string::npos) << why;
+  // A [[fixed]] value the deck refuses, at its line.
+  const std::string fixed = create_error(
+      write_spec("fixed.toml", "[[fixed]]\ntarget = \"line.1.unstretched_length\"\nvalue = -0.5\n" +
+                                   one_variable("M1", "point.3.mass")));
+  EXPECT_NE(fixed.find("fixed.toml:4: [[fixed]] sets 'line.1.unstretched_length' to -0.5"), std::string::npos)
+      << fixed;
+}
+
 TEST(StudyBuilder, AFixedPointsMassIsNoDesignVariable) {
   // cable_bnes3.dat: point 1 is the Fixed anchor; its mass acts on nothing.
   const std::string why = create_error(write_spec("inert.toml", one_variable("M0", "point.1.mass")));
