@@ -223,6 +223,8 @@ Expected<StudySpec> parse_study_spec(std::string_view text, std::string_view sou
     spec.deck = top.string("deck");
     spec.deck_loc = {source, top.line_of("deck")};
     spec.current = top.string("current", std::string());
+    if (top.has("current") && spec.current.empty())
+      top.fail("current", "expected a file path (leave the key out for the file beside the deck)");
     spec.current_loc = {source, top.line_of(top.has("current") ? "current" : top.has("current_kind") ? "current_kind" : "deck")};
     if (top.has("current_kind")) {
       std::int64_t kind = top.integer("current_kind");

@@ -157,6 +157,10 @@ TEST(SpecReader, TileGroupMustBeUsedAndNotLargerThanTheEnsemble) {
                "between 1 and n_designs (10)");
 }
 
+TEST(SpecReader, AnEmptyCurrentPathIsRefused) {
+  expect_error(parse_study_spec(minimal("current = \"\"\n"), "t.toml"), "t.toml:4: key 'current'");
+}
+
 TEST(SpecReader, MoreThanAMillionDesignsAreRefused) {
   // 500,000 took over 20 s and 860 MB to create; 1e8, the old bound, ran out of memory.
   std::string text = minimal();
