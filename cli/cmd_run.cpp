@@ -20,6 +20,7 @@
 #include <limits>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -29,11 +30,13 @@
 #include "study_token.hpp"
 #include "number_checks.hpp"
 #include "endpoint_check.hpp"
+#include "deck/deck_override.hpp"
 #include "protocol.hpp"
 #include "status_client.hpp"
 #include "storage/objectives.hpp"
 #include "storage/study_db.hpp"
 #include "storage/study_front.hpp"
+#include "study/case_json.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
 
@@ -172,12 +175,21 @@ std::string study_difference(const storage::StudyDefinition& stored, const std::
   if (stored.settings_json != now.settings_json) parts.push_back("the simulation settings");
   if (stored.variable_names != now.variable_names) parts.push_back("the design variables");
   if (stored.objective_names != now.objective_names) parts.push_back("the objectives");
+  // Override paths compared in their one spelling (deck::canonical_path): a study stored
+  // before targets were stored canonically is the same study.
+  const auto canonical_overrides = [](const std::string& json) -> std::optional<std::vector<study::Override>> {
+    auto parsed = study::overrides_from_json(json);
+    if (!parsed) return std::nullopt;
+    for (auto& [path, value] : *parsed) path = deck::canonical_path(path);
+    return *parsed;
+  };
   bool same_cases = cases.size() == rebuilt.cases.size();
   for (std::size_t k = 0; same_cases && k < cases.size(); ++k) {
     const storage::CaseDefinition& a = cases[k].definition;
     const storage::CaseDefinition b = study::to_storage(rebuilt.cases[k]);
     same_cases = a.id == b.id && a.is_baseline == b.is_baseline && a.design_json == b.design_json &&
-                 a.overrides_json == b.overrides_json;
+                 (a.overrides_json == b.overrides_json ||
+                  canonical_overrides(a.overrides_json) == canonical_overrides(b.overrides_json));
   }
   if (!same_cases) parts.push_back("the cases");
   std::string out;
@@ -221,7 +233,11 @@ int ensure_study(const RunArgs& a) {
     } else if (const std::string differs = study_difference(*definition, *cases, *rebuilt); !differs.empty()) {
       const std::int64_t finished = counts->done + counts->failed;
       std::cerr << "vivfarm run: " << a.db << " holds another study (created from " << definition->spec_name
-                << "): " << differs << " of " << a.spec << (same_text ? " (the files it names changed)" : "")
+                << "): " << differs << " of " << a.spec
+                << (same_text && (definition->deck_text != rebuilt->definition.deck_text ||
+                                  definition->current_text != rebuilt->definition.current_text)
+                        ? " (the files it names changed)"
+                        : "")
                 << " differ from it; use another --db, or --force to replace it and lose its " << finished
                 << " finished cases\n";
       return kExitBadInput;

@@ -207,7 +207,7 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
   for (std::size_t d = 0; d < sampled.values.size(); ++d) {
     CaseDef c;
     c.id = static_cast<std::int64_t>(d) + 1;
-    const std::string context = spec.source + ": study " + def.name + " case " + std::to_string(c.id);
+    const std::string context = "study " + def.name + " case " + std::to_string(c.id);
     c.overrides = fixed;
     for (std::size_t v = 0; v < spec.variables.size(); ++v) {
       c.design[spec.variables[v].name] = sampled.values[d][v];
@@ -224,7 +224,7 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
       return applied.error();
     if (spec.mass_matching) {
       auto match = match_mass(design, *layout, baseline_mass->total(), context);
-      if (!match) return match.error();
+      if (!match) return Error{spec.source + ": " + match.error().message};
       c.overrides.insert(c.overrides.end(), match->overrides.begin(), match->overrides.end());
     }
     cases.push_back(std::move(c));

@@ -195,6 +195,34 @@ TEST(RunStudyProcess, RunResumesASpecThatDiffersOnlyInCommentsAndRefusesAChanged
       << file_text(dir.path() / "run4.log");
 }
 
+TEST(RunStudyProcess, AStudyStoredWithAnotherSpellingOfItsTargetsResumes) {
+  // Before targets were stored in one spelling, a spec's "line_type.bungee1.ba" was stored as
+  // written; the spec built again now says "...BA". The same study, so run resumes it.
+  TempDir dir;
+  TestStudyOptions o;
+  o.n_designs = 2;
+  const fs::path spec = write_test_spec(dir.path(), o);
+  auto built = study::create_study(spec);
+  ASSERT_TRUE(built) << built.error().message;
+  std::vector<storage::CaseDefinition> cases = study::to_storage(built->cases);
+  int respelled = 0;
+  for (auto& c : cases) {
+    const std::string canonical = "line_type.bungee1.BA";
+    if (const auto at = c.overrides_json.find(canonical); at != std::string::npos) {
+      c.overrides_json.replace(at, canonical.size(), "line_type.bungee1.ba");
+      ++respelled;
+    }
+  }
+  ASSERT_EQ(respelled, o.n_designs);  // every design derives bungee1's BA
+  const fs::path db = dir.path() / "study.db";
+  ASSERT_TRUE(storage::StudyDb::create(db.string(), study::to_storage(built->definition), cases, false));
+  EXPECT_EQ(run_vivfarm({"run", spec.string(), "--db", db.string(), "--workers", "1"}, dir.path() / "run.log",
+                        kQuickBound),
+            0)
+      << file_text(dir.path() / "run.log");
+  EXPECT_NE(file_text(dir.path() / "run.log").find("resuming the study in"), std::string::npos);
+}
+
 TEST(RunStudyProcess, StatusJsonOfADatabaseWhosePathIsNotUtf8IsStillJson) {
   // A file name is bytes; JSON is UTF-8. The path is written with U+FFFD for what does not
   // decode (the program aborted on an uncaught exception, exit 134).
