@@ -136,6 +136,13 @@ void stop_children(const std::vector<Child*>& children, std::chrono::seconds bou
   }
 }
 
+// SIGTERM to the children at once, then stop_children's wait (and SIGKILL) for them.
+void terminate_children(const std::vector<Child*>& children) {
+  for (Child* c : children)
+    if (c->running()) kill(c->pid, SIGTERM);
+  stop_children(children, kTermBound);
+}
+
 // The last non-empty line of a log written after byte `from` (what a child of this run
 // said before it stopped, not an earlier run's), or "".
 std::string last_line(const fs::path& path, std::streamoff from) {
@@ -390,9 +397,7 @@ int run_study(const RunArgs& a_in) {
   auto stop_all = [&] {
     std::vector<Child*> all = worker_children();
     all.push_back(&coordinator);
-    for (Child* c : all)
-      if (c->running()) kill(c->pid, SIGTERM);
-    stop_children(all, kTermBound);
+    terminate_children(all);
     close(log_fd);
     fs::remove(endpoint_file, ec);  // its coordinator is gone
   };
@@ -435,6 +440,15 @@ int run_study(const RunArgs& a_in) {
   int workers_told_done = 0;  // workers that left because the study is complete
   std::vector<Child*> exits_to_confirm;  // workers that exited 0, until the coordinator says why
   bool coordinator_stopped = false;
+  const auto restart = [&](Child& w, int worker_code) {
+    if (restarts_left > 0) {
+      --restarts_left;
+      std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n", w.role.c_str(), worker_code);
+      w.pid = spawn(exe, worker_args, log_fd);
+    } else {
+      std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); no restarts left\n", w.role.c_str(), worker_code);
+    }
+  };
   while (coordinator_code < 0) {
     // Every worker has heard the study is complete: the coordinator's
     // farewell time (for workers that might still come back) is not needed.
@@ -452,15 +466,6 @@ int run_study(const RunArgs& a_in) {
       coordinator_code = code;
       break;
     }
-    const auto restart = [&](Child& w, int worker_code) {
-      if (restarts_left > 0) {
-        --restarts_left;
-        std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n", w.role.c_str(), worker_code);
-        w.pid = spawn(exe, worker_args, log_fd);
-      } else {
-        std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); no restarts left\n", w.role.c_str(), worker_code);
-      }
-    };
     for (Child& w : workers) {
       int worker_code = 0;
       if (!w.running() || !reaped(w, &worker_code)) continue;
@@ -509,9 +514,9 @@ int run_study(const RunArgs& a_in) {
   // Workers leave by themselves once told the study is complete; after a coordinator that
   // failed they would wait for it, so they are stopped at once.
   if (coordinator_code != 0)
-    for (Child& w : workers)
-      if (w.running()) kill(w.pid, SIGTERM);
-  stop_children(worker_children(), coordinator_code != 0 ? kTermBound : kWorkerExitBound);
+    terminate_children(worker_children());
+  else
+    stop_children(worker_children(), kWorkerExitBound);
   close(log_fd);
   fs::remove(endpoint_file, ec);  // its coordinator is gone
   if (coordinator_code != 0) {

@@ -247,10 +247,10 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "P2P sensing depths at t = 0, m, comma-separated (or apart; it takes the words after it, so give "
                   "DECK first): each takes the nearest cable node; a depth outside the cable or nearest a fixed end is "
                   "refused (with the defaults, a warning)")
-      ->check(number_list(0, "depths Z1,Z2,... in m"))
+      ->check(number_list("depths Z1,Z2,... in m"))
       ->default_str("-5,-10,-19");  // each token checked; tokens may also be given apart (-5 -10)
   cmd->add_option("--window", args->window_text, "P2P time window TA,TB, s, 0 <= TA < TB, TA before t-end (TB is cut at t-end)")
-      ->check(number_list(0, "times TA,TB in s"))
+      ->check(number_list("times TA,TB in s"))
       ->default_str("0,10");
   cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");
   cmd->add_option("--rod-moments", args->rod_moments,

@@ -6,10 +6,20 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace vivfarm::cli {
+
+// `text` whole as a finite number, or nothing.
+inline std::optional<double> finite_value(const std::string& text) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  if (end == begin || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
 
 // A finite number above `min` (strictly, or at least it) and at most `max`; the text names
 // what is expected.
@@ -17,12 +27,8 @@ inline CLI::Validator finite_number(double min, bool strict, const std::string& 
                                     double max = HUGE_VAL) {
   return CLI::Validator(
       [min, strict, what, max](std::string& text) -> std::string {
-        const char* begin = text.c_str();
-        char* end = nullptr;
-        const double v = std::strtod(begin, &end);
-        const bool parsed = end != begin && *end == '\0';
-        if (!parsed || !std::isfinite(v) || (strict ? !(v > min) : !(v >= min)) || v > max)
-          return "expected " + what + ", got '" + text + "'";
+        const std::optional<double> v = finite_value(text);
+        if (!v || (strict ? !(*v > min) : !(*v >= min)) || *v > max) return "expected " + what + ", got '" + text + "'";
         return {};
       },
       what);
@@ -44,12 +50,9 @@ inline std::string split_numbers(const std::string& text, std::vector<double>& o
   for (;;) {
     const std::size_t end = text.find(',', begin);
     const std::string item = text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
-    const char* first = item.c_str();
-    char* last = nullptr;
-    const double v = std::strtod(first, &last);
-    if (item.empty() || last == first || *last != '\0' || !std::isfinite(v))
-      return "expected comma-separated finite numbers, got '" + item + "' in '" + text + "'";
-    out.push_back(v);
+    const std::optional<double> v = finite_value(item);
+    if (!v) return "expected comma-separated finite numbers, got '" + item + "' in '" + text + "'";
+    out.push_back(*v);
     if (end == std::string::npos) return {};
     begin = end + 1;
   }
@@ -62,15 +65,12 @@ inline std::string join_tokens(const std::vector<std::string>& tokens) {
   return out;
 }
 
-// A list of `count` numbers (any count when 0), for an option read as text.
-inline CLI::Validator number_list(std::size_t count, const std::string& what) {
+// A token of a list option read as text ("a,b"): every item a finite number.
+inline CLI::Validator number_list(const std::string& what) {
   return CLI::Validator(
-      [count, what](std::string& text) -> std::string {
+      [](std::string& text) -> std::string {
         std::vector<double> v;
-        std::string bad = split_numbers(text, v);
-        if (bad.empty() && count > 0 && v.size() != count)
-          bad = "expected " + what + ", got " + std::to_string(v.size()) + " number(s) in '" + text + "'";
-        return bad;
+        return split_numbers(text, v);
       },
       what);
 }

@@ -30,14 +30,19 @@ namespace {
 // "file:line" of a key of the spec, or the spec's name when the line is not known.
 std::string where(const StudySpec& spec, const SpecLoc& loc) { return loc.file.empty() ? spec.source : loc.where(); }
 
-// Applies `overrides` in order; one the deck refuses is named at the spec line that writes
-// its target ([[variable]], [[derived]] or [[fixed]]), with the value `who` gave it.
-Status apply_at_lines(const StudySpec& spec, deck::Deck& deck, const std::vector<Override>& overrides,
-                      const std::string& who) {
+// Where the spec writes each target ([[variable]], [[derived]] or [[fixed]]).
+std::map<std::string, SpecLoc> target_lines(const StudySpec& spec) {
   std::map<std::string, SpecLoc> written_at;
   for (const auto& v : spec.variables) written_at[v.target] = v.loc;
   for (const auto& f : spec.derived) written_at[f.target] = f.loc;
   for (const auto& f : spec.fixed) written_at[f.target] = f.loc;
+  return written_at;
+}
+
+// Applies `overrides` in order; one the deck refuses is named at the spec line that writes
+// its target (`written_at`, from target_lines), with the value `who` gave it.
+Status apply_at_lines(const StudySpec& spec, const std::map<std::string, SpecLoc>& written_at, deck::Deck& deck,
+                      const std::vector<Override>& overrides, const std::string& who) {
   for (const auto& [path, value] : overrides) {
     if (Status applied = deck::apply_override(deck, path, value); !applied) {
       const auto at = written_at.find(path);
@@ -141,7 +146,8 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
   }
 
   deck::Deck with_fixed = *deck;
-  if (Status applied = apply_at_lines(spec, with_fixed, fixed_overrides(spec), "[[fixed]]"); !applied)
+  if (Status applied = apply_at_lines(spec, target_lines(spec), with_fixed, fixed_overrides(spec), "[[fixed]]");
+      !applied)
     return applied.error();
   const std::string baseline_text = deck::write_deck(make_baseline_deck(with_fixed, *layout));
   // The stored text is what the baseline case runs: it must read back.
@@ -204,6 +210,7 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
   base.deck_ref = kDeckRefBaseline;
   cases.push_back(base);
 
+  const std::map<std::string, SpecLoc> written_at = target_lines(spec);
   for (std::size_t d = 0; d < sampled.values.size(); ++d) {
     CaseDef c;
     c.id = static_cast<std::int64_t>(d) + 1;
@@ -219,8 +226,7 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
       c.overrides.emplace_back(spec.derived[f].target, (*values)[f]);
     }
     deck::Deck design = *deck;
-    if (Status applied = apply_at_lines(spec, design, c.overrides, "study " + def.name + " case " + std::to_string(c.id));
-        !applied)
+    if (Status applied = apply_at_lines(spec, written_at, design, c.overrides, context); !applied)
       return applied.error();
     if (spec.mass_matching) {
       auto match = match_mass(design, *layout, baseline_mass->total(), context);
@@ -302,7 +308,8 @@ Expected<Study> create_study(const std::filesystem::path& spec_file, std::option
   if (!baseline) return baseline.error();
   auto layout = find_bnes(*deck, spec->bnes_points, def->deck_name);
   if (!layout) return layout.error();
-  if (auto applied = apply_at_lines(*spec, *deck, fixed_overrides(*spec), "[[fixed]]"); !applied) {
+  if (auto applied = apply_at_lines(*spec, target_lines(*spec), *deck, fixed_overrides(*spec), "[[fixed]]");
+      !applied) {
     return applied.error();
   }
   // After the fixed overrides, so that a step they derive again is quoted as run.

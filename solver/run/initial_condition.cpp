@@ -28,15 +28,18 @@ std::unique_ptr<integrate::Stepper> relaxation_stepper(double dt, double rms_mem
   return integrate::make_rk4(s);
 }
 
+// Records the relaxation's step; true (and too_long) when TmaxIC takes more than kMaxSteps of it.
+bool too_long(const deck::Options& opt, double dt, RelaxationReport& rep) {
+  rep.dt = dt;
+  rep.too_long = !(opt.TmaxIC / dt <= kMaxSteps);
+  return rep.too_long;
+}
+
 // ICgenDynamic 1 (MoorDyn's legacy): the motion itself, drag scaled by CdScaleIC,
 // until every line-end force has settled to threshIC over three checks dtIC apart.
 void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
                    physics::StateVec& x, RelaxationReport& rep) {
-  rep.dt = dt;
-  if (!(opt.TmaxIC / dt <= kMaxRelaxationSteps)) {
-    rep.too_long = true;
-    return;
-  }
+  if (too_long(opt, dt, rep)) return;
   auto stepper = relaxation_stepper(dt, rms_memory, opt.CdScaleIC);
   const int steps_per_check = std::max(1, static_cast<int>(std::lround(opt.dtIC / dt)));
   std::vector<std::vector<double>> history;
@@ -111,11 +114,7 @@ void relax_static(physics::System& sys, const deck::Options& opt, double dt, dou
     ss.viv_on = false;
     stepper = integrate::make_auto_stepper(ss, plan);
   }
-  rep.dt = dt;
-  if (!(opt.TmaxIC / dt <= kMaxRelaxationSteps)) {
-    rep.too_long = true;
-    return;
-  }
+  if (too_long(opt, dt, rep)) return;
   constexpr int steps_per_check = 200;
   rep.initial_residual = rms_at_rest(x);
   // Relative to the start's residual, but to no more than g (one stiff light scalar far from

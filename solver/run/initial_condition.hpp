@@ -23,12 +23,13 @@ struct RelaxationReport {
   double dt = 0;            // s, the relaxation's step
   double initial_residual = 0;  // static solver: RMS acceleration at rest of the start, m/s^2
   double residual = 0;          // static solver: the same when it stopped
-  bool too_long = false;    // TmaxIC / dt is more than kMaxRelaxationSteps: not run (the run refuses it)
+  bool too_long = false;    // TmaxIC / dt is more than kMaxSteps: not run (the run refuses it)
 };
 
-// More relaxation steps than this is a TmaxIC (or step) that cannot be meant: at a
-// microsecond a step it is eleven days.
-inline constexpr double kMaxRelaxationSteps = 1e12;
+// More steps than this, of a run or of its relaxation, is a t_end, TmaxIC or step that
+// cannot be meant (at a microsecond a step it is eleven days of wall time); it also keeps a
+// step count exact in a double.
+inline constexpr double kMaxSteps = 1e12;
 
 RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt, double dt,
                                     double rms_memory, physics::StateVec& x);

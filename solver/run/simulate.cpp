@@ -17,10 +17,6 @@
 namespace vivfarm::solver {
 namespace {
 
-// More steps than this is a t_end or dt that cannot be meant (at a microsecond a step it is
-// eleven days of wall time); it also keeps the step count exact in a double.
-constexpr double kMaxSteps = 1e12;
-
 // A run is diverged when the state stops being finite, a node wanders farther
 // than this many water depths from the origin, or moves faster than this speed.
 constexpr double kRunawayDepths = 20.0;
@@ -100,7 +96,7 @@ RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const
 // A relaxation too long to run (RelaxationReport::too_long), refused at the TmaxIC row.
 Error relaxation_too_long(const RelaxationReport& rep, const deck::Deck& deck) {
   return Error{option_row(deck, "TmaxIC") + ": TmaxIC " + seconds(deck.options.TmaxIC) + " s at the relaxation's step of " +
-               seconds(rep.dt) + " s takes more than " + seconds(kMaxRelaxationSteps) +
+               seconds(rep.dt) + " s takes more than " + seconds(kMaxSteps) +
                " steps; shorten TmaxIC (0: start from the deck's geometry at rest)"};
 }
 
