@@ -214,6 +214,24 @@ int run_simulate(const SimulateArgs& a) {
   return r.status == solver::RunStatus::Diverged ? kExitDiverged : kExitOk;
 }
 
+// A list option takes the words after it up to the next option (CLI11's vector options are
+// greedy), so `--sensors -5,-10 DECK` gave it the DECK too. With no DECK given, a last word
+// that is not a number list, after at least one that is its own, is the DECK.
+void take_deck_from_list(std::vector<std::string>& words, std::string& deck) {
+  std::vector<double> numbers;
+  if (!deck.empty() || words.size() < 2 || split_numbers(words.back(), numbers).empty()) return;
+  if (const std::string bad = CLI::ExistingFile(words.back()); !bad.empty()) throw CLI::ValidationError("deck", bad);
+  deck = words.back();
+  words.pop_back();
+}
+
+// Every word of a list option is a comma-separated list of finite numbers.
+void check_list(const std::string& option, const std::vector<std::string>& words) {
+  std::vector<double> numbers;
+  for (const std::string& w : words)
+    if (const std::string bad = split_numbers(w, numbers); !bad.empty()) throw CLI::ValidationError(option, bad);
+}
+
 const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SimulateArgs>();
   auto* cmd = app.add_subcommand("simulate", "Run one MoorDyn deck and print the VIV/drag energy and P2P metrics");
@@ -244,13 +262,12 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
                   "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme");
   cmd->add_option("--sensors", args->sensors_text,
-                  "P2P sensing depths at t = 0, m, comma-separated (or apart; it takes the words after it, so give "
-                  "DECK first): each takes the nearest cable node; a depth outside the cable or nearest a fixed end is "
+                  "P2P sensing depths at t = 0, m, comma-separated (or apart): each takes the nearest cable node; a depth outside the cable or nearest a fixed end is "
                   "refused (with the defaults, a warning)")
-      ->check(number_list("depths Z1,Z2,... in m"))
-      ->default_str("-5,-10,-19");  // each token checked; tokens may also be given apart (-5 -10)
+      ->type_name("Z1,Z2,...")
+      ->default_str("-5,-10,-19");  // words checked in the callback; they may also be given apart (-5 -10)
   cmd->add_option("--window", args->window_text, "P2P time window TA,TB, s, 0 <= TA < TB, TA before t-end (TB is cut at t-end)")
-      ->check(number_list("times TA,TB in s"))
+      ->type_name("TA,TB")
       ->default_str("0,10");
   cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");
   cmd->add_option("--rod-moments", args->rod_moments,
@@ -266,7 +283,12 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
     args->scheme_given = cmd->count("--scheme") > 0;
     args->sensors_given = cmd->count("--sensors") > 0;
     args->window_given = cmd->count("--window") > 0;
-    // Each token was checked by number_list when parsed; together they are one list.
+    if (args->deck.empty() && args->case_id < 0) {
+      take_deck_from_list(args->sensors_text, args->deck);
+      take_deck_from_list(args->window_text, args->deck);
+    }
+    check_list("--sensors", args->sensors_text);
+    check_list("--window", args->window_text);
     if (args->sensors_given) split_numbers(join_tokens(args->sensors_text), args->sensors);
     if (args->window_given) {
       split_numbers(join_tokens(args->window_text), args->window);

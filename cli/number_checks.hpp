@@ -65,16 +65,6 @@ inline std::string join_tokens(const std::vector<std::string>& tokens) {
   return out;
 }
 
-// A token of a list option read as text ("a,b"): every item a finite number.
-inline CLI::Validator number_list(const std::string& what) {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        std::vector<double> v;
-        return split_numbers(text, v);
-      },
-      what);
-}
-
 // A case's wall-time limit: 0 (none) up to 1e9 s (31 years; a lease in ms stays exact).
 inline CLI::Validator wall_limit_number() {
   return finite_number(0, false, "a number of seconds from 0 (no limit) to 1e9", 1e9);

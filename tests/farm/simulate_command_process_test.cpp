@@ -115,6 +115,33 @@ TEST(SimulateCommand, ListsWithAnEmptyItemAreBadInput) {
   }
 }
 
+// Options may come before DECK: a list option's words used to run on into DECK, so
+// `--sensors -5,-10 DECK` was refused as a bad depth. Each form measures the same run as
+// DECK given first.
+TEST(SimulateCommand, ListOptionsBeforeTheDeckLeaveTheDeckAlone) {
+  TempDir dir;
+  const std::string deck = kExampleDeck.string();
+  const Outcome first = simulate(dir.path(), deck + " --t-end 0.05 --json --sensors -5,-12 --window 0,0.05");
+  ASSERT_EQ(first.code, 0) << first.err;
+  const nlohmann::json expected = nlohmann::json::parse(first.out);
+  for (const std::string& before : {"--sensors -5,-12 --window 0,0.05 " + deck, "--window 0,0.05 --sensors -5 -12 " + deck,
+                                   "--sensors -5,-12 --window 0 0.05 " + deck, "--window 0 0.05 " + deck + " --sensors -5,-12"}) {
+    const Outcome o = simulate(dir.path(), "--t-end 0.05 --json " + before);
+    ASSERT_EQ(o.code, 0) << before << ": " << o.err;
+    const nlohmann::json j = nlohmann::json::parse(o.out);
+    EXPECT_EQ(j.at("P2P"), expected.at("P2P")) << before;
+    EXPECT_EQ(j.at("E_VIV"), expected.at("E_VIV")) << before;
+    EXPECT_EQ(j.at("window"), expected.at("window")) << before;
+  }
+  // A last word that is neither a number nor a file is still refused, naming what it was taken for.
+  const Outcome missing = simulate(dir.path(), "--t-end 0.05 --sensors -5 " + (dir.path() / "none.dat").string());
+  EXPECT_EQ(missing.code, 2) << missing.err;
+  EXPECT_NE(missing.err.find("deck: File does not exist"), std::string::npos) << missing.err;
+  const Outcome after = simulate(dir.path(), deck + " --t-end 0.05 --sensors -5 other");
+  EXPECT_EQ(after.code, 2) << after.err;
+  EXPECT_NE(after.err.find("--sensors: expected"), std::string::npos) << after.err;
+}
+
 // A stored case runs on the study's deck and current: a DECK or --current beside --case, and
 // --db or --case alone, are refused rather than ignored.
 TEST(SimulateCommand, OptionsThatAStoredCaseWouldIgnoreAreBadInput) {
