@@ -73,11 +73,24 @@ Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLa
     }
     return ok_status();
   };
+  // The deck's dtM is the step only when the study steps as the deck says; under auto or a
+  // [simulation] dt it sets just the relaxation step, and a design over it varies nothing the
+  // run measures. (A [[fixed]] dtM, for the relaxation, stays.)
+  auto steps_the_run = [&](const std::string& target, const SpecLoc& loc, const char* what) -> Status {
+    if (target != "option.dtM" || (spec.settings.scheme != "auto" && !spec.settings.dt)) return ok_status();
+    const std::string step = spec.settings.dt ? "[simulation] dt = " + deck::text::format_real(*spec.settings.dt) + " s"
+                                              : "the auto scheme's own step";
+    return Error{loc.where() + ": " + what + " target '" + target + "': the study steps at " + step +
+                 ", so the deck's dtM sets only the relaxation step; to vary the step, give [simulation] a "
+                 "MoorDyn scheme (rk4, rk2, euler) and no dt"};
+  };
   for (const auto& v : spec.variables) {
     if (auto s = check(v.target, v.loc, "[[variable]]"); !s) return s;
+    if (auto s = steps_the_run(v.target, v.loc, "[[variable]]"); !s) return s;
   }
   for (const auto& d : spec.derived) {
     if (auto s = check(d.target, d.loc, "[[derived]]"); !s) return s;
+    if (auto s = steps_the_run(d.target, d.loc, "[[derived]]"); !s) return s;
   }
   for (const auto& f : spec.fixed) {
     if (auto s = check(f.target, f.loc, "[[fixed]]"); !s) return s;

@@ -255,6 +255,25 @@ TEST(StudyBuilder, AFixedPointsMassIsNoDesignVariable) {
   EXPECT_NE(why.find("point 1 is Fixed"), std::string::npos) << why;
 }
 
+// Under auto, or with a [simulation] dt, the deck's dtM is only the relaxation step: a design
+// over it varied nothing the run measured. With a MoorDyn scheme and no dt it is the step.
+TEST(StudyBuilder, ADesignOverDtMIsRefusedWhenTheStudyChoosesItsOwnStep) {
+  std::string dtm = "[sampling]\nn_designs = 4\n[[variable]]\nname = \"h\"\ntarget = \"option.DT\"\nmin = 5e-5\nmax = 1e-4\n";
+  const std::string under_auto = create_error(write_spec("dtm_auto.toml", dtm));
+  EXPECT_NE(under_auto.find("dtm_auto.toml:6: [[variable]] target 'option.dtM': the study steps at the auto scheme's own step"),
+            std::string::npos)
+      << under_auto;
+  const std::string under_dt = create_error(write_spec("dtm_dt.toml", "[simulation]\ndt = 2e-5\nscheme = \"rk4\"\n" + dtm));
+  EXPECT_NE(under_dt.find("[simulation] dt = 2e-05 s"), std::string::npos) << under_dt;
+  auto stepped = create_study(write_spec("dtm_rk4.toml", "[simulation]\nscheme = \"rk4\"\n" + dtm));
+  ASSERT_TRUE(stepped.ok()) << stepped.error().message;
+  EXPECT_EQ(stepped->cases.size(), 5u);  // n_designs 4 and the baseline
+  // A [[fixed]] dtM under auto sets the relaxation step, and stays allowed.
+  auto fixed = create_study(write_spec("dtm_fixed.toml", "[[fixed]]\ntarget = \"option.dtM\"\nvalue = 5e-5\n" +
+                                                             one_variable("M1", "point.3.mass")));
+  EXPECT_TRUE(fixed.ok()) << fixed.error().message;
+}
+
 TEST(StudyBuilder, ASensorThatMeasuresNothingIsRefusedBeforeAnyCaseRuns) {
   // cable_bnes3.dat spans z = -25 (the anchor) to 0 (the fairlead): -30 m lies below it.
   const std::string why = create_error(
