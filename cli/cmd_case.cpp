@@ -1,13 +1,17 @@
 // `vivfarm case show --db FILE ID [--deck]`: one case of a study as stored:
 // its design values, the overrides that make its deck, its state, and with
-// --deck the whole deck it runs.
+// --deck the whole deck it runs. `vivfarm case export --db FILE ID --out DIR`:
+// that deck and the study's current as files that run alone.
 #include <CLI/CLI.hpp>
 
 #include <charconv>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <variant>
 
 #include "command_registry.hpp"
 #include "number_checks.hpp"
@@ -55,48 +59,64 @@ void print_state(const storage::CaseRecord& record,
   }
 }
 
-int run_case_show(const CaseShowArgs& a) {
-  auto db = storage::StudyDb::open_read_only(a.db);
+// One stored case with its study, or the exit code of why not (the message is printed).
+struct StoredCase {
+  storage::StudyDb db;
+  storage::CaseRecord record;
+  study::StudyDefinition def;
+  study::CaseDef c;
+};
+
+std::variant<StoredCase, int> load_stored_case(const std::string& command, const std::string& path,
+                                               std::int64_t id) {
+  auto db = storage::StudyDb::open_read_only(path);
   if (!db) {  // not a study database: bad input, as for status and export
-    std::cerr << "vivfarm case show: " << db.error().message << "\n";
+    std::cerr << "vivfarm " << command << ": " << db.error().message << "\n";
     return kExitBadInput;
   }
   auto stored_def = db->load_definition();
   if (!stored_def) {
-    std::cerr << "vivfarm case show: " << stored_def.error().message << "\n";
+    std::cerr << "vivfarm " << command << ": " << stored_def.error().message << "\n";
     return kExitFailure;
   }
-  auto record = db->load_case(a.id);
+  auto record = db->load_case(id);
   if (!record) {
-    std::cerr << "vivfarm case show: " << a.db << ": " << record.error().message << "\n";
+    std::cerr << "vivfarm " << command << ": " << path << ": " << record.error().message << "\n";
     return kExitBadInput;
   }
   auto def = study::from_storage(*stored_def);
   auto c = def ? study::from_storage(record->definition) : Expected<study::CaseDef>(def.error());
   if (!c) {
-    std::cerr << "vivfarm case show: " << a.db << ": " << c.error().message << "\n";
+    std::cerr << "vivfarm " << command << ": " << path << ": " << c.error().message << "\n";
     return kExitFailure;
   }
-  std::printf("study %s (%s), case %lld: %s\n", def->name.c_str(), a.db.c_str(),
-              static_cast<long long>(c->id),
-              c->is_baseline() ? "baseline (the deck without BNES, no overrides)" : "design");
-  auto results = db->load_results();
-  print_state(*record, results ? *results : std::vector<storage::CaseResult>{});
+  return StoredCase{std::move(*db), std::move(*record), std::move(*def), std::move(*c)};
+}
 
-  if (!c->design.empty()) {
+int run_case_show(const CaseShowArgs& a) {
+  auto loaded = load_stored_case("case show", a.db, a.id);
+  if (const int* code = std::get_if<int>(&loaded)) return *code;
+  auto& [db, record, def, c] = std::get<StoredCase>(loaded);
+  std::printf("study %s (%s), case %lld: %s\n", def.name.c_str(), a.db.c_str(),
+              static_cast<long long>(c.id),
+              c.is_baseline() ? "baseline (the deck without BNES, no overrides)" : "design");
+  auto results = db.load_results();
+  print_state(record, results ? *results : std::vector<storage::CaseResult>{});
+
+  if (!c.design.empty()) {
     std::printf("design values:\n");
-    for (const auto& name : def->variable_names) {
-      auto it = c->design.find(name);
-      if (it != c->design.end()) std::printf("  %-12s %s\n", name.c_str(), exact(it->second).c_str());
+    for (const auto& name : def.variable_names) {
+      auto it = c.design.find(name);
+      if (it != c.design.end()) std::printf("  %-12s %s\n", name.c_str(), exact(it->second).c_str());
     }
   }
   std::printf("overrides (in order, on the %s deck): %zu\n",
-              c->is_baseline() ? "baseline" : "study", c->overrides.size());
-  for (const auto& [path, value] : c->overrides) {
+              c.is_baseline() ? "baseline" : "study", c.overrides.size());
+  for (const auto& [path, value] : c.overrides) {
     std::printf("  %-36s %s\n", path.c_str(), exact(value).c_str());
   }
   if (a.deck) {
-    auto deck = study::case_deck(*def, *c);
+    auto deck = study::case_deck(def, c);
     if (!deck) {
       std::cerr << "vivfarm case show: " << a.db << ": " << deck.error().message << "\n";
       return kExitFailure;
@@ -105,6 +125,62 @@ int run_case_show(const CaseShowArgs& a) {
     std::fflush(stdout);
     std::cout << deck::write_deck(*deck);
   }
+  return kExitOk;
+}
+
+struct CaseExportArgs {
+  std::string db;
+  std::int64_t id = 0;
+  std::string out_dir;
+};
+
+// `text` written whole to `path`, or false with the reason printed.
+bool write_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) {
+    std::cerr << "vivfarm case export: cannot write " << path.string() << "\n";
+    return false;
+  }
+  return true;
+}
+
+std::string number_list(const double* values, std::size_t n) {
+  std::string out;
+  for (std::size_t k = 0; k < n; ++k) out += (k ? "," : "") + exact(values[k]);
+  return out;
+}
+
+int run_case_export(const CaseExportArgs& a) {
+  auto loaded = load_stored_case("case export", a.db, a.id);
+  if (const int* code = std::get_if<int>(&loaded)) return *code;
+  const auto& [db, record, def, c] = std::get<StoredCase>(loaded);
+  auto deck = study::case_deck(def, c);
+  if (!deck) {
+    std::cerr << "vivfarm case export: " << a.db << ": " << deck.error().message << "\n";
+    return kExitFailure;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(a.out_dir, ec);
+  if (ec) {
+    std::cerr << "vivfarm case export: cannot create folder " << a.out_dir << ": " << ec.message() << "\n";
+    return kExitFailure;
+  }
+  // MoorDyn finds the current beside the deck by a fixed name; the deck says which kind.
+  const std::filesystem::path dir = a.out_dir;
+  const std::filesystem::path deck_file = dir / ("case" + std::to_string(c.id) + ".dat");
+  const std::filesystem::path current_file =
+      dir / (def.current_kind == 1 ? "current_profile.txt" : "current_profile_dynamic.txt");
+  if (!write_file(deck_file, deck::write_deck(*deck)) || !write_file(current_file, def.current_text)) return kExitFailure;
+  const study::StudySettings& s = def.settings;
+  std::string command = "vivfarm simulate " + deck_file.string() + " --t-end " + exact(s.t_end);
+  if (!s.scheme.empty()) command += " --scheme " + s.scheme;
+  if (s.dt) command += " --dt " + exact(*s.dt);
+  command += " --sensors " + number_list(s.sensor_z.data(), s.sensor_z.size()) + " --window " +
+             number_list(s.window.data(), s.window.size());
+  std::printf("wrote %s and %s (the study's current)\nrun it as the study does: %s\n",
+              deck_file.string().c_str(), current_file.string().c_str(), command.c_str());
   return kExitOk;
 }
 
@@ -119,6 +195,21 @@ const RegisterCommand reg(25, "case", [](CLI::App& app, int& exit_code) {
   show->add_flag("--deck", args->deck, "also print the full MoorDyn deck the case runs");
   show->footer("Exit codes: 0 ok, 1 the database's contents cannot be read, 2 not a study database or no such case.");
   show->callback([args, &exit_code] { exit_code = run_case_show(*args); });
+
+  auto exported = std::make_shared<CaseExportArgs>();
+  auto* write = group->add_subcommand(
+      "export", "Write the deck a case runs and the study's current into a folder, so that it runs alone");
+  write->add_option("--db", exported->db, "study database file")->required()->check(CLI::ExistingFile);
+  write->add_option("id", exported->id, "case id (0 is the baseline)")->required()->check(non_negative_number(""));
+  write->add_option("--out", exported->out_dir, "folder to write case<ID>.dat and the current file into (created)")
+      ->required();
+  write->footer(
+      "The current keeps MoorDyn's name (current_profile_dynamic.txt, or current_profile.txt for Currents 1), so the "
+      "deck finds it; existing files of those names are replaced. The deck keeps vivfarm's SLIDERS section, which "
+      "MoorDyn does not read. The command printed runs the case with the study's settings.\n"
+      "Exit codes: 0 ok, 1 the database's contents cannot be read or a file cannot be written, 2 not a study database "
+      "or no such case.");
+  write->callback([exported, &exit_code] { exit_code = run_case_export(*exported); });
 });
 
 }  // namespace

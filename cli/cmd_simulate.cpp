@@ -44,6 +44,8 @@ struct CaseInput {
   deck::Deck deck;
   current::CurrentField current;
   solver::RunSettings settings;
+  int current_kind = 2;      // the study's Currents kind, 1 or 2
+  std::string current_name;  // the file the study read it from
 };
 
 Expected<CaseInput> load_case(const std::string& db_path, std::int64_t id) {
@@ -61,7 +63,8 @@ Expected<CaseInput> load_case(const std::string& db_path, std::int64_t id) {
   if (!d) return d.error();
   auto cur = current::read_current_text(def->current_text, def->current_kind, def->current_name);
   if (!cur) return cur.error();
-  return CaseInput{std::move(*d), std::move(*cur), study::run_settings(def->settings)};
+  return CaseInput{std::move(*d), std::move(*cur), study::run_settings(def->settings), def->current_kind,
+                   def->current_name};
 }
 
 const char* status_name(solver::RunStatus s) {
@@ -90,6 +93,16 @@ int run_simulate(const SimulateArgs& a) {
     the_deck = std::move(in->deck);
     field = std::move(in->current);
     s = in->settings;
+    if (!a.current.empty()) {  // the stored case under another current, read as the study reads its own
+      auto cur = current::read_current_file(a.current, in->current_kind);
+      if (!cur) {
+        std::cerr << "vivfarm simulate: " << cur.error().message << "\n";
+        return kExitBadInput;
+      }
+      field = std::move(*cur);
+      the_deck.warnings.push_back("case " + std::to_string(a.case_id) + " runs under --current " + a.current +
+                                  ", not the study's current (" + in->current_name + ")");
+    }
   } else {
     if (a.deck.empty()) {
       std::cerr << "vivfarm simulate: give a DECK, or --db FILE --case ID\n";
@@ -239,7 +252,7 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   auto* db = cmd->add_option("--db", args->db, "study database: with --case, re-run one stored case alone (no DECK)")
                  ->check(CLI::ExistingFile);
   auto* case_id = cmd->add_option("--case", args->case_id,
-                                  "case id in --db (0 = the baseline), run on the study's stored deck and current; the "
+                                  "case id in --db (0 = the baseline), run on the study's stored deck and current (or --current); the "
                                   "study's settings apply unless given here")
                       ->check(finite_number(0, false, "a case id >= 0"));
   case_id->needs(db);
@@ -248,9 +261,10 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   case_id->excludes(deck);
   deck->excludes(case_id);
   cmd->add_option("--current", args->current,
-                  "current file (default: current_profile.txt / current_profile_dynamic.txt beside the deck, as MoorDyn finds it)")
-      ->check(CLI::ExistingFile)
-      ->excludes(case_id);
+                  "current file (default: current_profile.txt / current_profile_dynamic.txt beside the deck, as MoorDyn finds "
+                  "it; with --case, the study's stored current, and this file instead runs the case under another, read "
+                  "as the study's Currents kind)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--t-end", args->t_end, "simulated time, s")->default_val(10.0)->check(positive_number("s"));
   cmd->add_option("--dt", args->dt,
                   "time step, s (default: the deck's dtM, MoorDyn's CFL step when it gives none, or the auto scheme's choice); shortened, if need be, "

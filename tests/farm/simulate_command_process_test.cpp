@@ -142,20 +142,84 @@ TEST(SimulateCommand, ListOptionsBeforeTheDeckLeaveTheDeckAlone) {
   EXPECT_NE(after.err.find("--sensors: expected"), std::string::npos) << after.err;
 }
 
-// A stored case runs on the study's deck and current: a DECK or --current beside --case, and
-// --db or --case alone, are refused rather than ignored.
+// A stored case runs on the study's deck: a DECK beside --case, and --db or --case alone,
+// are refused rather than ignored (--current beside --case runs it under that file, below).
 TEST(SimulateCommand, OptionsThatAStoredCaseWouldIgnoreAreBadInput) {
   TempDir dir;
   const std::string db = (dir.path() / "any.db").string();
   std::ofstream(db) << "not opened: the arguments are refused first";
   const std::string deck = kExampleDeck.string();
   const std::string current = (kExampleDeck.parent_path() / "current_profile_dynamic.txt").string();
-  for (const std::string& args : {"--db " + db + " --case 1 --current " + current, "--db " + db + " " + deck,
-                                 "--case 1 " + deck, "--db " + db + " --case -3"}) {
+  for (const std::string& args : {"--db " + db + " " + deck, "--case 1 " + deck, "--db " + db + " --case -3",
+                                 "--db " + db + " --case 1 --current " + current + " " + deck}) {
     const Outcome o = simulate(dir.path(), args);
     EXPECT_EQ(o.code, 2) << args << ": " << o.err;
     EXPECT_EQ(o.out, "") << args;
   }
+}
+
+// A stored case re-runs alone to the bit: through --db/--case, and as the deck and current
+// `case export` writes, run with the command it prints. --current beside --case runs it under
+// another current, the same as that deck beside that current.
+TEST(SimulateCommand, AStoredCaseRerunsAloneAndUnderAnotherCurrent) {
+  TempDir dir;
+  TestStudyOptions o;
+  o.n_designs = 2;
+  o.t_end = 0.05;
+  const fs::path spec = write_test_spec(dir.path(), o);
+  const std::string db = (dir.path() / "study.db").string();
+  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " run " + spec.string() + " --db " + db + " --workers 1 > " +
+                         (dir.path() / "run.log").string() + " 2>&1")
+                            .c_str()),
+            0)
+      << file_text(dir.path() / "run.log");
+  auto reader = storage::StudyDb::open_read_only(db);
+  ASSERT_TRUE(reader);
+  const auto stored = reader->load_results();
+  ASSERT_TRUE(stored);
+  ASSERT_EQ(stored->size(), 3u);  // the baseline and 2 designs
+  const storage::CaseResult& two = stored->back();
+  ASSERT_EQ(two.case_id, 2);
+
+  const Outcome again = simulate(dir.path(), "--db " + db + " --case 2 --json");
+  ASSERT_EQ(again.code, 0) << again.err;
+  const nlohmann::json j = nlohmann::json::parse(again.out);
+  EXPECT_EQ(j.at("E_VIV").get<double>(), two.metrics.e_viv);
+  EXPECT_EQ(j.at("E_drag").get<double>(), two.metrics.e_drag);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(j.at("P2P")[k].get<double>(), two.metrics.p2p[k]) << k;
+  EXPECT_EQ(j.at("steps").get<std::int64_t>(), two.stats.steps);
+
+  // case export: the deck and the study's current beside it, and the command that runs them.
+  const fs::path out = dir.path() / "case2";
+  const std::string exported = (dir.path() / "export.txt").string();
+  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " case export --db " + db + " 2 --out " + out.string() + " > " +
+                         exported + " 2>&1")
+                            .c_str()),
+            0)
+      << file_text(exported);
+  const std::string said = file_text(exported);
+  const std::string prefix = "run it as the study does: vivfarm simulate ";
+  const std::size_t at = said.find(prefix);
+  ASSERT_NE(at, std::string::npos) << said;
+  const std::string printed = said.substr(at + prefix.size(), said.find('\n', at) - at - prefix.size());
+  const Outcome alone = simulate(dir.path(), printed + " --json");
+  ASSERT_EQ(alone.code, 0) << printed << ": " << alone.err;
+  const nlohmann::json k = nlohmann::json::parse(alone.out);
+  EXPECT_EQ(k.at("E_VIV").get<double>(), two.metrics.e_viv) << printed;
+  EXPECT_EQ(k.at("P2P"), j.at("P2P")) << printed;
+
+  // Under P2 (examples/decks/p2: Upeak 3 m/s against P1's 2): not the stored result, and
+  // the same as the exported deck run beside the P2 file.
+  const std::string p2 = (fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p2/current_profile_dynamic.txt").string();
+  const Outcome under_p2 = simulate(dir.path(), "--db " + db + " --case 2 --json --current " + p2);
+  ASSERT_EQ(under_p2.code, 0) << under_p2.err;
+  const nlohmann::json m = nlohmann::json::parse(under_p2.out);
+  EXPECT_NE(m.at("E_VIV").get<double>(), two.metrics.e_viv);
+  ASSERT_EQ(m.at("warnings").size(), 1u) << m.dump();
+  EXPECT_NE(m.at("warnings")[0].get<std::string>().find("case 2 runs under --current " + p2), std::string::npos);
+  const Outcome beside_p2 = simulate(dir.path(), printed + " --json --current " + p2);
+  ASSERT_EQ(beside_p2.code, 0) << beside_p2.err;
+  EXPECT_EQ(nlohmann::json::parse(beside_p2.out).at("E_VIV"), m.at("E_VIV"));
 }
 
 TEST(SimulateCommand, ACurrentFileGivenToADeckWithoutCurrentsIsAppliedWithAWarning) {
