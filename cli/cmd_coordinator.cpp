@@ -14,6 +14,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "output_guard.hpp"
 #include "study_token.hpp"
 #include "number_checks.hpp"
 #include "endpoint_check.hpp"
@@ -56,6 +57,10 @@ int run_coordinator(const CoordinatorArgs& a) {
   if (!std::filesystem::is_regular_file(a.db, ec)) {
     std::cerr << "vivfarm coordinator: study database " << a.db
               << ": no such file (create it with `vivfarm study create`)\n";
+    return kExitBadInput;
+  }
+  if (const std::string why = overwrites_input("--endpoint-file", a.endpoint_file, database_files(a.db)); !why.empty()) {
+    std::cerr << "vivfarm coordinator: " << why << "\n";
     return kExitBadInput;
   }
   // A file that is not a readable study is bad input; a study that cannot be

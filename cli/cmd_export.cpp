@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "command_registry.hpp"
+#include "output_guard.hpp"
 #include "storage/csv_export.hpp"
 #include "storage/study_db.hpp"
 
@@ -24,6 +25,10 @@ int run_export(storage::ExportKind kind, const ExportArgs& a) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(a.db, ec)) {
     std::cerr << "vivfarm export: study database " << a.db << ": no such file\n";
+    return kExitBadInput;
+  }
+  if (const std::string why = overwrites_input("-o", a.output, database_files(a.db)); !why.empty()) {
+    std::cerr << "vivfarm export: " << why << "\n";
     return kExitBadInput;
   }
   if (a.output == "-") {

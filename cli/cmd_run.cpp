@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "output_guard.hpp"
 #include "study_token.hpp"
 #include "number_checks.hpp"
 #include "endpoint_check.hpp"
@@ -365,6 +366,14 @@ int print_summary(const RunArgs& a) {
 int run_study(const RunArgs& a_in) {
   RunArgs a = a_in;
   if (a.log.empty()) a.log = a.db + ".log";
+  auto log_inputs = database_files(a.db);
+  log_inputs.emplace_back(a.spec, "the study spec");
+  for (const std::string& why : {overwrites_input("--log", a.log, log_inputs),
+                                 overwrites_input("--db", a.db, {{a.spec, "the study spec"}})}) {
+    if (why.empty()) continue;
+    std::cerr << "vivfarm run: " << why << "\n";
+    return kExitBadInput;
+  }
   if (int made = ensure_study(a); made != kExitOk) return made;
 
   const int log_fd = open(a.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "command_registry.hpp"
+#include "output_guard.hpp"
 #include "storage/study_db.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
@@ -31,6 +32,10 @@ std::string join_ids(const std::set<int>& ids) {
 }
 
 int run_study_create(const StudyCreateArgs& a) {
+  if (const std::string why = overwrites_input("--db", a.db, {{a.spec, "the study spec"}}); !why.empty()) {
+    std::cerr << "vivfarm study create: " << why << "\n";
+    return kExitBadInput;
+  }
   std::error_code ec;
   if (!a.force && std::filesystem::exists(a.db, ec)) {
     std::cerr << "vivfarm study create: " << a.db
@@ -60,6 +65,10 @@ int run_study_create(const StudyCreateArgs& a) {
               def.current_name.c_str(), def.current_kind);
   std::printf("  BNES     points %s; baseline without them weighs %.6g kg\n",
               join_ids(facts.bnes.points).c_str(), facts.baseline_mass.total());
+  std::printf("  mass     %s\n", facts.mass_matching
+                                      ? "matched: every design weighs what the baseline weighs (mass_matching)"
+                                      : "not matched: a design weighs the baseline plus its BNES masses and chords "
+                                        "(mass_matching = true matches it, as the paper does)");
   std::printf("  run      t_end %g s, scheme %s, sensors %g %g %g m, window [%g, %g] s\n",
               def.settings.t_end, def.settings.scheme.c_str(), def.settings.sensor_z[0],
               def.settings.sensor_z[1], def.settings.sensor_z[2], def.settings.window[0],

@@ -338,6 +338,7 @@ Expected<Study> create_study(const std::filesystem::path& spec_file, std::option
   study.facts.bnes = std::move(*layout);
   study.facts.deck_mass = *deck_mass;
   study.facts.baseline_mass = *baseline_mass;
+  study.facts.mass_matching = spec->mass_matching;
   return study;
 }
 

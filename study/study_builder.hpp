@@ -41,6 +41,7 @@ struct StudyFacts {
   MassBudget deck_mass;        // the study deck with the fixed fields, before mass matching
   MassBudget baseline_mass;    // the baseline deck
   bool seed_drawn = false;     // the spec gave no seed; one was drawn
+  bool mass_matching = false;  // the spec's mass_matching: every design weighs the baseline
   std::vector<std::string> deck_warnings;  // the study deck's (the reader's), then its runs' start notes
 };
 

@@ -1,6 +1,8 @@
 // What the program says when a command cannot go on: the cause, not only its symptom.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -48,6 +50,64 @@ TEST(CliMessages, RunOnAStudyAnotherCoordinatorServesSaysSo) {
   EXPECT_NE(file_text(log).find("before listening: vivfarm coordinator: study database"), std::string::npos)
       << file_text(log);
   EXPECT_NE(file_text(log).find("already open for writing by another process"), std::string::npos) << file_text(log);
+}
+
+// study create says whether the designs are mass matched (off is the spec's default, the
+// paper always matches): a spec that leaves it out no longer passes without a word.
+TEST(CliMessages, StudyCreateSaysWhetherTheDesignsAreMassMatched) {
+  TempDir dir;
+  const std::string matched = test_spec_text(TestStudyOptions{});
+  std::string unmatched = matched;
+  unmatched.erase(unmatched.find("mass_matching = true\n"), std::string("mass_matching = true\n").size());
+  int k = 0;
+  for (const auto& [text, said] : {std::pair<std::string, std::string>{matched, "mass     matched: every design weighs"},
+                                   {unmatched, "mass     not matched: a design weighs the baseline plus its BNES"}}) {
+    const fs::path spec = dir.path() / ("s" + std::to_string(k) + ".toml");
+    std::ofstream(spec) << text;
+    const fs::path log = dir.path() / ("create" + std::to_string(k++) + ".txt");
+    ASSERT_EQ(run_vivfarm({"study", "create", spec.string(), "--db", spec.string() + ".db"}, log, kBound), 0)
+        << file_text(log);
+    EXPECT_NE(file_text(log).find(said), std::string::npos) << file_text(log);
+  }
+}
+
+// An output named like an input the command reads is refused, bad input, and the input is
+// left as it was: `export -o study.db` replaced the study with a CSV, exit 0.
+TEST(CliMessages, AnOutputThatWouldOverwriteAnInputIsRefused) {
+  TempDir dir;
+  const fs::path db = stored_study(dir.path(), 1);
+  const fs::path spec = dir.path() / "study.toml";
+  const std::string db_text = file_text(db), spec_text = file_text(spec);
+  fs::create_symlink(db, dir.path() / "link.db");
+  struct Refused {
+    std::vector<std::string> args;
+    std::string said;
+  };
+  const std::vector<Refused> cases = {
+      {{"export", "pareto", "--db", db.string(), "-o", db.string()}, "-o " + db.string() + " is the study database"},
+      {{"export", "results", "--db", db.string(), "-o", (dir.path() / "link.db").string()}, "is the study database"},
+      {{"coordinator", "--db", db.string(), "--endpoint-file", db.string(), "--exit-when-done"},
+       "--endpoint-file " + db.string() + " is the study database"},
+      {{"run", spec.string(), "--db", db.string(), "--log", spec.string()}, "--log " + spec.string() + " is the study spec"},
+      {{"run", spec.string(), "--db", spec.string()}, "--db " + spec.string() + " is the study spec"},
+      {{"study", "create", spec.string(), "--db", spec.string(), "--force"}, "--db " + spec.string() + " is the study spec"},
+  };
+  int k = 0;
+  for (const Refused& c : cases) {
+    const fs::path log = dir.path() / ("out" + std::to_string(k++) + ".txt");
+    EXPECT_EQ(run_vivfarm(c.args, log, kBound), 2) << c.args[0] << " " << c.args[1] << ": " << file_text(log);
+    EXPECT_NE(file_text(log).find(c.said + " ("), std::string::npos) << file_text(log);
+    EXPECT_EQ(file_text(db), db_text) << c.args[0] << " changed the database";
+    EXPECT_EQ(file_text(spec), spec_text) << c.args[0] << " changed the spec";
+  }
+  // A relative name of a file that is not there yet (SQLite makes the -wal while it reads).
+  const fs::path log = dir.path() / "wal.txt";
+  const std::string in_dir = "cd " + dir.path().string() + " && " + VIVFARM_BIN + " export results --db " +
+                             db.filename().string() + " -o ./" + db.filename().string() + "-wal > " + log.string() + " 2>&1";
+  const int status = std::system(in_dir.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << file_text(log);
+  EXPECT_NE(file_text(log).find("is the study database's write-ahead log"), std::string::npos) << file_text(log);
+  EXPECT_FALSE(fs::exists(dir.path() / (db.filename().string() + "-wal")));
 }
 
 }  // namespace
