@@ -191,7 +191,7 @@ const RegisterCommand reg(25, "case", [](CLI::App& app, int& exit_code) {
   auto* show = group->add_subcommand(
       "show", "Print a case's design values and deck overrides (and with --deck its whole deck)");
   show->add_option("--db", args->db, "study database file")->required()->check(CLI::ExistingFile);
-  show->add_option("id", args->id, "case id (0 is the baseline)")->required()->check(non_negative_number(""));
+  show->add_option("id", args->id, "case id (0 is the baseline)")->required()->transform(case_id_number());
   show->add_flag("--deck", args->deck, "also print the full MoorDyn deck the case runs");
   show->footer("Exit codes: 0 ok, 1 the database's contents cannot be read, 2 not a study database or no such case.");
   show->callback([args, &exit_code] { exit_code = run_case_show(*args); });
@@ -200,7 +200,7 @@ const RegisterCommand reg(25, "case", [](CLI::App& app, int& exit_code) {
   auto* write = group->add_subcommand(
       "export", "Write the deck a case runs and the study's current into a folder, so that it runs alone");
   write->add_option("--db", exported->db, "study database file")->required()->check(CLI::ExistingFile);
-  write->add_option("id", exported->id, "case id (0 is the baseline)")->required()->check(non_negative_number(""));
+  write->add_option("id", exported->id, "case id (0 is the baseline)")->required()->transform(case_id_number());
   write->add_option("--out", exported->out_dir, "folder to write case<ID>.dat and the current file into (created)")
       ->required();
   write->footer(

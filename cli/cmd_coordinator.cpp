@@ -129,11 +129,11 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
                   "a case failing this many times the same way (diverged, invalid, timeout) is "
                   "recorded failed")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
+      ->transform(whole_number(1, 1000000, "a whole number from 1 to 1000000"));
   cmd->add_option("--worker-loss-limit", args->worker_loss_limit,
                   "a case whose worker is lost this many times is recorded failed (worker_lost)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
+      ->transform(whole_number(1, 1000000, "a whole number from 1 to 1000000"));
   cmd->add_option("--token-file", args->token_file,
                   "a file whose first line is the study's token: only workers that present it get cases "
                   "(default: the VIVFARM_TOKEN environment variable; neither: any worker may join)");

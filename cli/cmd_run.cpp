@@ -548,10 +548,10 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--workers", args->workers, "worker processes to start")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+      ->transform(whole_number(1, 1024, "a whole number from 1 to 1024"));
   cmd->add_option("--jobs", args->jobs, "solver threads per worker")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+      ->transform(whole_number(1, 1024, "a whole number from 1 to 1024"));
   cmd->add_option("--bind", args->bind, "coordinator endpoint (tcp://127.0.0.1:* = any free port)")
       ->capture_default_str()
       ->check(zmq_endpoint(true));

@@ -254,7 +254,7 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   auto* case_id = cmd->add_option("--case", args->case_id,
                                   "case id in --db (0 = the baseline), run on the study's stored deck and current (or --current); the "
                                   "study's settings apply unless given here")
-                      ->check(finite_number(0, false, "a case id >= 0"));
+                      ->transform(case_id_number());
   case_id->needs(db);
   db->needs(case_id);
   auto* deck = cmd->get_option("deck");

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "command_registry.hpp"
+#include "number_checks.hpp"
 #include "study_token.hpp"
 #include "endpoint_check.hpp"
 #include "protocol.hpp"
@@ -68,11 +69,11 @@ const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
       ->check(zmq_endpoint(false));
   cmd->add_option("--jobs", args->jobs, "solver threads (cases run at once)")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1024));
+      ->transform(whole_number(1, 1024, "a whole number from 1 to 1024"));
   cmd->add_option("--prefetch", args->prefetch,
                   "cases held beyond --jobs so that no thread waits for its next case")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1024));
+      ->transform(whole_number(0, 1024, "a whole number from 0 to 1024"));
   cmd->add_option("--name", args->name, "name in logs and the database (default host:pid)");
   cmd->add_flag("--until-done", args->until_done,
                 "exit when the coordinator reports the study complete");

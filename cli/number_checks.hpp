@@ -12,8 +12,10 @@
 
 namespace vivfarm::cli {
 
-// `text` whole as a finite number, or nothing.
+// `text` whole as a finite decimal number, or nothing: strtod alone would also take a
+// leading blank, hex ("0x1p-3") and "inf".
 inline std::optional<double> finite_value(const std::string& text) {
+  if (text.find_first_not_of("0123456789+-.eE") != std::string::npos) return std::nullopt;
   const char* begin = text.c_str();
   char* end = nullptr;
   const double v = std::strtod(begin, &end);
@@ -33,6 +35,25 @@ inline CLI::Validator finite_number(double min, bool strict, const std::string& 
       },
       what);
 }
+
+// A whole number from `min` to `max` (at most 2^53), read in decimal: "08" is 8, and "3.0" or
+// "1e2" are 3 and 100. The text is rewritten in plain digits, because CLI11's own integer
+// conversion reads "010" as octal 8 and "0x10" as hex. Give it with ->transform(), which
+// keeps the rewrite (->check() discards it).
+inline CLI::Validator whole_number(long long min, long long max, const std::string& what) {
+  return CLI::Validator(
+      [min, max, what](std::string& text) -> std::string {
+        const std::optional<double> v = finite_value(text);
+        if (!v || *v != std::floor(*v) || *v < static_cast<double>(min) || *v > static_cast<double>(max))
+          return "expected " + what + ", got '" + text + "'";
+        text = std::to_string(static_cast<long long>(*v));
+        return {};
+      },
+      what);
+}
+
+// A stored case's id: n_designs is at most 1e6, and the check stays exact in a double.
+inline CLI::Validator case_id_number() { return whole_number(0, 1LL << 53, "a case id >= 0"); }
 
 inline CLI::Validator positive_number(const std::string& unit) {
   return finite_number(0, true, "a number > 0" + (unit.empty() ? "" : " (" + unit + ")"));

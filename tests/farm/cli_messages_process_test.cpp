@@ -52,6 +52,31 @@ TEST(CliMessages, RunOnAStudyAnotherCoordinatorServesSaysSo) {
   EXPECT_NE(file_text(log).find("already open for writing by another process"), std::string::npos) << file_text(log);
 }
 
+// Numbers are read in decimal, as the checks read them: CLI11's integer conversion took
+// "010" as octal 8 (`case show 010` printed case 8) and "0x3" as hex, and strtod took hex
+// floats and a leading blank.
+TEST(CliMessages, NumbersAreReadInDecimal) {
+  TempDir dir;
+  const fs::path db = stored_study(dir.path(), 10);  // cases 0..10
+  int k = 0;
+  for (const auto& [id, said] : {std::pair<std::string, std::string>{"010", "case 10: design"}, {"3.0", "case 3: design"},
+                                 {"1e1", "case 10: design"}}) {
+    const fs::path log = dir.path() / ("show" + std::to_string(k++) + ".txt");
+    ASSERT_EQ(run_vivfarm({"case", "show", "--db", db.string(), id}, log, kBound), 0) << id << ": " << file_text(log);
+    EXPECT_NE(file_text(log).find(said), std::string::npos) << id << ": " << file_text(log);
+  }
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"case", "show", "--db", db.string(), "0x3"}, {"case", "show", "--db", db.string(), " 3"},
+        {"case", "show", "--db", db.string(), "99999999999999999999"},
+        {"simulate", "--db", db.string(), "--case", "0x1"},
+        {"run", (dir.path() / "study.toml").string(), "--db", db.string(), "--workers", "0x2"},
+        {"simulate", (fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_baseline.dat").string(), "--t-end", "0x1p-3"}}) {
+    const fs::path log = dir.path() / ("bad" + std::to_string(k++) + ".txt");
+    EXPECT_EQ(run_vivfarm(bad, log, kBound), 2) << bad.back() << ": " << file_text(log);
+    EXPECT_NE(file_text(log).find(": expected "), std::string::npos) << file_text(log);
+  }
+}
+
 // study create says whether the designs are mass matched (off is the spec's default, the
 // paper always matches): a spec that leaves it out no longer passes without a word.
 TEST(CliMessages, StudyCreateSaysWhetherTheDesignsAreMassMatched) {
