@@ -111,14 +111,16 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
       "coordinator",
       "Serve a study to workers over ZeroMQ (ROUTER), recording every outcome in --db");
   cmd->add_option("--db", args->db, "study database (made by `vivfarm study create`)")
-      ->required();
+      ->required()
+      ->check(file_name("a study database"));
   cmd->add_option("--bind", args->bind,
                   "endpoint to listen on: tcp://ADDRESS:PORT, ADDRESS an IP address, * (all) or an interface name (not a "
                   "host name); PORT * takes a free port (printed on stdout)")
       ->capture_default_str()
       ->check(zmq_endpoint(true));
   cmd->add_option("--endpoint-file", args->endpoint_file,
-                  "also write the bound endpoint to this file once listening");
+                  "also write the bound endpoint to this file once listening")
+      ->check(file_name("a file name"));
   cmd->add_flag("--exit-when-done", args->exit_when_done,
                 "exit once every case is done or failed (default: keep serving)");
   cmd->add_option("--case-wall-limit", args->wall_limit_s,

@@ -69,9 +69,11 @@ void add_kind(CLI::App& parent, const char* name, const char* description,
   auto args = std::make_shared<ExportArgs>();
   auto* cmd = parent.add_subcommand(name, description);
   cmd->add_option("--db", args->db, "study database (SQLite file made by `vivfarm study create`)")
-      ->required();
+      ->required()
+      ->check(file_name("a study database"));
   cmd->add_option("-o,--output", args->output, "CSV file to write (replaced whole), or - for stdout")
-      ->required();
+      ->required()
+      ->check(file_name("a CSV file name or -"));
   cmd->callback([args, kind, &exit_code] { exit_code = run_export(kind, *args); });
 }
 

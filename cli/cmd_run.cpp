@@ -366,6 +366,10 @@ int print_summary(const RunArgs& a) {
 int run_study(const RunArgs& a_in) {
   RunArgs a = a_in;
   if (a.log.empty()) a.log = a.db + ".log";
+  if (auto token = study_token(""); !token) {  // a VIVFARM_TOKEN of blanks would let any worker in
+    std::cerr << "vivfarm run: " << token.error().message << "\n";
+    return kExitBadInput;
+  }
   auto log_inputs = database_files(a.db);
   log_inputs.emplace_back(a.spec, "the study spec");
   for (const std::string& why : {overwrites_input("--log", a.log, log_inputs),
@@ -545,7 +549,8 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--db", args->db,
                   "study database; created from SPEC if missing, resumed if it holds the study SPEC builds (its deck, current, settings and cases; comments may differ)")
-      ->required();
+      ->required()
+      ->check(file_name("a database file name"));
   cmd->add_option("--workers", args->workers, "worker processes to start")
       ->capture_default_str()
       ->transform(whole_number(1, 1024, "a whole number from 1 to 1024"));
@@ -555,7 +560,7 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--bind", args->bind, "coordinator endpoint (tcp://127.0.0.1:* = any free port)")
       ->capture_default_str()
       ->check(zmq_endpoint(true));
-  cmd->add_option("--log", args->log, "where the children's logs go (default: DB.log)");
+  cmd->add_option("--log", args->log, "where the children's logs go (default: DB.log)")->check(file_name("a log file name"));
   cmd->add_option("--case-wall-limit", args->wall_limit_s,
                   "s of wall time per case before it counts as timed out; 0 = none")
       ->capture_default_str()

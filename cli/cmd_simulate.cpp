@@ -274,7 +274,9 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "time scheme: rk4, rk2 (midpoint), euler (as MoorDyn steps them), heun (two-stage; MoorDyn's VIV memory), rk4c, lsrk54, lsrk54-split, lsrk54-damp (the "
                   "continuous VIV memory; -split sub-steps the BNES chords, -damp applies fixed-ended lines' axial damping "
                   "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
-                  "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme");
+                  "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme")
+      ->check(CLI::Validator([](std::string& name) { return name.empty() ? std::string("expected a scheme name, got ''") : std::string(); },
+                             "NAME"));
   cmd->add_option("--sensors", args->sensors_text,
                   "P2P sensing depths at t = 0, m, comma-separated (or apart): each takes the nearest cable node; a depth outside the cable or nearest a fixed end is "
                   "refused (with the defaults, a warning)")
@@ -286,7 +288,7 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");
   cmd->add_option("--rod-moments", args->rod_moments,
                   "carried: clamped lines pass their bending moment to rods (default); moordyn: drop it, as MoorDyn v2.7.1 does")
-      ->check(CLI::IsMember({"carried", "moordyn"}))
+      ->transform(CLI::IsMember({"carried", "moordyn"}, CLI::ignore_case))
       ->default_str("carried");
   cmd->add_flag("--json", args->json, "print one JSON object on stdout");
   cmd->footer(

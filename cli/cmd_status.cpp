@@ -171,7 +171,7 @@ const RegisterCommand reg(50, "status", [](CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", args->json, "print one JSON object instead of a table");
   cmd->add_option("--timeout", args->timeout_s, "s to wait for the coordinator's answer")
       ->capture_default_str()
-      ->check(positive_number("s"));
+      ->check(finite_number(0, true, "a number of seconds > 0, at most 1e6", 1e6));
   cmd->footer(
       "From --db: cases done/running/pending/failed, the front size and the selected design.\n"
       "From --connect: also workers alive, solver threads, results/s, ETA and rejected frames.\n"

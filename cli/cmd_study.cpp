@@ -89,7 +89,7 @@ const RegisterCommand reg(20, "study", [](CLI::App& app, int& exit_code) {
   create->add_option("spec", args->spec, "study spec file (TOML; docs/study-spec.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  create->add_option("--db", args->db, "study database file to create")->required();
+  create->add_option("--db", args->db, "study database file to create")->required()->check(file_name("a database file name"));
   create->add_flag("--force", args->force, "replace an existing database (its results are lost)");
   create->footer("Exit codes: 0 created, 1 the database could not be written, 2 bad spec, "
                  "deck or current, or --db exists without --force.");

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
       std::make_shared<spdlog::logger>("", std::make_shared<spdlog::sinks::stderr_color_sink_mt>()));
   CLI::App app{"vivfarm: VIV of subsea cables with BNES attachments, simulated and optimised as a job farm"};
   app.require_subcommand(1);
+  app.fallthrough();  // --log-level after the command too (the commands, made below, inherit it)
   app.set_version_flag("--version", "vivfarm 0.1.0");
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")

@@ -86,9 +86,17 @@ inline std::string join_tokens(const std::vector<std::string>& tokens) {
   return out;
 }
 
-// A case's wall-time limit: 0 (none) up to 1e9 s (31 years; a lease in ms stays exact).
+// A case's wall-time limit: 0 (none), or 1 ms (a worker's clock step) up to 1e9 s (31 years;
+// a lease in ms stays exact). Below 1 ms the worker raised it to 1 ms without a word.
 inline CLI::Validator wall_limit_number() {
-  return finite_number(0, false, "a number of seconds from 0 (no limit) to 1e9", 1e9);
+  const std::string what = "a number of seconds: 0 (no limit), or from 0.001 to 1e9";
+  return CLI::Validator(
+      [what](std::string& text) -> std::string {
+        const std::optional<double> v = finite_value(text);
+        if (!v || !(*v == 0 || (*v >= 1e-3 && *v <= 1e9))) return "expected " + what + ", got '" + text + "'";
+        return {};
+      },
+      what);
 }
 
 }  // namespace vivfarm::cli

@@ -2,6 +2,8 @@
 // replaced the study with a CSV, and `run --log spec.toml` appended logs to the spec.
 #pragma once
 
+#include <CLI/CLI.hpp>
+
 #include <filesystem>
 #include <string>
 #include <system_error>
@@ -43,6 +45,20 @@ inline std::string overwrites_input(const std::string& option, const std::string
       return option + " " + output + " is " + what + " (" + path + "); writing it would destroy it";
   }
   return {};
+}
+
+// A file's name: not empty, not a folder, and not "=NAME" (CLI11 reads `-o=NAME` as the
+// short option -o with the value "=NAME"; the long form --output=NAME takes NAME).
+inline CLI::Validator file_name(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string {
+        if (text.empty()) return "expected " + what + ", got ''";
+        if (text.front() == '=') return "'" + text + "' begins with '=': write -o NAME or --output=NAME";
+        std::error_code ec;
+        if (std::filesystem::is_directory(text, ec)) return text + " is a folder; expected " + what;
+        return {};
+      },
+      what);
 }
 
 }  // namespace vivfarm::cli

@@ -14,16 +14,23 @@ namespace vivfarm::cli {
 
 inline constexpr const char* kTokenVariable = "VIVFARM_TOKEN";
 
-// Blanks and a CR at the end do not count, from a file or the environment alike.
+// Blanks and a CR at either end do not count, from a file or the environment alike.
 inline std::string trimmed(std::string token) {
-  while (!token.empty() && (token.back() == '\r' || token.back() == ' ' || token.back() == '\t')) token.pop_back();
-  return token;
+  const auto blank = [](char c) { return c == '\r' || c == ' ' || c == '\t'; };
+  while (!token.empty() && blank(token.back())) token.pop_back();
+  std::size_t first = 0;
+  while (first < token.size() && blank(token[first])) ++first;
+  return token.substr(first);
 }
 
 inline Expected<std::string> study_token(const std::string& token_file) {
   if (token_file.empty()) {
     const char* env = std::getenv(kTokenVariable);
-    return trimmed(env != nullptr ? env : "");
+    const std::string set = env != nullptr ? env : "";
+    // Set but blank would be no token at all, so any worker would get cases: a mistake, said.
+    if (!set.empty() && trimmed(set).empty())
+      return Error{std::string(kTokenVariable) + " holds only blanks; unset it for no token, or give a secret"};
+    return trimmed(set);
   }
   std::ifstream in(token_file);
   if (!in) return Error{"token file " + token_file + ": cannot open it"};

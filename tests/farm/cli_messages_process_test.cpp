@@ -77,6 +77,53 @@ TEST(CliMessages, NumbersAreReadInDecimal) {
   }
 }
 
+// Values a command could only misuse are refused, naming the option, exit 2 (bad input):
+// each of these used to run on (a blank token let any worker in; a 1e-6 s limit became
+// 1 ms; a timeout of 1e16 s overflowed to "no answer within -9223372036854775808 ms";
+// -o=f.csv wrote "=f.csv") or failed later, exit 1.
+TEST(CliMessages, ValuesACommandWouldMisuseAreRefusedByName) {
+  TempDir dir;
+  const fs::path db = stored_study(dir.path(), 1);
+  const std::string spec = (dir.path() / "study.toml").string();
+  const std::string deck = (fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_baseline.dat").string();
+  const fs::path folder = dir.path() / "folder";
+  fs::create_directories(folder);
+  struct Refused {
+    std::vector<std::string> args;
+    std::string said;
+  };
+  const std::vector<Refused> cases = {
+      {{"export", "pareto", "--db", db.string(), "-o=f.csv"}, "'=f.csv' begins with '='"},
+      {{"export", "pareto", "--db", db.string(), "-o", ""}, "--output: expected a CSV file name or -, got ''"},
+      {{"study", "create", spec, "--db", folder.string(), "--force"}, "is a folder; expected a database file name"},
+      {{"coordinator", "--db", folder.string()}, "is a folder; expected a study database"},
+      {{"run", spec, "--db", db.string(), "--log", folder.string()}, "is a folder; expected a log file name"},
+      {{"coordinator", "--db", db.string(), "--case-wall-limit", "1e-6"}, "--case-wall-limit: expected a number of seconds"},
+      {{"status", "--connect", "tcp://127.0.0.1:1", "--timeout", "1e16"}, "--timeout: expected a number of seconds > 0"},
+      {{"simulate", deck, "--scheme", ""}, "--scheme: expected a scheme name"},
+      {{"worker", "--connect", "tcp://127.0.0.1:1", "--name", ""}, "--name: expected a name"},
+  };
+  int k = 0;
+  for (const Refused& c : cases) {
+    const fs::path log = dir.path() / ("out" + std::to_string(k++) + ".txt");
+    EXPECT_EQ(run_vivfarm(c.args, log, kBound), 2) << c.args[0] << " " << c.args.back() << ": " << file_text(log);
+    EXPECT_NE(file_text(log).find(c.said), std::string::npos) << file_text(log);
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "=f.csv"));
+  // A VIVFARM_TOKEN of blanks was no token: refused by the coordinator and by run.
+  for (const std::string& command : {"coordinator --db " + db.string(), "run " + spec + " --db " + db.string()}) {
+    const fs::path log = dir.path() / ("token" + std::to_string(k++) + ".txt");
+    const int status =
+        std::system(("VIVFARM_TOKEN='   ' " + std::string(VIVFARM_BIN) + " " + command + " > " + log.string() + " 2>&1").c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << command << ": " << file_text(log);
+    EXPECT_NE(file_text(log).find("VIVFARM_TOKEN holds only blanks"), std::string::npos) << file_text(log);
+  }
+  // Accepted now: --log-level after the command, and a choice in any case.
+  const fs::path log = dir.path() / "accepted.txt";
+  EXPECT_EQ(run_vivfarm({"simulate", deck, "--t-end", "0.01", "--log-level", "warn", "--rod-moments", "MoorDyn"}, log, kBound), 0)
+      << file_text(log);
+}
+
 // study create says whether the designs are mass matched (off is the spec's default, the
 // paper always matches): a spec that leaves it out no longer passes without a word.
 TEST(CliMessages, StudyCreateSaysWhetherTheDesignsAreMassMatched) {
