@@ -88,6 +88,7 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     // A whole cluster reconnects at once after a restart; libzmq's default
     // backlog of 100 would make the rest wait for TCP's SYN retries.
     impl->router.set(zmq::sockopt::backlog, 4096);
+    if (proto::is_ipv6_endpoint(config.bind)) impl->router.set(zmq::sockopt::ipv6, true);
     impl->router.bind(config.bind);
     impl->endpoint = impl->router.get(zmq::sockopt::last_endpoint);
   } catch (const zmq::error_t& e) {

@@ -14,6 +14,7 @@ Expected<wire::StatusReply> request_live_status(const std::string& endpoint,
     zmq::socket_t socket(context, zmq::socket_type::dealer);
     socket.set(zmq::sockopt::linger, 0);
     socket.set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);
+    if (proto::is_ipv6_endpoint(endpoint)) socket.set(zmq::sockopt::ipv6, true);
     socket.connect(endpoint);
     wire::Envelope request = proto::make_envelope();
     request.mutable_status_request();

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 namespace vivfarm::proto {
 
@@ -32,6 +33,10 @@ inline constexpr std::size_t kMaxFrameBytes = std::size_t{16} << 20;
 // libzmq's own cap (ZMQ_MAXMSGSIZE): beyond it the transport closes the
 // connection before the coordinator sees the frame, so memory stays bounded.
 inline constexpr std::int64_t kTransportMaxMessageBytes = std::int64_t{4} * kMaxFrameBytes;
+
+// A tcp endpoint with an IPv6 host (tcp://[::1]:5555): ZeroMQ takes it only on a socket with
+// its IPV6 option set, which is off by default (IPv4 only).
+inline bool is_ipv6_endpoint(const std::string& endpoint) { return endpoint.rfind("tcp://[", 0) == 0; }
 
 // Default cases a worker keeps beyond its solver threads, so a thread never
 // waits a round trip for its next case.

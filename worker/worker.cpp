@@ -70,6 +70,7 @@ void Worker::Impl::open_session() {
   // matters is re-sent from the outbox by the next session.
   dealer->set(zmq::sockopt::linger, 0);
   dealer->set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);
+  if (proto::is_ipv6_endpoint(config.connect)) dealer->set(zmq::sockopt::ipv6, true);
   dealer->connect(config.connect);
   last_heard = std::chrono::steady_clock::now();
   announce();

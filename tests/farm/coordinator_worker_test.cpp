@@ -98,6 +98,42 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
   EXPECT_FALSE(expected.empty());
 }
 
+// An IPv6 endpoint (tcp://[::1]:PORT) serves a study and answers status: ZeroMQ takes one
+// only on sockets with IPV6 set, so the bind failed with "No such device" and a worker
+// retried for ever.
+TEST(CoordinatorWorker, AStudyRunsOverIPv6) {
+  if (file_text("/proc/net/if_inet6").find("00000000000000000000000000000001") == std::string::npos)
+    GTEST_SKIP() << "this machine has no IPv6 loopback (::1)";
+  TempDir dir;
+  const fs::path db = stored_study(dir.path(), 2);
+  auto config = local_config(db);
+  config.bind = "tcp://[::1]:*";
+  config.exit_when_done = true;
+  config.farewell_ms = 200;
+  auto opened = coordinator::Coordinator::open(config);
+  ASSERT_TRUE(opened) << opened.error().message;
+  coordinator::Coordinator coord = std::move(*opened);
+  const std::string endpoint = coord.endpoint();
+  EXPECT_EQ(endpoint.rfind("tcp://[::1]:", 0), 0u) << endpoint;
+  std::atomic<bool> stop_coordinator{false}, stop_worker{false};
+  Runner coordinator_run([&] { return coord.run(stop_coordinator); });
+  auto status = coordinator::request_live_status(endpoint, std::chrono::milliseconds(5000));
+  ASSERT_TRUE(status) << status.error().message;
+  EXPECT_EQ(status->cases_total(), 3u);  // the baseline and 2 designs
+  auto made = worker::Worker::create({endpoint, 1, 1, "w-ipv6", true, {}, {}});
+  ASSERT_TRUE(made) << made.error().message;
+  worker::Worker w = std::move(*made);
+  Runner worker_run([&] { return w.run(stop_worker); });
+  const bool done = coordinator_run.finished_within(kStudyTimeout);
+  stop_coordinator = true;
+  ASSERT_TRUE(done) << "study did not complete over IPv6 within the bound";
+  EXPECT_TRUE(coordinator_run.get());
+  const bool worker_done = worker_run.finished_within(std::chrono::seconds(20));
+  stop_worker = true;
+  ASSERT_TRUE(worker_done);
+  EXPECT_EQ(w.counters().ok, 3u);
+}
+
 TEST(CoordinatorWorker, ABindToAHostNameSaysWhatABindTakes) {
   // libzmq reads the host of a bind as an interface name: "localhost" fails with ENODEV,
   // "No such device", which alone does not tell a user what to write instead.
