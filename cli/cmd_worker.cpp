@@ -2,6 +2,8 @@
 // with the embedded solver until stopped (SIGINT / SIGTERM) or, with
 // --until-done, until the coordinator reports the study complete.
 #include <CLI/CLI.hpp>
+#include <netdb.h>
+#include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <csignal>
@@ -32,6 +34,23 @@ struct WorkerArgs {
   std::string token_file;
 };
 
+// ZeroMQ resolves a connect's host by itself, again and again, and says nothing when it cannot:
+// the worker only hears no coordinator. One look now says why, if that is why.
+void warn_if_unresolved(const std::string& endpoint) {
+  if (endpoint.rfind("tcp://", 0) != 0) return;
+  const std::size_t colon = endpoint.rfind(':');
+  std::string host = endpoint.substr(6, colon - 6);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  addrinfo hints{};
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* found = nullptr;
+  const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &found);
+  if (found != nullptr) freeaddrinfo(found);
+  if (rc != 0)
+    spdlog::warn("worker: the host '{}' of {} does not resolve now ({}); retrying as if no coordinator answered", host,
+                 endpoint, gai_strerror(rc));
+}
+
 int run_worker(const WorkerArgs& a) {
   worker::WorkerConfig config;
   config.connect = a.connect;
@@ -45,6 +64,7 @@ int run_worker(const WorkerArgs& a) {
     return kExitBadInput;
   }
   config.token = *token;
+  warn_if_unresolved(a.connect);
   auto made = worker::Worker::create(config);
   if (!made) {
     std::cerr << "vivfarm " << made.error().message << "\n";
@@ -86,7 +106,8 @@ const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
       "The worker never touches the database. If the coordinator goes away it reconnects\n"
       "with back-off (100 ms doubling to 4 s) and re-sends outcomes not yet acknowledged.\n"
       "Exit codes: 0 stopped by SIGINT/SIGTERM or the study is complete (--until-done),\n"
-      "1 refused by the coordinator (protocol version, token) or transport failure, 2 bad arguments.\n"
+      "1 refused by the coordinator (protocol version, token) or a ZeroMQ error (no file descriptors left, say),\n"
+      "2 bad arguments. A host that does not resolve is warned of once and retried like an absent coordinator.\n"
       "See docs/protocol.md.");
   cmd->callback([args, &exit_code] { exit_code = run_worker(*args); });
 });

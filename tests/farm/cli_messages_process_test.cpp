@@ -124,6 +124,22 @@ TEST(CliMessages, ValuesACommandWouldMisuseAreRefusedByName) {
       << file_text(log);
 }
 
+// ZeroMQ retries a connect to a host that does not resolve without a word; the worker says it
+// once, then retries as for an absent coordinator (".invalid" never resolves: RFC 2606).
+TEST(CliMessages, AWorkersHostThatDoesNotResolveIsNamed) {
+  TempDir dir;
+  const fs::path log = dir.path() / "worker.txt";
+  ChildProcess worker({"worker", "--connect", "tcp://nosuchhost.invalid:5609"}, log);
+  EXPECT_TRUE(wait_until([&] { return worker.log_text().find("ready on") != std::string::npos; },
+                         std::chrono::seconds(30)))
+      << worker.log_text();
+  EXPECT_NE(worker.log_text().find("the host 'nosuchhost.invalid' of tcp://nosuchhost.invalid:5609 does not resolve"),
+            std::string::npos)
+      << worker.log_text();
+  worker.signal(SIGTERM);
+  EXPECT_EQ(worker.wait_for(std::chrono::seconds(20)), std::optional<int>(0)) << worker.log_text();
+}
+
 // study create says whether the designs are mass matched (off is the spec's default, the
 // paper always matches): a spec that leaves it out no longer passes without a word.
 TEST(CliMessages, StudyCreateSaysWhetherTheDesignsAreMassMatched) {
