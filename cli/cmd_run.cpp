@@ -322,10 +322,10 @@ int print_summary(const RunArgs& a) {
     std::printf("  case %lld failed (%s): %s\n", static_cast<long long>(c.definition.id),
                 c.failure_kind.c_str(), c.failure_message.c_str());
   }
-  std::printf("Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..3 m; %% vs the baseline)%s\n",
+  std::printf("Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..3 m; then each in %% against the baseline)%s\n",
               front.archive.size(), front.baseline ? "" : "; no baseline result");
   std::printf("  %6s %12s %12s %10s %10s %10s   %8s %8s %8s %8s %8s\n", "case", "|E_drag|",
-              "|E_VIV|", "P2P1", "P2P2", "P2P3", "d1 %", "d2 %", "d3 %", "d4 %", "d5 %");
+              "|E_VIV|", "P2P1", "P2P2", "P2P3", "|E_drag|%", "|E_VIV|%", "P2P1 %", "P2P2 %", "P2P3 %");
   std::size_t shown = 0;
   for (const storage::ParetoMember& m : front.archive.members()) {
     if (shown++ == kFrontRowsShown) {

@@ -57,6 +57,18 @@ int main(int argc, char** argv) {
       std::cerr << "vivfarm: unknown command '" << word << "' (commands: " << names << "; see vivfarm --help)\n";
       return kExitBadInput;
     }
+    // A group (study, case, export): its next word must name one of its commands.
+    const std::vector<CLI::App*> inner = app.get_subcommand(word)->get_subcommands({});
+    if (!inner.empty() && i + 1 < argc && argv[i + 1][0] != '-') {
+      const std::string next = argv[i + 1];
+      if (std::none_of(inner.begin(), inner.end(), [&](const CLI::App* c) { return c->get_name() == next; })) {
+        std::string names;
+        for (const CLI::App* c : inner) names += (names.empty() ? "" : ", ") + c->get_name();
+        std::cerr << "vivfarm " << word << ": unknown command '" << next << "' (commands: " << names << "; see vivfarm "
+                  << word << " --help)\n";
+        return kExitBadInput;
+      }
+    }
     break;
   }
   try {

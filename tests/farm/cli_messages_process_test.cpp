@@ -24,6 +24,17 @@ TEST(CliMessages, AnUnknownCommandIsNamedWithTheCommandsThereAre) {
   EXPECT_NE(file_text(log).find("unknown command 'simulat' (commands: simulate,"), std::string::npos) << file_text(log);
 }
 
+TEST(CliMessages, AnUnknownCommandOfAGroupIsNamedWithItsCommands) {
+  TempDir dir;
+  const fs::path log = dir.path() / "out.txt";
+  EXPECT_EQ(run_vivfarm({"study", "crate", "spec.toml"}, log, kBound), 2);
+  EXPECT_NE(file_text(log).find("vivfarm study: unknown command 'crate' (commands: create;"), std::string::npos)
+      << file_text(log);
+  const fs::path log2 = dir.path() / "out2.txt";
+  EXPECT_EQ(run_vivfarm({"case", "list"}, log2, kBound), 2);
+  EXPECT_NE(file_text(log2).find("unknown command 'list' (commands: show, export;"), std::string::npos) << file_text(log2);
+}
+
 TEST(CliMessages, AnExportOrAStudyIntoAMissingFolderSaysTheFolderIsMissing) {
   TempDir dir;
   const fs::path db = stored_study(dir.path(), 1);
