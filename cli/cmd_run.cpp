@@ -294,6 +294,33 @@ void print_progress(const wire::StatusReply& s, bool tty) {
   std::fflush(stderr);
 }
 
+// The selected design, and how far the next front member lies behind it: the choice between
+// designs a few % apart is not resolved by one chaotic run each (README, "chaotic").
+void print_selection(const storage::StudyFront& front, const std::string& db) {
+  std::printf("selected design (* above): case %lld", static_cast<long long>(*front.selected));
+  if (!front.baseline || front.archive.size() < 2) {
+    std::printf("\n");
+    return;
+  }
+  double chosen = 0, next = INFINITY;
+  std::int64_t next_id = -1;
+  for (const storage::ParetoMember& m : front.archive.members()) {
+    const double norm = storage::scaled_norm(m.objectives, *front.baseline);
+    if (m.case_id == *front.selected) {
+      chosen = norm;
+    } else if (norm < next) {
+      next = norm, next_id = m.case_id;
+    }
+  }
+  const double gap = (next - chosen) / chosen * 100;
+  std::printf(", its objectives over the baseline's of norm %.5g; next case %lld at %.5g (%.2g %% further)\n", chosen,
+              static_cast<long long>(next_id), next, gap);
+  if (gap < 10)
+    std::printf("  with BNES a 1e-4 change of the current moves a design's objectives by a few %%, so this choice is\n"
+                "  not resolved: compare both under perturbed currents (vivfarm simulate --db %s --case ID --current FILE)\n",
+                db.c_str());
+}
+
 int print_summary(const RunArgs& a) {
   auto db = storage::StudyDb::open_read_only(a.db);
   if (!db) {
@@ -325,7 +352,7 @@ int print_summary(const RunArgs& a) {
   std::printf("Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..3 m; then each in %% against the baseline)%s\n",
               front.archive.size(), front.baseline ? "" : "; no baseline result");
   std::printf("  %6s %12s %12s %10s %10s %10s   %8s %8s %8s %8s %8s\n", "case", "|E_drag|",
-              "|E_VIV|", "P2P1", "P2P2", "P2P3", "|E_drag|%", "|E_VIV|%", "P2P1 %", "P2P2 %", "P2P3 %");
+              "|E_VIV|", "P2P1", "P2P2", "P2P3", "E_drag %", "E_VIV %", "P2P1 %", "P2P2 %", "P2P3 %");
   std::size_t shown = 0;
   for (const storage::ParetoMember& m : front.archive.members()) {
     if (shown++ == kFrontRowsShown) {
@@ -346,9 +373,7 @@ int print_summary(const RunArgs& a) {
     }
     std::printf("\n");
   }
-  if (front.selected) {
-    std::printf("selected design (* above): case %lld\n", static_cast<long long>(*front.selected));
-  }
+  if (front.selected) print_selection(front, a.db);
   std::printf("export: vivfarm export pareto --db %s -o front.csv\n", a.db.c_str());
   if (counts.pending + counts.leased != 0) return kExitFailure;
   // Complete, but nothing to compare: say so on stderr and in the exit code.

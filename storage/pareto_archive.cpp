@@ -117,20 +117,30 @@ std::optional<std::vector<double>> ParetoArchive::objectives_of(std::int64_t cas
   return std::vector<double>(r.begin(), r.end());
 }
 
+namespace {
+double scaled_norm2(std::span<const double> x, std::span<const double> reference) {
+  double norm2 = 0.0;
+  for (std::size_t k = 0; k < reference.size(); ++k) {
+    const double ref = reference[k];
+    const double scale = (std::isfinite(ref) && ref != 0.0) ? ref : 1.0;
+    const double ratio = x[k] / scale;
+    norm2 += ratio * ratio;
+  }
+  return norm2;
+}
+}  // namespace
+
+double scaled_norm(std::span<const double> x, std::span<const double> reference) {
+  return std::sqrt(scaled_norm2(x, reference));
+}
+
 std::optional<std::int64_t> select_closest_to_reference(const ParetoArchive& archive,
                                                         std::span<const double> reference) {
   if (archive.empty() || reference.size() != archive.dimension()) return std::nullopt;
   std::optional<std::int64_t> best;
   double best_norm2 = 0.0;
   for (std::size_t i = 0; i < archive.size(); ++i) {
-    auto x = archive.objectives_at(i);
-    double norm2 = 0.0;
-    for (std::size_t k = 0; k < reference.size(); ++k) {
-      double ref = reference[k];
-      double scale = (std::isfinite(ref) && ref != 0.0) ? ref : 1.0;
-      double ratio = x[k] / scale;
-      norm2 += ratio * ratio;
-    }
+    const double norm2 = scaled_norm2(archive.objectives_at(i), reference);
     const std::int64_t id = archive.id_at(i);
     if (!best || norm2 < best_norm2 || (norm2 == best_norm2 && id < *best)) {
       best = id;

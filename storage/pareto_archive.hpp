@@ -73,4 +73,8 @@ class ParetoArchive {
 std::optional<std::int64_t> select_closest_to_reference(const ParetoArchive& archive,
                                                         std::span<const double> reference);
 
+// The Euclidean norm of x divided component by component by `reference` (a component that is
+// 0 or not finite divides by 1): what select_closest_to_reference minimises.
+double scaled_norm(std::span<const double> x, std::span<const double> reference);
+
 }  // namespace vivfarm::storage

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -95,6 +96,23 @@ TEST(RunStudyProcess, EveryCaseDoneOnceAndTheExportedFrontIsTheBruteForceFront) 
     if (norm < best) best = norm, nearest = id;
   }
   EXPECT_EQ(selected, nearest);
+  // run's summary names it with its norm and the next member's (the same brute force).
+  double next = INFINITY;
+  std::int64_t next_id = -1;
+  for (const auto& [id, j] : designs) {
+    if (expected.count(id) == 0 || id == nearest) continue;
+    double norm = 0;
+    for (std::size_t k = 0; k < j.size(); ++k) norm += std::pow(j[k] / baseline[k], 2);
+    if (norm < next) next = norm, next_id = id;
+  }
+  char said[200];
+  std::snprintf(said, sizeof said, "selected design (* above): case %lld, its objectives over the baseline's of norm %.5g",
+                static_cast<long long>(nearest), std::sqrt(best));
+  EXPECT_NE(run.log_text().find(said), std::string::npos) << said << "\n" << run.log_text();
+  if (next_id >= 0) {
+    std::snprintf(said, sizeof said, "; next case %lld at %.5g", static_cast<long long>(next_id), std::sqrt(next));
+    EXPECT_NE(run.log_text().find(said), std::string::npos) << said << "\n" << run.log_text();
+  }
 
   // Running the finished study again resumes it and changes nothing.
   ASSERT_EQ(run_vivfarm({"run", spec.string(), "--db", db.string(), "--workers", "1"},
