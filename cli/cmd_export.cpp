@@ -19,6 +19,7 @@ namespace {
 struct ExportArgs {
   std::string db;
   std::string output;
+  storage::ExportOptions options;
 };
 
 int run_export(storage::ExportKind kind, const ExportArgs& a) {
@@ -42,7 +43,7 @@ int run_export(storage::ExportKind kind, const ExportArgs& a) {
       std::cerr << "vivfarm export: " << snapshot.error().message << "\n";
       return kExitFailure;
     }
-    storage::write_export_csv(*snapshot, kind, std::cout);
+    storage::write_export_csv(*snapshot, kind, std::cout, a.options);
     std::cout.flush();
     return std::cout ? kExitOk : kExitFailure;
   }
@@ -55,7 +56,7 @@ int run_export(storage::ExportKind kind, const ExportArgs& a) {
     std::cerr << "vivfarm export: " << probe.error().message << "\n";
     return kExitBadInput;
   }
-  auto rows = storage::export_csv_file(a.db, kind, a.output);
+  auto rows = storage::export_csv_file(a.db, kind, a.output, a.options);
   if (!rows) {
     std::cerr << "vivfarm export: " << rows.error().message << "\n";
     return kExitFailure;
@@ -74,6 +75,9 @@ void add_kind(CLI::App& parent, const char* name, const char* description,
   cmd->add_option("-o,--output", args->output, "CSV file to write (replaced whole), or - for stdout")
       ->required()
       ->check(file_name("a CSV file name or -"));
+  cmd->add_flag("--deck-fields", args->options.deck_fields,
+                "also a column per deck field the cases set, named by its path (line_type.bungee1.BA, ...): the "
+                "fixed, variable, derived and mass-matched values each case's deck was given");
   cmd->callback([args, kind, &exit_code] { exit_code = run_export(kind, *args); });
 }
 
@@ -87,6 +91,7 @@ const RegisterCommand reg(60, "export", [](CLI::App& app, int& exit_code) {
       "d_<objective>_pct = (K - K_baseline) / |K_baseline| * 100 for J = |E_drag|, |E_VIV|,\n"
       "P2P1..3, then selected (1 for the design nearest the baseline-scaled origin).\n"
       "`results` adds is_baseline, status, failure columns, on_front and solver statistics.\n"
+      "--deck-fields adds, after the variables, the value of each deck field the cases set.\n"
       "Exit codes: 0 ok, 1 runtime failure (writing the CSV), 2 bad input (missing or\n"
       "unreadable study database, bad arguments). See docs/storage.md.");
   add_kind(*cmd, "pareto", "The Pareto front: one row per non-dominated design, by case id",

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -34,6 +35,42 @@ std::vector<std::string> design_cells(const StudyDefinition& d, const CaseDefini
   return cells;
 }
 
+// A case's overrides as path -> value (a field has one writer, so no path comes twice).
+std::map<std::string, double> override_values(const CaseDefinition& c) {
+  std::map<std::string, double> out;
+  const json pairs = json::parse(c.overrides_json, nullptr, false);
+  if (!pairs.is_array()) return out;
+  for (const json& p : pairs)
+    if (p.is_array() && p.size() == 2 && p[0].is_string() && p[1].is_number())
+      out[p[0].get<std::string>()] = p[1].get<double>();
+  return out;
+}
+
+// The deck fields the cases set, in the order the first case that sets each sets it.
+std::vector<std::string> deck_field_paths(const std::vector<CaseRecord>& cases) {
+  std::vector<std::string> paths;
+  for (const auto& c : cases) {
+    const json pairs = json::parse(c.definition.overrides_json, nullptr, false);
+    if (!pairs.is_array()) continue;
+    for (const json& p : pairs) {
+      if (!p.is_array() || p.size() != 2 || !p[0].is_string()) continue;
+      const std::string path = p[0].get<std::string>();
+      if (std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
+    }
+  }
+  return paths;
+}
+
+std::vector<std::string> deck_field_cells(const std::vector<std::string>& paths, const CaseDefinition& c) {
+  const std::map<std::string, double> values = override_values(c);
+  std::vector<std::string> cells;
+  for (const auto& path : paths) {
+    auto it = values.find(path);
+    cells.push_back(it == values.end() ? std::string() : csv::number(it->second));
+  }
+  return cells;
+}
+
 void append(std::vector<std::string>& row, const std::vector<std::string>& more) {
   row.insert(row.end(), more.begin(), more.end());
 }
@@ -55,13 +92,14 @@ std::vector<std::string> metric_cells(const CaseResult* r, const std::optional<O
   return cells;
 }
 
-std::vector<std::string> header(const StudyDefinition& d, ExportKind kind) {
+std::vector<std::string> header(const StudyDefinition& d, ExportKind kind, const std::vector<std::string>& fields) {
   std::vector<std::string> h{"case_id"};
   if (kind == ExportKind::results) {
     append(h, {"is_baseline", "status", "failure_kind", "failure_message", "failure_t_s",
                "attempts"});
   }
   for (const auto& name : d.variable_names) h.push_back(csv::field(name));
+  for (const auto& path : fields) h.push_back(csv::field(path));
   append(h, {"E_VIV_J", "E_drag_J", "P2P1_m", "P2P2_m", "P2P3_m"});
   const auto& names = d.objective_names.empty() ? default_objective_names() : d.objective_names;
   for (const auto& name : names) h.push_back(csv::field("d_" + name + "_pct"));
@@ -75,13 +113,16 @@ std::vector<std::string> header(const StudyDefinition& d, ExportKind kind) {
 
 }  // namespace
 
-std::int64_t write_export_csv(const StudySnapshot& snapshot, ExportKind kind, std::ostream& out) {
+std::int64_t write_export_csv(const StudySnapshot& snapshot, ExportKind kind, std::ostream& out,
+                              const ExportOptions& options) {
   const StudyDefinition& d = snapshot.definition;
   std::map<std::int64_t, const CaseResult*> result_of;
   for (const auto& r : snapshot.results) result_of[r.case_id] = &r;
   const StudyFront front = rebuild_front(snapshot.cases, snapshot.results);
 
-  csv::write_row(out, header(d, kind));
+  const std::vector<std::string> fields =
+      options.deck_fields ? deck_field_paths(snapshot.cases) : std::vector<std::string>{};
+  csv::write_row(out, header(d, kind, fields));
   std::int64_t rows = 0;
   for (const auto& c : snapshot.cases) {
     const std::int64_t id = c.definition.id;
@@ -102,6 +143,7 @@ std::int64_t write_export_csv(const StudySnapshot& snapshot, ExportKind kind, st
                    failed ? csv::number(c.failure_t_s) : "", std::to_string(c.attempts)});
     }
     append(row, design_cells(d, c.definition));
+    append(row, deck_field_cells(fields, c.definition));
     append(row, metric_cells(r, front.baseline));
     if (kind == ExportKind::results) row.push_back(on_front ? "1" : "0");
     row.push_back(selected ? "1" : "0");
@@ -120,7 +162,7 @@ std::int64_t write_export_csv(const StudySnapshot& snapshot, ExportKind kind, st
 }
 
 Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind kind,
-                                       const std::string& csv_path) {
+                                       const std::string& csv_path, const ExportOptions& options) {
   auto db = StudyDb::open_read_only(db_path);
   if (!db) return db.error();
   auto snapshot = db->load_snapshot();
@@ -138,7 +180,7 @@ Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind ki
         return Error{"export " + csv_path + ": no folder " + folder.string()};
       return Error{"export " + csv_path + ": cannot write " + tmp + ": " + std::strerror(err)};
     }
-    rows = write_export_csv(*snapshot, kind, out);
+    rows = write_export_csv(*snapshot, kind, out, options);
     out.flush();
     if (!out) {
       std::error_code ec;

@@ -2,6 +2,7 @@
 // child processes), checked through the exports and the database.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -112,6 +113,25 @@ TEST(RunStudyProcess, EveryCaseDoneOnceAndTheExportedFrontIsTheBruteForceFront) 
   if (next_id >= 0) {
     std::snprintf(said, sizeof said, "; next case %lld at %.5g", static_cast<long long>(next_id), std::sqrt(next));
     EXPECT_NE(run.log_text().find(said), std::string::npos) << said << "\n" << run.log_text();
+  }
+
+  // --deck-fields: each front member's derived damping is the spec's rule of its EA
+  // (farm_study.hpp: BA = max(EA/1e6, 300)), and its masses are its design values.
+  const fs::path fields_csv = dir.path() / "fields.csv";
+  ASSERT_EQ(run_vivfarm({"export", "pareto", "--db", db.string(), "-o", fields_csv.string(), "--deck-fields"},
+                        dir.path() / "export.log", kQuickBound),
+            0);
+  const CsvTable fields = read_csv(fields_csv);
+  ASSERT_EQ(fields.rows.size(), front.rows.size());
+  for (const auto& row : fields.rows) {
+    for (int k = 1; k <= 3; ++k) {
+      const std::string n = std::to_string(k);
+      EXPECT_EQ(cell_number(row, "line_type.bungee" + n + ".BA"),
+                std::max(cell_number(row, "EA" + n) / 1e6, 300.0))
+          << "case " << row.at("case_id");
+      EXPECT_EQ(cell_number(row, "point." + std::to_string(k + 2) + ".mass"), cell_number(row, "M" + n));
+    }
+    EXPECT_LT(cell_number(row, "line_type.cable.mass_per_length"), 4.73);  // matched: lighter than the deck's
   }
 
   // Running the finished study again resumes it and changes nothing.

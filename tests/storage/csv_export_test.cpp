@@ -42,6 +42,30 @@ class CsvExport : public ::testing::Test {
   std::optional<StudyDb> writer_;
 };
 
+// --deck-fields: a column per field the cases' overrides set, after the variables, holding
+// each case's value (study_fixture.hpp: point.3.mass = m1); blank for the baseline, which
+// sets none.
+TEST_F(CsvExport, DeckFieldsAreTheValuesEachCaseSets) {
+  const std::string out = dir_.file("fields.csv");
+  auto rows = export_csv_file(path_, ExportKind::results, out, ExportOptions{true});
+  ASSERT_TRUE(rows) << rows.error().message;
+  const CsvTable t = parse_csv(read_text(out));
+  ASSERT_GE(t.header.size(), 11u);
+  // case_id and six outcome columns, then the variables and the one field the cases set.
+  EXPECT_EQ(std::vector<std::string>(t.header.begin() + 7, t.header.begin() + 11),
+            (std::vector<std::string>{"m1", "m2", "EA", "point.3.mass"}));
+  ASSERT_FALSE(t.rows.empty());
+  for (const auto& row : t.rows) {
+    if (row.at("is_baseline") == "1") {
+      EXPECT_EQ(row.at("point.3.mass"), "");
+    } else {
+      EXPECT_EQ(num(row, "point.3.mass"), num(row, "m1")) << row.at("case_id");
+    }
+  }
+  // Without the option the columns are as before.
+  EXPECT_EQ(export_table(ExportKind::results).header.size() + 1, t.header.size());
+}
+
 TEST_F(CsvExport, ParetoHasTheFrontWithNormalisedMetrics) {
   CsvTable t = export_table(ExportKind::pareto);
   EXPECT_EQ(t.header,
