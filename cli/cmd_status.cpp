@@ -28,6 +28,23 @@ struct StatusArgs {
   double timeout_s = 5.0;
 };
 
+// "t_end 10 s, scheme auto, P2P1..3 at z -5 -10 -19 m over [0, 10] s" from the stored settings.
+std::string settings_line(const nlohmann::json& s) {
+  const auto number = [](const nlohmann::json& v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v.is_number() ? v.get<double>() : NAN);
+    return std::string(buf);
+  };
+  std::string line = "t_end " + number(s.value("t_end", nlohmann::json())) + " s, scheme " +
+                     s.value("scheme", std::string("?"));
+  if (s.contains("dt") && s["dt"].is_number()) line += ", dt " + number(s["dt"]) + " s";
+  line += ", P2P1..3 at z";
+  for (const auto& z : s.value("sensor_z", nlohmann::json::array())) line += " " + number(z);
+  const nlohmann::json w = s.value("window", nlohmann::json::array());
+  line += " m over [" + (w.size() == 2 ? number(w[0]) + ", " + number(w[1]) : std::string("?")) + "] s";
+  return line;
+}
+
 int status_from_db(const StatusArgs& a) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(a.db, ec)) {
@@ -54,6 +71,8 @@ int status_from_db(const StatusArgs& a) {
     if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = &c;
     if (front.selected && c.definition.id == *front.selected) selected = &c;
   }
+  // What every case runs with: the P2P columns are these sensors, over this window.
+  const nlohmann::json settings = nlohmann::json::parse(snapshot->definition.settings_json, nullptr, false);
   if (a.json) {
     nlohmann::json out;
     out["source"] = "database";
@@ -64,6 +83,7 @@ int status_from_db(const StatusArgs& a) {
     out["baseline_done"] = baseline_done;
     out["baseline_failed"] = baseline_failed != nullptr;
     out["front_size"] = front.archive.size();
+    out["settings"] = settings;
     if (selected != nullptr) {
       out["selected"] = {{"case_id", selected->definition.id},
                          {"design", nlohmann::json::parse(selected->definition.design_json,
@@ -86,6 +106,7 @@ int status_from_db(const StatusArgs& a) {
   } else {
     std::printf("  baseline  %s\n", baseline_done ? "done" : "not done yet");
   }
+  if (settings.is_object()) std::printf("  run       %s\n", settings_line(settings).c_str());
   std::printf("  front     %zu designs\n", front.archive.size());
   if (selected != nullptr) {
     std::printf("  selected  case %lld %s\n", static_cast<long long>(selected->definition.id),

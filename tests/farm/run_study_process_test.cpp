@@ -273,6 +273,23 @@ TEST(RunStudyProcess, StatusJsonOfADatabaseWhosePathIsNotUtf8IsStillJson) {
   EXPECT_NE(text.find("bad\xef\xbf\xbd.db"), std::string::npos) << text;  // U+FFFD in UTF-8
 }
 
+// status --db says what every case runs with (the P2P columns are these sensors over this
+// window): farm_study.hpp's defaults, t_end 0.01 s, auto, sensors -5 -10 -19 m.
+TEST(RunStudyProcess, StatusOfADatabaseGivesTheStudysSettings) {
+  TempDir dir;
+  const fs::path db = stored_study(dir.path(), 1);
+  const fs::path out = dir.path() / "status.txt";
+  ASSERT_EQ(run_vivfarm({"status", "--db", db.string()}, out, kQuickBound), 0) << file_text(out);
+  EXPECT_NE(file_text(out).find("  run       t_end 0.01 s, scheme auto, P2P1..3 at z -5 -10 -19 m over [0, 0.01] s"),
+            std::string::npos)
+      << file_text(out);
+  const fs::path json_out = dir.path() / "status.json";
+  ASSERT_EQ(run_vivfarm({"status", "--db", db.string(), "--json"}, json_out, kQuickBound), 0);
+  const std::string text = file_text(json_out);
+  EXPECT_NE(text.find("\"settings\": {"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"scheme\": \"auto\""), std::string::npos) << text;
+}
+
 TEST(RunStudyProcess, ACompleteStudyWhoseBaselineFailedExitsOne) {
   // RK4 at 1e-2 s on the example cable, whose Jacobian's spectral radius is about 8,600 1/s
   // (docs/solver-model.md, "The auto scheme"): h rho is about 86, far past RK4's real-axis
