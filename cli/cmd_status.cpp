@@ -194,7 +194,7 @@ const RegisterCommand reg(50, "status", [](CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(finite_number(0, true, "a number of seconds > 0, at most 1e6", 1e6));
   cmd->footer(
-      "From --db: cases done/running/pending/failed, the front size and the selected design.\n"
+      "From --db: cases done/running/pending/failed, the run settings, the front size and the selected design.\n"
       "From --connect: also workers alive, solver threads, results/s, ETA and rejected frames.\n"
       "Running counts the cases handed to workers: being solved, or queued in a worker's\n"
       "prefetch. In the database of a stopped coordinator they stay running until it resumes\n"
