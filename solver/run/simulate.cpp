@@ -244,6 +244,13 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     auto made = make_run_outputs(deck, m, settings, res.sensors);
     if (!made) return made.error();
     observers = std::move(*made);
+    // MoorDyn writes <deck>_Rod<n>.out for a rod's RodOutputs flags; here a rod is read through
+    // the main file's ROD<n> channels only. Said, not silently dropped.
+    for (const auto& rod : deck.rods)
+      if (!rod.outputs.empty() && rod.outputs != "-")
+        res.notes.push_back("rod " + std::to_string(rod.id) + "'s RodOutputs '" + rod.outputs +
+                            "' make no file here (no <deck>_Rod<n>.out); its ROD" + std::to_string(rod.id) +
+                            "PX..VZ channels in OUTPUTS give the rod's motion");
   }
   const double dt_out = deck.options.dtOut > 0 ? deck.options.dtOut : ss.dt;
   const auto out_every = std::max<std::int64_t>(1, std::llround(dt_out / ss.dt));

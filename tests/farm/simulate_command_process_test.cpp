@@ -222,6 +222,26 @@ TEST(SimulateCommand, AStoredCaseRerunsAloneAndUnderAnotherCurrent) {
   EXPECT_EQ(nlohmann::json::parse(beside_p2.out).at("E_VIV"), m.at("E_VIV"));
 }
 
+// A rod's RodOutputs flags make no file (MoorDyn writes <deck>_Rod<n>.out): said, not dropped
+// in silence. cable_bnes3.dat asks "pv" of its three rods.
+TEST(SimulateCommand, RodOutputFlagsThatMakeNoFileAreSaid) {
+  TempDir dir;
+  const fs::path deck = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_bnes3.dat";
+  const Outcome o = simulate(dir.path(), deck.string() + " --t-end 0.01 --window 0,0.01 --json --out " +
+                                             (dir.path() / "out").string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  int said = 0;
+  for (const auto& w : j.at("warnings"))
+    said += w.get<std::string>().find("RodOutputs 'pv' make no file here") != std::string::npos;
+  EXPECT_EQ(said, 3) << j.at("warnings").dump();
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "cable_bnes3.out"));
+  // Without --out there are no files to miss, and nothing is said.
+  const Outcome quiet = simulate(dir.path(), deck.string() + " --t-end 0.01 --window 0,0.01 --json");
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.out.find("RodOutputs"), std::string::npos);
+}
+
 TEST(SimulateCommand, ACurrentFileGivenToADeckWithoutCurrentsIsAppliedWithAWarning) {
   TempDir dir;
   const fs::path deck = example_deck_with(dir.path(), "2        Currents\n", "0        Currents\n");
