@@ -59,7 +59,9 @@ int run_coordinator(const CoordinatorArgs& a) {
               << ": no such file (create it with `vivfarm study create`)\n";
     return kExitBadInput;
   }
-  if (const std::string why = overwrites_input("--endpoint-file", a.endpoint_file, database_files(a.db)); !why.empty()) {
+  auto inputs = database_files(a.db);
+  inputs.emplace_back(a.token_file, "the token file");
+  if (const std::string why = overwrites_input("--endpoint-file", a.endpoint_file, inputs); !why.empty()) {
     std::cerr << "vivfarm coordinator: " << why << "\n";
     return kExitBadInput;
   }

@@ -395,10 +395,10 @@ int run_study(const RunArgs& a_in) {
     std::cerr << "vivfarm run: " << token.error().message << "\n";
     return kExitBadInput;
   }
+  const auto inputs = spec_files(a.spec, study::spec_input_files(a.spec));
   auto log_inputs = database_files(a.db);
-  log_inputs.emplace_back(a.spec, "the study spec");
-  for (const std::string& why : {overwrites_input("--log", a.log, log_inputs),
-                                 overwrites_input("--db", a.db, {{a.spec, "the study spec"}})}) {
+  log_inputs.insert(log_inputs.end(), inputs.begin(), inputs.end());
+  for (const std::string& why : {overwrites_input("--log", a.log, log_inputs), overwrites_input("--db", a.db, inputs)}) {
     if (why.empty()) continue;
     std::cerr << "vivfarm run: " << why << "\n";
     return kExitBadInput;

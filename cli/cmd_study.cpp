@@ -32,7 +32,8 @@ std::string join_ids(const std::set<int>& ids) {
 }
 
 int run_study_create(const StudyCreateArgs& a) {
-  if (const std::string why = overwrites_input("--db", a.db, {{a.spec, "the study spec"}}); !why.empty()) {
+  if (const std::string why = overwrites_input("--db", a.db, spec_files(a.spec, study::spec_input_files(a.spec)));
+      !why.empty()) {
     std::cerr << "vivfarm study create: " << why << "\n";
     return kExitBadInput;
   }

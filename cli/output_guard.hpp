@@ -36,6 +36,15 @@ inline std::vector<std::pair<std::string, std::string>> database_files(const std
           {db + ".writer.lock", "the study database's writer lock"}};
 }
 
+// The spec and the deck and current files it names.
+inline std::vector<std::pair<std::string, std::string>> spec_files(const std::string& spec,
+                                                                    const std::vector<std::filesystem::path>& named) {
+  std::vector<std::pair<std::string, std::string>> out{{spec, "the study spec"}};
+  for (std::size_t k = 0; k < named.size(); ++k)
+    out.emplace_back(named[k].string(), k == 0 ? "the study's deck" : "the study's current file");
+  return out;
+}
+
 // "" when `output` is none of `inputs` (path, what it is); else the message for `option`.
 inline std::string overwrites_input(const std::string& option, const std::string& output,
                                     const std::vector<std::pair<std::string, std::string>>& inputs) {

@@ -9,6 +9,7 @@
 #include "deck/deck_text.hpp"
 #include "deck/deck_reader.hpp"
 #include "deck/deck_writer.hpp"
+#include "integrate/stepper.hpp"
 #include "run/simulate.hpp"
 #include "study/baseline_deck.hpp"
 #include "study/case_deck.hpp"
@@ -73,16 +74,24 @@ Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLa
     }
     return ok_status();
   };
-  // The deck's dtM is the step only when the study steps as the deck says; under auto or a
-  // [simulation] dt it sets just the relaxation step, and a design over it varies nothing the
-  // run measures. (A [[fixed]] dtM, for the relaxation, stays.)
+  // The deck's dtM (or, without one, the CFL that derives it) is the step only when the study
+  // steps as the deck says; under auto or a [simulation] dt it sets just the relaxation step,
+  // and a design over it varies nothing the run measures. Beside a dtM, CFL is ignored
+  // altogether (as MoorDyn ignores it). (A [[fixed]] one, for the relaxation, stays.)
+  const bool own_step = integrate::scheme_key(spec.settings.scheme) == "auto" || spec.settings.dt.has_value();
+  const bool deck_gives_dtM = deck.options.given.count("dtM") > 0;
   auto steps_the_run = [&](const std::string& target, const SpecLoc& loc, const char* what) -> Status {
-    if (target != "option.dtM" || (spec.settings.scheme != "auto" && !spec.settings.dt)) return ok_status();
+    const bool cfl = target == "option.CFL";
+    if (target != "option.dtM" && !cfl) return ok_status();
+    if (cfl && deck_gives_dtM && !own_step)
+      return Error{loc.where() + ": " + what + " target '" + target + "': deck " + deck_name +
+                   " gives dtM, and beside it CFL sets nothing (as in MoorDyn); vary option.dtM instead"};
+    if (!own_step) return ok_status();
     const std::string step = spec.settings.dt ? "[simulation] dt = " + deck::text::format_real(*spec.settings.dt) + " s"
                                               : "the auto scheme's own step";
     return Error{loc.where() + ": " + what + " target '" + target + "': the study steps at " + step +
-                 ", so the deck's dtM sets only the relaxation step; to vary the step, give [simulation] a "
-                 "MoorDyn scheme (rk4, rk2, euler) and no dt"};
+                 ", so the deck's " + (cfl ? "CFL" : "dtM") + " sets only the relaxation step; to vary the step, "
+                 "give [simulation] a scheme other than auto and no dt"};
   };
   for (const auto& v : spec.variables) {
     if (auto s = check(v.target, v.loc, "[[variable]]"); !s) return s;
@@ -293,6 +302,23 @@ std::vector<std::filesystem::path> changed_inputs(const std::filesystem::path& s
   differs(deck_path, deck_text);
   differs(current_path(*spec, dir, deck_path, current_kind), current_text);
   return changed;
+}
+
+std::vector<std::filesystem::path> spec_input_files(const std::filesystem::path& spec_file) {
+  auto spec = read_study_spec(spec_file);
+  if (!spec) return {};
+  const std::filesystem::path spec_dir = spec_file.parent_path();
+  const std::filesystem::path deck_path = (spec_dir / spec->deck).lexically_normal();
+  std::vector<std::filesystem::path> files{deck_path};
+  int kind = spec->current_kind.value_or(0);
+  if (kind == 0 && spec->current.empty()) {
+    auto text = read_text_file(deck_path, "deck");
+    auto deck = text ? deck::read_deck_text(*text, deck_path.string()) : Expected<deck::Deck>(text.error());
+    if (!deck) return files;
+    kind = deck->options.Currents;
+  }
+  files.push_back(current_path(*spec, spec_dir, deck_path, kind));
+  return files;
 }
 
 Expected<Study> create_study(const std::filesystem::path& spec_file, std::optional<std::uint64_t> seed_if_unset) {

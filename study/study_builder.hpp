@@ -55,6 +55,11 @@ struct Study {
 // one is drawn from std::random_device (63 bits, so it can be written back
 // into a spec) and stored in the definition.
 // `seed_if_unset`, if given, is used instead of drawing one (to rebuild a stored study).
+// The deck and current files a spec names, resolved as create_study resolves them (none
+// when the spec cannot be read; the deck alone when its Currents cannot be read): the files
+// an output must not overwrite.
+std::vector<std::filesystem::path> spec_input_files(const std::filesystem::path& spec_file);
+
 Expected<Study> create_study(const std::filesystem::path& spec_file,
                              std::optional<std::uint64_t> seed_if_unset = std::nullopt);
 

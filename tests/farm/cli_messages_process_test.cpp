@@ -176,7 +176,20 @@ TEST(CliMessages, AnOutputThatWouldOverwriteAnInputIsRefused) {
   TempDir dir;
   const fs::path db = stored_study(dir.path(), 1);
   const fs::path spec = dir.path() / "study.toml";
+  // A spec naming copies of the example deck and its current (a failing guard must not harm
+  // the examples).
+  const fs::path example = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_bnes3.dat";
+  const fs::path deck = dir.path() / "cable_bnes3.dat", current = dir.path() / "current_profile_dynamic.txt";
+  fs::copy_file(example, deck);
+  fs::copy_file(example.parent_path() / "current_profile_dynamic.txt", current);
+  const fs::path local_spec = dir.path() / "local.toml";
+  std::string local_text = file_text(spec);
+  local_text.replace(local_text.find(example.string()), example.string().size(), deck.filename().string());
+  std::ofstream(local_spec) << local_text;
+  const fs::path token = dir.path() / "token";
+  std::ofstream(token) << "a-secret\n";
   const std::string db_text = file_text(db), spec_text = file_text(spec);
+  const std::string deck_text = file_text(deck), current_text = file_text(current), token_text = file_text(token);
   fs::create_symlink(db, dir.path() / "link.db");
   struct Refused {
     std::vector<std::string> args;
@@ -190,6 +203,13 @@ TEST(CliMessages, AnOutputThatWouldOverwriteAnInputIsRefused) {
       {{"run", spec.string(), "--db", db.string(), "--log", spec.string()}, "--log " + spec.string() + " is the study spec"},
       {{"run", spec.string(), "--db", spec.string()}, "--db " + spec.string() + " is the study spec"},
       {{"study", "create", spec.string(), "--db", spec.string(), "--force"}, "--db " + spec.string() + " is the study spec"},
+      // The deck and current a spec names (its current beside the deck, by MoorDyn's name).
+      {{"study", "create", local_spec.string(), "--db", deck.string(), "--force"},
+       "--db " + deck.string() + " is the study's deck"},
+      {{"run", local_spec.string(), "--db", db.string(), "--log", current.string()},
+       "--log " + current.string() + " is the study's current file"},
+      {{"coordinator", "--db", db.string(), "--token-file", token.string(), "--endpoint-file", token.string()},
+       "--endpoint-file " + token.string() + " is the token file"},
   };
   int k = 0;
   for (const Refused& c : cases) {
@@ -198,6 +218,9 @@ TEST(CliMessages, AnOutputThatWouldOverwriteAnInputIsRefused) {
     EXPECT_NE(file_text(log).find(c.said + " ("), std::string::npos) << file_text(log);
     EXPECT_EQ(file_text(db), db_text) << c.args[0] << " changed the database";
     EXPECT_EQ(file_text(spec), spec_text) << c.args[0] << " changed the spec";
+    EXPECT_EQ(file_text(deck), deck_text) << c.args[0] << " changed the deck";
+    EXPECT_EQ(file_text(current), current_text) << c.args[0] << " changed the current";
+    EXPECT_EQ(file_text(token), token_text) << c.args[0] << " changed the token file";
   }
   // A relative name of a file that is not there yet (SQLite makes the -wal while it reads).
   const fs::path log = dir.path() / "wal.txt";

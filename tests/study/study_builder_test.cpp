@@ -263,6 +263,17 @@ TEST(StudyBuilder, ADesignOverDtMIsRefusedWhenTheStudyChoosesItsOwnStep) {
   EXPECT_NE(under_auto.find("dtm_auto.toml:6: [[variable]] target 'option.dtM': the study steps at the auto scheme's own step"),
             std::string::npos)
       << under_auto;
+  // The scheme's name in any case: "Auto" runs as auto.
+  const std::string under_auto_cap = create_error(write_spec("dtm_auto_cap.toml", "[simulation]\nscheme = \"Auto\"\n" + dtm));
+  EXPECT_NE(under_auto_cap.find("the study steps at the auto scheme's own step"), std::string::npos) << under_auto_cap;
+  // CFL beside the deck's dtM sets nothing, under any scheme (cable_bnes3.dat gives dtM 1e-4).
+  std::string cfl = dtm;
+  cfl.replace(cfl.find("option.DT"), 9, "option.cfl");
+  cfl.replace(cfl.find("min = 5e-5"), 10, "min = 0.1");
+  cfl.replace(cfl.find("max = 1e-4"), 10, "max = 0.5");
+  const std::string beside = create_error(write_spec("cfl.toml", "[simulation]\nscheme = \"rk4\"\n" + cfl));
+  EXPECT_NE(beside.find("target 'option.CFL': deck"), std::string::npos) << beside;
+  EXPECT_NE(beside.find("gives dtM, and beside it CFL sets nothing"), std::string::npos) << beside;
   const std::string under_dt = create_error(write_spec("dtm_dt.toml", "[simulation]\ndt = 2e-5\nscheme = \"rk4\"\n" + dtm));
   EXPECT_NE(under_dt.find("[simulation] dt = 2e-05 s"), std::string::npos) << under_dt;
   auto stepped = create_study(write_spec("dtm_rk4.toml", "[simulation]\nscheme = \"rk4\"\n" + dtm));
