@@ -146,6 +146,16 @@ bool write_file(const std::filesystem::path& path, const std::string& text) {
   return true;
 }
 
+// A word as a POSIX shell reads it back: as it is when it is plain, else in single quotes.
+std::string shell_word(const std::string& word) {
+  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./,:@") ==
+                           std::string::npos)
+    return word;
+  std::string out = "'";
+  for (char ch : word) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
+}
+
 std::string number_list(const double* values, std::size_t n) {
   std::string out;
   for (std::size_t k = 0; k < n; ++k) out += (k ? "," : "") + exact(values[k]);
@@ -161,6 +171,9 @@ int run_case_export(const CaseExportArgs& a) {
     std::cerr << "vivfarm case export: " << a.db << ": " << deck.error().message << "\n";
     return kExitFailure;
   }
+  // The study runs its own current whatever the deck's Currents said (a spec's current_kind):
+  // the written deck says that kind, so that it finds the file beside it as the study read it.
+  deck->options.Currents = def.current_kind;
   std::error_code ec;
   std::filesystem::create_directories(a.out_dir, ec);
   if (ec) {
@@ -174,8 +187,8 @@ int run_case_export(const CaseExportArgs& a) {
       dir / (def.current_kind == 1 ? "current_profile.txt" : "current_profile_dynamic.txt");
   if (!write_file(deck_file, deck::write_deck(*deck)) || !write_file(current_file, def.current_text)) return kExitFailure;
   const study::StudySettings& s = def.settings;
-  std::string command = "vivfarm simulate " + deck_file.string() + " --t-end " + exact(s.t_end);
-  if (!s.scheme.empty()) command += " --scheme " + s.scheme;
+  std::string command = "vivfarm simulate " + shell_word(deck_file.string()) + " --t-end " + exact(s.t_end);
+  if (!s.scheme.empty()) command += " --scheme " + shell_word(s.scheme);
   if (s.dt) command += " --dt " + exact(*s.dt);
   command += " --sensors " + number_list(s.sensor_z.data(), s.sensor_z.size()) + " --window " +
              number_list(s.window.data(), s.window.size());
@@ -202,7 +215,9 @@ const RegisterCommand reg(25, "case", [](CLI::App& app, int& exit_code) {
   write->add_option("--db", exported->db, "study database file")->required()->check(CLI::ExistingFile);
   write->add_option("id", exported->id, "case id (0 is the baseline)")->required()->transform(case_id_number());
   write->add_option("--out", exported->out_dir, "folder to write case<ID>.dat and the current file into (created)")
-      ->required();
+      ->required()
+      ->check(CLI::Validator([](std::string& dir) { return dir.empty() ? std::string("expected a folder, got ''") : std::string(); },
+                             "DIR"));
   write->footer(
       "The current keeps MoorDyn's name (current_profile_dynamic.txt, or current_profile.txt for Currents 1), so the "
       "deck finds it; existing files of those names are replaced. The deck keeps vivfarm's SLIDERS section, which "

@@ -224,6 +224,50 @@ TEST(SimulateCommand, AStoredCaseRerunsAloneAndUnderAnotherCurrent) {
 
 // A rod's RodOutputs flags make no file (MoorDyn writes <deck>_Rod<n>.out): said, not dropped
 // in silence. cable_bnes3.dat asks "pv" of its three rods.
+// A spec's current_kind runs the study under a current whatever the deck's Currents says; the
+// exported deck says that kind, so the printed command runs the case as the study does (it
+// ran a Currents 0 deck with no current at all).
+TEST(SimulateCommand, AnExportedCaseRunsUnderTheStudysCurrentKind) {
+  TempDir dir;
+  const fs::path example = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_bnes3.dat";
+  std::string deck_text = file_text(example);
+  deck_text.replace(deck_text.find("2        Currents"), 17, "0        Currents");
+  std::ofstream(dir.path() / "nocurrent.dat") << deck_text;
+  fs::copy_file(example.parent_path() / "current_profile_dynamic.txt", dir.path() / "current_profile_dynamic.txt");
+  TestStudyOptions o;
+  o.n_designs = 1;
+  o.t_end = 0.05;
+  std::string spec_text = test_spec_text(o);
+  spec_text.replace(spec_text.find(example.string()), example.string().size(), "nocurrent.dat");
+  spec_text.replace(spec_text.find("mass_matching = true\n"), 21, "mass_matching = true\ncurrent_kind = 2\n");
+  const fs::path spec = dir.path() / "kind.toml";
+  std::ofstream(spec) << spec_text;
+  const std::string db = (dir.path() / "kind.db").string();
+  const std::string made = (dir.path() / "made.txt").string();
+  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " study create " + spec.string() + " --db " + db + " > " + made + " 2>&1").c_str()),
+            0)
+      << file_text(made);
+  const Outcome stored = simulate(dir.path(), "--db " + db + " --case 1 --json");
+  ASSERT_EQ(stored.code, 0) << stored.err;
+  const std::string exported = (dir.path() / "export.txt").string();
+  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " case export --db " + db + " 1 --out " + (dir.path() / "c1").string() +
+                         " > " + exported + " 2>&1")
+                            .c_str()),
+            0)
+      << file_text(exported);
+  const std::string said = file_text(exported);
+  const std::string prefix = "run it as the study does: vivfarm simulate ";
+  const std::size_t at = said.find(prefix);
+  ASSERT_NE(at, std::string::npos) << said;
+  const std::string printed = said.substr(at + prefix.size(), said.find('\n', at) - at - prefix.size());
+  const Outcome alone = simulate(dir.path(), printed + " --json");
+  ASSERT_EQ(alone.code, 0) << alone.err;
+  const nlohmann::json a = nlohmann::json::parse(stored.out), b = nlohmann::json::parse(alone.out);
+  EXPECT_GT(std::abs(a.at("E_VIV").get<double>()), 0.0);  // the current reached the run
+  EXPECT_EQ(b.at("E_VIV"), a.at("E_VIV"));
+  EXPECT_EQ(b.at("P2P"), a.at("P2P"));
+}
+
 TEST(SimulateCommand, RodOutputFlagsThatMakeNoFileAreSaid) {
   TempDir dir;
   const fs::path deck = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_bnes3.dat";
