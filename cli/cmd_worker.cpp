@@ -34,21 +34,38 @@ struct WorkerArgs {
   std::string token_file;
 };
 
-// ZeroMQ resolves a connect's host by itself, again and again, and says nothing when it cannot:
-// the worker only hears no coordinator. One look now says why, if that is why.
-void warn_if_unresolved(const std::string& endpoint) {
-  if (endpoint.rfind("tcp://", 0) != 0) return;
-  const std::size_t colon = endpoint.rfind(':');
-  std::string host = endpoint.substr(6, colon - 6);
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+// getaddrinfo's answer for `host` in one address family: 0, or its error code.
+int resolves(const std::string& host, int family) {
   addrinfo hints{};
+  hints.ai_family = family;
   hints.ai_socktype = SOCK_STREAM;
   addrinfo* found = nullptr;
   const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &found);
   if (found != nullptr) freeaddrinfo(found);
-  if (rc != 0)
-    spdlog::warn("worker: the host '{}' of {} does not resolve now ({}); retrying as if no coordinator answered", host,
-                 endpoint, gai_strerror(rc));
+  return rc;
+}
+
+// ZeroMQ resolves a connect's host by itself, again and again, and says nothing when it cannot:
+// the worker only hears no coordinator. One look says why, if that is why: on a thread of its
+// own, since a resolver that does not answer holds it for seconds. A host with IPv6 addresses
+// only is not reached either: the worker's socket takes IPv6 for a bracketed address alone.
+void warn_if_unresolved(const std::string& endpoint) {
+  if (endpoint.rfind("tcp://", 0) != 0 || endpoint.find(';') != std::string::npos) return;  // ipc, or a source address
+  const std::size_t colon = endpoint.rfind(':');
+  const std::string host = endpoint.substr(6, colon - 6);
+  if (host.empty() || host.front() == '[') return;  // an IPv6 address, taken as it is
+  std::thread([host, endpoint] {
+    if (resolves(host, AF_INET) == 0) return;
+    if (resolves(host, AF_INET6) == 0) {
+      spdlog::warn("worker: the host '{}' of {} has IPv6 addresses only; give one in brackets (tcp://[ADDRESS]:PORT)",
+                   host, endpoint);
+      return;
+    }
+    const int rc = resolves(host, AF_UNSPEC);
+    if (rc != 0)
+      spdlog::warn("worker: the host '{}' of {} does not resolve now ({}); retrying as if no coordinator answered",
+                   host, endpoint, gai_strerror(rc));
+  }).detach();
 }
 
 int run_worker(const WorkerArgs& a) {

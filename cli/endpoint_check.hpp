@@ -19,6 +19,7 @@ inline CLI::Validator zmq_endpoint(bool bind) {
         if (text.rfind("tcp://", 0) != 0) return bad;
         const auto colon = text.rfind(':');
         if (colon <= 6 || colon + 1 >= text.size()) return bad;  // no host, or no port
+        if (!bind && text.substr(6, colon - 6) == "*") return bad;  // "all interfaces" is a bind's, not a peer
         const std::string port = text.substr(colon + 1);
         if (port == "*") return bind ? std::string() : bad;
         if (port.size() > 5) return bad;

@@ -113,6 +113,7 @@ TEST(CliMessages, ValuesACommandWouldMisuseAreRefusedByName) {
       {{"status", "--connect", "tcp://127.0.0.1:1", "--timeout", "1e16"}, "--timeout: expected a number of seconds > 0"},
       {{"simulate", deck, "--scheme", ""}, "--scheme: expected a scheme name"},
       {{"worker", "--connect", "tcp://127.0.0.1:1", "--name", ""}, "--name: expected a name"},
+      {{"worker", "--connect", "tcp://*:5555"}, "--connect: expected tcp://HOST:PORT"},
   };
   int k = 0;
   for (const Refused& c : cases) {
@@ -141,11 +142,15 @@ TEST(CliMessages, AWorkersHostThatDoesNotResolveIsNamed) {
   TempDir dir;
   const fs::path log = dir.path() / "worker.txt";
   ChildProcess worker({"worker", "--connect", "tcp://nosuchhost.invalid:5609"}, log);
-  EXPECT_TRUE(wait_until([&] { return worker.log_text().find("ready on") != std::string::npos; },
-                         std::chrono::seconds(30)))
-      << worker.log_text();
-  EXPECT_NE(worker.log_text().find("the host 'nosuchhost.invalid' of tcp://nosuchhost.invalid:5609 does not resolve"),
-            std::string::npos)
+  const std::string said = "the host 'nosuchhost.invalid' of tcp://nosuchhost.invalid:5609 does not resolve";
+  // The look runs beside the worker, which gets ready meanwhile (a resolver that does not
+  // answer held it, deaf to signals, for seconds).
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const std::string text = worker.log_text();
+        return text.find(said) != std::string::npos && text.find("ready on tcp://nosuchhost.invalid:5609") != std::string::npos;
+      },
+      std::chrono::seconds(30)))
       << worker.log_text();
   worker.signal(SIGTERM);
   EXPECT_EQ(worker.wait_for(std::chrono::seconds(20)), std::optional<int>(0)) << worker.log_text();
