@@ -312,9 +312,14 @@ void print_selection(const storage::StudyFront& front, const std::string& db) {
       next = norm, next_id = m.case_id;
     }
   }
+  std::printf(", its objectives over the baseline's of norm %.5g; next case %lld at %.5g", chosen,
+              static_cast<long long>(next_id), next);
+  if (!(chosen > 0)) {  // a member with J = 0: no relative gap to give
+    std::printf("\n");
+    return;
+  }
   const double gap = (next - chosen) / chosen * 100;
-  std::printf(", its objectives over the baseline's of norm %.5g; next case %lld at %.5g (%.2g %% further)\n", chosen,
-              static_cast<long long>(next_id), next, gap);
+  std::printf(" (%.3g %% further)\n", gap);
   if (gap < 10)
     std::printf("  with BNES a 1e-4 change of the current moves a design's objectives by a few %%, so this choice is\n"
                 "  not resolved: compare both under perturbed currents (vivfarm simulate --db %s --case ID --current FILE)\n",

@@ -230,10 +230,12 @@ int run_simulate(const SimulateArgs& a) {
 // A list option takes the words after it up to the next option (CLI11's vector options are
 // greedy), so `--sensors -5,-10 DECK` gave it the DECK too. With no DECK given, a last word
 // that is not a number list, after at least one that is its own, is the DECK.
-void take_deck_from_list(std::vector<std::string>& words, std::string& deck) {
+void take_deck_from_list(const std::string& option, std::vector<std::string>& words, std::string& deck) {
   std::vector<double> numbers;
   if (!deck.empty() || words.size() < 2 || split_numbers(words.back(), numbers).empty()) return;
-  if (const std::string bad = CLI::ExistingFile(words.back()); !bad.empty()) throw CLI::ValidationError("deck", bad);
+  if (const std::string bad = CLI::ExistingFile(words.back()); !bad.empty())
+    throw CLI::ValidationError(option, "'" + words.back() + "' is neither comma-separated finite numbers nor a DECK (" +
+                                           bad + ")");
   deck = words.back();
   words.pop_back();
 }
@@ -300,8 +302,8 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
     args->sensors_given = cmd->count("--sensors") > 0;
     args->window_given = cmd->count("--window") > 0;
     if (args->deck.empty() && args->case_id < 0) {
-      take_deck_from_list(args->sensors_text, args->deck);
-      take_deck_from_list(args->window_text, args->deck);
+      take_deck_from_list("--sensors", args->sensors_text, args->deck);
+      take_deck_from_list("--window", args->window_text, args->deck);
     }
     check_list("--sensors", args->sensors_text);
     check_list("--window", args->window_text);

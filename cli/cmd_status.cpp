@@ -72,7 +72,8 @@ int status_from_db(const StatusArgs& a) {
     if (front.selected && c.definition.id == *front.selected) selected = &c;
   }
   // What every case runs with: the P2P columns are these sensors, over this window.
-  const nlohmann::json settings = nlohmann::json::parse(snapshot->definition.settings_json, nullptr, false);
+  nlohmann::json settings = nlohmann::json::parse(snapshot->definition.settings_json, nullptr, false);
+  if (settings.is_discarded()) settings = nullptr;  // unreadable: null in the JSON, no line in the text
   if (a.json) {
     nlohmann::json out;
     out["source"] = "database";

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <limits>
+#include <charconv>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -36,24 +38,28 @@ inline CLI::Validator finite_number(double min, bool strict, const std::string& 
       what);
 }
 
-// A whole number from `min` to `max` (at most 2^53), read in decimal: "08" is 8, and "3.0" or
-// "1e2" are 3 and 100. The text is rewritten in plain digits, because CLI11's own integer
-// conversion reads "010" as octal 8 and "0x10" as hex. Give it with ->transform(), which
-// keeps the rewrite (->check() discards it).
+// A whole number from `min` to `max`, in decimal digits (an optional sign, no point or
+// exponent), read exactly: "08" is 8. The text is rewritten in plain digits, because CLI11's
+// own integer conversion reads "010" as octal 8 and "0x10" as hex. Give it with
+// ->transform(), which keeps the rewrite (->check() discards it).
 inline CLI::Validator whole_number(long long min, long long max, const std::string& what) {
   return CLI::Validator(
       [min, max, what](std::string& text) -> std::string {
-        const std::optional<double> v = finite_value(text);
-        if (!v || *v != std::floor(*v) || *v < static_cast<double>(min) || *v > static_cast<double>(max))
-          return "expected " + what + ", got '" + text + "'";
-        text = std::to_string(static_cast<long long>(*v));
+        const std::string bad = "expected " + what + ", got '" + text + "'";
+        const std::size_t digits = text.empty() || (text[0] != '+' && text[0] != '-') ? 0 : 1;
+        if (text.size() == digits || text.find_first_not_of("0123456789", digits) != std::string::npos) return bad;
+        long long v = 0;
+        const char* begin = text.data() + (text[0] == '+' ? 1 : 0);
+        const auto [end, ec] = std::from_chars(begin, text.data() + text.size(), v);
+        if (ec != std::errc() || end != text.data() + text.size() || v < min || v > max) return bad;
+        text = std::to_string(v);
         return {};
       },
       what);
 }
 
-// A stored case's id: n_designs is at most 1e6, and the check stays exact in a double.
-inline CLI::Validator case_id_number() { return whole_number(0, 1LL << 53, "a case id >= 0"); }
+// A stored case's id (n_designs is at most 1e6).
+inline CLI::Validator case_id_number() { return whole_number(0, std::numeric_limits<long long>::max(), "a case id >= 0"); }
 
 inline CLI::Validator positive_number(const std::string& unit) {
   return finite_number(0, true, "a number > 0" + (unit.empty() ? "" : " (" + unit + ")"));

@@ -14,9 +14,9 @@ namespace vivfarm::cli {
 
 inline constexpr const char* kTokenVariable = "VIVFARM_TOKEN";
 
-// Blanks and a CR at either end do not count, from a file or the environment alike.
+// Blanks, CRs and newlines at either end do not count, from a file or the environment alike.
 inline std::string trimmed(std::string token) {
-  const auto blank = [](char c) { return c == '\r' || c == ' ' || c == '\t'; };
+  const auto blank = [](char c) { return c == '\r' || c == '\n' || c == ' ' || c == '\t'; };
   while (!token.empty() && blank(token.back())) token.pop_back();
   std::size_t first = 0;
   while (first < token.size() && blank(token[first])) ++first;

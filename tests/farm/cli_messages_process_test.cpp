@@ -70,8 +70,7 @@ TEST(CliMessages, NumbersAreReadInDecimal) {
   TempDir dir;
   const fs::path db = stored_study(dir.path(), 10);  // cases 0..10
   int k = 0;
-  for (const auto& [id, said] : {std::pair<std::string, std::string>{"010", "case 10: design"}, {"3.0", "case 3: design"},
-                                 {"1e1", "case 10: design"}}) {
+  for (const auto& [id, said] : {std::pair<std::string, std::string>{"010", "case 10: design"}, {"+3", "case 3: design"}}) {
     const fs::path log = dir.path() / ("show" + std::to_string(k++) + ".txt");
     ASSERT_EQ(run_vivfarm({"case", "show", "--db", db.string(), id}, log, kBound), 0) << id << ": " << file_text(log);
     EXPECT_NE(file_text(log).find(said), std::string::npos) << id << ": " << file_text(log);
@@ -79,6 +78,9 @@ TEST(CliMessages, NumbersAreReadInDecimal) {
   for (const std::vector<std::string>& bad :
        {std::vector<std::string>{"case", "show", "--db", db.string(), "0x3"}, {"case", "show", "--db", db.string(), " 3"},
         {"case", "show", "--db", db.string(), "99999999999999999999"},
+        // Through a double these were 0, 4 and 2^53: not what was typed.
+        {"case", "show", "--db", db.string(), "1e-400"}, {"case", "show", "--db", db.string(), "4.0000000000000001"},
+        {"case", "show", "--db", db.string(), "3.0"},
         {"simulate", "--db", db.string(), "--case", "0x1"},
         {"run", (dir.path() / "study.toml").string(), "--db", db.string(), "--workers", "0x2"},
         {"simulate", (fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_baseline.dat").string(), "--t-end", "0x1p-3"}}) {
@@ -122,13 +124,15 @@ TEST(CliMessages, ValuesACommandWouldMisuseAreRefusedByName) {
     EXPECT_NE(file_text(log).find(c.said), std::string::npos) << file_text(log);
   }
   EXPECT_FALSE(fs::exists(dir.path() / "=f.csv"));
-  // A VIVFARM_TOKEN of blanks was no token: refused by the coordinator and by run.
-  for (const std::string& command : {"coordinator --db " + db.string(), "run " + spec + " --db " + db.string()}) {
-    const fs::path log = dir.path() / ("token" + std::to_string(k++) + ".txt");
-    const int status =
-        std::system(("VIVFARM_TOKEN='   ' " + std::string(VIVFARM_BIN) + " " + command + " > " + log.string() + " 2>&1").c_str());
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << command << ": " << file_text(log);
-    EXPECT_NE(file_text(log).find("VIVFARM_TOKEN holds only blanks"), std::string::npos) << file_text(log);
+  // A VIVFARM_TOKEN of blanks (or a newline) was no token: refused by the coordinator and by run.
+  for (const std::string blank : {"   ", "\n"}) {
+    for (const std::string& command : {"coordinator --db " + db.string(), "run " + spec + " --db " + db.string()}) {
+      const fs::path log = dir.path() / ("token" + std::to_string(k++) + ".txt");
+      const int status = std::system(
+          ("VIVFARM_TOKEN='" + blank + "' " + std::string(VIVFARM_BIN) + " " + command + " > " + log.string() + " 2>&1").c_str());
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << command << ": " << file_text(log);
+      EXPECT_NE(file_text(log).find("VIVFARM_TOKEN holds only blanks"), std::string::npos) << file_text(log);
+    }
   }
   // Accepted now: --log-level after the command, and a choice in any case.
   const fs::path log = dir.path() / "accepted.txt";

@@ -136,7 +136,10 @@ TEST(SimulateCommand, ListOptionsBeforeTheDeckLeaveTheDeckAlone) {
   // A last word that is neither a number nor a file is still refused, naming what it was taken for.
   const Outcome missing = simulate(dir.path(), "--t-end 0.05 --sensors -5 " + (dir.path() / "none.dat").string());
   EXPECT_EQ(missing.code, 2) << missing.err;
-  EXPECT_NE(missing.err.find("deck: File does not exist"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("--sensors: '" + (dir.path() / "none.dat").string() +
+                             "' is neither comma-separated finite numbers nor a DECK (File does not exist"),
+            std::string::npos)
+      << missing.err;
   const Outcome after = simulate(dir.path(), deck + " --t-end 0.05 --sensors -5 other");
   EXPECT_EQ(after.code, 2) << after.err;
   EXPECT_NE(after.err.find("--sensors: expected"), std::string::npos) << after.err;
