@@ -1,6 +1,7 @@
 #include "output/main_channels.hpp"
 
 #include <optional>
+#include <vector>
 
 #include "deck/deck_words.hpp"
 #include "output/segment_forces.hpp"
@@ -14,7 +15,8 @@ using model::Vec3;
 
 constexpr const char* kSupported =
     "supported: FAIRTEN<n>, ANCHTEN<n>, L<n>N<m>{PX,PY,PZ,VX,VY,VZ,FX,FY,FZ,T}, L<n>{TENA,TENB}, "
-    "POINT<n>{PX,PY,PZ,VX,VY,VZ}, ROD<n>[N<m>]{PX,PY,PZ,VX,VY,VZ}; see docs/outputs.md";
+    "POINT<n>{PX,PY,PZ,VX,VY,VZ} (and FX,FY,FZ,T on a point that is not Free), ROD<n>[N<m>]{PX,PY,PZ,VX,VY,VZ}; "
+    "see docs/outputs.md";
 
 // What a channel reads: a component (axis 0..2) of position, velocity or net
 // force, or a tension magnitude (at the named node, or at end A / end B).
@@ -120,9 +122,9 @@ class Resolver {
     if (obj == "P" || obj == "POINT" || obj == "C" || obj == "CON") {
       const int pi = index_of_deck_id(model_.points, words->id);
       if (pi < 0) return unsupported(name, "names no point of the deck");
-      if (!q || words->node || q->kind == Quantity::Kind::Force || q->kind == Quantity::Kind::Tension ||
-          q->kind == Quantity::Kind::TensionA || q->kind == Quantity::Kind::TensionB)
-        return unsupported(name, "asks for a point quantity the writer does not compute (only PX..PZ, VX..VZ)");
+      if (!q || words->node || q->kind == Quantity::Kind::TensionA || q->kind == Quantity::Kind::TensionB)
+        return unsupported(name, "asks for a point quantity the writer does not compute (PX..PZ, VX..VZ; FX..FZ, T)");
+      if (q->kind == Quantity::Kind::Force || q->kind == Quantity::Kind::Tension) return point_force_channel(name, pi, *q);
       return point_channel(name, pi, *q);
     }
     if (obj == "R" || obj == "ROD") {
@@ -180,6 +182,30 @@ class Resolver {
     auto velocity = point_velocity_reader(model_, pi);
     if (!velocity) return unsupported(name, "cannot be written: " + velocity.error().message);
     c.read = [v = std::move(*velocity), a = q.axis](double, const System& s, const StateVec& x) { return v(s, x)[a]; };
+    return c;
+  }
+
+  // MoorDyn's point net force: the net force on every line end node at the point (what the
+  // lines put on it) plus its own weight and buoyancy. A held point's drag is left out, so one
+  // with a drag area is refused; a Free point's own equation is the System's (not exposed).
+  Expected<MainChannel> point_force_channel(const std::string& name, int pi, Quantity q) const {
+    const auto& p = model_.points[static_cast<std::size_t>(pi)];
+    if (p.free) return unsupported(name, "asks for the net force of a Free point, which the writer does not compute");
+    if (p.CdA > 0) return unsupported(name, "asks for the net force of a point with a drag area (CdA > 0), which the writer does not compute");
+    std::vector<std::pair<std::size_t, std::size_t>> ends;  // (line, node)
+    for (std::size_t l = 0; l < model_.lines.size(); ++l) {
+      const auto& line = model_.lines[l];
+      if (line.end_a.at_point(pi)) ends.emplace_back(l, 0);
+      if (line.end_b.at_point(pi)) ends.emplace_back(l, static_cast<std::size_t>(line.n_segs));
+    }
+    const Vec3 own(0, 0, (model_.env.rho_w * p.volume - p.mass) * model_.env.g);
+    const bool magnitude = q.kind == Quantity::Kind::Tension;
+    MainChannel c{name, "N", {}};
+    c.read = [ends, own, magnitude, a = q.axis](double, const System& s, const StateVec&) {
+      Vec3 f = own;
+      for (const auto& [l, node] : ends) f += s.lines()[l].force[node];
+      return magnitude ? f.norm() : f[a];
+    };
     return c;
   }
 

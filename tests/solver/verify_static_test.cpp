@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "output/main_channels.hpp"
 #include "run/initial_condition.hpp"
 #include "verify_support.hpp"
 
@@ -135,6 +136,31 @@ Catenary elastic_catenary(double X, double L, double wet, double EA) {
   return c;
 }
 
+// A held point's own weight and buoyancy count in its net force (MoorDyn's Point::doRHS); a
+// Free point's F channels are refused (its own equation is the System's).
+TEST(StaticTension, APointsForceChannelAddsItsOwnWeightAndRefusesAFreePoint) {
+  DeckText d;
+  d.line_types = {line_type("chain", kD, kW, kEA, 0, 0, 0, 1.0, 0, 0)};
+  d.points = {point_row(1, "Fixed", {0, 0, -2}, 3.0, 0.001, 0, 0), point_row(2, "Free", {0, 0, -7}, 5, 0, 0, 0)};
+  d.lines = {line_row(1, "chain", "1", "2", 5.0, 5)};
+  d.options = still_water_options(1);
+  Rig rig(d.str());
+  ASSERT_TRUE(rig.ok()) << rig.error();
+  const StateVec x = rig.sys().initial_state();
+  StateVec dx;
+  rig.sys().derivative(0.0, x, dx, {});
+  deck::Deck with_outputs = rig.deck();
+  with_outputs.outputs = {"POINT1FZ"};
+  auto channels = solver::output::resolve_main_channels(with_outputs, rig.model());
+  ASSERT_TRUE(channels) << channels.error().message;
+  const double own = (kRho * 0.001 - 3.0) * kG;  // N, buoyancy minus weight
+  EXPECT_NEAR((*channels)[0].read(0.0, rig.sys(), x), rig.sys().lines()[0].force[0].z() + own, 1e-9);
+  with_outputs.outputs = {"POINT2FZ"};
+  auto free_point = solver::output::resolve_main_channels(with_outputs, rig.model());
+  ASSERT_FALSE(free_point);
+  EXPECT_NE(free_point.error().message.find("the net force of a Free point"), std::string::npos) << free_point.error().message;
+}
+
 TEST(StaticTension, CatenaryBetweenTwoSupportsMatchesTheChainAndTheElasticCatenary) {
   constexpr double X = 10.0, L = 12.0;  // m: span and unstretched length
   constexpr int N = 24;                 // 0.5 m segments
@@ -185,6 +211,21 @@ TEST(StaticTension, CatenaryBetweenTwoSupportsMatchesTheChainAndTheElasticCatena
   // Vertical equilibrium of the whole line: the two supports carry its wet weight.
   const double up = -(w.force[0].z() + w.force[static_cast<size_t>(N)].z());
   EXPECT_NEAR(up, wet * L, 1e-7 * wet * L);
+
+  // MoorDyn's POINT<n>F channels, the force the line puts on each support (massless points):
+  // the chain's H inward and half the wet weight down each, by symmetry; T its magnitude.
+  deck::Deck with_outputs = rig.deck();
+  with_outputs.outputs = {"POINT1FX", "POINT1FZ", "POINT2FX", "POINT2FZ", "POINT2T", "POINT1FY"};
+  auto channels = solver::output::resolve_main_channels(with_outputs, rig.model());
+  ASSERT_TRUE(channels) << channels.error().message;
+  std::vector<double> v;
+  for (const auto& c : *channels) v.push_back(c.read(0.0, rig.sys(), x));
+  EXPECT_NEAR(v[0], chain.H, 1e-7 * chain.H);
+  EXPECT_NEAR(v[2], -chain.H, 1e-7 * chain.H);
+  EXPECT_NEAR(v[1], -wet * L / 2, 1e-7 * wet * L);
+  EXPECT_NEAR(v[3], -wet * L / 2, 1e-7 * wet * L);
+  EXPECT_NEAR(v[4], std::hypot(chain.H, wet * L / 2), 1e-7 * wet * L);
+  EXPECT_EQ(v[5], 0.0);  // nothing acts out of the line's plane
 }
 
 }  // namespace
