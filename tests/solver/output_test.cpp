@@ -315,8 +315,8 @@ std::string error_of(Expected<RunResult> r) {
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 TEST_F(RunOutputs, UnsupportedChannelIsAnErrorNamingIt) {
-  const std::string e = error_of(run("FAIRTEN1\nPOINT1FX\n", "pv", dir_ / "out"));
-  EXPECT_TRUE(has(e, "'POINT1FX'")) << e;
+  const std::string e = error_of(run("FAIRTEN1\nPOINT1AX\n", "pv", dir_ / "out"));
+  EXPECT_TRUE(has(e, "'POINT1AX'")) << e;
   EXPECT_TRUE(has(e, "bare.dat")) << e;
   EXPECT_FALSE(fs::exists(dir_ / "out" / "bare.out")) << "nothing is written for a refused deck";
 }
