@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <variant>
@@ -134,6 +135,11 @@ struct CaseExportArgs {
   std::string out_dir;
 };
 
+std::string read_whole(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 // `text` written whole to `path`, or false with the reason printed.
 bool write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -185,9 +191,22 @@ int run_case_export(const CaseExportArgs& a) {
   const std::filesystem::path deck_file = dir / ("case" + std::to_string(c.id) + ".dat");
   const std::filesystem::path current_file =
       dir / (def.current_kind == 1 ? "current_profile.txt" : "current_profile_dynamic.txt");
-  if (!write_file(deck_file, deck::write_deck(*deck)) || !write_file(current_file, def.current_text)) return kExitFailure;
+  // A file of that name holding something else (the current beside a study's own deck, say)
+  // is not replaced: the folder would no longer hold what it held.
+  const std::string deck_text = deck::write_deck(*deck);
+  for (const auto& [file, text] : {std::pair<const std::filesystem::path&, const std::string&>{deck_file, deck_text},
+                                   {current_file, def.current_text}}) {
+    if (std::filesystem::exists(file, ec) && read_whole(file) != text) {
+      std::cerr << "vivfarm case export: " << file.string()
+                << " exists and holds something else; give --out a folder of its own\n";
+      return kExitBadInput;
+    }
+  }
+  if (!write_file(deck_file, deck_text) || !write_file(current_file, def.current_text)) return kExitFailure;
   const study::StudySettings& s = def.settings;
-  std::string command = "vivfarm simulate " + shell_word(deck_file.string()) + " --t-end " + exact(s.t_end);
+  // A relative path that begins with '-' would read as an option.
+  const std::string deck_word = deck_file.string().front() == '-' ? "./" + deck_file.string() : deck_file.string();
+  std::string command = "vivfarm simulate " + shell_word(deck_word) + " --t-end " + exact(s.t_end);
   if (!s.scheme.empty()) command += " --scheme " + shell_word(s.scheme);
   if (s.dt) command += " --dt " + exact(*s.dt);
   command += " --sensors " + number_list(s.sensor_z.data(), s.sensor_z.size()) + " --window " +
@@ -220,10 +239,10 @@ const RegisterCommand reg(25, "case", [](CLI::App& app, int& exit_code) {
                              "DIR"));
   write->footer(
       "The current keeps MoorDyn's name (current_profile_dynamic.txt, or current_profile.txt for Currents 1), so the "
-      "deck finds it; existing files of those names are replaced. The deck keeps vivfarm's SLIDERS section, which "
+      "deck finds it; a file of either name that holds something else is not replaced (exit 2). The deck keeps vivfarm's SLIDERS section, which "
       "MoorDyn does not read. The command printed runs the case with the study's settings.\n"
-      "Exit codes: 0 ok, 1 the database's contents cannot be read or a file cannot be written, 2 not a study database "
-      "or no such case.");
+      "Exit codes: 0 ok, 1 the database's contents cannot be read or a file cannot be written, 2 not a study database, "
+      "no such case, or a file there holds something else.");
   write->callback([exported, &exit_code] { exit_code = run_case_export(*exported); });
 });
 

@@ -319,7 +319,7 @@ void print_selection(const storage::StudyFront& front, const std::string& db) {
     return;
   }
   const double gap = (next - chosen) / chosen * 100;
-  std::printf(" (%.3g %% further)\n", gap);
+  std::printf(gap < 1000 ? " (%.3g %% further)\n" : " (%.0f %% further)\n", gap);
   if (gap < 10)
     std::printf("  with BNES a 1e-4 change of the current moves a design's objectives by a few %%, so this choice is\n"
                 "  not resolved: compare both under perturbed currents (vivfarm simulate --db %s --case ID --current FILE)\n",

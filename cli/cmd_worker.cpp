@@ -34,15 +34,22 @@ struct WorkerArgs {
   std::string token_file;
 };
 
-// getaddrinfo's answer for `host` in one address family: 0, or its error code.
-int resolves(const std::string& host, int family) {
+// What one getaddrinfo says of `host`: its error code (0 when it resolves), and whether any
+// address it gave is IPv4.
+struct Resolved {
+  int rc = 0;
+  bool ipv4 = false;
+};
+
+Resolved resolve(const std::string& host) {
   addrinfo hints{};
-  hints.ai_family = family;
   hints.ai_socktype = SOCK_STREAM;
   addrinfo* found = nullptr;
-  const int rc = getaddrinfo(host.c_str(), nullptr, &hints, &found);
+  Resolved r;
+  r.rc = getaddrinfo(host.c_str(), nullptr, &hints, &found);
+  for (const addrinfo* a = found; a != nullptr; a = a->ai_next) r.ipv4 = r.ipv4 || a->ai_family == AF_INET;
   if (found != nullptr) freeaddrinfo(found);
-  return rc;
+  return r;
 }
 
 // ZeroMQ resolves a connect's host by itself, again and again, and says nothing when it cannot:
@@ -54,17 +61,15 @@ void warn_if_unresolved(const std::string& endpoint) {
   const std::size_t colon = endpoint.rfind(':');
   const std::string host = endpoint.substr(6, colon - 6);
   if (host.empty() || host.front() == '[') return;  // an IPv6 address, taken as it is
-  std::thread([host, endpoint] {
-    if (resolves(host, AF_INET) == 0) return;
-    if (resolves(host, AF_INET6) == 0) {
-      spdlog::warn("worker: the host '{}' of {} has IPv6 addresses only; give one in brackets (tcp://[ADDRESS]:PORT)",
+  // The thread holds the logger, so a warning that comes as the worker exits still has one.
+  std::thread([host, endpoint, logger = spdlog::default_logger()] {
+    const Resolved r = resolve(host);
+    if (r.rc != 0)
+      logger->warn("worker: the host '{}' of {} does not resolve now ({}); retrying as if no coordinator answered", host,
+                   endpoint, gai_strerror(r.rc));
+    else if (!r.ipv4)
+      logger->warn("worker: the host '{}' of {} has IPv6 addresses only; give one in brackets (tcp://[ADDRESS]:PORT)",
                    host, endpoint);
-      return;
-    }
-    const int rc = resolves(host, AF_UNSPEC);
-    if (rc != 0)
-      spdlog::warn("worker: the host '{}' of {} does not resolve now ({}); retrying as if no coordinator answered",
-                   host, endpoint, gai_strerror(rc));
   }).detach();
 }
 

@@ -79,13 +79,18 @@ Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLa
   // and a design over it varies nothing the run measures. Beside a dtM, CFL is ignored
   // altogether (as MoorDyn ignores it). (A [[fixed]] one, for the relaxation, stays.)
   const bool own_step = integrate::scheme_key(spec.settings.scheme) == "auto" || spec.settings.dt.has_value();
-  const bool deck_gives_dtM = deck.options.given.count("dtM") > 0;
+  // A dtM from the deck, or from the spec itself (a fixed, variable or derived option.dtM).
+  bool dtM_given = deck.options.given.count("dtM") > 0;
+  for (const auto& v : spec.variables) dtM_given = dtM_given || v.target == "option.dtM";
+  for (const auto& d : spec.derived) dtM_given = dtM_given || d.target == "option.dtM";
+  for (const auto& f : spec.fixed) dtM_given = dtM_given || f.target == "option.dtM";
   auto steps_the_run = [&](const std::string& target, const SpecLoc& loc, const char* what) -> Status {
     const bool cfl = target == "option.CFL";
     if (target != "option.dtM" && !cfl) return ok_status();
-    if (cfl && deck_gives_dtM && !own_step)
-      return Error{loc.where() + ": " + what + " target '" + target + "': deck " + deck_name +
-                   " gives dtM, and beside it CFL sets nothing (as in MoorDyn); vary option.dtM instead"};
+    if (cfl && dtM_given)
+      return Error{loc.where() + ": " + what + " target '" + target + "': the case decks give dtM (deck " + deck_name +
+                   " or the spec), and beside it CFL sets nothing under any scheme (as in MoorDyn); vary option.dtM "
+                   "instead"};
     if (!own_step) return ok_status();
     const std::string step = spec.settings.dt ? "[simulation] dt = " + deck::text::format_real(*spec.settings.dt) + " s"
                                               : "the auto scheme's own step";

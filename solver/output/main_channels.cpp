@@ -185,9 +185,11 @@ class Resolver {
     return c;
   }
 
-  // MoorDyn's point net force: the net force on every line end node at the point (what the
-  // lines put on it) plus its own weight and buoyancy. A held point's drag is left out, so one
-  // with a drag area is refused; a Free point's own equation is the System's (not exposed).
+  // A point's net force as MoorDyn sums a Coupled point's: the net force on every line end node
+  // at the point (what the lines put on it) plus its own weight and buoyancy. MoorDyn v2.7.1
+  // writes 0 for a Fixed point (it never computes fixed objects: its issue #331); here it is
+  // the anchor load. A held point's drag is left out, so one with a drag area is refused; a
+  // Free point's own equation is the System's (not exposed).
   Expected<MainChannel> point_force_channel(const std::string& name, int pi, Quantity q) const {
     const auto& p = model_.points[static_cast<std::size_t>(pi)];
     if (p.free) return unsupported(name, "asks for the net force of a Free point, which the writer does not compute");

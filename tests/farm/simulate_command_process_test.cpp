@@ -210,6 +210,16 @@ TEST(SimulateCommand, AStoredCaseRerunsAloneAndUnderAnotherCurrent) {
   const nlohmann::json k = nlohmann::json::parse(alone.out);
   EXPECT_EQ(k.at("E_VIV").get<double>(), two.metrics.e_viv) << printed;
   EXPECT_EQ(k.at("P2P"), j.at("P2P")) << printed;
+  // Again into the same folder: the same files, so it goes; a current there that holds
+  // something else is not replaced (exit 2, bad input).
+  const std::string again_export = std::string(VIVFARM_BIN) + " case export --db " + db + " 2 --out " + out.string() + " > " +
+                                   exported + " 2>&1";
+  EXPECT_EQ(std::system(again_export.c_str()), 0) << file_text(exported);
+  std::ofstream(out / "current_profile_dynamic.txt") << "another current\n";
+  const int refused = std::system(again_export.c_str());
+  EXPECT_TRUE(WIFEXITED(refused) && WEXITSTATUS(refused) == 2) << file_text(exported);
+  EXPECT_NE(file_text(exported).find("exists and holds something else"), std::string::npos) << file_text(exported);
+  EXPECT_EQ(file_text(out / "current_profile_dynamic.txt"), "another current\n");
 
   // Under P2 (examples/decks/p2: Upeak 3 m/s against P1's 2): not the stored result, and
   // the same as the exported deck run beside the P2 file.

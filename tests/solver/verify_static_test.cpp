@@ -136,8 +136,9 @@ Catenary elastic_catenary(double X, double L, double wet, double EA) {
   return c;
 }
 
-// A held point's own weight and buoyancy count in its net force (MoorDyn's Point::doRHS); a
-// Free point's F channels are refused (its own equation is the System's).
+// A held point's own weight and buoyancy count in its net force (as MoorDyn's Point::doRHS
+// sums a Coupled point's; for a Fixed one MoorDyn writes 0, docs/outputs.md); a Free point's F
+// channels are refused (its own equation is the System's).
 TEST(StaticTension, APointsForceChannelAddsItsOwnWeightAndRefusesAFreePoint) {
   DeckText d;
   d.line_types = {line_type("chain", kD, kW, kEA, 0, 0, 0, 1.0, 0, 0)};

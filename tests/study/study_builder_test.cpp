@@ -272,8 +272,28 @@ TEST(StudyBuilder, ADesignOverDtMIsRefusedWhenTheStudyChoosesItsOwnStep) {
   cfl.replace(cfl.find("min = 5e-5"), 10, "min = 0.1");
   cfl.replace(cfl.find("max = 1e-4"), 10, "max = 0.5");
   const std::string beside = create_error(write_spec("cfl.toml", "[simulation]\nscheme = \"rk4\"\n" + cfl));
-  EXPECT_NE(beside.find("target 'option.CFL': deck"), std::string::npos) << beside;
-  EXPECT_NE(beside.find("gives dtM, and beside it CFL sets nothing"), std::string::npos) << beside;
+  EXPECT_NE(beside.find("target 'option.CFL': the case decks give dtM"), std::string::npos) << beside;
+  EXPECT_NE(beside.find("CFL sets nothing under any scheme"), std::string::npos) << beside;
+  // Under auto it says the same (not "sets only the relaxation step", which sent users to rk4).
+  const std::string beside_auto = create_error(write_spec("cfl_auto.toml", cfl));
+  EXPECT_NE(beside_auto.find("CFL sets nothing under any scheme"), std::string::npos) << beside_auto;
+  // A dtM the spec itself gives ([[fixed]]) counts as the deck's would.
+  std::string deck_text = *read_text_file(kSource / "examples/decks/p1/cable_bnes3.dat", "deck");
+  deck_text.erase(deck_text.find("0.0001   dtM\n"), 13);
+  const fs::path no_dtm_deck = scratch_dir() / "no_dtm.dat";
+  std::ofstream(no_dtm_deck) << deck_text;
+  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", scratch_dir() / "current_profile_dynamic.txt",
+                fs::copy_options::overwrite_existing);
+  const fs::path fixed_dtm = scratch_dir() / "cfl_fixed.toml";
+  std::ofstream(fixed_dtm) << "name = \"t\"\nseed = 1\ndeck = \"no_dtm.dat\"\n[simulation]\nscheme = \"rk4\"\n"
+                           << "[[fixed]]\ntarget = \"option.dtM\"\nvalue = 1e-4\n" << cfl;
+  const std::string with_fixed = create_error(fixed_dtm);
+  EXPECT_NE(with_fixed.find("CFL sets nothing under any scheme"), std::string::npos) << with_fixed;
+  // Without any dtM, under rk4, CFL is the step's: allowed.
+  const fs::path cfl_steps = scratch_dir() / "cfl_steps.toml";
+  std::ofstream(cfl_steps) << "name = \"t\"\nseed = 1\ndeck = \"no_dtm.dat\"\n[simulation]\nscheme = \"rk4\"\n" << cfl;
+  auto stepped_by_cfl = create_study(cfl_steps);
+  EXPECT_TRUE(stepped_by_cfl.ok()) << stepped_by_cfl.error().message;
   const std::string under_dt = create_error(write_spec("dtm_dt.toml", "[simulation]\ndt = 2e-5\nscheme = \"rk4\"\n" + dtm));
   EXPECT_NE(under_dt.find("[simulation] dt = 2e-05 s"), std::string::npos) << under_dt;
   auto stepped = create_study(write_spec("dtm_rk4.toml", "[simulation]\nscheme = \"rk4\"\n" + dtm));
