@@ -9,17 +9,18 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <memory>
 #include <string>
 #include <variant>
 
 #include "command_registry.hpp"
+#include "output_guard.hpp"
 #include "number_checks.hpp"
 #include "deck/deck_writer.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_deck.hpp"
 #include "study/storage_adapter.hpp"
+#include "study/text_file.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -135,11 +136,6 @@ struct CaseExportArgs {
   std::string out_dir;
 };
 
-std::string read_whole(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 // `text` written whole to `path`, or false with the reason printed.
 bool write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -196,7 +192,8 @@ int run_case_export(const CaseExportArgs& a) {
   const std::string deck_text = deck::write_deck(*deck);
   for (const auto& [file, text] : {std::pair<const std::filesystem::path&, const std::string&>{deck_file, deck_text},
                                    {current_file, def.current_text}}) {
-    if (std::filesystem::exists(file, ec) && read_whole(file) != text) {
+    if (!std::filesystem::exists(file, ec)) continue;
+    if (const auto held = study::read_text_file(file, "file"); !held || *held != text) {
       std::cerr << "vivfarm case export: " << file.string()
                 << " exists and holds something else; give --out a folder of its own\n";
       return kExitBadInput;
@@ -235,8 +232,7 @@ const RegisterCommand reg(25, "case", [](CLI::App& app, int& exit_code) {
   write->add_option("id", exported->id, "case id (0 is the baseline)")->required()->transform(case_id_number());
   write->add_option("--out", exported->out_dir, "folder to write case<ID>.dat and the current file into (created)")
       ->required()
-      ->check(CLI::Validator([](std::string& dir) { return dir.empty() ? std::string("expected a folder, got ''") : std::string(); },
-                             "DIR"));
+      ->check(non_empty("a folder"));
   write->footer(
       "The current keeps MoorDyn's name (current_profile_dynamic.txt, or current_profile.txt for Currents 1), so the "
       "deck finds it; a file of either name that holds something else is not replaced (exit 2). The deck keeps vivfarm's SLIDERS section, which "

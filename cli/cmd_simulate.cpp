@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "command_registry.hpp"
+#include "output_guard.hpp"
 #include "number_checks.hpp"
 #include "current/current_reader.hpp"
 #include "deck/deck_reader.hpp"
@@ -30,7 +31,7 @@ struct SimulateArgs {
   std::string scheme;
   std::vector<double> sensors{-5.0, -10.0, -19.0};
   std::vector<double> window{0.0, 10.0};
-  std::vector<std::string> sensors_text, window_text;  // as given (A,B or A B), before split_numbers
+  std::vector<std::string> sensors_text, window_text;  // as given (A,B or A B), before list_numbers
   std::string out_dir;
   bool json = false;
   std::string rod_moments = "carried";
@@ -240,11 +241,15 @@ void take_deck_from_list(const std::string& option, std::vector<std::string>& wo
   words.pop_back();
 }
 
-// Every word of a list option is a comma-separated list of finite numbers.
-void check_list(const std::string& option, const std::vector<std::string>& words) {
-  std::vector<double> numbers;
-  for (const std::string& w : words)
-    if (const std::string bad = split_numbers(w, numbers); !bad.empty()) throw CLI::ValidationError(option, bad);
+// The numbers of a list option's words in order (each word "a,b" or one number); a word that is
+// not comma-separated finite numbers is bad input naming the option.
+std::vector<double> list_numbers(const std::string& option, const std::vector<std::string>& words) {
+  std::vector<double> all, one;
+  for (const std::string& w : words) {
+    if (const std::string bad = split_numbers(w, one); !bad.empty()) throw CLI::ValidationError(option, bad);
+    all.insert(all.end(), one.begin(), one.end());
+  }
+  return all;
 }
 
 const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
@@ -277,8 +282,7 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "continuous VIV memory; -split sub-steps the BNES chords, -damp applies fixed-ended lines' axial damping "
                   "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
                   "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme")
-      ->check(CLI::Validator([](std::string& name) { return name.empty() ? std::string("expected a scheme name, got ''") : std::string(); },
-                             "NAME"));
+      ->check(non_empty("a scheme name"));
   cmd->add_option("--sensors", args->sensors_text,
                   "P2P sensing depths at t = 0, m, comma-separated (or apart): each takes the nearest cable node; a depth outside the cable or nearest a fixed end is "
                   "refused (with the defaults, a warning)")
@@ -305,11 +309,11 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
       take_deck_from_list("--sensors", args->sensors_text, args->deck);
       take_deck_from_list("--window", args->window_text, args->deck);
     }
-    check_list("--sensors", args->sensors_text);
-    check_list("--window", args->window_text);
-    if (args->sensors_given) split_numbers(join_tokens(args->sensors_text), args->sensors);
+    const std::vector<double> sensors = list_numbers("--sensors", args->sensors_text);
+    const std::vector<double> window = list_numbers("--window", args->window_text);
+    if (args->sensors_given) args->sensors = sensors;
     if (args->window_given) {
-      split_numbers(join_tokens(args->window_text), args->window);
+      args->window = window;
       if (args->window.size() != 2) {
         std::cerr << "--window: expected two times TA,TB in s, got " << args->window.size() << " number(s)\n";
         exit_code = kExitBadInput;

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "command_registry.hpp"
+#include "output_guard.hpp"
 #include "number_checks.hpp"
 #include "study_token.hpp"
 #include "endpoint_check.hpp"
@@ -117,8 +118,7 @@ const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->transform(whole_number(0, 1024, "a whole number from 0 to 1024"));
   cmd->add_option("--name", args->name, "name in logs and the database (default host:pid)")
-      ->check(CLI::Validator([](std::string& name) { return name.empty() ? std::string("expected a name, got ''") : std::string(); },
-                             "NAME"));
+      ->check(non_empty("a name"));
   cmd->add_flag("--until-done", args->until_done,
                 "exit when the coordinator reports the study complete");
   cmd->add_option("--token-file", args->token_file,

@@ -85,13 +85,6 @@ inline std::string split_numbers(const std::string& text, std::vector<double>& o
   }
 }
 
-// Tokens of one option (given as A,B or A B, or the option repeated), as one "A,B" list.
-inline std::string join_tokens(const std::vector<std::string>& tokens) {
-  std::string out;
-  for (const std::string& t : tokens) out += (out.empty() ? "" : ",") + t;
-  return out;
-}
-
 // A case's wall-time limit: 0 (none), or 1 ms (a worker's clock step) up to 1e9 s (31 years;
 // a lease in ms stays exact). Below 1 ms the worker raised it to 1 ms without a word.
 inline CLI::Validator wall_limit_number() {

@@ -56,12 +56,18 @@ inline std::string overwrites_input(const std::string& option, const std::string
   return {};
 }
 
+// Any text but an empty one (an empty --scheme, --name or folder would quietly mean the default).
+inline CLI::Validator non_empty(const std::string& what) {
+  return CLI::Validator(
+      [what](std::string& text) { return text.empty() ? "expected " + what + ", got ''" : std::string(); }, what);
+}
+
 // A file's name: not empty, not a folder, and not "=NAME" (CLI11 reads `-o=NAME` as the
 // short option -o with the value "=NAME"; the long form --output=NAME takes NAME).
 inline CLI::Validator file_name(const std::string& what) {
   return CLI::Validator(
       [what](std::string& text) -> std::string {
-        if (text.empty()) return "expected " + what + ", got ''";
+        if (text.empty()) return non_empty(what)(text);
         if (text.front() == '=') return "'" + text + "' begins with '=': write -o NAME or --output=NAME";
         std::error_code ec;
         if (std::filesystem::is_directory(text, ec)) return text + " is a folder; expected " + what;

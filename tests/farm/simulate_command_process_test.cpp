@@ -161,6 +161,20 @@ TEST(SimulateCommand, OptionsThatAStoredCaseWouldIgnoreAreBadInput) {
   }
 }
 
+// `vivfarm case export --db DB ID --out OUT`, and the simulate arguments it prints to run the
+// case as the study does ("" when it failed or printed none; its output is in dir/export.txt).
+std::string exported_command(const fs::path& dir, const std::string& db, int id, const fs::path& out) {
+  const std::string said_file = (dir / "export.txt").string();
+  const std::string command = std::string(VIVFARM_BIN) + " case export --db " + db + " " + std::to_string(id) + " --out " +
+                              out.string() + " > " + said_file + " 2>&1";
+  if (std::system(command.c_str()) != 0) return {};
+  const std::string said = file_text(said_file);
+  const std::string prefix = "run it as the study does: vivfarm simulate ";
+  const std::size_t at = said.find(prefix);
+  if (at == std::string::npos) return {};
+  return said.substr(at + prefix.size(), said.find('\n', at) - at - prefix.size());
+}
+
 // A stored case re-runs alone to the bit: through --db/--case, and as the deck and current
 // `case export` writes, run with the command it prints. --current beside --case runs it under
 // another current, the same as that deck beside that current.
@@ -195,16 +209,8 @@ TEST(SimulateCommand, AStoredCaseRerunsAloneAndUnderAnotherCurrent) {
   // case export: the deck and the study's current beside it, and the command that runs them.
   const fs::path out = dir.path() / "case2";
   const std::string exported = (dir.path() / "export.txt").string();
-  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " case export --db " + db + " 2 --out " + out.string() + " > " +
-                         exported + " 2>&1")
-                            .c_str()),
-            0)
-      << file_text(exported);
-  const std::string said = file_text(exported);
-  const std::string prefix = "run it as the study does: vivfarm simulate ";
-  const std::size_t at = said.find(prefix);
-  ASSERT_NE(at, std::string::npos) << said;
-  const std::string printed = said.substr(at + prefix.size(), said.find('\n', at) - at - prefix.size());
+  const std::string printed = exported_command(dir.path(), db, 2, out);
+  ASSERT_FALSE(printed.empty()) << file_text(exported);
   const Outcome alone = simulate(dir.path(), printed + " --json");
   ASSERT_EQ(alone.code, 0) << printed << ": " << alone.err;
   const nlohmann::json k = nlohmann::json::parse(alone.out);
@@ -262,17 +268,8 @@ TEST(SimulateCommand, AnExportedCaseRunsUnderTheStudysCurrentKind) {
       << file_text(made);
   const Outcome stored = simulate(dir.path(), "--db " + db + " --case 1 --json");
   ASSERT_EQ(stored.code, 0) << stored.err;
-  const std::string exported = (dir.path() / "export.txt").string();
-  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " case export --db " + db + " 1 --out " + (dir.path() / "c1").string() +
-                         " > " + exported + " 2>&1")
-                            .c_str()),
-            0)
-      << file_text(exported);
-  const std::string said = file_text(exported);
-  const std::string prefix = "run it as the study does: vivfarm simulate ";
-  const std::size_t at = said.find(prefix);
-  ASSERT_NE(at, std::string::npos) << said;
-  const std::string printed = said.substr(at + prefix.size(), said.find('\n', at) - at - prefix.size());
+  const std::string printed = exported_command(dir.path(), db, 1, dir.path() / "c1");
+  ASSERT_FALSE(printed.empty()) << file_text(dir.path() / "export.txt");
   const Outcome alone = simulate(dir.path(), printed + " --json");
   ASSERT_EQ(alone.code, 0) << alone.err;
   const nlohmann::json a = nlohmann::json::parse(stored.out), b = nlohmann::json::parse(alone.out);
