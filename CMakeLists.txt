@@ -29,11 +29,16 @@ add_library(vivfarm_warnings INTERFACE)
 target_compile_options(vivfarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion -Werror=return-type)
 
+# One include root: every include is written from the project's top folder
+# ("storage/study_db.hpp"); headers under a room's internal/ are that room's own
+# (docs/architecture.md, checked by tests/architecture).
+add_library(vivfarm_root INTERFACE)
+target_include_directories(vivfarm_root INTERFACE ${PROJECT_SOURCE_DIR})
+
 enable_testing()
 
-# Each part of the system is one folder; a folder joins the build once it has a CMakeLists.txt.
-foreach(part solver study proto storage coordinator worker cli tests bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+# Each part of the system is one folder, listed from the ground up. Every part is
+# required: one that fails to configure or build fails the whole build.
+foreach(part base solver proto study storage results coordinator worker cli tests bench)
+  add_subdirectory(${part})
 endforeach()

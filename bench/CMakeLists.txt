@@ -3,13 +3,9 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cp
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE vivfarm_solver spdlog::spdlog nlohmann_json::nlohmann_json
-    CLI11::CLI11 Threads::Threads vivfarm_warnings)
-  foreach(lib vivfarm_study vivfarm_storage vivfarm_farm)
-    if(TARGET ${lib})
-      target_link_libraries(${name} PRIVATE ${lib})
-    endif()
-  endforeach()
+  target_link_libraries(${name} PRIVATE vivfarm_solver vivfarm_study vivfarm_storage
+    vivfarm_results vivfarm_coordinator vivfarm_worker spdlog::spdlog
+    nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads vivfarm_warnings)
   target_compile_definitions(${name} PRIVATE VIVFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "current/current_reader.hpp"
-#include "deck/deck.hpp"
-#include "deck/deck_override.hpp"
-#include "deck/deck_reader.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "solver/deck/deck_reader.hpp"
 
 namespace vivfarm::bench {
 

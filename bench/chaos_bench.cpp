@@ -25,8 +25,8 @@
 
 #include <unistd.h>
 
-#include "bench_decks.hpp"
-#include "run/simulate.hpp"
+#include "bench/bench_decks.hpp"
+#include "solver/run/simulate.hpp"
 
 namespace {
 

@@ -37,15 +37,15 @@
 
 #include <zmq.hpp>
 
-#include "case_runner.hpp"
-#include "content_hash.hpp"
-#include "coordinator.hpp"
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
-#include "frame_codec.hpp"
-#include "protocol.hpp"
+#include "worker/case_runner.hpp"
+#include "proto/content_hash.hpp"
+#include "coordinator/coordinator.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "proto/frame_codec.hpp"
+#include "proto/protocol.hpp"
 #include "storage/study_db.hpp"
-#include "storage/study_front.hpp"
+#include "results/study_front.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
 
@@ -360,7 +360,7 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
   auto reader = vivfarm::storage::StudyDb::open_read_only(db.string());
   if (reader) {
     auto snapshot = reader->load_snapshot();
-    if (snapshot) f.front = vivfarm::storage::rebuild_front(snapshot->cases, snapshot->results).archive.size();
+    if (snapshot) f.front = vivfarm::results::rebuild_front(snapshot->cases, snapshot->results).archive.size();
     auto counts = reader->state_counts();
     if (counts && counts->done != static_cast<std::int64_t>(cases)) {
       std::fprintf(stderr, "coordinator_bench: only %lld of %zu cases recorded done\n",

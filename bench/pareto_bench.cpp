@@ -10,13 +10,13 @@
 #include <random>
 #include <vector>
 
-#include "storage/objectives.hpp"
-#include "storage/pareto_archive.hpp"
-#include "storage/study_front.hpp"
+#include "results/objectives.hpp"
+#include "results/pareto_archive.hpp"
+#include "results/study_front.hpp"
 
 namespace {
 
-using vivfarm::storage::kObjectiveCount;
+using vivfarm::results::kObjectiveCount;
 using Points = std::vector<std::array<double, kObjectiveCount>>;
 
 // uniform: independent U(0,1). correlated: a shared "badness" plus small
@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
               "cpu_s", "updates/cpu_s", "front", "evictions");
   for (const char* shape : {"uniform", "correlated", "anti-correlated"}) {
     const Points points = make_points(shape, n, seed);
-    vivfarm::storage::ParetoArchive archive(kObjectiveCount);
+    vivfarm::results::ParetoArchive archive(kObjectiveCount);
     std::size_t evictions = 0;
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t c0 = std::clock();
@@ -81,17 +81,17 @@ int main(int argc, char** argv) {
   // What the coordinator does per result: archive update plus re-selection
   // of the design nearest the baseline-scaled origin whenever the front changes.
   const Points points = make_points("uniform", n, seed + 1);
-  vivfarm::storage::StudyFront front;
+  vivfarm::results::StudyFront front;
   vivfarm::storage::CaseResult baseline;
   baseline.metrics = {0.5, 0.5, {0.5, 0.5, 0.5}};
-  vivfarm::storage::offer_result(front, baseline, true);
+  vivfarm::results::offer_result(front, baseline, true);
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   for (std::size_t i = 0; i < points.size(); ++i) {
     vivfarm::storage::CaseResult r;
     r.case_id = static_cast<std::int64_t>(i + 1);
     r.metrics = {points[i][1], points[i][0], {points[i][2], points[i][3], points[i][4]}};
-    vivfarm::storage::offer_result(front, r, false);
+    vivfarm::results::offer_result(front, r, false);
   }
   const double s = seconds_since(t0);
   const double cpu = cpu_seconds_since(c0);

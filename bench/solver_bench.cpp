@@ -25,9 +25,9 @@
 #include <thread>
 #include <vector>
 
-#include "bench_decks.hpp"
-#include "bench_stats.hpp"
-#include "run/simulate.hpp"
+#include "bench/bench_decks.hpp"
+#include "bench/bench_stats.hpp"
+#include "solver/run/simulate.hpp"
 
 namespace {
 

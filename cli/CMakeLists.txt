@@ -2,10 +2,6 @@
 # subcommand (or shared CLI code) and registers itself.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(vivfarm ${cli_sources})
-target_link_libraries(vivfarm PRIVATE vivfarm_solver CLI11::CLI11 spdlog::spdlog
+target_link_libraries(vivfarm PRIVATE vivfarm_solver vivfarm_study vivfarm_storage
+  vivfarm_results vivfarm_coordinator vivfarm_worker CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json vivfarm_warnings)
-foreach(lib vivfarm_study vivfarm_storage vivfarm_farm)
-  if(TARGET ${lib})
-    target_link_libraries(vivfarm PRIVATE ${lib})
-  endif()
-endforeach()

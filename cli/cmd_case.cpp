@@ -13,14 +13,14 @@
 #include <string>
 #include <variant>
 
-#include "command_registry.hpp"
-#include "output_guard.hpp"
-#include "number_checks.hpp"
-#include "deck/deck_writer.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/output_guard.hpp"
+#include "cli/number_checks.hpp"
+#include "solver/deck/deck_writer.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_deck.hpp"
 #include "study/storage_adapter.hpp"
-#include "study/text_file.hpp"
+#include "base/text_file.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -193,7 +193,7 @@ int run_case_export(const CaseExportArgs& a) {
   for (const auto& [file, text] : {std::pair<const std::filesystem::path&, const std::string&>{deck_file, deck_text},
                                    {current_file, def.current_text}}) {
     if (!std::filesystem::exists(file, ec)) continue;
-    if (const auto held = study::read_text_file(file, "file"); !held || *held != text) {
+    if (const auto held = read_text_file(file, "file"); !held || *held != text) {
       std::cerr << "vivfarm case export: " << file.string()
                 << " exists and holds something else; give --out a folder of its own\n";
       return kExitBadInput;

@@ -13,12 +13,12 @@
 #include <memory>
 #include <string>
 
-#include "command_registry.hpp"
-#include "output_guard.hpp"
-#include "study_token.hpp"
-#include "number_checks.hpp"
-#include "endpoint_check.hpp"
-#include "coordinator.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/output_guard.hpp"
+#include "cli/study_token.hpp"
+#include "cli/number_checks.hpp"
+#include "cli/endpoint_check.hpp"
+#include "coordinator/coordinator.hpp"
 #include "storage/study_db.hpp"
 
 namespace vivfarm::cli {

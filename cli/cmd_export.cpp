@@ -8,9 +8,9 @@
 #include <memory>
 #include <system_error>
 
-#include "command_registry.hpp"
-#include "output_guard.hpp"
-#include "storage/csv_export.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/output_guard.hpp"
+#include "results/csv_export.hpp"
 #include "storage/study_db.hpp"
 
 namespace vivfarm::cli {
@@ -19,10 +19,10 @@ namespace {
 struct ExportArgs {
   std::string db;
   std::string output;
-  storage::ExportOptions options;
+  results::ExportOptions options;
 };
 
-int run_export(storage::ExportKind kind, const ExportArgs& a) {
+int run_export(results::ExportKind kind, const ExportArgs& a) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(a.db, ec)) {
     std::cerr << "vivfarm export: study database " << a.db << ": no such file\n";
@@ -43,7 +43,7 @@ int run_export(storage::ExportKind kind, const ExportArgs& a) {
       std::cerr << "vivfarm export: " << snapshot.error().message << "\n";
       return kExitFailure;
     }
-    storage::write_export_csv(*snapshot, kind, std::cout, a.options);
+    results::write_export_csv(*snapshot, kind, std::cout, a.options);
     std::cout.flush();
     return std::cout ? kExitOk : kExitFailure;
   }
@@ -56,7 +56,7 @@ int run_export(storage::ExportKind kind, const ExportArgs& a) {
     std::cerr << "vivfarm export: " << probe.error().message << "\n";
     return kExitBadInput;
   }
-  auto rows = storage::export_csv_file(a.db, kind, a.output, a.options);
+  auto rows = results::export_csv_file(a.db, kind, a.output, a.options);
   if (!rows) {
     std::cerr << "vivfarm export: " << rows.error().message << "\n";
     return kExitFailure;
@@ -66,7 +66,7 @@ int run_export(storage::ExportKind kind, const ExportArgs& a) {
 }
 
 void add_kind(CLI::App& parent, const char* name, const char* description,
-              storage::ExportKind kind, int& exit_code) {
+              results::ExportKind kind, int& exit_code) {
   auto args = std::make_shared<ExportArgs>();
   auto* cmd = parent.add_subcommand(name, description);
   cmd->add_option("--db", args->db, "study database (SQLite file made by `vivfarm study create`)")
@@ -95,9 +95,9 @@ const RegisterCommand reg(60, "export", [](CLI::App& app, int& exit_code) {
       "Exit codes: 0 ok, 1 runtime failure (writing the CSV), 2 bad input (missing or\n"
       "unreadable study database, bad arguments). See docs/storage.md.");
   add_kind(*cmd, "pareto", "The Pareto front: one row per non-dominated design, by case id",
-           storage::ExportKind::pareto, exit_code);
+           results::ExportKind::pareto, exit_code);
   add_kind(*cmd, "results", "Every case with an outcome (done or failed), by case id",
-           storage::ExportKind::results, exit_code);
+           results::ExportKind::results, exit_code);
 });
 
 }  // namespace

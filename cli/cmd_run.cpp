@@ -26,17 +26,17 @@
 #include <thread>
 #include <vector>
 
-#include "command_registry.hpp"
-#include "output_guard.hpp"
-#include "study_token.hpp"
-#include "number_checks.hpp"
-#include "endpoint_check.hpp"
-#include "deck/deck_override.hpp"
-#include "protocol.hpp"
-#include "status_client.hpp"
-#include "storage/objectives.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/output_guard.hpp"
+#include "cli/study_token.hpp"
+#include "cli/number_checks.hpp"
+#include "cli/endpoint_check.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "proto/protocol.hpp"
+#include "coordinator/status_client.hpp"
+#include "results/objectives.hpp"
 #include "storage/study_db.hpp"
-#include "storage/study_front.hpp"
+#include "results/study_front.hpp"
 #include "study/case_json.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
@@ -296,7 +296,7 @@ void print_progress(const wire::StatusReply& s, bool tty) {
 
 // The selected design, and how far the next front member lies behind it: the choice between
 // designs a few % apart is not resolved by one chaotic run each (README, "chaotic").
-void print_selection(const storage::StudyFront& front, const std::string& db) {
+void print_selection(const results::StudyFront& front, const std::string& db) {
   std::printf("selected design (* above): case %lld", static_cast<long long>(*front.selected));
   if (!front.baseline || front.archive.size() < 2) {
     std::printf("\n");
@@ -304,8 +304,8 @@ void print_selection(const storage::StudyFront& front, const std::string& db) {
   }
   double chosen = 0, next = INFINITY;
   std::int64_t next_id = -1;
-  for (const storage::ParetoMember& m : front.archive.members()) {
-    const double norm = storage::scaled_norm(m.objectives, *front.baseline);
+  for (const results::ParetoMember& m : front.archive.members()) {
+    const double norm = results::scaled_norm(m.objectives, *front.baseline);
     if (m.case_id == *front.selected) {
       chosen = norm;
     } else if (norm < next) {
@@ -344,7 +344,7 @@ int print_summary(const RunArgs& a) {
     if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = true;
     if (!c.definition.is_baseline && c.state == storage::CaseState::done) ++designs_done;
   }
-  const storage::StudyFront front = storage::rebuild_front(snapshot->cases, snapshot->results);
+  const results::StudyFront front = results::rebuild_front(snapshot->cases, snapshot->results);
   std::printf("\nstudy %s: %lld cases, %lld done, %lld failed, %lld not run\n", a.db.c_str(),
               static_cast<long long>(counts.total()), static_cast<long long>(counts.done),
               static_cast<long long>(counts.failed),
@@ -359,7 +359,7 @@ int print_summary(const RunArgs& a) {
   std::printf("  %6s %12s %12s %10s %10s %10s   %8s %8s %8s %8s %8s\n", "case", "|E_drag|",
               "|E_VIV|", "P2P1", "P2P2", "P2P3", "E_drag %", "E_VIV %", "P2P1 %", "P2P2 %", "P2P3 %");
   std::size_t shown = 0;
-  for (const storage::ParetoMember& m : front.archive.members()) {
+  for (const results::ParetoMember& m : front.archive.members()) {
     if (shown++ == kFrontRowsShown) {
       std::printf("  ... %zu more: vivfarm export pareto --db %s -o front.csv\n",
                   front.archive.size() - kFrontRowsShown, a.db.c_str());
@@ -372,7 +372,7 @@ int print_summary(const RunArgs& a) {
     }
     for (std::size_t k = 0; k < m.objectives.size(); ++k) {
       const double d = front.baseline
-                           ? storage::normalised_percent(m.objectives[k], (*front.baseline)[k])
+                           ? results::normalised_percent(m.objectives[k], (*front.baseline)[k])
                            : std::numeric_limits<double>::quiet_NaN();
       std::printf(" %8.2f", d);
     }

@@ -11,12 +11,12 @@
 #include <iostream>
 #include <sstream>
 
-#include "command_registry.hpp"
-#include "output_guard.hpp"
-#include "number_checks.hpp"
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
-#include "run/simulate.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/output_guard.hpp"
+#include "cli/number_checks.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/run/simulate.hpp"
 #include "storage/study_db.hpp"
 #include "study/storage_adapter.hpp"
 

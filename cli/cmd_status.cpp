@@ -11,12 +11,12 @@
 #include <memory>
 #include <string>
 
-#include "command_registry.hpp"
-#include "number_checks.hpp"
-#include "endpoint_check.hpp"
-#include "status_client.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/number_checks.hpp"
+#include "cli/endpoint_check.hpp"
+#include "coordinator/status_client.hpp"
 #include "storage/study_db.hpp"
-#include "storage/study_front.hpp"
+#include "results/study_front.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -65,7 +65,7 @@ int status_from_db(const StatusArgs& a) {
   const storage::CaseRecord* selected = nullptr;
   bool baseline_done = false;
   const storage::CaseRecord* baseline_failed = nullptr;
-  const storage::StudyFront front = storage::rebuild_front(snapshot->cases, snapshot->results);
+  const results::StudyFront front = results::rebuild_front(snapshot->cases, snapshot->results);
   for (const storage::CaseRecord& c : snapshot->cases) {
     if (c.definition.is_baseline && c.state == storage::CaseState::done) baseline_done = true;
     if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = &c;

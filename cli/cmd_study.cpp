@@ -10,8 +10,8 @@
 #include <set>
 #include <string>
 
-#include "command_registry.hpp"
-#include "output_guard.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/output_guard.hpp"
 #include "storage/study_db.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"

@@ -12,13 +12,13 @@
 #include <string>
 #include <thread>
 
-#include "command_registry.hpp"
-#include "output_guard.hpp"
-#include "number_checks.hpp"
-#include "study_token.hpp"
-#include "endpoint_check.hpp"
-#include "protocol.hpp"
-#include "worker.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/output_guard.hpp"
+#include "cli/number_checks.hpp"
+#include "cli/study_token.hpp"
+#include "cli/endpoint_check.hpp"
+#include "proto/protocol.hpp"
+#include "worker/worker.hpp"
 
 namespace vivfarm::cli {
 namespace {

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <memory>
 
-#include "command_registry.hpp"
+#include "cli/command_registry.hpp"
 
 namespace vivfarm::cli {
 std::vector<CommandEntry>& command_registry() {

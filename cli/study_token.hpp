@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "common/expected.hpp"
+#include "base/expected.hpp"
 
 namespace vivfarm::cli {
 

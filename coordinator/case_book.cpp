@@ -1,4 +1,4 @@
-#include "case_book.hpp"
+#include "coordinator/case_book.hpp"
 
 #include <algorithm>
 

@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "scheduling_policy.hpp"
+#include "coordinator/scheduling_policy.hpp"
 
 namespace vivfarm::coordinator {
 

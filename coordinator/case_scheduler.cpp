@@ -1,4 +1,4 @@
-#include "case_scheduler.hpp"
+#include "coordinator/case_scheduler.hpp"
 
 #include <utility>
 

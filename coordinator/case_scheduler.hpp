@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "case_book.hpp"
-#include "scheduling_policy.hpp"
-#include "worker_roster.hpp"
+#include "coordinator/case_book.hpp"
+#include "coordinator/scheduling_policy.hpp"
+#include "coordinator/worker_roster.hpp"
 
 namespace vivfarm::coordinator {
 

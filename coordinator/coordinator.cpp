@@ -1,4 +1,4 @@
-#include "coordinator.hpp"
+#include "coordinator/coordinator.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -9,8 +9,8 @@
 #include <limits>
 #include <utility>
 
-#include "coordinator_impl.hpp"
-#include "frame_codec.hpp"
+#include "coordinator/internal/coordinator_impl.hpp"
+#include "proto/frame_codec.hpp"
 
 namespace vivfarm::coordinator {
 
@@ -78,7 +78,7 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
 
   auto impl = std::make_unique<Impl>(config, std::move(*db), std::move(*catalog),
                                      std::move(scheduler));
-  impl->front = storage::rebuild_front(snapshot->cases, snapshot->results);
+  impl->front = results::rebuild_front(snapshot->cases, snapshot->results);
   impl->started = impl->scheduler.now();
   try {
     impl->router.set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);

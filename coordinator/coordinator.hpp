@@ -10,11 +10,11 @@
 #include <memory>
 #include <string>
 
-#include "common/expected.hpp"
-#include "protocol.hpp"
-#include "scheduling_policy.hpp"
+#include "base/expected.hpp"
+#include "proto/protocol.hpp"
+#include "coordinator/scheduling_policy.hpp"
 #include "storage/study_db.hpp"
-#include "vivfarm.pb.h"
+#include "proto/vivfarm.pb.h"
 
 namespace vivfarm::coordinator {
 

@@ -8,8 +8,8 @@
 #include <chrono>
 #include <variant>
 
-#include "coordinator_impl.hpp"
-#include "frame_codec.hpp"
+#include "coordinator/internal/coordinator_impl.hpp"
+#include "proto/frame_codec.hpp"
 
 namespace vivfarm::coordinator {
 
@@ -58,7 +58,7 @@ Status Coordinator::Impl::commit_and_reply() {
                      result.case_id, storage::to_string(report->outcomes[index]));
         continue;
       }
-      storage::offer_result(front, result, catalog.is_baseline(result.case_id));
+      results::offer_result(front, result, catalog.is_baseline(result.case_id));
       spdlog::debug("coordinator: case {} done on {}", result.case_id, result.worker);
     }
     // The rate is of work handed out here; outcomes re-sent from before a restart would

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <limits>
 
-#include "coordinator_impl.hpp"
-#include "frame_codec.hpp"
+#include "coordinator/internal/coordinator_impl.hpp"
+#include "proto/frame_codec.hpp"
 
 namespace vivfarm::coordinator {
 

@@ -1,4 +1,4 @@
-#include "rate_meter.hpp"
+#include "coordinator/rate_meter.hpp"
 
 #include <algorithm>
 

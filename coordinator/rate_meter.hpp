@@ -6,7 +6,7 @@
 #include <deque>
 #include <utility>
 
-#include "scheduling_policy.hpp"
+#include "coordinator/scheduling_policy.hpp"
 
 namespace vivfarm::coordinator {
 

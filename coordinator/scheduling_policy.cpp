@@ -1,4 +1,4 @@
-#include "scheduling_policy.hpp"
+#include "coordinator/scheduling_policy.hpp"
 
 #include <chrono>
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "protocol.hpp"
+#include "proto/protocol.hpp"
 
 namespace vivfarm::coordinator {
 

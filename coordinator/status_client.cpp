@@ -1,9 +1,9 @@
-#include "status_client.hpp"
+#include "coordinator/status_client.hpp"
 
 #include <zmq.hpp>
 
-#include "frame_codec.hpp"
-#include "protocol.hpp"
+#include "proto/frame_codec.hpp"
+#include "proto/protocol.hpp"
 
 namespace vivfarm::coordinator {
 

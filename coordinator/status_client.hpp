@@ -6,8 +6,8 @@
 #include <chrono>
 #include <string>
 
-#include "common/expected.hpp"
-#include "vivfarm.pb.h"
+#include "base/expected.hpp"
+#include "proto/vivfarm.pb.h"
 
 namespace vivfarm::coordinator {
 

@@ -1,4 +1,4 @@
-#include "worker_roster.hpp"
+#include "coordinator/worker_roster.hpp"
 
 #include <utility>
 

@@ -11,7 +11,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "scheduling_policy.hpp"
+#include "coordinator/scheduling_policy.hpp"
 
 namespace vivfarm::coordinator {
 

@@ -1,4 +1,4 @@
-#include "content_hash.hpp"
+#include "proto/content_hash.hpp"
 
 #include <cstdint>
 #include <cstdio>

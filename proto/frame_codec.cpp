@@ -1,6 +1,6 @@
-#include "frame_codec.hpp"
+#include "proto/frame_codec.hpp"
 
-#include "protocol.hpp"
+#include "proto/protocol.hpp"
 
 namespace vivfarm::proto {
 

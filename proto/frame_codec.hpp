@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "vivfarm.pb.h"
+#include "proto/vivfarm.pb.h"
 
 namespace vivfarm::proto {
 

@@ -1,8 +1,8 @@
-# The solver library: deck reading, model, integration, metrics. No sockets, no database.
+# The solver library: deck reading, model, integration, metrics, outputs. No sockets,
+# no database.
 file(GLOB_RECURSE solver_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vivfarm_solver STATIC ${solver_sources})
-target_include_directories(vivfarm_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vivfarm_solver PUBLIC Eigen3::Eigen PRIVATE vivfarm_warnings)
+target_link_libraries(vivfarm_solver PUBLIC vivfarm_base Eigen3::Eigen PRIVATE vivfarm_warnings)
 # -fno-math-errno: nothing here reads errno after a math function, so sqrt becomes one
 # instruction with no error branch. The results are the same to the last bit.
 target_compile_options(vivfarm_solver PRIVATE -O3 -fno-math-errno)

@@ -9,7 +9,7 @@
 #include <variant>
 #include <vector>
 
-#include "study_records.hpp"
+#include "storage/study_records.hpp"
 
 namespace vivfarm::storage {
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "case_update_batch.hpp"
-#include "study_records.hpp"
+#include "base/expected.hpp"
+#include "storage/case_update_batch.hpp"
+#include "storage/study_records.hpp"
 
 namespace vivfarm::storage {
 

@@ -5,9 +5,9 @@
 #include <set>
 #include <system_error>
 
-#include "schema.hpp"
-#include "objectives.hpp"
-#include "study_db_impl.hpp"
+#include "storage/internal/schema.hpp"
+#include "study/study_definition.hpp"
+#include "storage/internal/study_db_impl.hpp"
 
 namespace vivfarm::storage {
 namespace {
@@ -29,8 +29,8 @@ Status validate(const std::string& path, const StudyDefinition& definition,
     if (!names.insert(name).second) return bad("design variable \"" + name + "\" is named twice");
   }
   if (!definition.objective_names.empty() &&
-      definition.objective_names.size() != kObjectiveCount) {
-    return bad("expected " + std::to_string(kObjectiveCount) + " objective names, got " +
+      definition.objective_names.size() != study::objective_names().size()) {
+    return bad("expected " + std::to_string(study::objective_names().size()) + " objective names, got " +
                std::to_string(definition.objective_names.size()));
   }
   std::set<std::int64_t> ids;
@@ -55,7 +55,7 @@ Status insert_study(sqlite::Connection& connection, const StudyDefinition& d) {
       " current_text, current_kind, settings_json, variable_names_json, objective_names_json,"
       " created_ms, created_by) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!stmt) return stmt.error();
-  const auto& objective_names = d.objective_names.empty() ? default_objective_names()
+  const auto& objective_names = d.objective_names.empty() ? study::objective_names()
                                                           : d.objective_names;
   stmt->bind(1, d.spec_text);
   stmt->bind(2, d.spec_name);

@@ -4,8 +4,8 @@
 #include <system_error>
 #include <utility>
 
-#include "schema.hpp"
-#include "study_db_impl.hpp"
+#include "storage/internal/schema.hpp"
+#include "storage/internal/study_db_impl.hpp"
 
 namespace vivfarm::storage {
 namespace {

@@ -3,7 +3,7 @@
 // writer commits (WAL gives each read transaction a fixed view).
 #include <nlohmann/json.hpp>
 
-#include "study_db_impl.hpp"
+#include "storage/internal/study_db_impl.hpp"
 
 namespace vivfarm::storage {
 namespace {

@@ -4,7 +4,7 @@
 // case's outcome exactly-once.
 #include <type_traits>
 
-#include "study_db_impl.hpp"
+#include "storage/internal/study_db_impl.hpp"
 
 namespace vivfarm::storage {
 

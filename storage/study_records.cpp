@@ -1,6 +1,6 @@
-#include "study_records.hpp"
+#include "storage/study_records.hpp"
 
-#include "case_update_batch.hpp"
+#include "storage/case_update_batch.hpp"
 
 namespace vivfarm::storage {
 

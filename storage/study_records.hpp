@@ -22,7 +22,7 @@ struct StudyDefinition {
   int current_kind = 1;            // MoorDyn `Currents` kind: 1 or 2
   std::string settings_json;       // JSON object: t_end, dt (or null), scheme, sensor_z[3], window [ta, tb]
   std::vector<std::string> variable_names;   // design variables, in spec order
-  std::vector<std::string> objective_names;  // J, in order; empty means default_objective_names()
+  std::vector<std::string> objective_names;  // J, in order; empty means study::objective_names()
 };
 
 // One member of the ensemble as created. Immutable once stored.

@@ -2,7 +2,7 @@
 // BNES masses, chords and sliders. The rods stay, as plain splices of the cable.
 #pragma once
 
-#include "deck/deck.hpp"
+#include "solver/deck/deck.hpp"
 #include "study/bnes_layout.hpp"
 
 namespace vivfarm::study {

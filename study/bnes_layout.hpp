@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "deck/deck.hpp"
+#include "base/expected.hpp"
+#include "solver/deck/deck.hpp"
 
 namespace vivfarm::study {
 

@@ -1,6 +1,6 @@
 #include "study/case_deck.hpp"
 
-#include "deck/deck_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
 
 namespace vivfarm::study {
 

@@ -7,9 +7,9 @@
 #include <string_view>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "deck/deck.hpp"
-#include "run/simulate.hpp"
+#include "base/expected.hpp"
+#include "solver/deck/deck.hpp"
+#include "solver/run/simulate.hpp"
 #include "study/study_definition.hpp"
 
 namespace vivfarm::study {

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "common/expected.hpp"
+#include "base/expected.hpp"
 #include "study/case_overrides.hpp"
 #include "study/study_spec.hpp"
 

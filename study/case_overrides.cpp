@@ -1,6 +1,6 @@
 #include "study/case_overrides.hpp"
 
-#include "deck/deck_override.hpp"
+#include "solver/deck/deck_override.hpp"
 
 namespace vivfarm::study {
 

@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "deck/deck.hpp"
+#include "base/expected.hpp"
+#include "solver/deck/deck.hpp"
 
 namespace vivfarm::study {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
+#include "base/expected.hpp"
 #include "study/study_spec.hpp"
 
 namespace vivfarm::study {

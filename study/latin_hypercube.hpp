@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
+#include "base/expected.hpp"
 #include "study/study_spec.hpp"
 #include "study/unit_random.hpp"
 

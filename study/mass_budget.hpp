@@ -19,8 +19,8 @@
 #include <utility>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "deck/deck.hpp"
+#include "base/expected.hpp"
+#include "solver/deck/deck.hpp"
 #include "study/bnes_layout.hpp"
 #include "study/case_overrides.hpp"
 

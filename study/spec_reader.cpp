@@ -8,11 +8,11 @@
 #include <set>
 #include <sstream>
 
-#include "deck/deck_override.hpp"
-#include "integrate/stepper.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "solver/integrate/stepper.hpp"
 #include "study/derived_fields.hpp"
-#include "study/spec_table.hpp"
-#include "study/text_file.hpp"
+#include "study/internal/spec_table.hpp"
+#include "base/text_file.hpp"
 
 namespace vivfarm::study {
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string_view>
 
-#include "common/expected.hpp"
+#include "base/expected.hpp"
 #include "study/study_spec.hpp"
 
 namespace vivfarm::study {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
+#include "base/expected.hpp"
 #include "storage/study_records.hpp"
 #include "study/case_deck.hpp"
 #include "study/case_json.hpp"

@@ -4,19 +4,19 @@
 #include <random>
 #include <set>
 
-#include "current/current_reader.hpp"
-#include "deck/deck_override.hpp"
-#include "deck/deck_text.hpp"
-#include "deck/deck_reader.hpp"
-#include "deck/deck_writer.hpp"
-#include "integrate/stepper.hpp"
-#include "run/simulate.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "base/text.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/deck/deck_writer.hpp"
+#include "solver/integrate/stepper.hpp"
+#include "solver/run/simulate.hpp"
 #include "study/baseline_deck.hpp"
 #include "study/case_deck.hpp"
 #include "study/derived_fields.hpp"
 #include "study/latin_hypercube.hpp"
 #include "study/spec_reader.hpp"
-#include "study/text_file.hpp"
+#include "base/text_file.hpp"
 
 namespace vivfarm::study {
 
@@ -48,7 +48,7 @@ Status apply_at_lines(const StudySpec& spec, const std::map<std::string, SpecLoc
     if (Status applied = deck::apply_override(deck, path, value); !applied) {
       const auto at = written_at.find(path);
       return Error{(at != written_at.end() ? where(spec, at->second) : spec.source) + ": " + who + " sets '" + path +
-                   "' to " + deck::text::format_real(value) + ", which the deck refuses: " + applied.error().message};
+                   "' to " + text::format_real(value) + ", which the deck refuses: " + applied.error().message};
     }
   }
   return ok_status();
@@ -92,7 +92,7 @@ Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLa
                    " or the spec), and beside it CFL sets nothing under any scheme (as in MoorDyn); vary option.dtM "
                    "instead"};
     if (!own_step) return ok_status();
-    const std::string step = spec.settings.dt ? "[simulation] dt = " + deck::text::format_real(*spec.settings.dt) + " s"
+    const std::string step = spec.settings.dt ? "[simulation] dt = " + text::format_real(*spec.settings.dt) + " s"
                                               : "the auto scheme's own step";
     return Error{loc.where() + ": " + what + " target '" + target + "': the study steps at " + step +
                  ", so the deck's " + (cfl ? "CFL" : "dtM") + " sets only the relaxation step; to vary the step, "

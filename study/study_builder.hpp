@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
+#include "base/expected.hpp"
 #include "study/bnes_layout.hpp"
 #include "study/mass_budget.hpp"
 #include "study/study_definition.hpp"

@@ -24,9 +24,26 @@ if(NOT EXISTS ${VIVFARM_SHARED_DIR}/reference)
   message(WARNING "No reference data at ${VIVFARM_SHARED_DIR}/reference: the tests that compare "
                   "with MoorDyn's runs will fail. Set -DVIVFARM_SHARED_DIR=/path/to/shared.")
 endif()
-file(GLOB test_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(area ${test_areas})
-  if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+
+# vivfarm_add_tests(PREFIX LIBS...): every *_test.cpp of the calling folder is one
+# GoogleTest program linked with LIBS. Every test knows the source tree, the shared
+# reference data and the built `vivfarm` program (VIVFARM_BIN), which it may run.
+function(vivfarm_add_tests prefix)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  foreach(src ${sources})
+    get_filename_component(file ${src} NAME_WE)
+    set(name ${prefix}${file})
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main vivfarm_warnings)
+    target_compile_definitions(${name} PRIVATE
+      VIVFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      VIVFARM_SHARED_DIR="${VIVFARM_SHARED_DIR}"
+      VIVFARM_BIN="$<TARGET_FILE:vivfarm>")
+    add_dependencies(${name} vivfarm)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endforeach()
+endfunction()
+
+foreach(area architecture solver study storage results farm slurm)
+  add_subdirectory(${area})
 endforeach()

@@ -1,4 +1,4 @@
-#include "case_runner.hpp"
+#include "worker/case_runner.hpp"
 
 #include <chrono>
 #include <exception>

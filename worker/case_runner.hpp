@@ -12,10 +12,10 @@
 #include <utility>
 #include <vector>
 
-#include "current/current_field.hpp"
-#include "deck/deck.hpp"
-#include "run/simulate.hpp"
-#include "vivfarm.pb.h"
+#include "solver/current/current_field.hpp"
+#include "solver/deck/deck.hpp"
+#include "solver/run/simulate.hpp"
+#include "proto/vivfarm.pb.h"
 
 namespace vivfarm::worker {
 

@@ -1,8 +1,8 @@
-#include "text_cache.hpp"
+#include "worker/text_cache.hpp"
 
-#include "content_hash.hpp"
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
+#include "proto/content_hash.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
 
 namespace vivfarm::worker {
 

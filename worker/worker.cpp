@@ -1,4 +1,4 @@
-#include "worker.hpp"
+#include "worker/worker.hpp"
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -7,9 +7,9 @@
 #include <thread>
 #include <utility>
 
-#include "frame_codec.hpp"
-#include "protocol.hpp"
-#include "worker_impl.hpp"
+#include "proto/frame_codec.hpp"
+#include "proto/protocol.hpp"
+#include "worker/internal/worker_impl.hpp"
 
 namespace vivfarm::worker {
 

@@ -10,8 +10,8 @@
 #include <memory>
 #include <string>
 
-#include "case_runner.hpp"
-#include "common/expected.hpp"
+#include "worker/case_runner.hpp"
+#include "base/expected.hpp"
 
 namespace vivfarm::worker {
 

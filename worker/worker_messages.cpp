@@ -1,9 +1,9 @@
 // What a worker does with each message from its coordinator.
 #include <spdlog/spdlog.h>
 
-#include "frame_codec.hpp"
-#include "protocol.hpp"
-#include "worker_impl.hpp"
+#include "proto/frame_codec.hpp"
+#include "proto/protocol.hpp"
+#include "worker/internal/worker_impl.hpp"
 
 namespace vivfarm::worker {
 

@@ -4,7 +4,7 @@
 // Time wraps with period P = (t_last - t_first) + (t_last - t_before_last): MoorDyn
 // resamples the table on a uniform grid and indexes it modulo its length, so
 // after the last row the field returns to the first row over one more interval.
-#include "current/current_field.hpp"
+#include "solver/current/current_field.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
-#include "current/current_reader.hpp"
+#include "solver/current/current_reader.hpp"
 
 #include <optional>
 #include <vector>
 
-#include "deck/deck_text.hpp"
+#include "base/text.hpp"
+#include "base/text_file.hpp"
 
 namespace vivfarm::current {
-namespace text = deck::text;
 namespace {
 
 // Rows of a dynamic file run to ~80 numbers; messages quote their start.
@@ -150,7 +150,7 @@ Expected<CurrentField> read_current_text(std::string_view content, int kind,
 }
 
 Expected<CurrentField> read_current_file(const std::filesystem::path& path, int kind) {
-  Expected<std::string> content = text::read_file_text(
+  Expected<std::string> content = read_text_file(
       path, kind == 2 ? "dynamic current profile" : "current profile");
   if (!content) return content.error();
   return read_current_text(*content, kind, path.string());

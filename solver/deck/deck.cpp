@@ -1,4 +1,4 @@
-#include "deck/deck.hpp"
+#include "solver/deck/deck.hpp"
 
 #include <algorithm>
 

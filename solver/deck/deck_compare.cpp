@@ -1,10 +1,10 @@
 // deck_difference: what the writer must preserve, compared field by field.
 #include <sstream>
 
-#include "deck/deck_options.hpp"
-#include "deck/deck_text.hpp"
-#include "deck/deck_words.hpp"
-#include "deck/deck_writer.hpp"
+#include "solver/deck/internal/deck_options.hpp"
+#include "base/text.hpp"
+#include "solver/deck/internal/deck_words.hpp"
+#include "solver/deck/deck_writer.hpp"
 
 namespace vivfarm::deck {
 namespace {

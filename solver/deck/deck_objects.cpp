@@ -2,8 +2,8 @@
 // resolved later (check_references), since sections may come in any order.
 #include <cmath>
 
-#include "deck/deck_parse.hpp"
-#include "deck/deck_words.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
+#include "solver/deck/internal/deck_words.hpp"
 
 namespace vivfarm::deck {
 namespace {

@@ -1,8 +1,8 @@
-#include "deck/deck_options.hpp"
+#include "solver/deck/internal/deck_options.hpp"
 
 #include <cmath>
 
-#include "deck/deck_text.hpp"
+#include "base/text.hpp"
 
 namespace vivfarm::deck {
 namespace {

@@ -1,6 +1,6 @@
 // The OPTIONS section: rows `value keyword [description...]`.
-#include "deck/deck_options.hpp"
-#include "deck/deck_parse.hpp"
+#include "solver/deck/internal/deck_options.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
 
 namespace vivfarm::deck {
 namespace {

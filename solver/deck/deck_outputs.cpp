@@ -5,8 +5,8 @@
 // with a warning here.
 #include <initializer_list>
 
-#include "deck/deck_parse.hpp"
-#include "deck/deck_words.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
+#include "solver/deck/internal/deck_words.hpp"
 
 namespace vivfarm::deck {
 namespace {

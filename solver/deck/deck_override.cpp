@@ -1,12 +1,12 @@
-#include "deck/deck_override.hpp"
+#include "solver/deck/deck_override.hpp"
 
 #include <cmath>
 #include <optional>
 #include <type_traits>
 
-#include "deck/deck_options.hpp"
-#include "deck/deck_parse.hpp"
-#include "deck/deck_text.hpp"
+#include "solver/deck/internal/deck_options.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
+#include "base/text.hpp"
 
 namespace vivfarm::deck {
 namespace {

@@ -14,8 +14,8 @@
 #include <string_view>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "deck/deck.hpp"
+#include "base/expected.hpp"
+#include "solver/deck/deck.hpp"
 
 namespace vivfarm::deck {
 

@@ -1,8 +1,9 @@
-#include "deck/deck_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
 
-#include "deck/deck_parse.hpp"
-#include "deck/deck_sections.hpp"
-#include "deck/deck_text.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
+#include "solver/deck/internal/deck_sections.hpp"
+#include "base/text.hpp"
+#include "base/text_file.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -95,7 +96,7 @@ Expected<Deck> read_deck_text(std::string_view text, const std::string& name) {
 }
 
 Expected<Deck> read_deck_file(const std::filesystem::path& path) {
-  Expected<std::string> text = text::read_file_text(path, "MoorDyn deck");
+  Expected<std::string> text = read_text_file(path, "MoorDyn deck");
   if (!text) return text.error();
   Expected<Deck> deck = read_deck_text(*text, path.string());
   if (deck) deck->path = path;

@@ -6,8 +6,8 @@
 #include <string>
 #include <string_view>
 
-#include "common/expected.hpp"
-#include "deck/deck.hpp"
+#include "base/expected.hpp"
+#include "solver/deck/deck.hpp"
 
 namespace vivfarm::deck {
 

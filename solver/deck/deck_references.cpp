@@ -2,8 +2,8 @@
 // and sliders hold free points on free or fixed rods.
 #include <cmath>
 
-#include "deck/deck_parse.hpp"
-#include "deck/deck_words.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
+#include "solver/deck/internal/deck_words.hpp"
 
 namespace vivfarm::deck {
 namespace {

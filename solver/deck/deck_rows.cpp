@@ -1,4 +1,4 @@
-#include "deck/deck_parse.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
 
 namespace vivfarm::deck {
 

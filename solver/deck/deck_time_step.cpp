@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "deck/deck_parse.hpp"
-#include "deck/deck_text.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
+#include "base/text.hpp"
 
 namespace vivfarm::deck {
 

@@ -1,5 +1,5 @@
 // LINE TYPES and ROD TYPES rows.
-#include "deck/deck_parse.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
 
 namespace vivfarm::deck {
 namespace {

@@ -1,11 +1,11 @@
-#include "deck/deck_writer.hpp"
+#include "solver/deck/deck_writer.hpp"
 
 #include <algorithm>
 
-#include "deck/deck_options.hpp"
-#include "deck/deck_sliders.hpp"
-#include "deck/deck_text.hpp"
-#include "deck/deck_words.hpp"
+#include "solver/deck/internal/deck_options.hpp"
+#include "solver/deck/internal/deck_sliders.hpp"
+#include "base/text.hpp"
+#include "solver/deck/internal/deck_words.hpp"
 
 namespace vivfarm::deck {
 namespace {

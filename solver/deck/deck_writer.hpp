@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "deck/deck.hpp"
+#include "solver/deck/deck.hpp"
 
 namespace vivfarm::deck {
 

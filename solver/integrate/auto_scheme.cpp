@@ -1,13 +1,13 @@
-#include "integrate/auto_scheme.hpp"
+#include "solver/integrate/auto_scheme.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "integrate/damping_split.hpp"
-#include "integrate/low_storage_rk.hpp"
-#include "physics/carried_points.hpp"
-#include "physics/chord_points.hpp"
+#include "solver/integrate/damping_split.hpp"
+#include "solver/integrate/low_storage_rk.hpp"
+#include "solver/physics/carried_points.hpp"
+#include "solver/physics/chord_points.hpp"
 
 namespace vivfarm::integrate {
 

@@ -27,9 +27,9 @@
 #include <string>
 #include <vector>
 
-#include "integrate/stepper.hpp"
-#include "model/model.hpp"
-#include "physics/system.hpp"
+#include "solver/integrate/stepper.hpp"
+#include "solver/model/model.hpp"
+#include "solver/physics/system.hpp"
 
 namespace vivfarm::integrate {
 

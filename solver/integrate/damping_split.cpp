@@ -12,9 +12,9 @@
 #include <array>
 #include <cmath>
 
-#include "integrate/damping_split.hpp"
-#include "integrate/low_storage_rk.hpp"
-#include "physics/line_forces.hpp"
+#include "solver/integrate/damping_split.hpp"
+#include "solver/integrate/low_storage_rk.hpp"
+#include "solver/physics/line_forces.hpp"
 
 namespace vivfarm::integrate {
 

@@ -4,8 +4,8 @@
 
 #include <vector>
 
-#include "integrate/stepper.hpp"
-#include "model/model.hpp"
+#include "solver/integrate/stepper.hpp"
+#include "solver/model/model.hpp"
 
 namespace vivfarm::integrate {
 

@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <cctype>
 
-#include "integrate/damping_split.hpp"
-#include "integrate/stepper.hpp"
+#include "solver/integrate/damping_split.hpp"
+#include "solver/integrate/stepper.hpp"
 
 namespace vivfarm::integrate {
 

@@ -5,7 +5,7 @@
 // step is set by real eigenvalues (the axial damping of its shortest modes),
 // so it needs a quarter fewer evaluations than RK4 for the same stability
 // (docs/solver-model.md: how auto was chosen).
-#include "integrate/low_storage_rk.hpp"
+#include "solver/integrate/low_storage_rk.hpp"
 
 #include <complex>
 

@@ -2,7 +2,7 @@
 // steppers built on it.
 #pragma once
 
-#include "integrate/stepper.hpp"
+#include "solver/integrate/stepper.hpp"
 
 namespace vivfarm::integrate {
 

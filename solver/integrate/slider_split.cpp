@@ -8,7 +8,7 @@
 // never limit the step, and the impulse they exchange between mass and rod is
 // exact within each sub-step. Second order in h in the coupling, fourth in
 // the cable alone (docs/solver-model.md: the auto scheme).
-#include "integrate/low_storage_rk.hpp"
+#include "solver/integrate/low_storage_rk.hpp"
 
 namespace vivfarm::integrate {
 

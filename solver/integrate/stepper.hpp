@@ -5,8 +5,8 @@
 #include <memory>
 #include <string>
 
-#include "common/expected.hpp"
-#include "physics/system.hpp"
+#include "base/expected.hpp"
+#include "solver/physics/system.hpp"
 
 namespace vivfarm::integrate {
 

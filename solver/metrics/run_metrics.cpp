@@ -1,4 +1,4 @@
-#include "metrics/run_metrics.hpp"
+#include "solver/metrics/run_metrics.hpp"
 
 #include <cmath>
 #include <cstdio>

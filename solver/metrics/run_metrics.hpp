@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "physics/system.hpp"
+#include "solver/physics/system.hpp"
 
 namespace vivfarm::metrics {
 

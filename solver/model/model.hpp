@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "current/current_field.hpp"
-#include "model/environment.hpp"
+#include "solver/current/current_field.hpp"
+#include "solver/model/environment.hpp"
 
 namespace vivfarm::model {
 

@@ -1,4 +1,4 @@
-#include "model/model_builder.hpp"
+#include "solver/model/model_builder.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>

@@ -2,10 +2,10 @@
 // reference. Errors name the deck file and line of the offending record.
 #pragma once
 
-#include "common/expected.hpp"
-#include "current/current_field.hpp"
-#include "deck/deck.hpp"
-#include "model/model.hpp"
+#include "base/expected.hpp"
+#include "solver/current/current_field.hpp"
+#include "solver/deck/deck.hpp"
+#include "solver/model/model.hpp"
 
 namespace vivfarm::model {
 

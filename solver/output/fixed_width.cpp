@@ -1,4 +1,4 @@
-#include "output/fixed_width.hpp"
+#include "solver/output/fixed_width.hpp"
 
 #include <array>
 #include <charconv>

@@ -1,10 +1,10 @@
-#include "output/main_channels.hpp"
+#include "solver/output/main_channels.hpp"
 
 #include <optional>
 #include <vector>
 
-#include "deck/deck_words.hpp"
-#include "output/segment_forces.hpp"
+#include "solver/deck/internal/deck_words.hpp"
+#include "solver/output/segment_forces.hpp"
 
 namespace vivfarm::solver::output {
 namespace {

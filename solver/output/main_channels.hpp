@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "deck/deck.hpp"
-#include "model/model.hpp"
-#include "physics/system.hpp"
+#include "base/expected.hpp"
+#include "solver/deck/deck.hpp"
+#include "solver/model/model.hpp"
+#include "solver/physics/system.hpp"
 
 namespace vivfarm::solver::output {
 

@@ -1,9 +1,9 @@
 #include <array>
 #include <charconv>
 
-#include "output/fixed_width.hpp"
-#include "output/output_files.hpp"
-#include "output/text_sink.hpp"
+#include "solver/output/fixed_width.hpp"
+#include "solver/output/output_files.hpp"
+#include "solver/output/text_sink.hpp"
 
 namespace vivfarm::solver::output {
 namespace {

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "model/model.hpp"
-#include "output/main_channels.hpp"
-#include "run/simulate.hpp"
-#include "run/step_observer.hpp"
+#include "base/expected.hpp"
+#include "solver/model/model.hpp"
+#include "solver/output/main_channels.hpp"
+#include "solver/run/simulate.hpp"
+#include "solver/run/step_observer.hpp"
 
 namespace vivfarm::solver::output {
 

@@ -1,8 +1,8 @@
-#include "output/run_outputs.hpp"
+#include "solver/output/run_outputs.hpp"
 
 #include <system_error>
 
-#include "output/output_files.hpp"
+#include "solver/output/output_files.hpp"
 
 namespace vivfarm::solver {
 

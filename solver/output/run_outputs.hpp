@@ -6,11 +6,11 @@
 #include <memory>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "deck/deck.hpp"
-#include "model/model.hpp"
-#include "run/simulate.hpp"
-#include "run/step_observer.hpp"
+#include "base/expected.hpp"
+#include "solver/deck/deck.hpp"
+#include "solver/model/model.hpp"
+#include "solver/run/simulate.hpp"
+#include "solver/run/step_observer.hpp"
 
 namespace vivfarm::solver {
 

@@ -1,4 +1,4 @@
-#include "output/segment_forces.hpp"
+#include "solver/output/segment_forces.hpp"
 
 namespace vivfarm::solver::output {
 namespace {

@@ -3,8 +3,8 @@
 // segment j (0..N-1) joins nodes j and j+1.
 #pragma once
 
-#include "model/model.hpp"
-#include "physics/line_forces.hpp"
+#include "solver/model/model.hpp"
+#include "solver/physics/line_forces.hpp"
 
 namespace vivfarm::solver::output {
 

@@ -1,4 +1,4 @@
-#include "output/text_sink.hpp"
+#include "solver/output/text_sink.hpp"
 
 #include <cerrno>
 #include <cstring>

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "common/expected.hpp"
+#include "base/expected.hpp"
 
 namespace vivfarm::solver::output {
 

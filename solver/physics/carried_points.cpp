@@ -1,11 +1,11 @@
-#include "physics/carried_points.hpp"
+#include "solver/physics/carried_points.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "physics/chord_points.hpp"
-#include "physics/kinked_substeps.hpp"
-#include "physics/slider_chords.hpp"
+#include "solver/physics/chord_points.hpp"
+#include "solver/physics/kinked_substeps.hpp"
+#include "solver/physics/slider_chords.hpp"
 
 namespace vivfarm::physics {
 

@@ -24,8 +24,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "model/model.hpp"
-#include "physics/rigid_rod.hpp"
+#include "solver/model/model.hpp"
+#include "solver/physics/rigid_rod.hpp"
 
 namespace vivfarm::physics {
 

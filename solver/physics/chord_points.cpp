@@ -1,4 +1,4 @@
-#include "physics/chord_points.hpp"
+#include "solver/physics/chord_points.hpp"
 
 #include <algorithm>
 #include <cmath>

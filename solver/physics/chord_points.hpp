@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "model/model.hpp"
+#include "solver/model/model.hpp"
 
 namespace vivfarm::physics {
 

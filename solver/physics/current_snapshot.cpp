@@ -1,4 +1,4 @@
-#include "physics/current_snapshot.hpp"
+#include "solver/physics/current_snapshot.hpp"
 
 namespace vivfarm::physics {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "current/current_field.hpp"
-#include "model/model.hpp"
+#include "solver/current/current_field.hpp"
+#include "solver/model/model.hpp"
 
 namespace vivfarm::physics {
 

@@ -1,4 +1,4 @@
-#include "physics/line_forces.hpp"
+#include "solver/physics/line_forces.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -7,9 +7,9 @@
 
 #include <vector>
 
-#include "model/model.hpp"
-#include "physics/current_snapshot.hpp"
-#include "physics/phase_trig.hpp"
+#include "solver/model/model.hpp"
+#include "solver/physics/current_snapshot.hpp"
+#include "solver/physics/phase_trig.hpp"
 
 namespace vivfarm::physics {
 

@@ -2,8 +2,8 @@
 // its CdA. System::derivative and the chord-point sub-stepper both use it.
 #pragma once
 
-#include "model/model.hpp"
-#include "physics/current_snapshot.hpp"
+#include "solver/model/model.hpp"
+#include "solver/physics/current_snapshot.hpp"
 
 namespace vivfarm::physics {
 

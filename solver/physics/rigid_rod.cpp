@@ -1,4 +1,4 @@
-#include "physics/rigid_rod.hpp"
+#include "solver/physics/rigid_rod.hpp"
 
 #include <cmath>
 #include <numbers>

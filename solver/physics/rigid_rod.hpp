@@ -7,8 +7,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "model/model.hpp"
-#include "physics/current_snapshot.hpp"
+#include "solver/model/model.hpp"
+#include "solver/physics/current_snapshot.hpp"
 
 namespace vivfarm::physics {
 

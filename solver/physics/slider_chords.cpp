@@ -1,11 +1,11 @@
-#include "physics/slider_chords.hpp"
+#include "solver/physics/slider_chords.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "physics/kinked_substeps.hpp"
-#include "physics/slider_frame.hpp"
-#include "physics/slider_mass.hpp"
+#include "solver/physics/kinked_substeps.hpp"
+#include "solver/physics/slider_frame.hpp"
+#include "solver/physics/slider_mass.hpp"
 
 namespace vivfarm::physics {
 

@@ -1,4 +1,4 @@
-#include "physics/slider_frame.hpp"
+#include "solver/physics/slider_frame.hpp"
 
 namespace vivfarm::physics {
 

@@ -4,7 +4,7 @@
 // n' = R w, where U = -e (e x d)^T + (d.e) [e]x, P = I - n n^T, R = P U / |u|.
 #pragma once
 
-#include "physics/rigid_rod.hpp"
+#include "solver/physics/rigid_rod.hpp"
 
 namespace vivfarm::physics {
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-#include "model/model.hpp"
+#include "solver/model/model.hpp"
 
 namespace vivfarm::physics {
 

@@ -1,9 +1,9 @@
-#include "physics/system.hpp"
+#include "solver/physics/system.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "physics/point_loads.hpp"
+#include "solver/physics/point_loads.hpp"
 
 namespace vivfarm::physics {
 

@@ -9,12 +9,12 @@
 #include <Eigen/Dense>
 #include <vector>
 
-#include "model/model.hpp"
-#include "physics/line_forces.hpp"
-#include "physics/rigid_rod.hpp"
-#include "physics/carried_points.hpp"
-#include "physics/slider_chords.hpp"
-#include "physics/slider_frame.hpp"
+#include "solver/model/model.hpp"
+#include "solver/physics/line_forces.hpp"
+#include "solver/physics/rigid_rod.hpp"
+#include "solver/physics/carried_points.hpp"
+#include "solver/physics/slider_chords.hpp"
+#include "solver/physics/slider_frame.hpp"
 
 namespace vivfarm::physics {
 

@@ -5,8 +5,8 @@
 // one-degree-of-freedom oscillator along its n.
 #include <Eigen/Dense>
 
-#include "physics/slider_mass.hpp"
-#include "physics/system.hpp"
+#include "solver/physics/slider_mass.hpp"
+#include "solver/physics/system.hpp"
 
 namespace vivfarm::physics {
 

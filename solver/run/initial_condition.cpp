@@ -1,11 +1,11 @@
-#include "run/initial_condition.hpp"
+#include "solver/run/initial_condition.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
-#include "integrate/auto_scheme.hpp"
-#include "integrate/stepper.hpp"
+#include "solver/integrate/auto_scheme.hpp"
+#include "solver/integrate/stepper.hpp"
 
 namespace vivfarm::solver {
 namespace {

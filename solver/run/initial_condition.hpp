@@ -9,8 +9,8 @@
 // at rest has fallen to threshIC times the starting state's (or g's, if less).
 #pragma once
 
-#include "deck/deck.hpp"
-#include "physics/system.hpp"
+#include "solver/deck/deck.hpp"
+#include "solver/physics/system.hpp"
 
 namespace vivfarm::solver {
 

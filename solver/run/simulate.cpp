@@ -1,4 +1,4 @@
-#include "run/simulate.hpp"
+#include "solver/run/simulate.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -6,13 +6,13 @@
 #include <memory>
 #include <optional>
 
-#include "integrate/auto_scheme.hpp"
-#include "integrate/stepper.hpp"
-#include "metrics/run_metrics.hpp"
-#include "model/model_builder.hpp"
-#include "output/run_outputs.hpp"
-#include "physics/kinked_substeps.hpp"
-#include "run/initial_condition.hpp"
+#include "solver/integrate/auto_scheme.hpp"
+#include "solver/integrate/stepper.hpp"
+#include "solver/metrics/run_metrics.hpp"
+#include "solver/model/model_builder.hpp"
+#include "solver/output/run_outputs.hpp"
+#include "solver/physics/kinked_substeps.hpp"
+#include "solver/run/initial_condition.hpp"
 
 namespace vivfarm::solver {
 namespace {

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "common/expected.hpp"
-#include "current/current_field.hpp"
-#include "deck/deck.hpp"
+#include "base/expected.hpp"
+#include "solver/current/current_field.hpp"
+#include "solver/deck/deck.hpp"
 
 namespace vivfarm::solver {
 

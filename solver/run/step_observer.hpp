@@ -2,9 +2,9 @@
 // Called outside the stepping of the physics, never inside an evaluation.
 #pragma once
 
-#include "common/expected.hpp"
-#include "metrics/run_metrics.hpp"
-#include "physics/system.hpp"
+#include "base/expected.hpp"
+#include "solver/metrics/run_metrics.hpp"
+#include "solver/physics/system.hpp"
 
 namespace vivfarm::solver {
 

@@ -12,10 +12,10 @@
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
-#include "farm_processes.hpp"
-#include "farm_study.hpp"
-#include "frame_codec.hpp"
-#include "protocol.hpp"
+#include "tests/farm/farm_processes.hpp"
+#include "tests/farm/farm_study.hpp"
+#include "proto/frame_codec.hpp"
+#include "proto/protocol.hpp"
 
 namespace vivfarm::farm_test {
 namespace {

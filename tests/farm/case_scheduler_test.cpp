@@ -2,7 +2,7 @@
 // clock: no sockets, no database.
 #include <gtest/gtest.h>
 
-#include "case_scheduler.hpp"
+#include "coordinator/case_scheduler.hpp"
 
 namespace vivfarm::coordinator {
 namespace {

@@ -7,9 +7,9 @@
 #include <sstream>
 #include <string>
 
-#include "child_process.hpp"
-#include "farm_processes.hpp"
-#include "farm_study.hpp"
+#include "tests/farm/child_process.hpp"
+#include "tests/farm/farm_processes.hpp"
+#include "tests/farm/farm_study.hpp"
 
 namespace vivfarm::farm_test {
 namespace {

@@ -9,11 +9,11 @@
 #include <thread>
 #include <tuple>
 
-#include "csv_table.hpp"
-#include "farm_checks.hpp"
-#include "farm_processes.hpp"
-#include "farm_study.hpp"
-#include "protocol.hpp"
+#include "tests/farm/csv_table.hpp"
+#include "tests/farm/farm_checks.hpp"
+#include "tests/farm/farm_processes.hpp"
+#include "tests/farm/farm_study.hpp"
+#include "proto/protocol.hpp"
 
 namespace vivfarm::farm_test {
 namespace {

@@ -10,14 +10,14 @@
 
 #include <zmq.hpp>
 
-#include "coordinator.hpp"
-#include "farm_checks.hpp"
-#include "farm_study.hpp"
-#include "frame_codec.hpp"
-#include "protocol.hpp"
-#include "status_client.hpp"
-#include "storage/study_front.hpp"
-#include "worker.hpp"
+#include "coordinator/coordinator.hpp"
+#include "tests/farm/farm_checks.hpp"
+#include "tests/farm/farm_study.hpp"
+#include "proto/frame_codec.hpp"
+#include "proto/protocol.hpp"
+#include "coordinator/status_client.hpp"
+#include "results/study_front.hpp"
+#include "worker/worker.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
@@ -91,7 +91,7 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
   }
   EXPECT_EQ(w.counters().ok, cases);
   EXPECT_EQ(w.counters().cases_received, cases);
-  const auto front = storage::rebuild_front(snapshot->cases, snapshot->results);
+  const auto front = results::rebuild_front(snapshot->cases, snapshot->results);
   const std::set<std::int64_t> expected = brute_force_front(snapshot->cases, snapshot->results);
   const auto ids = front.archive.case_ids();
   EXPECT_EQ(std::set<std::int64_t>(ids.begin(), ids.end()), expected);

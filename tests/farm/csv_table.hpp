@@ -1,7 +1,7 @@
 // The tests' CSV reader (tests/common/csv_table.hpp) under the farm tests' names.
 #pragma once
 
-#include "../common/csv_table.hpp"
+#include "tests/common/csv_table.hpp"
 
 namespace vivfarm::farm_test {
 using test_csv::cell_number;

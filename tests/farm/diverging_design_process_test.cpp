@@ -5,10 +5,10 @@
 // directly on each case's deck, not by the farm.
 #include <gtest/gtest.h>
 
-#include "current/current_reader.hpp"
-#include "farm_processes.hpp"
-#include "farm_study.hpp"
-#include "run/simulate.hpp"
+#include "solver/current/current_reader.hpp"
+#include "tests/farm/farm_processes.hpp"
+#include "tests/farm/farm_study.hpp"
+#include "solver/run/simulate.hpp"
 #include "study/case_deck.hpp"
 #include "study/storage_adapter.hpp"
 

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "child_process.hpp"
+#include "tests/farm/child_process.hpp"
 #include "storage/study_db.hpp"
 
 namespace vivfarm::farm_test {

@@ -1,9 +1,9 @@
 // Decoding a peer's frame: what is accepted, what is refused and why.
 #include <gtest/gtest.h>
 
-#include "content_hash.hpp"
-#include "frame_codec.hpp"
-#include "protocol.hpp"
+#include "proto/content_hash.hpp"
+#include "proto/frame_codec.hpp"
+#include "proto/protocol.hpp"
 
 namespace vivfarm::proto {
 namespace {

@@ -1,7 +1,7 @@
 // The live rate and ETA, on a hand-stepped clock.
 #include <gtest/gtest.h>
 
-#include "rate_meter.hpp"
+#include "coordinator/rate_meter.hpp"
 
 namespace vivfarm::coordinator {
 namespace {

@@ -9,10 +9,10 @@
 #include <set>
 #include <sstream>
 
-#include "child_process.hpp"
-#include "csv_table.hpp"
-#include "farm_checks.hpp"
-#include "farm_study.hpp"
+#include "tests/farm/child_process.hpp"
+#include "tests/farm/csv_table.hpp"
+#include "tests/farm/farm_checks.hpp"
+#include "tests/farm/farm_study.hpp"
 
 namespace vivfarm::farm_test {
 namespace {

@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "child_process.hpp"
-#include "farm_study.hpp"
+#include "tests/farm/child_process.hpp"
+#include "tests/farm/farm_study.hpp"
 
 namespace vivfarm::farm_test {
 namespace {

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "farm_study.hpp"
+#include "tests/farm/farm_study.hpp"
 
 namespace vivfarm::farm_test {
 namespace {

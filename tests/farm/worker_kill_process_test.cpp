@@ -3,8 +3,8 @@
 // recorded once, by that worker.
 #include <gtest/gtest.h>
 
-#include "farm_processes.hpp"
-#include "farm_study.hpp"
+#include "tests/farm/farm_processes.hpp"
+#include "tests/farm/farm_study.hpp"
 
 namespace vivfarm::farm_test {
 namespace {

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "content_hash.hpp"
-#include "reconnect_backoff.hpp"
-#include "text_cache.hpp"
+#include "proto/content_hash.hpp"
+#include "worker/reconnect_backoff.hpp"
+#include "worker/text_cache.hpp"
 
 namespace vivfarm::worker {
 namespace {

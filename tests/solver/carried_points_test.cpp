@@ -5,9 +5,9 @@
 
 #include <string>
 
-#include "deck/deck_reader.hpp"
-#include "physics/carried_points.hpp"
-#include "verify_free_bnes.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/physics/carried_points.hpp"
+#include "tests/solver/verify_free_bnes.hpp"
 
 namespace vivfarm::verify {
 namespace {

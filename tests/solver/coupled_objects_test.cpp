@@ -3,9 +3,9 @@
 // the last bit, as with Fixed in their place, and the deck reader says so.
 #include <gtest/gtest.h>
 
-#include "deck/deck_reader.hpp"
-#include "run/simulate.hpp"
-#include "verify_support.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/run/simulate.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "current/current_reader.hpp"
-#include "deck/deck_override.hpp"
-#include "deck/deck_reader.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "solver/deck/deck_reader.hpp"
 
 namespace vivfarm::current {
 namespace {
@@ -177,7 +177,7 @@ TEST(CurrentFiles, Errors) {
   EXPECT_TRUE(has(error_of(dyn_head, 3), "expected a current file kind of 1 (steady profile) or 2"));
   Expected<CurrentField> missing = read_current_file("/nonexistent/current_profile.txt", 1);
   ASSERT_FALSE(missing.ok());
-  EXPECT_TRUE(has(missing.error().message, "/nonexistent/current_profile.txt: cannot read the current profile"));
+  EXPECT_TRUE(has(missing.error().message, "current profile /nonexistent/current_profile.txt: no such file"));
 }
 
 TEST(CurrentFiles, DefaultPathFollowsTheDeck) {

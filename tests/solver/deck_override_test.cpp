@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "decks/deck_fixtures.hpp"
-#include "deck/deck_override.hpp"
-#include "deck/deck_reader.hpp"
-#include "deck/deck_writer.hpp"
+#include "tests/solver/decks/deck_fixtures.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/deck/deck_writer.hpp"
 
 namespace vivfarm::deck {
 namespace {

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "decks/deck_fixtures.hpp"
-#include "deck/deck_override.hpp"
-#include "deck/deck_reader.hpp"
-#include "deck/deck_text.hpp"
+#include "tests/solver/decks/deck_fixtures.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "base/text.hpp"
 
 namespace vivfarm::deck {
 namespace {

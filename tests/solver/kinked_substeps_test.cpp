@@ -9,7 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "physics/kinked_substeps.hpp"
+#include "solver/physics/kinked_substeps.hpp"
 
 namespace vivfarm::physics {
 namespace {

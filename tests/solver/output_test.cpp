@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "current/current_field.hpp"
-#include "deck/deck_reader.hpp"
-#include "run/simulate.hpp"
+#include "solver/current/current_field.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/run/simulate.hpp"
 
 namespace vivfarm::solver {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "physics/phase_trig.hpp"
+#include "solver/physics/phase_trig.hpp"
 
 namespace vivfarm::physics {
 namespace {

@@ -9,9 +9,9 @@
 #include <limits>
 #include <string>
 
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
-#include "run/simulate.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/run/simulate.hpp"
 
 namespace vivfarm::solver {
 namespace {

@@ -8,14 +8,14 @@
 #include <optional>
 #include <string>
 
-#include "current/current_reader.hpp"
-#include "deck/deck_override.hpp"
-#include "deck/deck_reader.hpp"
-#include "integrate/auto_scheme.hpp"
-#include "integrate/low_storage_rk.hpp"
-#include "run/initial_condition.hpp"
-#include "run/simulate.hpp"
-#include "verify_free_bnes.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/integrate/auto_scheme.hpp"
+#include "solver/integrate/low_storage_rk.hpp"
+#include "solver/run/initial_condition.hpp"
+#include "solver/run/simulate.hpp"
+#include "tests/solver/verify_free_bnes.hpp"
 
 namespace vivfarm::verify {
 namespace {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <ostream>
 
-#include "verify_bnes_sdof.hpp"
-#include "verify_support.hpp"
+#include "tests/solver/verify_bnes_sdof.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

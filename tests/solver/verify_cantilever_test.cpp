@@ -9,8 +9,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "run/initial_condition.hpp"
-#include "verify_support.hpp"
+#include "solver/run/initial_condition.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

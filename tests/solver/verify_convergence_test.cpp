@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "run/simulate.hpp"
-#include "verify_support.hpp"
+#include "solver/run/simulate.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

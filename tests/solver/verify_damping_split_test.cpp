@@ -7,12 +7,12 @@
 #include <cmath>
 #include <optional>
 
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
-#include "integrate/auto_scheme.hpp"
-#include "integrate/damping_split.hpp"
-#include "run/simulate.hpp"
-#include "verify_support.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/integrate/auto_scheme.hpp"
+#include "solver/integrate/damping_split.hpp"
+#include "solver/run/simulate.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

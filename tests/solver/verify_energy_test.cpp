@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "verify_support.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include "verify_support.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

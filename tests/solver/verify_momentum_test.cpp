@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "verify_free_bnes.hpp"
+#include "tests/solver/verify_free_bnes.hpp"
 
 namespace vivfarm::verify {
 namespace {

@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
-#include "integrate/stepper.hpp"
-#include "model/model_builder.hpp"
-#include "run/initial_condition.hpp"
-#include "run/simulate.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/integrate/stepper.hpp"
+#include "solver/model/model_builder.hpp"
+#include "solver/run/initial_condition.hpp"
+#include "solver/run/simulate.hpp"
 
 namespace vivfarm::verify {
 namespace {

@@ -5,10 +5,10 @@
 // paths to the same equilibrium, so both settle and agree on the shape.
 #include <gtest/gtest.h>
 
-#include "decks/deck_fixtures.hpp"
-#include "deck/deck_reader.hpp"
-#include "run/initial_condition.hpp"
-#include "verify_support.hpp"
+#include "tests/solver/decks/deck_fixtures.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/run/initial_condition.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "output/main_channels.hpp"
-#include "run/initial_condition.hpp"
-#include "verify_support.hpp"
+#include "solver/output/main_channels.hpp"
+#include "solver/run/initial_condition.hpp"
+#include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
 namespace {

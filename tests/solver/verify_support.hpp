@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "current/current_field.hpp"
-#include "deck/deck_reader.hpp"
-#include "integrate/stepper.hpp"
-#include "model/model_builder.hpp"
-#include "physics/system.hpp"
+#include "solver/current/current_field.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/integrate/stepper.hpp"
+#include "solver/model/model_builder.hpp"
+#include "solver/physics/system.hpp"
 
 namespace vivfarm::verify {
 

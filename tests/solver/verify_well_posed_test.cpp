@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "current/current_reader.hpp"
-#include "deck/deck_reader.hpp"
-#include "run/simulate.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "solver/run/simulate.hpp"
 
 namespace vivfarm::verify {
 namespace {

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "../common/csv_table.hpp"
+#include "tests/common/csv_table.hpp"
 
 namespace vivfarm::storage::testing {
 using test_csv::CsvTable;

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <string>
 
-#include "csv_reader.hpp"
-#include "export_study.hpp"
+#include "tests/storage/csv_reader.hpp"
+#include "tests/storage/export_study.hpp"
 
 namespace vivfarm::storage {
 namespace {
@@ -19,9 +19,8 @@ struct ProgramRun {
 };
 
 ProgramRun run_vivfarm(const std::string& args) {
-#ifdef VIVFARM_EXE
   ProgramRun run;
-  const std::string command = std::string("'") + VIVFARM_EXE + "' " + args + " 2>&1";
+  const std::string command = std::string("'") + VIVFARM_BIN + "' " + args + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return run;
   char buffer[4096];
@@ -30,18 +29,11 @@ ProgramRun run_vivfarm(const std::string& args) {
   int status = ::pclose(pipe);
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return run;
-#else
-  (void)args;
-  return {};
-#endif
 }
 
 class ExportCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-#ifndef VIVFARM_EXE
-    GTEST_SKIP() << "the vivfarm program is not part of this build";
-#endif
     db_path_ = dir_.file("study.db");
     auto db = StudyDb::create(db_path_, sample_definition(), sample_cases(6), false);
     ASSERT_TRUE(db) << db.error().message;

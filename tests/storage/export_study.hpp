@@ -14,7 +14,7 @@
 #pragma once
 
 #include "storage/study_db.hpp"
-#include "study_fixture.hpp"
+#include "tests/storage/study_fixture.hpp"
 
 namespace vivfarm::storage::testing {
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "storage/study_db.hpp"
-#include "study_fixture.hpp"
+#include "tests/storage/study_fixture.hpp"
 
 namespace vivfarm::storage {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "storage/study_db.hpp"
-#include "study_fixture.hpp"
+#include "tests/storage/study_fixture.hpp"
 
 namespace vivfarm::storage {
 namespace {

@@ -1,31 +1,3 @@
 # Study tests: every *_test.cpp here is one GoogleTest program, named study_<file>.
-if(NOT TARGET vivfarm_study)
-  return()
-endif()
-file(GLOB study_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-# storage_*_test.cpp drive the study database too (study/storage_adapter.hpp);
-# command_*_test.cpp drive the real `vivfarm` program.
-if(NOT TARGET vivfarm_storage)
-  list(FILTER study_tests EXCLUDE REGEX "/storage_[^/]*_test\\.cpp$")
-endif()
-if(NOT TARGET vivfarm)
-  list(FILTER study_tests EXCLUDE REGEX "/command_[^/]*_test\\.cpp$")
-endif()
-foreach(src ${study_tests})
-  get_filename_component(file ${src} NAME_WE)
-  set(name study_${file})
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE vivfarm_study GTest::gtest_main vivfarm_warnings)
-  if(file MATCHES "^storage_")
-    target_link_libraries(${name} PRIVATE vivfarm_storage)
-  endif()
-  if(file MATCHES "^command_")
-    add_dependencies(${name} vivfarm)
-    target_compile_definitions(${name} PRIVATE VIVFARM_EXE="$<TARGET_FILE:vivfarm>")
-  endif()
-  target_compile_options(${name} PRIVATE -ffp-contract=off)
-  target_compile_definitions(${name} PRIVATE
-    VIVFARM_SHARED_DIR="${VIVFARM_SHARED_DIR}"
-    VIVFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} TEST_PREFIX "study." DISCOVERY_TIMEOUT 60)
-endforeach()
+# storage_*_test.cpp drive the study database too; command_*_test.cpp the real program.
+vivfarm_add_tests(study_ vivfarm_study vivfarm_storage)

@@ -6,8 +6,8 @@
 #include <random>
 #include <string>
 
-#include "deck/deck_override.hpp"
-#include "deck/deck_reader.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "solver/deck/deck_reader.hpp"
 #include "study/baseline_deck.hpp"
 #include "study/bnes_layout.hpp"
 #include "study/case_overrides.hpp"

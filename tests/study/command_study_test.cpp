@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <string>
 
-#include "deck/deck_reader.hpp"
-#include "study/text_file.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "base/text_file.hpp"
 
 namespace vivfarm::study {
 namespace {
@@ -23,7 +23,7 @@ struct CommandRun {
 };
 
 CommandRun run(const std::string& args) {
-  const std::string command = std::string(VIVFARM_EXE) + " " + args + " 2>&1";
+  const std::string command = std::string(VIVFARM_BIN) + " " + args + " 2>&1";
   CommandRun r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;

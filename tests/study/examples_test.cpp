@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "deck/deck_reader.hpp"
-#include "study/text_file.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "base/text_file.hpp"
 
 namespace vivfarm::study {
 namespace {

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "deck/deck_override.hpp"
+#include "solver/deck/deck_override.hpp"
 #include "storage/study_db.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"

@@ -11,13 +11,13 @@
 
 #include <unistd.h>
 
-#include "deck/deck_override.hpp"
-#include "deck/deck_reader.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "solver/deck/deck_reader.hpp"
 #include "study/case_deck.hpp"
 #include "study/case_json.hpp"
 #include "study/mass_budget.hpp"
 #include "study/study_builder.hpp"
-#include "study/text_file.hpp"
+#include "base/text_file.hpp"
 
 namespace vivfarm::study {
 namespace {

@@ -1,0 +1,86 @@
+// Internal to coordinator/: the state of a running coordinator, shared by its
+// loop (coordinator.cpp), its message handlers (coordinator_messages.cpp) and
+// its commit step (coordinator_commit.cpp). One thread.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include <zmq.hpp>
+#include <zmq_addon.hpp>
+
+#include "coordinator/case_scheduler.hpp"
+#include "coordinator/coordinator.hpp"
+#include "coordinator/rate_meter.hpp"
+#include "storage/case_update_batch.hpp"
+#include "results/study_front.hpp"
+#include "coordinator/internal/study_catalog.hpp"
+
+namespace vivfarm::coordinator {
+
+// An outcome to acknowledge once the batch holding it is committed.
+struct PendingAck {
+  WorkerId peer;
+  std::string study_key;
+  std::int64_t case_id = 0;
+  std::uint32_t attempt = 0;
+};
+
+struct Coordinator::Impl {
+  Impl(CoordinatorConfig config_in, storage::StudyDb db_in, StudyCatalog catalog_in,
+       CaseScheduler scheduler_in);
+
+  // --- loop (coordinator.cpp) ---
+  Status serve_once(int poll_timeout_ms);
+  void tick();
+
+  // --- messages (coordinator_messages.cpp) ---
+  void receive(std::vector<zmq::message_t>& frames);
+  void handle(const WorkerId& peer, const wire::Envelope& envelope);
+  void handle_outcome(const WorkerId& peer, const wire::CaseOutcome& outcome);
+  void refuse(const WorkerId& peer, wire::RefusalReason reason, const std::string& why);
+  void send(const WorkerId& peer, wire::Envelope& envelope);
+
+  // --- commit (coordinator_commit.cpp) ---
+  void add_setback(const CaseSetback& setback, const std::string& why,
+                   double t_s = std::numeric_limits<double>::quiet_NaN());
+  Status commit_and_reply();
+  void announce_complete_if_done();
+  wire::StatusReply status_reply();
+  std::int64_t epoch_ms_of(TimeMs deadline) const;
+
+  CoordinatorConfig config;
+  storage::StudyDb db;
+  StudyCatalog catalog;
+  CaseScheduler scheduler;
+  results::StudyFront front;
+
+  zmq::context_t context{1};
+  zmq::socket_t router;
+  std::string endpoint;
+
+  // What the current batch will commit, and what to send once it is committed.
+  storage::CaseUpdateBatch batch;
+  std::vector<std::size_t> result_events;  // indices in batch of results
+  std::int64_t carried_outcomes = 0;       // of the batch's outcomes, those re-sent from before a restart
+  std::vector<PendingAck> acks;
+  std::vector<Assignment> to_send;
+
+  RateMeter rate;
+  RejectedFrames rejected;
+  std::chrono::steady_clock::time_point last_refusal_log{};  // refused Readies: one log line a second
+  std::uint64_t duplicates = 0;  // late or duplicate outcomes, and foreign ones
+  std::unordered_map<WorkerId, TimeMs> last_sent;
+  std::unordered_set<WorkerId> told_complete;
+  TimeMs started = 0;
+  TimeMs next_tick = 0;
+  TimeMs complete_since = -1;  // when every case first had an outcome
+};
+
+}  // namespace vivfarm::coordinator

@@ -1,0 +1,202 @@
+#include "results/csv_export.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "results/csv_format.hpp"
+#include "study/study_definition.hpp"
+#include "results/study_front.hpp"
+
+namespace vivfarm::results {
+namespace {
+
+using nlohmann::json;
+
+// Design values of one case, one cell per study variable ("" when absent).
+std::vector<std::string> design_cells(const storage::StudyDefinition& d, const storage::CaseDefinition& c) {
+  json values = json::parse(c.design_json, nullptr, false);
+  std::vector<std::string> cells;
+  for (const auto& name : d.variable_names) {
+    if (!values.is_object() || !values.contains(name)) {
+      cells.emplace_back();
+    } else if (values[name].is_number()) {
+      cells.push_back(csv::number(values[name].get<double>()));
+    } else {
+      cells.push_back(csv::field(values[name].dump()));
+    }
+  }
+  return cells;
+}
+
+// A case's overrides as path -> value (a field has one writer, so no path comes twice).
+std::map<std::string, double> override_values(const storage::CaseDefinition& c) {
+  std::map<std::string, double> out;
+  const json pairs = json::parse(c.overrides_json, nullptr, false);
+  if (!pairs.is_array()) return out;
+  for (const json& p : pairs)
+    if (p.is_array() && p.size() == 2 && p[0].is_string() && p[1].is_number())
+      out[p[0].get<std::string>()] = p[1].get<double>();
+  return out;
+}
+
+// The deck fields the cases set, in the order the first case that sets each sets it.
+std::vector<std::string> deck_field_paths(const std::vector<storage::CaseRecord>& cases) {
+  std::vector<std::string> paths;
+  for (const auto& c : cases) {
+    const json pairs = json::parse(c.definition.overrides_json, nullptr, false);
+    if (!pairs.is_array()) continue;
+    for (const json& p : pairs) {
+      if (!p.is_array() || p.size() != 2 || !p[0].is_string()) continue;
+      const std::string path = p[0].get<std::string>();
+      if (std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
+    }
+  }
+  return paths;
+}
+
+std::vector<std::string> deck_field_cells(const std::vector<std::string>& paths, const storage::CaseDefinition& c) {
+  const std::map<std::string, double> values = override_values(c);
+  std::vector<std::string> cells;
+  for (const auto& path : paths) {
+    auto it = values.find(path);
+    cells.push_back(it == values.end() ? std::string() : csv::number(it->second));
+  }
+  return cells;
+}
+
+void append(std::vector<std::string>& row, const std::vector<std::string>& more) {
+  row.insert(row.end(), more.begin(), more.end());
+}
+
+// Raw metrics then dK of each objective; all blank when there is no result.
+std::vector<std::string> metric_cells(const storage::CaseResult* r, const std::optional<Objectives>& base) {
+  std::vector<std::string> cells;
+  if (!r) {
+    cells.assign(5 + kObjectiveCount, "");
+    return cells;
+  }
+  cells.push_back(csv::number(r->metrics.e_viv));
+  cells.push_back(csv::number(r->metrics.e_drag));
+  for (double p : r->metrics.p2p) cells.push_back(csv::number(p));
+  const Objectives j = objectives_of(r->metrics);
+  for (std::size_t k = 0; k < kObjectiveCount; ++k) {
+    cells.push_back(base ? csv::number(normalised_percent(j[k], (*base)[k])) : std::string());
+  }
+  return cells;
+}
+
+std::vector<std::string> header(const storage::StudyDefinition& d, ExportKind kind, const std::vector<std::string>& fields) {
+  std::vector<std::string> h{"case_id"};
+  if (kind == ExportKind::results) {
+    append(h, {"is_baseline", "status", "failure_kind", "failure_message", "failure_t_s",
+               "attempts"});
+  }
+  for (const auto& name : d.variable_names) h.push_back(csv::field(name));
+  for (const auto& path : fields) h.push_back(csv::field(path));
+  append(h, {"E_VIV_J", "E_drag_J", "P2P1_m", "P2P2_m", "P2P3_m"});
+  const auto& names = d.objective_names.empty() ? study::objective_names() : d.objective_names;
+  for (const auto& name : names) h.push_back(csv::field("d_" + name + "_pct"));
+  if (kind == ExportKind::results) h.push_back("on_front");
+  h.push_back("selected");
+  if (kind == ExportKind::results) {
+    append(h, {"steps", "dt_s", "scheme", "wall_s", "worker"});
+  }
+  return h;
+}
+
+}  // namespace
+
+std::int64_t write_export_csv(const storage::StudySnapshot& snapshot, ExportKind kind, std::ostream& out,
+                              const ExportOptions& options) {
+  const storage::StudyDefinition& d = snapshot.definition;
+  std::map<std::int64_t, const storage::CaseResult*> result_of;
+  for (const auto& r : snapshot.results) result_of[r.case_id] = &r;
+  const StudyFront front = rebuild_front(snapshot.cases, snapshot.results);
+
+  const std::vector<std::string> fields =
+      options.deck_fields ? deck_field_paths(snapshot.cases) : std::vector<std::string>{};
+  csv::write_row(out, header(d, kind, fields));
+  std::int64_t rows = 0;
+  for (const auto& c : snapshot.cases) {
+    const std::int64_t id = c.definition.id;
+    const bool on_front = front.archive.contains(id);
+    const bool selected = front.selected && *front.selected == id;
+    auto found = result_of.find(id);
+    const storage::CaseResult* r = found == result_of.end() ? nullptr : found->second;
+    if (kind == ExportKind::pareto && !on_front) continue;
+    if (kind == ExportKind::results && c.state != storage::CaseState::done && c.state != storage::CaseState::failed) {
+      continue;
+    }
+    std::vector<std::string> row{std::to_string(id)};
+    if (kind == ExportKind::results) {
+      const bool failed = c.state == storage::CaseState::failed;
+      append(row, {c.definition.is_baseline ? "1" : "0", storage::to_string(c.state),
+                   failed ? csv::field(c.failure_kind) : "",
+                   failed ? csv::field(c.failure_message) : "",
+                   failed ? csv::number(c.failure_t_s) : "", std::to_string(c.attempts)});
+    }
+    append(row, design_cells(d, c.definition));
+    append(row, deck_field_cells(fields, c.definition));
+    append(row, metric_cells(r, front.baseline));
+    if (kind == ExportKind::results) row.push_back(on_front ? "1" : "0");
+    row.push_back(selected ? "1" : "0");
+    if (kind == ExportKind::results) {
+      if (r) {
+        append(row, {std::to_string(r->stats.steps), csv::number(r->stats.dt_s),
+                     csv::field(r->stats.scheme), csv::number(r->wall_s), csv::field(r->worker)});
+      } else {
+        append(row, {"", "", "", "", ""});
+      }
+    }
+    csv::write_row(out, row);
+    ++rows;
+  }
+  return rows;
+}
+
+Expected<std::int64_t> export_csv_file(const std::string& db_path, ExportKind kind,
+                                       const std::string& csv_path, const ExportOptions& options) {
+  auto db = storage::StudyDb::open_read_only(db_path);
+  if (!db) return db.error();
+  auto snapshot = db->load_snapshot();
+  if (!snapshot) return snapshot.error();
+
+  const std::string tmp = csv_path + ".tmp." + std::to_string(::getpid());
+  std::int64_t rows = 0;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      const int err = errno;
+      const std::filesystem::path folder = std::filesystem::path(csv_path).parent_path();
+      std::error_code ec;
+      if (!folder.empty() && !std::filesystem::is_directory(folder, ec))
+        return Error{"export " + csv_path + ": no folder " + folder.string()};
+      return Error{"export " + csv_path + ": cannot write " + tmp + ": " + std::strerror(err)};
+    }
+    rows = write_export_csv(*snapshot, kind, out, options);
+    out.flush();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      return Error{"export " + csv_path + ": write failed on " + tmp + " (disk full?)"};
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, csv_path, ec);
+  if (ec) {
+    const std::string why = ec.message();  // before the clean-up reuses ec
+    std::filesystem::remove(tmp, ec);
+    return Error{"export " + csv_path + ": cannot move " + tmp + " into place: " + why};
+  }
+  return rows;
+}
+
+}  // namespace vivfarm::results

@@ -1,0 +1,22 @@
+// The objective vector J of docs/model-equations.md section 6, all minimised, and its
+// normalisation against the baseline.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "storage/study_records.hpp"
+
+namespace vivfarm::results {
+
+inline constexpr std::size_t kObjectiveCount = 5;
+using Objectives = std::array<double, kObjectiveCount>;
+
+Objectives objectives_of(const storage::CaseMetrics& metrics);
+
+// dK = (K - K_ref) / |K_ref| * 100 (percent). NaN when K_ref is 0 or either is not finite.
+double normalised_percent(double value, double reference);
+
+}  // namespace vivfarm::results

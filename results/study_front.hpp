@@ -1,0 +1,33 @@
+// The Pareto front of a study rebuilt from its recorded results, with the
+// baseline reference and the selected design. The coordinator keeps the same
+// thing incrementally; rebuilding from the database gives the identical set.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "results/objectives.hpp"
+#include "results/pareto_archive.hpp"
+#include "storage/study_records.hpp"
+
+namespace vivfarm::results {
+
+// The front is over design cases: the baseline is the reference every design
+// is measured against, not a candidate (docs/model-equations.md sections 5 and 6).
+struct StudyFront {
+  ParetoArchive archive{kObjectiveCount};
+  std::optional<Objectives> baseline;     // J of the baseline, once its result is in
+  std::optional<std::int64_t> selected;   // needs the baseline and a non-empty front
+};
+
+// Offers one recorded result to `front`: a baseline result sets the reference
+// (and re-selects), a design result goes to the archive. Returns the archive's
+// outcome (entered = false for the baseline).
+ParetoInsertOutcome offer_result(StudyFront& front, const storage::CaseResult& result, bool is_baseline);
+
+// Rebuilds from everything recorded. `cases` tells which id is the baseline.
+StudyFront rebuild_front(const std::vector<storage::CaseRecord>& cases,
+                         const std::vector<storage::CaseResult>& results);
+
+}  // namespace vivfarm::results
