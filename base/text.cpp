@@ -47,9 +47,7 @@ std::vector<std::string> data_fields(std::string_view row) {
   return raw_fields(row.substr(0, comment));
 }
 
-bool is_blank(std::string_view row) {
-  return std::all_of(row.begin(), row.end(), is_space);
-}
+bool is_blank(std::string_view row) { return std::all_of(row.begin(), row.end(), is_space); }
 
 std::string trim(std::string_view s) {
   std::size_t b = 0, e = s.size();
@@ -67,8 +65,7 @@ std::string upper(std::string_view s) {
 bool iequals(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::toupper(static_cast<unsigned char>(a[i])) !=
-        std::toupper(static_cast<unsigned char>(b[i])))
+    if (std::toupper(static_cast<unsigned char>(a[i])) != std::toupper(static_cast<unsigned char>(b[i])))
       return false;
   }
   return true;
@@ -85,8 +82,8 @@ std::optional<double> parse_real(std::string_view token) {
   const char first = token[lead];
   if (!(std::isdigit(static_cast<unsigned char>(first)) || first == '.')) return std::nullopt;
   double value = 0;
-  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value,
-                                         std::chars_format::general);
+  const auto [ptr, ec] =
+      std::from_chars(token.data(), token.data() + token.size(), value, std::chars_format::general);
   if (ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;
   if (!std::isfinite(value)) return std::nullopt;
   return value;
@@ -123,8 +120,7 @@ Error located_error(const std::string& file, int line, std::string_view message)
   return Error{located(file, line, message)};
 }
 
-Error expected_error(const std::string& file, int line, std::string_view what,
-                     std::string_view got) {
+Error expected_error(const std::string& file, int line, std::string_view what, std::string_view got) {
   std::string message = "expected ";
   message += what;
   message += ", got '";

@@ -40,8 +40,7 @@ std::optional<int> parse_int(std::string_view token);
 std::string format_real(double value);
 
 // "file:line: expected <what>, got '<got>'"
-Error expected_error(const std::string& file, int line, std::string_view what,
-                     std::string_view got);
+Error expected_error(const std::string& file, int line, std::string_view what, std::string_view got);
 // "file:line: <message>"
 Error located_error(const std::string& file, int line, std::string_view message);
 std::string located(const std::string& file, int line, std::string_view message);

@@ -18,8 +18,7 @@ Expected<std::string> read_text_file(const std::filesystem::path& file, std::str
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    return Error{std::string(what) + " " + file.string() + ": cannot open: " +
-                 std::strerror(errno)};
+    return Error{std::string(what) + " " + file.string() + ": cannot open: " + std::strerror(errno)};
   }
   std::ostringstream bytes;
   bytes << in.rdbuf();

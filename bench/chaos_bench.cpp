@@ -161,7 +161,8 @@ int main(int argc, char** argv) {
   double t_end = 10.0, fine_dt = 2.5e-5;
   std::string dir = std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1";
   app.add_option("--t-end", t_end, "simulated time, s")->check(CLI::PositiveNumber);
-  app.add_option("--fine-dt", fine_dt, "step of the fine RK4 reference (rk4c), s")->check(CLI::PositiveNumber);
+  app.add_option("--fine-dt", fine_dt, "step of the fine RK4 reference (rk4c), s")
+      ->check(CLI::PositiveNumber);
   app.add_option("--decks", dir, "folder with cable_baseline.dat, cable_bnes3.dat and the P1 current");
   CLI11_PARSE(app, argc, argv);
 
@@ -170,13 +171,18 @@ int main(int argc, char** argv) {
   const CurrentField& P1 = decks->current;
   const fs::path work = fs::temp_directory_path() / ("vivfarm-chaos-" + std::to_string(::getpid()));
 
-  std::printf("Against the fine reference (rk4c, dt %.3g s), over %.3g s of P1. Parting: first time the\n"
-              "sensors' y and sliders' offsets differ by the given fraction of the reference's peak.\n\n",
-              fine_dt, t_end);
-  std::printf("%-18s %-16s  t(1e-4) t(1e-3) t(1e-2) t(1e-1)  growth    max dev   "
-              "rel. difference at t_end [%%]\n", "deck", "run");
-  std::printf("%-18s %-16s   [s]     [s]     [s]     [s]     [1/s]              "
-              "|E_drag| |E_VIV| P2P1  P2P2  P2P3\n", "", "");
+  std::printf(
+      "Against the fine reference (rk4c, dt %.3g s), over %.3g s of P1. Parting: first time the\n"
+      "sensors' y and sliders' offsets differ by the given fraction of the reference's peak.\n\n",
+      fine_dt, t_end);
+  std::printf(
+      "%-18s %-16s  t(1e-4) t(1e-3) t(1e-2) t(1e-1)  growth    max dev   "
+      "rel. difference at t_end [%%]\n",
+      "deck", "run");
+  std::printf(
+      "%-18s %-16s   [s]     [s]     [s]     [s]     [1/s]              "
+      "|E_drag| |E_VIV| P2P1  P2P2  P2P3\n",
+      "", "");
   const auto study = [&](const char* label, const Deck& d) {
     const Series ref = run(d, P1, "rk4c", fine_dt, t_end, work / "ref");
     if (!ref.ok) return;

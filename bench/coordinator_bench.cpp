@@ -14,11 +14,11 @@
 //
 //   build/bench/coordinator_bench [--cases N] [--simulate-cases M] [--t-end S]
 //                                 [--connections 50,200] [--credit K]
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -37,17 +37,17 @@
 
 #include <zmq.hpp>
 
-#include "worker/case_runner.hpp"
-#include "proto/content_hash.hpp"
 #include "coordinator/coordinator.hpp"
-#include "solver/current/current_reader.hpp"
-#include "solver/deck/deck_reader.hpp"
+#include "proto/content_hash.hpp"
 #include "proto/frame_codec.hpp"
 #include "proto/protocol.hpp"
-#include "storage/study_db.hpp"
 #include "results/study_front.hpp"
+#include "solver/current/current_reader.hpp"
+#include "solver/deck/deck_reader.hpp"
+#include "storage/study_db.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
+#include "worker/case_runner.hpp"
 
 namespace {
 
@@ -70,8 +70,8 @@ Study make_study(const fs::path& dir, int designs, double t_end) {
                      "\nscheme = \"auto\"\n[metrics]\nwindow = [0.0, " + std::to_string(t_end) +
                      "]\n[sampling]\nn_designs = " + std::to_string(designs) + "\n";
   for (int k = 1; k <= 3; ++k) {
-    spec += "[[variable]]\nname = \"M" + std::to_string(k) + "\"\ntarget = \"point." +
-            std::to_string(k + 2) + ".mass\"\nmin = 3.0\nmax = 5.0\n";
+    spec += "[[variable]]\nname = \"M" + std::to_string(k) + "\"\ntarget = \"point." + std::to_string(k + 2) +
+            ".mass\"\nmin = 3.0\nmax = 5.0\n";
     spec += "[[variable]]\nname = \"EA" + std::to_string(k) + "\"\ntarget = \"line_type.bungee" +
             std::to_string(k) + ".EA\"\nmin = 1e6\nmax = 1e8\nscale = \"log10\"\n";
   }
@@ -137,9 +137,9 @@ void spread(vivfarm::wire::CaseOutcome& outcome, std::int64_t case_id) {
 }
 
 struct DriverReport {
-  std::vector<Clock::time_point> acks;   // when each acknowledgement arrived
-  std::vector<double> ack_latency_s;     // outcome sent -> its ack received
-  double solver_s = 0;                   // wall time spent in the solver
+  std::vector<Clock::time_point> acks;  // when each acknowledgement arrived
+  std::vector<double> ack_latency_s;    // outcome sent -> its ack received
+  double solver_s = 0;                  // wall time spent in the solver
   std::size_t simulated = 0;
   std::size_t rejoins = 0;
   std::size_t unfinished = 0;  // connections never told the study is complete
@@ -156,8 +156,7 @@ DriverReport drive(const std::string& endpoint, int first, int count, int credit
   zmq::context_t context(1);
   std::vector<zmq::socket_t> sockets;
   std::vector<bool> done(static_cast<std::size_t>(count), false);
-  std::vector<std::unordered_map<std::int64_t, Clock::time_point>> sent(
-      static_cast<std::size_t>(count));
+  std::vector<std::unordered_map<std::int64_t, Clock::time_point>> sent(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) {
     sockets.emplace_back(context, zmq::socket_type::dealer);
     sockets.back().set(zmq::sockopt::linger, 0);
@@ -239,8 +238,7 @@ DriverReport drive(const std::string& endpoint, int first, int count, int credit
           outcome->set_worker_name("bench-" + std::to_string(first + static_cast<int>(i)));
           outcome->set_credit(1);
           sent[i][a.case_id()] = Clock::now();
-          sockets[i].send(zmq::buffer(vivfarm::proto::encode_frame(reply)),
-                          zmq::send_flags::dontwait);
+          sockets[i].send(zmq::buffer(vivfarm::proto::encode_frame(reply)), zmq::send_flags::dontwait);
         }
       }
     }
@@ -252,17 +250,16 @@ DriverReport drive(const std::string& endpoint, int first, int count, int credit
 
 struct Figures {
   std::size_t cases = 0;
-  double sustained_per_s = 0;  // between 10 % and 90 % of the acknowledgements
-  double overall_per_s = 0;    // all cases over first to last acknowledgement
+  double sustained_per_s = 0;     // between 10 % and 90 % of the acknowledgements
+  double overall_per_s = 0;       // all cases over first to last acknowledgement
   double coordinator_cpu_us = 0;  // per result: user + system of the coordinator process
   double latency_p50_ms = 0, latency_p99_ms = 0;
-  double solver_ms = 0;        // mean solver wall time per simulated case
-  std::size_t front = 0;       // Pareto front size at the end
+  double solver_ms = 0;   // mean solver wall time per simulated case
+  std::size_t front = 0;  // Pareto front size at the end
 };
 
-Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int connections,
-                 int credit, bool simulate, const SolverInputs& solver,
-                 const vivfarm::wire::CaseOutcome& answer) {
+Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int connections, int credit,
+                 bool simulate, const SolverInputs& solver, const vivfarm::wire::CaseOutcome& answer) {
   const fs::path db = dir / ("bench-" + std::to_string(connections) + (simulate ? "-sim" : "") + ".db");
   std::vector<vivfarm::storage::CaseDefinition> subset(study.cases.begin(),
                                                        study.cases.begin() + static_cast<long>(cases));
@@ -311,8 +308,8 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
   for (int t = 0; t < kDriverThreads; ++t) {
     const int count = t + 1 == kDriverThreads ? connections - per_thread * t : per_thread;
     threads.emplace_back([&, t, count] {
-      reports[static_cast<std::size_t>(t)] = drive(endpoint, t * per_thread, count, credit, simulate,
-                                                   &solver, baseline_hash, answer, all_acks, cases);
+      reports[static_cast<std::size_t>(t)] = drive(endpoint, t * per_thread, count, credit, simulate, &solver,
+                                                   baseline_hash, answer, all_acks, cases);
     });
   }
   for (auto& t : threads) t.join();
@@ -340,10 +337,9 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
   std::sort(latency.begin(), latency.end());
   if (acks.size() >= 10) {
     const std::size_t a = acks.size() / 10, b = acks.size() * 9 / 10;
-    f.sustained_per_s = static_cast<double>(b - a) /
-                        std::chrono::duration<double>(acks[b] - acks[a]).count();
-    f.overall_per_s = static_cast<double>(acks.size()) /
-                      std::chrono::duration<double>(acks.back() - acks.front()).count();
+    f.sustained_per_s = static_cast<double>(b - a) / std::chrono::duration<double>(acks[b] - acks[a]).count();
+    f.overall_per_s =
+        static_cast<double>(acks.size()) / std::chrono::duration<double>(acks.back() - acks.front()).count();
   }
   if (!latency.empty()) {
     f.latency_p50_ms = 1e3 * latency[latency.size() / 2];
@@ -354,13 +350,14 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
   f.coordinator_cpu_us = 1e6 * cpu / static_cast<double>(cases);
   f.solver_ms = simulated > 0 ? 1e3 * solver_s / static_cast<double>(simulated) : 0;
   if (acks.size() != cases || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "coordinator_bench: %zu of %zu acknowledged, coordinator status %d\n",
-                 acks.size(), cases, status);
+    std::fprintf(stderr, "coordinator_bench: %zu of %zu acknowledged, coordinator status %d\n", acks.size(),
+                 cases, status);
   }
   auto reader = vivfarm::storage::StudyDb::open_read_only(db.string());
   if (reader) {
     auto snapshot = reader->load_snapshot();
-    if (snapshot) f.front = vivfarm::results::rebuild_front(snapshot->cases, snapshot->results).archive.size();
+    if (snapshot)
+      f.front = vivfarm::results::rebuild_front(snapshot->cases, snapshot->results).archive.size();
     auto counts = reader->state_counts();
     if (counts && counts->done != static_cast<std::int64_t>(cases)) {
       std::fprintf(stderr, "coordinator_bench: only %lld of %zu cases recorded done\n",
@@ -415,24 +412,22 @@ int main(int argc, char** argv) {
   for (double z : {-5.0, -10.0, -19.0}) baseline.mutable_settings()->add_sensor_z(z);
   baseline.mutable_settings()->set_window_b(t_end);
   std::atomic<bool> cancel{false};
-  const vivfarm::wire::CaseOutcome answer = solver.runner(
-      input_of(baseline, solver, baseline.deck_hash()), cancel);
+  const vivfarm::wire::CaseOutcome answer =
+      solver.runner(input_of(baseline, solver, baseline.deck_hash()), cancel);
 
   std::printf("coordinator_bench: %d cores, credit %d per connection, t_end %g s\n",
               static_cast<int>(std::thread::hardware_concurrency()), credit, t_end);
-  std::printf("%-9s %6s %7s %12s %10s %15s %8s %8s %10s %6s\n", "mode", "conns", "cases",
-              "sustained/s", "overall/s", "coord CPU/case", "p50 ms", "p99 ms", "solver ms",
-              "front");
+  std::printf("%-9s %6s %7s %12s %10s %15s %8s %8s %10s %6s\n", "mode", "conns", "cases", "sustained/s",
+              "overall/s", "coord CPU/case", "p50 ms", "p99 ms", "solver ms", "front");
   for (bool simulate : {false, true}) {
     const int n = simulate ? simulate_cases : cases;
     if (n <= 0) continue;
     for (int connections : parse_list(connection_list)) {
-      const Figures f = run_once(dir, study, static_cast<std::size_t>(n) + 1, connections, credit,
-                                 simulate, solver, answer);
+      const Figures f = run_once(dir, study, static_cast<std::size_t>(n) + 1, connections, credit, simulate,
+                                 solver, answer);
       std::printf("%-9s %6d %7zu %12.0f %10.0f %12.1f us %8.2f %8.2f %10.3f %6zu\n",
-                  simulate ? "simulate" : "answer", connections, f.cases, f.sustained_per_s,
-                  f.overall_per_s, f.coordinator_cpu_us, f.latency_p50_ms, f.latency_p99_ms,
-                  f.solver_ms, f.front);
+                  simulate ? "simulate" : "answer", connections, f.cases, f.sustained_per_s, f.overall_per_s,
+                  f.coordinator_cpu_us, f.latency_p50_ms, f.latency_p99_ms, f.solver_ms, f.front);
       std::fflush(stdout);
     }
   }

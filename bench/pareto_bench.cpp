@@ -5,8 +5,8 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -47,9 +47,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 // Process CPU seconds: on a shared machine wall time also counts other work.
-double cpu_seconds_since(std::clock_t c0) {
-  return static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-}
+double cpu_seconds_since(std::clock_t c0) { return static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; }
 
 }  // namespace
 
@@ -61,8 +59,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed");
   CLI11_PARSE(app, argc, argv);
 
-  std::printf("%-16s %10s %10s %10s %14s %10s %10s\n", "distribution", "results", "wall_s",
-              "cpu_s", "updates/cpu_s", "front", "evictions");
+  std::printf("%-16s %10s %10s %10s %14s %10s %10s\n", "distribution", "results", "wall_s", "cpu_s",
+              "updates/cpu_s", "front", "evictions");
   for (const char* shape : {"uniform", "correlated", "anti-correlated"}) {
     const Points points = make_points(shape, n, seed);
     vivfarm::results::ParetoArchive archive(kObjectiveCount);
@@ -95,7 +93,7 @@ int main(int argc, char** argv) {
   }
   const double s = seconds_since(t0);
   const double cpu = cpu_seconds_since(c0);
-  std::printf("%-16s %10zu %10.3f %10.3f %14.0f %10zu  (StudyFront: archive + selection)\n",
-              "uniform", n, s, cpu, static_cast<double>(n) / cpu, front.archive.size());
+  std::printf("%-16s %10zu %10.3f %10.3f %14.0f %10zu  (StudyFront: archive + selection)\n", "uniform", n, s,
+              cpu, static_cast<double>(n) / cpu, front.archive.size());
   return 0;
 }

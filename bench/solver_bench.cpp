@@ -18,9 +18,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <numeric>
 #include <random>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -117,8 +117,13 @@ double median_error(const std::vector<double>& run, const std::vector<double>& f
   return median(err);
 }
 
-BarCheck bar_check(const std::vector<double>& cand, const std::vector<double>& floor, const std::vector<double>& fine) {
-  BarCheck b{median_error(cand, fine), median_error(floor, fine), spearman(cand, fine), spearman(floor, fine), false,
+BarCheck bar_check(const std::vector<double>& cand, const std::vector<double>& floor,
+                   const std::vector<double>& fine) {
+  BarCheck b{median_error(cand, fine),
+             median_error(floor, fine),
+             spearman(cand, fine),
+             spearman(floor, fine),
+             false,
              false};
   b.med_ok = b.med_a <= std::max(0.02, b.med_s);
   b.rho_ok = b.rho_a >= std::min(0.95, b.rho_s);
@@ -146,7 +151,8 @@ void print_checks_between_draws(const std::vector<Candidate>& candidates,
                                 const std::vector<std::vector<std::vector<double>>>& Jx,
                                 const std::vector<double>& floor_eps_all) {
   const size_t E = Jx.size();
-  std::printf("\nthe issue's bar between draws: checks met of 10, row taken as the candidate, column as the floor\n");
+  std::printf(
+      "\nthe issue's bar between draws: checks met of 10, row taken as the candidate, column as the floor\n");
   std::printf("%-14s", "");
   for (size_t b = 0; b < E; ++b) std::printf(" %7.0e", floor_eps_all[b]);
   std::printf("   mean\n");
@@ -183,8 +189,8 @@ void print_checks_between_draws(const std::vector<Candidate>& candidates,
     std::printf("   %.2f  (all ten against %d of %zu floors)\n", row / static_cast<double>(E), all10, E);
   }
   const double pairs = static_cast<double>(E * (E - 1));
-  std::printf("floor against floor: mean %.2f checks of 10; all ten in %d of %.0f ordered pairs\n", pair_sum / pairs,
-              pair_all10, pairs);
+  std::printf("floor against floor: mean %.2f checks of 10; all ten in %d of %.0f ordered pairs\n",
+              pair_sum / pairs, pair_all10, pairs);
 }
 
 // With several floor draws: the floors' own median errors and Spearman correlations (their
@@ -192,11 +198,13 @@ void print_checks_between_draws(const std::vector<Candidate>& candidates,
 // closer to the fine reference, ties counted half). A candidate as faithful as the model's
 // own sensitivity is exchangeable with the floors: mean rank E/2 for E floors, standard
 // error sqrt(((E+1)^2 - 1) / 12 / designs); z is the mean's distance from E/2 in those units.
-void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vector<std::vector<std::vector<double>>>& Ja,
+void print_floor_ranks(const std::vector<Candidate>& candidates,
+                       const std::vector<std::vector<std::vector<double>>>& Ja,
                        const std::vector<std::vector<double>>& Jf,
                        const std::vector<std::vector<std::vector<double>>>& Jx) {
   const size_t E = Jx.size(), n = Jf[0].size();
-  std::printf("\n%zu floor draws: objective  floors' median error (min-max)  floors' Spearman (min-max)\n", E);
+  std::printf("\n%zu floor draws: objective  floors' median error (min-max)  floors' Spearman (min-max)\n",
+              E);
   for (int k = 0; k < 5; ++k) {
     double m_lo = 1e300, m_hi = 0, r_lo = 1, r_hi = -1;
     for (size_t e = 0; e < E; ++e) {
@@ -209,7 +217,8 @@ void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vect
     if (r_lo > r_hi)  // no finite correlation: fewer than three designs
       std::printf("  %-9s  %6.2f - %6.2f %%   -\n", kNames[k], 100 * m_lo, 100 * m_hi);
     else
-      std::printf("  %-9s  %6.2f - %6.2f %%   %6.3f - %6.3f\n", kNames[k], 100 * m_lo, 100 * m_hi, r_lo, r_hi);
+      std::printf("  %-9s  %6.2f - %6.2f %%   %6.3f - %6.3f\n", kNames[k], 100 * m_lo, 100 * m_hi, r_lo,
+                  r_hi);
   }
   // One candidate's errors ([objective][design]) ranked per design among the floors' errors,
   // leaving out floor `skip` (E when none is): the mean rank and its z.
@@ -238,9 +247,10 @@ void print_floor_ranks(const std::vector<Candidate>& candidates, const std::vect
   for (int k = 0; k < 5; ++k)
     for (size_t e = 0; e < E; ++e) floor_z[static_cast<size_t>(k)].push_back(rank_z(Jx[e], k, e).z);
   for (size_t c = 0; c < candidates.size(); ++c) {
-    std::printf("%s: objective  mean rank per design among the %zu floors (exchangeable: %.1f)  z  "
-                "| each floor against the other %zu: z min-max, floors with z at least the candidate's\n",
-                candidates[c].label.c_str(), E, 0.5 * static_cast<double>(E), E - 1);
+    std::printf(
+        "%s: objective  mean rank per design among the %zu floors (exchangeable: %.1f)  z  "
+        "| each floor against the other %zu: z min-max, floors with z at least the candidate's\n",
+        candidates[c].label.c_str(), E, 0.5 * static_cast<double>(E), E - 1);
     for (int k = 0; k < 5; ++k) {
       const auto [mean, z] = rank_z(Ja[c], k, E);
       const auto& fz = floor_z[static_cast<size_t>(k)];
@@ -267,21 +277,25 @@ int main(int argc, char** argv) {
                  "the ranking's floor: the fine reference with the current x 1 + this (the issue's 1e-4)")
       ->check(CLI::PositiveNumber);
   std::vector<double> extra_floors;
-  app.add_option("--extra-floors", extra_floors,
-                 "more floor draws for the ranking (e.g. 1e-6,1e-8,1e-12): prints each candidate's rank per design "
-                 "among all the floors' errors")
+  app.add_option(
+         "--extra-floors", extra_floors,
+         "more floor draws for the ranking (e.g. 1e-6,1e-8,1e-12): prints each candidate's rank per design "
+         "among all the floors' errors")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
   int jobs = 1;
-  app.add_option("--jobs", jobs, "designs of the ranking study run at once (wall times of its runs then share the cores)")
+  app.add_option("--jobs", jobs,
+                 "designs of the ranking study run at once (wall times of its runs then share the cores)")
       ->check(CLI::PositiveNumber);
   bool ranking_only = false;
   app.add_flag("--ranking-only", ranking_only, "skip the bare cable and the three EA cases");
   app.add_flag("--quick", quick, "one fine reference per case, no convergence study, no ranking");
   std::vector<std::string> candidate_text{"auto"};
   bool per_design = false;
-  app.add_option("--candidate", candidate_text, "schemes to measure on the BNES cases, SCHEME or SCHEME:DT (default: auto)");
-  app.add_flag("--per-design", per_design, "print every design's objectives (fine, the floor's run, each candidate)");
+  app.add_option("--candidate", candidate_text,
+                 "schemes to measure on the BNES cases, SCHEME or SCHEME:DT (default: auto)");
+  app.add_flag("--per-design", per_design,
+               "print every design's objectives (fine, the floor's run, each candidate)");
   std::vector<int> only;
   app.add_option("--only", only,
                  "run only these of the drawn designs (1-based, as --per-design numbers them), e.g. 18,35,39")
@@ -304,7 +318,8 @@ int main(int argc, char** argv) {
   const CurrentField P1_up = P1.scaled(1 + 1e-4), P1_dn = P1.scaled(1 - 1e-4);
 
   if (!ranking_only) {
-    std::printf("case                       scheme   dt [s]     steps   wall [s]   max rel. error vs fine RK4\n");
+    std::printf(
+        "case                       scheme   dt [s]     steps   wall [s]   max rel. error vs fine RK4\n");
     // Bare cable: converged value by halving the fine step until metrics move < 0.2 %.
     {
       const Metrics a = run(base, P1, "auto", std::nullopt);
@@ -430,7 +445,8 @@ int main(int argc, char** argv) {
       for (double e : floor_eps_all) dz.floors.push_back(run(d, P1.scaled(1 + e), "rk4c", fine_dt));
       for (const auto& c : candidates) dz.cands.push_back(run(d, P1, c.scheme, c.dt));
       const std::lock_guard<std::mutex> lock(print_mutex);
-      std::fprintf(stderr, "  design %zu done, %zu/%zu (fine %.2f s)\n", dz.number, ++done, ds.size(), dz.fine.wall);
+      std::fprintf(stderr, "  design %zu done, %zu/%zu (fine %.2f s)\n", dz.number, ++done, ds.size(),
+                   dz.fine.wall);
     }
   };
   std::vector<std::thread> pool;
@@ -447,8 +463,8 @@ int main(int argc, char** argv) {
     }
     if (!per_design) continue;
     const auto row = [&](const char* who, const Metrics& r) {
-      std::printf("%3zu  %.2f %.2f %.2f  %.2f %.2f %.2f  %-14s", dz.number, dz.mass[0], dz.mass[1], dz.mass[2],
-                  std::log10(dz.ea[0]), std::log10(dz.ea[1]), std::log10(dz.ea[2]), who);
+      std::printf("%3zu  %.2f %.2f %.2f  %.2f %.2f %.2f  %-14s", dz.number, dz.mass[0], dz.mass[1],
+                  dz.mass[2], std::log10(dz.ea[0]), std::log10(dz.ea[1]), std::log10(dz.ea[2]), who);
       for (int k = 0; k < 5; ++k) std::printf(" %.6g", r.J[k]);
       std::printf("\n");
     };
@@ -474,10 +490,11 @@ int main(int argc, char** argv) {
         const auto ii = static_cast<size_t>(i);
         no_farther += std::abs(Ja[c][k][ii] - Jf[k][ii]) <= std::abs(Js[k][ii] - Jf[k][ii]);
       }
-      std::printf("  %-9s            %6.2f%%       %.3f     |  %6.2f%%   %.3f    median %s, Spearman %s; "
-                  "no farther than %s in %d/%d\n",
-                  kNames[k], 100 * b.med_a, b.rho_a, 100 * b.med_s, b.rho_s, b.med_ok ? "ok" : "NOT MET",
-                  b.rho_ok ? "ok" : "NOT MET", floor_name, no_farther, n_run);
+      std::printf(
+          "  %-9s            %6.2f%%       %.3f     |  %6.2f%%   %.3f    median %s, Spearman %s; "
+          "no farther than %s in %d/%d\n",
+          kNames[k], 100 * b.med_a, b.rho_a, 100 * b.med_s, b.rho_s, b.med_ok ? "ok" : "NOT MET",
+          b.rho_ok ? "ok" : "NOT MET", floor_name, no_farther, n_run);
     }
   }
   if (!extra_floors.empty()) print_checks_between_draws(candidates, Ja, Jf, Jx, floor_eps_all);

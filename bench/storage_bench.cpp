@@ -3,8 +3,8 @@
 // result goes with the lease that handed it out, as the coordinator writes
 // them. Prints figures; asserts nothing.
 //   build/bench/storage_bench [--dir /tmp] [--results N]
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -34,8 +34,7 @@ std::vector<CaseDefinition> bench_cases(std::int64_t n) {
   std::vector<CaseDefinition> cases;
   cases.push_back({0, true, "{}", "[]"});
   for (std::int64_t id = 1; id < n; ++id) {
-    cases.push_back({id, false,
-                     R"({"m1":1.25,"m2":2.5,"m3":3.75,"EA1":1e6,"EA2":2e6,"EA3":3e6})",
+    cases.push_back({id, false, R"({"m1":1.25,"m2":2.5,"m3":3.75,"EA1":1e6,"EA2":2e6,"EA3":3e6})",
                      R"([["point.3.mass",1.25],["point.4.mass",2.5],["linetype.2.EA",1e6]])"});
   }
   return cases;
@@ -63,8 +62,8 @@ int main(int argc, char** argv) {
 
   const std::string path = dir + "/vivfarm-storage-bench-" + std::to_string(::getpid()) + ".db";
   std::printf("study file: %s\n", path.c_str());
-  std::printf("%-14s %6s %9s %10s %14s %14s\n", "durability", "batch", "results", "seconds",
-              "results/s", "commits/s");
+  std::printf("%-14s %6s %9s %10s %14s %14s\n", "durability", "batch", "results", "seconds", "results/s",
+              "commits/s");
   for (Durability durability : {Durability::process_crash, Durability::power_loss}) {
     const char* name = durability == Durability::process_crash ? "NORMAL" : "FULL";
     for (std::int64_t batch_size : {1, 10, 100, 1000}) {
@@ -92,9 +91,8 @@ int main(int argc, char** argv) {
       }
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double commits = static_cast<double>((n + batch_size - 1) / batch_size);
-      std::printf("%-14s %6lld %9lld %10.3f %14.0f %14.0f\n", name,
-                  static_cast<long long>(batch_size), static_cast<long long>(n), s,
-                  static_cast<double>(n) / s, commits / s);
+      std::printf("%-14s %6lld %9lld %10.3f %14.0f %14.0f\n", name, static_cast<long long>(batch_size),
+                  static_cast<long long>(n), s, static_cast<double>(n) / s, commits / s);
     }
   }
   std::error_code ec;

@@ -47,7 +47,8 @@ Timing time_auto(const Deck& deck, const CurrentField& cur) {
   const double c0 = thread_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = vivfarm::solver::simulate(deck, cur, s);
-  Timing t{std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), thread_cpu_seconds() - c0};
+  Timing t{std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+           thread_cpu_seconds() - c0};
   if (!r || r->status != vivfarm::solver::RunStatus::Ok) {
     std::fprintf(stderr, "error: the run did not finish ok\n");
     std::exit(1);
@@ -77,8 +78,8 @@ double probe_seconds() {
   return t;
 }
 
-void summary(const char* label, const std::vector<Timing>& runs, const std::vector<double>& probes, double fastest,
-             double target) {
+void summary(const char* label, const std::vector<Timing>& runs, const std::vector<double>& probes,
+             double fastest, double target) {
   std::vector<double> wall, cpu, scaled;
   for (size_t i = 0; i < runs.size(); ++i) {
     wall.push_back(runs[i].wall);
@@ -88,9 +89,11 @@ void summary(const char* label, const std::vector<Timing>& runs, const std::vect
   int under = 0, under_scaled = 0;
   for (double w : wall) under += w <= target;
   for (double w : scaled) under_scaled += w <= target;
-  std::printf("%-22s wall min %.3f  median %.3f  max %.3f s | cpu min %.3f  median %.3f s | target %.1f s: %d of %zu runs\n",
-              label, quantile(wall, 0), quantile(wall, 0.5), quantile(wall, 1), quantile(cpu, 0), quantile(cpu, 0.5),
-              target, under, wall.size());
+  std::printf(
+      "%-22s wall min %.3f  median %.3f  max %.3f s | cpu min %.3f  median %.3f s | target %.1f s: %d of %zu "
+      "runs\n",
+      label, quantile(wall, 0), quantile(wall, 0.5), quantile(wall, 1), quantile(cpu, 0), quantile(cpu, 0.5),
+      target, under, wall.size());
   std::printf("%-22s at the fastest probe: min %.3f  median %.3f  max %.3f s | target: %d of %zu runs\n", "",
               quantile(scaled, 0), quantile(scaled, 0.5), quantile(scaled, 1), under_scaled, scaled.size());
 }
@@ -120,15 +123,18 @@ int main(int argc, char** argv) {
     const double p2 = probe_seconds();
     bare_probe.push_back(0.5 * (p0 + p1));
     sliders_probe.push_back(0.5 * (p1 + p2));
-    std::printf("%3d  %.3f / %.3f (%.3f)                %.3f / %.3f (%.3f)\n", i + 1, bare.back().wall, bare.back().cpu,
-                bare_probe.back(), sliders.back().wall, sliders.back().cpu, sliders_probe.back());
+    std::printf("%3d  %.3f / %.3f (%.3f)                %.3f / %.3f (%.3f)\n", i + 1, bare.back().wall,
+                bare.back().cpu, bare_probe.back(), sliders.back().wall, sliders.back().cpu,
+                sliders_probe.back());
     std::fflush(stdout);
   }
   std::vector<double> probes = bare_probe;
   probes.insert(probes.end(), sliders_probe.begin(), sliders_probe.end());
   const double fastest = quantile(probes, 0);
-  std::printf("probe (fixed arithmetic) min %.3f  median %.3f  max %.3f s: the machine's speed varied by %.2f times\n",
-              fastest, quantile(probes, 0.5), quantile(probes, 1), quantile(probes, 1) / fastest);
+  std::printf(
+      "probe (fixed arithmetic) min %.3f  median %.3f  max %.3f s: the machine's speed varied by %.2f "
+      "times\n",
+      fastest, quantile(probes, 0.5), quantile(probes, 1), quantile(probes, 1) / fastest);
   summary("bare cable P1", bare, bare_probe, fastest, 0.5);
   summary("sliders EA 1e10 P1", sliders, sliders_probe, fastest, 2.0);
   return 0;

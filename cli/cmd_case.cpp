@@ -13,14 +13,14 @@
 #include <string>
 #include <variant>
 
+#include "base/text_file.hpp"
 #include "cli/command_registry.hpp"
-#include "cli/output_guard.hpp"
 #include "cli/number_checks.hpp"
+#include "cli/output_guard.hpp"
 #include "solver/deck/deck_writer.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_deck.hpp"
 #include "study/storage_adapter.hpp"
-#include "base/text_file.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -38,8 +38,7 @@ std::string exact(double x) {
   return ec == std::errc() ? std::string(buf, end) : std::to_string(x);
 }
 
-void print_state(const storage::CaseRecord& record,
-                 const std::vector<storage::CaseResult>& results) {
+void print_state(const storage::CaseRecord& record, const std::vector<storage::CaseResult>& results) {
   std::printf("state: %s", storage::to_string(record.state));
   if (record.attempts > 0) std::printf(", %d attempt%s", record.attempts, record.attempts == 1 ? "" : "s");
   if (record.state == storage::CaseState::leased) {
@@ -52,12 +51,13 @@ void print_state(const storage::CaseRecord& record,
   }
   for (const auto& r : results) {
     if (r.case_id != record.definition.id) continue;
-    std::printf("result: E_VIV %s J, E_drag %s J, P2P %s %s %s m (%lld steps of %s s, %s, %.3g s "
-                "on %s)\n",
-                exact(r.metrics.e_viv).c_str(), exact(r.metrics.e_drag).c_str(),
-                exact(r.metrics.p2p[0]).c_str(), exact(r.metrics.p2p[1]).c_str(),
-                exact(r.metrics.p2p[2]).c_str(), static_cast<long long>(r.stats.steps),
-                exact(r.stats.dt_s).c_str(), r.stats.scheme.c_str(), r.wall_s, r.worker.c_str());
+    std::printf(
+        "result: E_VIV %s J, E_drag %s J, P2P %s %s %s m (%lld steps of %s s, %s, %.3g s "
+        "on %s)\n",
+        exact(r.metrics.e_viv).c_str(), exact(r.metrics.e_drag).c_str(), exact(r.metrics.p2p[0]).c_str(),
+        exact(r.metrics.p2p[1]).c_str(), exact(r.metrics.p2p[2]).c_str(),
+        static_cast<long long>(r.stats.steps), exact(r.stats.dt_s).c_str(), r.stats.scheme.c_str(), r.wall_s,
+        r.worker.c_str());
   }
 }
 
@@ -99,8 +99,7 @@ int run_case_show(const CaseShowArgs& a) {
   auto loaded = load_stored_case("case show", a.db, a.id);
   if (const int* code = std::get_if<int>(&loaded)) return *code;
   auto& [db, record, def, c] = std::get<StoredCase>(loaded);
-  std::printf("study %s (%s), case %lld: %s\n", def.name.c_str(), a.db.c_str(),
-              static_cast<long long>(c.id),
+  std::printf("study %s (%s), case %lld: %s\n", def.name.c_str(), a.db.c_str(), static_cast<long long>(c.id),
               c.is_baseline() ? "baseline (the deck without BNES, no overrides)" : "design");
   auto results = db.load_results();
   print_state(record, results ? *results : std::vector<storage::CaseResult>{});
@@ -112,8 +111,8 @@ int run_case_show(const CaseShowArgs& a) {
       if (it != c.design.end()) std::printf("  %-12s %s\n", name.c_str(), exact(it->second).c_str());
     }
   }
-  std::printf("overrides (in order, on the %s deck): %zu\n",
-              c.is_baseline() ? "baseline" : "study", c.overrides.size());
+  std::printf("overrides (in order, on the %s deck): %zu\n", c.is_baseline() ? "baseline" : "study",
+              c.overrides.size());
   for (const auto& [path, value] : c.overrides) {
     std::printf("  %-36s %s\n", path.c_str(), exact(value).c_str());
   }
@@ -150,8 +149,9 @@ bool write_file(const std::filesystem::path& path, const std::string& text) {
 
 // A word as a POSIX shell reads it back: as it is when it is plain, else in single quotes.
 std::string shell_word(const std::string& word) {
-  if (!word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./,:@") ==
-                           std::string::npos)
+  if (!word.empty() &&
+      word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=./,:@") ==
+          std::string::npos)
     return word;
   std::string out = "'";
   for (char ch : word) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
@@ -190,8 +190,9 @@ int run_case_export(const CaseExportArgs& a) {
   // A file of that name holding something else (the current beside a study's own deck, say)
   // is not replaced: the folder would no longer hold what it held.
   const std::string deck_text = deck::write_deck(*deck);
-  for (const auto& [file, text] : {std::pair<const std::filesystem::path&, const std::string&>{deck_file, deck_text},
-                                   {current_file, def.current_text}}) {
+  for (const auto& [file, text] :
+       {std::pair<const std::filesystem::path&, const std::string&>{deck_file, deck_text},
+        {current_file, def.current_text}}) {
     if (!std::filesystem::exists(file, ec)) continue;
     if (const auto held = read_text_file(file, "file"); !held || *held != text) {
       std::cerr << "vivfarm case export: " << file.string()
@@ -202,7 +203,8 @@ int run_case_export(const CaseExportArgs& a) {
   if (!write_file(deck_file, deck_text) || !write_file(current_file, def.current_text)) return kExitFailure;
   const study::StudySettings& s = def.settings;
   // A relative path that begins with '-' would read as an option.
-  const std::string deck_word = deck_file.string().front() == '-' ? "./" + deck_file.string() : deck_file.string();
+  const std::string deck_word =
+      deck_file.string().front() == '-' ? "./" + deck_file.string() : deck_file.string();
   std::string command = "vivfarm simulate " + shell_word(deck_word) + " --t-end " + exact(s.t_end);
   if (!s.scheme.empty()) command += " --scheme " + shell_word(s.scheme);
   if (s.dt) command += " --dt " + exact(*s.dt);
@@ -222,22 +224,30 @@ const RegisterCommand reg(25, "case", [](CLI::App& app, int& exit_code) {
   show->add_option("--db", args->db, "study database file")->required()->check(CLI::ExistingFile);
   show->add_option("id", args->id, "case id (0 is the baseline)")->required()->transform(case_id_number());
   show->add_flag("--deck", args->deck, "also print the full MoorDyn deck the case runs");
-  show->footer("Exit codes: 0 ok, 1 the database's contents cannot be read, 2 not a study database or no such case.");
+  show->footer(
+      "Exit codes: 0 ok, 1 the database's contents cannot be read, 2 not a study database or no such case.");
   show->callback([args, &exit_code] { exit_code = run_case_show(*args); });
 
   auto exported = std::make_shared<CaseExportArgs>();
   auto* write = group->add_subcommand(
       "export", "Write the deck a case runs and the study's current into a folder, so that it runs alone");
   write->add_option("--db", exported->db, "study database file")->required()->check(CLI::ExistingFile);
-  write->add_option("id", exported->id, "case id (0 is the baseline)")->required()->transform(case_id_number());
-  write->add_option("--out", exported->out_dir, "folder to write case<ID>.dat and the current file into (created)")
+  write->add_option("id", exported->id, "case id (0 is the baseline)")
+      ->required()
+      ->transform(case_id_number());
+  write
+      ->add_option("--out", exported->out_dir,
+                   "folder to write case<ID>.dat and the current file into (created)")
       ->required()
       ->check(non_empty("a folder"));
   write->footer(
-      "The current keeps MoorDyn's name (current_profile_dynamic.txt, or current_profile.txt for Currents 1), so the "
-      "deck finds it; a file of either name that holds something else is not replaced (exit 2). The deck keeps vivfarm's SLIDERS section, which "
+      "The current keeps MoorDyn's name (current_profile_dynamic.txt, or current_profile.txt for Currents "
+      "1), so the "
+      "deck finds it; a file of either name that holds something else is not replaced (exit 2). The deck "
+      "keeps vivfarm's SLIDERS section, which "
       "MoorDyn does not read. The command printed runs the case with the study's settings.\n"
-      "Exit codes: 0 ok, 1 the database's contents cannot be read or a file cannot be written, 2 not a study database, "
+      "Exit codes: 0 ok, 1 the database's contents cannot be read or a file cannot be written, 2 not a study "
+      "database, "
       "no such case, or a file there holds something else.");
   write->callback([exported, &exit_code] { exit_code = run_case_export(*exported); });
 });

@@ -1,8 +1,8 @@
 // `vivfarm coordinator --db FILE [--bind ENDPOINT]`: serves a study to workers
 // over ZeroMQ until stopped (SIGINT / SIGTERM) or, with --exit-when-done,
 // until every case has an outcome. docs/protocol.md.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <csignal>
@@ -14,10 +14,10 @@
 #include <string>
 
 #include "cli/command_registry.hpp"
+#include "cli/endpoint_check.hpp"
+#include "cli/number_checks.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/study_token.hpp"
-#include "cli/number_checks.hpp"
-#include "cli/endpoint_check.hpp"
 #include "coordinator/coordinator.hpp"
 #include "storage/study_db.hpp"
 
@@ -110,13 +110,13 @@ int run_coordinator(const CoordinatorArgs& a) {
 const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
   auto args = std::make_shared<CoordinatorArgs>();
   auto* cmd = app.add_subcommand(
-      "coordinator",
-      "Serve a study to workers over ZeroMQ (ROUTER), recording every outcome in --db");
+      "coordinator", "Serve a study to workers over ZeroMQ (ROUTER), recording every outcome in --db");
   cmd->add_option("--db", args->db, "study database (made by `vivfarm study create`)")
       ->required()
       ->check(file_name("a study database"));
   cmd->add_option("--bind", args->bind,
-                  "endpoint to listen on: tcp://ADDRESS:PORT, ADDRESS an IP address, * (all) or an interface name (not a "
+                  "endpoint to listen on: tcp://ADDRESS:PORT, ADDRESS an IP address, * (all) or an interface "
+                  "name (not a "
                   "host name); PORT * takes a free port (printed on stdout)")
       ->capture_default_str()
       ->check(zmq_endpoint(true));

@@ -65,8 +65,8 @@ int run_export(results::ExportKind kind, const ExportArgs& a) {
   return kExitOk;
 }
 
-void add_kind(CLI::App& parent, const char* name, const char* description,
-              results::ExportKind kind, int& exit_code) {
+void add_kind(CLI::App& parent, const char* name, const char* description, results::ExportKind kind,
+              int& exit_code) {
   auto args = std::make_shared<ExportArgs>();
   auto* cmd = parent.add_subcommand(name, description);
   cmd->add_option("--db", args->db, "study database (SQLite file made by `vivfarm study create`)")
@@ -75,16 +75,16 @@ void add_kind(CLI::App& parent, const char* name, const char* description,
   cmd->add_option("-o,--output", args->output, "CSV file to write (replaced whole), or - for stdout")
       ->required()
       ->check(file_name("a CSV file name or -"));
-  cmd->add_flag("--deck-fields", args->options.deck_fields,
-                "also a column per deck field the cases set, named by its path (line_type.bungee1.BA, ...): the "
-                "fixed, variable, derived and mass-matched values each case's deck was given");
+  cmd->add_flag(
+      "--deck-fields", args->options.deck_fields,
+      "also a column per deck field the cases set, named by its path (line_type.bungee1.BA, ...): the "
+      "fixed, variable, derived and mass-matched values each case's deck was given");
   cmd->callback([args, kind, &exit_code] { exit_code = run_export(kind, *args); });
 }
 
 const RegisterCommand reg(60, "export", [](CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
-      "export",
-      "Write a study's Pareto front or all its results as CSV (safe while a coordinator runs)");
+      "export", "Write a study's Pareto front or all its results as CSV (safe while a coordinator runs)");
   cmd->require_subcommand(1);
   cmd->footer(
       "Columns: case_id, the design variables, E_VIV_J, E_drag_J, P2P1_m..P2P3_m, and\n"

@@ -3,12 +3,12 @@
 // N workers as child processes of this same program, shows progress, and
 // ends with a summary and the Pareto front. No child outlives it: each is
 // stopped by its pid, and each dies with its parent (PR_SET_PDEATHSIG).
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 #include <fcntl.h>
+#include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -17,8 +17,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -27,16 +27,16 @@
 #include <vector>
 
 #include "cli/command_registry.hpp"
+#include "cli/endpoint_check.hpp"
+#include "cli/number_checks.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/study_token.hpp"
-#include "cli/number_checks.hpp"
-#include "cli/endpoint_check.hpp"
-#include "solver/deck/deck_override.hpp"
-#include "proto/protocol.hpp"
 #include "coordinator/status_client.hpp"
+#include "proto/protocol.hpp"
 #include "results/objectives.hpp"
-#include "storage/study_db.hpp"
 #include "results/study_front.hpp"
+#include "solver/deck/deck_override.hpp"
+#include "storage/study_db.hpp"
 #include "study/case_json.hpp"
 #include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
@@ -52,7 +52,7 @@ void on_run_signal(int) { g_interrupted.store(true); }
 
 constexpr auto kStartupBound = std::chrono::seconds(30);  // coordinator to be listening
 constexpr auto kWorkerExitBound = std::chrono::seconds(10);
-constexpr auto kTermBound = std::chrono::seconds(5);      // after SIGTERM, before SIGKILL
+constexpr auto kTermBound = std::chrono::seconds(5);  // after SIGTERM, before SIGKILL
 constexpr std::size_t kFrontRowsShown = 40;
 
 struct RunArgs {
@@ -172,20 +172,22 @@ std::string read_text(const fs::path& path) {
 
 // What in the stored study differs from `rebuilt` (the spec built again with the stored
 // seed), as words for the user; empty when they define the same study.
-std::string study_difference(const storage::StudyDefinition& stored, const std::vector<storage::CaseRecord>& cases,
-                             const study::Study& rebuilt) {
+std::string study_difference(const storage::StudyDefinition& stored,
+                             const std::vector<storage::CaseRecord>& cases, const study::Study& rebuilt) {
   const storage::StudyDefinition now = study::to_storage(rebuilt.definition);
   std::vector<std::string> parts;
   if (stored.seed != now.seed) parts.push_back("the seed");
   if (stored.deck_text != now.deck_text) parts.push_back("the study deck");
   if (stored.baseline_deck_text != now.baseline_deck_text) parts.push_back("the baseline deck");
-  if (stored.current_text != now.current_text || stored.current_kind != now.current_kind) parts.push_back("the current");
+  if (stored.current_text != now.current_text || stored.current_kind != now.current_kind)
+    parts.push_back("the current");
   if (stored.settings_json != now.settings_json) parts.push_back("the simulation settings");
   if (stored.variable_names != now.variable_names) parts.push_back("the design variables");
   if (stored.objective_names != now.objective_names) parts.push_back("the objectives");
   // Override paths compared in their one spelling (deck::canonical_path): a study stored
   // before targets were stored canonically is the same study.
-  const auto canonical_overrides = [](const std::string& json) -> std::optional<std::vector<study::Override>> {
+  const auto canonical_overrides =
+      [](const std::string& json) -> std::optional<std::vector<study::Override>> {
     auto parsed = study::overrides_from_json(json);
     if (!parsed) return std::nullopt;
     for (auto& [path, value] : *parsed) path = deck::canonical_path(path);
@@ -201,7 +203,8 @@ std::string study_difference(const storage::StudyDefinition& stored, const std::
   }
   if (!same_cases) parts.push_back("the cases");
   std::string out;
-  for (std::size_t k = 0; k < parts.size(); ++k) out += (k == 0 ? "" : k + 1 == parts.size() ? " and " : ", ") + parts[k];
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    out += (k == 0 ? "" : k + 1 == parts.size() ? " and " : ", ") + parts[k];
   return out;
 }
 
@@ -217,7 +220,8 @@ int ensure_study(const RunArgs& a) {
       return kExitBadInput;
     }
     auto definition = db->load_definition();
-    auto cases = definition ? db->load_cases() : Expected<std::vector<storage::CaseRecord>>(definition.error());
+    auto cases =
+        definition ? db->load_cases() : Expected<std::vector<storage::CaseRecord>>(definition.error());
     auto counts = cases ? db->state_counts() : Expected<storage::StateCounts>(cases.error());
     if (!counts) {
       std::cerr << "vivfarm run: " << counts.error().message << "\n";
@@ -233,12 +237,15 @@ int ensure_study(const RunArgs& a) {
                                                  definition->current_kind);
       if (missing.empty() || !changed.empty()) {
         std::cerr << "vivfarm run: " << rebuilt.error().message
-                  << (changed.empty() ? "" : " (" + changed.front().string() + " changed since the study was created)")
+                  << (changed.empty()
+                          ? ""
+                          : " (" + changed.front().string() + " changed since the study was created)")
                   << "\n";
         return kExitBadInput;
       }
       spdlog::warn("{} is gone; resuming the study as stored in {}", missing.front().string(), a.db);
-    } else if (const std::string differs = study_difference(*definition, *cases, *rebuilt); !differs.empty()) {
+    } else if (const std::string differs = study_difference(*definition, *cases, *rebuilt);
+               !differs.empty()) {
       const std::int64_t finished = counts->done + counts->failed;
       std::cerr << "vivfarm run: " << a.db << " holds another study (created from " << definition->spec_name
                 << "): " << differs << " of " << a.spec
@@ -250,8 +257,9 @@ int ensure_study(const RunArgs& a) {
                 << " finished cases\n";
       return kExitBadInput;
     }
-    std::printf("resuming the study in %s%s\n", a.db.c_str(),
-                same_text ? "" : " (the spec's text differs from the stored one; the study it defines does not)");
+    std::printf(
+        "resuming the study in %s%s\n", a.db.c_str(),
+        same_text ? "" : " (the spec's text differs from the stored one; the study it defines does not)");
     return kExitOk;
   }
   auto study = study::create_study(a.spec);
@@ -266,9 +274,8 @@ int ensure_study(const RunArgs& a) {
     std::cerr << "vivfarm run: " << db.error().message << "\n";
     return kExitFailure;
   }
-  std::printf("created study %s in %s: baseline + %zu designs, seed %llu\n",
-              study->definition.name.c_str(), a.db.c_str(), study->cases.size() - 1,
-              static_cast<unsigned long long>(study->definition.seed));
+  std::printf("created study %s in %s: baseline + %zu designs, seed %llu\n", study->definition.name.c_str(),
+              a.db.c_str(), study->cases.size() - 1, static_cast<unsigned long long>(study->definition.seed));
   return kExitOk;
 }
 
@@ -287,10 +294,9 @@ void print_progress(const wire::StatusReply& s, bool tty) {
   }
   std::fprintf(stderr, "%s[%s] %llu/%llu done, %llu failed, %llu running | %.1f/s | ETA %s | %u workers%s",
                tty ? "\r" : "", bar.c_str(), static_cast<unsigned long long>(s.done()),
-               static_cast<unsigned long long>(s.cases_total()),
-               static_cast<unsigned long long>(s.failed()),
-               static_cast<unsigned long long>(s.running()), s.results_per_s(), eta,
-               s.workers_alive(), tty ? "   " : "\n");
+               static_cast<unsigned long long>(s.cases_total()), static_cast<unsigned long long>(s.failed()),
+               static_cast<unsigned long long>(s.running()), s.results_per_s(), eta, s.workers_alive(),
+               tty ? "   " : "\n");
   std::fflush(stderr);
 }
 
@@ -321,9 +327,12 @@ void print_selection(const results::StudyFront& front, const std::string& db) {
   const double gap = (next - chosen) / chosen * 100;
   std::printf(gap < 1000 ? " (%.3g %% further)\n" : " (%.0f %% further)\n", gap);
   if (gap < 10)
-    std::printf("  with BNES a 1e-4 change of the current moves a design's objectives by a few %%, so this choice is\n"
-                "  not resolved: compare both under perturbed currents (vivfarm simulate --db %s --case ID --current FILE)\n",
-                db.c_str());
+    std::printf(
+        "  with BNES a 1e-4 change of the current moves a design's objectives by a few %%, so this choice "
+        "is\n"
+        "  not resolved: compare both under perturbed currents (vivfarm simulate --db %s --case ID --current "
+        "FILE)\n",
+        db.c_str());
 }
 
 int print_summary(const RunArgs& a) {
@@ -347,17 +356,18 @@ int print_summary(const RunArgs& a) {
   const results::StudyFront front = results::rebuild_front(snapshot->cases, snapshot->results);
   std::printf("\nstudy %s: %lld cases, %lld done, %lld failed, %lld not run\n", a.db.c_str(),
               static_cast<long long>(counts.total()), static_cast<long long>(counts.done),
-              static_cast<long long>(counts.failed),
-              static_cast<long long>(counts.pending + counts.leased));
+              static_cast<long long>(counts.failed), static_cast<long long>(counts.pending + counts.leased));
   for (const auto& c : snapshot->cases) {
     if (c.state != storage::CaseState::failed) continue;
     std::printf("  case %lld failed (%s): %s\n", static_cast<long long>(c.definition.id),
                 c.failure_kind.c_str(), c.failure_message.c_str());
   }
-  std::printf("Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..3 m; then each in %% against the baseline)%s\n",
-              front.archive.size(), front.baseline ? "" : "; no baseline result");
-  std::printf("  %6s %12s %12s %10s %10s %10s   %8s %8s %8s %8s %8s\n", "case", "|E_drag|",
-              "|E_VIV|", "P2P1", "P2P2", "P2P3", "E_drag %", "E_VIV %", "P2P1 %", "P2P2 %", "P2P3 %");
+  std::printf(
+      "Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..3 m; then each in %% against the "
+      "baseline)%s\n",
+      front.archive.size(), front.baseline ? "" : "; no baseline result");
+  std::printf("  %6s %12s %12s %10s %10s %10s   %8s %8s %8s %8s %8s\n", "case", "|E_drag|", "|E_VIV|", "P2P1",
+              "P2P2", "P2P3", "E_drag %", "E_VIV %", "P2P1 %", "P2P2 %", "P2P3 %");
   std::size_t shown = 0;
   for (const results::ParetoMember& m : front.archive.members()) {
     if (shown++ == kFrontRowsShown) {
@@ -371,9 +381,8 @@ int print_summary(const RunArgs& a) {
       std::printf(k < 2 ? " %12.6g" : " %10.4g", m.objectives[k]);
     }
     for (std::size_t k = 0; k < m.objectives.size(); ++k) {
-      const double d = front.baseline
-                           ? results::normalised_percent(m.objectives[k], (*front.baseline)[k])
-                           : std::numeric_limits<double>::quiet_NaN();
+      const double d = front.baseline ? results::normalised_percent(m.objectives[k], (*front.baseline)[k])
+                                      : std::numeric_limits<double>::quiet_NaN();
       std::printf(" %8.2f", d);
     }
     std::printf("\n");
@@ -403,7 +412,8 @@ int run_study(const RunArgs& a_in) {
   const auto inputs = spec_files(a.spec, study::spec_input_files(a.spec));
   auto log_inputs = database_files(a.db);
   log_inputs.insert(log_inputs.end(), inputs.begin(), inputs.end());
-  for (const std::string& why : {overwrites_input("--log", a.log, log_inputs), overwrites_input("--db", a.db, inputs)}) {
+  for (const std::string& why :
+       {overwrites_input("--log", a.log, log_inputs), overwrites_input("--db", a.db, inputs)}) {
     if (why.empty()) continue;
     std::cerr << "vivfarm run: " << why << "\n";
     return kExitBadInput;
@@ -427,9 +437,16 @@ int run_study(const RunArgs& a_in) {
   // their environment, never their command lines.
   if (const char* set = std::getenv(kTokenVariable); set == nullptr || *set == '\0')
     setenv(kTokenVariable, new_token().c_str(), 1);
-  std::vector<std::string> coordinator_args{
-      "coordinator", "--db", a.db, "--bind", a.bind, "--exit-when-done", "--endpoint-file",
-      endpoint_file, "--case-wall-limit", exact_text(a.wall_limit_s)};
+  std::vector<std::string> coordinator_args{"coordinator",
+                                            "--db",
+                                            a.db,
+                                            "--bind",
+                                            a.bind,
+                                            "--exit-when-done",
+                                            "--endpoint-file",
+                                            endpoint_file,
+                                            "--case-wall-limit",
+                                            exact_text(a.wall_limit_s)};
   Child coordinator{spawn(exe, coordinator_args, log_fd), "coordinator"};
   std::vector<Child> workers;
   auto worker_children = [&] {
@@ -458,8 +475,9 @@ int run_study(const RunArgs& a_in) {
       return kExitFailure;
     }
     if (g_interrupted.load() || Clock::now() - started > kStartupBound) {
-      std::cerr << "vivfarm run: " << (g_interrupted ? "interrupted" : "the coordinator did not start listening")
-                << "; see " << a.log << "\n";
+      std::cerr << "vivfarm run: "
+                << (g_interrupted ? "interrupted" : "the coordinator did not start listening") << "; see "
+                << a.log << "\n";
       stop_all();
       return kExitFailure;
     }
@@ -467,11 +485,11 @@ int run_study(const RunArgs& a_in) {
     std::getline(in, endpoint);
     if (endpoint.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  std::printf("coordinator on %s; %d workers x %d jobs; log in %s\n", endpoint.c_str(), a.workers,
-              a.jobs, a.log.c_str());
+  std::printf("coordinator on %s; %d workers x %d jobs; log in %s\n", endpoint.c_str(), a.workers, a.jobs,
+              a.log.c_str());
   std::fflush(stdout);
-  const std::vector<std::string> worker_args{"worker", "--connect", endpoint, "--jobs",
-                                             std::to_string(a.jobs), "--until-done"};
+  const std::vector<std::string> worker_args{
+      "worker", "--connect", endpoint, "--jobs", std::to_string(a.jobs), "--until-done"};
   for (int i = 0; i < a.workers; ++i) {
     workers.push_back({spawn(exe, worker_args, log_fd), "worker " + std::to_string(i + 1)});
   }
@@ -480,16 +498,18 @@ int run_study(const RunArgs& a_in) {
   auto last_line = Clock::now() - std::chrono::hours(1);
   int restarts_left = 3 * a.workers;
   int coordinator_code = -1;
-  int workers_told_done = 0;  // workers that left because the study is complete
+  int workers_told_done = 0;             // workers that left because the study is complete
   std::vector<Child*> exits_to_confirm;  // workers that exited 0, until the coordinator says why
   bool coordinator_stopped = false;
   const auto restart = [&](Child& w, int worker_code) {
     if (restarts_left > 0) {
       --restarts_left;
-      std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n", w.role.c_str(), worker_code);
+      std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n", w.role.c_str(),
+                   worker_code);
       w.pid = spawn(exe, worker_args, log_fd);
     } else {
-      std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); no restarts left\n", w.role.c_str(), worker_code);
+      std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); no restarts left\n", w.role.c_str(),
+                   worker_code);
     }
   };
   while (coordinator_code < 0) {
@@ -534,7 +554,8 @@ int run_study(const RunArgs& a_in) {
     }
     // No worker left and none to start, while the study is not complete (no worker was told
     // so): the coordinator would wait for workers forever.
-    const bool any_running = std::any_of(workers.begin(), workers.end(), [](const Child& w) { return w.running(); });
+    const bool any_running =
+        std::any_of(workers.begin(), workers.end(), [](const Child& w) { return w.running(); });
     if (!any_running && workers_told_done == 0 && exits_to_confirm.empty()) {
       std::cerr << "\nvivfarm run: every worker died and the " << 3 * a.workers
                 << " restarts are used up (see " << a.log
@@ -563,8 +584,8 @@ int run_study(const RunArgs& a_in) {
   close(log_fd);
   fs::remove(endpoint_file, ec);  // its coordinator is gone
   if (coordinator_code != 0) {
-    std::cerr << "vivfarm run: the coordinator failed (exit code " << coordinator_code
-              << "); see " << a.log << ". Run the same command again to resume.\n";
+    std::cerr << "vivfarm run: the coordinator failed (exit code " << coordinator_code << "); see " << a.log
+              << ". Run the same command again to resume.\n";
     return kExitFailure;
   }
   return print_summary(a);
@@ -578,7 +599,8 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--db", args->db,
-                  "study database; created from SPEC if missing, resumed if it holds the study SPEC builds (its deck, current, settings and cases; comments may differ)")
+                  "study database; created from SPEC if missing, resumed if it holds the study SPEC builds "
+                  "(its deck, current, settings and cases; comments may differ)")
       ->required()
       ->check(file_name("a database file name"));
   cmd->add_option("--workers", args->workers, "worker processes to start")
@@ -590,7 +612,8 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--bind", args->bind, "coordinator endpoint (tcp://127.0.0.1:* = any free port)")
       ->capture_default_str()
       ->check(zmq_endpoint(true));
-  cmd->add_option("--log", args->log, "where the children's logs go (default: DB.log)")->check(file_name("a log file name"));
+  cmd->add_option("--log", args->log, "where the children's logs go (default: DB.log)")
+      ->check(file_name("a log file name"));
   cmd->add_option("--case-wall-limit", args->wall_limit_s,
                   "s of wall time per case before it counts as timed out; 0 = none")
       ->capture_default_str()

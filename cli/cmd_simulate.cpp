@@ -1,7 +1,7 @@
 // `vivfarm simulate DECK`: one run of one MoorDyn deck, metrics on stdout.
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include <unistd.h>
 
@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "cli/command_registry.hpp"
-#include "cli/output_guard.hpp"
 #include "cli/number_checks.hpp"
+#include "cli/output_guard.hpp"
 #include "solver/current/current_reader.hpp"
 #include "solver/deck/deck_reader.hpp"
 #include "solver/run/simulate.hpp"
@@ -35,9 +35,10 @@ struct SimulateArgs {
   std::string out_dir;
   bool json = false;
   std::string rod_moments = "carried";
-  std::string db;                 // with case_id: re-run one case of a study
+  std::string db;  // with case_id: re-run one case of a study
   std::int64_t case_id = -1;
-  bool t_end_given = false, dt_given = false, scheme_given = false, sensors_given = false, window_given = false;
+  bool t_end_given = false, dt_given = false, scheme_given = false, sensors_given = false,
+       window_given = false;
 };
 
 // The deck, current and settings of one stored case, so it re-runs alone.
@@ -70,9 +71,12 @@ Expected<CaseInput> load_case(const std::string& db_path, std::int64_t id) {
 
 const char* status_name(solver::RunStatus s) {
   switch (s) {
-    case solver::RunStatus::Ok: return "ok";
-    case solver::RunStatus::Diverged: return "diverged";
-    case solver::RunStatus::Cancelled: return "cancelled";
+    case solver::RunStatus::Ok:
+      return "ok";
+    case solver::RunStatus::Diverged:
+      return "diverged";
+    case solver::RunStatus::Cancelled:
+      return "cancelled";
   }
   return "unknown";
 }
@@ -88,7 +92,8 @@ int run_simulate(const SimulateArgs& a) {
     }
     auto in = load_case(a.db, a.case_id);
     if (!in) {
-      std::cerr << "vivfarm simulate: " << a.db << ": case " << a.case_id << ": " << in.error().message << "\n";
+      std::cerr << "vivfarm simulate: " << a.db << ": case " << a.case_id << ": " << in.error().message
+                << "\n";
       return kExitBadInput;
     }
     the_deck = std::move(in->deck);
@@ -115,7 +120,8 @@ int run_simulate(const SimulateArgs& a) {
       return kExitBadInput;
     }
     the_deck = std::move(*deck);
-    std::filesystem::path cur_path = a.current.empty() ? current::default_current_path(the_deck) : std::filesystem::path(a.current);
+    std::filesystem::path cur_path =
+        a.current.empty() ? current::default_current_path(the_deck) : std::filesystem::path(a.current);
     if (!cur_path.empty()) {
       const int kind = the_deck.options.Currents == 1 ? 1 : 2;
       auto cur = current::read_current_file(cur_path, kind);
@@ -125,7 +131,8 @@ int run_simulate(const SimulateArgs& a) {
       }
       field = *cur;
       if (!a.current.empty() && the_deck.options.Currents == 0)
-        the_deck.warnings.push_back(a.current + ": the deck's Currents is 0 (no current, to MoorDyn); --current "
+        the_deck.warnings.push_back(a.current +
+                                    ": the deck's Currents is 0 (no current, to MoorDyn); --current "
                                     "applies this file as a depth- and time-dependent (Currents 2) profile");
     }
     s.t_end = a.t_end;
@@ -151,12 +158,13 @@ int run_simulate(const SimulateArgs& a) {
     std::error_code ec;
     std::filesystem::create_directories(a.out_dir, ec);
     if (ec) {
-      std::cerr << "vivfarm simulate: cannot create output folder " << a.out_dir << ": " << ec.message() << "\n";
+      std::cerr << "vivfarm simulate: cannot create output folder " << a.out_dir << ": " << ec.message()
+                << "\n";
       return kExitFailure;
     }
     if (access(a.out_dir.c_str(), W_OK | X_OK) != 0) {
-      std::cerr << "vivfarm simulate: cannot write into output folder " << a.out_dir << ": " << std::strerror(errno)
-                << "\n";
+      std::cerr << "vivfarm simulate: cannot write into output folder " << a.out_dir << ": "
+                << std::strerror(errno) << "\n";
       return kExitFailure;
     }
   }
@@ -178,7 +186,8 @@ int run_simulate(const SimulateArgs& a) {
   if (!res) {
     // Errors located in the deck already start with its path.
     const std::string& message = res.error().message;
-    std::cerr << "vivfarm simulate: " << (message.rfind(label, 0) == 0 ? "" : label + ": ") << message << "\n";
+    std::cerr << "vivfarm simulate: " << (message.rfind(label, 0) == 0 ? "" : label + ": ") << message
+              << "\n";
     return kExitBadInput;
   }
   const auto& r = *res;
@@ -213,7 +222,8 @@ int run_simulate(const SimulateArgs& a) {
     std::cout << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::printf("status   %s\n", status_name(r.status));
-    if (r.status == solver::RunStatus::Diverged) std::printf("diverged at t = %.6g s: %s\n", r.t_diverged, r.reason.c_str());
+    if (r.status == solver::RunStatus::Diverged)
+      std::printf("diverged at t = %.6g s: %s\n", r.t_diverged, r.reason.c_str());
     std::printf("E_VIV    %.6g J\nE_drag   %.6g J\n", r.E_VIV, r.E_drag);
     for (size_t k = 0; k < r.P2P.size(); ++k)
       std::printf("P2P(%+g m)  %.6g m   (line %d node %d, z0 %.4g m)\n", r.sensors[k].z_target, r.P2P[k],
@@ -235,8 +245,8 @@ void take_deck_from_list(const std::string& option, std::vector<std::string>& wo
   std::vector<double> numbers;
   if (!deck.empty() || words.size() < 2 || split_numbers(words.back(), numbers).empty()) return;
   if (const std::string bad = CLI::ExistingFile(words.back()); !bad.empty())
-    throw CLI::ValidationError(option, "'" + words.back() + "' is neither comma-separated finite numbers nor a DECK (" +
-                                           bad + ")");
+    throw CLI::ValidationError(
+        option, "'" + words.back() + "' is neither comma-separated finite numbers nor a DECK (" + bad + ")");
   deck = words.back();
   words.pop_back();
 }
@@ -254,12 +264,15 @@ std::vector<double> list_numbers(const std::string& option, const std::vector<st
 
 const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SimulateArgs>();
-  auto* cmd = app.add_subcommand("simulate", "Run one MoorDyn deck and print the VIV/drag energy and P2P metrics");
+  auto* cmd =
+      app.add_subcommand("simulate", "Run one MoorDyn deck and print the VIV/drag energy and P2P metrics");
   cmd->add_option("deck", args->deck, "MoorDyn v2 input file (.dat)")->check(CLI::ExistingFile);
-  auto* db = cmd->add_option("--db", args->db, "study database: with --case, re-run one stored case alone (no DECK)")
-                 ->check(CLI::ExistingFile);
+  auto* db =
+      cmd->add_option("--db", args->db, "study database: with --case, re-run one stored case alone (no DECK)")
+          ->check(CLI::ExistingFile);
   auto* case_id = cmd->add_option("--case", args->case_id,
-                                  "case id in --db (0 = the baseline), run on the study's stored deck and current (or --current); the "
+                                  "case id in --db (0 = the baseline), run on the study's stored deck and "
+                                  "current (or --current); the "
                                   "study's settings apply unless given here")
                       ->transform(case_id_number());
   case_id->needs(db);
@@ -268,37 +281,50 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
   case_id->excludes(deck);
   deck->excludes(case_id);
   cmd->add_option("--current", args->current,
-                  "current file (default: current_profile.txt / current_profile_dynamic.txt beside the deck, as MoorDyn finds "
-                  "it; with --case, the study's stored current, and this file instead runs the case under another, read "
+                  "current file (default: current_profile.txt / current_profile_dynamic.txt beside the deck, "
+                  "as MoorDyn finds "
+                  "it; with --case, the study's stored current, and this file instead runs the case under "
+                  "another, read "
                   "as the study's Currents kind)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--t-end", args->t_end, "simulated time, s")->default_val(10.0)->check(positive_number("s"));
+  cmd->add_option("--t-end", args->t_end, "simulated time, s")
+      ->default_val(10.0)
+      ->check(positive_number("s"));
   cmd->add_option("--dt", args->dt,
-                  "time step, s (default: the deck's dtM, MoorDyn's CFL step when it gives none, or the auto scheme's choice); shortened, if need be, "
+                  "time step, s (default: the deck's dtM, MoorDyn's CFL step when it gives none, or the auto "
+                  "scheme's choice); shortened, if need be, "
                   "so that t-end is a whole number of steps")
       ->check(positive_number("s"));
-  cmd->add_option("--scheme", args->scheme,
-                  "time scheme: rk4, rk2 (midpoint), euler (as MoorDyn steps them), heun (two-stage; MoorDyn's VIV memory), rk4c, lsrk54, lsrk54-split, lsrk54-damp (the "
-                  "continuous VIV memory; -split sub-steps the BNES chords, -damp applies fixed-ended lines' axial damping "
-                  "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
-                  "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme")
+  cmd->add_option(
+         "--scheme", args->scheme,
+         "time scheme: rk4, rk2 (midpoint), euler (as MoorDyn steps them), heun (two-stage; MoorDyn's VIV "
+         "memory), rk4c, lsrk54, lsrk54-split, lsrk54-damp (the "
+         "continuous VIV memory; -split sub-steps the BNES chords, -damp applies fixed-ended lines' axial "
+         "damping "
+         "implicitly), or auto (lsrk54-damp or lsrk54 without BNES, lsrk54-split with BNES sliders or stiff "
+         "chord-hung masses, at a step it chooses; the recommended scheme); default: the deck's tScheme")
       ->check(non_empty("a scheme name"));
   cmd->add_option("--sensors", args->sensors_text,
-                  "P2P sensing depths at t = 0, m, comma-separated (or apart): each takes the nearest cable node; a depth outside the cable or nearest a fixed end is "
+                  "P2P sensing depths at t = 0, m, comma-separated (or apart): each takes the nearest cable "
+                  "node; a depth outside the cable or nearest a fixed end is "
                   "refused (with the defaults, a warning)")
       ->type_name("Z1,Z2,...")
       ->default_str("-5,-10,-19");  // words checked in the callback; they may also be given apart (-5 -10)
-  cmd->add_option("--window", args->window_text, "P2P time window TA,TB, s, 0 <= TA < TB, TA before t-end (TB is cut at t-end)")
+  cmd->add_option("--window", args->window_text,
+                  "P2P time window TA,TB, s, 0 <= TA < TB, TA before t-end (TB is cut at t-end)")
       ->type_name("TA,TB")
       ->default_str("0,10");
-  cmd->add_option("--out", args->out_dir, "write MoorDyn-style .out files and the metric time series CSV here");
+  cmd->add_option("--out", args->out_dir,
+                  "write MoorDyn-style .out files and the metric time series CSV here");
   cmd->add_option("--rod-moments", args->rod_moments,
-                  "carried: clamped lines pass their bending moment to rods (default); moordyn: drop it, as MoorDyn v2.7.1 does")
+                  "carried: clamped lines pass their bending moment to rods (default); moordyn: drop it, as "
+                  "MoorDyn v2.7.1 does")
       ->transform(CLI::IsMember({"carried", "moordyn"}, CLI::ignore_case))
       ->default_str("carried");
   cmd->add_flag("--json", args->json, "print one JSON object on stdout");
   cmd->footer(
-      "Exit codes: 0 ok, 1 the output folder or an output file cannot be created or written (or stdout fails), 2 bad input, 3 the simulation diverged.");
+      "Exit codes: 0 ok, 1 the output folder or an output file cannot be created or written (or stdout "
+      "fails), 2 bad input, 3 the simulation diverged.");
   cmd->callback([args, cmd, &exit_code] {
     args->t_end_given = cmd->count("--t-end") > 0;
     args->dt_given = cmd->count("--dt") > 0;

@@ -12,11 +12,11 @@
 #include <string>
 
 #include "cli/command_registry.hpp"
-#include "cli/number_checks.hpp"
 #include "cli/endpoint_check.hpp"
+#include "cli/number_checks.hpp"
 #include "coordinator/status_client.hpp"
-#include "storage/study_db.hpp"
 #include "results/study_front.hpp"
+#include "storage/study_db.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -78,8 +78,11 @@ int status_from_db(const StatusArgs& a) {
     nlohmann::json out;
     out["source"] = "database";
     out["db"] = a.db;
-    out["cases"] = {{"total", counts.total()}, {"done", counts.done}, {"failed", counts.failed},
-                    {"running", counts.leased}, {"pending", counts.pending}};
+    out["cases"] = {{"total", counts.total()},
+                    {"done", counts.done},
+                    {"failed", counts.failed},
+                    {"running", counts.leased},
+                    {"pending", counts.pending}};
     out["complete"] = counts.pending == 0 && counts.leased == 0;
     out["baseline_done"] = baseline_done;
     out["baseline_failed"] = baseline_failed != nullptr;
@@ -87,8 +90,7 @@ int status_from_db(const StatusArgs& a) {
     out["settings"] = settings;
     if (selected != nullptr) {
       out["selected"] = {{"case_id", selected->definition.id},
-                         {"design", nlohmann::json::parse(selected->definition.design_json,
-                                                          nullptr, false)}};
+                         {"design", nlohmann::json::parse(selected->definition.design_json, nullptr, false)}};
     } else {
       out["selected"] = nullptr;
     }
@@ -132,8 +134,11 @@ int status_live(const StatusArgs& a) {
     out["source"] = "coordinator";
     out["endpoint"] = a.connect;
     out["study_key"] = s.study_key();
-    out["cases"] = {{"total", s.cases_total()}, {"done", s.done()}, {"failed", s.failed()},
-                    {"running", s.running()}, {"pending", s.pending()}};
+    out["cases"] = {{"total", s.cases_total()},
+                    {"done", s.done()},
+                    {"failed", s.failed()},
+                    {"running", s.running()},
+                    {"pending", s.pending()}};
     out["complete"] = s.pending() == 0 && s.running() == 0;
     out["workers_alive"] = s.workers_alive();
     out["worker_slots"] = s.worker_slots();
@@ -154,9 +159,8 @@ int status_live(const StatusArgs& a) {
   }
   std::printf("coordinator %s (up %.1f s)\n", a.connect.c_str(), s.uptime_s());
   std::printf("  cases     %llu total: %llu done, %llu failed, %llu running, %llu pending\n",
-              static_cast<unsigned long long>(s.cases_total()),
-              static_cast<unsigned long long>(s.done()), static_cast<unsigned long long>(s.failed()),
-              static_cast<unsigned long long>(s.running()),
+              static_cast<unsigned long long>(s.cases_total()), static_cast<unsigned long long>(s.done()),
+              static_cast<unsigned long long>(s.failed()), static_cast<unsigned long long>(s.running()),
               static_cast<unsigned long long>(s.pending()));
   std::printf("  workers   %u alive, %u solver threads\n", s.workers_alive(), s.worker_slots());
   if (s.eta_s() >= 0) {
@@ -164,19 +168,15 @@ int status_live(const StatusArgs& a) {
   } else {
     std::printf("  rate      %.2f results/s, ETA unknown\n", s.results_per_s());
   }
-  std::printf("  front     %llu designs, selected %s\n",
-              static_cast<unsigned long long>(s.front_size()),
-              s.selected_case() >= 0 ? ("case " + std::to_string(s.selected_case())).c_str()
-                                     : "none yet");
-  std::printf("  rejected  %llu malformed, %llu oversized, %llu wrong version, %llu unexpected, %llu unauthorized\n",
-              static_cast<unsigned long long>(r.malformed()),
-              static_cast<unsigned long long>(r.oversized()),
-              static_cast<unsigned long long>(r.wrong_version()),
-              static_cast<unsigned long long>(r.unexpected()),
-              static_cast<unsigned long long>(r.unauthorized()));
+  std::printf("  front     %llu designs, selected %s\n", static_cast<unsigned long long>(s.front_size()),
+              s.selected_case() >= 0 ? ("case " + std::to_string(s.selected_case())).c_str() : "none yet");
+  std::printf(
+      "  rejected  %llu malformed, %llu oversized, %llu wrong version, %llu unexpected, %llu unauthorized\n",
+      static_cast<unsigned long long>(r.malformed()), static_cast<unsigned long long>(r.oversized()),
+      static_cast<unsigned long long>(r.wrong_version()), static_cast<unsigned long long>(r.unexpected()),
+      static_cast<unsigned long long>(r.unauthorized()));
   std::printf("  ignored   %llu late or duplicate outcomes; %llu cases retried\n",
-              static_cast<unsigned long long>(s.duplicates()),
-              static_cast<unsigned long long>(s.retries()));
+              static_cast<unsigned long long>(s.duplicates()), static_cast<unsigned long long>(s.retries()));
   return kExitOk;
 }
 
@@ -184,18 +184,20 @@ const RegisterCommand reg(50, "status", [](CLI::App& app, int& exit_code) {
   auto args = std::make_shared<StatusArgs>();
   auto* cmd = app.add_subcommand(
       "status", "Show a study's progress, from its database or from its running coordinator");
-  auto* db = cmd->add_option("--db", args->db,
-                             "study database, read-only (safe while a coordinator runs, on the coordinator's host)");
-  auto* connect = cmd->add_option("--connect", args->connect,
-                                  "a running coordinator's endpoint, for its live view")
-                      ->check(zmq_endpoint(false));
+  auto* db =
+      cmd->add_option("--db", args->db,
+                      "study database, read-only (safe while a coordinator runs, on the coordinator's host)");
+  auto* connect =
+      cmd->add_option("--connect", args->connect, "a running coordinator's endpoint, for its live view")
+          ->check(zmq_endpoint(false));
   db->excludes(connect);
   cmd->add_flag("--json", args->json, "print one JSON object instead of a table");
   cmd->add_option("--timeout", args->timeout_s, "s to wait for the coordinator's answer")
       ->capture_default_str()
       ->check(finite_number(0, true, "a number of seconds > 0, at most 1e6", 1e6));
   cmd->footer(
-      "From --db: cases done/running/pending/failed, the run settings, the front size and the selected design.\n"
+      "From --db: cases done/running/pending/failed, the run settings, the front size and the selected "
+      "design.\n"
       "From --connect: also workers alive, solver threads, results/s, ETA and rejected frames.\n"
       "Running counts the cases handed to workers: being solved, or queued in a worker's\n"
       "prefetch. In the database of a stopped coordinator they stay running until it resumes\n"

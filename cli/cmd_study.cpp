@@ -1,7 +1,7 @@
 // `vivfarm study create SPEC --db FILE [--force]`: samples a study from its
 // spec file and stores it, with every case pending, in a new study database.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -32,7 +32,8 @@ std::string join_ids(const std::set<int>& ids) {
 }
 
 int run_study_create(const StudyCreateArgs& a) {
-  if (const std::string why = overwrites_input("--db", a.db, spec_files(a.spec, study::spec_input_files(a.spec)));
+  if (const std::string why =
+          overwrites_input("--db", a.db, spec_files(a.spec, study::spec_input_files(a.spec)));
       !why.empty()) {
     std::cerr << "vivfarm study create: " << why << "\n";
     return kExitBadInput;
@@ -51,8 +52,7 @@ int run_study_create(const StudyCreateArgs& a) {
   }
   for (const auto& w : study->facts.deck_warnings) spdlog::warn("{}", w);
   const study::StudyDefinition& def = study->definition;
-  auto db = storage::StudyDb::create(a.db, study::to_storage(def), study::to_storage(study->cases),
-                                     a.force);
+  auto db = storage::StudyDb::create(a.db, study::to_storage(def), study::to_storage(study->cases), a.force);
   if (!db) {
     std::cerr << "vivfarm study create: " << db.error().message << "\n";
     return kExitFailure;
@@ -62,18 +62,18 @@ int run_study_create(const StudyCreateArgs& a) {
   std::printf("study %s: %zu cases (baseline + %zu designs), seed %llu%s\n", def.name.c_str(),
               study->cases.size(), designs, static_cast<unsigned long long>(def.seed),
               facts.seed_drawn ? " (drawn: the spec gives none)" : "");
-  std::printf("  deck     %s\n  current  %s (Currents %d)\n", def.deck_name.c_str(),
-              def.current_name.c_str(), def.current_kind);
+  std::printf("  deck     %s\n  current  %s (Currents %d)\n", def.deck_name.c_str(), def.current_name.c_str(),
+              def.current_kind);
   std::printf("  BNES     points %s; baseline without them weighs %.6g kg\n",
               join_ids(facts.bnes.points).c_str(), facts.baseline_mass.total());
-  std::printf("  mass     %s\n", facts.mass_matching
-                                      ? "matched: every design weighs what the baseline weighs (mass_matching)"
-                                      : "not matched: a design weighs the baseline plus its BNES masses and chords "
-                                        "(mass_matching = true matches it, as the paper does)");
-  std::printf("  run      t_end %g s, scheme %s, sensors %g %g %g m, window [%g, %g] s\n",
-              def.settings.t_end, def.settings.scheme.c_str(), def.settings.sensor_z[0],
-              def.settings.sensor_z[1], def.settings.sensor_z[2], def.settings.window[0],
-              def.settings.window[1]);
+  std::printf("  mass     %s\n",
+              facts.mass_matching
+                  ? "matched: every design weighs what the baseline weighs (mass_matching)"
+                  : "not matched: a design weighs the baseline plus its BNES masses and chords "
+                    "(mass_matching = true matches it, as the paper does)");
+  std::printf("  run      t_end %g s, scheme %s, sensors %g %g %g m, window [%g, %g] s\n", def.settings.t_end,
+              def.settings.scheme.c_str(), def.settings.sensor_z[0], def.settings.sensor_z[1],
+              def.settings.sensor_z[2], def.settings.window[0], def.settings.window[1]);
   std::printf("  stored in %s\n", a.db.c_str());
   spdlog::debug("study {}: deck mass {} kg, cable {} kg, BNES {} kg, chords {} kg", def.name,
                 facts.deck_mass.total(), facts.deck_mass.cable(), facts.deck_mass.bnes_masses,
@@ -90,10 +90,13 @@ const RegisterCommand reg(20, "study", [](CLI::App& app, int& exit_code) {
   create->add_option("spec", args->spec, "study spec file (TOML; docs/study-spec.md)")
       ->required()
       ->check(CLI::ExistingFile);
-  create->add_option("--db", args->db, "study database file to create")->required()->check(file_name("a database file name"));
+  create->add_option("--db", args->db, "study database file to create")
+      ->required()
+      ->check(file_name("a database file name"));
   create->add_flag("--force", args->force, "replace an existing database (its results are lost)");
-  create->footer("Exit codes: 0 created, 1 the database could not be written, 2 bad spec, "
-                 "deck or current, or --db exists without --force.");
+  create->footer(
+      "Exit codes: 0 created, 1 the database could not be written, 2 bad spec, "
+      "deck or current, or --db exists without --force.");
   create->callback([args, &exit_code] { exit_code = run_study_create(*args); });
 });
 

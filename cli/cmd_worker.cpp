@@ -1,9 +1,9 @@
 // `vivfarm worker --connect ENDPOINT [--jobs N]`: runs cases for a coordinator
 // with the embedded solver until stopped (SIGINT / SIGTERM) or, with
 // --until-done, until the coordinator reports the study complete.
-#include <CLI/CLI.hpp>
 #include <netdb.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <atomic>
 #include <csignal>
@@ -13,10 +13,10 @@
 #include <thread>
 
 #include "cli/command_registry.hpp"
-#include "cli/output_guard.hpp"
-#include "cli/number_checks.hpp"
-#include "cli/study_token.hpp"
 #include "cli/endpoint_check.hpp"
+#include "cli/number_checks.hpp"
+#include "cli/output_guard.hpp"
+#include "cli/study_token.hpp"
 #include "proto/protocol.hpp"
 #include "worker/worker.hpp"
 
@@ -58,7 +58,8 @@ Resolved resolve(const std::string& host) {
 // own, since a resolver that does not answer holds it for seconds. A host with IPv6 addresses
 // only is not reached either: the worker's socket takes IPv6 for a bracketed address alone.
 void warn_if_unresolved(const std::string& endpoint) {
-  if (endpoint.rfind("tcp://", 0) != 0 || endpoint.find(';') != std::string::npos) return;  // ipc, or a source address
+  if (endpoint.rfind("tcp://", 0) != 0 || endpoint.find(';') != std::string::npos)
+    return;  // ipc, or a source address
   const std::size_t colon = endpoint.rfind(':');
   const std::string host = endpoint.substr(6, colon - 6);
   if (host.empty() || host.front() == '[') return;  // an IPv6 address, taken as it is
@@ -66,11 +67,13 @@ void warn_if_unresolved(const std::string& endpoint) {
   std::thread([host, endpoint, logger = spdlog::default_logger()] {
     const Resolved r = resolve(host);
     if (r.rc != 0)
-      logger->warn("worker: the host '{}' of {} does not resolve now ({}); retrying as if no coordinator answered", host,
-                   endpoint, gai_strerror(r.rc));
+      logger->warn(
+          "worker: the host '{}' of {} does not resolve now ({}); retrying as if no coordinator answered",
+          host, endpoint, gai_strerror(r.rc));
     else if (!r.ipv4)
-      logger->warn("worker: the host '{}' of {} has IPv6 addresses only; give one in brackets (tcp://[ADDRESS]:PORT)",
-                   host, endpoint);
+      logger->warn(
+          "worker: the host '{}' of {} has IPv6 addresses only; give one in brackets (tcp://[ADDRESS]:PORT)",
+          host, endpoint);
   }).detach();
 }
 
@@ -105,8 +108,8 @@ int run_worker(const WorkerArgs& a) {
 
 const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
   auto args = std::make_shared<WorkerArgs>();
-  auto* cmd = app.add_subcommand(
-      "worker", "Run cases for a coordinator (ZeroMQ DEALER) with the embedded solver");
+  auto* cmd =
+      app.add_subcommand("worker", "Run cases for a coordinator (ZeroMQ DEALER) with the embedded solver");
   cmd->add_option("--connect", args->connect, "coordinator endpoint, e.g. tcp://127.0.0.1:5555")
       ->required()
       ->check(zmq_endpoint(false));
@@ -119,17 +122,19 @@ const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
       ->transform(whole_number(0, 1024, "a whole number from 0 to 1024"));
   cmd->add_option("--name", args->name, "name in logs and the database (default host:pid)")
       ->check(non_empty("a name"));
-  cmd->add_flag("--until-done", args->until_done,
-                "exit when the coordinator reports the study complete");
-  cmd->add_option("--token-file", args->token_file,
-                  "a file whose first line is the coordinator's token (default: the VIVFARM_TOKEN environment "
-                  "variable)");
+  cmd->add_flag("--until-done", args->until_done, "exit when the coordinator reports the study complete");
+  cmd->add_option(
+      "--token-file", args->token_file,
+      "a file whose first line is the coordinator's token (default: the VIVFARM_TOKEN environment "
+      "variable)");
   cmd->footer(
       "The worker never touches the database. If the coordinator goes away it reconnects\n"
       "with back-off (100 ms doubling to 4 s) and re-sends outcomes not yet acknowledged.\n"
       "Exit codes: 0 stopped by SIGINT/SIGTERM or the study is complete (--until-done),\n"
-      "1 refused by the coordinator (protocol version, token) or a ZeroMQ error (no file descriptors left, say),\n"
-      "2 bad arguments. A host that does not resolve is warned of once and retried like an absent coordinator.\n"
+      "1 refused by the coordinator (protocol version, token) or a ZeroMQ error (no file descriptors left, "
+      "say),\n"
+      "2 bad arguments. A host that does not resolve is warned of once and retried like an absent "
+      "coordinator.\n"
       "See docs/protocol.md.");
   cmd->callback([args, &exit_code] { exit_code = run_worker(*args); });
 });

@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
-namespace CLI { class App; }
+namespace CLI {
+class App;
+}
 
 namespace vivfarm::cli {
 
@@ -29,8 +31,8 @@ struct RegisterCommand {
 
 // Exit codes shared by every subcommand (documented in README "Exit codes").
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;    // runtime failure (I/O, network, database)
-inline constexpr int kExitBadInput = 2;   // bad arguments, deck, spec or file
-inline constexpr int kExitDiverged = 3;   // the simulation blew up
+inline constexpr int kExitFailure = 1;   // runtime failure (I/O, network, database)
+inline constexpr int kExitBadInput = 2;  // bad arguments, deck, spec or file
+inline constexpr int kExitDiverged = 3;  // the simulation blew up
 
 }  // namespace vivfarm::cli

@@ -1,7 +1,7 @@
 // vivfarm: one program, one subcommand per job (simulate, study, run, ...).
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cerrno>
@@ -50,22 +50,25 @@ int main(int argc, char** argv) {
     // Another option before the command: CLI11 names it if it is wrong.
     if (word.rfind("--log-level=", 0) == 0) continue;
     if (!word.empty() && word[0] == '-') break;
-    const bool known = std::any_of(entries.begin(), entries.end(), [&](const CommandEntry& e) { return e.name == word; });
+    const bool known =
+        std::any_of(entries.begin(), entries.end(), [&](const CommandEntry& e) { return e.name == word; });
     if (!known) {
       std::string names;
       for (const auto& e : entries) names += (names.empty() ? "" : ", ") + e.name;
-      std::cerr << "vivfarm: unknown command '" << word << "' (commands: " << names << "; see vivfarm --help)\n";
+      std::cerr << "vivfarm: unknown command '" << word << "' (commands: " << names
+                << "; see vivfarm --help)\n";
       return kExitBadInput;
     }
     // A group (study, case, export): its next word must name one of its commands.
     const std::vector<CLI::App*> inner = app.get_subcommand(word)->get_subcommands({});
     if (!inner.empty() && i + 1 < argc && argv[i + 1][0] != '-') {
       const std::string next = argv[i + 1];
-      if (std::none_of(inner.begin(), inner.end(), [&](const CLI::App* c) { return c->get_name() == next; })) {
+      if (std::none_of(inner.begin(), inner.end(),
+                       [&](const CLI::App* c) { return c->get_name() == next; })) {
         std::string names;
         for (const CLI::App* c : inner) names += (names.empty() ? "" : ", ") + c->get_name();
-        std::cerr << "vivfarm " << word << ": unknown command '" << next << "' (commands: " << names << "; see vivfarm "
-                  << word << " --help)\n";
+        std::cerr << "vivfarm " << word << ": unknown command '" << next << "' (commands: " << names
+                  << "; see vivfarm " << word << " --help)\n";
         return kExitBadInput;
       }
     }
@@ -88,7 +91,8 @@ int main(int argc, char** argv) {
   const int flush_errno = errno;  // the reason only when this flush failed; an earlier one is not known
   if (!flushed || std::ferror(stdout) != 0 || !std::cout) {
     std::cerr << "vivfarm: cannot write to standard output"
-              << (!flushed && flush_errno != 0 ? std::string(": ") + std::strerror(flush_errno) : std::string(""))
+              << (!flushed && flush_errno != 0 ? std::string(": ") + std::strerror(flush_errno)
+                                               : std::string(""))
               << "\n";
     if (exit_code == kExitOk) return kExitFailure;
   }

@@ -4,10 +4,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include <cmath>
-#include <limits>
 #include <charconv>
+#include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,12 +27,12 @@ inline std::optional<double> finite_value(const std::string& text) {
 
 // A finite number above `min` (strictly, or at least it) and at most `max`; the text names
 // what is expected.
-inline CLI::Validator finite_number(double min, bool strict, const std::string& what,
-                                    double max = HUGE_VAL) {
+inline CLI::Validator finite_number(double min, bool strict, const std::string& what, double max = HUGE_VAL) {
   return CLI::Validator(
       [min, strict, what, max](std::string& text) -> std::string {
         const std::optional<double> v = finite_value(text);
-        if (!v || (strict ? !(*v > min) : !(*v >= min)) || *v > max) return "expected " + what + ", got '" + text + "'";
+        if (!v || (strict ? !(*v > min) : !(*v >= min)) || *v > max)
+          return "expected " + what + ", got '" + text + "'";
         return {};
       },
       what);
@@ -47,7 +47,8 @@ inline CLI::Validator whole_number(long long min, long long max, const std::stri
       [min, max, what](std::string& text) -> std::string {
         const std::string bad = "expected " + what + ", got '" + text + "'";
         const std::size_t digits = text.empty() || (text[0] != '+' && text[0] != '-') ? 0 : 1;
-        if (text.size() == digits || text.find_first_not_of("0123456789", digits) != std::string::npos) return bad;
+        if (text.size() == digits || text.find_first_not_of("0123456789", digits) != std::string::npos)
+          return bad;
         long long v = 0;
         const char* begin = text.data() + (text[0] == '+' ? 1 : 0);
         const auto [end, ec] = std::from_chars(begin, text.data() + text.size(), v);
@@ -59,7 +60,9 @@ inline CLI::Validator whole_number(long long min, long long max, const std::stri
 }
 
 // A stored case's id (n_designs is at most 1e6).
-inline CLI::Validator case_id_number() { return whole_number(0, std::numeric_limits<long long>::max(), "a case id >= 0"); }
+inline CLI::Validator case_id_number() {
+  return whole_number(0, std::numeric_limits<long long>::max(), "a case id >= 0");
+}
 
 inline CLI::Validator positive_number(const std::string& unit) {
   return finite_number(0, true, "a number > 0" + (unit.empty() ? "" : " (" + unit + ")"));

@@ -37,8 +37,8 @@ inline std::vector<std::pair<std::string, std::string>> database_files(const std
 }
 
 // The spec and the deck and current files it names.
-inline std::vector<std::pair<std::string, std::string>> spec_files(const std::string& spec,
-                                                                    const std::vector<std::filesystem::path>& named) {
+inline std::vector<std::pair<std::string, std::string>> spec_files(
+    const std::string& spec, const std::vector<std::filesystem::path>& named) {
   std::vector<std::pair<std::string, std::string>> out{{spec, "the study spec"}};
   for (std::size_t k = 0; k < named.size(); ++k)
     out.emplace_back(named[k].string(), k == 0 ? "the study's deck" : "the study's current file");
@@ -59,7 +59,8 @@ inline std::string overwrites_input(const std::string& option, const std::string
 // Any text but an empty one (an empty --scheme, --name or folder would quietly mean the default).
 inline CLI::Validator non_empty(const std::string& what) {
   return CLI::Validator(
-      [what](std::string& text) { return text.empty() ? "expected " + what + ", got ''" : std::string(); }, what);
+      [what](std::string& text) { return text.empty() ? "expected " + what + ", got ''" : std::string(); },
+      what);
 }
 
 // A file's name: not empty, not a folder, and not "=NAME" (CLI11 reads `-o=NAME` as the

@@ -29,7 +29,8 @@ inline Expected<std::string> study_token(const std::string& token_file) {
     const std::string set = env != nullptr ? env : "";
     // Set but blank would be no token at all, so any worker would get cases: a mistake, said.
     if (!set.empty() && trimmed(set).empty())
-      return Error{std::string(kTokenVariable) + " holds only blanks; unset it for no token, or give a secret"};
+      return Error{std::string(kTokenVariable) +
+                   " holds only blanks; unset it for no token, or give a secret"};
     return trimmed(set);
   }
   std::ifstream in(token_file);

@@ -9,10 +9,14 @@ std::size_t slot(FailureKind kind) { return static_cast<std::size_t>(kind); }
 
 std::int64_t& counter(CaseCounts& counts, CaseStage stage) {
   switch (stage) {
-    case CaseStage::Pending: return counts.pending;
-    case CaseStage::Leased: return counts.leased;
-    case CaseStage::Done: return counts.done;
-    case CaseStage::Failed: return counts.failed;
+    case CaseStage::Pending:
+      return counts.pending;
+    case CaseStage::Leased:
+      return counts.leased;
+    case CaseStage::Done:
+      return counts.done;
+    case CaseStage::Failed:
+      return counts.failed;
   }
   return counts.pending;
 }
@@ -81,8 +85,7 @@ bool CaseBook::finish(std::int64_t case_id) {
 
 bool CaseBook::exhausted(const CaseEntry& entry, FailureKind kind) const {
   const int seen = entry.failures[slot(kind)];
-  const int limit =
-      kind == FailureKind::WorkerLost ? policy_.worker_loss_limit : policy_.same_failure_limit;
+  const int limit = kind == FailureKind::WorkerLost ? policy_.worker_loss_limit : policy_.same_failure_limit;
   return seen >= limit || entry.attempts >= policy_.attempt_limit;
 }
 
@@ -107,8 +110,7 @@ FailureAction CaseBook::fail(std::int64_t case_id, FailureKind kind, const Worke
   }
   // A report from a worker that no longer holds the case (it was taken back
   // and leased again) counts, but the current holder keeps its lease.
-  const bool held_by_other = entry.stage == CaseStage::Leased && !worker.empty() &&
-                             entry.holder != worker;
+  const bool held_by_other = entry.stage == CaseStage::Leased && !worker.empty() && entry.holder != worker;
   if (held_by_other || entry.stage == CaseStage::Pending) return FailureAction::Counted;
   set_stage(entry, case_id, CaseStage::Pending);
   return FailureAction::Requeue;

@@ -33,8 +33,8 @@ struct CaseEntry {
   int attempts = 0;
   std::array<int, 5> failures{};  // per FailureKind; seeded with the stored last reason
   std::optional<FailureKind> last_failure;
-  WorkerId holder;                // when Leased
-  TimeMs deadline = 0;            // when Leased
+  WorkerId holder;                             // when Leased
+  TimeMs deadline = 0;                         // when Leased
   std::vector<std::uint32_t> failed_attempts;  // attempts whose reported failure was counted
 };
 

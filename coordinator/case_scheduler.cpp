@@ -58,8 +58,7 @@ OutcomeDecision CaseScheduler::on_outcome(const WorkerId& from, std::int64_t cas
   return decision;
 }
 
-CaseSetback CaseScheduler::take_back(std::int64_t case_id, FailureKind kind,
-                                     const std::string& worker_name) {
+CaseSetback CaseScheduler::take_back(std::int64_t case_id, FailureKind kind, const std::string& worker_name) {
   const FailureAction action = book_.fail(case_id, kind, WorkerId{});
   if (action == FailureAction::Requeue) ++retries_;
   const CaseEntry* entry = book_.find(case_id);

@@ -33,9 +33,9 @@ struct CaseSetback {
 
 struct OutcomeDecision {
   enum class Verdict {
-    Record,    // a result to commit
-    Setback,   // a failure: see setback.action
-    Ignore,    // late, duplicate, or an unknown case: changes nothing
+    Record,   // a result to commit
+    Setback,  // a failure: see setback.action
+    Ignore,   // late, duplicate, or an unknown case: changes nothing
   } verdict = Verdict::Ignore;
   CaseSetback setback;
   // The case was leased when the outcome came: work this coordinator handed out (an outcome
@@ -67,8 +67,8 @@ class CaseScheduler {
   // An outcome for `case_id` from worker `from`; failure unset means success. `attempt` is
   // the lease the outcome answers (0: not known): a failure of one attempt counts once,
   // however often it is re-sent.
-  OutcomeDecision on_outcome(const WorkerId& from, std::int64_t case_id,
-                             std::optional<FailureKind> failure, std::uint32_t attempt = 0);
+  OutcomeDecision on_outcome(const WorkerId& from, std::int64_t case_id, std::optional<FailureKind> failure,
+                             std::uint32_t attempt = 0);
   // Drops workers silent for longer than the peer timeout and takes back
   // their cases (WorkerLost), then takes back overdue leases (Timeout).
   Expiry expire();

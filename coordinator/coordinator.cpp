@@ -21,10 +21,18 @@ constexpr TimeMs kTickMs = 100;  // ms between liveness and heartbeat scans
 CaseStanding standing_of(const storage::CaseRecord& record) {
   CaseStanding standing;
   switch (record.state) {
-    case storage::CaseState::pending: standing.stage = CaseStage::Pending; break;
-    case storage::CaseState::leased: standing.stage = CaseStage::Leased; break;
-    case storage::CaseState::done: standing.stage = CaseStage::Done; break;
-    case storage::CaseState::failed: standing.stage = CaseStage::Failed; break;
+    case storage::CaseState::pending:
+      standing.stage = CaseStage::Pending;
+      break;
+    case storage::CaseState::leased:
+      standing.stage = CaseStage::Leased;
+      break;
+    case storage::CaseState::done:
+      standing.stage = CaseStage::Done;
+      break;
+    case storage::CaseState::failed:
+      standing.stage = CaseStage::Failed;
+      break;
   }
   standing.attempts = record.attempts;
   standing.last_failure = failure_kind_from_string(record.failure_kind);
@@ -37,8 +45,8 @@ constexpr double kMaxCaseWallLimitS = 1e9;
 
 }  // namespace
 
-Coordinator::Impl::Impl(CoordinatorConfig config_in, storage::StudyDb db_in,
-                        StudyCatalog catalog_in, CaseScheduler scheduler_in)
+Coordinator::Impl::Impl(CoordinatorConfig config_in, storage::StudyDb db_in, StudyCatalog catalog_in,
+                        CaseScheduler scheduler_in)
     : config(std::move(config_in)),
       db(std::move(db_in)),
       catalog(std::move(catalog_in)),
@@ -67,8 +75,7 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   auto reset = db->reset_leases();
   if (!reset) return Error{"coordinator: " + config.db_path + ": " + reset.error().message};
 
-  auto catalog = StudyCatalog::build(snapshot->definition, snapshot->cases,
-                                     config.case_wall_limit_s);
+  auto catalog = StudyCatalog::build(snapshot->definition, snapshot->cases, config.case_wall_limit_s);
   if (!catalog) return Error{"coordinator: " + config.db_path + ": " + catalog.error().message};
 
   CaseScheduler scheduler(config.policy, steady_clock_ms());
@@ -76,8 +83,7 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     scheduler.add_case(record.definition.id, standing_of(record));
   }
 
-  auto impl = std::make_unique<Impl>(config, std::move(*db), std::move(*catalog),
-                                     std::move(scheduler));
+  auto impl = std::make_unique<Impl>(config, std::move(*db), std::move(*catalog), std::move(scheduler));
   impl->front = results::rebuild_front(snapshot->cases, snapshot->results);
   impl->started = impl->scheduler.now();
   try {
@@ -93,16 +99,18 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     impl->endpoint = impl->router.get(zmq::sockopt::last_endpoint);
   } catch (const zmq::error_t& e) {
     // ZeroMQ binds to an address or an interface; a host name reads as an unknown interface.
-    const std::string hint = e.num() == ENODEV ? " (a bind takes an IP address, * or an interface name such as "
-                                                 "eth0, not a host name: e.g. tcp://127.0.0.1:* or tcp://*:5555)"
-                                               : "";
+    const std::string hint = e.num() == ENODEV
+                                 ? " (a bind takes an IP address, * or an interface name such as "
+                                   "eth0, not a host name: e.g. tcp://127.0.0.1:* or tcp://*:5555)"
+                                 : "";
     return Error{"coordinator: cannot bind " + config.bind + ": " + e.what() + hint};
   }
   const CaseCounts& counts = impl->scheduler.counts();
-  spdlog::info("coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
-               "front {} designs",
-               config.db_path, counts.total(), counts.done, counts.failed, counts.pending,
-               *reset, impl->front.archive.size());
+  spdlog::info(
+      "coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
+      "front {} designs",
+      config.db_path, counts.total(), counts.done, counts.failed, counts.pending, *reset,
+      impl->front.archive.size());
   spdlog::info("coordinator: listening on {}", impl->endpoint);
   return Coordinator(std::move(impl));
 }
@@ -167,8 +175,7 @@ Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
   }
   for (Assignment& a : scheduler.assign()) {
     const WorkerEntry* worker = scheduler.roster().find(a.worker);
-    batch.lease({a.case_id, worker != nullptr ? worker->name : std::string{},
-                 epoch_ms_of(a.deadline)});
+    batch.lease({a.case_id, worker != nullptr ? worker->name : std::string{}, epoch_ms_of(a.deadline)});
     to_send.push_back(std::move(a));
   }
   if (auto committed = commit_and_reply(); !committed) return committed;
@@ -186,15 +193,14 @@ void Coordinator::Impl::tick() {
   if (!expiry.dropped.empty()) {
     // Once the study is complete, workers leaving is what is expected.
     spdlog::log(scheduler.complete() ? spdlog::level::info : spdlog::level::warn,
-                "coordinator: dropped {} silent worker(s) (nothing heard for {} ms)",
-                expiry.dropped.size(), config.policy.peer_timeout_ms);
+                "coordinator: dropped {} silent worker(s) (nothing heard for {} ms)", expiry.dropped.size(),
+                config.policy.peer_timeout_ms);
   }
   for (const CaseSetback& setback : expiry.setbacks) {
-    const std::string why =
-        setback.kind == FailureKind::WorkerLost
-            ? "worker " + setback.worker_name + " fell silent while running it"
-            : "lease ran out on worker " + setback.worker_name + " after " +
-                  std::to_string(config.policy.lease_duration_ms) + " ms";
+    const std::string why = setback.kind == FailureKind::WorkerLost
+                                ? "worker " + setback.worker_name + " fell silent while running it"
+                                : "lease ran out on worker " + setback.worker_name + " after " +
+                                      std::to_string(config.policy.lease_duration_ms) + " ms";
     add_setback(setback, why);
   }
   // Heartbeats to workers that have been sent nothing for an interval.

@@ -11,10 +11,10 @@
 #include <string>
 
 #include "base/expected.hpp"
-#include "proto/protocol.hpp"
 #include "coordinator/scheduling_policy.hpp"
-#include "storage/study_db.hpp"
+#include "proto/protocol.hpp"
 #include "proto/vivfarm.pb.h"
+#include "storage/study_db.hpp"
 
 namespace vivfarm::coordinator {
 
@@ -22,7 +22,7 @@ struct CoordinatorConfig {
   std::string db_path;
   // tcp://HOST:PORT; a port of * binds any free port (endpoint() tells which).
   std::string bind = "tcp://127.0.0.1:5555";
-  SchedulingPolicy policy;      // lease_duration_ms is derived from case_wall_limit_s
+  SchedulingPolicy policy;  // lease_duration_ms is derived from case_wall_limit_s
   double case_wall_limit_s = proto::kDefaultCaseWallLimitS;  // s, 0 = none
   bool exit_when_done = false;  // return from run() once every case has an outcome...
   // ...and this long has passed since, telling every worker that shows up

@@ -13,8 +13,7 @@
 
 namespace vivfarm::coordinator {
 
-void Coordinator::Impl::add_setback(const CaseSetback& setback, const std::string& why,
-                                    double t_s) {
+void Coordinator::Impl::add_setback(const CaseSetback& setback, const std::string& why, double t_s) {
   switch (setback.action) {
     case FailureAction::Requeue:
       batch.requeue({setback.case_id, to_string(setback.kind), why});
@@ -43,8 +42,7 @@ Status Coordinator::Impl::commit_and_reply() {
   if (!batch.empty()) {
     auto report = db.apply(batch);
     if (!report) {
-      return Error{"coordinator: commit to " + config.db_path + " failed (" +
-                   std::to_string(batch.size()) +
+      return Error{"coordinator: commit to " + config.db_path + " failed (" + std::to_string(batch.size()) +
                    " changes, none acknowledged): " + report.error().message};
     }
     const TimeMs now = scheduler.now();
@@ -54,8 +52,8 @@ Status Coordinator::Impl::commit_and_reply() {
         // The scheduler and the database agree on what is final; if they
         // ever do not, the database wins and nothing is offered twice.
         ++duplicates;
-        spdlog::warn("coordinator: case {} result not recorded by the database ({})",
-                     result.case_id, storage::to_string(report->outcomes[index]));
+        spdlog::warn("coordinator: case {} result not recorded by the database ({})", result.case_id,
+                     storage::to_string(report->outcomes[index]));
         continue;
       }
       results::offer_result(front, result, catalog.is_baseline(result.case_id));
@@ -63,7 +61,8 @@ Status Coordinator::Impl::commit_and_reply() {
     }
     // The rate is of work handed out here; outcomes re-sent from before a restart would
     // make the first seconds' ETA far too short.
-    rate.record(now, std::max<std::int64_t>(0, report->results_recorded + report->failures_recorded - carried_outcomes));
+    rate.record(now, std::max<std::int64_t>(
+                         0, report->results_recorded + report->failures_recorded - carried_outcomes));
     batch.clear();
     result_events.clear();
     carried_outcomes = 0;
@@ -94,8 +93,8 @@ void Coordinator::Impl::announce_complete_if_done() {
   if (complete_since < 0) {
     complete_since = scheduler.now();
     const CaseCounts& counts = scheduler.counts();
-    spdlog::info("coordinator: study complete: {} done, {} failed; front {} designs",
-                 counts.done, counts.failed, front.archive.size());
+    spdlog::info("coordinator: study complete: {} done, {} failed; front {} designs", counts.done,
+                 counts.failed, front.archive.size());
   }
   for (const WorkerId& id : scheduler.roster().ids()) {
     if (!told_complete.insert(id).second) continue;

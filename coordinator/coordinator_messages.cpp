@@ -21,11 +21,16 @@ constexpr std::uint32_t kMaxCredit = 1024;
 
 std::optional<FailureKind> failure_of(const wire::CaseOutcome& outcome) {
   switch (outcome.kind()) {
-    case wire::OUTCOME_OK: return std::nullopt;
-    case wire::OUTCOME_DIVERGED: return FailureKind::Diverged;
-    case wire::OUTCOME_INVALID: return FailureKind::Invalid;
-    case wire::OUTCOME_TIMEOUT: return FailureKind::Timeout;
-    default: return FailureKind::Error;
+    case wire::OUTCOME_OK:
+      return std::nullopt;
+    case wire::OUTCOME_DIVERGED:
+      return FailureKind::Diverged;
+    case wire::OUTCOME_INVALID:
+      return FailureKind::Invalid;
+    case wire::OUTCOME_TIMEOUT:
+      return FailureKind::Timeout;
+    default:
+      return FailureKind::Error;
   }
 }
 
@@ -56,8 +61,7 @@ void Coordinator::Impl::send(const WorkerId& peer, wire::Envelope& envelope) {
   if (scheduler.knows(peer)) last_sent[peer] = scheduler.now();
 }
 
-void Coordinator::Impl::refuse(const WorkerId& peer, wire::RefusalReason reason,
-                               const std::string& why) {
+void Coordinator::Impl::refuse(const WorkerId& peer, wire::RefusalReason reason, const std::string& why) {
   wire::Envelope envelope = proto::make_envelope();
   wire::Refusal* refusal = envelope.mutable_refusal();
   refusal->set_reason(reason);
@@ -71,18 +75,19 @@ void Coordinator::Impl::receive(std::vector<zmq::message_t>& frames) {
   WorkerId peer(static_cast<const char*>(frames[0].data()), frames[0].size());
   if (frames.size() != 2) {
     ++rejected.malformed;
-    spdlog::warn("coordinator: refused a message of {} payload frames (one expected)",
-                 frames.size() - 1);
+    spdlog::warn("coordinator: refused a message of {} payload frames (one expected)", frames.size() - 1);
     refuse(peer, wire::REFUSAL_MALFORMED, "expected exactly one payload frame");
     return;
   }
-  const proto::DecodedFrame decoded = proto::decode_frame(
-      std::string_view(static_cast<const char*>(frames[1].data()), frames[1].size()));
+  const proto::DecodedFrame decoded =
+      proto::decode_frame(std::string_view(static_cast<const char*>(frames[1].data()), frames[1].size()));
   if (!decoded.ok()) {
     const proto::FrameRejection& why = *decoded.rejection;
     wire::RefusalReason reason = wire::REFUSAL_MALFORMED;
     switch (why.fault) {
-      case proto::FrameFault::Malformed: ++rejected.malformed; break;
+      case proto::FrameFault::Malformed:
+        ++rejected.malformed;
+        break;
       case proto::FrameFault::Oversized:
         ++rejected.oversized;
         reason = wire::REFUSAL_OVERSIZED;
@@ -92,8 +97,7 @@ void Coordinator::Impl::receive(std::vector<zmq::message_t>& frames) {
         reason = wire::REFUSAL_WRONG_VERSION;
         break;
     }
-    spdlog::warn("coordinator: refused a frame ({}): {}", proto::to_string(why.fault),
-                 why.message);
+    spdlog::warn("coordinator: refused a frame ({}): {}", proto::to_string(why.fault), why.message);
     refuse(peer, reason, why.message);
     return;
   }
@@ -128,15 +132,15 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
                        rejected.unauthorized);
         }
         refuse(peer, wire::REFUSAL_UNAUTHORIZED,
-               ready.token().empty() ? "this coordinator needs the study's token (VIVFARM_TOKEN or --token-file)"
-                                     : "wrong token for this coordinator");
+               ready.token().empty()
+                   ? "this coordinator needs the study's token (VIVFARM_TOKEN or --token-file)"
+                   : "wrong token for this coordinator");
         return;
       }
       const int jobs = static_cast<int>(std::min(ready.jobs(), kMaxJobs));
       const int credit = static_cast<int>(std::min(ready.credit(), kMaxCredit));
       scheduler.worker_ready(peer, ready.worker_name(), jobs, credit);
-      spdlog::info("coordinator: worker {} ready ({} jobs, {} free)", ready.worker_name(), jobs,
-                   credit);
+      spdlog::info("coordinator: worker {} ready ({} jobs, {} free)", ready.worker_name(), jobs, credit);
       told_complete.erase(peer);
       return;
     }
@@ -203,9 +207,9 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
     why = "result without its three P2P values";
   }
   const WorkerEntry* worker = scheduler.roster().find(peer);
-  const std::string worker_name =
-      !outcome.worker_name().empty() ? outcome.worker_name()
-                                     : (worker != nullptr ? worker->name : std::string{});
+  const std::string worker_name = !outcome.worker_name().empty()
+                                      ? outcome.worker_name()
+                                      : (worker != nullptr ? worker->name : std::string{});
   const OutcomeDecision decision = scheduler.on_outcome(peer, outcome.case_id(), failure, outcome.attempt());
   const bool final_outcome = decision.verdict == OutcomeDecision::Verdict::Record ||
                              (decision.verdict == OutcomeDecision::Verdict::Setback &&
@@ -233,9 +237,8 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
     case OutcomeDecision::Verdict::Setback: {
       CaseSetback setback = decision.setback;
       setback.worker_name = worker_name;
-      const double t_s = setback.kind == FailureKind::Diverged
-                             ? outcome.t_diverged()
-                             : std::numeric_limits<double>::quiet_NaN();
+      const double t_s = setback.kind == FailureKind::Diverged ? outcome.t_diverged()
+                                                               : std::numeric_limits<double>::quiet_NaN();
       add_setback(setback, why, t_s);
       return;
     }

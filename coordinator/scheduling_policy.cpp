@@ -14,11 +14,16 @@ Clock steady_clock_ms() {
 
 const char* to_string(FailureKind kind) {
   switch (kind) {
-    case FailureKind::Diverged: return "diverged";
-    case FailureKind::Invalid: return "invalid";
-    case FailureKind::Timeout: return "timeout";
-    case FailureKind::Error: return "error";
-    case FailureKind::WorkerLost: return "worker_lost";
+    case FailureKind::Diverged:
+      return "diverged";
+    case FailureKind::Invalid:
+      return "invalid";
+    case FailureKind::Timeout:
+      return "timeout";
+    case FailureKind::Error:
+      return "error";
+    case FailureKind::WorkerLost:
+      return "worker_lost";
   }
   return "error";
 }

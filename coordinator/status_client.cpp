@@ -22,29 +22,28 @@ Expected<wire::StatusReply> request_live_status(const std::string& endpoint,
     socket.send(zmq::buffer(payload), zmq::send_flags::none);
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          deadline - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) break;
       zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
       zmq::poll(&item, 1, left);
       if ((item.revents & ZMQ_POLLIN) == 0) continue;
       zmq::message_t frame;
       if (!socket.recv(frame, zmq::recv_flags::dontwait)) continue;
-      const proto::DecodedFrame decoded = proto::decode_frame(
-          std::string_view(static_cast<const char*>(frame.data()), frame.size()));
+      const proto::DecodedFrame decoded =
+          proto::decode_frame(std::string_view(static_cast<const char*>(frame.data()), frame.size()));
       if (!decoded.ok()) {
-        return Error{"coordinator at " + endpoint + ": unusable reply: " +
-                     decoded.rejection->message};
+        return Error{"coordinator at " + endpoint + ": unusable reply: " + decoded.rejection->message};
       }
       if (decoded.envelope.has_status_reply()) return decoded.envelope.status_reply();
       if (decoded.envelope.has_refusal()) {
-        return Error{"coordinator at " + endpoint + " refused the request: " +
-                     decoded.envelope.refusal().message()};
+        return Error{"coordinator at " + endpoint +
+                     " refused the request: " + decoded.envelope.refusal().message()};
       }
       // Anything else (a heartbeat) is not the answer; keep waiting.
     }
-    return Error{"no coordinator answered at " + endpoint + " within " +
-                 std::to_string(timeout.count()) + " ms"};
+    return Error{"no coordinator answered at " + endpoint + " within " + std::to_string(timeout.count()) +
+                 " ms"};
   } catch (const zmq::error_t& e) {
     return Error{"status request to " + endpoint + ": " + e.what()};
   }

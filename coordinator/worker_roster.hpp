@@ -16,9 +16,9 @@
 namespace vivfarm::coordinator {
 
 struct WorkerEntry {
-  std::string name;               // as announced (host:pid)
-  int jobs = 0;                   // solver threads it runs
-  int credit = 0;                 // cases it accepts now
+  std::string name;  // as announced (host:pid)
+  int jobs = 0;      // solver threads it runs
+  int credit = 0;    // cases it accepts now
   TimeMs last_heard = 0;
   std::set<std::int64_t> leases;  // cases it holds
   bool queued = false;            // in the turn queue

@@ -6,9 +6,12 @@ namespace vivfarm::proto {
 
 const char* to_string(FrameFault fault) {
   switch (fault) {
-    case FrameFault::Malformed: return "malformed";
-    case FrameFault::Oversized: return "oversized";
-    case FrameFault::WrongVersion: return "wrong_version";
+    case FrameFault::Malformed:
+      return "malformed";
+    case FrameFault::Oversized:
+      return "oversized";
+    case FrameFault::WrongVersion:
+      return "wrong_version";
   }
   return "unknown";
 }
@@ -18,8 +21,7 @@ DecodedFrame decode_frame(std::string_view bytes) {
   if (bytes.size() > kMaxFrameBytes) {
     out.rejection = FrameRejection{FrameFault::Oversized,
                                    "frame of " + std::to_string(bytes.size()) +
-                                       " bytes exceeds the limit of " +
-                                       std::to_string(kMaxFrameBytes),
+                                       " bytes exceeds the limit of " + std::to_string(kMaxFrameBytes),
                                    0};
     return out;
   }
@@ -38,11 +40,11 @@ DecodedFrame decode_frame(std::string_view bytes) {
   }
   const std::uint32_t version = out.envelope.protocol_version();
   if (version != kProtocolVersion) {
-    out.rejection = FrameRejection{FrameFault::WrongVersion,
-                                   "protocol version " + std::to_string(version) +
-                                       " is not supported; this side speaks version " +
-                                       std::to_string(kProtocolVersion),
-                                   version};
+    out.rejection =
+        FrameRejection{FrameFault::WrongVersion,
+                       "protocol version " + std::to_string(version) +
+                           " is not supported; this side speaks version " + std::to_string(kProtocolVersion),
+                       version};
     return out;
   }
   if (out.envelope.body_case() == wire::Envelope::BODY_NOT_SET) {
@@ -65,8 +67,7 @@ wire::Envelope make_envelope() {
 
 std::string body_name(const wire::Envelope& envelope) {
   if (envelope.body_case() == wire::Envelope::BODY_NOT_SET) return "none";
-  const auto* field = wire::Envelope::descriptor()->FindFieldByNumber(
-      static_cast<int>(envelope.body_case()));
+  const auto* field = wire::Envelope::descriptor()->FindFieldByNumber(static_cast<int>(envelope.body_case()));
   return field != nullptr ? field->name() : "unknown";
 }
 

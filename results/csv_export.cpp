@@ -12,8 +12,8 @@
 #include <system_error>
 
 #include "results/csv_format.hpp"
-#include "study/study_definition.hpp"
 #include "results/study_front.hpp"
+#include "study/study_definition.hpp"
 
 namespace vivfarm::results {
 namespace {
@@ -62,7 +62,8 @@ std::vector<std::string> deck_field_paths(const std::vector<storage::CaseRecord>
   return paths;
 }
 
-std::vector<std::string> deck_field_cells(const std::vector<std::string>& paths, const storage::CaseDefinition& c) {
+std::vector<std::string> deck_field_cells(const std::vector<std::string>& paths,
+                                          const storage::CaseDefinition& c) {
   const std::map<std::string, double> values = override_values(c);
   std::vector<std::string> cells;
   for (const auto& path : paths) {
@@ -93,11 +94,11 @@ std::vector<std::string> metric_cells(const storage::CaseResult* r, const std::o
   return cells;
 }
 
-std::vector<std::string> header(const storage::StudyDefinition& d, ExportKind kind, const std::vector<std::string>& fields) {
+std::vector<std::string> header(const storage::StudyDefinition& d, ExportKind kind,
+                                const std::vector<std::string>& fields) {
   std::vector<std::string> h{"case_id"};
   if (kind == ExportKind::results) {
-    append(h, {"is_baseline", "status", "failure_kind", "failure_message", "failure_t_s",
-               "attempts"});
+    append(h, {"is_baseline", "status", "failure_kind", "failure_message", "failure_t_s", "attempts"});
   }
   for (const auto& name : d.variable_names) h.push_back(csv::field(name));
   for (const auto& path : fields) h.push_back(csv::field(path));
@@ -132,15 +133,15 @@ std::int64_t write_export_csv(const storage::StudySnapshot& snapshot, ExportKind
     auto found = result_of.find(id);
     const storage::CaseResult* r = found == result_of.end() ? nullptr : found->second;
     if (kind == ExportKind::pareto && !on_front) continue;
-    if (kind == ExportKind::results && c.state != storage::CaseState::done && c.state != storage::CaseState::failed) {
+    if (kind == ExportKind::results && c.state != storage::CaseState::done &&
+        c.state != storage::CaseState::failed) {
       continue;
     }
     std::vector<std::string> row{std::to_string(id)};
     if (kind == ExportKind::results) {
       const bool failed = c.state == storage::CaseState::failed;
       append(row, {c.definition.is_baseline ? "1" : "0", storage::to_string(c.state),
-                   failed ? csv::field(c.failure_kind) : "",
-                   failed ? csv::field(c.failure_message) : "",
+                   failed ? csv::field(c.failure_kind) : "", failed ? csv::field(c.failure_message) : "",
                    failed ? csv::number(c.failure_t_s) : "", std::to_string(c.attempts)});
     }
     append(row, design_cells(d, c.definition));
@@ -150,8 +151,8 @@ std::int64_t write_export_csv(const storage::StudySnapshot& snapshot, ExportKind
     row.push_back(selected ? "1" : "0");
     if (kind == ExportKind::results) {
       if (r) {
-        append(row, {std::to_string(r->stats.steps), csv::number(r->stats.dt_s),
-                     csv::field(r->stats.scheme), csv::number(r->wall_s), csv::field(r->worker)});
+        append(row, {std::to_string(r->stats.steps), csv::number(r->stats.dt_s), csv::field(r->stats.scheme),
+                     csv::number(r->wall_s), csv::field(r->worker)});
       } else {
         append(row, {"", "", "", "", ""});
       }

@@ -53,8 +53,7 @@ bool ParetoArchive::contains(std::int64_t case_id) const {
   return std::find(ids_.begin(), ids_.end(), case_id) != ids_.end();
 }
 
-ParetoInsertOutcome ParetoArchive::insert(std::int64_t case_id,
-                                          std::span<const double> objectives) {
+ParetoInsertOutcome ParetoArchive::insert(std::int64_t case_id, std::span<const double> objectives) {
   ParetoInsertOutcome outcome;
   if (objectives.size() != dimension_ || !all_finite(objectives)) return outcome;
   const double* x = objectives.data();

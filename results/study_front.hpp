@@ -17,8 +17,8 @@ namespace vivfarm::results {
 // is measured against, not a candidate (docs/model-equations.md sections 5 and 6).
 struct StudyFront {
   ParetoArchive archive{kObjectiveCount};
-  std::optional<Objectives> baseline;     // J of the baseline, once its result is in
-  std::optional<std::int64_t> selected;   // needs the baseline and a non-empty front
+  std::optional<Objectives> baseline;    // J of the baseline, once its result is in
+  std::optional<std::int64_t> selected;  // needs the baseline and a non-empty front
 };
 
 // Offers one recorded result to `front`: a baseline result sets the reference

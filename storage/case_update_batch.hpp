@@ -44,7 +44,7 @@ const char* to_string(EventOutcome outcome);
 // Returned once the batch is committed; outcomes[i] belongs to events()[i].
 struct BatchReport {
   std::vector<EventOutcome> outcomes;
-  std::int64_t results_recorded = 0;   // new results (the ones to offer to the Pareto archive)
+  std::int64_t results_recorded = 0;  // new results (the ones to offer to the Pareto archive)
   std::int64_t failures_recorded = 0;
   std::int64_t duplicates = 0;
   std::int64_t stale = 0;

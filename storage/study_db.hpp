@@ -23,7 +23,8 @@ inline constexpr int kSchemaVersion = 1;
 
 // How much a committed write survives (docs/storage.md, "Durability").
 enum class Durability {
-  process_crash,  // synchronous=NORMAL: survives kill -9 of any process; an OS crash may roll back the last commits
+  process_crash,  // synchronous=NORMAL: survives kill -9 of any process; an OS crash may roll back the last
+                  // commits
   power_loss,     // synchronous=FULL: fsync at every commit; survives an OS crash or power loss too
 };
 
@@ -35,8 +36,8 @@ struct WriterOptions {
 // A consistent view of the whole study, read in one transaction.
 struct StudySnapshot {
   StudyDefinition definition;
-  std::vector<CaseRecord> cases;   // ascending id
-  std::vector<CaseResult> results; // ascending case id
+  std::vector<CaseRecord> cases;    // ascending id
+  std::vector<CaseResult> results;  // ascending case id
 };
 
 class StudyDb {
@@ -76,8 +77,8 @@ class StudyDb {
   // duplicates: every case gets exactly one recorded outcome.
   Expected<BatchReport> apply(const CaseUpdateBatch& batch);
   // Convenience wrappers over apply().
-  Expected<BatchReport> mark_leased(const std::vector<std::int64_t>& case_ids,
-                                    const std::string& worker, std::int64_t deadline_ms);
+  Expected<BatchReport> mark_leased(const std::vector<std::int64_t>& case_ids, const std::string& worker,
+                                    std::int64_t deadline_ms);
   Expected<BatchReport> release_leases(const std::vector<std::int64_t>& case_ids);
   // On resume: every leased case goes back to pending (no lease survives the
   // coordinator that granted it). Returns how many were reset.

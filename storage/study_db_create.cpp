@@ -6,8 +6,8 @@
 #include <system_error>
 
 #include "storage/internal/schema.hpp"
-#include "study/study_definition.hpp"
 #include "storage/internal/study_db_impl.hpp"
+#include "study/study_definition.hpp"
 
 namespace vivfarm::storage {
 namespace {
@@ -55,8 +55,7 @@ Status insert_study(sqlite::Connection& connection, const StudyDefinition& d) {
       " current_text, current_kind, settings_json, variable_names_json, objective_names_json,"
       " created_ms, created_by) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!stmt) return stmt.error();
-  const auto& objective_names = d.objective_names.empty() ? study::objective_names()
-                                                          : d.objective_names;
+  const auto& objective_names = d.objective_names.empty() ? study::objective_names() : d.objective_names;
   stmt->bind(1, d.spec_text);
   stmt->bind(2, d.spec_name);
   stmt->bind(3, static_cast<std::int64_t>(d.seed));  // two's-complement bits; read back as uint64

@@ -20,12 +20,11 @@ Status configure_writer(sqlite::Connection& connection, const WriterOptions& opt
   if (!rc) return rc.error();
   std::string got = *rc == SQLITE_ROW ? mode->column_text(0) : std::string();
   if (got != "wal") {
-    return Error{"study database " + connection.path() +
-                 ": cannot switch to WAL journal mode (got \"" + got +
+    return Error{"study database " + connection.path() + ": cannot switch to WAL journal mode (got \"" + got +
                  "\"); the file must be on a local file system"};
   }
   const char* sync = options.durability == Durability::power_loss ? "PRAGMA synchronous = FULL"
-                                                                   : "PRAGMA synchronous = NORMAL";
+                                                                  : "PRAGMA synchronous = NORMAL";
   if (auto st = connection.exec(sync); !st) return st;
   return connection.exec("PRAGMA foreign_keys = ON");
 }
@@ -55,8 +54,7 @@ StudyDb::~StudyDb() = default;
 const std::string& StudyDb::path() const { return impl_->path; }
 bool StudyDb::read_only() const { return impl_->read_only; }
 
-Expected<std::unique_ptr<StudyDb::Impl>> StudyDb::Impl::open_writer(const std::string& path,
-                                                                    WriterLock lock,
+Expected<std::unique_ptr<StudyDb::Impl>> StudyDb::Impl::open_writer(const std::string& path, WriterLock lock,
                                                                     const WriterOptions& options) {
   auto connection = sqlite::Connection::open(path, SQLITE_OPEN_READWRITE);
   if (!connection) return connection.error();

@@ -32,8 +32,8 @@ Expected<CaseState> parse_state(const std::string& path, std::int64_t id, const 
   for (CaseState s : {CaseState::pending, CaseState::leased, CaseState::done, CaseState::failed}) {
     if (text == to_string(s)) return s;
   }
-  return Error{"study database " + path + ": case " + std::to_string(id) + " has unknown state \"" +
-               text + "\""};
+  return Error{"study database " + path + ": case " + std::to_string(id) + " has unknown state \"" + text +
+               "\""};
 }
 
 constexpr const char* kCaseColumns =
@@ -179,10 +179,14 @@ Expected<StateCounts> StudyDb::state_counts() {
     if (*rc != SQLITE_ROW) break;
     std::string state = stmt->column_text(0);
     std::int64_t n = stmt->column_int64(1);
-    if (state == "pending") counts.pending = n;
-    else if (state == "leased") counts.leased = n;
-    else if (state == "done") counts.done = n;
-    else if (state == "failed") counts.failed = n;
+    if (state == "pending")
+      counts.pending = n;
+    else if (state == "leased")
+      counts.leased = n;
+    else if (state == "done")
+      counts.done = n;
+    else if (state == "failed")
+      counts.failed = n;
   }
   return counts;
 }

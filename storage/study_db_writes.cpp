@@ -46,8 +46,7 @@ Expected<WriterStatements> WriterStatements::prepare(sqlite::Connection& connect
 namespace {
 
 // An UPDATE that changed nothing: the case is final (or does not exist).
-Expected<EventOutcome> not_applied(WriterStatements& s, std::int64_t case_id,
-                                   EventOutcome if_exists) {
+Expected<EventOutcome> not_applied(WriterStatements& s, std::int64_t case_id, EventOutcome if_exists) {
   s.case_exists.bind(1, case_id);
   auto rc = s.case_exists.step();
   s.case_exists.reset();
@@ -64,8 +63,7 @@ Expected<EventOutcome> apply_one(sqlite::Connection& db, WriterStatements& s, co
   return not_applied(s, e.case_id, EventOutcome::stale);
 }
 
-Expected<EventOutcome> apply_one(sqlite::Connection& db, WriterStatements& s,
-                                 const CaseRequeue& e) {
+Expected<EventOutcome> apply_one(sqlite::Connection& db, WriterStatements& s, const CaseRequeue& e) {
   s.requeue.bind(1, e.case_id);
   s.requeue.bind(2, e.kind);
   s.requeue.bind(3, e.message);
@@ -93,8 +91,7 @@ Expected<EventOutcome> apply_one(sqlite::Connection& db, WriterStatements& s, co
   return EventOutcome::applied;
 }
 
-Expected<EventOutcome> apply_one(sqlite::Connection& db, WriterStatements& s,
-                                 const CaseFailure& e) {
+Expected<EventOutcome> apply_one(sqlite::Connection& db, WriterStatements& s, const CaseFailure& e) {
   s.mark_failed.bind(1, e.case_id);
   s.mark_failed.bind(2, e.kind);
   s.mark_failed.bind(3, e.message);
@@ -112,9 +109,15 @@ void count(BatchReport& report, const CaseEvent& event, EventOutcome outcome) {
       if (std::holds_alternative<CaseResult>(event)) ++report.results_recorded;
       if (std::holds_alternative<CaseFailure>(event)) ++report.failures_recorded;
       break;
-    case EventOutcome::duplicate: ++report.duplicates; break;
-    case EventOutcome::stale: ++report.stale; break;
-    case EventOutcome::unknown_case: ++report.unknown; break;
+    case EventOutcome::duplicate:
+      ++report.duplicates;
+      break;
+    case EventOutcome::stale:
+      ++report.stale;
+      break;
+    case EventOutcome::unknown_case:
+      ++report.unknown;
+      break;
   }
 }
 

@@ -27,10 +27,10 @@ struct StudyDefinition {
 
 // One member of the ensemble as created. Immutable once stored.
 struct CaseDefinition {
-  std::int64_t id = 0;          // 0 is the baseline by convention; unique in a study
-  bool is_baseline = false;     // runs baseline_deck_text (deck_ref "baseline") instead of the study deck
-  std::string design_json;      // JSON object: variable name -> value (SI units of the target field)
-  std::string overrides_json;   // JSON array of [path, value] pairs, applied in order to the study deck
+  std::int64_t id = 0;         // 0 is the baseline by convention; unique in a study
+  bool is_baseline = false;    // runs baseline_deck_text (deck_ref "baseline") instead of the study deck
+  std::string design_json;     // JSON object: variable name -> value (SI units of the target field)
+  std::string overrides_json;  // JSON array of [path, value] pairs, applied in order to the study deck
 };
 
 enum class CaseState { pending, leased, done, failed };
@@ -47,17 +47,18 @@ struct CaseRecord {
   int attempts = 0;                    // leases granted so far (one lease = one attempt to run it)
   // For a failed case, why it failed. For a pending case that was requeued,
   // the last reason it came back (so a retry policy survives a resume).
-  std::string failure_kind;            // "diverged", "invalid", "timeout", "worker_lost", ...
+  std::string failure_kind;  // "diverged", "invalid", "timeout", "worker_lost", ...
   std::string failure_message;
-  double failure_t_s = std::numeric_limits<double>::quiet_NaN();  // s: time of divergence, NaN if not diverged
-  std::string failure_worker;          // worker that reported the failure; may be empty
+  double failure_t_s =
+      std::numeric_limits<double>::quiet_NaN();  // s: time of divergence, NaN if not diverged
+  std::string failure_worker;                    // worker that reported the failure; may be empty
 };
 
 // The paper's metrics (docs/model-equations.md section 6) of one run.
 struct CaseMetrics {
-  double e_viv = 0.0;                 // J: VIV energy input E_VIV(t_b), signed
-  double e_drag = 0.0;                // J: drag energy E_drag(t_b), signed
-  std::array<double, 3> p2p{};        // m: peak-to-peak y displacement at sensors 1..3
+  double e_viv = 0.0;           // J: VIV energy input E_VIV(t_b), signed
+  double e_drag = 0.0;          // J: drag energy E_drag(t_b), signed
+  std::array<double, 3> p2p{};  // m: peak-to-peak y displacement at sensors 1..3
 };
 
 // How the solver ran.
@@ -72,18 +73,18 @@ struct CaseResult {
   std::int64_t case_id = 0;
   CaseMetrics metrics;
   SolverStats stats;
-  double wall_s = 0.0;             // s: wall time of the run on the worker
-  std::string worker;              // worker id that ran it
-  std::int64_t recorded_ms = 0;    // ms since the Unix epoch; 0 when recording means "now"
+  double wall_s = 0.0;           // s: wall time of the run on the worker
+  std::string worker;            // worker id that ran it
+  std::int64_t recorded_ms = 0;  // ms since the Unix epoch; 0 when recording means "now"
 };
 
 // A run that ended the case for good (the retry policy is the coordinator's).
 struct CaseFailure {
   std::int64_t case_id = 0;
-  std::string kind;                // "diverged", "invalid", "timeout", "worker_lost"
+  std::string kind;  // "diverged", "invalid", "timeout", "worker_lost"
   std::string message;
   double t_s = std::numeric_limits<double>::quiet_NaN();  // s: simulated time of divergence, NaN otherwise
-  std::string worker;              // last worker that ran it; may be empty
+  std::string worker;                                     // last worker that ran it; may be empty
 };
 
 // A lease handed to a worker: the case is leased until the deadline.

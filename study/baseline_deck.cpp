@@ -87,9 +87,8 @@ deck::Deck make_baseline_deck(const deck::Deck& deck, const BnesLayout& layout) 
     kept.point_id = point_ids[slider.point_id];
     base.sliders.push_back(kept);
   }
-  std::erase_if(base.line_types, [&](const deck::LineType& type) {
-    return layout.chord_line_types.count(type.name) > 0;
-  });
+  std::erase_if(base.line_types,
+                [&](const deck::LineType& type) { return layout.chord_line_types.count(type.name) > 0; });
   base.outputs.clear();
   for (const std::string& channel : deck.outputs) {
     if (auto kept = remap_channel(channel, line_ids, point_ids)) base.outputs.push_back(*kept);

@@ -43,8 +43,7 @@ std::string bnes_shape(const deck::Deck& deck, const deck::Point& point, BnesDev
 
 }  // namespace
 
-Expected<BnesLayout> find_bnes(const deck::Deck& deck,
-                               const std::optional<std::vector<int>>& explicit_points,
+Expected<BnesLayout> find_bnes(const deck::Deck& deck, const std::optional<std::vector<int>>& explicit_points,
                                const std::string& deck_name) {
   BnesLayout layout;
   if (explicit_points) {
@@ -59,8 +58,7 @@ Expected<BnesLayout> find_bnes(const deck::Deck& deck,
       BnesDevice device;
       std::string why = bnes_shape(deck, point, device);
       if (!why.empty()) {
-        return Error{deck_name + ": bnes point " + std::to_string(point.id) +
-                     " is not a BNES mass: " + why};
+        return Error{deck_name + ": bnes point " + std::to_string(point.id) + " is not a BNES mass: " + why};
       }
       layout.devices.push_back(std::move(device));
     }

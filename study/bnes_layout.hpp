@@ -22,12 +22,12 @@ struct BnesDevice {
 };
 
 struct BnesLayout {
-  std::vector<BnesDevice> devices;          // by point id, deck order
-  std::set<int> points;                     // BNES point ids
-  std::set<int> chord_lines;                // line ids of every chord
-  std::set<int> sliders;                    // slider ids of every BNES slider
-  std::set<std::string> chord_line_types;   // line types only chords use
-  std::set<std::string> cable_line_types;   // line types of the other lines
+  std::vector<BnesDevice> devices;         // by point id, deck order
+  std::set<int> points;                    // BNES point ids
+  std::set<int> chord_lines;               // line ids of every chord
+  std::set<int> sliders;                   // slider ids of every BNES slider
+  std::set<std::string> chord_line_types;  // line types only chords use
+  std::set<std::string> cable_line_types;  // line types of the other lines
 
   bool is_chord(int line_id) const { return chord_lines.count(line_id) > 0; }
 };
@@ -35,8 +35,7 @@ struct BnesLayout {
 // Finds the BNES masses: a Free point whose attached lines are all one-segment
 // chords ending at rod ends (R<n>A / R<n>B). With `explicit_points`, only those
 // points count, and each must have that shape. `deck_name` is for messages.
-Expected<BnesLayout> find_bnes(const deck::Deck& deck,
-                               const std::optional<std::vector<int>>& explicit_points,
+Expected<BnesLayout> find_bnes(const deck::Deck& deck, const std::optional<std::vector<int>>& explicit_points,
                                const std::string& deck_name);
 
 }  // namespace vivfarm::study

@@ -5,8 +5,7 @@
 namespace vivfarm::study {
 
 Expected<deck::Deck> case_deck(std::string_view deck_text, const std::string& deck_name,
-                               const std::vector<Override>& overrides,
-                               std::string_view context) {
+                               const std::vector<Override>& overrides, std::string_view context) {
   auto deck = deck::read_deck_text(deck_text, deck_name);
   if (!deck) return Error{std::string(context) + ": " + deck.error().message};
   if (auto applied = apply_overrides(*deck, overrides, context); !applied) {
@@ -18,13 +17,12 @@ Expected<deck::Deck> case_deck(std::string_view deck_text, const std::string& de
 Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef& c) {
   const bool baseline = c.is_baseline();
   if (!baseline && c.deck_ref != kDeckRefDesign) {
-    return Error{"study " + definition.name + " case " + std::to_string(c.id) +
-                 ": unknown deck_ref '" + c.deck_ref + "' (baseline or design)"};
+    return Error{"study " + definition.name + " case " + std::to_string(c.id) + ": unknown deck_ref '" +
+                 c.deck_ref + "' (baseline or design)"};
   }
-  const std::string name =
-      baseline ? definition.deck_name + " (baseline)" : definition.deck_name;
-  return case_deck(baseline ? definition.baseline_deck_text : definition.deck_text, name,
-                   c.overrides, "study " + definition.name + " case " + std::to_string(c.id));
+  const std::string name = baseline ? definition.deck_name + " (baseline)" : definition.deck_name;
+  return case_deck(baseline ? definition.baseline_deck_text : definition.deck_text, name, c.overrides,
+                   "study " + definition.name + " case " + std::to_string(c.id));
 }
 
 solver::RunSettings run_settings(const StudySettings& settings) {

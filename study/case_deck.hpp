@@ -19,8 +19,7 @@ Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef&
 // The same from the parts a worker receives. `deck_name` names the text in
 // messages; `context` names the case ("study p1 case 17").
 Expected<deck::Deck> case_deck(std::string_view deck_text, const std::string& deck_name,
-                               const std::vector<Override>& overrides,
-                               std::string_view context);
+                               const std::vector<Override>& overrides, std::string_view context);
 
 // The solver's settings for every case of a study.
 solver::RunSettings run_settings(const StudySettings& settings);

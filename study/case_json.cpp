@@ -52,8 +52,7 @@ Expected<std::vector<Override>> overrides_from_json(std::string_view text) {
   for (std::size_t i = 0; i < value->size(); ++i) {
     const json& pair = (*value)[i];
     if (!pair.is_array() || pair.size() != 2 || !pair[0].is_string() || !finite_number(pair[1])) {
-      return Error{"overrides: entry " + std::to_string(i) +
-                   " is not [path, finite number]"};
+      return Error{"overrides: entry " + std::to_string(i) + " is not [path, finite number]"};
     }
     overrides.emplace_back(pair[0].get<std::string>(), pair[1].get<double>());
   }
@@ -78,9 +77,9 @@ Expected<StudySettings> settings_from_json(std::string_view text) {
     return v.contains(key) && v[key].is_array() && v[key].size() == n &&
            std::all_of(v[key].begin(), v[key].end(), finite_number);
   };
-  if (!v.is_object() || !v.contains("t_end") || !finite_number(v["t_end"]) ||
-      !v.contains("scheme") || !v["scheme"].is_string() || !numbers("sensor_z", 3) ||
-      !numbers("window", 2) || (v.contains("dt") && !v["dt"].is_null() && !finite_number(v["dt"]))) {
+  if (!v.is_object() || !v.contains("t_end") || !finite_number(v["t_end"]) || !v.contains("scheme") ||
+      !v["scheme"].is_string() || !numbers("sensor_z", 3) || !numbers("window", 2) ||
+      (v.contains("dt") && !v["dt"].is_null() && !finite_number(v["dt"]))) {
     return Error{"settings: expected {t_end, dt|null, scheme, sensor_z[3], window[2]}"};
   }
   StudySettings s;

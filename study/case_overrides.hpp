@@ -16,7 +16,6 @@ namespace vivfarm::study {
 using Override = std::pair<std::string, double>;  // deck override path, value (field's SI unit)
 
 // Applies the overrides in order; the error names `context` (the case) and the path.
-Status apply_overrides(deck::Deck& deck, const std::vector<Override>& overrides,
-                       std::string_view context);
+Status apply_overrides(deck::Deck& deck, const std::vector<Override>& overrides, std::string_view context);
 
 }  // namespace vivfarm::study

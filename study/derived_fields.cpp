@@ -41,8 +41,8 @@ std::string not_one_value(const std::string& expr) {
 
 }  // namespace
 
-Expected<DerivedEvaluator> DerivedEvaluator::compile(
-    const std::vector<DerivedField>& fields, const std::vector<std::string>& variable_names) {
+Expected<DerivedEvaluator> DerivedEvaluator::compile(const std::vector<DerivedField>& fields,
+                                                     const std::vector<std::string>& variable_names) {
   auto impl = std::make_unique<Impl>();
   impl->fields = fields;
   impl->names = variable_names;
@@ -70,15 +70,14 @@ Expected<DerivedEvaluator> DerivedEvaluator::compile(
     } catch (const mu::Parser::exception_type& e) {
       std::string names;
       for (const auto& name : variable_names) names += (names.empty() ? "" : ", ") + name;
-      return Error{field.loc.where() + ": [[derived]] target '" + field.target + "': expr '" +
-                   field.expr + "': " + e.GetMsg() + " (variables: " + names + ")"};
+      return Error{field.loc.where() + ": [[derived]] target '" + field.target + "': expr '" + field.expr +
+                   "': " + e.GetMsg() + " (variables: " + names + ")"};
     }
   }
   return DerivedEvaluator(std::move(impl));
 }
 
-Expected<std::vector<double>> DerivedEvaluator::evaluate(
-    const std::map<std::string, double>& design) {
+Expected<std::vector<double>> DerivedEvaluator::evaluate(const std::map<std::string, double>& design) {
   for (std::size_t v = 0; v < impl_->names.size(); ++v) {
     auto it = design.find(impl_->names[v]);
     if (it == design.end()) {
@@ -94,14 +93,13 @@ Expected<std::vector<double>> DerivedEvaluator::evaluate(
     try {
       value = impl_->parsers[f].Eval();
     } catch (const mu::Parser::exception_type& e) {
-      return Error{field.loc.where() + ": [[derived]] target '" + field.target + "': " +
-                   e.GetMsg()};
+      return Error{field.loc.where() + ": [[derived]] target '" + field.target + "': " + e.GetMsg()};
     }
     if (!std::isfinite(value)) {
       std::ostringstream msg;
       msg.precision(17);
-      msg << field.loc.where() << ": [[derived]] target '" << field.target << "': expr '"
-          << field.expr << "' is not finite (" << value << ") for the design {";
+      msg << field.loc.where() << ": [[derived]] target '" << field.target << "': expr '" << field.expr
+          << "' is not finite (" << value << ") for the design {";
       const char* sep = "";
       for (const auto& [name, x] : design) {
         msg << sep << name << " = " << x;

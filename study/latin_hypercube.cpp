@@ -46,8 +46,7 @@ SampledDesigns sample_designs(const StudySpec& spec, std::uint64_t seed) {
   for (std::size_t v = 0; v < n_vars; ++v) {
     const DesignVariable& variable = spec.variables[v];
     std::uint32_t n = static_cast<std::uint32_t>(n_designs);
-    if (auto tile = spec.tiles.find(variable.group);
-        !variable.group.empty() && tile != spec.tiles.end()) {
+    if (auto tile = spec.tiles.find(variable.group); !variable.group.empty() && tile != spec.tiles.end()) {
       n = static_cast<std::uint32_t>(tile->second);
     }
     out.names.push_back(variable.name);

@@ -33,10 +33,10 @@ std::vector<double> lhs_unit_column(UnitRandom& random, std::uint32_t n);
 double map_to_range(const DesignVariable& variable, double t);
 
 struct SampledDesigns {
-  std::vector<std::string> names;            // variables, spec order
-  std::vector<std::uint32_t> strata;         // per variable: n of its column
-  std::vector<std::vector<double>> unit;     // unit[d][v] in [0, 1)
-  std::vector<std::vector<double>> values;   // values[d][v], the target field's unit
+  std::vector<std::string> names;           // variables, spec order
+  std::vector<std::uint32_t> strata;        // per variable: n of its column
+  std::vector<std::vector<double>> unit;    // unit[d][v] in [0, 1)
+  std::vector<std::vector<double>> values;  // values[d][v], the target field's unit
 };
 
 // The whole ensemble of design points (no baseline here) for `seed`.

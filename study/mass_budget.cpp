@@ -31,8 +31,8 @@ Expected<MassBudget> mass_budget(const deck::Deck& deck, const BnesLayout& layou
   for (const deck::Line& line : deck.lines) {
     const deck::LineType* type = deck.find_line_type(line.type);
     if (!type) {
-      return Error{deck_name + ": line " + std::to_string(line.id) + ": unknown line type '" +
-                   line.type + "'"};
+      return Error{deck_name + ": line " + std::to_string(line.id) + ": unknown line type '" + line.type +
+                   "'"};
     }
     const double mass = type->mass_per_length * line.unstretched_length;  // kg
     (layout.is_chord(line.id) ? budget.chords : budget.cable_lines) += mass;
@@ -40,8 +40,7 @@ Expected<MassBudget> mass_budget(const deck::Deck& deck, const BnesLayout& layou
   for (const deck::Rod& rod : deck.rods) {
     const deck::RodType* type = deck.find_rod_type(rod.type);
     if (!type) {
-      return Error{deck_name + ": rod " + std::to_string(rod.id) + ": unknown rod type '" +
-                   rod.type + "'"};
+      return Error{deck_name + ": rod " + std::to_string(rod.id) + ": unknown rod type '" + rod.type + "'"};
     }
     budget.rods += type->mass_per_length * rod_length(rod);
   }
@@ -52,8 +51,8 @@ Expected<MassBudget> mass_budget(const deck::Deck& deck, const BnesLayout& layou
   return budget;
 }
 
-Expected<MassMatch> match_mass(const deck::Deck& design, const BnesLayout& layout,
-                               double baseline_total, const std::string& context) {
+Expected<MassMatch> match_mass(const deck::Deck& design, const BnesLayout& layout, double baseline_total,
+                               const std::string& context) {
   for (const deck::Line& line : design.lines) {
     if (layout.is_chord(line.id) && layout.cable_line_types.count(line.type)) {
       return Error{context + ": mass matching: chord line " + std::to_string(line.id) +
@@ -69,16 +68,15 @@ Expected<MassMatch> match_mass(const deck::Deck& design, const BnesLayout& layou
     std::ostringstream msg;
     msg.precision(10);
     msg << context << ": mass matching impossible: the cable weighs " << budget->cable()
-        << " kg and the BNES with the other masses " << rest << " kg against a baseline of "
-        << baseline_total << " kg (factor " << factor << ")";
+        << " kg and the BNES with the other masses " << rest << " kg against a baseline of " << baseline_total
+        << " kg (factor " << factor << ")";
     return Error{msg.str()};
   }
   MassMatch match;
   match.factor = factor;
   for (const deck::LineType& type : design.line_types) {
     if (layout.cable_line_types.count(type.name)) {
-      match.overrides.emplace_back(line_type_mass_path(type.name),
-                                   factor * type.mass_per_length);
+      match.overrides.emplace_back(line_type_mass_path(type.name), factor * type.mass_per_length);
     }
   }
   std::set<std::string> rod_types;

@@ -49,8 +49,8 @@ struct MassMatch {
 // overrides applied) to `baseline_total` kg. Refused when a chord shares a
 // line type with the cable (f would change the chords too) or when the BNES
 // outweigh the cable (f <= 0). `context` names the case in messages.
-Expected<MassMatch> match_mass(const deck::Deck& design, const BnesLayout& layout,
-                               double baseline_total, const std::string& context);
+Expected<MassMatch> match_mass(const deck::Deck& design, const BnesLayout& layout, double baseline_total,
+                               const std::string& context);
 
 // The override paths mass matching writes (deck/deck_override.hpp spelling).
 std::string line_type_mass_path(const std::string& type_name);

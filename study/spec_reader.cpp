@@ -8,17 +8,15 @@
 #include <set>
 #include <sstream>
 
+#include "base/text_file.hpp"
 #include "solver/deck/deck_override.hpp"
 #include "solver/integrate/stepper.hpp"
 #include "study/derived_fields.hpp"
 #include "study/internal/spec_table.hpp"
-#include "base/text_file.hpp"
 
 namespace vivfarm::study {
 
-std::string SpecLoc::where() const {
-  return line > 0 ? file + ":" + std::to_string(line) : file;
-}
+std::string SpecLoc::where() const { return line > 0 ? file + ":" + std::to_string(line) : file; }
 
 namespace {
 
@@ -35,8 +33,7 @@ bool is_identifier(const std::string& name) {
   return true;
 }
 
-const toml::table& element_table(const toml::node& node, const std::string& source,
-                                 const char* what) {
+const toml::table& element_table(const toml::node& node, const std::string& source, const char* what) {
   const toml::table* table = node.as_table();
   if (!table) {
     throw SpecError{source + ":" + std::to_string(node.source().begin.line) + ": " + what +
@@ -57,7 +54,8 @@ void read_settings(SpecTable& top, StudySpec& spec, const std::string& source) {
     }
     s.scheme = t.string("scheme", std::string("auto"));
     if (!integrate::is_known_scheme(s.scheme))
-      t.fail("scheme", "unknown time scheme '" + s.scheme + "' (supported: " + integrate::kKnownSchemes + ")");
+      t.fail("scheme",
+             "unknown time scheme '" + s.scheme + "' (supported: " + integrate::kKnownSchemes + ")");
     t.reject_unknown_keys();
   }
   s.window = {0.0, std::min(10.0, s.t_end)};
@@ -70,7 +68,8 @@ void read_settings(SpecTable& top, StudySpec& spec, const std::string& source) {
     if (!(w[0] >= 0 && w[0] < w[1] && w[1] <= s.t_end)) {
       char t_end[32];  // the shortest text that reads back to t_end
       const auto written = std::to_chars(t_end, t_end + sizeof t_end, s.t_end);
-      t.fail("window", "must be [t_a, t_b] with 0 <= t_a < t_b <= t_end (" + std::string(t_end, written.ptr) + " s)");
+      t.fail("window",
+             "must be [t_a, t_b] with 0 <= t_a < t_b <= t_end (" + std::string(t_end, written.ptr) + " s)");
     }
     s.window = {w[0], w[1]};
     t.reject_unknown_keys();
@@ -94,8 +93,7 @@ void read_sampling(SpecTable& top, StudySpec& spec, const std::string& source) {
       std::string group(key.str());
       std::int64_t count = tt.integer(group);
       if (count < 1 || count > n) {
-        tt.fail(group, "distinct tuples must be between 1 and n_designs (" +
-                           std::to_string(n) + ")");
+        tt.fail(group, "distinct tuples must be between 1 and n_designs (" + std::to_string(n) + ")");
       }
       spec.tiles[group] = static_cast<int>(count);
       spec.tile_locs[group] = {source, tt.line_of(group)};
@@ -111,8 +109,7 @@ void read_variables(SpecTable& top, StudySpec& spec, const std::string& source) 
   int index = 0;
   for (const toml::node& node : *vars) {
     ++index;
-    SpecTable t(element_table(node, source, "variable"), source,
-                "[[variable]] #" + std::to_string(index));
+    SpecTable t(element_table(node, source, "variable"), source, "[[variable]] #" + std::to_string(index));
     DesignVariable v;
     v.loc = t.loc();
     v.name = t.string("name");
@@ -144,8 +141,7 @@ void read_derived_and_fixed(SpecTable& top, StudySpec& spec, const std::string& 
     int index = 0;
     for (const toml::node& node : *derived) {
       ++index;
-      SpecTable t(element_table(node, source, "derived"), source,
-                  "[[derived]] #" + std::to_string(index));
+      SpecTable t(element_table(node, source, "derived"), source, "[[derived]] #" + std::to_string(index));
       DerivedField d;
       d.loc = t.loc();
       d.target = deck::canonical_path(t.string("target"));  // one spelling per field
@@ -158,8 +154,7 @@ void read_derived_and_fixed(SpecTable& top, StudySpec& spec, const std::string& 
     int index = 0;
     for (const toml::node& node : *fixed) {
       ++index;
-      SpecTable t(element_table(node, source, "fixed"), source,
-                  "[[fixed]] #" + std::to_string(index));
+      SpecTable t(element_table(node, source, "fixed"), source, "[[fixed]] #" + std::to_string(index));
       FixedField f;
       f.loc = t.loc();
       f.target = deck::canonical_path(t.string("target"));  // one spelling per field
@@ -177,8 +172,8 @@ void check_consistency(const StudySpec& spec, const std::string& source) {
     if (target.empty()) throw SpecError{loc.where() + ": target must not be empty"};
     auto [it, fresh] = writers.emplace(target, loc);
     if (!fresh) {
-      throw SpecError{loc.where() + ": target '" + target + "' is already set at " +
-                      it->second.where() + "; a deck field has one writer"};
+      throw SpecError{loc.where() + ": target '" + target + "' is already set at " + it->second.where() +
+                      "; a deck field has one writer"};
     }
   };
   for (const auto& v : spec.variables) claim(v.target, v.loc);
@@ -189,8 +184,8 @@ void check_consistency(const StudySpec& spec, const std::string& source) {
     for (const auto& v : spec.variables) used = used || v.group == group;
     if (!used) {
       const auto at = spec.tile_locs.find(group);
-      throw SpecError{(at != spec.tile_locs.end() ? at->second.where() : source) + ": [sampling.tiles] group '" +
-                      group + "' is not the group of any [[variable]]"};
+      throw SpecError{(at != spec.tile_locs.end() ? at->second.where() : source) +
+                      ": [sampling.tiles] group '" + group + "' is not the group of any [[variable]]"};
     }
   }
 }
@@ -225,7 +220,9 @@ Expected<StudySpec> parse_study_spec(std::string_view text, std::string_view sou
     spec.current = top.string("current", std::string());
     if (top.has("current") && spec.current.empty())
       top.fail("current", "expected a file path (leave the key out for the file beside the deck)");
-    spec.current_loc = {source, top.line_of(top.has("current") ? "current" : top.has("current_kind") ? "current_kind" : "deck")};
+    spec.current_loc = {source, top.line_of(top.has("current")        ? "current"
+                                            : top.has("current_kind") ? "current_kind"
+                                                                      : "deck")};
     if (top.has("current_kind")) {
       std::int64_t kind = top.integer("current_kind");
       if (kind != 1 && kind != 2) top.fail("current_kind", "expected 1 (steady) or 2 (dynamic)");

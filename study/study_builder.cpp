@@ -4,9 +4,10 @@
 #include <random>
 #include <set>
 
+#include "base/text.hpp"
+#include "base/text_file.hpp"
 #include "solver/current/current_reader.hpp"
 #include "solver/deck/deck_override.hpp"
-#include "base/text.hpp"
 #include "solver/deck/deck_reader.hpp"
 #include "solver/deck/deck_writer.hpp"
 #include "solver/integrate/stepper.hpp"
@@ -16,20 +17,20 @@
 #include "study/derived_fields.hpp"
 #include "study/latin_hypercube.hpp"
 #include "study/spec_reader.hpp"
-#include "base/text_file.hpp"
 
 namespace vivfarm::study {
 
 const std::vector<std::string>& objective_names() {
-  static const std::vector<std::string> names{"abs_E_drag", "abs_E_VIV", "P2P1", "P2P2",
-                                              "P2P3"};
+  static const std::vector<std::string> names{"abs_E_drag", "abs_E_VIV", "P2P1", "P2P2", "P2P3"};
   return names;
 }
 
 namespace {
 
 // "file:line" of a key of the spec, or the spec's name when the line is not known.
-std::string where(const StudySpec& spec, const SpecLoc& loc) { return loc.file.empty() ? spec.source : loc.where(); }
+std::string where(const StudySpec& spec, const SpecLoc& loc) {
+  return loc.file.empty() ? spec.source : loc.where();
+}
 
 // Where the spec writes each target ([[variable]], [[derived]] or [[fixed]]).
 std::map<std::string, SpecLoc> target_lines(const StudySpec& spec) {
@@ -42,13 +43,14 @@ std::map<std::string, SpecLoc> target_lines(const StudySpec& spec) {
 
 // Applies `overrides` in order; one the deck refuses is named at the spec line that writes
 // its target (`written_at`, from target_lines), with the value `who` gave it.
-Status apply_at_lines(const StudySpec& spec, const std::map<std::string, SpecLoc>& written_at, deck::Deck& deck,
-                      const std::vector<Override>& overrides, const std::string& who) {
+Status apply_at_lines(const StudySpec& spec, const std::map<std::string, SpecLoc>& written_at,
+                      deck::Deck& deck, const std::vector<Override>& overrides, const std::string& who) {
   for (const auto& [path, value] : overrides) {
     if (Status applied = deck::apply_override(deck, path, value); !applied) {
       const auto at = written_at.find(path);
-      return Error{(at != written_at.end() ? where(spec, at->second) : spec.source) + ": " + who + " sets '" + path +
-                   "' to " + text::format_real(value) + ", which the deck refuses: " + applied.error().message};
+      return Error{(at != written_at.end() ? where(spec, at->second) : spec.source) + ": " + who + " sets '" +
+                   path + "' to " + text::format_real(value) +
+                   ", which the deck refuses: " + applied.error().message};
     }
   }
   return ok_status();
@@ -69,8 +71,8 @@ Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLa
     deck::Deck copy = deck;
     Status writable = field ? deck::apply_override(copy, target, *field) : Status(field.error());
     if (!writable) {
-      return Error{loc.where() + ": " + what + " target '" + target + "' in deck " + deck_name +
-                   ": " + writable.error().message};
+      return Error{loc.where() + ": " + what + " target '" + target + "' in deck " + deck_name + ": " +
+                   writable.error().message};
     }
     return ok_status();
   };
@@ -88,14 +90,17 @@ Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLa
     const bool cfl = target == "option.CFL";
     if (target != "option.dtM" && !cfl) return ok_status();
     if (cfl && dtM_given)
-      return Error{loc.where() + ": " + what + " target '" + target + "': the case decks give dtM (deck " + deck_name +
-                   " or the spec), and beside it CFL sets nothing under any scheme (as in MoorDyn); vary option.dtM "
-                   "instead"};
+      return Error{
+          loc.where() + ": " + what + " target '" + target + "': the case decks give dtM (deck " + deck_name +
+          " or the spec), and beside it CFL sets nothing under any scheme (as in MoorDyn); vary option.dtM "
+          "instead"};
     if (!own_step) return ok_status();
-    const std::string step = spec.settings.dt ? "[simulation] dt = " + text::format_real(*spec.settings.dt) + " s"
-                                              : "the auto scheme's own step";
+    const std::string step = spec.settings.dt
+                                 ? "[simulation] dt = " + text::format_real(*spec.settings.dt) + " s"
+                                 : "the auto scheme's own step";
     return Error{loc.where() + ": " + what + " target '" + target + "': the study steps at " + step +
-                 ", so the deck's " + (cfl ? "CFL" : "dtM") + " sets only the relaxation step; to vary the step, "
+                 ", so the deck's " + (cfl ? "CFL" : "dtM") +
+                 " sets only the relaxation step; to vary the step, "
                  "give [simulation] a scheme other than auto and no dt"};
   };
   for (const auto& v : spec.variables) {
@@ -137,14 +142,12 @@ std::filesystem::path current_path(const StudySpec& spec, const std::filesystem:
                                    const std::filesystem::path& deck_path, int kind) {
   if (!spec.current.empty()) return (spec_dir / spec.current).lexically_normal();
   // MoorDyn's fixed names, in the deck's folder.
-  return deck_path.parent_path() /
-         (kind == 1 ? "current_profile.txt" : "current_profile_dynamic.txt");
+  return deck_path.parent_path() / (kind == 1 ? "current_profile.txt" : "current_profile_dynamic.txt");
 }
 
 }  // namespace
 
-Expected<StudyDefinition> define_study(const StudySpec& spec,
-                                       const std::filesystem::path& spec_dir,
+Expected<StudyDefinition> define_study(const StudySpec& spec, const std::filesystem::path& spec_dir,
                                        std::uint64_t seed, std::vector<std::string>* notes) {
   const std::filesystem::path deck_path = (spec_dir / spec.deck).lexically_normal();
   auto deck_text = read_text_file(deck_path, "deck");
@@ -161,25 +164,27 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
   }
   const std::filesystem::path cur_path = current_path(spec, spec_dir, deck_path, kind);
   auto current_text = read_text_file(cur_path, "current file");
-  if (!current_text) return Error{where(spec, spec.current_loc) + ": current: " + current_text.error().message};
+  if (!current_text)
+    return Error{where(spec, spec.current_loc) + ": current: " + current_text.error().message};
   auto field = current::read_current_text(*current_text, kind, cur_path.string());
   if (!field) return Error{where(spec, spec.current_loc) + ": current: " + field.error().message};
 
   auto layout = find_bnes(*deck, spec.bnes_points, deck_path.string());
-  if (!layout) return Error{(spec.bnes_points ? where(spec, spec.bnes_loc) + ": bnes: " : std::string()) +
-                            layout.error().message};
+  if (!layout)
+    return Error{(spec.bnes_points ? where(spec, spec.bnes_loc) + ": bnes: " : std::string()) +
+                 layout.error().message};
   if (auto checked = check_targets(spec, *deck, *layout, deck_path.string()); !checked) {
     return checked.error();
   }
 
   deck::Deck with_fixed = *deck;
-  if (Status applied = apply_at_lines(spec, target_lines(spec), with_fixed, fixed_overrides(spec), "[[fixed]]");
+  if (Status applied =
+          apply_at_lines(spec, target_lines(spec), with_fixed, fixed_overrides(spec), "[[fixed]]");
       !applied)
     return applied.error();
   const std::string baseline_text = deck::write_deck(make_baseline_deck(with_fixed, *layout));
   // The stored text is what the baseline case runs: it must read back.
-  if (auto reread = deck::read_deck_text(baseline_text, deck_path.string() + " (baseline)");
-      !reread) {
+  if (auto reread = deck::read_deck_text(baseline_text, deck_path.string() + " (baseline)"); !reread) {
     return Error{"baseline deck derived from " + deck_path.string() +
                  " does not read back: " + reread.error().message};
   } else {
@@ -193,7 +198,8 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
         for (const std::string& note : start) notes->push_back(std::string(which) + ": " + note);
       if (!problems) return Error{spec.source + ": " + which + ": " + problems.error().message};
       if (!problems->empty())
-        return Error{where(spec, spec.sensors_loc) + ": [metrics] sensors_z: " + problems->front() + " (in the " + which + ")"};
+        return Error{where(spec, spec.sensors_loc) + ": [metrics] sensors_z: " + problems->front() +
+                     " (in the " + which + ")"};
     }
   }
 
@@ -214,8 +220,7 @@ Expected<StudyDefinition> define_study(const StudySpec& spec,
   return def;
 }
 
-Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
-                                              const StudyDefinition& def) {
+Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec, const StudyDefinition& def) {
   auto deck = deck::read_deck_text(def.deck_text, def.deck_name);
   if (!deck) return deck.error();
   auto baseline = deck::read_deck_text(def.baseline_deck_text, def.deck_name + " (baseline)");
@@ -282,7 +287,8 @@ std::vector<std::filesystem::path> missing_inputs(const std::filesystem::path& s
     return missing;
   }
   auto deck_text = read_text_file(deck_path, "deck");
-  auto deck = deck_text ? deck::read_deck_text(*deck_text, deck_path.string()) : Expected<deck::Deck>(deck_text.error());
+  auto deck = deck_text ? deck::read_deck_text(*deck_text, deck_path.string())
+                        : Expected<deck::Deck>(deck_text.error());
   if (!deck) return missing;
   const int kind = spec->current_kind.value_or(deck->options.Currents);
   if (kind != 1 && kind != 2) return missing;
@@ -291,7 +297,8 @@ std::vector<std::filesystem::path> missing_inputs(const std::filesystem::path& s
   return missing;
 }
 
-std::vector<std::filesystem::path> changed_inputs(const std::filesystem::path& spec_file, const std::string& deck_text,
+std::vector<std::filesystem::path> changed_inputs(const std::filesystem::path& spec_file,
+                                                  const std::string& deck_text,
                                                   const std::string& current_text, int current_kind) {
   std::vector<std::filesystem::path> changed;
   auto spec = read_study_spec(spec_file);
@@ -326,7 +333,8 @@ std::vector<std::filesystem::path> spec_input_files(const std::filesystem::path&
   return files;
 }
 
-Expected<Study> create_study(const std::filesystem::path& spec_file, std::optional<std::uint64_t> seed_if_unset) {
+Expected<Study> create_study(const std::filesystem::path& spec_file,
+                             std::optional<std::uint64_t> seed_if_unset) {
   auto spec = read_study_spec(spec_file);
   if (!spec) return spec.error();
   Study study;

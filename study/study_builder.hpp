@@ -27,21 +27,19 @@ namespace vivfarm::study {
 // checks every target against the deck and derives the baseline deck text.
 // `notes`, if given, receives what a run of the study deck and of the baseline deck
 // would warn of its start (solver::sensor_problems), prefixed with which deck.
-Expected<StudyDefinition> define_study(const StudySpec& spec,
-                                       const std::filesystem::path& spec_dir,
+Expected<StudyDefinition> define_study(const StudySpec& spec, const std::filesystem::path& spec_dir,
                                        std::uint64_t seed, std::vector<std::string>* notes = nullptr);
 
 // The baseline (id 0) then designs 1..n_designs, sampled with `definition.seed`.
-Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec,
-                                              const StudyDefinition& definition);
+Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec, const StudyDefinition& definition);
 
 // What create_study found, for the user's summary.
 struct StudyFacts {
-  BnesLayout bnes;             // in the study deck
-  MassBudget deck_mass;        // the study deck with the fixed fields, before mass matching
-  MassBudget baseline_mass;    // the baseline deck
-  bool seed_drawn = false;     // the spec gave no seed; one was drawn
-  bool mass_matching = false;  // the spec's mass_matching: every design weighs the baseline
+  BnesLayout bnes;                         // in the study deck
+  MassBudget deck_mass;                    // the study deck with the fixed fields, before mass matching
+  MassBudget baseline_mass;                // the baseline deck
+  bool seed_drawn = false;                 // the spec gave no seed; one was drawn
+  bool mass_matching = false;              // the spec's mass_matching: every design weighs the baseline
   std::vector<std::string> deck_warnings;  // the study deck's (the reader's), then its runs' start notes
 };
 
@@ -69,7 +67,8 @@ std::vector<std::filesystem::path> missing_inputs(const std::filesystem::path& s
 
 // Of the files the spec names, those that exist and no longer hold the stored texts (the
 // study deck, and the current file of kind `current_kind`).
-std::vector<std::filesystem::path> changed_inputs(const std::filesystem::path& spec_file, const std::string& deck_text,
+std::vector<std::filesystem::path> changed_inputs(const std::filesystem::path& spec_file,
+                                                  const std::string& deck_text,
                                                   const std::string& current_text, int current_kind);
 
 }  // namespace vivfarm::study

@@ -16,16 +16,16 @@
 namespace vivfarm::study {
 
 struct StudyDefinition {
-  std::string name;                 // the spec's name
-  std::string spec_text;            // the spec file as given (TOML)
-  std::string spec_name;            // where it came from, for messages
-  std::uint64_t seed = 0;           // the seed the ensemble was drawn with
-  std::string deck_text;            // study deck as read; design cases override it
-  std::string deck_name;            // its file name, for messages
-  std::string baseline_deck_text;   // BNES removed (baseline_deck.hpp); run as it is
-  std::string current_text;         // current file as read
-  std::string current_name;         // its file name, for messages
-  int current_kind = 2;             // MoorDyn Currents kind: 1 steady, 2 dynamic
+  std::string name;                // the spec's name
+  std::string spec_text;           // the spec file as given (TOML)
+  std::string spec_name;           // where it came from, for messages
+  std::uint64_t seed = 0;          // the seed the ensemble was drawn with
+  std::string deck_text;           // study deck as read; design cases override it
+  std::string deck_name;           // its file name, for messages
+  std::string baseline_deck_text;  // BNES removed (baseline_deck.hpp); run as it is
+  std::string current_text;        // current file as read
+  std::string current_name;        // its file name, for messages
+  int current_kind = 2;            // MoorDyn Currents kind: 1 steady, 2 dynamic
   StudySettings settings;
   std::vector<std::string> variable_names;   // spec order
   std::vector<std::string> objective_names;  // J = [abs_E_drag, abs_E_VIV, P2P1, P2P2, P2P3]

@@ -15,7 +15,7 @@ namespace vivfarm::study {
 // Where a spec entry came from, for messages ("p1.toml:42").
 struct SpecLoc {
   std::string file;
-  int line = 0;  // 1-based; 0 when unknown
+  int line = 0;               // 1-based; 0 when unknown
   std::string where() const;  // "file:line" or "file"
 };
 
@@ -28,7 +28,7 @@ struct DesignVariable {
   double min = 0;      // in the target field's SI unit
   double max = 0;      // in the target field's SI unit; > min
   Scale scale = Scale::Linear;
-  std::string group;   // "" or a group name; a tiled group shares a smaller LHS
+  std::string group;  // "" or a group name; a tiled group shares a smaller LHS
   SpecLoc loc;
 };
 
@@ -48,33 +48,33 @@ struct FixedField {
 
 // How each case is simulated and measured (docs/model-equations.md section 6).
 struct StudySettings {
-  double t_end = 10.0;                           // s, simulated time
-  std::optional<double> dt;                      // s; unset: the scheme chooses
-  std::string scheme = "auto";                   // solver scheme name
+  double t_end = 10.0;                                 // s, simulated time
+  std::optional<double> dt;                            // s; unset: the scheme chooses
+  std::string scheme = "auto";                         // solver scheme name
   std::array<double, 3> sensor_z{-5.0, -10.0, -19.0};  // m, P2P sensing depths at t = 0
-  std::array<double, 2> window{0.0, 10.0};       // s, P2P window [t_a, t_b]
+  std::array<double, 2> window{0.0, 10.0};             // s, P2P window [t_a, t_b]
 };
 
 struct StudySpec {
-  std::string name;                 // study name, for messages and exports
+  std::string name;                   // study name, for messages and exports
   std::optional<std::uint64_t> seed;  // unset: create_study draws one and stores it
-  std::string deck;                 // path as written, relative to the spec's folder
-  std::string current;              // path as written; "" = beside the deck, MoorDyn's name
-  std::optional<int> current_kind;  // 1 | 2; unset: the deck's Currents option
+  std::string deck;                   // path as written, relative to the spec's folder
+  std::string current;                // path as written; "" = beside the deck, MoorDyn's name
+  std::optional<int> current_kind;    // 1 | 2; unset: the deck's Currents option
   StudySettings settings;
-  int n_designs = 0;                // design cases (the baseline comes on top)
-  std::map<std::string, int> tiles; // group -> distinct tuples sampled (the paper's mass triplets)
+  int n_designs = 0;                      // design cases (the baseline comes on top)
+  std::map<std::string, int> tiles;       // group -> distinct tuples sampled (the paper's mass triplets)
   std::vector<DesignVariable> variables;  // spec order = sampling order
   std::vector<DerivedField> derived;      // spec order = override order
   std::vector<FixedField> fixed;          // spec order = override order
-  bool mass_matching = false;       // docs/model-equations.md section 5
+  bool mass_matching = false;             // docs/model-equations.md section 5
   std::optional<std::vector<int>> bnes_points;  // unset: detect BNES masses in the deck
-  std::string source;               // spec file name, for messages
-  std::string text;                 // spec text as given
+  std::string source;                           // spec file name, for messages
+  std::string text;                             // spec text as given
   // Where keys checked after parsing are written, for messages.
   SpecLoc deck_loc, bnes_loc;
-  SpecLoc current_loc;   // `current`, else `current_kind`, else `deck` (where the current comes from)
-  SpecLoc sensors_loc;   // [metrics] sensors_z, or the [metrics] table, or none
+  SpecLoc current_loc;  // `current`, else `current_kind`, else `deck` (where the current comes from)
+  SpecLoc sensors_loc;  // [metrics] sensors_z, or the [metrics] table, or none
   std::map<std::string, SpecLoc> tile_locs;  // [sampling.tiles] group -> its line
 };
 

@@ -62,8 +62,8 @@ wire::CaseOutcome run_with_solver(const CaseInput& input, const std::atomic<bool
       if (timed_out) {
         outcome.set_kind(wire::OUTCOME_TIMEOUT);
         outcome.set_message(input.context + ": stopped after the wall-time limit of " +
-                            std::to_string(input.wall_limit_s) + " s at t = " +
-                            std::to_string(run->t_end) + " s");
+                            std::to_string(input.wall_limit_s) + " s at t = " + std::to_string(run->t_end) +
+                            " s");
       } else {
         outcome.set_kind(wire::OUTCOME_ERROR);
         outcome.set_message(input.context + ": cancelled (worker stopping)");

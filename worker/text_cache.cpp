@@ -6,9 +6,7 @@
 
 namespace vivfarm::worker {
 
-bool TextCache::has(const std::string& hash) const {
-  return hash.empty() || texts_.count(hash) != 0;
-}
+bool TextCache::has(const std::string& hash) const { return hash.empty() || texts_.count(hash) != 0; }
 
 bool TextCache::store(const std::string& hash, std::string text) {
   if (proto::content_hash(text) != hash) return false;
@@ -35,8 +33,7 @@ Expected<std::shared_ptr<const deck::Deck>> TextCache::deck(const std::string& h
   return entry;
 }
 
-Expected<std::shared_ptr<const current::CurrentField>> TextCache::current(const std::string& hash,
-                                                                          int kind) {
+Expected<std::shared_ptr<const current::CurrentField>> TextCache::current(const std::string& hash, int kind) {
   using Entry = Expected<std::shared_ptr<const current::CurrentField>>;
   const auto key = std::make_pair(hash, kind);
   auto cached = currents_.find(key);

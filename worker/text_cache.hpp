@@ -22,8 +22,7 @@ class TextCache {
   bool store(const std::string& hash, std::string text);
 
   Expected<std::shared_ptr<const deck::Deck>> deck(const std::string& hash);
-  Expected<std::shared_ptr<const current::CurrentField>> current(const std::string& hash,
-                                                                 int kind);
+  Expected<std::shared_ptr<const current::CurrentField>> current(const std::string& hash, int kind);
 
   std::size_t size() const { return texts_.size(); }
 
@@ -34,8 +33,7 @@ class TextCache {
 
   std::map<std::string, std::string> texts_;
   std::map<std::string, Expected<std::shared_ptr<const deck::Deck>>> decks_;
-  std::map<std::pair<std::string, int>, Expected<std::shared_ptr<const current::CurrentField>>>
-      currents_;
+  std::map<std::pair<std::string, int>, Expected<std::shared_ptr<const current::CurrentField>>> currents_;
 };
 
 }  // namespace vivfarm::worker

@@ -46,8 +46,8 @@ Expected<Worker> Worker::create(WorkerConfig config) {
     impl->wake_endpoint =
         "inproc://vivfarm-worker-wake-" + std::to_string(reinterpret_cast<std::uintptr_t>(impl.get()));
     impl->wake.bind(impl->wake_endpoint);
-    impl->pool = std::make_unique<SolverPool>(impl->config.jobs, impl->config.runner,
-                                              impl->context, impl->wake_endpoint);
+    impl->pool = std::make_unique<SolverPool>(impl->config.jobs, impl->config.runner, impl->context,
+                                              impl->wake_endpoint);
   } catch (const zmq::error_t& e) {
     return Error{"worker: cannot set up its solver threads: " + std::string(e.what())};
   }
@@ -110,14 +110,14 @@ void Worker::Impl::send(wire::Envelope& envelope) {
 
 void Worker::Impl::wait_backoff(const std::atomic<bool>& stop) {
   const auto delay = backoff.next();
-  spdlog::warn("worker {}: nothing from the coordinator at {} for {} ms; reconnecting in {} ms",
-               config.name, config.connect, proto::kPeerTimeout.count(), delay.count());
+  spdlog::warn("worker {}: nothing from the coordinator at {} for {} ms; reconnecting in {} ms", config.name,
+               config.connect, proto::kPeerTimeout.count(), delay.count());
   dealer.reset();
   ++counters.reconnects;
   const auto until = std::chrono::steady_clock::now() + delay;
   while (!stop.load() && std::chrono::steady_clock::now() < until) {
-    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
-        kPollSlice, until - std::chrono::steady_clock::now()));
+    std::this_thread::sleep_for(
+        std::min<std::chrono::steady_clock::duration>(kPollSlice, until - std::chrono::steady_clock::now()));
     for (wire::CaseOutcome& outcome : pool->take_finished()) finish(std::move(outcome));
   }
 }
@@ -128,8 +128,7 @@ Status Worker::run(const std::atomic<bool>& stop) {
     w.open_session();
     std::vector<zmq::message_t> frames;
     while (!stop.load() && !w.fatal && !(w.config.until_done && w.complete)) {
-      zmq::pollitem_t items[] = {{w.dealer->handle(), 0, ZMQ_POLLIN, 0},
-                                 {w.wake.handle(), 0, ZMQ_POLLIN, 0}};
+      zmq::pollitem_t items[] = {{w.dealer->handle(), 0, ZMQ_POLLIN, 0}, {w.wake.handle(), 0, ZMQ_POLLIN, 0}};
       try {
         zmq::poll(items, 2, kPollSlice);
       } catch (const zmq::error_t& e) {

@@ -10,24 +10,24 @@
 #include <memory>
 #include <string>
 
-#include "worker/case_runner.hpp"
 #include "base/expected.hpp"
+#include "worker/case_runner.hpp"
 
 namespace vivfarm::worker {
 
 struct WorkerConfig {
-  std::string connect;          // coordinator endpoint, tcp://HOST:PORT
-  int jobs = 1;                 // solver threads
-  int prefetch = 1;             // cases held beyond `jobs`, so no thread waits a round trip
-  std::string name;             // in logs and the database; "" = host:pid
-  bool until_done = false;      // return from run() when the coordinator says the study is complete
-  CaseRunner runner;            // empty = solver_case_runner()
-  std::string token;            // the coordinator's shared secret, when it has one
+  std::string connect;      // coordinator endpoint, tcp://HOST:PORT
+  int jobs = 1;             // solver threads
+  int prefetch = 1;         // cases held beyond `jobs`, so no thread waits a round trip
+  std::string name;         // in logs and the database; "" = host:pid
+  bool until_done = false;  // return from run() when the coordinator says the study is complete
+  CaseRunner runner;        // empty = solver_case_runner()
+  std::string token;        // the coordinator's shared secret, when it has one
 };
 
 struct WorkerCounters {
   std::uint64_t cases_received = 0;
-  std::uint64_t outcomes_sent = 0;   // first sends, not re-sends
+  std::uint64_t outcomes_sent = 0;  // first sends, not re-sends
   std::uint64_t ok = 0;
   std::uint64_t diverged = 0;
   std::uint64_t other_failures = 0;

@@ -54,8 +54,7 @@ void Worker::Impl::on_frame(const zmq::message_t& frame) {
       // A burst of Rejoins (one per message the coordinator did not place)
       // gets one Ready: a second would announce credit already spent.
       if (now - last_ready >= proto::kHeartbeatInterval) {
-        spdlog::info("worker {}: the coordinator does not know this worker; announcing again",
-                     config.name);
+        spdlog::info("worker {}: the coordinator does not know this worker; announcing again", config.name);
         announce();
       }
       return;
@@ -68,10 +67,10 @@ void Worker::Impl::on_frame(const zmq::message_t& frame) {
     case wire::Envelope::kRefusal: {
       const wire::Refusal& refusal = envelope.refusal();
       if (refusal.reason() == wire::REFUSAL_WRONG_VERSION) {
-        fatal = Error{"worker " + config.name + ": the coordinator at " + config.connect +
-                      " refused this worker (protocol version " +
-                      std::to_string(proto::kProtocolVersion) + "; it speaks " +
-                      std::to_string(refusal.supported_version()) + "): " + refusal.message()};
+        fatal =
+            Error{"worker " + config.name + ": the coordinator at " + config.connect +
+                  " refused this worker (protocol version " + std::to_string(proto::kProtocolVersion) +
+                  "; it speaks " + std::to_string(refusal.supported_version()) + "): " + refusal.message()};
         spdlog::error("{}", fatal->message);
         return;
       }
@@ -81,14 +80,12 @@ void Worker::Impl::on_frame(const zmq::message_t& frame) {
         spdlog::error("{}", fatal->message);
         return;
       }
-      spdlog::warn("worker {}: the coordinator refused a message: {}", config.name,
-                   refusal.message());
+      spdlog::warn("worker {}: the coordinator refused a message: {}", config.name, refusal.message());
       return;
     }
     default:
       ++counters.refused_frames;
-      spdlog::warn("worker {}: ignored an unexpected '{}' message", config.name,
-                   proto::body_name(envelope));
+      spdlog::warn("worker {}: ignored an unexpected '{}' message", config.name, proto::body_name(envelope));
       return;
   }
 }
@@ -112,7 +109,7 @@ void Worker::Impl::dispatch_or_wait(wire::CaseAssignment assignment, SteadyTime 
     return;
   }
   const std::string label = "case " + std::to_string(assignment.case_id()) + " (attempt " +
-                              std::to_string(assignment.attempt()) + ")";
+                            std::to_string(assignment.attempt()) + ")";
   wire::CaseOutcome header;
   header.set_study_key(assignment.study_key());
   header.set_case_id(assignment.case_id());
@@ -156,8 +153,7 @@ void Worker::Impl::on_text(const wire::TextReply& reply) {
     // Not this coordinator's study (it was restarted on another one), or a
     // corrupted text: these cases cannot run here. Their slots are free again.
     spdlog::warn("worker {}: text {} {}; dropping {} case(s)", config.name, reply.hash(),
-                 reply.found() ? "does not match its hash" : "is unknown to the coordinator",
-                 cases.size());
+                 reply.found() ? "does not match its hash" : "is unknown to the coordinator", cases.size());
     held -= static_cast<int>(cases.size());
     wire::Envelope credit = proto::make_envelope();
     credit.mutable_credit()->set_cases(static_cast<std::uint32_t>(cases.size()));
@@ -170,9 +166,15 @@ void Worker::Impl::on_text(const wire::TextReply& reply) {
 void Worker::Impl::finish(wire::CaseOutcome outcome) {
   --held;
   switch (outcome.kind()) {
-    case wire::OUTCOME_OK: ++counters.ok; break;
-    case wire::OUTCOME_DIVERGED: ++counters.diverged; break;
-    default: ++counters.other_failures; break;
+    case wire::OUTCOME_OK:
+      ++counters.ok;
+      break;
+    case wire::OUTCOME_DIVERGED:
+      ++counters.diverged;
+      break;
+    default:
+      ++counters.other_failures;
+      break;
   }
   if (outcome.kind() != wire::OUTCOME_OK) {
     spdlog::info("worker {}: case {} {}: {}", config.name, outcome.case_id(),

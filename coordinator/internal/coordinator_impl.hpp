@@ -17,10 +17,10 @@
 
 #include "coordinator/case_scheduler.hpp"
 #include "coordinator/coordinator.hpp"
-#include "coordinator/rate_meter.hpp"
-#include "storage/case_update_batch.hpp"
-#include "results/study_front.hpp"
 #include "coordinator/internal/study_catalog.hpp"
+#include "coordinator/rate_meter.hpp"
+#include "results/study_front.hpp"
+#include "storage/case_update_batch.hpp"
 
 namespace vivfarm::coordinator {
 
@@ -75,7 +75,7 @@ struct Coordinator::Impl {
   RateMeter rate;
   RejectedFrames rejected;
   std::chrono::steady_clock::time_point last_refusal_log{};  // refused Readies: one log line a second
-  std::uint64_t duplicates = 0;  // late or duplicate outcomes, and foreign ones
+  std::uint64_t duplicates = 0;                              // late or duplicate outcomes, and foreign ones
   std::unordered_map<WorkerId, TimeMs> last_sent;
   std::unordered_set<WorkerId> told_complete;
   TimeMs started = 0;

@@ -7,8 +7,8 @@ namespace vivfarm::coordinator {
 
 std::string study_key_of(const storage::StudyDefinition& d) {
   std::string all;
-  for (const std::string* part : {&d.spec_text, &d.deck_text, &d.baseline_deck_text,
-                                  &d.current_text, &d.settings_json}) {
+  for (const std::string* part :
+       {&d.spec_text, &d.deck_text, &d.baseline_deck_text, &d.current_text, &d.settings_json}) {
     all += *part;
     all += '\0';
   }

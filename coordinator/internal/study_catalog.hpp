@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "base/expected.hpp"
-#include "storage/study_db.hpp"
 #include "proto/vivfarm.pb.h"
+#include "storage/study_db.hpp"
 
 namespace vivfarm::coordinator {
 
@@ -19,8 +19,7 @@ class StudyCatalog {
  public:
   // Fails (naming the case) when a stored settings or overrides text does not parse.
   static Expected<StudyCatalog> build(const storage::StudyDefinition& definition,
-                                      const std::vector<storage::CaseRecord>& cases,
-                                      double wall_limit_s);
+                                      const std::vector<storage::CaseRecord>& cases, double wall_limit_s);
 
   const std::string& study_key() const { return study_key_; }
   bool is_baseline(std::int64_t case_id) const;

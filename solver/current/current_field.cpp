@@ -63,8 +63,7 @@ CurrentField CurrentField::steady(std::vector<double> z, std::vector<Vec3> u) {
   return f;
 }
 
-CurrentField CurrentField::dynamic(std::vector<double> z, std::vector<double> t,
-                                   std::vector<Vec3> u) {
+CurrentField CurrentField::dynamic(std::vector<double> z, std::vector<double> t, std::vector<Vec3> u) {
   CurrentField f;
   f.z_ = std::move(z);
   f.t_ = std::move(t);

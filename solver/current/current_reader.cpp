@@ -22,9 +22,8 @@ struct NumberRow {
 };
 
 // Every non-blank line from index `first` on, as numbers.
-Expected<std::vector<NumberRow>> number_rows(const std::vector<text::NumberedLine>& lines,
-                                             std::size_t first, const std::string& name,
-                                             std::string_view what) {
+Expected<std::vector<NumberRow>> number_rows(const std::vector<text::NumberedLine>& lines, std::size_t first,
+                                             const std::string& name, std::string_view what) {
   std::vector<NumberRow> rows;
   for (std::size_t i = first; i < lines.size(); ++i) {
     if (text::is_blank(lines[i].text)) continue;
@@ -44,15 +43,13 @@ Status check_ascending(const std::vector<double>& xs, const std::vector<int>& li
                        std::string_view what) {
   for (std::size_t i = 1; i < xs.size(); ++i)
     if (!(xs[i] > xs[i - 1]))
-      return text::expected_error(name, lines[i],
-                                  std::string(what) + " strictly ascending (after " +
-                                      text::format_real(xs[i - 1]) + ")",
-                                  tokens[i]);
+      return text::expected_error(
+          name, lines[i],
+          std::string(what) + " strictly ascending (after " + text::format_real(xs[i - 1]) + ")", tokens[i]);
   return ok_status();
 }
 
-Expected<CurrentField> read_steady(const std::vector<text::NumberedLine>& lines,
-                                   const std::string& name) {
+Expected<CurrentField> read_steady(const std::vector<text::NumberedLine>& lines, const std::string& name) {
   Expected<std::vector<NumberRow>> rows = number_rows(lines, 3, name, "a profile row 'z ux [uy [uz]]'");
   if (!rows) return rows.error();
   if (rows->empty())
@@ -81,11 +78,9 @@ Expected<CurrentField> read_steady(const std::vector<text::NumberedLine>& lines,
   return CurrentField::steady(std::move(z), std::move(u));
 }
 
-Expected<CurrentField> read_dynamic(const std::vector<text::NumberedLine>& lines,
-                                    const std::string& name) {
+Expected<CurrentField> read_dynamic(const std::vector<text::NumberedLine>& lines, const std::string& name) {
   if (lines.size() < 5 || text::is_blank(lines[4].text))
-    return text::expected_error(name, 5, "the z levels (m) on line 5",
-                                lines.size() < 5 ? "end of file" : "");
+    return text::expected_error(name, 5, "the z levels (m) on line 5", lines.size() < 5 ? "end of file" : "");
   std::vector<double> z;
   const std::vector<std::string> z_tokens = text::raw_fields(lines[4].text);
   for (const std::string& f : z_tokens) {
@@ -93,8 +88,7 @@ Expected<CurrentField> read_dynamic(const std::vector<text::NumberedLine>& lines
     if (!v) return text::expected_error(name, 5, "the z levels (m) as numbers", f);
     z.push_back(*v);
   }
-  if (Status s = check_ascending(z, std::vector<int>(z.size(), 5), z_tokens, name, "z levels");
-      !s)
+  if (Status s = check_ascending(z, std::vector<int>(z.size(), 5), z_tokens, name, "z levels"); !s)
     return s.error();
   Expected<std::vector<NumberRow>> rows =
       number_rows(lines, 6, name, "a time row 't ux(z1..zn) [uy(..) [uz(..)]]'");
@@ -111,17 +105,16 @@ Expected<CurrentField> read_dynamic(const std::vector<text::NumberedLine>& lines
   for (const NumberRow& r : *rows) {
     const std::size_t n = r.values.size();
     if (n != 1 + nz && n != 1 + 2 * nz && n != 1 + 3 * nz)
-      return text::expected_error(
-          name, r.line,
-          "1 + " + std::to_string(nz) + ", 1 + " + std::to_string(2 * nz) + " or 1 + " +
-              std::to_string(3 * nz) + " values (t, then ux, uy, uz at the " + std::to_string(nz) +
-              " z levels), " + std::to_string(n) + " in",
-          excerpt(r.text));
+      return text::expected_error(name, r.line,
+                                  "1 + " + std::to_string(nz) + ", 1 + " + std::to_string(2 * nz) +
+                                      " or 1 + " + std::to_string(3 * nz) +
+                                      " values (t, then ux, uy, uz at the " + std::to_string(nz) +
+                                      " z levels), " + std::to_string(n) + " in",
+                                  excerpt(r.text));
     if (n != width)
       return text::expected_error(name, r.line,
                                   std::to_string(width) + " values, as in the first row (line " +
-                                      std::to_string(rows->front().line) + "), " +
-                                      std::to_string(n) + " in",
+                                      std::to_string(rows->front().line) + "), " + std::to_string(n) + " in",
                                   excerpt(r.text));
     t.push_back(r.values[0]);
     at.push_back(r.line);
@@ -139,19 +132,19 @@ Expected<CurrentField> read_dynamic(const std::vector<text::NumberedLine>& lines
 
 }  // namespace
 
-Expected<CurrentField> read_current_text(std::string_view content, int kind,
-                                         const std::string& name) {
+Expected<CurrentField> read_current_text(std::string_view content, int kind, const std::string& name) {
   const std::vector<text::NumberedLine> lines = text::split_lines(content);
   if (kind == 1) return read_steady(lines, name);
   if (kind == 2) return read_dynamic(lines, name);
-  return Error{name + ": expected a current file kind of 1 (steady profile) or 2 (dynamic "
-                      "profile), got " +
+  return Error{name +
+               ": expected a current file kind of 1 (steady profile) or 2 (dynamic "
+               "profile), got " +
                std::to_string(kind)};
 }
 
 Expected<CurrentField> read_current_file(const std::filesystem::path& path, int kind) {
-  Expected<std::string> content = read_text_file(
-      path, kind == 2 ? "dynamic current profile" : "current profile");
+  Expected<std::string> content =
+      read_text_file(path, kind == 2 ? "dynamic current profile" : "current profile");
   if (!content) return content.error();
   return read_current_text(*content, kind, path.string());
 }
@@ -159,15 +152,12 @@ Expected<CurrentField> read_current_file(const std::filesystem::path& path, int 
 std::filesystem::path default_current_path(const deck::Deck& deck) {
   const int kind = deck.options.Currents;
   if (kind != 1 && kind != 2) return {};
-  return deck.path.parent_path() /
-         (kind == 1 ? "current_profile.txt" : "current_profile_dynamic.txt");
+  return deck.path.parent_path() / (kind == 1 ? "current_profile.txt" : "current_profile_dynamic.txt");
 }
 
-Expected<CurrentField> read_deck_current(const deck::Deck& deck,
-                                         const std::filesystem::path& file) {
+Expected<CurrentField> read_deck_current(const deck::Deck& deck, const std::filesystem::path& file) {
   if (deck.options.Currents == 0) return CurrentField{};
-  return read_current_file(file.empty() ? default_current_path(deck) : file,
-                           deck.options.Currents);
+  return read_current_file(file.empty() ? default_current_path(deck) : file, deck.options.Currents);
 }
 
 }  // namespace vivfarm::current

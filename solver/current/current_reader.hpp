@@ -27,8 +27,7 @@ std::filesystem::path default_current_path(const deck::Deck& deck);
 
 // The deck's current: still water for Currents 0, else `file` if given, or the
 // default file beside the deck.
-Expected<CurrentField> read_deck_current(const deck::Deck& deck,
-                                         const std::filesystem::path& file = {});
+Expected<CurrentField> read_deck_current(const deck::Deck& deck, const std::filesystem::path& file = {});
 
 }  // namespace vivfarm::current
 

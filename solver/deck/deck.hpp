@@ -40,10 +40,10 @@ struct LineType {
 
 struct RodType {
   std::string name;
-  double diameter = 0;         // m
-  double mass_per_length = 0;  // kg/m
-  double Cd = 0, Ca = 0;       // -, transverse coefficients
-  double CdEnd = 0, CaEnd = 0; // -, end-face coefficients
+  double diameter = 0;          // m
+  double mass_per_length = 0;   // kg/m
+  double Cd = 0, Ca = 0;        // -, transverse coefficients
+  double CdEnd = 0, CaEnd = 0;  // -, end-face coefficients
   SourceLoc loc;
 };
 
@@ -53,36 +53,36 @@ enum class Attachment { Fixed, Free, Coupled, Pinned, Body };
 struct Body {
   int id = 0;
   Attachment attachment = Attachment::Fixed;  // Fixed is all the solver simulates
-  std::array<double, 6> pose{};  // m, m, m, deg, deg, deg: x y z roll pitch yaw
-  double mass = 0;               // kg
-  Vec3 cg{};                     // m, body frame
-  Vec3 inertia{};                // kg m^2
-  double volume = 0;             // m^3
-  Vec3 CdA{};                    // m^2
-  Vec3 Ca{};                     // -
+  std::array<double, 6> pose{};               // m, m, m, deg, deg, deg: x y z roll pitch yaw
+  double mass = 0;                            // kg
+  Vec3 cg{};                                  // m, body frame
+  Vec3 inertia{};                             // kg m^2
+  double volume = 0;                          // m^3
+  Vec3 CdA{};                                 // m^2
+  Vec3 Ca{};                                  // -
   SourceLoc loc;
 };
 
 struct Rod {
   int id = 0;
-  std::string type;              // RodType name
+  std::string type;  // RodType name
   Attachment attachment = Attachment::Fixed;
-  int body_id = 0;               // when attachment == Body
-  Vec3 end_a{}, end_b{};         // m, as the deck gives them (body frame for Body rods)
+  int body_id = 0;        // when attachment == Body
+  Vec3 end_a{}, end_b{};  // m, as the deck gives them (body frame for Body rods)
   int num_segs = 1;
-  std::string outputs;           // MoorDyn output flags, e.g. "pv"
+  std::string outputs;  // MoorDyn output flags, e.g. "pv"
   SourceLoc loc;
 };
 
 struct Point {
   int id = 0;
   Attachment attachment = Attachment::Fixed;
-  int body_id = 0;               // when attachment == Body
-  Vec3 pos{};                    // m (body frame for Body points)
-  double mass = 0;               // kg
-  double volume = 0;             // m^3
-  double CdA = 0;                // m^2
-  double Ca = 0;                 // -
+  int body_id = 0;    // when attachment == Body
+  Vec3 pos{};         // m (body frame for Body points)
+  double mass = 0;    // kg
+  double volume = 0;  // m^3
+  double CdA = 0;     // m^2
+  double Ca = 0;      // -
   SourceLoc loc;
 };
 
@@ -90,16 +90,16 @@ struct Point {
 struct LineEnd {
   enum class Kind { Point, RodA, RodB };
   Kind kind = Kind::Point;
-  int id = 0;                    // point id or rod id
+  int id = 0;  // point id or rod id
 };
 
 struct Line {
   int id = 0;
-  std::string type;              // LineType name
+  std::string type;  // LineType name
   LineEnd end_a, end_b;
-  double unstretched_length = 0; // m
+  double unstretched_length = 0;  // m
   int num_segs = 1;
-  std::string outputs;           // MoorDyn output flags, e.g. "pvVD", "-" for none
+  std::string outputs;  // MoorDyn output flags, e.g. "pvVD", "-" for none
   SourceLoc loc;
 };
 
@@ -109,44 +109,44 @@ struct Slider {
   int id = 0;
   int point_id = 0;
   int rod_id = 0;
-  Vec3 ref_dir{0, 1, 0};         // d, global; default +y
+  Vec3 ref_dir{0, 1, 0};  // d, global; default +y
   SourceLoc loc;
 };
 
 // The OPTIONS section. Defaults are MoorDyn v2's; `given` records which
 // keywords the deck set (canonical names), `unknown` what the solver ignores.
 struct Options {
-  double dtM = 0.001;            // s, integration time step (from CFL when not given)
-  double CFL = 0.5;              // -, MoorDyn's Courant factor, used only when dtM is not given
-  std::string tScheme = "RK2";   // MoorDyn scheme name as written
-  double g = 9.80665;            // m/s^2
-  double WtrDpth = 0;            // m, positive; 0 means "not given"
-  double WtrDnsty = 1025;        // kg/m^3
-  int Currents = 0;              // 0 none, 1 steady profile file, 2 dynamic profile file
-  double kBot = 3.0e6;           // Pa/m, seabed stiffness
-  double cBot = 3.0e5;           // Pa s/m, seabed damping
-  double dtIC = 1.0;             // s, IC convergence check period
-  double TmaxIC = 120;           // s, max IC relaxation time; 0 = no relaxation
-  double CdScaleIC = 5;          // -, drag scale during IC relaxation
-  double threshIC = 0.001;       // -, relative tension change for IC convergence
+  double dtM = 0.001;           // s, integration time step (from CFL when not given)
+  double CFL = 0.5;             // -, MoorDyn's Courant factor, used only when dtM is not given
+  std::string tScheme = "RK2";  // MoorDyn scheme name as written
+  double g = 9.80665;           // m/s^2
+  double WtrDpth = 0;           // m, positive; 0 means "not given"
+  double WtrDnsty = 1025;       // kg/m^3
+  int Currents = 0;             // 0 none, 1 steady profile file, 2 dynamic profile file
+  double kBot = 3.0e6;          // Pa/m, seabed stiffness
+  double cBot = 3.0e5;          // Pa s/m, seabed damping
+  double dtIC = 1.0;            // s, IC convergence check period
+  double TmaxIC = 120;          // s, max IC relaxation time; 0 = no relaxation
+  double CdScaleIC = 5;         // -, drag scale during IC relaxation
+  double threshIC = 0.001;      // -, relative tension change for IC convergence
   int ICgenDynamic = 0;
-  double dtOut = 0;              // s, output period; 0 = every step
+  double dtOut = 0;                // s, output period; 0 = every step
   double FrictionCoefficient = 0;  // -, seabed Coulomb friction mu_kinetic
-  double FricDamp = 200;         // -, seabed friction damping (MoorDyn's FricDamp)
-  double StatDynFricScale = 1.0; // -, static/kinetic friction ratio
+  double FricDamp = 200;           // -, seabed friction damping (MoorDyn's FricDamp)
+  double StatDynFricScale = 1.0;   // -, static/kinetic friction ratio
   int writeLog = 0;
-  std::map<std::string, std::string> given;     // canonical keyword -> raw value text
-  std::map<std::string, SourceLoc> given_at;    // canonical keyword -> the row that gave it
-  std::map<std::string, SourceLoc> unknown;     // keyword as written -> where
+  std::map<std::string, std::string> given;   // canonical keyword -> raw value text
+  std::map<std::string, SourceLoc> given_at;  // canonical keyword -> the row that gave it
+  std::map<std::string, SourceLoc> unknown;   // keyword as written -> where
   // When dtM is derived from CFL: the index in Deck::warnings of the note that
   // quotes it, so that an override deriving it again can say the new step.
   std::optional<std::size_t> derived_dtM_note;
-  SourceLoc derived_dtM_at;     // the row that note names
+  SourceLoc derived_dtM_at;  // the row that note names
 };
 
 struct Deck {
-  std::filesystem::path path;    // the file it was read from (empty if from text)
-  std::string title;             // second line of the file
+  std::filesystem::path path;  // the file it was read from (empty if from text)
+  std::string title;           // second line of the file
   std::vector<LineType> line_types;
   std::vector<RodType> rod_types;
   std::vector<Body> bodies;
@@ -155,8 +155,8 @@ struct Deck {
   std::vector<Line> lines;
   std::vector<Slider> sliders;
   Options options;
-  std::vector<std::string> outputs;  // OUTPUTS channel names, as written
-  std::vector<std::string> warnings; // non-fatal findings, "file:line: message"
+  std::vector<std::string> outputs;   // OUTPUTS channel names, as written
+  std::vector<std::string> warnings;  // non-fatal findings, "file:line: message"
 
   const LineType* find_line_type(const std::string& name) const;
   const RodType* find_rod_type(const std::string& name) const;

@@ -1,10 +1,10 @@
 // deck_difference: what the writer must preserve, compared field by field.
 #include <sstream>
 
-#include "solver/deck/internal/deck_options.hpp"
 #include "base/text.hpp"
-#include "solver/deck/internal/deck_words.hpp"
 #include "solver/deck/deck_writer.hpp"
+#include "solver/deck/internal/deck_options.hpp"
+#include "solver/deck/internal/deck_words.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -43,8 +43,8 @@ class Diff {
   void list(const char* name, const Items& a, const Items& b, Compare compare) {
     if (!found_.empty()) return;
     if (a.size() != b.size()) {
-      found_ = std::string(name) + ": " + std::to_string(a.size()) + " vs " +
-               std::to_string(b.size()) + " entries";
+      found_ = std::string(name) + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) +
+               " entries";
       return;
     }
     for (std::size_t i = 0; i < a.size() && found_.empty(); ++i)
@@ -64,8 +64,7 @@ class Diff {
 // Given in the deck, or set away from MoorDyn's default (the writer then writes it).
 bool sets(const Options& o, const OptionSpec& spec) {
   static const Options defaults;
-  return o.given.count(std::string(spec.name)) > 0 ||
-         option_text(o, spec) != option_text(defaults, spec);
+  return o.given.count(std::string(spec.name)) > 0 || option_text(o, spec) != option_text(defaults, spec);
 }
 
 void compare_options(Diff& d, const Options& a, const Options& b) {
@@ -85,44 +84,81 @@ std::string deck_difference(const Deck& a_deck, const Deck& b_deck) {
   d.field("deck", "title", a_deck.title, b_deck.title);
   d.list("line_types", a_deck.line_types, b_deck.line_types,
          [&](const std::string& w, const LineType& a, const LineType& b) {
-           DECK_FIELD(name); DECK_FIELD(diameter); DECK_FIELD(mass_per_length); DECK_FIELD(EA);
-           DECK_FIELD(BA); DECK_FIELD(EI); DECK_FIELD(Cd); DECK_FIELD(Ca); DECK_FIELD(CdAx);
-           DECK_FIELD(CaAx); DECK_FIELD(has_viv); DECK_FIELD(Cl); DECK_FIELD(dF); DECK_FIELD(cF);
+           DECK_FIELD(name);
+           DECK_FIELD(diameter);
+           DECK_FIELD(mass_per_length);
+           DECK_FIELD(EA);
+           DECK_FIELD(BA);
+           DECK_FIELD(EI);
+           DECK_FIELD(Cd);
+           DECK_FIELD(Ca);
+           DECK_FIELD(CdAx);
+           DECK_FIELD(CaAx);
+           DECK_FIELD(has_viv);
+           DECK_FIELD(Cl);
+           DECK_FIELD(dF);
+           DECK_FIELD(cF);
          });
   d.list("rod_types", a_deck.rod_types, b_deck.rod_types,
          [&](const std::string& w, const RodType& a, const RodType& b) {
-           DECK_FIELD(name); DECK_FIELD(diameter); DECK_FIELD(mass_per_length); DECK_FIELD(Cd);
-           DECK_FIELD(Ca); DECK_FIELD(CdEnd); DECK_FIELD(CaEnd);
-         });
-  d.list("bodies", a_deck.bodies, b_deck.bodies,
-         [&](const std::string& w, const Body& a, const Body& b) {
-           DECK_FIELD(id); DECK_FIELD(attachment); DECK_FIELD(pose); DECK_FIELD(mass);
-           DECK_FIELD(cg); DECK_FIELD(inertia); DECK_FIELD(volume); DECK_FIELD(CdA);
+           DECK_FIELD(name);
+           DECK_FIELD(diameter);
+           DECK_FIELD(mass_per_length);
+           DECK_FIELD(Cd);
            DECK_FIELD(Ca);
+           DECK_FIELD(CdEnd);
+           DECK_FIELD(CaEnd);
          });
-  d.list("rods", a_deck.rods, b_deck.rods, [&](const std::string& w, const Rod& a, const Rod& b) {
-    DECK_FIELD(id); DECK_FIELD(type); DECK_FIELD(attachment); DECK_FIELD(body_id);
-    DECK_FIELD(end_a); DECK_FIELD(end_b); DECK_FIELD(num_segs); DECK_FIELD(outputs);
+  d.list("bodies", a_deck.bodies, b_deck.bodies, [&](const std::string& w, const Body& a, const Body& b) {
+    DECK_FIELD(id);
+    DECK_FIELD(attachment);
+    DECK_FIELD(pose);
+    DECK_FIELD(mass);
+    DECK_FIELD(cg);
+    DECK_FIELD(inertia);
+    DECK_FIELD(volume);
+    DECK_FIELD(CdA);
+    DECK_FIELD(Ca);
   });
-  d.list("points", a_deck.points, b_deck.points,
-         [&](const std::string& w, const Point& a, const Point& b) {
-           DECK_FIELD(id); DECK_FIELD(attachment); DECK_FIELD(body_id); DECK_FIELD(pos);
-           DECK_FIELD(mass); DECK_FIELD(volume); DECK_FIELD(CdA); DECK_FIELD(Ca);
-         });
-  d.list("lines", a_deck.lines, b_deck.lines,
-         [&](const std::string& w, const Line& a, const Line& b) {
-           DECK_FIELD(id); DECK_FIELD(type); DECK_FIELD(end_a); DECK_FIELD(end_b);
-           DECK_FIELD(unstretched_length); DECK_FIELD(num_segs); DECK_FIELD(outputs);
-         });
+  d.list("rods", a_deck.rods, b_deck.rods, [&](const std::string& w, const Rod& a, const Rod& b) {
+    DECK_FIELD(id);
+    DECK_FIELD(type);
+    DECK_FIELD(attachment);
+    DECK_FIELD(body_id);
+    DECK_FIELD(end_a);
+    DECK_FIELD(end_b);
+    DECK_FIELD(num_segs);
+    DECK_FIELD(outputs);
+  });
+  d.list("points", a_deck.points, b_deck.points, [&](const std::string& w, const Point& a, const Point& b) {
+    DECK_FIELD(id);
+    DECK_FIELD(attachment);
+    DECK_FIELD(body_id);
+    DECK_FIELD(pos);
+    DECK_FIELD(mass);
+    DECK_FIELD(volume);
+    DECK_FIELD(CdA);
+    DECK_FIELD(Ca);
+  });
+  d.list("lines", a_deck.lines, b_deck.lines, [&](const std::string& w, const Line& a, const Line& b) {
+    DECK_FIELD(id);
+    DECK_FIELD(type);
+    DECK_FIELD(end_a);
+    DECK_FIELD(end_b);
+    DECK_FIELD(unstretched_length);
+    DECK_FIELD(num_segs);
+    DECK_FIELD(outputs);
+  });
   d.list("sliders", a_deck.sliders, b_deck.sliders,
          [&](const std::string& w, const Slider& a, const Slider& b) {
-           DECK_FIELD(id); DECK_FIELD(point_id); DECK_FIELD(rod_id); DECK_FIELD(ref_dir);
+           DECK_FIELD(id);
+           DECK_FIELD(point_id);
+           DECK_FIELD(rod_id);
+           DECK_FIELD(ref_dir);
          });
   compare_options(d, a_deck.options, b_deck.options);
   d.list("outputs", a_deck.outputs, b_deck.outputs,
-         [&](const std::string& w, const std::string& a, const std::string& b) {
-           d.field(w, "name", a, b);
-         });
+         [&](const std::string& w, const std::string& a, const std::string& b) { d.field(w, "name", a, b); });
   return d.result();
 }
 

@@ -8,10 +8,8 @@
 namespace vivfarm::deck {
 namespace {
 
-constexpr std::string_view kBodyLayout =
-    "ID Attachment X0 Y0 Z0 r0 p0 y0 Mass CG I Volume CdA Ca";
-constexpr std::string_view kRodLayout =
-    "ID RodType Attachment Xa Ya Za Xb Yb Zb NumSegs RodOutputs";
+constexpr std::string_view kBodyLayout = "ID Attachment X0 Y0 Z0 r0 p0 y0 Mass CG I Volume CdA Ca";
+constexpr std::string_view kRodLayout = "ID RodType Attachment Xa Ya Za Xb Yb Zb NumSegs RodOutputs";
 constexpr std::string_view kPointLayout = "ID Attachment X Y Z Mass Volume CdA Ca";
 constexpr std::string_view kPointForceLayout = "ID Attachment X Y Z Mass Volume FX FY FZ CdA Ca";
 constexpr std::string_view kLineLayout = "ID LineType AttachA AttachB UnstrLen NumSegs Outputs";
@@ -79,8 +77,7 @@ Expected<Rod> rod(const Row& row) {
   }
   DECK_TRY_ASSIGN(r.num_segs, row.integer(9, "rod NumSegs"));
   if (r.num_segs < 1) return row.expected("rod NumSegs >= 1", row[9]);
-  if (r.end_a == r.end_b)
-    return row.expected("rod ends A and B at different positions", row.text());
+  if (r.end_a == r.end_b) return row.expected("rod ends A and B at different positions", row.text());
   r.outputs = row[10];
   return r;
 }
@@ -105,8 +102,7 @@ Expected<Point> point(const Row& row) {
     for (std::size_t k = 7; k < 10; ++k) {
       double f = 0;
       DECK_TRY_ASSIGN(f, row.real(k, "point external force FX FY FZ"));
-      if (f != 0)
-        return row.expected("zero point external forces FX FY FZ (vivfarm applies none)", row[k]);
+      if (f != 0) return row.expected("zero point external forces FX FY FZ (vivfarm applies none)", row[k]);
     }
     coeffs = 10;
   }
@@ -115,8 +111,7 @@ Expected<Point> point(const Row& row) {
   return p;
 }
 
-constexpr const char* kLineEndHelp =
-    "a line end: a point id (3, P3, Point3, C3) or a rod end (R1A, R1B)";
+constexpr const char* kLineEndHelp = "a line end: a point id (3, P3, Point3, C3) or a rod end (R1A, R1B)";
 
 Expected<Line> line(const Row& row) {
   if (row.size() != 7) return row.expected_columns("7", kLineLayout);
@@ -128,8 +123,7 @@ Expected<Line> line(const Row& row) {
   if (!a) return row.expected(std::string(kLineEndHelp) + " for AttachA", row[2]);
   const auto b = parse_line_end(row[3]);
   if (!b) return row.expected(std::string(kLineEndHelp) + " for AttachB", row[3]);
-  if (a->kind == b->kind && a->id == b->id)
-    return row.expected("AttachB different from AttachA", row[3]);
+  if (a->kind == b->kind && a->id == b->id) return row.expected("AttachB different from AttachA", row[3]);
   l.end_a = *a;
   l.end_b = *b;
   DECK_TRY_ASSIGN(l.unstretched_length, row.positive(4, "unstretched length UnstrLen"));

@@ -9,8 +9,8 @@ namespace {
 
 using Kind = OptionSpec::Kind;
 
-OptionSpec real(std::string_view name, std::vector<std::string_view> aliases,
-                double Options::*field, double min, bool exclusive, std::string_view meaning) {
+OptionSpec real(std::string_view name, std::vector<std::string_view> aliases, double Options::*field,
+                double min, bool exclusive, std::string_view meaning) {
   OptionSpec s;
   s.name = name;
   s.aliases = std::move(aliases);
@@ -22,8 +22,8 @@ OptionSpec real(std::string_view name, std::vector<std::string_view> aliases,
   return s;
 }
 
-OptionSpec integer(std::string_view name, std::vector<std::string_view> aliases,
-                   int Options::*field, std::vector<int> allowed, std::string_view meaning) {
+OptionSpec integer(std::string_view name, std::vector<std::string_view> aliases, int Options::*field,
+                   std::vector<int> allowed, std::string_view meaning) {
   OptionSpec s;
   s.name = name;
   s.aliases = std::move(aliases);
@@ -48,23 +48,18 @@ std::vector<OptionSpec> make_table() {
   // "DT" is MoorDyn v1's name for dtM, still accepted by v2.
   t.push_back(real("dtM", {"DT"}, &Options::dtM, 0, true, "time step"));
   t.push_back(real("CFL", {}, &Options::CFL, 0, true, "Courant factor for the time step"));
-  t.push_back(real("WtrDpth", {"depth", "WaterDepth"}, &Options::WtrDpth, 0, false,
-                   "water depth"));
-  t.push_back(real("WtrDnsty", {"rho", "rhoW", "rho_w"}, &Options::WtrDnsty, 0, false,
-                   "water density"));
+  t.push_back(real("WtrDpth", {"depth", "WaterDepth"}, &Options::WtrDpth, 0, false, "water depth"));
+  t.push_back(real("WtrDnsty", {"rho", "rhoW", "rho_w"}, &Options::WtrDnsty, 0, false, "water density"));
   t.push_back(real("g", {"gravity"}, &Options::g, 0, false, "gravity"));
   t.push_back(integer("Currents", {}, &Options::Currents, {0, 1, 2},
                       "current mode (0 none, 1 steady profile, 2 dynamic profile)"));
   t.push_back(real("kBot", {"kb"}, &Options::kBot, 0, false, "seabed stiffness"));
   t.push_back(real("cBot", {"cb"}, &Options::cBot, 0, false, "seabed damping"));
-  t.push_back(real("CdScaleIC", {"ICDfac"}, &Options::CdScaleIC, 0, true,
-                   "drag scale during IC relaxation"));
-  t.push_back(integer("ICgenDynamic", {}, &Options::ICgenDynamic, {0, 1},
-                      "dynamic relaxation switch"));
+  t.push_back(real("CdScaleIC", {"ICDfac"}, &Options::CdScaleIC, 0, true, "drag scale during IC relaxation"));
+  t.push_back(integer("ICgenDynamic", {}, &Options::ICgenDynamic, {0, 1}, "dynamic relaxation switch"));
   t.push_back(real("dtIC", {"ICdt"}, &Options::dtIC, 0, true, "IC convergence period"));
   t.push_back(real("TmaxIC", {"ICTmax"}, &Options::TmaxIC, 0, false, "IC relaxation time"));
-  t.push_back(real("threshIC", {"ICthresh"}, &Options::threshIC, 0, true,
-                   "IC convergence threshold"));
+  t.push_back(real("threshIC", {"ICthresh"}, &Options::threshIC, 0, true, "IC convergence threshold"));
   t.push_back(real("dtOut", {}, &Options::dtOut, 0, false, "output period"));
   // MoorDyn-F calls the friction damping CV and the static/kinetic ratio MC.
   t.push_back(real("FrictionCoefficient", {}, &Options::FrictionCoefficient, 0, false,
@@ -129,8 +124,7 @@ std::string option_value_problem(const OptionSpec& spec, double value) {
   }
   if (spec.has_min) {
     if (spec.min_exclusive ? !(value > spec.min) : !(value >= spec.min))
-      return std::string(spec.min_exclusive ? "a value > " : "a value >= ") +
-             text::format_real(spec.min);
+      return std::string(spec.min_exclusive ? "a value > " : "a value >= ") + text::format_real(spec.min);
   }
   return "";
 }
@@ -147,8 +141,8 @@ Status set_option_number(Options& options, const OptionSpec& spec, double value)
                  ") is text, not a number"};
   const std::string problem = option_value_problem(spec, value);
   if (!problem.empty())
-    return Error{"option " + std::string(spec.name) + " (" + std::string(spec.meaning) +
-                 ") must be " + problem + ", got " + text::format_real(value)};
+    return Error{"option " + std::string(spec.name) + " (" + std::string(spec.meaning) + ") must be " +
+                 problem + ", got " + text::format_real(value)};
   if (spec.kind == Kind::Real)
     options.*spec.real = value;
   else
@@ -159,9 +153,12 @@ Status set_option_number(Options& options, const OptionSpec& spec, double value)
 
 std::string option_text(const Options& options, const OptionSpec& spec) {
   switch (spec.kind) {
-    case Kind::Real: return text::format_real(options.*spec.real);
-    case Kind::Integer: return std::to_string(options.*spec.integer);
-    case Kind::Text: return options.*spec.text;
+    case Kind::Real:
+      return text::format_real(options.*spec.real);
+    case Kind::Integer:
+      return std::to_string(options.*spec.integer);
+    case Kind::Text:
+      return options.*spec.text;
   }
   return "";
 }

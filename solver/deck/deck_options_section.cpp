@@ -10,12 +10,10 @@ Status refuse_unsupported(const Row& row) {
   const std::string& keyword = row[1];
   if (text::iequals(keyword, "WaveKin")) {
     const auto v = text::parse_real(row[0]);
-    if (!v || *v != 0)
-      return row.expected("WaveKin 0 (vivfarm simulates currents only, no waves)", row[0]);
+    if (!v || *v != 0) return row.expected("WaveKin 0 (vivfarm simulates currents only, no waves)", row[0]);
   }
   if (text::iequals(keyword, "SeafloorFile") || text::iequals(keyword, "WaterKin"))
-    return row.expected("a flat seabed and MoorDyn-C currents (option " + keyword +
-                            " is not supported)",
+    return row.expected("a flat seabed and MoorDyn-C currents (option " + keyword + " is not supported)",
                         row.text());
   return ok_status();
 }
@@ -32,16 +30,17 @@ Status read_option(const Row& row, Deck& deck) {
     const std::string_view reason = ignored_option_reason(keyword);
     deck.warnings.push_back(text::located(
         row.loc().file, row.number(),
-        reason.empty() ? "unknown option keyword '" + keyword + "'; ignored"
-                       : "option '" + keyword + "' is not used by vivfarm (" +
-                             std::string(reason) + "); ignored"));
+        reason.empty()
+            ? "unknown option keyword '" + keyword + "'; ignored"
+            : "option '" + keyword + "' is not used by vivfarm (" + std::string(reason) + "); ignored"));
     return ok_status();
   }
   const std::string name(spec->name);
   if (const auto it = o.given.find(name); it != o.given.end())
     deck.warnings.push_back(text::located(row.loc().file, row.number(),
-                                          "option " + name + " is given more than once; "
-                                          "this later value is used, as in MoorDyn"));
+                                          "option " + name +
+                                              " is given more than once; "
+                                              "this later value is used, as in MoorDyn"));
   if (spec->kind == OptionSpec::Kind::Text) {
     o.*spec->text = value;
   } else {

@@ -12,9 +12,8 @@ namespace vivfarm::deck {
 namespace {
 
 constexpr std::string_view kQuantities[] = {
-    "PX", "PY", "PZ", "RX", "RY", "RZ", "VX", "VY", "VZ", "RVX", "RVY", "RVZ",
-    "AX", "AY", "AZ", "RAX", "RAY", "RAZ", "T", "TEN", "TENA", "TENB", "FX", "FY",
-    "FZ", "MX", "MY", "MZ", "SUB"};
+    "PX",  "PY",  "PZ",  "RX", "RY",  "RZ",   "VX",   "VY", "VZ", "RVX", "RVY", "RVZ", "AX", "AY", "AZ",
+    "RAX", "RAY", "RAZ", "T",  "TEN", "TENA", "TENB", "FX", "FY", "FZ",  "MX",  "MY",  "MZ", "SUB"};
 
 bool is_quantity(std::string_view q) {
   for (std::string_view k : kQuantities)
@@ -32,9 +31,9 @@ enum class Verdict { Keep, Drop };
 
 // Drops a channel the way MoorDyn does, with the reason as a warning.
 Verdict drop(const Row& row, Deck& deck, const std::string& name, std::string_view why) {
-  deck.warnings.push_back(text::located(row.loc().file, row.number(),
-                                        "output channel '" + name + "' " + std::string(why) +
-                                            "; dropped, as MoorDyn drops it"));
+  deck.warnings.push_back(
+      text::located(row.loc().file, row.number(),
+                    "output channel '" + name + "' " + std::string(why) + "; dropped, as MoorDyn drops it"));
   return Verdict::Drop;
 }
 

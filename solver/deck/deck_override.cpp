@@ -4,9 +4,9 @@
 #include <optional>
 #include <type_traits>
 
+#include "base/text.hpp"
 #include "solver/deck/internal/deck_options.hpp"
 #include "solver/deck/internal/deck_parse.hpp"
-#include "base/text.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -97,11 +97,16 @@ bool inert_on(const Point& p, std::string_view field) {
 
 std::string attachment_name(Attachment a) {
   switch (a) {
-    case Attachment::Fixed: return "Fixed";
-    case Attachment::Free: return "Free";
-    case Attachment::Coupled: return "Coupled";
-    case Attachment::Pinned: return "Pinned";
-    case Attachment::Body: return "on a body";
+    case Attachment::Fixed:
+      return "Fixed";
+    case Attachment::Free:
+      return "Free";
+    case Attachment::Coupled:
+      return "Coupled";
+    case Attachment::Pinned:
+      return "Pinned";
+    case Attachment::Body:
+      return "on a body";
   }
   return "not Free";
 }
@@ -109,7 +114,9 @@ std::string attachment_name(Attachment a) {
 const std::vector<Field<Line>>& line_fields() {
   using T = Line;
   static const std::vector<Field<T>> f = {
-      {"unstretched_length", {"length", "UnstrLen"}, Check::Positive,
+      {"unstretched_length",
+       {"length", "UnstrLen"},
+       Check::Positive,
        [](T& l) { return &l.unstretched_length; }},
       {"num_segs", {"NumSegs"}, Check::Count, nullptr, [](T& l) { return &l.num_segs; }},
   };
@@ -140,12 +147,14 @@ Error path_error(std::string_view path, const std::string& why) {
 
 std::string check_problem(Check check, double value) {
   switch (check) {
-    case Check::Any: return "";
-    case Check::NonNegative: return value >= 0 ? "" : "a value >= 0";
-    case Check::Positive: return value > 0 ? "" : "a value > 0";
+    case Check::Any:
+      return "";
+    case Check::NonNegative:
+      return value >= 0 ? "" : "a value >= 0";
+    case Check::Positive:
+      return value > 0 ? "" : "a value > 0";
     case Check::Count:
-      return value >= 1 && value == std::floor(value) && value <= 1e9 ? ""
-                                                                      : "a whole number >= 1";
+      return value >= 1 && value == std::floor(value) && value <= 1e9 ? "" : "a whole number >= 1";
   }
   return "";
 }
@@ -162,24 +171,21 @@ std::optional<Target> split_path(std::string_view path) {
   const std::size_t last = path.rfind('.');
   if (first == std::string_view::npos || last == first || last + 1 >= path.size() || first == 0)
     return std::nullopt;
-  return Target{std::string(path.substr(0, first)),
-                std::string(path.substr(first + 1, last - first - 1)),
+  return Target{std::string(path.substr(0, first)), std::string(path.substr(first + 1, last - first - 1)),
                 std::string(path.substr(last + 1))};
 }
 
 // Reads (value == nullptr) or writes one field of record `r`.
 template <class R>
 Expected<double> access(R& r, const std::vector<Field<R>>& fields, std::string_view path,
-                        const std::string& kind, const std::string& field_name,
-                        const double* value) {
+                        const std::string& kind, const std::string& field_name, const double* value) {
   const Field<R>* f = find_field(fields, field_name);
   if (f == nullptr)
-    return path_error(path, "no field '" + field_name + "' on a " + kind + "; the fields are " +
-                                field_names(fields));
+    return path_error(
+        path, "no field '" + field_name + "' on a " + kind + "; the fields are " + field_names(fields));
   if (value == nullptr) return f->real ? *f->real(r) : static_cast<double>(*f->count(r));
   const std::string problem = check_problem(f->check, *value);
-  if (!problem.empty())
-    return path_error(path, "expected " + problem + ", got " + text::format_real(*value));
+  if (!problem.empty()) return path_error(path, "expected " + problem + ", got " + text::format_real(*value));
   if (f->real)
     *f->real(r) = *value;
   else
@@ -188,8 +194,7 @@ Expected<double> access(R& r, const std::vector<Field<R>>& fields, std::string_v
     if (f->turns_on_viv) r.has_viv = true;
   }
   if constexpr (std::is_same_v<R, Rod>) {
-    if (r.end_a == r.end_b)
-      return path_error(path, "rod ends A and B would coincide");
+    if (r.end_a == r.end_b) return path_error(path, "rod ends A and B would coincide");
   }
   return *value;
 }
@@ -217,7 +222,8 @@ Expected<double> access_option(Deck& deck, std::string_view path, std::string_vi
     return path_error(path, "expected a numeric option keyword (" + numeric + ")");
   }
   if (value == nullptr) return option_number(deck.options, *spec);
-  if (Status s = set_option_number(deck.options, *spec, *value); !s) return path_error(path, s.error().message);
+  if (Status s = set_option_number(deck.options, *spec, *value); !s)
+    return path_error(path, s.error().message);
   return *value;
 }
 
@@ -250,8 +256,8 @@ Expected<double> access_path(Deck& deck, std::string_view path, const double* va
   if (t->kind == "point") {
     if (Point* p = deck.find_point(*id)) {
       if (value != nullptr && inert_on(*p, t->field))
-        return path_error(path, "point " + t->key + " is " + attachment_name(p->attachment) + ", so its " + t->field +
-                                    " has no effect (only a Free point's does)");
+        return path_error(path, "point " + t->key + " is " + attachment_name(p->attachment) + ", so its " +
+                                    t->field + " has no effect (only a Free point's does)");
       return access(*p, point_fields(), path, "point", t->field, value);
     }
     return path_error(path, "no point " + t->key + " (" + id_list(deck.points, "point") + ")");
@@ -301,7 +307,9 @@ std::string canonical_path(std::string_view path) {
     const auto id = text::parse_int(t->key);
     if (!id) return as_given;
     key = std::to_string(*id);
-    field = t->kind == "point" ? field_of(point_fields()) : t->kind == "line" ? field_of(line_fields()) : field_of(rod_fields());
+    field = t->kind == "point"  ? field_of(point_fields())
+            : t->kind == "line" ? field_of(line_fields())
+                                : field_of(rod_fields());
   }
   return field ? t->kind + "." + key + "." + *field : as_given;
 }

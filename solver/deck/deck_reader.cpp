@@ -1,9 +1,9 @@
 #include "solver/deck/deck_reader.hpp"
 
-#include "solver/deck/internal/deck_parse.hpp"
-#include "solver/deck/internal/deck_sections.hpp"
 #include "base/text.hpp"
 #include "base/text_file.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
+#include "solver/deck/internal/deck_sections.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -17,10 +17,14 @@ struct Step {
 
 // Objects before the things that refer to them; OUTPUTS last, as it names objects.
 constexpr Step kSteps[] = {
-    {SectionKind::LineTypes, parse_line_types}, {SectionKind::RodTypes, parse_rod_types},
-    {SectionKind::Bodies, parse_bodies},        {SectionKind::Points, parse_points},
-    {SectionKind::Rods, parse_rods},            {SectionKind::Lines, parse_lines},
-    {SectionKind::Sliders, parse_sliders},      {SectionKind::Options, parse_options},
+    {SectionKind::LineTypes, parse_line_types},
+    {SectionKind::RodTypes, parse_rod_types},
+    {SectionKind::Bodies, parse_bodies},
+    {SectionKind::Points, parse_points},
+    {SectionKind::Rods, parse_rods},
+    {SectionKind::Lines, parse_lines},
+    {SectionKind::Sliders, parse_sliders},
+    {SectionKind::Options, parse_options},
 };
 
 const Section* find_section(const SectionedDeck& s, SectionKind kind) {
@@ -42,11 +46,10 @@ void deepen_to_points(Deck& deck) {
       lowest = &p;
     }
   if (lowest != nullptr && o.given.count("WtrDpth") > 0)
-    deck.warnings.push_back(text::located(
-        lowest->loc.file, lowest->loc.line,
-        "point " + std::to_string(lowest->id) + " lies below WtrDpth " + text::format_real(given) +
-            "; the water depth is raised to " + text::format_real(o.WtrDpth) +
-            " m, as MoorDyn does"));
+    deck.warnings.push_back(text::located(lowest->loc.file, lowest->loc.line,
+                                          "point " + std::to_string(lowest->id) + " lies below WtrDpth " +
+                                              text::format_real(given) + "; the water depth is raised to " +
+                                              text::format_real(o.WtrDpth) + " m, as MoorDyn does"));
 }
 
 // Coupled objects are moved by a host program (OpenFAST, a driver); vivfarm has
@@ -54,10 +57,10 @@ void deepen_to_points(Deck& deck) {
 // MoorDyn does when its caller passes the deck's positions at rest.
 void note_coupled(Deck& deck) {
   auto note = [&](const SourceLoc& loc, const std::string& what) {
-    deck.warnings.push_back(text::located(
-        loc.file, loc.line,
-        what + " is coupled (moved by a host program, which vivfarm does not have): it is held "
-               "where the deck puts it, as a fixed one"));
+    deck.warnings.push_back(
+        text::located(loc.file, loc.line,
+                      what + " is coupled (moved by a host program, which vivfarm does not have): it is held "
+                             "where the deck puts it, as a fixed one"));
   };
   for (const Body& b : deck.bodies)
     if (b.attachment == Attachment::Coupled) note(b.loc, "body " + std::to_string(b.id));
@@ -86,8 +89,7 @@ Expected<Deck> read_deck_text(std::string_view text, const std::string& name) {
                                 "a LINES section with at least one line", "none");
   if (Status s = check_references(deck); !s) return s.error();
   const Section* options_sec = find_section(*sectioned, SectionKind::Options);
-  if (Status s = derive_time_step(deck, name, options_sec ? options_sec->line : 0); !s)
-    return s.error();
+  if (Status s = derive_time_step(deck, name, options_sec ? options_sec->line : 0); !s) return s.error();
   deepen_to_points(deck);
   note_coupled(deck);
   if (const Section* out = find_section(*sectioned, SectionKind::Outputs))

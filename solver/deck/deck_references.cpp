@@ -32,8 +32,7 @@ bool body_exists(const Deck& deck, int id) {
   return false;
 }
 
-Status check_body(const Deck& deck, const SourceLoc& loc, Attachment att, int body_id,
-                  Holder holder) {
+Status check_body(const Deck& deck, const SourceLoc& loc, Attachment att, int body_id, Holder holder) {
   const bool needs_body = att == Attachment::Body || (att == Attachment::Pinned && body_id > 0);
   if (needs_body && !body_exists(deck, body_id))
     return at(loc, "a body from BODIES (" + count_text(deck.bodies.size(), "body") + ")",
@@ -45,8 +44,7 @@ Status check_line_end(const Deck& deck, const Line& line, const LineEnd& end) {
   const std::string word = line_end_word(end);
   if (end.kind == LineEnd::Kind::Point) {
     if (deck.find_point(end.id) == nullptr)
-      return at(line.loc, "a point from POINTS (" + count_text(deck.points.size(), "point") + ")",
-                word);
+      return at(line.loc, "a point from POINTS (" + count_text(deck.points.size(), "point") + ")", word);
   } else if (deck.find_rod(end.id) == nullptr) {
     return at(line.loc, "a rod from RODS (" + count_text(deck.rods.size(), "rod") + ")", word);
   }
@@ -59,16 +57,18 @@ Status check_slider(const Deck& deck, const Slider& s) {
     return at(s.loc, "a point from POINTS (" + count_text(deck.points.size(), "point") + ")",
               std::to_string(s.point_id));
   if (p->attachment != Attachment::Free)
-    return at(s.loc, "a Free point for the slider (point " + std::to_string(p->id) + " is " +
-                         attachment_word(Holder::Point, p->attachment, p->body_id) + ")",
+    return at(s.loc,
+              "a Free point for the slider (point " + std::to_string(p->id) + " is " +
+                  attachment_word(Holder::Point, p->attachment, p->body_id) + ")",
               std::to_string(s.point_id));
   const Rod* r = deck.find_rod(s.rod_id);
   if (r == nullptr)
     return at(s.loc, "a rod from RODS (" + count_text(deck.rods.size(), "rod") + ")",
               std::to_string(s.rod_id));
   if (r->attachment != Attachment::Free && r->attachment != Attachment::Fixed)
-    return at(s.loc, "a Free or Fixed rod for the slider (rod " + std::to_string(r->id) + " is " +
-                         attachment_word(Holder::Rod, r->attachment, r->body_id) + ")",
+    return at(s.loc,
+              "a Free or Fixed rod for the slider (rod " + std::to_string(r->id) + " is " +
+                  attachment_word(Holder::Rod, r->attachment, r->body_id) + ")",
               std::to_string(s.rod_id));
   // n = normalize(d - (d.e) e) needs d off the rod axis e.
   Vec3 e{r->end_b[0] - r->end_a[0], r->end_b[1] - r->end_a[1], r->end_b[2] - r->end_a[2]};
@@ -79,8 +79,7 @@ Status check_slider(const Deck& deck, const Slider& s) {
   const double off_axis2 = ld * ld - de * de;
   if (!(off_axis2 > 1e-12 * ld * ld))
     return at(s.loc, "a slider RefDir not parallel to rod " + std::to_string(r->id) + "'s axis",
-              text::format_real(d[0]) + "," + text::format_real(d[1]) + "," +
-                  text::format_real(d[2]));
+              text::format_real(d[0]) + "," + text::format_real(d[1]) + "," + text::format_real(d[2]));
   return ok_status();
 }
 
@@ -96,8 +95,7 @@ Status check_references(const Deck& deck) {
     if (Status s = check_body(deck, p.loc, p.attachment, p.body_id, Holder::Point); !s) return s;
   for (const Line& l : deck.lines) {
     if (deck.find_line_type(l.type) == nullptr)
-      return at(l.loc, "a line type from LINE TYPES (" + name_list(deck.line_types) + ")",
-                l.type);
+      return at(l.loc, "a line type from LINE TYPES (" + name_list(deck.line_types) + ")", l.type);
     if (Status s = check_line_end(deck, l, l.end_a); !s) return s;
     if (Status s = check_line_end(deck, l, l.end_b); !s) return s;
   }

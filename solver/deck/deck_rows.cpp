@@ -3,8 +3,7 @@
 namespace vivfarm::deck {
 
 Row::Row(const std::string& file, const text::NumberedLine& line)
-    : file_(file), line_(line.number), text_(text::trim(line.text)),
-      fields_(text::data_fields(line.text)) {}
+    : file_(file), line_(line.number), text_(text::trim(line.text)), fields_(text::data_fields(line.text)) {}
 
 Error Row::expected(std::string_view what, std::string_view got) const {
   return text::expected_error(file_, line_, what, got);

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "solver/deck/internal/deck_parse.hpp"
 #include "base/text.hpp"
+#include "solver/deck/internal/deck_parse.hpp"
 
 namespace vivfarm::deck {
 
@@ -35,9 +35,9 @@ namespace {
 
 std::string derived_step_note(const Options& o, const CflStep& step) {
   return text::located(o.derived_dtM_at.file, o.derived_dtM_at.line,
-                       "dtM is not given: the time step is MoorDyn's CFL step, CFL " + text::format_real(o.CFL) +
-                           " x 2 pi (L/N) sqrt(w/EA) of line " + std::to_string(step.line->id) + " = " +
-                           text::format_real(step.dt) +
+                       "dtM is not given: the time step is MoorDyn's CFL step, CFL " +
+                           text::format_real(o.CFL) + " x 2 pi (L/N) sqrt(w/EA) of line " +
+                           std::to_string(step.line->id) + " = " + text::format_real(step.dt) +
                            " s (it can be unstable for a cable; --scheme auto picks a stable step)");
 }
 

@@ -21,19 +21,16 @@ Status check_unique_name(const Row& row, const Items& items, std::string_view wh
 // EA, BA and EI may be curve files or "a|b" in MoorDyn; vivfarm reads constants.
 Expected<double> constant(const Row& row, std::size_t i, std::string_view what) {
   if (text::parse_real(row[i])) return row.real(i, what);
-  return row.expected(std::string(what) +
-                          " as a number (tabulated curves and a|b forms are not supported)",
+  return row.expected(std::string(what) + " as a number (tabulated curves and a|b forms are not supported)",
                       row[i]);
 }
-
 
 Expected<LineType> line_type(const Row& row) {
   const std::size_t n = row.size();
   if (n != 10 && n != 11 && n != 13) {
     if (n == 12)
-      return row.expected("10, 11 or 13 columns (" + std::string(kLineTypeLayout) +
-                              "); 12 gives dF without cF",
-                          row.text());
+      return row.expected(
+          "10, 11 or 13 columns (" + std::string(kLineTypeLayout) + "); 12 gives dF without cF", row.text());
     return row.expected_columns("10, 11 or 13", kLineTypeLayout);
   }
   LineType t;

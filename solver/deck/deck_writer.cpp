@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
+#include "base/text.hpp"
 #include "solver/deck/internal/deck_options.hpp"
 #include "solver/deck/internal/deck_sliders.hpp"
-#include "base/text.hpp"
 #include "solver/deck/internal/deck_words.hpp"
 
 namespace vivfarm::deck {
@@ -63,8 +63,10 @@ void write_line_types(std::string& out, const Deck& d) {
   }
   Table t(names, units);
   for (const LineType& lt : d.line_types) {
-    Cells row{lt.name, num(lt.diameter), num(lt.mass_per_length), num(lt.EA), num(lt.BA),
-              num(lt.EI), num(lt.Cd), num(lt.Ca), num(lt.CdAx), num(lt.CaAx)};
+    Cells row{lt.name,     num(lt.diameter), num(lt.mass_per_length),
+              num(lt.EA),  num(lt.BA),       num(lt.EI),
+              num(lt.Cd),  num(lt.Ca),       num(lt.CdAx),
+              num(lt.CaAx)};
     if (lt.has_viv || lt.dF != defaults.dF || lt.cF != defaults.cF)
       row.insert(row.end(), {num(lt.Cl), num(lt.dF), num(lt.cF)});
     t.add(row);
@@ -77,22 +79,20 @@ void write_rod_types(std::string& out, const Deck& d) {
   Table t({"TypeName", "Diam", "Mass/m", "Cd", "Ca", "CdEnd", "CaEnd"},
           {"(name)", "(m)", "(kg/m)", "(-)", "(-)", "(-)", "(-)"});
   for (const RodType& rt : d.rod_types)
-    t.add({rt.name, num(rt.diameter), num(rt.mass_per_length), num(rt.Cd), num(rt.Ca),
-           num(rt.CdEnd), num(rt.CaEnd)});
+    t.add({rt.name, num(rt.diameter), num(rt.mass_per_length), num(rt.Cd), num(rt.Ca), num(rt.CdEnd),
+           num(rt.CaEnd)});
   section_line(out, "ROD TYPES");
   t.write(out);
 }
 
 void write_bodies(std::string& out, const Deck& d) {
-  Table t({"ID", "Attachment", "X0", "Y0", "Z0", "r0", "p0", "y0", "Mass", "CG", "I", "Volume",
-           "CdA", "Ca"},
-          {"(#)", "(word)", "(m)", "(m)", "(m)", "(deg)", "(deg)", "(deg)", "(kg)", "(m)",
-           "(kg-m^2)", "(m^3)", "(m^2)", "(-)"});
+  Table t({"ID", "Attachment", "X0", "Y0", "Z0", "r0", "p0", "y0", "Mass", "CG", "I", "Volume", "CdA", "Ca"},
+          {"(#)", "(word)", "(m)", "(m)", "(m)", "(deg)", "(deg)", "(deg)", "(kg)", "(m)", "(kg-m^2)",
+           "(m^3)", "(m^2)", "(-)"});
   for (const Body& b : d.bodies) {
     Cells row{std::to_string(b.id), attachment_word(Holder::Body, b.attachment, 0)};
     for (double p : b.pose) row.push_back(num(p));
-    row.insert(row.end(), {num(b.mass), bar3(b.cg), bar3(b.inertia), num(b.volume), bar3(b.CdA),
-                           bar3(b.Ca)});
+    row.insert(row.end(), {num(b.mass), bar3(b.cg), bar3(b.inertia), num(b.volume), bar3(b.CdA), bar3(b.Ca)});
     t.add(row);
   }
   section_line(out, "BODIES");
@@ -100,8 +100,7 @@ void write_bodies(std::string& out, const Deck& d) {
 }
 
 void write_rods(std::string& out, const Deck& d) {
-  Table t({"ID", "RodType", "Attachment", "Xa", "Ya", "Za", "Xb", "Yb", "Zb", "NumSegs",
-           "RodOutputs"},
+  Table t({"ID", "RodType", "Attachment", "Xa", "Ya", "Za", "Xb", "Yb", "Zb", "NumSegs", "RodOutputs"},
           {"(#)", "(name)", "(word/ID)", "(m)", "(m)", "(m)", "(m)", "(m)", "(m)", "(-)", "(-)"});
   for (const Rod& r : d.rods)
     t.add({std::to_string(r.id), r.type, attachment_word(Holder::Rod, r.attachment, r.body_id),
@@ -115,9 +114,8 @@ void write_points(std::string& out, const Deck& d) {
   Table t({"ID", "Attachment", "X", "Y", "Z", "Mass", "Volume", "CdA", "Ca"},
           {"(#)", "(word)", "(m)", "(m)", "(m)", "(kg)", "(m^3)", "(m^2)", "(-)"});
   for (const Point& p : d.points)
-    t.add({std::to_string(p.id), attachment_word(Holder::Point, p.attachment, p.body_id),
-           num(p.pos[0]), num(p.pos[1]), num(p.pos[2]), num(p.mass), num(p.volume), num(p.CdA),
-           num(p.Ca)});
+    t.add({std::to_string(p.id), attachment_word(Holder::Point, p.attachment, p.body_id), num(p.pos[0]),
+           num(p.pos[1]), num(p.pos[2]), num(p.mass), num(p.volume), num(p.CdA), num(p.Ca)});
   section_line(out, "POINTS");
   t.write(out);
 }
@@ -127,8 +125,7 @@ void write_lines(std::string& out, const Deck& d) {
           {"(#)", "(name)", "(ID)", "(ID)", "(m)", "(-)", "(-)"});
   for (const Line& l : d.lines)
     t.add({std::to_string(l.id), l.type, line_end_word(l.end_a), line_end_word(l.end_b),
-           num(l.unstretched_length), std::to_string(l.num_segs),
-           l.outputs.empty() ? "-" : l.outputs});
+           num(l.unstretched_length), std::to_string(l.num_segs), l.outputs.empty() ? "-" : l.outputs});
   section_line(out, "LINES");
   t.write(out);
 }

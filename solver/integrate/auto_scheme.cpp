@@ -52,8 +52,8 @@ namespace {
 
 // One candidate plan: lsrk54 or lsrk54-split, its step from rho(J) of that
 // scheme's (cable) flow and from the chord points it leaves in the step.
-AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms_memory, bool split, bool bnes,
-                   const std::vector<physics::ChordPoint>& chord_points,
+AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms_memory, bool split,
+                   bool bnes, const std::vector<physics::ChordPoint>& chord_points,
                    const std::vector<physics::CarriedPoint>& carried) {
   AutoPlan p;
   p.split = split;
@@ -84,8 +84,8 @@ AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms
   // eigenvalues point: an undamped line's are an imaginary pair, where the radius is
   // 3.34, and a BA 0 line diverged at the real-axis step.
   const double angle = std::acos(std::clamp(direction, -1.0, 0.0));  // pi/2 (imaginary) to pi (real)
-  const double limit =
-      std::min(kAutoStabilityFraction * kLsrk54RealStabilityLimit, kDirectionMargin * lsrk54_stability_radius(angle));
+  const double limit = std::min(kAutoStabilityFraction * kLsrk54RealStabilityLimit,
+                                kDirectionMargin * lsrk54_stability_radius(angle));
   double rate = p.spectral_radius;
   if (!bnes && direction > -kOscillatoryDirection) {  // (BNES chords have their own bound, chord_rate)
     // Oscillatory: power iteration underestimates such a spectrum (an undamped chain, BA 0:
@@ -95,8 +95,8 @@ AutoPlan candidate(physics::System& sys, const physics::StateVec& x0, double rms
     rate = std::max(rate, p.axial_bound);
   }
   const double dt_cable = rate > 0 ? limit / rate * (bnes ? kBnesStepFraction : 1.0) : 1e-3;
-  const double dt_chords = p.chord_rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / p.chord_rate
-                                            : dt_cable;
+  const double dt_chords =
+      p.chord_rate > 0 ? kAutoStabilityFraction * kLsrk54ImagStabilityLimit / p.chord_rate : dt_cable;
   p.dt = std::min(dt_cable, dt_chords);
   return p;
 }
@@ -133,7 +133,8 @@ AutoPlan plan_auto_scheme(physics::System& sys, const physics::StateVec& x0, std
         // With every line split (both ends fixed, no free bodies) the bound is
         // Gershgorin's on the whole elastic axial spectrum, and the rest's
         // stiffness adds to it in omega^2: the step may come closer to the limit.
-        const bool all_split = std::all_of(split_lines.begin(), split_lines.end(), [](char c) { return c != 0; });
+        const bool all_split =
+            std::all_of(split_lines.begin(), split_lines.end(), [](char c) { return c != 0; });
         const double rate = all_split ? std::hypot(d.spectral_radius, d.axial_bound)
                                       : std::max(d.spectral_radius, d.axial_bound);
         const double fraction = all_split ? kDampBoundFraction : kAutoStabilityFraction;
@@ -155,25 +156,28 @@ std::string describe_auto_plan(const AutoPlan& p) {
   const char* scheme = p.split  ? "lsrk54-split (BNES chords sub-stepped in a flow of their own)"
                        : p.damp ? "lsrk54-damp (the lines' axial damping applied implicitly)"
                                 : "lsrk54";
-  if (p.bnes) std::snprintf(bnes, sizeof bnes, "; BNES masses: %.2g of the cable's stable step", kBnesStepFraction);
+  if (p.bnes)
+    std::snprintf(bnes, sizeof bnes, "; BNES masses: %.2g of the cable's stable step", kBnesStepFraction);
   if (p.chord_rate > 0)
     std::snprintf(buf, sizeof buf,
                   "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s; BNES points on chords "
                   "not carried by a free rod, up to %.4g 1/s%s)",
                   scheme, p.dt, p.spectral_radius, p.chord_rate, bnes);
   else if (p.damp)
-    std::snprintf(buf, sizeof buf,
-                  "%s with continuous VIV memory, dt %.4g s (rho(J) without the damping = %.4g 1/s; taut axial modes "
-                  "up to %.4g 1/s)",
-                  scheme, p.dt, p.spectral_radius, p.axial_bound);
+    std::snprintf(
+        buf, sizeof buf,
+        "%s with continuous VIV memory, dt %.4g s (rho(J) without the damping = %.4g 1/s; taut axial modes "
+        "up to %.4g 1/s)",
+        scheme, p.dt, p.spectral_radius, p.axial_bound);
   else if (p.axial_bound > 0)
-    std::snprintf(buf, sizeof buf,
-                  "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s, oscillatory; taut axial modes up to "
-                  "%.4g 1/s%s)",
-                  scheme, p.dt, p.spectral_radius, p.axial_bound, bnes);
+    std::snprintf(
+        buf, sizeof buf,
+        "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s, oscillatory; taut axial modes up to "
+        "%.4g 1/s%s)",
+        scheme, p.dt, p.spectral_radius, p.axial_bound, bnes);
   else
-    std::snprintf(buf, sizeof buf, "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", scheme, p.dt,
-                  p.spectral_radius, bnes);
+    std::snprintf(buf, sizeof buf, "%s with continuous VIV memory, dt %.4g s (rho(J) = %.4g 1/s%s)", scheme,
+                  p.dt, p.spectral_radius, bnes);
   return buf;
 }
 

@@ -61,13 +61,13 @@ inline constexpr double kLsrk54ImagStabilityLimit = 3.3407;
 inline constexpr double kCarrySplitRatio = 0.5;
 
 struct AutoPlan {
-  double dt = 0;              // s, the step
-  double spectral_radius = 0; // 1/s, rho(J) estimate at t = 0
-  double chord_rate = 0;      // 1/s, bound on the modes of BNES points on chords (0: none)
-  bool bnes = false;          // BNES masses present (sliders or chord points)
-  bool split = false;         // sliders or carried points: lsrk54-split, the chords in a flow of their own
-  bool damp = false;          // no BNES: lsrk54-damp, the lines' axial damping applied implicitly
-  double axial_bound = 0;     // 1/s, with damp: the taut lines' elastic axial modes
+  double dt = 0;               // s, the step
+  double spectral_radius = 0;  // 1/s, rho(J) estimate at t = 0
+  double chord_rate = 0;       // 1/s, bound on the modes of BNES points on chords (0: none)
+  bool bnes = false;           // BNES masses present (sliders or chord points)
+  bool split = false;          // sliders or carried points: lsrk54-split, the chords in a flow of their own
+  bool damp = false;           // no BNES: lsrk54-damp, the lines' axial damping applied implicitly
+  double axial_bound = 0;      // 1/s, with damp: the taut lines' elastic axial modes
 };
 
 // Estimates rho(J) at (0, x0); an explicit dt overrides the choice of step.

@@ -18,9 +18,9 @@
 
 namespace vivfarm::integrate {
 
-using physics::StateVec;
 using model::Mat3;
 using model::Vec3;
+using physics::StateVec;
 
 namespace {
 
@@ -76,7 +76,8 @@ class Lsrk54Damp final : public Stepper {
       vel_.resize(static_cast<size_t>(n + 2));  // with the fixed ends' zero velocity at 0 and n+1
       vel_[0].setZero();
       vel_[static_cast<size_t>(n + 1)].setZero();
-      for (int j = 1; j < N; ++j) vel_[static_cast<size_t>(j)] = x.segment<3>(nv + line.state_offset + 3 * (j - 1));
+      for (int j = 1; j < N; ++j)
+        vel_[static_cast<size_t>(j)] = x.segment<3>(nv + line.state_offset + 3 * (j - 1));
       // Segment s's strain rate e_s . (v_{s+1} - v_s); C v at node j = c (e_{j-1} g_{j-1} - e_j g_j).
       for (int j = 1; j < N; ++j) {
         const auto js = static_cast<size_t>(j);
@@ -93,7 +94,8 @@ class Lsrk54Damp final : public Stepper {
         const Vec3& eb = f.e[js];
         vel_[js] = f.dinv[js - 1] * (rhs_[js - 1] + (alpha * eb.dot(vel_[js + 1])) * eb);
       }
-      for (int j = 1; j < N; ++j) x.segment<3>(nv + line.state_offset + 3 * (j - 1)) = vel_[static_cast<size_t>(j)];
+      for (int j = 1; j < N; ++j)
+        x.segment<3>(nv + line.state_offset + 3 * (j - 1)) = vel_[static_cast<size_t>(j)];
     }
   }
 
@@ -127,7 +129,8 @@ class Lsrk54Damp final : public Stepper {
     f.r[static_cast<size_t>(N)] = ends_[k][1];
     for (int j = 1; j < N; ++j) f.r[static_cast<size_t>(j)] = x.segment<3>(line.state_offset + 3 * (j - 1));
     for (int s = 0; s < N; ++s)
-      f.e[static_cast<size_t>(s)] = (f.r[static_cast<size_t>(s) + 1] - f.r[static_cast<size_t>(s)]).normalized();
+      f.e[static_cast<size_t>(s)] =
+          (f.r[static_cast<size_t>(s) + 1] - f.r[static_cast<size_t>(s)]).normalized();
     for (int j = 1; j < N; ++j) {
       const auto js = static_cast<size_t>(j);
       const Vec3& ea = f.e[js - 1];

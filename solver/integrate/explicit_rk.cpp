@@ -114,7 +114,8 @@ std::unique_ptr<Stepper> make_euler(StepSettings s) { return std::make_unique<Eu
 
 std::string scheme_key(const std::string& scheme) {
   std::string n = scheme;
-  std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(n.begin(), n.end(), n.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return n;
 }
 

@@ -11,8 +11,8 @@
 namespace vivfarm::integrate {
 
 struct StepSettings {
-  double dt = 1e-4;           // s
-  double rms_memory = 0.05;   // s, Thorsen running-RMS memory T_rms
+  double dt = 1e-4;          // s
+  double rms_memory = 0.05;  // s, Thorsen running-RMS memory T_rms
   bool viv_on = true;
   double drag_scale = 1.0;
 };
@@ -57,7 +57,8 @@ std::string scheme_key(const std::string& scheme);
 // Whether simulate() knows a scheme name (case-insensitive; "auto" included), and the names
 // it knows, for messages.
 bool is_known_scheme(const std::string& scheme);
-inline constexpr const char* kKnownSchemes = "rk4, rk2, heun, euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto";
+inline constexpr const char* kKnownSchemes =
+    "rk4, rk2, heun, euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto";
 
 // Whether a scheme integrates Thorsen's mean squares as state (the continuous
 // form: auto, rk4c, lsrk54, lsrk54-split) rather than MoorDyn's per-step update.

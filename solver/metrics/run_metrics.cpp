@@ -67,7 +67,8 @@ std::vector<std::string> sensor_problems(const physics::System& sys, const std::
     const std::string at = "sensor at z = " + metres(s.z_target) + " m: ";
     const auto k = static_cast<size_t>(s.line);
     if (s.z_target < z_lo - 1e-9 || s.z_target > z_hi + 1e-9)
-      out.push_back(at + "outside the cable, which spans z = " + metres(z_lo) + " to " + metres(z_hi) + " m at t = 0");
+      out.push_back(at + "outside the cable, which spans z = " + metres(z_lo) + " to " + metres(z_hi) +
+                    " m at t = 0");
     else if (node_is_fixed(m, k, s.node))
       out.push_back(at + "the nearest cable node (line " + std::to_string(m.lines[k].deck_id) + " node " +
                     std::to_string(s.node) + ", z = " + metres(s.z0) +

@@ -12,10 +12,10 @@
 namespace vivfarm::metrics {
 
 struct SensorNode {
-  int line = 0;     // index into Model::lines
-  int node = 0;     // node index in that line
+  int line = 0;         // index into Model::lines
+  int node = 0;         // node index in that line
   double z_target = 0;  // m
-  double z0 = 0;    // m, node depth at t = 0
+  double z0 = 0;        // m, node depth at t = 0
 };
 
 // The cable node nearest each target depth at t = 0: on ties the first in line order, free
@@ -35,9 +35,9 @@ class RunMetrics {
   // system's kinematics at that time (sys.lines()[*].r must be current).
   void sample(double t, const physics::CablePower& p, const physics::System& sys);
 
-  double E_VIV() const { return e_viv_; }      // J
-  double E_drag() const { return e_drag_; }    // J
-  std::vector<double> P2P() const;             // m, per sensor
+  double E_VIV() const { return e_viv_; }                // J
+  double E_drag() const { return e_drag_; }              // J
+  std::vector<double> P2P() const;                       // m, per sensor
   double sensor_y(size_t k) const { return y_now_[k]; }  // m, at the last sample
   const std::vector<SensorNode>& sensors() const { return sensors_; }
 

@@ -9,13 +9,14 @@
 namespace vivfarm::solver::output {
 namespace {
 
+using model::Vec3;
 using physics::StateVec;
 using physics::System;
-using model::Vec3;
 
 constexpr const char* kSupported =
     "supported: FAIRTEN<n>, ANCHTEN<n>, L<n>N<m>{PX,PY,PZ,VX,VY,VZ,FX,FY,FZ,T}, L<n>{TENA,TENB}, "
-    "POINT<n>{PX,PY,PZ,VX,VY,VZ} (and FX,FY,FZ,T on a point that is not Free), ROD<n>[N<m>]{PX,PY,PZ,VX,VY,VZ}; "
+    "POINT<n>{PX,PY,PZ,VX,VY,VZ} (and FX,FY,FZ,T on a point that is not Free), "
+    "ROD<n>[N<m>]{PX,PY,PZ,VX,VY,VZ}; "
     "see docs/outputs.md";
 
 // What a channel reads: a component (axis 0..2) of position, velocity or net
@@ -42,17 +43,20 @@ std::optional<Quantity> parse_quantity(const std::string& q) {
 
 std::string unit_of(const Quantity& q) {
   switch (q.kind) {
-    case Quantity::Kind::Position: return "m";
-    case Quantity::Kind::Velocity: return "m/s";
-    default: return "N";
+    case Quantity::Kind::Position:
+      return "m";
+    case Quantity::Kind::Velocity:
+      return "m/s";
+    default:
+      return "N";
   }
 }
 
 // A channel's object, node and quantity after MoorDyn's letter/digit split.
 struct ChannelWords {
-  std::string object;             // FAIRTEN, ANCHTEN, L, LINE, POINT, ROD, ...
-  int id = 0;                     // deck id of the object
-  std::optional<int> node;        // N<m>, NA (0) or NB (-1: the last node)
+  std::string object;       // FAIRTEN, ANCHTEN, L, LINE, POINT, ROD, ...
+  int id = 0;               // deck id of the object
+  std::optional<int> node;  // N<m>, NA (0) or NB (-1: the last node)
   std::string quantity;
 };
 
@@ -68,7 +72,8 @@ std::optional<ChannelWords> split_channel(const std::string& name) {
   }
   if (runs->size() == 3) {
     w.quantity = (*runs)[2];
-    const bool node_prefix = w.quantity.size() > 2 && (w.quantity.rfind("NA", 0) == 0 || w.quantity.rfind("NB", 0) == 0);
+    const bool node_prefix =
+        w.quantity.size() > 2 && (w.quantity.rfind("NA", 0) == 0 || w.quantity.rfind("NB", 0) == 0);
     if (node_prefix && parse_quantity(w.quantity.substr(2))) {
       w.node = w.quantity[1] == 'A' ? 0 : -1;
       w.quantity = w.quantity.substr(2);
@@ -112,8 +117,10 @@ class Resolver {
       const int li = index_of_deck_id(model_.lines, words->id);
       if (li < 0) return unsupported(name, "names no line of the deck");
       if (!q) return unsupported(name, "asks for a line quantity the writer does not compute");
-      if (q->kind == Quantity::Kind::TensionA) return line_channel(name, li, 0, Quantity{Quantity::Kind::Tension, 0});
-      if (q->kind == Quantity::Kind::TensionB) return line_channel(name, li, -1, Quantity{Quantity::Kind::Tension, 0});
+      if (q->kind == Quantity::Kind::TensionA)
+        return line_channel(name, li, 0, Quantity{Quantity::Kind::Tension, 0});
+      if (q->kind == Quantity::Kind::TensionB)
+        return line_channel(name, li, -1, Quantity{Quantity::Kind::Tension, 0});
       if (!words->node) return unsupported(name, "names no node of the line (L<n>N<m><quantity>)");
       const int n_segs = model_.lines[static_cast<std::size_t>(li)].n_segs;
       if (*words->node > n_segs) return unsupported(name, "names a node past the line's last node");
@@ -123,8 +130,10 @@ class Resolver {
       const int pi = index_of_deck_id(model_.points, words->id);
       if (pi < 0) return unsupported(name, "names no point of the deck");
       if (!q || words->node || q->kind == Quantity::Kind::TensionA || q->kind == Quantity::Kind::TensionB)
-        return unsupported(name, "asks for a point quantity the writer does not compute (PX..PZ, VX..VZ; FX..FZ, T)");
-      if (q->kind == Quantity::Kind::Force || q->kind == Quantity::Kind::Tension) return point_force_channel(name, pi, *q);
+        return unsupported(
+            name, "asks for a point quantity the writer does not compute (PX..PZ, VX..VZ; FX..FZ, T)");
+      if (q->kind == Quantity::Kind::Force || q->kind == Quantity::Kind::Tension)
+        return point_force_channel(name, pi, *q);
       return point_channel(name, pi, *q);
     }
     if (obj == "R" || obj == "ROD") {
@@ -155,13 +164,19 @@ class Resolver {
     MainChannel c{name, unit_of(q), {}};
     switch (q.kind) {
       case Quantity::Kind::Position:
-        c.read = [k, ii, a = q.axis](double, const System& s, const StateVec&) { return s.lines()[k].r[ii][a]; };
+        c.read = [k, ii, a = q.axis](double, const System& s, const StateVec&) {
+          return s.lines()[k].r[ii][a];
+        };
         break;
       case Quantity::Kind::Velocity:
-        c.read = [k, ii, a = q.axis](double, const System& s, const StateVec&) { return s.lines()[k].rd[ii][a]; };
+        c.read = [k, ii, a = q.axis](double, const System& s, const StateVec&) {
+          return s.lines()[k].rd[ii][a];
+        };
         break;
       case Quantity::Kind::Force:
-        c.read = [k, ii, a = q.axis](double, const System& s, const StateVec&) { return s.lines()[k].force[ii][a]; };
+        c.read = [k, ii, a = q.axis](double, const System& s, const StateVec&) {
+          return s.lines()[k].force[ii][a];
+        };
         break;
       default:
         c.read = [k, i](double, const System& s, const StateVec&) {
@@ -176,12 +191,16 @@ class Resolver {
     const auto k = static_cast<std::size_t>(pi);
     MainChannel c{name, unit_of(q), {}};
     if (q.kind == Quantity::Kind::Position) {
-      c.read = [k, a = q.axis](double, const System& s, const StateVec&) { return s.point_positions()[k][a]; };
+      c.read = [k, a = q.axis](double, const System& s, const StateVec&) {
+        return s.point_positions()[k][a];
+      };
       return c;
     }
     auto velocity = point_velocity_reader(model_, pi);
     if (!velocity) return unsupported(name, "cannot be written: " + velocity.error().message);
-    c.read = [v = std::move(*velocity), a = q.axis](double, const System& s, const StateVec& x) { return v(s, x)[a]; };
+    c.read = [v = std::move(*velocity), a = q.axis](double, const System& s, const StateVec& x) {
+      return v(s, x)[a];
+    };
     return c;
   }
 
@@ -192,8 +211,12 @@ class Resolver {
   // Free point's own equation is the System's (not exposed).
   Expected<MainChannel> point_force_channel(const std::string& name, int pi, Quantity q) const {
     const auto& p = model_.points[static_cast<std::size_t>(pi)];
-    if (p.free) return unsupported(name, "asks for the net force of a Free point, which the writer does not compute");
-    if (p.CdA > 0) return unsupported(name, "asks for the net force of a point with a drag area (CdA > 0), which the writer does not compute");
+    if (p.free)
+      return unsupported(name, "asks for the net force of a Free point, which the writer does not compute");
+    if (p.CdA > 0)
+      return unsupported(
+          name,
+          "asks for the net force of a point with a drag area (CdA > 0), which the writer does not compute");
     std::vector<std::pair<std::size_t, std::size_t>> ends;  // (line, node)
     for (std::size_t l = 0; l < model_.lines.size(); ++l) {
       const auto& line = model_.lines[l];
@@ -237,7 +260,8 @@ Expected<PointVelocityReader> point_velocity_reader(const model::Model& model, i
       const model::EndRef& e = at_b ? line.end_b : line.end_a;
       if (e.on_rod() || e.index != point) continue;
       const auto node = static_cast<std::size_t>(at_b ? line.n_segs : 0);
-      return PointVelocityReader([l, node](const System& s, const StateVec&) { return s.lines()[l].rd[node]; });
+      return PointVelocityReader(
+          [l, node](const System& s, const StateVec&) { return s.lines()[l].rd[node]; });
     }
   }
   const auto& p = model.points[static_cast<std::size_t>(point)];

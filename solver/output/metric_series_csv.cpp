@@ -51,7 +51,9 @@ class MetricSeriesCsv final : public StepObserver {
     for (std::size_t k = 0; k < n_sensors_; ++k) {
       row_ += ',';
       const auto [line, node] = sensor_nodes_[k];
-      append_csv_value(row_, line < 0 ? 0.0 : sys.lines()[static_cast<std::size_t>(line)].r[static_cast<std::size_t>(node)].y());
+      append_csv_value(
+          row_,
+          line < 0 ? 0.0 : sys.lines()[static_cast<std::size_t>(line)].r[static_cast<std::size_t>(node)].y());
     }
     for (std::size_t k = 0; k < s_eq_.size(); ++k) {
       row_ += ',';
@@ -67,7 +69,7 @@ class MetricSeriesCsv final : public StepObserver {
   TextSink sink_;
   std::size_t n_sensors_;
   std::vector<std::pair<int, int>> sensor_nodes_;  // (line index, node) of each sensor
-  std::vector<double> s_eq_;  // m, initial slider offsets s0
+  std::vector<double> s_eq_;                       // m, initial slider offsets s0
   std::string row_;
 };
 

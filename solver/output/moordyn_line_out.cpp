@@ -25,15 +25,24 @@ struct Block {
 
 Block block_of(char flag) {
   switch (flag) {
-    case 'p': return {flag, true, true, "p", "(m)"};
-    case 'v': return {flag, true, true, "v", "(m/s)"};
-    case 'U': return {flag, true, true, "U", "(m/s)"};
-    case 'D': return {flag, true, true, "D", "(N)"};
-    case 'V': return {flag, true, true, "V", "(N)"};
-    case 't': return {flag, false, false, "Te", "(N)"};
-    case 'c': return {flag, false, true, "c", "(N)"};
-    case 's': return {flag, false, false, "St", "(-)"};
-    default: return {flag, false, false, "dSt", "(-/s)"};
+    case 'p':
+      return {flag, true, true, "p", "(m)"};
+    case 'v':
+      return {flag, true, true, "v", "(m/s)"};
+    case 'U':
+      return {flag, true, true, "U", "(m/s)"};
+    case 'D':
+      return {flag, true, true, "D", "(N)"};
+    case 'V':
+      return {flag, true, true, "V", "(N)"};
+    case 't':
+      return {flag, false, false, "Te", "(N)"};
+    case 'c':
+      return {flag, false, true, "c", "(N)"};
+    case 's':
+      return {flag, false, false, "St", "(-)"};
+    default:
+      return {flag, false, false, "dSt", "(-/s)"};
   }
 }
 
@@ -76,20 +85,36 @@ class LineOutFile final : public StepObserver {
     };
     for (char f : flags_) {
       switch (f) {
-        case 'p': for (std::size_t i = 0; i < nodes; ++i) vec(w.r[i]); break;
-        case 'v': for (std::size_t i = 0; i < nodes; ++i) vec(w.rd[i]); break;
+        case 'p':
+          for (std::size_t i = 0; i < nodes; ++i) vec(w.r[i]);
+          break;
+        case 'v':
+          for (std::size_t i = 0; i < nodes; ++i) vec(w.rd[i]);
+          break;
         case 'U':
           for (std::size_t i = 0; i < nodes; ++i) {
             const auto u = sys.model().current.velocity(w.r[i].z(), t);
             vec(model::Vec3(u[0], u[1], u[2]));
           }
           break;
-        case 'D': for (std::size_t i = 0; i < nodes; ++i) vec(w.drag[i]); break;
-        case 'V': for (std::size_t i = 0; i < nodes; ++i) vec(w.lift[i]); break;
-        case 't': for (int j = 0; j < N; ++j) append_value(row_, segment_spring_force(line, w, j).norm()); break;
-        case 'c': for (int j = 0; j < N; ++j) vec(segment_damping_force(line, w, j)); break;
-        case 's': for (int j = 0; j < N; ++j) append_value(row_, segment_strain(line, w, j)); break;
-        default: for (int j = 0; j < N; ++j) append_value(row_, segment_strain_rate(line, w, j)); break;
+        case 'D':
+          for (std::size_t i = 0; i < nodes; ++i) vec(w.drag[i]);
+          break;
+        case 'V':
+          for (std::size_t i = 0; i < nodes; ++i) vec(w.lift[i]);
+          break;
+        case 't':
+          for (int j = 0; j < N; ++j) append_value(row_, segment_spring_force(line, w, j).norm());
+          break;
+        case 'c':
+          for (int j = 0; j < N; ++j) vec(segment_damping_force(line, w, j));
+          break;
+        case 's':
+          for (int j = 0; j < N; ++j) append_value(row_, segment_strain(line, w, j));
+          break;
+        default:
+          for (int j = 0; j < N; ++j) append_value(row_, segment_strain_rate(line, w, j));
+          break;
       }
     }
     row_ += '\n';
@@ -113,8 +138,8 @@ Expected<std::string> line_out_flags(const model::LineModel& line) {
   for (char f : {'K', 'b'}) {
     if (given.find(f) != std::string::npos)
       return Error{"line " + std::to_string(line.deck_id) + ": output flag '" + std::string(1, f) + "' (" +
-                   (f == 'K' ? "node curvature" : "seabed contact force") +
-                   ") in LineOutputs '" + given + "' is not written (flags written: p v U D V t c s d)"};
+                   (f == 'K' ? "node curvature" : "seabed contact force") + ") in LineOutputs '" + given +
+                   "' is not written (flags written: p v U D V t c s d)"};
   }
   std::string out;
   for (char f : kWrittenFlags)

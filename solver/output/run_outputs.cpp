@@ -18,7 +18,9 @@ Expected<std::vector<std::unique_ptr<StepObserver>>> make_run_outputs(
   std::vector<std::string> line_flags;
   for (const auto& line : model.lines) {
     auto flags = output::line_out_flags(line);
-    if (!flags) return Error{(deck.path.empty() ? std::string("deck") : deck.path.string()) + ": " + flags.error().message};
+    if (!flags)
+      return Error{(deck.path.empty() ? std::string("deck") : deck.path.string()) + ": " +
+                   flags.error().message};
     line_flags.push_back(std::move(*flags));
   }
 

@@ -14,8 +14,9 @@
 
 namespace vivfarm::solver {
 
-Expected<std::vector<std::unique_ptr<StepObserver>>> make_run_outputs(
-    const deck::Deck& deck, const model::Model& model, const RunSettings& settings,
-    const std::vector<SensorInfo>& sensors);
+Expected<std::vector<std::unique_ptr<StepObserver>>> make_run_outputs(const deck::Deck& deck,
+                                                                      const model::Model& model,
+                                                                      const RunSettings& settings,
+                                                                      const std::vector<SensorInfo>& sensors);
 
 }  // namespace vivfarm::solver

@@ -70,7 +70,8 @@ void CarriedPointFlow::rate(const Vec12& y, Vec12& dy) const {
     const double ls = d.norm();
     const Vec3 qh = d / ls;
     const double ldot = qh.dot(vp - vc - w.cross(arm));
-    const Vec3 f = -chord_tension(m_.lines[static_cast<size_t>(cp_.lines[j])], ls, ldot) * qh;  // on the point
+    const Vec3 f =
+        -chord_tension(m_.lines[static_cast<size_t>(cp_.lines[j])], ls, ldot) * qh;  // on the point
     f_point += f;
     f_rod.head<3>() -= f;
     f_rod.tail<3>() -= arm.cross(f);
@@ -106,7 +107,7 @@ double CarriedPointFlow::bound(const Vec12& y, double tau) const {
     const double ls = d.norm();
     const Vec3 qh = d / ls;
     const double inv_mass = qh.dot((point_inv_ + end_mobility_[j]) * qh);  // 1/kg
-    damp += std::abs(line.BA) / line.seg_length * inv_mass;  // taut or slack, as the line model
+    damp += std::abs(line.BA) / line.seg_length * inv_mass;                // taut or slack, as the line model
     if (ls + (vp - vc - w.cross(arm)).norm() * tau + drift >= line.seg_length)
       omega2 += line.EA / line.seg_length * inv_mass;
   }

@@ -32,10 +32,10 @@ namespace vivfarm::physics {
 // A free point with mass (no slider, no other lines) whose lines are
 // one-segment chords without bending from the ends of one free rod.
 struct CarriedPoint {
-  int point = 0;                 // index into Model::points
-  int rod = 0;                   // index into Model::rods
-  std::vector<int> lines;        // indices into Model::lines
-  std::vector<double> arms;      // m, signed distance of each chord's rod end from the centre along e
+  int point = 0;             // index into Model::points
+  int rod = 0;               // index into Model::rods
+  std::vector<int> lines;    // indices into Model::lines
+  std::vector<double> arms;  // m, signed distance of each chord's rod end from the centre along e
 };
 
 std::vector<CarriedPoint> find_carried_points(const model::Model& m);
@@ -72,8 +72,8 @@ class CarriedPointFlow {
   Vec3 c_, e_, q_;
   Mat6 rod_inv_ = Mat6::Identity();  // 1/kg, 1/(kg m), 1/(kg m^2) blocks
   Mat3 point_inv_ = Mat3::Identity();
-  std::vector<Mat3> end_mobility_;  // 1/kg, the rod's at each chord's end
-  double max_mobility_ = 0;         // 1/kg, the pair's largest
+  std::vector<Mat3> end_mobility_;           // 1/kg, the rod's at each chord's end
+  double max_mobility_ = 0;                  // 1/kg, the pair's largest
   std::vector<double> stretch0_, stretch1_;  // the chords' stretches
 };
 

@@ -12,8 +12,8 @@
 namespace vivfarm::physics {
 
 struct ChordPoint {
-  int point = 0;             // index into Model::points
-  double rate = 0;           // 1/s, bound on |lambda| of the point's own modes, all chords taut
+  int point = 0;    // index into Model::points
+  double rate = 0;  // 1/s, bound on |lambda| of the point's own modes, all chords taut
 };
 
 // Free points with mass, without a slider, whose every line is a one-segment

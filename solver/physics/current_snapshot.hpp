@@ -41,7 +41,7 @@ class CurrentSnapshot {
   std::vector<current::Vec3> raw_;
   bool uniform_ = false;
   double inv_dz_ = 0;
-  double t_ = std::nan("");   // s, time of the current samples
+  double t_ = std::nan("");  // s, time of the current samples
 };
 
 }  // namespace vivfarm::physics

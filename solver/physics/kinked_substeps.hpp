@@ -58,8 +58,8 @@ inline bool same_sides(const std::vector<double>& a, const std::vector<double>& 
 // Illinois modification, to within 1e-13 of the sub-step or of a stretch within
 // rounding of zero. The cut sub-step ends on the kink or just past it.
 template <class Y, class Rk4, class Stretches, class NextH>
-int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, Stretches&& stretches, NextH&& next_h,
-                    std::vector<double>& g0, std::vector<double>& g1) {
+int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, Stretches&& stretches,
+                    NextH&& next_h, std::vector<double>& g0, std::vector<double>& g1) {
   int substeps = 0;
   double left = tau;
   stretches(y, g0);
@@ -80,7 +80,8 @@ int kinked_substeps(Y& y, Y& y1, Y& ymid, double tau, double h_max, Rk4&& rk4, S
     return f;
   };
   while (left > 1e-12 * tau) {
-    if (substeps >= kMaxChordSubsteps || !(h_max > 0) || h_max * (kMaxChordSubsteps + 1) <= left * (1 + 1e-12)) {
+    if (substeps >= kMaxChordSubsteps || !(h_max > 0) ||
+        h_max * (kMaxChordSubsteps + 1) <= left * (1 + 1e-12)) {
       y.setConstant(std::numeric_limits<double>::quiet_NaN());
       return -1;  // gave up
     }

@@ -147,8 +147,7 @@ void update_lift_phases(const model::LineModel& line, std::vector<VivNodeMemory>
 }
 
 void evaluate_line(const model::LineModel& line, const model::Model& m, const CurrentSnapshot& current,
-                   const double* phi,
-                   std::vector<VivNodeMemory>& memory, const LineEvalOptions& opt,
+                   const double* phi, std::vector<VivNodeMemory>& memory, const LineEvalOptions& opt,
                    LineWork& w) {
   const int N = line.n_segs;
   const auto& env = m.env;

@@ -13,8 +13,8 @@ struct PointOwnLoads {
 };
 
 inline PointOwnLoads point_own_loads(const model::PointModel& p, const model::Environment& env,
-                                     const CurrentSnapshot& current, const model::Vec3& r, const model::Vec3& v,
-                                     double drag_scale) {
+                                     const CurrentSnapshot& current, const model::Vec3& r,
+                                     const model::Vec3& v, double drag_scale) {
   PointOwnLoads out;
   out.mass = (p.mass + env.rho_w * p.volume * p.Ca) * model::Mat3::Identity();
   out.force = model::Vec3(0, 0, -env.g * (p.mass - env.rho_w * p.volume));

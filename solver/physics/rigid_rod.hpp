@@ -18,11 +18,11 @@ using model::Mat3;
 using model::Vec3;
 
 struct RodKinematics {
-  Vec3 c = Vec3::Zero();       // m, centre
-  Vec3 e = Vec3::UnitZ();      // -, unit axis from end A to end B
-  Vec3 v = Vec3::Zero();       // m/s, centre velocity
-  Vec3 w = Vec3::Zero();       // rad/s, angular velocity
-  double half_length = 0;      // m
+  Vec3 c = Vec3::Zero();   // m, centre
+  Vec3 e = Vec3::UnitZ();  // -, unit axis from end A to end B
+  Vec3 v = Vec3::Zero();   // m/s, centre velocity
+  Vec3 w = Vec3::Zero();   // rad/s, angular velocity
+  double half_length = 0;  // m
   Vec3 end_a() const { return c - half_length * e; }
   Vec3 end_b() const { return c + half_length * e; }
   Vec3 velocity_at(const Vec3& p) const { return v + w.cross(p - c); }
@@ -30,8 +30,8 @@ struct RodKinematics {
 
 // Generalised mass and load about the centre: M [a_c; alpha] = F.
 struct RodLoads {
-  Mat6 mass = Mat6::Zero();    // kg, kg m, kg m^2 blocks
-  Vec6 force = Vec6::Zero();   // N, N m; includes the inertial (centripetal) terms
+  Mat6 mass = Mat6::Zero();        // kg, kg m, kg m^2 blocks
+  Vec6 force = Vec6::Zero();       // N, N m; includes the inertial (centripetal) terms
   Vec3 drag_force = Vec3::Zero();  // N, net Morison drag on the rod itself
   void add_point_mass(const RodKinematics& k, const Vec3& p, const Mat3& m);  // m symmetric
   void add_force(const RodKinematics& k, const Vec3& p, const Vec3& f);

@@ -46,7 +46,8 @@ SliderChordFlow::SliderChordFlow(const model::Model& m, int rod, std::vector<int
   for (const auto& ch : chords) {
     const auto at = std::find(sliders_.begin(), sliders_.end(), ch.slider);
     if (at == sliders_.end()) continue;
-    links_.push_back({ch.line, static_cast<int>(at - sliders_.begin()), (ch.rod_end_a ? -0.5 : 0.5) * r.length});
+    links_.push_back(
+        {ch.line, static_cast<int>(at - sliders_.begin()), (ch.rod_end_a ? -0.5 : 0.5) * r.length});
   }
   const size_t k = sliders_.size();
   const auto nz = static_cast<Eigen::Index>(nr_ + static_cast<int>(k));
@@ -61,7 +62,8 @@ SliderChordFlow::SliderChordFlow(const model::Model& m, int rod, std::vector<int
   f_.resize(k);
 }
 
-void SliderChordFlow::setup(const Eigen::VectorXd& x, const Mat6& rod_mass, const std::vector<Mat3>& point_mass) {
+void SliderChordFlow::setup(const Eigen::VectorXd& x, const Mat6& rod_mass,
+                            const std::vector<Mat3>& point_mass) {
   const auto& rod = m_.rods[static_cast<size_t>(rod_)];
   const int nv = m_.n_pos;
   // A step's closing half and the next step's opening half see the same rod
@@ -135,7 +137,8 @@ void SliderChordFlow::mass_matrix(const Eigen::VectorXd& y) {
   const int k = static_cast<int>(sliders_.size());
   A_.setZero();
   if (!free_) {
-    for (int j = 0; j < k; ++j) A_(j, j) = n_[static_cast<size_t>(j)].dot(Mp_[static_cast<size_t>(j)] * n_[static_cast<size_t>(j)]);
+    for (int j = 0; j < k; ++j)
+      A_(j, j) = n_[static_cast<size_t>(j)].dot(Mp_[static_cast<size_t>(j)] * n_[static_cast<size_t>(j)]);
     return;
   }
   A_.topLeftCorner<6, 6>() = rod_mass_;
@@ -252,7 +255,8 @@ int SliderChordFlow::advance(Eigen::VectorXd& x, double tau, const Mat6& rod_mas
   const int n_sub = chord_substeps_for(bound(y_, tau) * tau);
   // The bound covers the whole of tau (it reaches as far as the slider can go).
   const int substeps = kinked_substeps(
-      y_, y1_, ymid_, tau, tau / n_sub, [this](const Eigen::VectorXd& y, double h, Eigen::VectorXd& out) { rk4(y, h, out); },
+      y_, y1_, ymid_, tau, tau / n_sub,
+      [this](const Eigen::VectorXd& y, double h, Eigen::VectorXd& out) { rk4(y, h, out); },
       [this](const Eigen::VectorXd& y, std::vector<double>& out) { stretches(y, out); },
       [](const Eigen::VectorXd&, double, double h_max) { return h_max; }, stretch0_, stretch1_);
   const auto& rod = m_.rods[static_cast<size_t>(rod_)];

@@ -23,9 +23,9 @@ namespace vivfarm::physics {
 
 // A one-segment line from a slider's point to an end of the slider's own rod.
 struct SliderChord {
-  int line = 0;             // index into Model::lines
-  int slider = 0;           // index into Model::sliders
-  bool rod_end_a = false;   // the other end is the rod's end A (else B)
+  int line = 0;            // index into Model::lines
+  int slider = 0;          // index into Model::sliders
+  bool rod_end_a = false;  // the other end is the rod's end A (else B)
 };
 
 // Every slider chord of the model, in line order.
@@ -42,7 +42,8 @@ inline double chord_tension(const model::LineModel& line, double ls, double ldot
 // y = [v (3), w (3) (free rods only) | s_1..s_k | sdot_1..sdot_k].
 class SliderChordFlow {
  public:
-  SliderChordFlow(const model::Model& m, int rod, std::vector<int> sliders, const std::vector<SliderChord>& chords);
+  SliderChordFlow(const model::Model& m, int rod, std::vector<int> sliders,
+                  const std::vector<SliderChord>& chords);
 
   // Advances the rod's velocities and the sliders' s, sdot in x over tau
   // seconds, with the rod's mass (free rods) and each point's mass matrix.
@@ -52,9 +53,9 @@ class SliderChordFlow {
 
  private:
   struct Link {
-    int line;        // index into Model::lines
-    int slot;        // index into sliders_
-    double arm;      // m, signed distance of the rod end from the centre along e
+    int line;    // index into Model::lines
+    int slot;    // index into sliders_
+    double arm;  // m, signed distance of the rod end from the centre along e
   };
   void setup(const Eigen::VectorXd& x, const Mat6& rod_mass, const std::vector<Mat3>& point_mass);
   void mass_matrix(const Eigen::VectorXd& y);
@@ -67,15 +68,15 @@ class SliderChordFlow {
   const model::Model& m_;
   int rod_ = 0;
   bool free_ = false;
-  bool one_on_free_ = false;        // one slider on a free rod: solve_one instead of the 7x7
-  int nr_ = 0;                      // 6 for a free rod, else 0
-  std::vector<int> sliders_;        // indices into Model::sliders
+  bool one_on_free_ = false;  // one slider on a free rod: solve_one instead of the 7x7
+  int nr_ = 0;                // 6 for a free rod, else 0
+  std::vector<int> sliders_;  // indices into Model::sliders
   std::vector<Link> links_;
   // Per advance(): the rod's frozen attitude and the masses.
   Vec3 c_, e_;
   std::vector<Vec3> n_;
-  std::vector<Mat3> R_;             // P U / |u|: ndot = R w
-  std::vector<Mat3> Mp_;            // kg, point mass matrices
+  std::vector<Mat3> R_;   // P U / |u|: ndot = R w
+  std::vector<Mat3> Mp_;  // kg, point mass matrices
   Mat6 rod_mass_ = Mat6::Zero();
   // One slider on a free rod: K^-1, G0..G2 and M_p^-1 (setup, solve_one).
   Mat6 kinv_ = Mat6::Zero();

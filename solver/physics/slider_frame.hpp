@@ -9,11 +9,11 @@
 namespace vivfarm::physics {
 
 struct SliderFrame {
-  Vec3 n = Vec3::UnitY();       // -, the slider's direction
-  double u_norm = 1;            // -, |u|
-  Mat3 P = Mat3::Identity();    // -, I - n n^T
-  Mat3 U = Mat3::Zero();        // u' = U w
-  Mat3 R = Mat3::Zero();        // n' = R w
+  Vec3 n = Vec3::UnitY();     // -, the slider's direction
+  double u_norm = 1;          // -, |u|
+  Mat3 P = Mat3::Identity();  // -, I - n n^T
+  Mat3 U = Mat3::Zero();      // u' = U w
+  Mat3 R = Mat3::Zero();      // n' = R w
 };
 
 SliderFrame slider_frame(const Vec3& d, const Vec3& e);

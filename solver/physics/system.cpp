@@ -30,7 +30,8 @@ System::System(const model::Model& m) : model_(m), current_(m.current) {
   is_split_chord_.assign(m.lines.size(), 0);
   for (const auto& c : slider_chords_) is_split_chord_[static_cast<size_t>(c.line)] = 1;
   for (size_t r = 0; r < m.rods.size(); ++r)
-    if (!rod_sliders_[r].empty()) chord_flows_.emplace_back(m, static_cast<int>(r), rod_sliders_[r], slider_chords_);
+    if (!rod_sliders_[r].empty())
+      chord_flows_.emplace_back(m, static_cast<int>(r), rod_sliders_[r], slider_chords_);
   carried_of_point_.assign(m.points.size(), -1);
   for (auto& cp : find_carried_points(m)) {
     carried_of_point_[static_cast<size_t>(cp.point)] = static_cast<int>(carried_flows_.size());
@@ -52,8 +53,10 @@ StateVec System::initial_state() const {
   for (const auto& line : m.lines) {
     const auto end_pos = [&](const EndRef& e) -> Vec3 {
       switch (e.kind) {
-        case EndRef::Kind::RodA: return m.rods[static_cast<size_t>(e.index)].r_a0;
-        case EndRef::Kind::RodB: return m.rods[static_cast<size_t>(e.index)].r_b0;
+        case EndRef::Kind::RodA:
+          return m.rods[static_cast<size_t>(e.index)].r_a0;
+        case EndRef::Kind::RodB:
+          return m.rods[static_cast<size_t>(e.index)].r_b0;
         default: {
           const auto& p = m.points[static_cast<size_t>(e.index)];
           if (p.slider >= 0) {
@@ -191,7 +194,8 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       const Vec3& a = w.acc[i];
       dxdt.segment<3>(line.state_offset + 3 * (i - 1)) = w.rd[i];
       dxdt.segment<3>(nv + line.state_offset + 3 * (i - 1)) = a;
-      if (line.viv) dxdt[nph + line.phase_offset + (i - 1)] = opt.viv_on ? w.phase_rate[static_cast<size_t>(i - 1)] : 0.0;
+      if (line.viv)
+        dxdt[nph + line.phase_offset + (i - 1)] = opt.viv_on ? w.phase_rate[static_cast<size_t>(i - 1)] : 0.0;
     }
     if (line.is_cable) {
       for (int i = 0; i <= N; ++i) {
@@ -209,7 +213,8 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
   }
   for (auto& loads : rod_loads_) loads = RodLoads{};
   for (size_t k = 0; k < m.rods.size(); ++k)
-    if (m.rods[k].state_offset >= 0) add_rod_own_loads(m.rods[k], m, current_, rod_kin_[k], opt.drag_scale, rod_loads_[k]);
+    if (m.rods[k].state_offset >= 0)
+      add_rod_own_loads(m.rods[k], m, current_, rod_kin_[k], opt.drag_scale, rod_loads_[k]);
 
   for (size_t k = 0; k < m.lines.size(); ++k) {
     const auto& line = m.lines[k];
@@ -262,7 +267,8 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
       const auto& p = m.points[static_cast<size_t>(cp.point)];
       const auto pk = static_cast<size_t>(cp.point);
       const Vec3 rho = point_r_[pk] - kin.c;
-      const Vec3 a_c = dxdt.segment<3>(nv + rod.state_offset), alpha = dxdt.segment<3>(nv + rod.state_offset + 3);
+      const Vec3 a_c = dxdt.segment<3>(nv + rod.state_offset),
+                 alpha = dxdt.segment<3>(nv + rod.state_offset + 3);
       const Vec3 a_p = a_c + (alpha - alpha.dot(kin.e) * kin.e).cross(rho) + kin.w.cross(kin.w.cross(rho));
       dxdt.segment<3>(p.state_offset) = kin.v + kin.w.cross(rho);
       dxdt.segment<3>(nv + p.state_offset) = a_p;
@@ -279,12 +285,13 @@ int System::advance_chord_flows(StateVec& x, double tau) {
     else
       substeps += n;
   };
-  for (auto& flow : chord_flows_) count(flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(flow.rod())], point_mass_));
+  for (auto& flow : chord_flows_)
+    count(flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(flow.rod())], point_mass_));
   for (size_t i = 0; i < carried_flows_.size(); ++i) {
     auto& flow = carried_flows_[i];
     const auto& cp = flow.point();
-    count(flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(cp.rod)], point_mass_[static_cast<size_t>(cp.point)],
-                       carried_q_[i]));
+    count(flow.advance(x, tau, rod_mass_alone_[static_cast<size_t>(cp.rod)],
+                       point_mass_[static_cast<size_t>(cp.point)], carried_q_[i]));
   }
   return substeps;
 }

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "solver/model/model.hpp"
+#include "solver/physics/carried_points.hpp"
 #include "solver/physics/line_forces.hpp"
 #include "solver/physics/rigid_rod.hpp"
-#include "solver/physics/carried_points.hpp"
 #include "solver/physics/slider_chords.hpp"
 #include "solver/physics/slider_frame.hpp"
 
@@ -21,11 +21,11 @@ namespace vivfarm::physics {
 using StateVec = Eigen::VectorXd;
 
 struct EvalOptions {
-  bool viv_on = true;            // false during IC relaxation
-  double drag_scale = 1.0;       // CdScaleIC during relaxation
-  double rms_weight = 0;         // 1/n_m: dt / T_rms
-  bool advance_memory = false;   // once per accepted step (MoorDyn's form of the mean squares)
-  double rms_memory = 0.05;      // s, T_rms (continuous form)
+  bool viv_on = true;           // false during IC relaxation
+  double drag_scale = 1.0;      // CdScaleIC during relaxation
+  double rms_weight = 0;        // 1/n_m: dt / T_rms
+  bool advance_memory = false;  // once per accepted step (MoorDyn's form of the mean squares)
+  double rms_memory = 0.05;     // s, T_rms (continuous form)
   // The splitting scheme's cable flow: the BNES chords (of sliders and of
   // carried points) carry no tension here, slider offsets s are held, and each
   // carried point rides rigidly on its rod (physics/carried_points.hpp); the
@@ -92,15 +92,15 @@ class System {
   std::vector<Vec3> point_r_, point_v_;
   std::vector<Vec3> point_force_;
   std::vector<Mat3> point_mass_;
-  std::vector<SliderFrame> slider_frame_;  // of each slider, at the last unpack
+  std::vector<SliderFrame> slider_frame_;      // of each slider, at the last unpack
   std::vector<std::vector<int>> rod_sliders_;  // sliders on each rod
   std::vector<SliderChord> slider_chords_;
-  std::vector<SliderChordFlow> chord_flows_;   // one per rod with sliders
+  std::vector<SliderChordFlow> chord_flows_;  // one per rod with sliders
   std::vector<CarriedPointFlow> carried_flows_;
-  std::vector<int> carried_of_point_;          // per point: index into carried_flows_, or -1
-  std::vector<char> is_split_chord_;           // per line: a slider's or a carried point's chord
-  std::vector<Vec3> carried_q_;                // N, the carrying force on each carried point
-  std::vector<Mat6> rod_mass_alone_;           // per rod, without carried points (split evaluations)
+  std::vector<int> carried_of_point_;  // per point: index into carried_flows_, or -1
+  std::vector<char> is_split_chord_;   // per line: a slider's or a carried point's chord
+  std::vector<Vec3> carried_q_;        // N, the carrying force on each carried point
+  std::vector<Mat6> rod_mass_alone_;   // per rod, without carried points (split evaluations)
   bool chord_substeps_ran_out_ = false;
   CablePower power_;
 };

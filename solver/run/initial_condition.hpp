@@ -18,12 +18,12 @@ struct RelaxationReport {
   bool relaxed = false;     // a relaxation ran
   bool stationary = false;  // ICgenDynamic 0: the static solver
   bool converged = false;
-  bool diverged = false;    // the state became non-finite; the run starts from it and reports it
-  double t_used = 0;        // s of relaxation
-  double dt = 0;            // s, the relaxation's step
+  bool diverged = false;        // the state became non-finite; the run starts from it and reports it
+  double t_used = 0;            // s of relaxation
+  double dt = 0;                // s, the relaxation's step
   double initial_residual = 0;  // static solver: RMS acceleration at rest of the start, m/s^2
   double residual = 0;          // static solver: the same when it stopped
-  bool too_long = false;    // TmaxIC / dt is more than kMaxSteps: not run (the run refuses it)
+  bool too_long = false;        // TmaxIC / dt is more than kMaxSteps: not run (the run refuses it)
 };
 
 // More steps than this, of a run or of its relaxation, is a t_end, TmaxIC or step that

@@ -31,7 +31,8 @@ std::string check_state(const model::Model& m, const physics::StateVec& x) {
       std::snprintf(text, sizeof text, "runaway displacement (beyond %g m)", bound);
       return text;
     }
-    if (x.segment(m.n_pos, m.n_pos).cwiseAbs().maxCoeff() > kRunawaySpeed) return "runaway velocity (beyond 1000 m/s)";
+    if (x.segment(m.n_pos, m.n_pos).cwiseAbs().maxCoeff() > kRunawaySpeed)
+      return "runaway velocity (beyond 1000 m/s)";
   }
   return {};
 }
@@ -44,17 +45,22 @@ std::string seconds(double v) {
 
 // The run's own numbers: finite, a positive span, and a P2P window that starts inside the run.
 std::optional<Error> check_settings(const RunSettings& s) {
-  if (!std::isfinite(s.t_end) || !(s.t_end > 0)) return Error{"t_end must be a positive number of seconds, got " + seconds(s.t_end)};
+  if (!std::isfinite(s.t_end) || !(s.t_end > 0))
+    return Error{"t_end must be a positive number of seconds, got " + seconds(s.t_end)};
   if (s.dt && (!std::isfinite(*s.dt) || !(*s.dt > 0)))
     return Error{"the time step must be a positive number of seconds, got " + seconds(*s.dt)};
-  if (!std::isfinite(s.viv_rms_memory) || !(s.viv_rms_memory > 0)) return Error{"the VIV RMS memory must be positive"};
-  if (!std::isfinite(s.window_a) || !std::isfinite(s.window_b) || s.window_a < 0 || !(s.window_a < s.window_b))
-    return Error{"the P2P window must be TA,TB with 0 <= TA < TB, got " + seconds(s.window_a) + "," + seconds(s.window_b)};
+  if (!std::isfinite(s.viv_rms_memory) || !(s.viv_rms_memory > 0))
+    return Error{"the VIV RMS memory must be positive"};
+  if (!std::isfinite(s.window_a) || !std::isfinite(s.window_b) || s.window_a < 0 ||
+      !(s.window_a < s.window_b))
+    return Error{"the P2P window must be TA,TB with 0 <= TA < TB, got " + seconds(s.window_a) + "," +
+                 seconds(s.window_b)};
   if (!(s.window_a < s.t_end))
     return Error{"the P2P window starts at " + seconds(s.window_a) + " s, not before the run ends (t_end " +
                  seconds(s.t_end) + " s)"};
   for (double z : s.sensor_z)
-    if (!std::isfinite(z)) return Error{"a sensor depth must be a finite number of metres, got " + seconds(z)};
+    if (!std::isfinite(z))
+      return Error{"a sensor depth must be a finite number of metres, got " + seconds(z)};
   return std::nullopt;
 }
 
@@ -77,9 +83,11 @@ Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentF
   if (auto bad = check_settings(settings)) return *bad;
   if (const std::string scheme = scheme_of(deck, settings); !integrate::is_known_scheme(scheme)) {
     // Refused before the initial condition is relaxed, naming where the deck says it.
-    if (!settings.scheme.empty()) return Error{"unknown time scheme '" + scheme + "' (supported: " + integrate::kKnownSchemes + ")"};
-    return Error{option_row(deck, "tScheme") + ": expected tScheme to be one that vivfarm steps (" + integrate::kKnownSchemes +
-                 "; MoorDyn's others are not supported), got '" + scheme + "'; or choose one with --scheme"};
+    if (!settings.scheme.empty())
+      return Error{"unknown time scheme '" + scheme + "' (supported: " + integrate::kKnownSchemes + ")"};
+    return Error{option_row(deck, "tScheme") + ": expected tScheme to be one that vivfarm steps (" +
+                 integrate::kKnownSchemes + "; MoorDyn's others are not supported), got '" + scheme +
+                 "'; or choose one with --scheme"};
   }
   built->rod_end_moments = settings.rod_end_moments;
   built->viv_memory_in_state = integrate::carries_viv_memory(scheme_of(deck, settings));
@@ -95,9 +103,9 @@ RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const
 
 // A relaxation too long to run (RelaxationReport::too_long), refused at the TmaxIC row.
 Error relaxation_too_long(const RelaxationReport& rep, const deck::Deck& deck) {
-  return Error{option_row(deck, "TmaxIC") + ": TmaxIC " + seconds(deck.options.TmaxIC) + " s at the relaxation's step of " +
-               seconds(rep.dt) + " s takes more than " + seconds(kMaxSteps) +
-               " steps; shorten TmaxIC (0: start from the deck's geometry at rest)"};
+  return Error{option_row(deck, "TmaxIC") + ": TmaxIC " + seconds(deck.options.TmaxIC) +
+               " s at the relaxation's step of " + seconds(rep.dt) + " s takes more than " +
+               seconds(kMaxSteps) + " steps; shorten TmaxIC (0: start from the deck's geometry at rest)"};
 }
 
 // What to tell the user when the relaxation blew up or stopped at TmaxIC short of its criterion.
@@ -115,14 +123,16 @@ std::string relaxation_warning(const RelaxationReport& rep, const deck::Options&
            "; the run starts from the shape reached (raise TmaxIC, or check that the deck has a static "
            "equilibrium: a slack line hanging straight has none)";
   return which + " reached TmaxIC = " + seconds(o.TmaxIC) +
-         " s before the line-end tensions settled to threshIC; the run starts from the shape reached, at rest "
+         " s before the line-end tensions settled to threshIC; the run starts from the shape reached, at "
+         "rest "
          "(raise TmaxIC or CdScaleIC, or use ICgenDynamic 0)";
 }
 
 // MoorDyn's "heun" is a one-evaluation scheme; the deck's heun runs a two-stage one.
 std::string scheme_note(const deck::Deck& deck, const RunSettings& settings) {
   if (!settings.scheme.empty() || integrate::scheme_key(deck.options.tScheme) != "heun") return "";
-  return option_row(deck, "tScheme") + ": tScheme heun runs Heun's two-stage method here, not MoorDyn's one-evaluation heun";
+  return option_row(deck, "tScheme") +
+         ": tScheme heun runs Heun's two-stage method here, not MoorDyn's one-evaluation heun";
 }
 
 // What a run warns of its start.
@@ -137,7 +147,7 @@ std::vector<std::string> start_notes(const RelaxationReport& relaxation, const d
 // The steps of a run: the scheme's stepper at a step that ends exactly at t_end, and how many.
 struct StepPlan {
   std::unique_ptr<integrate::Stepper> stepper;
-  std::string text;            // auto's plan, empty for a named scheme
+  std::string text;  // auto's plan, empty for a named scheme
   std::int64_t steps = 0;
 };
 
@@ -157,14 +167,18 @@ Expected<StepPlan> plan_steps(physics::System& sys, const physics::StateVec& x, 
   const double whole = std::max(1.0, std::ceil(settings.t_end / dt - 1e-9));
   if (!(whole <= kMaxSteps)) {
     // Named where the step comes from: the deck's dtM row, --dt, or auto's stable step.
-    const std::string count = " is " + seconds(whole) + " steps, more than " + seconds(kMaxSteps) + "; shorten t_end";
+    const std::string count =
+        " is " + seconds(whole) + " steps, more than " + seconds(kMaxSteps) + "; shorten t_end";
     const std::string span = "t_end " + seconds(settings.t_end) + " s at ";
     if (settings.dt) return Error{span + "--dt " + seconds(dt) + " s" + count + " or lengthen --dt"};
     if (plan)
-      return Error{span + "the auto scheme's stable step of " + seconds(dt) +
-                   " s (set by the model's fastest mode: check the deck's stiffnesses and masses and the current's "
-                   "speeds)" + count};
-    return Error{option_row(deck, "dtM") + ": " + span + "dtM " + seconds(dt) + " s" + count + " or lengthen dtM"};
+      return Error{
+          span + "the auto scheme's stable step of " + seconds(dt) +
+          " s (set by the model's fastest mode: check the deck's stiffnesses and masses and the current's "
+          "speeds)" +
+          count};
+    return Error{option_row(deck, "dtM") + ": " + span + "dtM " + seconds(dt) + " s" + count +
+                 " or lengthen dtM"};
   }
   StepPlan out;
   out.steps = static_cast<std::int64_t>(whole);
@@ -183,8 +197,10 @@ Expected<StepPlan> plan_steps(physics::System& sys, const physics::StateVec& x, 
 
 }  // namespace
 
-Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck, const current::CurrentField& current,
-                                                   const RunSettings& settings, std::vector<std::string>* notes) {
+Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck,
+                                                   const current::CurrentField& current,
+                                                   const RunSettings& settings,
+                                                   std::vector<std::string>* notes) {
   auto built = run_model(deck, current, settings);
   if (!built) return built.error();
   physics::System sys(*built);
@@ -282,9 +298,10 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     }
     std::string why = check_state(m, x);
     if (!why.empty() && sys.chord_substeps_ran_out())
-      why = "the BNES chords needed more than " + std::to_string(physics::kMaxChordSubsteps) +
-            " sub-steps in one step (a chord far too stiff or too short for the masses it holds) and the state "
-            "became non-finite";
+      why =
+          "the BNES chords needed more than " + std::to_string(physics::kMaxChordSubsteps) +
+          " sub-steps in one step (a chord far too stiff or too short for the masses it holds) and the state "
+          "became non-finite";
     if (!why.empty()) {
       res.status = RunStatus::Diverged;
       res.t_diverged = t;
@@ -312,7 +329,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   // The steps end at t_end to rounding; report the time asked for when the run got there.
   res.t_end = res.status == RunStatus::Ok ? settings.t_end : t;
   res.window_a = settings.window_a;
-  res.window_b = std::max(res.window_a, std::min(settings.window_b, res.t_end));  // empty if the run stopped first
+  res.window_b =
+      std::max(res.window_a, std::min(settings.window_b, res.t_end));  // empty if the run stopped first
   res.E_VIV = run_metrics.E_VIV();
   res.E_drag = run_metrics.E_drag();
   res.P2P = run_metrics.P2P();

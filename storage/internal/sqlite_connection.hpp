@@ -68,7 +68,7 @@ class Statement {
   void reset();
 
   std::int64_t column_int64(int column) const;
-  double column_double(int column) const;  // NULL reads back as NaN
+  double column_double(int column) const;     // NULL reads back as NaN
   std::string column_text(int column) const;  // NULL reads back as ""
   bool column_is_null(int column) const;
 

@@ -7,15 +7,15 @@
 #include <string>
 
 #include "storage/internal/sqlite_connection.hpp"
-#include "storage/study_db.hpp"
 #include "storage/internal/writer_lock.hpp"
+#include "storage/study_db.hpp"
 
 namespace vivfarm::storage {
 
 struct WriterStatements {
-  sqlite::Statement lease;        // pending|leased -> leased, attempts + 1
-  sqlite::Statement requeue;      // pending|leased -> pending, keeps the reason
-  sqlite::Statement mark_done;    // pending|leased -> done
+  sqlite::Statement lease;      // pending|leased -> leased, attempts + 1
+  sqlite::Statement requeue;    // pending|leased -> pending, keeps the reason
+  sqlite::Statement mark_done;  // pending|leased -> done
   sqlite::Statement insert_result;
   sqlite::Statement mark_failed;  // pending|leased -> failed
   sqlite::Statement case_exists;
@@ -26,9 +26,9 @@ struct WriterStatements {
 struct StudyDb::Impl {
   std::string path;
   bool read_only = true;
-  WriterLock lock;                          // held by the writer only; released last
+  WriterLock lock;  // held by the writer only; released last
   sqlite::Connection connection;
-  std::optional<WriterStatements> writer;   // set for the writer only
+  std::optional<WriterStatements> writer;  // set for the writer only
 
   // A failed statement inside a transaction: roll back, keep the first error.
   Error abort(Error error);

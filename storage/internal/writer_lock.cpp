@@ -28,7 +28,8 @@ Expected<WriterLock> WriterLock::acquire(const std::string& db_path) {
     std::error_code ec;
     if (err == ENOENT && !folder.empty() && !std::filesystem::is_directory(folder, ec))
       return Error{"study database " + db_path + ": no folder " + folder.string() + " to hold it"};
-    return Error{"study database " + db_path + ": cannot open writer lock " + path + ": " + std::strerror(err)};
+    return Error{"study database " + db_path + ": cannot open writer lock " + path + ": " +
+                 std::strerror(err)};
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     int err = errno;
@@ -38,8 +39,8 @@ Expected<WriterLock> WriterLock::acquire(const std::string& db_path) {
     if (err == EWOULDBLOCK) {
       std::string who = n > 0 ? std::string(holder.data(), static_cast<std::size_t>(n)) : "unknown";
       while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
-      return Error{"study database " + db_path + ": already open for writing by another process (" +
-                   who + "); a study has one writer, its coordinator"};
+      return Error{"study database " + db_path + ": already open for writing by another process (" + who +
+                   "); a study has one writer, its coordinator"};
     }
     return Error{"study database " + db_path + ": cannot lock " + path + ": " + std::strerror(err)};
   }

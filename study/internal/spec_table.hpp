@@ -76,8 +76,7 @@ class SpecTable {
     return *v;
   }
 
-  std::vector<double> numbers(std::string_view key, std::size_t count,
-                              std::vector<double> fallback) {
+  std::vector<double> numbers(std::string_view key, std::size_t count, std::vector<double> fallback) {
     if (!has(key)) return fallback;
     const toml::array* array = table_.get(key)->as_array();
     if (!array || array->size() != count) {
@@ -107,8 +106,8 @@ class SpecTable {
     for (auto&& [key, node] : table_) {
       if (!allowed_.count(std::string(key.str()))) {
         std::ostringstream msg;
-        msg << source_ << ":" << key.source().begin.line << ": " << context_
-            << (context_.empty() ? "" : " ") << "unknown key '" << key.str() << "'";
+        msg << source_ << ":" << key.source().begin.line << ": " << context_ << (context_.empty() ? "" : " ")
+            << "unknown key '" << key.str() << "'";
         throw SpecError{msg.str()};
       }
     }

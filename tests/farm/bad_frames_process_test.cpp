@@ -3,8 +3,8 @@
 // counted in the live status, and the coordinator goes on serving a study.
 // Also: a worker facing a coordinator of another protocol version says so
 // in its log and exits.
-#include <gtest/gtest.h>
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 
@@ -12,10 +12,10 @@
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
-#include "tests/farm/farm_processes.hpp"
-#include "tests/farm/farm_study.hpp"
 #include "proto/frame_codec.hpp"
 #include "proto/protocol.hpp"
+#include "tests/farm/farm_processes.hpp"
+#include "tests/farm/farm_study.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
@@ -44,9 +44,7 @@ wire::RefusalReason refusal_after(zmq::socket_t& socket, const std::vector<std::
   return reply->refusal().reason();
 }
 
-int tcp_port(const std::string& endpoint) {
-  return std::stoi(endpoint.substr(endpoint.rfind(':') + 1));
-}
+int tcp_port(const std::string& endpoint) { return std::stoi(endpoint.substr(endpoint.rfind(':') + 1)); }
 
 TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
   TempDir dir;
@@ -55,8 +53,8 @@ TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
   const fs::path db = dir.path() / "study.db";
   create_study_db(write_test_spec(dir.path(), options), db);
   ChildProcess coordinator;
-  const std::string endpoint = start_coordinator(coordinator, db, "tcp://127.0.0.1:*",
-                                                 dir.path() / "coordinator.log", false);
+  const std::string endpoint =
+      start_coordinator(coordinator, db, "tcp://127.0.0.1:*", dir.path() / "coordinator.log", false);
   ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
 
   zmq::context_t context(1);
@@ -100,8 +98,7 @@ TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
   // The counts, from `vivfarm status --connect --json`: 3 malformed (garbage,
   // truncated, two frames), 1 oversized, 1 wrong version, 1 unexpected.
   const fs::path status_out = dir.path() / "status.json";
-  ASSERT_EQ(run_vivfarm({"status", "--connect", endpoint, "--json"}, status_out,
-                        std::chrono::seconds(30)),
+  ASSERT_EQ(run_vivfarm({"status", "--connect", endpoint, "--json"}, status_out, std::chrono::seconds(30)),
             0);
   std::ifstream in(status_out);
   const nlohmann::json status = nlohmann::json::parse(in, nullptr, false);
@@ -113,8 +110,7 @@ TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
   EXPECT_EQ(status["cases"]["done"], 0);
 
   // Still serving: a worker runs the whole study.
-  ChildProcess w({"worker", "--connect", endpoint, "--jobs", "2", "--until-done"},
-                 dir.path() / "worker.log");
+  ChildProcess w({"worker", "--connect", endpoint, "--jobs", "2", "--until-done"}, dir.path() / "worker.log");
   auto code = w.wait_for(std::chrono::seconds(180));
   ASSERT_TRUE(code.has_value()) << w.log_text() << coordinator.log_text();
   EXPECT_EQ(*code, 0);

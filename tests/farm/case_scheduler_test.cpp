@@ -9,7 +9,10 @@ namespace {
 
 class SchedulerTest : public ::testing::Test {
  protected:
-  SchedulerTest() { policy_.peer_timeout_ms = 2000; policy_.lease_duration_ms = 10000; }
+  SchedulerTest() {
+    policy_.peer_timeout_ms = 2000;
+    policy_.lease_duration_ms = 10000;
+  }
 
   CaseScheduler make(int cases) {
     CaseScheduler scheduler(policy_, [this] { return now_; });
@@ -74,8 +77,7 @@ TEST_F(SchedulerTest, ResultIsRecordedOnceLateAndDuplicateChangeNothing) {
   ASSERT_EQ(s.assign().size(), 1u);
   EXPECT_EQ(s.on_outcome("A", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Record);
   EXPECT_EQ(s.on_outcome("A", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Ignore);
-  EXPECT_EQ(s.on_outcome("A", 0, FailureKind::Diverged).verdict,
-            OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.on_outcome("A", 0, FailureKind::Diverged).verdict, OutcomeDecision::Verdict::Ignore);
   EXPECT_EQ(s.on_outcome("A", 99, std::nullopt).verdict, OutcomeDecision::Verdict::Ignore);
   EXPECT_EQ(s.counts().done, 1);
   EXPECT_EQ(s.find_case(0)->stage, CaseStage::Done);

@@ -4,10 +4,10 @@
 // process when it goes out of scope, and the child dies with the test.
 #pragma once
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -24,9 +24,7 @@ namespace vivfarm::farm_test {
 class ChildProcess {
  public:
   ChildProcess() = default;
-  ChildProcess(const std::vector<std::string>& args, const std::filesystem::path& log) {
-    start(args, log);
-  }
+  ChildProcess(const std::vector<std::string>& args, const std::filesystem::path& log) { start(args, log); }
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
   ChildProcess(ChildProcess&& other) noexcept { *this = std::move(other); }

@@ -16,23 +16,25 @@ namespace {
 
 constexpr auto kBound = std::chrono::seconds(60);
 
-
 TEST(CliMessages, AnUnknownCommandIsNamedWithTheCommandsThereAre) {
   TempDir dir;
   const fs::path log = dir.path() / "out.txt";
   EXPECT_EQ(run_vivfarm({"--log-level", "warn", "simulat"}, log, kBound), 2);
-  EXPECT_NE(file_text(log).find("unknown command 'simulat' (commands: simulate,"), std::string::npos) << file_text(log);
+  EXPECT_NE(file_text(log).find("unknown command 'simulat' (commands: simulate,"), std::string::npos)
+      << file_text(log);
 }
 
 TEST(CliMessages, AnUnknownCommandOfAGroupIsNamedWithItsCommands) {
   TempDir dir;
   const fs::path log = dir.path() / "out.txt";
   EXPECT_EQ(run_vivfarm({"study", "crate", "spec.toml"}, log, kBound), 2);
-  EXPECT_NE(file_text(log).find("vivfarm study: unknown command 'crate' (commands: create;"), std::string::npos)
+  EXPECT_NE(file_text(log).find("vivfarm study: unknown command 'crate' (commands: create;"),
+            std::string::npos)
       << file_text(log);
   const fs::path log2 = dir.path() / "out2.txt";
   EXPECT_EQ(run_vivfarm({"case", "list"}, log2, kBound), 2);
-  EXPECT_NE(file_text(log2).find("unknown command 'list' (commands: show, export;"), std::string::npos) << file_text(log2);
+  EXPECT_NE(file_text(log2).find("unknown command 'list' (commands: show, export;"), std::string::npos)
+      << file_text(log2);
 }
 
 TEST(CliMessages, AnExportOrAStudyIntoAMissingFolderSaysTheFolderIsMissing) {
@@ -41,11 +43,13 @@ TEST(CliMessages, AnExportOrAStudyIntoAMissingFolderSaysTheFolderIsMissing) {
   const fs::path spec = dir.path() / "study.toml";
   const fs::path missing = dir.path() / "missing";
   const fs::path log = dir.path() / "out.txt";
-  EXPECT_EQ(run_vivfarm({"export", "pareto", "--db", db.string(), "-o", (missing / "front.csv").string()}, log, kBound),
+  EXPECT_EQ(run_vivfarm({"export", "pareto", "--db", db.string(), "-o", (missing / "front.csv").string()},
+                        log, kBound),
             1);
   EXPECT_NE(file_text(log).find("no folder " + missing.string()), std::string::npos) << file_text(log);
   const fs::path log2 = dir.path() / "out2.txt";
-  EXPECT_EQ(run_vivfarm({"study", "create", spec.string(), "--db", (missing / "s.db").string()}, log2, kBound), 1);
+  EXPECT_EQ(
+      run_vivfarm({"study", "create", spec.string(), "--db", (missing / "s.db").string()}, log2, kBound), 1);
   EXPECT_NE(file_text(log2).find("no folder " + missing.string()), std::string::npos) << file_text(log2);
 }
 
@@ -54,13 +58,15 @@ TEST(CliMessages, RunOnAStudyAnotherCoordinatorServesSaysSo) {
   const fs::path db = stored_study(dir.path(), 1);
   const fs::path spec = dir.path() / "study.toml";
   ChildProcess holder;
-  const std::string endpoint = start_coordinator(holder, db, "tcp://127.0.0.1:*", dir.path() / "holder.log", false);
+  const std::string endpoint =
+      start_coordinator(holder, db, "tcp://127.0.0.1:*", dir.path() / "holder.log", false);
   ASSERT_FALSE(endpoint.empty()) << file_text(dir.path() / "holder.log");
   const fs::path log = dir.path() / "run.txt";
   EXPECT_EQ(run_vivfarm({"run", spec.string(), "--db", db.string(), "--workers", "1"}, log, kBound), 1);
   EXPECT_NE(file_text(log).find("before listening: vivfarm coordinator: study database"), std::string::npos)
       << file_text(log);
-  EXPECT_NE(file_text(log).find("already open for writing by another process"), std::string::npos) << file_text(log);
+  EXPECT_NE(file_text(log).find("already open for writing by another process"), std::string::npos)
+      << file_text(log);
 }
 
 // Numbers are read in decimal, as the checks read them: CLI11's integer conversion took
@@ -70,20 +76,25 @@ TEST(CliMessages, NumbersAreReadInDecimal) {
   TempDir dir;
   const fs::path db = stored_study(dir.path(), 10);  // cases 0..10
   int k = 0;
-  for (const auto& [id, said] : {std::pair<std::string, std::string>{"010", "case 10: design"}, {"+3", "case 3: design"}}) {
+  for (const auto& [id, said] :
+       {std::pair<std::string, std::string>{"010", "case 10: design"}, {"+3", "case 3: design"}}) {
     const fs::path log = dir.path() / ("show" + std::to_string(k++) + ".txt");
-    ASSERT_EQ(run_vivfarm({"case", "show", "--db", db.string(), id}, log, kBound), 0) << id << ": " << file_text(log);
+    ASSERT_EQ(run_vivfarm({"case", "show", "--db", db.string(), id}, log, kBound), 0)
+        << id << ": " << file_text(log);
     EXPECT_NE(file_text(log).find(said), std::string::npos) << id << ": " << file_text(log);
   }
   for (const std::vector<std::string>& bad :
-       {std::vector<std::string>{"case", "show", "--db", db.string(), "0x3"}, {"case", "show", "--db", db.string(), " 3"},
+       {std::vector<std::string>{"case", "show", "--db", db.string(), "0x3"},
+        {"case", "show", "--db", db.string(), " 3"},
         {"case", "show", "--db", db.string(), "99999999999999999999"},
         // Through a double these were 0, 4 and 2^53: not what was typed.
-        {"case", "show", "--db", db.string(), "1e-400"}, {"case", "show", "--db", db.string(), "4.0000000000000001"},
+        {"case", "show", "--db", db.string(), "1e-400"},
+        {"case", "show", "--db", db.string(), "4.0000000000000001"},
         {"case", "show", "--db", db.string(), "3.0"},
         {"simulate", "--db", db.string(), "--case", "0x1"},
         {"run", (dir.path() / "study.toml").string(), "--db", db.string(), "--workers", "0x2"},
-        {"simulate", (fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_baseline.dat").string(), "--t-end", "0x1p-3"}}) {
+        {"simulate", (fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_baseline.dat").string(),
+         "--t-end", "0x1p-3"}}) {
     const fs::path log = dir.path() / ("bad" + std::to_string(k++) + ".txt");
     EXPECT_EQ(run_vivfarm(bad, log, kBound), 2) << bad.back() << ": " << file_text(log);
     EXPECT_NE(file_text(log).find(": expected "), std::string::npos) << file_text(log);
@@ -107,12 +118,16 @@ TEST(CliMessages, ValuesACommandWouldMisuseAreRefusedByName) {
   };
   const std::vector<Refused> cases = {
       {{"export", "pareto", "--db", db.string(), "-o=f.csv"}, "'=f.csv' begins with '='"},
-      {{"export", "pareto", "--db", db.string(), "-o", ""}, "--output: expected a CSV file name or -, got ''"},
-      {{"study", "create", spec, "--db", folder.string(), "--force"}, "is a folder; expected a database file name"},
+      {{"export", "pareto", "--db", db.string(), "-o", ""},
+       "--output: expected a CSV file name or -, got ''"},
+      {{"study", "create", spec, "--db", folder.string(), "--force"},
+       "is a folder; expected a database file name"},
       {{"coordinator", "--db", folder.string()}, "is a folder; expected a study database"},
       {{"run", spec, "--db", db.string(), "--log", folder.string()}, "is a folder; expected a log file name"},
-      {{"coordinator", "--db", db.string(), "--case-wall-limit", "1e-6"}, "--case-wall-limit: expected a number of seconds"},
-      {{"status", "--connect", "tcp://127.0.0.1:1", "--timeout", "1e16"}, "--timeout: expected a number of seconds > 0"},
+      {{"coordinator", "--db", db.string(), "--case-wall-limit", "1e-6"},
+       "--case-wall-limit: expected a number of seconds"},
+      {{"status", "--connect", "tcp://127.0.0.1:1", "--timeout", "1e16"},
+       "--timeout: expected a number of seconds > 0"},
       {{"simulate", deck, "--scheme", ""}, "--scheme: expected a scheme name"},
       {{"worker", "--connect", "tcp://127.0.0.1:1", "--name", ""}, "--name: expected a name"},
       {{"worker", "--connect", "tcp://*:5555"}, "--connect: expected tcp://HOST:PORT"},
@@ -120,23 +135,29 @@ TEST(CliMessages, ValuesACommandWouldMisuseAreRefusedByName) {
   int k = 0;
   for (const Refused& c : cases) {
     const fs::path log = dir.path() / ("out" + std::to_string(k++) + ".txt");
-    EXPECT_EQ(run_vivfarm(c.args, log, kBound), 2) << c.args[0] << " " << c.args.back() << ": " << file_text(log);
+    EXPECT_EQ(run_vivfarm(c.args, log, kBound), 2)
+        << c.args[0] << " " << c.args.back() << ": " << file_text(log);
     EXPECT_NE(file_text(log).find(c.said), std::string::npos) << file_text(log);
   }
   EXPECT_FALSE(fs::exists(dir.path() / "=f.csv"));
   // A VIVFARM_TOKEN of blanks (or a newline) was no token: refused by the coordinator and by run.
   for (const std::string blank : {"   ", "\n"}) {
-    for (const std::string& command : {"coordinator --db " + db.string(), "run " + spec + " --db " + db.string()}) {
+    for (const std::string& command :
+         {"coordinator --db " + db.string(), "run " + spec + " --db " + db.string()}) {
       const fs::path log = dir.path() / ("token" + std::to_string(k++) + ".txt");
-      const int status = std::system(
-          ("VIVFARM_TOKEN='" + blank + "' " + std::string(VIVFARM_BIN) + " " + command + " > " + log.string() + " 2>&1").c_str());
+      const int status = std::system(("VIVFARM_TOKEN='" + blank + "' " + std::string(VIVFARM_BIN) + " " +
+                                      command + " > " + log.string() + " 2>&1")
+                                         .c_str());
       EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << command << ": " << file_text(log);
       EXPECT_NE(file_text(log).find("VIVFARM_TOKEN holds only blanks"), std::string::npos) << file_text(log);
     }
   }
   // Accepted now: --log-level after the command, and a choice in any case.
   const fs::path log = dir.path() / "accepted.txt";
-  EXPECT_EQ(run_vivfarm({"simulate", deck, "--t-end", "0.01", "--log-level", "warn", "--rod-moments", "MoorDyn"}, log, kBound), 0)
+  EXPECT_EQ(
+      run_vivfarm({"simulate", deck, "--t-end", "0.01", "--log-level", "warn", "--rod-moments", "MoorDyn"},
+                  log, kBound),
+      0)
       << file_text(log);
 }
 
@@ -152,7 +173,8 @@ TEST(CliMessages, AWorkersHostThatDoesNotResolveIsNamed) {
   EXPECT_TRUE(wait_until(
       [&] {
         const std::string text = worker.log_text();
-        return text.find(said) != std::string::npos && text.find("ready on tcp://nosuchhost.invalid:5609") != std::string::npos;
+        return text.find(said) != std::string::npos &&
+               text.find("ready on tcp://nosuchhost.invalid:5609") != std::string::npos;
       },
       std::chrono::seconds(30)))
       << worker.log_text();
@@ -168,8 +190,9 @@ TEST(CliMessages, StudyCreateSaysWhetherTheDesignsAreMassMatched) {
   std::string unmatched = matched;
   unmatched.erase(unmatched.find("mass_matching = true\n"), std::string("mass_matching = true\n").size());
   int k = 0;
-  for (const auto& [text, said] : {std::pair<std::string, std::string>{matched, "mass     matched: every design weighs"},
-                                   {unmatched, "mass     not matched: a design weighs the baseline plus its BNES"}}) {
+  for (const auto& [text, said] :
+       {std::pair<std::string, std::string>{matched, "mass     matched: every design weighs"},
+        {unmatched, "mass     not matched: a design weighs the baseline plus its BNES"}}) {
     const fs::path spec = dir.path() / ("s" + std::to_string(k) + ".toml");
     std::ofstream(spec) << text;
     const fs::path log = dir.path() / ("create" + std::to_string(k++) + ".txt");
@@ -198,26 +221,32 @@ TEST(CliMessages, AnOutputThatWouldOverwriteAnInputIsRefused) {
   const fs::path token = dir.path() / "token";
   std::ofstream(token) << "a-secret\n";
   const std::string db_text = file_text(db), spec_text = file_text(spec);
-  const std::string deck_text = file_text(deck), current_text = file_text(current), token_text = file_text(token);
+  const std::string deck_text = file_text(deck), current_text = file_text(current),
+                    token_text = file_text(token);
   fs::create_symlink(db, dir.path() / "link.db");
   struct Refused {
     std::vector<std::string> args;
     std::string said;
   };
   const std::vector<Refused> cases = {
-      {{"export", "pareto", "--db", db.string(), "-o", db.string()}, "-o " + db.string() + " is the study database"},
-      {{"export", "results", "--db", db.string(), "-o", (dir.path() / "link.db").string()}, "is the study database"},
+      {{"export", "pareto", "--db", db.string(), "-o", db.string()},
+       "-o " + db.string() + " is the study database"},
+      {{"export", "results", "--db", db.string(), "-o", (dir.path() / "link.db").string()},
+       "is the study database"},
       {{"coordinator", "--db", db.string(), "--endpoint-file", db.string(), "--exit-when-done"},
        "--endpoint-file " + db.string() + " is the study database"},
-      {{"run", spec.string(), "--db", db.string(), "--log", spec.string()}, "--log " + spec.string() + " is the study spec"},
+      {{"run", spec.string(), "--db", db.string(), "--log", spec.string()},
+       "--log " + spec.string() + " is the study spec"},
       {{"run", spec.string(), "--db", spec.string()}, "--db " + spec.string() + " is the study spec"},
-      {{"study", "create", spec.string(), "--db", spec.string(), "--force"}, "--db " + spec.string() + " is the study spec"},
+      {{"study", "create", spec.string(), "--db", spec.string(), "--force"},
+       "--db " + spec.string() + " is the study spec"},
       // The deck and current a spec names (its current beside the deck, by MoorDyn's name).
       {{"study", "create", local_spec.string(), "--db", deck.string(), "--force"},
        "--db " + deck.string() + " is the study's deck"},
       {{"run", local_spec.string(), "--db", db.string(), "--log", current.string()},
        "--log " + current.string() + " is the study's current file"},
-      {{"coordinator", "--db", db.string(), "--token-file", token.string(), "--endpoint-file", token.string()},
+      {{"coordinator", "--db", db.string(), "--token-file", token.string(), "--endpoint-file",
+        token.string()},
        "--endpoint-file " + token.string() + " is the token file"},
   };
   int k = 0;
@@ -234,10 +263,12 @@ TEST(CliMessages, AnOutputThatWouldOverwriteAnInputIsRefused) {
   // A relative name of a file that is not there yet (SQLite makes the -wal while it reads).
   const fs::path log = dir.path() / "wal.txt";
   const std::string in_dir = "cd " + dir.path().string() + " && " + VIVFARM_BIN + " export results --db " +
-                             db.filename().string() + " -o ./" + db.filename().string() + "-wal > " + log.string() + " 2>&1";
+                             db.filename().string() + " -o ./" + db.filename().string() + "-wal > " +
+                             log.string() + " 2>&1";
   const int status = std::system(in_dir.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << file_text(log);
-  EXPECT_NE(file_text(log).find("is the study database's write-ahead log"), std::string::npos) << file_text(log);
+  EXPECT_NE(file_text(log).find("is the study database's write-ahead log"), std::string::npos)
+      << file_text(log);
   EXPECT_FALSE(fs::exists(dir.path() / (db.filename().string() + "-wal")));
 }
 

@@ -9,11 +9,11 @@
 #include <thread>
 #include <tuple>
 
+#include "proto/protocol.hpp"
 #include "tests/farm/csv_table.hpp"
 #include "tests/farm/farm_checks.hpp"
 #include "tests/farm/farm_processes.hpp"
 #include "tests/farm/farm_study.hpp"
-#include "proto/protocol.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
@@ -21,8 +21,8 @@ namespace {
 using ResultKey = std::tuple<double, double, double, double, double, std::int64_t, std::string>;
 
 ResultKey key_of(const storage::CaseResult& r) {
-  return {r.metrics.e_viv, r.metrics.e_drag, r.metrics.p2p[0], r.metrics.p2p[1],
-          r.metrics.p2p[2], r.stats.steps, r.worker};
+  return {r.metrics.e_viv,  r.metrics.e_drag, r.metrics.p2p[0], r.metrics.p2p[1],
+          r.metrics.p2p[2], r.stats.steps,    r.worker};
 }
 
 TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled) {
@@ -40,14 +40,13 @@ TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled)
 
   ChildProcess coordinator;
   const fs::path coordinator_log = dir.path() / "coordinator.log";
-  const std::string endpoint =
-      start_coordinator(coordinator, db, "tcp://127.0.0.1:*", coordinator_log);
+  const std::string endpoint = start_coordinator(coordinator, db, "tcp://127.0.0.1:*", coordinator_log);
   ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
   std::vector<ChildProcess> workers;
   for (int i = 0; i < 2; ++i) {
-    workers.emplace_back(std::vector<std::string>{"worker", "--connect", endpoint, "--jobs", "1",
-                                                  "--until-done"},
-                         dir.path() / ("worker" + std::to_string(i) + ".log"));
+    workers.emplace_back(
+        std::vector<std::string>{"worker", "--connect", endpoint, "--jobs", "1", "--until-done"},
+        dir.path() / ("worker" + std::to_string(i) + ".log"));
   }
 
   std::map<std::int64_t, ResultKey> committed;  // every result seen so far

@@ -11,12 +11,12 @@
 #include <zmq.hpp>
 
 #include "coordinator/coordinator.hpp"
-#include "tests/farm/farm_checks.hpp"
-#include "tests/farm/farm_study.hpp"
+#include "coordinator/status_client.hpp"
 #include "proto/frame_codec.hpp"
 #include "proto/protocol.hpp"
-#include "coordinator/status_client.hpp"
 #include "results/study_front.hpp"
+#include "tests/farm/farm_checks.hpp"
+#include "tests/farm/farm_study.hpp"
 #include "worker/worker.hpp"
 
 namespace vivfarm::farm_test {
@@ -220,7 +220,8 @@ TEST(CoordinatorWorker, WithATokenOnlyAWorkerThatPresentsItGivesOutcomes) {
     ASSERT_TRUE(refused.finished_within(std::chrono::seconds(20)));
     const Status st = refused.get();
     ASSERT_FALSE(st);
-    EXPECT_NE(st.error().message.find(token.empty() ? "needs the study's token" : "wrong token"), std::string::npos)
+    EXPECT_NE(st.error().message.find(token.empty() ? "needs the study's token" : "wrong token"),
+              std::string::npos)
         << st.error().message;
     EXPECT_EQ(w.counters().cases_received, 0u);
   }

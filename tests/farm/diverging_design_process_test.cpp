@@ -6,11 +6,11 @@
 #include <gtest/gtest.h>
 
 #include "solver/current/current_reader.hpp"
-#include "tests/farm/farm_processes.hpp"
-#include "tests/farm/farm_study.hpp"
 #include "solver/run/simulate.hpp"
 #include "study/case_deck.hpp"
 #include "study/storage_adapter.hpp"
+#include "tests/farm/farm_processes.hpp"
+#include "tests/farm/farm_study.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
@@ -26,8 +26,7 @@ TEST(DivergingDesignProcess, RecordedFailedWithItsTimeAndTheStudyCompletes) {
   options.m1_log = true;
   const fs::path spec = write_test_spec(dir.path(), options);
   const fs::path db = dir.path() / "study.db";
-  ChildProcess run({"run", spec.string(), "--db", db.string(), "--workers", "2"},
-                   dir.path() / "run.log");
+  ChildProcess run({"run", spec.string(), "--db", db.string(), "--workers", "2"}, dir.path() / "run.log");
   auto code = run.wait_for(std::chrono::seconds(240));
   ASSERT_TRUE(code.has_value()) << run.log_text();
   ASSERT_EQ(*code, 0) << run.log_text();
@@ -35,8 +34,7 @@ TEST(DivergingDesignProcess, RecordedFailedWithItsTimeAndTheStudyCompletes) {
   const storage::StudySnapshot study = read_study(db);
   auto definition = study::from_storage(study.definition);
   ASSERT_TRUE(definition) << definition.error().message;
-  auto current = current::read_current_text(definition->current_text, definition->current_kind,
-                                            "current");
+  auto current = current::read_current_text(definition->current_text, definition->current_kind, "current");
   ASSERT_TRUE(current) << current.error().message;
   const solver::RunSettings settings = study::run_settings(definition->settings);
   std::set<std::int64_t> with_result;

@@ -9,8 +9,8 @@
 #include <fstream>
 #include <string>
 
-#include "tests/farm/child_process.hpp"
 #include "storage/study_db.hpp"
+#include "tests/farm/child_process.hpp"
 
 namespace vivfarm::farm_test {
 
@@ -24,8 +24,8 @@ inline std::string start_coordinator(ChildProcess& child, const std::filesystem:
   const std::filesystem::path endpoint_file = db.string() + ".test-endpoint";
   std::error_code ignored;
   std::filesystem::remove(endpoint_file, ignored);
-  std::vector<std::string> args{"coordinator", "--db", db.string(), "--bind", bind,
-                                "--endpoint-file", endpoint_file.string()};
+  std::vector<std::string> args{"coordinator",         "--db", db.string(), "--bind", bind, "--endpoint-file",
+                                endpoint_file.string()};
   if (exit_when_done) args.push_back("--exit-when-done");
   child.start(args, log);
   std::string endpoint;

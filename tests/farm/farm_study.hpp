@@ -49,12 +49,12 @@ class TempDir {
 
 struct TestStudyOptions {
   int n_designs = 6;
-  double t_end = 0.01;          // s
+  double t_end = 0.01;  // s
   std::string scheme = "auto";
-  double dt = 0;                // s, 0 = the scheme's choice
-  double ea_max = 1e10;         // N, upper bound of the chords' EA
-  double m1_min = 3.0;          // kg, lower bound of the first BNES mass
-  bool m1_log = false;          // sample the first mass on a log10 scale
+  double dt = 0;         // s, 0 = the scheme's choice
+  double ea_max = 1e10;  // N, upper bound of the chords' EA
+  double m1_min = 3.0;   // kg, lower bound of the first BNES mass
+  bool m1_log = false;   // sample the first mass on a log10 scale
   std::uint64_t seed = 11;
 };
 

@@ -50,8 +50,7 @@ TEST(FrameCodec, GarbageOversizedAndOtherVersionsAreRefusedByKind) {
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(d.rejection->fault, FrameFault::WrongVersion);
   EXPECT_EQ(d.rejection->version, kProtocolVersion + 1);
-  EXPECT_NE(d.rejection->message.find("version " + std::to_string(kProtocolVersion + 1)),
-            std::string::npos);
+  EXPECT_NE(d.rejection->message.find("version " + std::to_string(kProtocolVersion + 1)), std::string::npos);
 }
 
 TEST(FrameCodec, AFrameOfExactlyTheLimitIsNotOversized) {

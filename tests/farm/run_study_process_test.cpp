@@ -17,7 +17,6 @@
 namespace vivfarm::farm_test {
 namespace {
 
-
 constexpr auto kRunBound = std::chrono::seconds(240);
 constexpr auto kQuickBound = std::chrono::seconds(60);
 
@@ -107,11 +106,13 @@ TEST(RunStudyProcess, EveryCaseDoneOnceAndTheExportedFrontIsTheBruteForceFront) 
     if (norm < next) next = norm, next_id = id;
   }
   char said[200];
-  std::snprintf(said, sizeof said, "selected design (* above): case %lld, its objectives over the baseline's of norm %.5g",
+  std::snprintf(said, sizeof said,
+                "selected design (* above): case %lld, its objectives over the baseline's of norm %.5g",
                 static_cast<long long>(nearest), std::sqrt(best));
   EXPECT_NE(run.log_text().find(said), std::string::npos) << said << "\n" << run.log_text();
   if (next_id >= 0) {
-    std::snprintf(said, sizeof said, "; next case %lld at %.5g", static_cast<long long>(next_id), std::sqrt(next));
+    std::snprintf(said, sizeof said, "; next case %lld at %.5g", static_cast<long long>(next_id),
+                  std::sqrt(next));
     EXPECT_NE(run.log_text().find(said), std::string::npos) << said << "\n" << run.log_text();
   }
 
@@ -174,8 +175,8 @@ TEST(RunStudyProcess, RunResumesASpecThatDiffersOnlyInCommentsAndRefusesAChanged
   create_study_db(write_test_spec(dir.path(), o), db);
   const fs::path commented = dir.path() / "commented.toml";
   std::ofstream(commented) << "# the same study, annotated\n" << test_spec_text(o) << "# end\n";
-  EXPECT_EQ(run_vivfarm({"run", commented.string(), "--db", db.string(), "--workers", "1"}, dir.path() / "run.log",
-                        kQuickBound),
+  EXPECT_EQ(run_vivfarm({"run", commented.string(), "--db", db.string(), "--workers", "1"},
+                        dir.path() / "run.log", kQuickBound),
             0)
       << file_text(dir.path() / "run.log");
   EXPECT_NE(file_text(dir.path() / "run.log").find("resuming the study in"), std::string::npos);
@@ -280,7 +281,8 @@ TEST(RunStudyProcess, StatusOfADatabaseGivesTheStudysSettings) {
   const fs::path db = stored_study(dir.path(), 1);
   const fs::path out = dir.path() / "status.txt";
   ASSERT_EQ(run_vivfarm({"status", "--db", db.string()}, out, kQuickBound), 0) << file_text(out);
-  EXPECT_NE(file_text(out).find("  run       t_end 0.01 s, scheme auto, P2P1..3 at z -5 -10 -19 m over [0, 0.01] s"),
+  EXPECT_NE(file_text(out).find(
+                "  run       t_end 0.01 s, scheme auto, P2P1..3 at z -5 -10 -19 m over [0, 0.01] s"),
             std::string::npos)
       << file_text(out);
   const fs::path json_out = dir.path() / "status.json";

@@ -16,7 +16,6 @@
 namespace vivfarm::farm_test {
 namespace {
 
-
 // The pids of live processes whose command line holds `word` (from /proc): children of
 // `parent` only, unless it is 0.
 std::vector<pid_t> children_running(pid_t parent, const std::string& word) {
@@ -104,7 +103,8 @@ TEST(RunWorkerLoss, AWorkerStoppedFromOutsideIsReplacedAndTheStudyCompletes) {
   const auto code = run.wait_for(std::chrono::seconds(120));
   ASSERT_TRUE(code.has_value()) << file_text(log);
   EXPECT_EQ(*code, 0) << file_text(log);
-  EXPECT_NE(file_text(log).find("worker 1 exited (code 0); starting another"), std::string::npos) << file_text(log);
+  EXPECT_NE(file_text(log).find("worker 1 exited (code 0); starting another"), std::string::npos)
+      << file_text(log);
   auto reader = storage::StudyDb::open_read_only(db.string());
   ASSERT_TRUE(reader) << reader.error().message;
   auto counts = reader->state_counts();

@@ -16,8 +16,8 @@
 namespace vivfarm::farm_test {
 namespace {
 
-const fs::path kExampleDeck = fs::path(VIVFARM_SOURCE_DIR) / "examples" / "decks" / "p1" / "cable_baseline.dat";
-
+const fs::path kExampleDeck =
+    fs::path(VIVFARM_SOURCE_DIR) / "examples" / "decks" / "p1" / "cable_baseline.dat";
 
 // The example bare-cable deck (and its current beside it) in `dir`, with the
 // OPTIONS row `row` replaced by `with` (rows as the file writes them).
@@ -28,8 +28,8 @@ fs::path example_deck_with(const fs::path& dir, const std::string& row, const st
   text.replace(at, row.size(), with);
   const fs::path deck = dir / "cable.dat";
   std::ofstream(deck) << text;
-  fs::copy_file(kExampleDeck.parent_path() / "current_profile_dynamic.txt", dir / "current_profile_dynamic.txt",
-                fs::copy_options::overwrite_existing);
+  fs::copy_file(kExampleDeck.parent_path() / "current_profile_dynamic.txt",
+                dir / "current_profile_dynamic.txt", fs::copy_options::overwrite_existing);
   return deck;
 }
 
@@ -40,7 +40,8 @@ struct Outcome {
 
 Outcome simulate(const fs::path& dir, const std::string& args) {
   const fs::path out = dir / "out.txt", err = dir / "err.txt";
-  const std::string command = std::string(VIVFARM_BIN) + " simulate " + args + " > " + out.string() + " 2> " + err.string();
+  const std::string command =
+      std::string(VIVFARM_BIN) + " simulate " + args + " > " + out.string() + " 2> " + err.string();
   const int status = std::system(command.c_str());
   Outcome o;
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -79,7 +80,8 @@ TEST(SimulateCommand, WithoutDtMTheDeckRunsAtMoorDynsCflStepAndThisCableDiverges
   EXPECT_EQ(j.at("status"), "diverged");
   EXPECT_DOUBLE_EQ(j.at("dt").get<double>(), 0.1 / std::ceil(0.1 / cfl_step));
   EXPECT_LT(j.at("t_diverged").get<double>(), 0.01);
-  EXPECT_NE(o.err.find("dtM is not given: the time step is MoorDyn's CFL step, CFL 0.5"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("dtM is not given: the time step is MoorDyn's CFL step, CFL 0.5"), std::string::npos)
+      << o.err;
 }
 
 TEST(SimulateCommand, ADeckSchemeVivfarmDoesNotStepIsBadInputAtItsLine) {
@@ -87,9 +89,11 @@ TEST(SimulateCommand, ADeckSchemeVivfarmDoesNotStepIsBadInputAtItsLine) {
   const fs::path deck = example_deck_with(dir.path(), "rk4      tScheme\n", "Midpoint25 tScheme\n");
   const Outcome o = simulate(dir.path(), deck.string() + " --t-end 0.05 --window 0,0.05");
   EXPECT_EQ(o.code, 2);
-  EXPECT_NE(o.err.find("cable.dat:18: expected tScheme to be one that vivfarm steps"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("cable.dat:18: expected tScheme to be one that vivfarm steps"), std::string::npos)
+      << o.err;
   EXPECT_NE(o.err.find("got 'Midpoint25'"), std::string::npos) << o.err;
-  EXPECT_EQ(o.err.find("cable.dat: " + dir.path().string()), std::string::npos) << "the path twice: " << o.err;
+  EXPECT_EQ(o.err.find("cable.dat: " + dir.path().string()), std::string::npos)
+      << "the path twice: " << o.err;
 }
 
 // Every item of --sensors and --window is a number: an empty one is bad input naming the
@@ -97,16 +101,18 @@ TEST(SimulateCommand, ADeckSchemeVivfarmDoesNotStepIsBadInputAtItsLine) {
 TEST(SimulateCommand, ListsWithAnEmptyItemAreBadInput) {
   TempDir dir;
   for (const std::string bad : {"--sensors ''", "--sensors -5,,-19", "--sensors -5,-10,", "--window 0,,0.05",
-                                 "--window 0", "--window 0,0.01,0.05"}) {
+                                "--window 0", "--window 0,0.01,0.05"}) {
     const Outcome o = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 " + bad);
     EXPECT_EQ(o.code, 2) << bad << ": " << o.out << o.err;
     EXPECT_NE(o.err.find(bad.substr(0, bad.find(' ')) + ": expected"), std::string::npos) << o.err;
   }
-  const Outcome o = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --window 0,0.05 --sensors -12 --json");
+  const Outcome o =
+      simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --window 0,0.05 --sensors -12 --json");
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(nlohmann::json::parse(o.out).at("P2P").size(), 1u);
   // The forms a vector option took before stay: numbers apart, or the option repeated.
-  for (const char* apart : {"--sensors -5 -12 --window 0 0.05", "--sensors -5 --sensors -12 --window 0,0.05"}) {
+  for (const char* apart :
+       {"--sensors -5 -12 --window 0 0.05", "--sensors -5 --sensors -12 --window 0,0.05"}) {
     const Outcome a = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --json " + apart);
     ASSERT_EQ(a.code, 0) << apart << ": " << a.err;
     const nlohmann::json j = nlohmann::json::parse(a.out);
@@ -124,8 +130,9 @@ TEST(SimulateCommand, ListOptionsBeforeTheDeckLeaveTheDeckAlone) {
   const Outcome first = simulate(dir.path(), deck + " --t-end 0.05 --json --sensors -5,-12 --window 0,0.05");
   ASSERT_EQ(first.code, 0) << first.err;
   const nlohmann::json expected = nlohmann::json::parse(first.out);
-  for (const std::string& before : {"--sensors -5,-12 --window 0,0.05 " + deck, "--window 0,0.05 --sensors -5 -12 " + deck,
-                                   "--sensors -5,-12 --window 0 0.05 " + deck, "--window 0 0.05 " + deck + " --sensors -5,-12"}) {
+  for (const std::string& before :
+       {"--sensors -5,-12 --window 0,0.05 " + deck, "--window 0,0.05 --sensors -5 -12 " + deck,
+        "--sensors -5,-12 --window 0 0.05 " + deck, "--window 0 0.05 " + deck + " --sensors -5,-12"}) {
     const Outcome o = simulate(dir.path(), "--t-end 0.05 --json " + before);
     ASSERT_EQ(o.code, 0) << before << ": " << o.err;
     const nlohmann::json j = nlohmann::json::parse(o.out);
@@ -134,7 +141,8 @@ TEST(SimulateCommand, ListOptionsBeforeTheDeckLeaveTheDeckAlone) {
     EXPECT_EQ(j.at("window"), expected.at("window")) << before;
   }
   // A last word that is neither a number nor a file is still refused, naming what it was taken for.
-  const Outcome missing = simulate(dir.path(), "--t-end 0.05 --sensors -5 " + (dir.path() / "none.dat").string());
+  const Outcome missing =
+      simulate(dir.path(), "--t-end 0.05 --sensors -5 " + (dir.path() / "none.dat").string());
   EXPECT_EQ(missing.code, 2) << missing.err;
   EXPECT_NE(missing.err.find("--sensors: '" + (dir.path() / "none.dat").string() +
                              "' is neither comma-separated finite numbers nor a DECK (File does not exist"),
@@ -154,7 +162,7 @@ TEST(SimulateCommand, OptionsThatAStoredCaseWouldIgnoreAreBadInput) {
   const std::string deck = kExampleDeck.string();
   const std::string current = (kExampleDeck.parent_path() / "current_profile_dynamic.txt").string();
   for (const std::string& args : {"--db " + db + " " + deck, "--case 1 " + deck, "--db " + db + " --case -3",
-                                 "--db " + db + " --case 1 --current " + current + " " + deck}) {
+                                  "--db " + db + " --case 1 --current " + current + " " + deck}) {
     const Outcome o = simulate(dir.path(), args);
     EXPECT_EQ(o.code, 2) << args << ": " << o.err;
     EXPECT_EQ(o.out, "") << args;
@@ -165,8 +173,8 @@ TEST(SimulateCommand, OptionsThatAStoredCaseWouldIgnoreAreBadInput) {
 // case as the study does ("" when it failed or printed none; its output is in dir/export.txt).
 std::string exported_command(const fs::path& dir, const std::string& db, int id, const fs::path& out) {
   const std::string said_file = (dir / "export.txt").string();
-  const std::string command = std::string(VIVFARM_BIN) + " case export --db " + db + " " + std::to_string(id) + " --out " +
-                              out.string() + " > " + said_file + " 2>&1";
+  const std::string command = std::string(VIVFARM_BIN) + " case export --db " + db + " " +
+                              std::to_string(id) + " --out " + out.string() + " > " + said_file + " 2>&1";
   if (std::system(command.c_str()) != 0) return {};
   const std::string said = file_text(said_file);
   const std::string prefix = "run it as the study does: vivfarm simulate ";
@@ -185,8 +193,8 @@ TEST(SimulateCommand, AStoredCaseRerunsAloneAndUnderAnotherCurrent) {
   o.t_end = 0.05;
   const fs::path spec = write_test_spec(dir.path(), o);
   const std::string db = (dir.path() / "study.db").string();
-  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " run " + spec.string() + " --db " + db + " --workers 1 > " +
-                         (dir.path() / "run.log").string() + " 2>&1")
+  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " run " + spec.string() + " --db " + db +
+                         " --workers 1 > " + (dir.path() / "run.log").string() + " 2>&1")
                             .c_str()),
             0)
       << file_text(dir.path() / "run.log");
@@ -218,24 +226,27 @@ TEST(SimulateCommand, AStoredCaseRerunsAloneAndUnderAnotherCurrent) {
   EXPECT_EQ(k.at("P2P"), j.at("P2P")) << printed;
   // Again into the same folder: the same files, so it goes; a current there that holds
   // something else is not replaced (exit 2, bad input).
-  const std::string again_export = std::string(VIVFARM_BIN) + " case export --db " + db + " 2 --out " + out.string() + " > " +
-                                   exported + " 2>&1";
+  const std::string again_export = std::string(VIVFARM_BIN) + " case export --db " + db + " 2 --out " +
+                                   out.string() + " > " + exported + " 2>&1";
   EXPECT_EQ(std::system(again_export.c_str()), 0) << file_text(exported);
   std::ofstream(out / "current_profile_dynamic.txt") << "another current\n";
   const int refused = std::system(again_export.c_str());
   EXPECT_TRUE(WIFEXITED(refused) && WEXITSTATUS(refused) == 2) << file_text(exported);
-  EXPECT_NE(file_text(exported).find("exists and holds something else"), std::string::npos) << file_text(exported);
+  EXPECT_NE(file_text(exported).find("exists and holds something else"), std::string::npos)
+      << file_text(exported);
   EXPECT_EQ(file_text(out / "current_profile_dynamic.txt"), "another current\n");
 
   // Under P2 (examples/decks/p2: Upeak 3 m/s against P1's 2): not the stored result, and
   // the same as the exported deck run beside the P2 file.
-  const std::string p2 = (fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p2/current_profile_dynamic.txt").string();
+  const std::string p2 =
+      (fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p2/current_profile_dynamic.txt").string();
   const Outcome under_p2 = simulate(dir.path(), "--db " + db + " --case 2 --json --current " + p2);
   ASSERT_EQ(under_p2.code, 0) << under_p2.err;
   const nlohmann::json m = nlohmann::json::parse(under_p2.out);
   EXPECT_NE(m.at("E_VIV").get<double>(), two.metrics.e_viv);
   ASSERT_EQ(m.at("warnings").size(), 1u) << m.dump();
-  EXPECT_NE(m.at("warnings")[0].get<std::string>().find("case 2 runs under --current " + p2), std::string::npos);
+  EXPECT_NE(m.at("warnings")[0].get<std::string>().find("case 2 runs under --current " + p2),
+            std::string::npos);
   const Outcome beside_p2 = simulate(dir.path(), printed + " --json --current " + p2);
   ASSERT_EQ(beside_p2.code, 0) << beside_p2.err;
   EXPECT_EQ(nlohmann::json::parse(beside_p2.out).at("E_VIV"), m.at("E_VIV"));
@@ -252,7 +263,8 @@ TEST(SimulateCommand, AnExportedCaseRunsUnderTheStudysCurrentKind) {
   std::string deck_text = file_text(example);
   deck_text.replace(deck_text.find("2        Currents"), 17, "0        Currents");
   std::ofstream(dir.path() / "nocurrent.dat") << deck_text;
-  fs::copy_file(example.parent_path() / "current_profile_dynamic.txt", dir.path() / "current_profile_dynamic.txt");
+  fs::copy_file(example.parent_path() / "current_profile_dynamic.txt",
+                dir.path() / "current_profile_dynamic.txt");
   TestStudyOptions o;
   o.n_designs = 1;
   o.t_end = 0.05;
@@ -263,7 +275,9 @@ TEST(SimulateCommand, AnExportedCaseRunsUnderTheStudysCurrentKind) {
   std::ofstream(spec) << spec_text;
   const std::string db = (dir.path() / "kind.db").string();
   const std::string made = (dir.path() / "made.txt").string();
-  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " study create " + spec.string() + " --db " + db + " > " + made + " 2>&1").c_str()),
+  ASSERT_EQ(std::system((std::string(VIVFARM_BIN) + " study create " + spec.string() + " --db " + db + " > " +
+                         made + " 2>&1")
+                            .c_str()),
             0)
       << file_text(made);
   const Outcome stored = simulate(dir.path(), "--db " + db + " --case 1 --json");
@@ -300,7 +314,8 @@ TEST(SimulateCommand, ACurrentFileGivenToADeckWithoutCurrentsIsAppliedWithAWarni
   TempDir dir;
   const fs::path deck = example_deck_with(dir.path(), "2        Currents\n", "0        Currents\n");
   const std::string current = (dir.path() / "current_profile_dynamic.txt").string();
-  const Outcome o = simulate(dir.path(), deck.string() + " --t-end 0.05 --window 0,0.05 --json --current " + current);
+  const Outcome o =
+      simulate(dir.path(), deck.string() + " --t-end 0.05 --window 0,0.05 --json --current " + current);
   ASSERT_EQ(o.code, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
   ASSERT_EQ(j.at("warnings").size(), 1u) << j.dump();
@@ -312,7 +327,8 @@ TEST(SimulateCommand, ACurrentFileGivenToADeckWithoutCurrentsIsAppliedWithAWarni
 TEST(SimulateCommand, OutputThatCannotBeWrittenIsAFailure) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this machine";
   TempDir dir;
-  const std::string run = std::string(VIVFARM_BIN) + " simulate " + kExampleDeck.string() + " --t-end 0.05 --window 0,0.05";
+  const std::string run =
+      std::string(VIVFARM_BIN) + " simulate " + kExampleDeck.string() + " --t-end 0.05 --window 0,0.05";
   const fs::path err = dir.path() / "err.txt";
   int status = std::system((run + " --json > /dev/full 2> " + err.string()).c_str());
   ASSERT_TRUE(WIFEXITED(status));
@@ -322,10 +338,12 @@ TEST(SimulateCommand, OutputThatCannotBeWrittenIsAFailure) {
   const fs::path out = dir.path() / "out";
   fs::create_directories(out);
   fs::create_symlink("/dev/full", out / "cable_baseline.out");  // the run's main .out file
-  const Outcome o = simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --window 0,0.05 --out " + out.string());
+  const Outcome o =
+      simulate(dir.path(), kExampleDeck.string() + " --t-end 0.05 --window 0,0.05 --out " + out.string());
   EXPECT_EQ(o.code, 1) << o.err;
-  EXPECT_NE(o.err.find("cannot write output file " + (out / "cable_baseline.out").string() + ": No space left"),
-            std::string::npos)
+  EXPECT_NE(
+      o.err.find("cannot write output file " + (out / "cable_baseline.out").string() + ": No space left"),
+      std::string::npos)
       << o.err;
   EXPECT_NE(o.out.find("E_VIV"), std::string::npos) << "the results are still printed: " << o.out;
 }

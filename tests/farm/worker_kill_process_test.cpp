@@ -23,8 +23,7 @@ TEST(WorkerKillProcess, CaseOfAKilledWorkerIsRerunElsewhereAndRecordedOnce) {
   ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
 
   // One solver thread, no prefetch: the victim holds exactly one case at a time.
-  ChildProcess victim({"worker", "--connect", endpoint, "--jobs", "1", "--prefetch", "0",
-                       "--name", "victim"},
+  ChildProcess victim({"worker", "--connect", endpoint, "--jobs", "1", "--prefetch", "0", "--name", "victim"},
                       dir.path() / "victim.log");
   std::int64_t victim_case = -1;
   ASSERT_TRUE(wait_until(
@@ -44,8 +43,7 @@ TEST(WorkerKillProcess, CaseOfAKilledWorkerIsRerunElsewhereAndRecordedOnce) {
   EXPECT_EQ(victim_case, 0);
   EXPECT_EQ(read_study(db).results.size(), 0u) << "the victim finished its case before the kill";
 
-  ChildProcess rescuer({"worker", "--connect", endpoint, "--jobs", "2", "--name", "rescuer",
-                        "--until-done"},
+  ChildProcess rescuer({"worker", "--connect", endpoint, "--jobs", "2", "--name", "rescuer", "--until-done"},
                        dir.path() / "rescuer.log");
   auto coordinator_code = coordinator.wait_for(std::chrono::seconds(240));
   ASSERT_TRUE(coordinator_code.has_value()) << "study did not complete\n" << coordinator.log_text();

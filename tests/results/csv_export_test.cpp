@@ -4,10 +4,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "tests/storage/csv_reader.hpp"
-#include "tests/storage/export_study.hpp"
 #include "results/csv_export.hpp"
 #include "results/study_front.hpp"
+#include "tests/storage/csv_reader.hpp"
+#include "tests/storage/export_study.hpp"
 
 namespace vivfarm::results {
 namespace {
@@ -69,10 +69,9 @@ TEST_F(CsvExport, DeckFieldsAreTheValuesEachCaseSets) {
 
 TEST_F(CsvExport, ParetoHasTheFrontWithNormalisedMetrics) {
   CsvTable t = export_table(ExportKind::pareto);
-  EXPECT_EQ(t.header,
-            (std::vector<std::string>{"case_id", "m1", "m2", "EA", "E_VIV_J", "E_drag_J", "P2P1_m",
-                                      "P2P2_m", "P2P3_m", "d_abs_E_drag_pct", "d_abs_E_VIV_pct",
-                                      "d_P2P1_pct", "d_P2P2_pct", "d_P2P3_pct", "selected"}));
+  EXPECT_EQ(t.header, (std::vector<std::string>{"case_id", "m1", "m2", "EA", "E_VIV_J", "E_drag_J", "P2P1_m",
+                                                "P2P2_m", "P2P3_m", "d_abs_E_drag_pct", "d_abs_E_VIV_pct",
+                                                "d_P2P1_pct", "d_P2P2_pct", "d_P2P3_pct", "selected"}));
   ASSERT_EQ(t.rows.size(), 2u);  // front {1, 2} (export_study.hpp)
   const auto& one = t.rows[0];
   const auto& two = t.rows[1];

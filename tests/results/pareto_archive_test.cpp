@@ -100,10 +100,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(FrontCase{0, 5, Shape::uniform}, FrontCase{1, 5, Shape::uniform},
                       FrontCase{50, 5, Shape::uniform}, FrontCase{500, 5, Shape::uniform},
                       FrontCase{2000, 5, Shape::uniform}, FrontCase{50, 5, Shape::integer_grid},
-                      FrontCase{500, 5, Shape::integer_grid},
-                      FrontCase{2000, 5, Shape::integer_grid},
-                      FrontCase{500, 2, Shape::integer_grid},
-                      FrontCase{500, 5, Shape::anti_correlated},
+                      FrontCase{500, 5, Shape::integer_grid}, FrontCase{2000, 5, Shape::integer_grid},
+                      FrontCase{500, 2, Shape::integer_grid}, FrontCase{500, 5, Shape::anti_correlated},
                       FrontCase{1000, 3, Shape::anti_correlated}));
 
 TEST(ParetoArchive, GridDataReallyHasDuplicatesOnTheFront) {
@@ -125,7 +123,8 @@ TEST(ParetoArchive, InsertReportsEntryAndEvictionsExactly) {
     const auto after = archive.case_ids();
     // Entered iff no member before dominated the new point.
     bool dominated = false;
-    for (auto id : before) dominated = dominated || brute_dominates(points[static_cast<std::size_t>(id)], points[i]);
+    for (auto id : before)
+      dominated = dominated || brute_dominates(points[static_cast<std::size_t>(id)], points[i]);
     EXPECT_EQ(outcome.entered, !dominated) << "point " << i;
     // Evicted = the members before that the new point dominates.
     std::vector<std::int64_t> expected_evicted;
@@ -203,7 +202,8 @@ TEST(ParetoSelection, MatchesAnExhaustiveSearchOnRandomFronts) {
   double best_norm = std::numeric_limits<double>::infinity();
   for (auto id : brute_front(points)) {
     double s = 0.0;
-    for (std::size_t k = 0; k < 5; ++k) s += std::pow(points[static_cast<std::size_t>(id)][k] / reference[k], 2);
+    for (std::size_t k = 0; k < 5; ++k)
+      s += std::pow(points[static_cast<std::size_t>(id)][k] / reference[k], 2);
     if (s < best_norm) {
       best_norm = s;
       best = id;

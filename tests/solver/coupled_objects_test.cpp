@@ -80,7 +80,8 @@ TEST(CoupledObjects, ACoupledBodyOrRodRunsAsAFixedOne) {
     auto deck = deck::read_deck_text(text, "c.dat");
     ASSERT_TRUE(deck.ok()) << holder << ": " << deck.error().message;
     ASSERT_EQ(deck->warnings.size(), 1u) << holder;
-    EXPECT_NE(deck->warnings[0].find(std::string(holder) + " 1 is coupled"), std::string::npos) << deck->warnings[0];
+    EXPECT_NE(deck->warnings[0].find(std::string(holder) + " 1 is coupled"), std::string::npos)
+        << deck->warnings[0];
     const solver::RunResult coupled = run(text);
     EXPECT_EQ(coupled.E_drag, fixed.E_drag) << holder;
     EXPECT_EQ(coupled.P2P, fixed.P2P) << holder;

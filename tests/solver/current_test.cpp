@@ -15,7 +15,8 @@ namespace {
 
 const std::filesystem::path kRef = std::filesystem::path(VIVFARM_SHARED_DIR) / "reference";
 
-// P1: U = 2.0 exp(z/40) min(t/2, 1) (0.85 + 0.15 sin(2 pi t / 5)), ux only (docs/model-equations.md section 5).
+// P1: U = 2.0 exp(z/40) min(t/2, 1) (0.85 + 0.15 sin(2 pi t / 5)), ux only (docs/model-equations.md section
+// 5).
 double p1(double z, double t) {
   return 2.0 * std::exp(z / 40) * std::min(t / 2, 1.0) *
          (0.85 + 0.15 * std::sin(2 * std::numbers::pi * t / 5));
@@ -154,17 +155,20 @@ TEST(CurrentFiles, Errors) {
                   "cur.txt:5: expected 4 values, as in the first row (line 4), got '-5 1 0'"));
   EXPECT_TRUE(has(error_of(steady_head + "-5 1\n-10 1\n", 1),
                   "cur.txt:5: expected z levels strictly ascending (after -5), got '-10'"));
-  EXPECT_TRUE(has(error_of(steady_head + "-5 1\n-5 1\n", 1), "cur.txt:5: expected z levels strictly ascending"));
+  EXPECT_TRUE(
+      has(error_of(steady_head + "-5 1\n-5 1\n", 1), "cur.txt:5: expected z levels strictly ascending"));
   EXPECT_TRUE(has(error_of(steady_head + "-5 fast\n", 1),
                   "cur.txt:4: expected a profile row 'z ux [uy [uz]]' as numbers, got 'fast'"));
   EXPECT_TRUE(has(error_of(steady_head + "-5\n", 1), "cur.txt:4: expected 2 to 4 values"));
-  EXPECT_TRUE(has(error_of(steady_head, 1), "expected profile rows 'z ux [uy [uz]]' after the 3 header lines, got 'none'"));
+  EXPECT_TRUE(has(error_of(steady_head, 1),
+                  "expected profile rows 'z ux [uy [uz]]' after the 3 header lines, got 'none'"));
 
   const std::string dyn_head = "1\n2\n3\n4\n-10 -5 0\n6\n";
   EXPECT_TRUE(has(error_of("1\n2\n3\n4\n-10 0 -5\n6\n0 1 1 1\n", 2),
                   "cur.txt:5: expected z levels strictly ascending (after 0), got '-5'"));
-  EXPECT_TRUE(has(error_of(dyn_head + "0 1 1 1 1\n", 2),
-                  "cur.txt:7: expected 1 + 3, 1 + 6 or 1 + 9 values (t, then ux, uy, uz at the 3 z levels), 5 in"));
+  EXPECT_TRUE(
+      has(error_of(dyn_head + "0 1 1 1 1\n", 2),
+          "cur.txt:7: expected 1 + 3, 1 + 6 or 1 + 9 values (t, then ux, uy, uz at the 3 z levels), 5 in"));
   EXPECT_TRUE(has(error_of(dyn_head + "0 1 1 1\n1 1 1 1 0 0 0\n", 2),
                   "cur.txt:8: expected 4 values, as in the first row (line 7), 7 in"));
   EXPECT_TRUE(has(error_of(dyn_head + "0 1 1 1\n2 1 1 1\n1 1 1 1\n", 2),
@@ -172,7 +176,8 @@ TEST(CurrentFiles, Errors) {
   EXPECT_TRUE(has(error_of(dyn_head, 2), "expected time rows 't ux(z1..zn) ...' from line 7 on, got 'none'"));
   EXPECT_TRUE(has(error_of("1\n2\n3\n4\n-10 deep 0\n6\n0 1 1 1\n", 2),
                   "cur.txt:5: expected the z levels (m) as numbers, got 'deep'"));
-  EXPECT_TRUE(has(error_of("1\n2\n3\n", 2), "cur.txt:5: expected the z levels (m) on line 5, got 'end of file'"));
+  EXPECT_TRUE(
+      has(error_of("1\n2\n3\n", 2), "cur.txt:5: expected the z levels (m) on line 5, got 'end of file'"));
   EXPECT_TRUE(has(error_of(dyn_head + "0 1 nan 1\n", 2), "got 'nan'"));
   EXPECT_TRUE(has(error_of(dyn_head, 3), "expected a current file kind of 1 (steady profile) or 2"));
   Expected<CurrentField> missing = read_current_file("/nonexistent/current_profile.txt", 1);

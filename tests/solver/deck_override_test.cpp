@@ -4,10 +4,10 @@
 
 #include <cmath>
 
-#include "tests/solver/decks/deck_fixtures.hpp"
 #include "solver/deck/deck_override.hpp"
 #include "solver/deck/deck_reader.hpp"
 #include "solver/deck/deck_writer.hpp"
+#include "tests/solver/decks/deck_fixtures.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -52,8 +52,8 @@ TEST(DeckOverride, ReadsTheValuesOfTheFile) {
   EXPECT_EQ(read_ok(d, "line.2.length"), 1.024695);  // the alias the example studies use
   EXPECT_EQ(read_ok(d, "line.1.num_segs"), 16);
   EXPECT_EQ(read_ok(d, "option.dtM"), 1e-4);
-  EXPECT_EQ(read_ok(d, "option.depth"), 25);  // MoorDyn alias of WtrDpth
-  EXPECT_EQ(read_ok(d, "option.kb"), 3e6);   // not in the file: MoorDyn's default
+  EXPECT_EQ(read_ok(d, "option.depth"), 25);          // MoorDyn alias of WtrDpth
+  EXPECT_EQ(read_ok(d, "option.kb"), 3e6);            // not in the file: MoorDyn's default
   EXPECT_EQ(read_ok(d, "line_type.bungee.ea"), 1e6);  // field names ignore case
 }
 
@@ -68,11 +68,10 @@ TEST(DeckOverride, EveryPathWritesAValueThatReadsBack) {
     Deck d = original;
     const double before = read_ok(d, path);
     // A value valid for every field: counts and switches take a whole number in range.
-    const double value = path.find("num_segs") != std::string::npos ? before + 1
-                         : path == "option.Currents" || path == "option.ICgenDynamic"
-                             ? (before == 0 ? 1 : 0)
-                         : path == "option.writeLog" ? before + 1
-                                                     : before + 0.5;
+    const double value = path.find("num_segs") != std::string::npos                   ? before + 1
+                         : path == "option.Currents" || path == "option.ICgenDynamic" ? (before == 0 ? 1 : 0)
+                         : path == "option.writeLog"                                  ? before + 1
+                                                                                      : before + 0.5;
     Status s = apply_override(d, path, value);
     ASSERT_TRUE(s.ok()) << path << ": " << s.error().message;
     EXPECT_EQ(read_ok(d, path), value) << path;
@@ -122,7 +121,7 @@ TEST(DeckOverride, RefusesWhatTheReaderRefuses) {
   EXPECT_EQ(override_error(d, "point.1.mass", 4),
             "override path 'point.1.mass': point 1 is Fixed, so its mass has no effect (only a Free "
             "point's does)");
-  EXPECT_EQ(read_ok(d, "point.1.mass"), 0);  // reading it is fine
+  EXPECT_EQ(read_ok(d, "point.1.mass"), 0);                                   // reading it is fine
   EXPECT_TRUE(has(override_error(d, "point.2.CDA", 1), "point 2 is Fixed"));  // names ignore case
   EXPECT_EQ(deck_difference(before, d), "");  // refused overrides change nothing
 }

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "tests/solver/decks/deck_fixtures.hpp"
+#include "base/text.hpp"
 #include "solver/deck/deck_override.hpp"
 #include "solver/deck/deck_reader.hpp"
-#include "base/text.hpp"
+#include "tests/solver/decks/deck_fixtures.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -316,8 +316,7 @@ TEST(DeckReaderForms, LineTypeColumnCounts) {
   EXPECT_DOUBLE_EQ(eleven.line_types[0].Cl, 0.9);
   EXPECT_DOUBLE_EQ(eleven.line_types[0].dF, 0.08);  // docs/model-equations.md section 1 default
   EXPECT_DOUBLE_EQ(eleven.line_types[0].cF, 0.18);
-  const Deck thirteen =
-      read_ok(small_deck_with("71e3 1.2 1.0 0.0 0.0", "71e3 1.2 1.0 0.0 0.0 0.9 0.1 0.2"));
+  const Deck thirteen = read_ok(small_deck_with("71e3 1.2 1.0 0.0 0.0", "71e3 1.2 1.0 0.0 0.0 0.9 0.1 0.2"));
   EXPECT_DOUBLE_EQ(thirteen.line_types[0].dF, 0.1);
   EXPECT_DOUBLE_EQ(thirteen.line_types[0].cF, 0.2);
   const std::string e = read_error(small_deck_with("71e3 1.2 1.0 0.0 0.0", "71e3 1.2 1.0 0.0 0.0 0.9 0.1"));
@@ -332,7 +331,8 @@ TEST(DeckReaderForms, NumberForms) {
   EXPECT_DOUBLE_EQ(d.line_types[0].EA, 9e6);
   EXPECT_DOUBLE_EQ(d.line_types[0].BA, -1);
   for (const char* bad : {"nan", "inf", "1,5", "0x10", "1e", "--1", "+-1", "1.2.3"}) {
-    const std::string e = read_error(small_deck_with("cable 0.076 4.73 9e6", std::string("cable 0.076 4.73 ") + bad));
+    const std::string e =
+        read_error(small_deck_with("cable 0.076 4.73 9e6", std::string("cable 0.076 4.73 ") + bad));
     EXPECT_TRUE(has(e, "t.dat:6: expected axial stiffness EA as a number")) << bad << ": " << e;
     EXPECT_TRUE(has(e, std::string("got '") + bad + "'")) << e;
   }
@@ -367,9 +367,9 @@ TEST(DeckReaderTimeStep, WithoutDtMTheStepIsMoorDynsCflStep) {
 
   // No OPTIONS section at all: MoorDyn's defaults, the same CFL step.
   std::string no_options(kSmallDeck);
-  no_options.erase(no_options.find("---------------------- OPTIONS"),
-                   no_options.find("---------------------- OUTPUTS") -
-                       no_options.find("---------------------- OPTIONS"));
+  no_options.erase(
+      no_options.find("---------------------- OPTIONS"),
+      no_options.find("---------------------- OUTPUTS") - no_options.find("---------------------- OPTIONS"));
   EXPECT_NEAR(read_ok(no_options).options.dtM, 0.5 * kChordPeriod, 1e-15 * kChordPeriod);
 }
 
@@ -390,8 +390,9 @@ TEST(DeckReaderTimeStep, DtMWinsOverCflWithAWarning) {
   EXPECT_EQ(d.options.dtM, 1e-4);
   ASSERT_EQ(d.warnings.size(), 1u);
   EXPECT_TRUE(has(d.warnings[0], "t.dat:31: option CFL is ignored: dtM sets the time step")) << d.warnings[0];
-  EXPECT_TRUE(has(read_error(small_deck_with("0.0001 dtM\n", "0 CFL\n")),
-                  "t.dat:30: expected option CFL (Courant factor for the time step) to be a value > 0, got '0'"));
+  EXPECT_TRUE(
+      has(read_error(small_deck_with("0.0001 dtM\n", "0 CFL\n")),
+          "t.dat:30: expected option CFL (Courant factor for the time step) to be a value > 0, got '0'"));
 }
 
 TEST(DeckReaderTimeStep, AMasslessLineWithoutDtMIsRefused) {
@@ -460,7 +461,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadDeck{"- RODS -", "- WIDGETS -", "t.dat:12: expected a section line naming one of"},
         BadDeck{"- OPTIONS -", "- FAILURE -", "t.dat:29: the MoorDyn FAILURE section is not supported"},
-        BadDeck{"- OUTPUTS -", "- LINE TYPES -", "t.dat:33: expected one LINE TYPES section (the first is at line 3)"},
+        BadDeck{"- OUTPUTS -", "- LINE TYPES -",
+                "t.dat:33: expected one LINE TYPES section (the first is at line 3)"},
         BadDeck{"cable 1 R1B 12.5 20 pvVD", "cable 1 R1B 12.5 20", "t.dat:25: expected 7 columns"},
         BadDeck{"3 Free 0 0.031049457 -12.5 4 0 0 0", "3 Free 0 0.031049457 -12.5 4 0 0",
                 "t.dat:21: expected 9 or 12 columns"},
@@ -472,40 +474,64 @@ INSTANTIATE_TEST_SUITE_P(
                 "t.dat:21: expected point mass as a number, got 'four'"},
         BadDeck{"2 cable R1A 2 12.0 20", "2 cable R1A 2 12.0 twenty",
                 "t.dat:26: expected line NumSegs as an integer, got 'twenty'"},
-        BadDeck{"2 cable R1A", "2 cabel R1A", "t.dat:26: expected a line type from LINE TYPES (cable, chord), got 'cabel'"},
-        BadDeck{"3 chord R1A 3", "3 chord R1A 7", "t.dat:27: expected a point from POINTS (3 points defined), got '7'"},
-        BadDeck{"4 chord R1B 3", "4 chord R2B 3", "t.dat:28: expected a rod from RODS (1 rod defined), got 'R2B'"},
-        BadDeck{"1 bnesrod Free", "1 rodtype Free", "t.dat:15: expected a rod type from ROD TYPES (bnesrod), got 'rodtype'"},
-        BadDeck{"3 chord R1A 3", "2 chord R1A 3", "t.dat:27: expected a unique line id (line 2 is already defined at line 26), got '2'"},
-        BadDeck{"3 Free 0 0.031049457", "5 Free 0 0.031049457", "t.dat:21: expected point id 3 (ids run 1, 2, 3..."},
-        BadDeck{"3 chord R1A 3 0.5 1", "3 chord R1A 3 0.5 0", "t.dat:27: expected line NumSegs >= 1, got '0'"},
+        BadDeck{"2 cable R1A", "2 cabel R1A",
+                "t.dat:26: expected a line type from LINE TYPES (cable, chord), got 'cabel'"},
+        BadDeck{"3 chord R1A 3", "3 chord R1A 7",
+                "t.dat:27: expected a point from POINTS (3 points defined), got '7'"},
+        BadDeck{"4 chord R1B 3", "4 chord R2B 3",
+                "t.dat:28: expected a rod from RODS (1 rod defined), got 'R2B'"},
+        BadDeck{"1 bnesrod Free", "1 rodtype Free",
+                "t.dat:15: expected a rod type from ROD TYPES (bnesrod), got 'rodtype'"},
+        BadDeck{"3 chord R1A 3", "2 chord R1A 3",
+                "t.dat:27: expected a unique line id (line 2 is already defined at line 26), got '2'"},
+        BadDeck{"3 Free 0 0.031049457", "5 Free 0 0.031049457",
+                "t.dat:21: expected point id 3 (ids run 1, 2, 3..."},
+        BadDeck{"3 chord R1A 3 0.5 1", "3 chord R1A 3 0.5 0",
+                "t.dat:27: expected line NumSegs >= 1, got '0'"},
         BadDeck{"-12.999035 2 pv", "-12.999035 0 pv", "t.dat:15: expected rod NumSegs >= 1, got '0'"},
-        BadDeck{"3 chord R1A 3 0.5", "3 chord R1A 3 -0.5", "t.dat:27: expected unstretched length UnstrLen > 0, got '-0.5'"},
+        BadDeck{"3 chord R1A 3 0.5", "3 chord R1A 3 -0.5",
+                "t.dat:27: expected unstretched length UnstrLen > 0, got '-0.5'"},
         BadDeck{"cable 0.076", "cable -0.076", "t.dat:6: expected line diameter Diam > 0, got '-0.076'"},
         BadDeck{"bnesrod 0.076", "bnesrod -0.076", "t.dat:11: expected rod diameter Diam >= 0, got '-0.076'"},
-        BadDeck{"chord 0.0001 1e-6 1e6", "chord 0.0001 1e-6 0", "t.dat:7: expected axial stiffness EA > 0, got '0'"},
-        BadDeck{"chord 0.0001 1e-6 1e6", "chord 0.0001 1e-6 1e6|2e6", "t.dat:7: expected axial stiffness EA as a number (tabulated curves"},
-        BadDeck{"chord 0.0001", "cable 0.0001", "t.dat:7: expected a unique line type name ('cable' is already defined at line 6)"},
+        BadDeck{"chord 0.0001 1e-6 1e6", "chord 0.0001 1e-6 0",
+                "t.dat:7: expected axial stiffness EA > 0, got '0'"},
+        BadDeck{"chord 0.0001 1e-6 1e6", "chord 0.0001 1e-6 1e6|2e6",
+                "t.dat:7: expected axial stiffness EA as a number (tabulated curves"},
+        BadDeck{"chord 0.0001", "cable 0.0001",
+                "t.dat:7: expected a unique line type name ('cable' is already defined at line 6)"},
         BadDeck{"3 Free 0", "3 Floating 0", "t.dat:21: expected a point attachment (Fixed/Anchor"},
-        BadDeck{"1 bnesrod Free", "1 bnesrod Body2", "t.dat:15: expected a body from BODIES (0 bodies defined), got 'Body2'"},
-        BadDeck{"1 cable 1 R1B", "1 cable 1 R1C", "t.dat:25: expected a line end: a point id (3, P3, Point3, C3) or a rod end (R1A, R1B) for AttachB, got 'R1C'"},
+        BadDeck{"1 bnesrod Free", "1 bnesrod Body2",
+                "t.dat:15: expected a body from BODIES (0 bodies defined), got 'Body2'"},
+        BadDeck{"1 cable 1 R1B", "1 cable 1 R1C",
+                "t.dat:25: expected a line end: a point id (3, P3, Point3, C3) or a rod end (R1A, R1B) for "
+                "AttachB, got 'R1C'"},
         BadDeck{"3 chord R1A 3", "3 chord 3 3", "t.dat:27: expected AttachB different from AttachA, got '3'"},
-        BadDeck{"0 0 -12.000965 0 0 -12.999035", "0 0 -12 0 0 -12", "t.dat:15: expected rod ends A and B at different positions"},
-        BadDeck{"0.0001 dtM", "0 dtM", "t.dat:30: expected option dtM (time step) to be a value > 0, got '0'"},
-        BadDeck{"25 WtrDpth", "deep WtrDpth", "t.dat:31: expected option WtrDpth (water depth) as a number, got 'deep'"},
+        BadDeck{"0 0 -12.000965 0 0 -12.999035", "0 0 -12 0 0 -12",
+                "t.dat:15: expected rod ends A and B at different positions"},
+        BadDeck{"0.0001 dtM", "0 dtM",
+                "t.dat:30: expected option dtM (time step) to be a value > 0, got '0'"},
+        BadDeck{"25 WtrDpth", "deep WtrDpth",
+                "t.dat:31: expected option WtrDpth (water depth) as a number, got 'deep'"},
         BadDeck{"25 WtrDpth", "WtrDpth", "t.dat:31: expected an option row 'value keyword', got 'WtrDpth'"},
-        BadDeck{"2 Currents", "3 Currents", "t.dat:32: expected option Currents (current mode (0 none, 1 steady profile, 2 dynamic profile)) to be one of 0, 1, 2, got '3'"},
+        BadDeck{"2 Currents", "3 Currents",
+                "t.dat:32: expected option Currents (current mode (0 none, 1 steady profile, 2 dynamic "
+                "profile)) to be one of 0, 1, 2, got '3'"},
         BadDeck{"2 Currents", "1.5 Currents", "to be an integer, got '1.5'"},
-        BadDeck{"2 Currents", "1 WaveKin", "t.dat:32: expected WaveKin 0 (vivfarm simulates currents only, no waves), got '1'"},
+        BadDeck{"2 Currents", "1 WaveKin",
+                "t.dat:32: expected WaveKin 0 (vivfarm simulates currents only, no waves), got '1'"},
         BadDeck{"2 Currents", "bathy.txt SeafloorFile", "t.dat:32: expected a flat seabed"},
-        BadDeck{"FAIRTEN2", "FAIRTEN7", "t.dat:34: expected an output channel naming an existing line (there are 4), got 'FAIRTEN7'"},
-        BadDeck{"FAIRTEN2", "LINE1N21PX", "t.dat:34: expected a node number from 0 to 20 (line 1 has 20 segments), got 'LINE1N21PX'"},
+        BadDeck{"FAIRTEN2", "FAIRTEN7",
+                "t.dat:34: expected an output channel naming an existing line (there are 4), got 'FAIRTEN7'"},
+        BadDeck{"FAIRTEN2", "LINE1N21PX",
+                "t.dat:34: expected a node number from 0 to 20 (line 1 has 20 segments), got 'LINE1N21PX'"},
         BadDeck{"------------------------- need this line ------------------------------------\n", "",
-                "t.dat:35: expected the closing dashed line after the last section (OUTPUTS), got the end of the file"},
+                "t.dat:35: expected the closing dashed line after the last section (OUTPUTS), got the end of "
+                "the file"},
         // Without its units row, the first line row is taken for it (as MoorDyn does).
         BadDeck{"(#) (name) (ID) (ID) (m) (-) (-)\n", "", "t.dat:25: expected line id 1 (ids run 1, 2, 3..."},
         BadDeck{"ID LineType AttachA AttachB UnstrLen NumSegs LineOutputs\n(#) (name) (ID) (ID) (m) (-) (-)\n"
-                "1 cable 1 R1B 12.5 20 pvVD\n2 cable R1A 2 12.0 20 pvVD\n3 chord R1A 3 0.5 1 -\n4 chord R1B 3 0.5 1 -\n",
+                "1 cable 1 R1B 12.5 20 pvVD\n2 cable R1A 2 12.0 20 pvVD\n3 chord R1A 3 0.5 1 -\n4 chord R1B "
+                "3 0.5 1 -\n",
                 "", "t.dat:23: expected two header rows (column names, units) after the LINES line"}));
 
 TEST(DeckReaderErrors, MissingSections) {
@@ -544,7 +570,8 @@ TEST(DeckReaderErrors, Sliders) {
   Expected<Deck> on_fixed = read_deck_text(slider_on("Fixed"), "t.dat");
   ASSERT_TRUE(on_fixed.ok()) << on_fixed.error().message;
   EXPECT_EQ(on_fixed->sliders.size(), 1u);
-  EXPECT_TRUE(has(read_error(slider_on("Coupled")), "expected a Free or Fixed rod for the slider (rod 1 is Coupled)"))
+  EXPECT_TRUE(
+      has(read_error(slider_on("Coupled")), "expected a Free or Fixed rod for the slider (rod 1 is Coupled)"))
       << read_error(slider_on("Coupled"));
 }
 
@@ -566,8 +593,7 @@ TEST(DeckReaderErrors, DamagedDecksFailCleanly) {
     check(deck.substr(0, cut + 1), "cut at " + std::to_string(cut));
   std::size_t fields = 0;
   for (std::size_t i = 0; i < deck.size(); ++i) {
-    if (deck[i] == ' ' || deck[i] == '\n' || (i > 0 && deck[i - 1] != ' ' && deck[i - 1] != '\n'))
-      continue;
+    if (deck[i] == ' ' || deck[i] == '\n' || (i > 0 && deck[i - 1] != ' ' && deck[i - 1] != '\n')) continue;
     const std::size_t end = deck.find_first_of(" \n", i);
     for (const char* junk : {"x", "-1", "0", "1e999", "R9A"}) {
       std::string damaged = deck;

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "tests/solver/decks/deck_fixtures.hpp"
 #include "solver/deck/deck_override.hpp"
 #include "solver/deck/deck_reader.hpp"
 #include "solver/deck/deck_writer.hpp"
+#include "tests/solver/decks/deck_fixtures.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -159,7 +159,8 @@ TEST(DeckWriter, AStepFromCflIsDerivedAgainFromTheWrittenLineTypes) {
   EXPECT_NEAR(d->options.dtM, 0.1 * period, 1e-15 * period);
   const Status massless = apply_override(*d, "line_type.chord.mass_per_length", 0);
   ASSERT_FALSE(massless.ok());
-  EXPECT_NE(massless.error().message.find("line 3 (type chord, Mass/m 0) makes that step 0"), std::string::npos)
+  EXPECT_NE(massless.error().message.find("line 3 (type chord, Mass/m 0) makes that step 0"),
+            std::string::npos)
       << massless.error().message;
   // With dtM given, an override leaves it alone.
   Expected<Deck> given = read_deck_text(std::string(kSmallDeck), "t.dat");

@@ -37,8 +37,8 @@ TEST(KinkedSubsteps, CutsEachSubstepAtTheKinkAndFollowsTheExactMotion) {
   const int substeps = kinked_substeps(y, y1, ymid, tau, tau, rk4, stretches, next_h, g0, g1);
   // The exact end: off the spring at t1 + t_contact with speed -v, then free.
   const Y exact(-v * t_after, -v);
-  std::printf("%d sub-steps, %d RK4 steps in all; end x %.9e (exact %.9e), v %.9f\n", substeps, rk4_calls, y[0],
-              exact[0], y[1]);
+  std::printf("%d sub-steps, %d RK4 steps in all; end x %.9e (exact %.9e), v %.9f\n", substeps, rk4_calls,
+              y[0], exact[0], y[1]);
   // RK4's error over the contact at h omega = 0.25: (h omega)^4 / 120 per sub-step in
   // phase (3e-5), times the ~13 sub-steps of pi / omega: 4e-4 of v.
   EXPECT_NEAR(y[1], exact[1], 4e-4 * v);
@@ -54,7 +54,9 @@ TEST(KinkedSubsteps, AStepNeedingMoreThanTheCapGivesUpWithANonFiniteState) {
   // minutes) stops at kMaxChordSubsteps and leaves the state NaN, which the run reports.
   Eigen::Vector2d y(1.0, 0.0), y1, ymid;
   std::vector<double> g0, g1;
-  const auto drift = [](const Eigen::Vector2d& at, double h, Eigen::Vector2d& out) { out = at + Eigen::Vector2d(h, 0); };
+  const auto drift = [](const Eigen::Vector2d& at, double h, Eigen::Vector2d& out) {
+    out = at + Eigen::Vector2d(h, 0);
+  };
   const auto no_chords = [](const Eigen::Vector2d&, std::vector<double>& out) { out.clear(); };
   const auto same_h = [](const Eigen::Vector2d&, double, double h) { return h; };
   const int taken = kinked_substeps(y, y1, ymid, 1.0, 1e-6, drift, no_chords, same_h, g0, g1);

@@ -28,12 +28,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kRho = 1025;                                   // kg/m^3, WtrDnsty
-constexpr double kD = 0.076;                                    // m, diameter of every member
-const double kNeutralW = kRho * std::numbers::pi / 4 * kD * kD; // kg/m, mass per length = displaced water
-constexpr double kEA1 = 1e5;                                    // N, line 1
-constexpr double kEA2 = 9e6;                                    // N, line 2
-constexpr double kSliderS0 = 0.3;                               // m, point 5 offset along +y from the rod axis
+constexpr double kRho = 1025;                                    // kg/m^3, WtrDnsty
+constexpr double kD = 0.076;                                     // m, diameter of every member
+const double kNeutralW = kRho * std::numbers::pi / 4 * kD * kD;  // kg/m, mass per length = displaced water
+constexpr double kEA1 = 1e5;                                     // N, line 1
+constexpr double kEA2 = 9e6;                                     // N, line 2
+constexpr double kSliderS0 = 0.3;  // m, point 5 offset along +y from the rod axis
 
 std::string num(double v) {
   std::array<char, 32> buf;
@@ -50,12 +50,18 @@ std::string deck_text(const std::string& outputs, const std::string& line2_flags
          "---------------------- LINE TYPES -------------------------------------------\n"
          "TypeName Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx Cl dF cF\n"
          "(name) (m) (kg/m) (N) (N-s/-) (N-m^2) (-) (-) (-) (-) (-) (-) (-)\n"
-         "neutral 0.076 " + w + " " + num(kEA1) + " 0 0 1.2 1.0 0 0 0 0.08 0.18\n"
-         "cable 0.076 4.73 " + num(kEA2) + " -1 71e3 1.2 1.0 0.0 0.0 1.2 0.08 0.18\n"
+         "neutral 0.076 " +
+         w + " " + num(kEA1) +
+         " 0 0 1.2 1.0 0 0 0 0.08 0.18\n"
+         "cable 0.076 4.73 " +
+         num(kEA2) +
+         " -1 71e3 1.2 1.0 0.0 0.0 1.2 0.08 0.18\n"
          "---------------------- ROD TYPES --------------------------------------------\n"
          "TypeName Diam Mass/m Cd Ca CdEnd CaEnd\n"
          "(name) (m) (kg/m) (-) (-) (-) (-)\n"
-         "neutralrod 0.076 " + w + " 1.2 1.0 0.0 0.0\n"
+         "neutralrod 0.076 " +
+         w +
+         " 1.2 1.0 0.0 0.0\n"
          "---------------------- RODS -------------------------------------------------\n"
          "ID RodType Attachment Xa Ya Za Xb Yb Zb NumSegs RodOutputs\n"
          "(#) (name) (word/ID) (m) (m) (m) (m) (m) (m) (-) (-)\n"
@@ -67,12 +73,16 @@ std::string deck_text(const std::string& outputs, const std::string& line2_flags
          "2 Fixed 4 0 -2 0 0 0 0\n"
          "3 Fixed 10 0 -24 0 0 0 0\n"
          "4 Fixed 10 0 -12 0 0 0 0\n"
-         "5 Free 20 " + num(kSliderS0) + " -2 1 " + vol + " 0 0\n"
+         "5 Free 20 " +
+         num(kSliderS0) + " -2 1 " + vol +
+         " 0 0\n"
          "---------------------- LINES ------------------------------------------------\n"
          "ID LineType AttachA AttachB UnstrLen NumSegs LineOutputs\n"
          "(#) (name) (ID) (ID) (m) (-) (-)\n"
          "1 neutral 1 2 3.96 4 -\n"
-         "2 cable 3 4 12 4 " + line2_flags + "\n"
+         "2 cable 3 4 12 4 " +
+         line2_flags +
+         "\n"
          "---------------------- SLIDERS ----------------------------------------------\n"
          "ID Point Rod RefDir\n"
          "(#) (#) (#) (-)\n"
@@ -86,8 +96,7 @@ std::string deck_text(const std::string& outputs, const std::string& line2_flags
          "0 TmaxIC\n"
          "0.01 dtOut\n"
          "---------------------- OUTPUTS ----------------------------------------------\n" +
-         outputs +
-         "------------------------- need this line ------------------------------------\n";
+         outputs + "------------------------- need this line ------------------------------------\n";
 }
 
 const std::string kOutputs =
@@ -124,7 +133,8 @@ class RunOutputs : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("vivfarm_output_test_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("vivfarm_output_test_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -158,12 +168,14 @@ TEST_F(RunOutputs, MainFileHasMoorDynLayoutAndStaticValues) {
   const auto rows = lines_of(dir_ / "out" / "bare.out");
   ASSERT_EQ(rows.size(), 2 + kTimes.size());
   // Names as the deck writes them, right-aligned: Time in 10 columns, channels in 20.
-  EXPECT_EQ(rows[0], "      Time            FAIRTEN1            ANCHTEN1               L1N2T              L1N2PX"
-                     "            POINT5PY            POINT2VX            ROD1NBPZ              L2N2VY"
-                     "            FAIRTEN2");
-  EXPECT_EQ(rows[1], "       (s)                   N                   N                   N                   m"
-                     "                   m                 m/s                   m                 m/s"
-                     "                   N");
+  EXPECT_EQ(rows[0],
+            "      Time            FAIRTEN1            ANCHTEN1               L1N2T              L1N2PX"
+            "            POINT5PY            POINT2VX            ROD1NBPZ              L2N2VY"
+            "            FAIRTEN2");
+  EXPECT_EQ(rows[1],
+            "       (s)                   N                   N                   N                   m"
+            "                   m                 m/s                   m                 m/s"
+            "                   N");
   // Line 1's tension: EA * strain, its segments 0.99 m long stretched to 1 m.
   const double T1 = kEA1 * (1.0 / 0.99 - 1.0);
   for (std::size_t k = 0; k < kTimes.size(); ++k) {
@@ -245,7 +257,8 @@ TEST_F(RunOutputs, LineFileHasMoorDynColumnsAndKnownValues) {
       EXPECT_EQ(v[col(n + "Uz")], 0.0) << n;
     }
     // Lift acts on internal nodes only (docs/model-equations.md section 9).
-    for (const char* c : {"Node0Vx", "Node0Vy", "Node0Vz", "Node4Vx", "Node4Vy", "Node4Vz"}) EXPECT_EQ(v[col(c)], 0.0) << c;
+    for (const char* c : {"Node0Vx", "Node0Vy", "Node0Vz", "Node4Vx", "Node4Vy", "Node4Vz"})
+      EXPECT_EQ(v[col(c)], 0.0) << c;
     for (int j = 1; j <= 4; ++j) {
       const std::string s = "Seg" + std::to_string(j);
       const double strain = v[col(s + "St")], te = v[col(s + "Te")];

@@ -31,7 +31,7 @@ struct Outcome {
 };
 
 const Vec3 kPointAtEdge(0, 0.031049457, kZc);  // m: both chords at 0.5 m
-const Vec3 kPointVelocity(0.05, 0.5, -0.1); // m/s
+const Vec3 kPointVelocity(0.05, 0.5, -0.1);    // m/s
 
 // The rod held (Fixed): its chords' mass stays in the step, bounded by
 // physics/chord_points. Energy of the point and its chords from the state.
@@ -122,7 +122,8 @@ TEST(AutoStep, CarriesAMassOnChordsFromAFreeRodInTheSplit) {
 deck::Deck with_chord_ea(deck::Deck deck, double EA) {
   for (const char* t : {"bungee1", "bungee2", "bungee3"}) {
     EXPECT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".EA", EA).ok());
-    EXPECT_TRUE(deck::apply_override(deck, std::string("line_type.") + t + ".BA", std::max(EA / 1e6, 300.0)).ok());
+    EXPECT_TRUE(
+        deck::apply_override(deck, std::string("line_type.") + t + ".BA", std::max(EA / 1e6, 300.0)).ok());
   }
   return deck;
 }
@@ -152,8 +153,8 @@ TEST(AutoStep, WithSlidersSplitsTheChordsAndTakesTheCablesStep) {
                     integrate::kLsrk54RealStabilityLimit / plan.spectral_radius,
                 1e-15);
     dt_at[run] = plan.dt;
-    std::printf("EA %.0e: rho(J) of the split cable flow %.4g 1/s, auto dt %.4g s\n", EA[run], plan.spectral_radius,
-                plan.dt);
+    std::printf("EA %.0e: rho(J) of the split cable flow %.4g 1/s, auto dt %.4g s\n", EA[run],
+                plan.spectral_radius, plan.dt);
   }
   // The chords do not set the step: EA 1e6 and 1e10 within 1 % of each other
   // (the bare cable's rho(J) is 8617 1/s, docs/solver-model.md).
@@ -169,8 +170,8 @@ TEST(AutoStep, WithSlidersSplitsTheChordsAndTakesTheCablesStep) {
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->status, solver::RunStatus::Ok) << r->reason;
   EXPECT_NEAR(r->dt, dt_at[1], 0.01 * dt_at[1]);
-  std::printf("EA 1e10, 2 s: %lld steps of %.4g s, P2P %.4f %.4f %.4f m\n", static_cast<long long>(r->steps), r->dt,
-              r->P2P[0], r->P2P[1], r->P2P[2]);
+  std::printf("EA 1e10, 2 s: %lld steps of %.4g s, P2P %.4f %.4f %.4f m\n", static_cast<long long>(r->steps),
+              r->dt, r->P2P[0], r->P2P[1], r->P2P[2]);
 }
 
 // The y of every internal node of the cable lines, every 0.01 s over t_end,
@@ -204,7 +205,8 @@ std::vector<std::vector<double>> cable_y(const deck::Deck& deck, const current::
 }
 
 // Worst |y - y_ref| over the rows up to t, as a fraction of the peak |y_ref|.
-double worst_y(const std::vector<std::vector<double>>& y, const std::vector<std::vector<double>>& ref, double t) {
+double worst_y(const std::vector<std::vector<double>>& y, const std::vector<std::vector<double>>& ref,
+               double t) {
   double peak = 0, worst = 0;
   for (const auto& row : ref)
     for (const double v : row) peak = std::max(peak, std::abs(v));
@@ -244,8 +246,10 @@ TEST(AutoStep, WithoutSlidersCarriesTheChordMassesAtTheCablesStep) {
   const auto moved = cable_y(deck, cur->scaled(1 + 1e-4), "rk4c", 1e-5, t_end);
   const auto split = cable_y(deck, *cur, "lsrk54-split", 2.5e-4, t_end);
   for (const double t : {1.0, 2.0})
-    std::printf("cable y over [0, %.0f] s, worst of peak: split %.3f %%, fine with the current x (1 + 1e-4) %.3f %%\n",
-                t, 100 * worst_y(split, fine, t), 100 * worst_y(moved, fine, t));
+    std::printf(
+        "cable y over [0, %.0f] s, worst of peak: split %.3f %%, fine with the current x (1 + 1e-4) %.3f "
+        "%%\n",
+        t, 100 * worst_y(split, fine, t), 100 * worst_y(moved, fine, t));
   // Measured over every cable node: the split 0.043 % of peak over the first
   // second and 0.50 % over 2 s; the perturbed reference 0.042 % and 0.61 %.
   // The runs are chaotic (any difference grows ~15 times a second), so these
@@ -269,15 +273,18 @@ namespace {
 std::string undamped_chain() {
   DeckText d;
   d.line_types = {line_type("chain", 0.05, 20, 1e5, 0, 0, 0, 1.0, 0, 0)};
-  d.points = {point_row(1, "Fixed", {0, 0, -2}, 0, 0, 0, 0), point_row(2, "Free", {0, 0, -12}, 50, 0.01, 0, 0)};
+  d.points = {point_row(1, "Fixed", {0, 0, -2}, 0, 0, 0, 0),
+              point_row(2, "Free", {0, 0, -12}, 50, 0.01, 0, 0)};
   d.lines = {line_row(1, "chain", "1", "2", 10, 20)};
   d.options = {"rk4 tScheme", "0.002 dtM", "100 WtrDpth", "0 Currents", "0 TmaxIC"};
   return d.str();
 }
 
 TEST(AutoStep, Lsrk54sStabilityRadiusIsItsPolynomials) {
-  EXPECT_NEAR(integrate::lsrk54_stability_radius(std::numbers::pi), integrate::kLsrk54RealStabilityLimit, 2e-4);
-  EXPECT_NEAR(integrate::lsrk54_stability_radius(std::numbers::pi / 2), integrate::kLsrk54ImagStabilityLimit, 2e-4);
+  EXPECT_NEAR(integrate::lsrk54_stability_radius(std::numbers::pi), integrate::kLsrk54RealStabilityLimit,
+              2e-4);
+  EXPECT_NEAR(integrate::lsrk54_stability_radius(std::numbers::pi / 2), integrate::kLsrk54ImagStabilityLimit,
+              2e-4);
 }
 
 TEST(AutoStep, AnUndampedChainStepsWithinTheImaginaryLimit) {
@@ -300,11 +307,12 @@ TEST(AutoStep, AnUndampedChainStepsWithinTheImaginaryLimit) {
   // The chain's top axial mode, 2 sqrt(EA / (l m)) with l 0.5 m and m 10 kg: 283 1/s; the
   // step stays within 0.9 of the imaginary limit over it.
   const double top_mode = 2 * std::sqrt(1e5 / (0.5 * 10));
-  EXPECT_LE(a.dt, integrate::kDirectionMargin * integrate::kLsrk54ImagStabilityLimit / top_mode * (1 + 1e-12));
+  EXPECT_LE(a.dt,
+            integrate::kDirectionMargin * integrate::kLsrk54ImagStabilityLimit / top_mode * (1 + 1e-12));
   // The step of the real-axis rule on its rho(J) (198.8 1/s) is unstable here: auto's step
   // before the rule looked at the eigenvalues' direction.
-  const solver::RunResult real_rule = run("lsrk54", integrate::kAutoStabilityFraction *
-                                                        integrate::kLsrk54RealStabilityLimit / 198.8);
+  const solver::RunResult real_rule =
+      run("lsrk54", integrate::kAutoStabilityFraction * integrate::kLsrk54RealStabilityLimit / 198.8);
   EXPECT_EQ(real_rule.status, solver::RunStatus::Diverged);
 }
 
@@ -339,7 +347,8 @@ TEST(AutoStep, AChordFarTooShortForItsMassDivergesAndSaysWhy) {
   auto d = deck::read_deck_file(std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1/cable_bnes3.dat");
   ASSERT_TRUE(d.ok()) << d.error().message;
   deck::Deck deck = *d;
-  auto chord = std::find_if(deck.lines.begin(), deck.lines.end(), [](const deck::Line& l) { return l.type == "bungee1"; });
+  auto chord = std::find_if(deck.lines.begin(), deck.lines.end(),
+                            [](const deck::Line& l) { return l.type == "bungee1"; });
   ASSERT_NE(chord, deck.lines.end());
   chord->unstretched_length = 1e-9;
   solver::RunSettings s;

@@ -11,14 +11,14 @@ namespace vivfarm::verify {
 // the centre: unstretched length l0, stiffness k = EA / l0 each, damping BA on
 // the chord strain rate. Tension only: no spring force while sqrt(L^2+y^2) < l0.
 struct BnesSdof {
-  double L = 0;     // m, half rod length
-  double l0 = 0;    // m, chord unstretched length
-  double EA = 0;    // N, chord axial stiffness
-  double BA = 0;    // N s, chord axial damping
-  double M = 0;     // kg
+  double L = 0;   // m, half rod length
+  double l0 = 0;  // m, chord unstretched length
+  double EA = 0;  // N, chord axial stiffness
+  double BA = 0;  // N s, chord axial damping
+  double M = 0;   // kg
 
   double y0() const { return std::sqrt(l0 * l0 - L * L); }  // m, dead-band half-width
-  double k() const { return EA / l0; }                        // N/m
+  double k() const { return EA / l0; }                      // N/m
 
   // Paper Eq. 3, with L sec(phi0) = l0: F_s = 2k (1 - l0 / sqrt(L^2 + y^2)) y
   // outside the dead band, zero inside it (N, along +y, the restoring sign

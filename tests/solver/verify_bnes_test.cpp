@@ -15,10 +15,10 @@ namespace {
 
 // The paper's geometry (docs/model-equations.md section 3): l0 = 0.5 m, 2L = 0.99807 m,
 // phi0 = acos(L / l0) = 3.56 deg, y0 = 0.031049 m; a 4 kg mass.
-constexpr double kL = 0.499035;   // m
-constexpr double kL0 = 0.5;       // m
-constexpr double kM = 4.0;        // kg
-constexpr double kZc = -10.0;     // m, rod centre
+constexpr double kL = 0.499035;  // m
+constexpr double kL0 = 0.5;      // m
+constexpr double kM = 4.0;       // kg
+constexpr double kZc = -10.0;    // m, rod centre
 
 // How the rod is held still. The deck reader takes sliders on Free rods only,
 // so the Fixed case is the same deck with the rod's attachment set in code
@@ -59,8 +59,9 @@ struct StillRodBnes {
     d.points = {point_row(1, "Free", {0, y_start, kZc}, kM, 0, 0, 0)};
     d.lines = {line_row(1, "chord", "R1A", "1", kL0, 1), line_row(2, "chord", "R1B", "1", kL0, 1)};
     d.sliders = {"1 1 1 y"};
-    d.options = {"rk4 tScheme", "0.0001 dtM", "50 WtrDpth", "1025 WtrDnsty",
-                 hold == Hold::Fixed ? "9.81 g" : "0 g", "0 Currents", "0 TmaxIC"};
+    d.options = {
+        "rk4 tScheme", "0.0001 dtM", "50 WtrDpth", "1025 WtrDnsty", hold == Hold::Fixed ? "9.81 g" : "0 g",
+        "0 Currents",  "0 TmaxIC"};
     auto read = deck::read_deck_text(d.str(), "verify.dat");
     EXPECT_TRUE(read.ok()) << (read.ok() ? "" : read.error().message);
     if (!read.ok()) return {};
@@ -112,9 +113,9 @@ TEST_P(BnesStillRod, SliderForceFollowsEq3AcrossTheStroke) {
 }
 
 TEST_P(BnesStillRod, UndampedFreeOscillationConservesEnergy) {
-  constexpr double EA = 1.0e6;            // N
-  constexpr double y_start = 0.045;       // m: chords 0.21 % stretched, 2.25 J stored
-  constexpr double t_end = 2.0;           // s: ~10 round trips through the dead band
+  constexpr double EA = 1.0e6;       // N
+  constexpr double y_start = 0.045;  // m: chords 0.21 % stretched, 2.25 J stored
+  constexpr double t_end = 2.0;      // s: ~10 round trips through the dead band
   StillRodBnes b(GetParam(), EA, 0.0, y_start);
   ASSERT_TRUE(b.rig.ok()) << b.rig.error();
   const double E0 = b.law.energy(y_start, 0);
@@ -139,8 +140,10 @@ TEST_P(BnesStillRod, UndampedFreeOscillationConservesEnergy) {
       y_max = std::max(y_max, x[b.s_off]);
     }
     worst_at[run] = worst;
-    std::printf("dt %.0e: E0 %.6f J, worst relative energy error %.3e, %d centre crossings, "
-                "max |s - s_RK4(Eq. 2)| %.2e m\n", dt, E0, worst, crossings, worst_path);
+    std::printf(
+        "dt %.0e: E0 %.6f J, worst relative energy error %.3e, %d centre crossings, "
+        "max |s - s_RK4(Eq. 2)| %.2e m\n",
+        dt, E0, worst, crossings, worst_path);
     // The slider is Eq. 2 under RK4: the same trajectory as the scalar law
     // stepped alone, to rounding (the heavy free rod adds its 4e-12 recoil).
     EXPECT_LT(worst_path, 1e-10);
@@ -180,8 +183,8 @@ TEST_P(BnesStillRod, DampedOscillationMatchesAnIndependentSdofIntegration) {
     y_peak = std::max(y_peak, std::abs(ref.y()));
   }
   const double E_end = b.law.energy(ref.y(), ref.ydot());
-  std::printf("damped: max |s - s_ref| = %.3e m over 2 s (peak %.4f m); energy %.4f -> %.4f J\n", worst, y_peak,
-              E0, E_end);
+  std::printf("damped: max |s - s_ref| = %.3e m over 2 s (peak %.4f m); energy %.4f -> %.4f J\n", worst,
+              y_peak, E0, E_end);
   // The damping matters over the run (it is not a conservative test in disguise).
   EXPECT_LT(E_end, 0.7 * E0);
   // The solver at dt = 1e-4 against the fine reference: RK4's error at the
@@ -197,9 +200,9 @@ TEST_P(BnesStillRod, DampedOscillationMatchesAnIndependentSdofIntegration) {
 // follows Eqs. 2-3. Undamped, so that the mass keeps bouncing from wall to
 // wall (the paper's BA 1e4 N s stops it within two crossings of the band).
 TEST_P(BnesStillRod, StiffChordsAtTheCablesStepFollowEq2WithTheSplitScheme) {
-  constexpr double EA = 1.0e10, BA = 0.0;   // N, N s
+  constexpr double EA = 1.0e10, BA = 0.0;         // N, N s
   constexpr double y_start = 0.0, v_start = 0.5;  // m, m/s: through the dead band at a VIV-like speed
-  constexpr double dt = 4.25e-4, t_end = 2.0;   // s
+  constexpr double dt = 4.25e-4, t_end = 2.0;     // s
   StillRodBnes b(GetParam(), EA, BA, 0.01);
   ASSERT_TRUE(b.rig.ok()) << b.rig.error();
   double worst[2] = {0, 0}, y_peak = 0;
@@ -226,8 +229,8 @@ TEST_P(BnesStillRod, StiffChordsAtTheCablesStepFollowEq2WithTheSplitScheme) {
         prev_v = ref.ydot();
       }
     }
-    std::printf("%s at dt %.3g s: max |s - s_ref| = %.3e m over %.1f s (peak %.4f m, %d bounces)\n", schemes[run], dt,
-                worst[run], t_end, y_peak, bounces);
+    std::printf("%s at dt %.3g s: max |s - s_ref| = %.3e m over %.1f s (peak %.4f m, %d bounces)\n",
+                schemes[run], dt, worst[run], t_end, y_peak, bounces);
   }
   // The reference crosses the band (0.062 m at 0.5 m/s) and bounces off both walls.
   EXPECT_GE(bounces, 12);

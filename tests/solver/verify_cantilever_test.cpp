@@ -29,8 +29,8 @@ std::string cantilever_deck(int segs) {
   d.rods = {rod_row(1, "clamp", "Fixed", {-10, 0, -5}, {0, 0, -5}, 1)};  // axis +x, end B at the origin
   d.points = {point_row(1, "Free", {kL, 0, -5}, 0, 0, 0, 0)};
   d.lines = {line_row(1, "beam", "R1B", "1", kL, segs)};
-  d.options = {"rk4 tScheme", "1e-5 dtM", "25 WtrDpth", "1025 WtrDnsty", "9.80665 g", "0 Currents",
-               "20 TmaxIC", "3e-5 threshIC", "0 ICgenDynamic"};
+  d.options = {"rk4 tScheme", "1e-5 dtM",  "25 WtrDpth",    "1025 WtrDnsty", "9.80665 g",
+               "0 Currents",  "20 TmaxIC", "3e-5 threshIC", "0 ICgenDynamic"};
   return d.str();
 }
 
@@ -65,8 +65,9 @@ TEST(Cantilever, StaticSagConvergesToEulerBernoulliAtSecondOrder) {
     const double e = s.tip / tip_theory - 1;
     err.push_back(e);
     const double e_mid = s.mid / euler_bernoulli(s.x_mid) - 1;
-    std::printf("%2d segments: tip %.6f m (theory %.6f, %+.3f %%), at x = %.3f m %+.3f %%; relaxed in %.2f s\n",
-                segs, s.tip, tip_theory, 100 * e, s.x_mid, 100 * e_mid, s.report.t_used);
+    std::printf(
+        "%2d segments: tip %.6f m (theory %.6f, %+.3f %%), at x = %.3f m %+.3f %%; relaxed in %.2f s\n", segs,
+        s.tip, tip_theory, 100 * e, s.x_mid, 100 * e_mid, s.report.t_used);
     err_mid.push_back(e_mid);  // the shape, not the tip alone
   }
   // Measured: tip +0.99 %, +0.24 %, +0.054 % (orders 2.03, 2.16); at L/2 +1.65 %, +0.41 %, +0.10 %.

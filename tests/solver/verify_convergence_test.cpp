@@ -51,7 +51,8 @@ StateVec positions(const std::string& scheme, double h, bool viv) {
 // The same current growing linearly from still water at t = 0 to its full
 // speed at kTEnd (one time interval: no kink inside the run).
 current::CurrentField ramped_current() {
-  return current::CurrentField::dynamic({-25, 0}, {0, 1.0}, {{0, 0, 0}, {0, 0, 0}, {1.0, 0.6, 0}, {1.0, 0.6, 0}});
+  return current::CurrentField::dynamic({-25, 0}, {0, 1.0},
+                                        {{0, 0, 0}, {0, 0, 0}, {1.0, 0.6, 0}, {1.0, 0.6, 0}});
 }
 
 solver::RunResult run(double h, bool viv, const std::string& scheme = "rk4",
@@ -96,8 +97,8 @@ TEST(Convergence, StateConvergesAtEachSchemesOrder) {
     for (double h : c.h) err.push_back((positions(c.scheme, h, false) - ref).cwiseAbs().maxCoeff());
     for (size_t i = 0; i + 1 < err.size(); ++i) {
       const double p = order(err[i], err[i + 1]);
-      std::printf("%-5s h %.2e: max position error %.3e m, ratio %.2f, observed order %.2f\n", c.scheme, c.h[i],
-                  err[i], err[i] / err[i + 1], p);
+      std::printf("%-5s h %.2e: max position error %.3e m, ratio %.2f, observed order %.2f\n", c.scheme,
+                  c.h[i], err[i], err[i] / err[i + 1], p);
       // Measured: RK4 3.85-3.99 (ratios 14.5-15.9), lsrk54 3.95-4.07, RK2 1.91-2.01, Euler 1.00.
       EXPECT_NEAR(p, c.order, 0.5) << c.scheme << " at h " << c.h[i];
     }

@@ -105,7 +105,8 @@ TEST(DampingSplit, StableAndAccurateWhereLsrk54Diverges) {
   // The bar for the bare cable is 1 %; measured over 10 s: at most 0.08 %.
   EXPECT_NEAR(split.E_VIV, fine.E_VIV, 0.01 * std::abs(fine.E_VIV));
   EXPECT_NEAR(split.E_drag, fine.E_drag, 0.01 * std::abs(fine.E_drag));
-  for (size_t k = 0; k < fine.P2P.size(); ++k) EXPECT_NEAR(split.P2P[k], fine.P2P[k], 0.01 * fine.P2P[k]) << k;
+  for (size_t k = 0; k < fine.P2P.size(); ++k)
+    EXPECT_NEAR(split.P2P[k], fine.P2P[k], 0.01 * fine.P2P[k]) << k;
   // And auto, which takes this scheme here at 0.9 of lsrk54's imaginary limit over
   // hypot(rho(J) of the rest at t = 0, 878 1/s; the bound, 4328 1/s) = 4416 1/s: 6.8e-4 s.
   const auto aut = bare_cable("auto", std::nullopt);

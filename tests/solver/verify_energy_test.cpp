@@ -68,7 +68,8 @@ EnergyParts energies(Rig& rig, const StateVec& x) {
   for (int i = 1; i < kSegs; ++i) {
     const double c = std::clamp(s[static_cast<size_t>(i - 1)].dot(s[static_cast<size_t>(i)]), -1.0, 1.0);
     const double theta = std::acos(c);
-    e.bending += 8 * kEI * (1 - std::cos(theta / 2)) / (lam[static_cast<size_t>(i - 1)] + lam[static_cast<size_t>(i)]);
+    e.bending +=
+        8 * kEI * (1 - std::cos(theta / 2)) / (lam[static_cast<size_t>(i - 1)] + lam[static_cast<size_t>(i)]);
   }
   return e;
 }
@@ -81,8 +82,8 @@ TEST(EnergyConservation, SwingingLineWithoutDampingKeepsItsMechanicalEnergy) {
   d.line_types = {line_type("heavy", kD, kW, kEA, 0, kEI, 0, kCa, 0, kCa)};
   d.points = {point_row(1, "Fixed", top, 0, 0, 0, 0), point_row(2, "Free", end, kMp, kVp, 0, kCap)};
   d.lines = {line_row(1, "heavy", "1", "2", kLen, kSegs)};
-  d.options = {"rk4 tScheme", "0.0002 dtM", "100 WtrDpth", num(kRho) + " WtrDnsty", num(kG) + " g",
-               "0 Currents", "0 TmaxIC"};
+  d.options = {"rk4 tScheme",  "0.0002 dtM", "100 WtrDpth", num(kRho) + " WtrDnsty",
+               num(kG) + " g", "0 Currents", "0 TmaxIC"};
   Rig rig(d.str());
   ASSERT_TRUE(rig.ok()) << rig.error();
   const auto& m = rig.model();
@@ -102,9 +103,10 @@ TEST(EnergyConservation, SwingingLineWithoutDampingKeepsItsMechanicalEnergy) {
     pe_min = std::min(pe_min, e.potential);
     worst = std::max(worst, std::abs(e.total() - e0.total()));
   }
-  std::printf("swing: KE max %.3f J, PE drop %.3f J, bending max %.3f J, strain max %.3f J; "
-              "worst |E - E0| %.3e J (%.3e of KE max)\n",
-              ke_max, e0.potential - pe_min, bend_max, strain_max, worst, worst / ke_max);
+  std::printf(
+      "swing: KE max %.3f J, PE drop %.3f J, bending max %.3f J, strain max %.3f J; "
+      "worst |E - E0| %.3e J (%.3e of KE max)\n",
+      ke_max, e0.potential - pe_min, bend_max, strain_max, worst, worst / ke_max);
   // A real swing, with bending and stretch taking part.
   EXPECT_GT(ke_max, 100.0);
   EXPECT_GT(bend_max, 1e-3 * ke_max);

@@ -12,17 +12,17 @@
 
 namespace vivfarm::verify {
 
-constexpr double kL = 0.499035, kL0 = 0.5;  // m: rod half-length, chord length
+constexpr double kL = 0.499035, kL0 = 0.5;     // m: rod half-length, chord length
 constexpr double kRodD = 0.076, kRodW = 4.73;  // m, kg/m
-constexpr double kM = 4.0;                   // kg
-constexpr double kEA = 1.0e6;                // N, unless a test says otherwise
-constexpr double kZc = -10.0;                // m
+constexpr double kM = 4.0;                     // kg
+constexpr double kEA = 1.0e6;                  // N, unless a test says otherwise
+constexpr double kZc = -10.0;                  // m
 
 struct Mechanics {
-  Vec3 P = Vec3::Zero();       // kg m/s, total linear momentum
-  Vec3 P_rod = Vec3::Zero();   // kg m/s, the rod's share
-  Vec3 H = Vec3::Zero();       // kg m^2/s, angular momentum about the origin
-  double energy = 0;           // J: kinetic + chord strain
+  Vec3 P = Vec3::Zero();      // kg m/s, total linear momentum
+  Vec3 P_rod = Vec3::Zero();  // kg m/s, the rod's share
+  Vec3 H = Vec3::Zero();      // kg m^2/s, angular momentum about the origin
+  double energy = 0;          // J: kinetic + chord strain
 };
 
 // From the state alone: rod centre c, axis e, velocities v, w; the mass either
@@ -55,8 +55,8 @@ inline Mechanics mechanics(const model::Model& m, const StateVec& x, double EA =
 
   const double m_rod = kRodW * 2 * kL, r = kRodD / 2;
   const model::Mat3 E = e * e.transpose();
-  const model::Mat3 I = m_rod * (r * r / 4 + (2 * kL) * (2 * kL) / 12) * (model::Mat3::Identity() - E) +
-                        m_rod * r * r / 2 * E;
+  const model::Mat3 I =
+      m_rod * (r * r / 4 + (2 * kL) * (2 * kL) / 12) * (model::Mat3::Identity() - E) + m_rod * r * r / 2 * E;
   Mechanics out;
   out.P_rod = m_rod * v;
   out.P = out.P_rod + kM * vp;
@@ -88,14 +88,15 @@ inline DeckText free_bnes(bool slider, double EA = kEA, double BA = 0) {
 // The largest departures from the start while `scheme` steps x at dt over t_end.
 struct Drifts {
   Mechanics start;
-  double P = 0;            // kg m/s, max |P - P0|
-  Vec3 H = Vec3::Zero();   // kg m^2/s, max |H_i - H0_i| per component
-  double H_norm = 0;       // kg m^2/s, max |H - H0|
-  double energy = 0;       // J, max |E - E0|
-  double rod_swing = 0;    // kg m/s, max |P_rod - P_rod0|
+  double P = 0;           // kg m/s, max |P - P0|
+  Vec3 H = Vec3::Zero();  // kg m^2/s, max |H_i - H0_i| per component
+  double H_norm = 0;      // kg m^2/s, max |H - H0|
+  double energy = 0;      // J, max |E - E0|
+  double rod_swing = 0;   // kg m/s, max |P_rod - P_rod0|
 };
 
-inline Drifts drifts(Rig& rig, const std::string& scheme, double dt, double t_end, StateVec& x, double EA = kEA) {
+inline Drifts drifts(Rig& rig, const std::string& scheme, double dt, double t_end, StateVec& x,
+                     double EA = kEA) {
   const auto& m = rig.model();
   auto st = stepper(scheme, dt);
   Drifts d;

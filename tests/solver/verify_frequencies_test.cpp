@@ -19,7 +19,8 @@ constexpr double kPi = std::numbers::pi;
 std::vector<double> zero_crossings(const std::vector<double>& t, const std::vector<double>& s) {
   std::vector<double> out;
   for (size_t k = 1; k < s.size(); ++k)
-    if ((s[k - 1] < 0) != (s[k] < 0)) out.push_back(t[k - 1] + (t[k] - t[k - 1]) * s[k - 1] / (s[k - 1] - s[k]));
+    if ((s[k - 1] < 0) != (s[k] < 0))
+      out.push_back(t[k - 1] + (t[k] - t[k - 1]) * s[k - 1] / (s[k - 1] - s[k]));
   return out;
 }
 
@@ -32,21 +33,21 @@ double crossing_frequency(const std::vector<double>& z) {
 TEST(NaturalFrequencies, TautLineWithBendingMatchesStringBeamTheory) {
   // The line: the paper's cable section, BA 0, Cd 0, no VIV (10 columns), in
   // water (added mass Ca = 1), gravity off so that it stays straight.
-  constexpr double D = 0.076, W = 4.73;   // m, kg/m
-  constexpr double EA = 1.0e6;            // N
-  constexpr double EI = 5000;             // N m^2: bending adds 2.4, 9.4, 20 % to f1..f3
-  constexpr double rho = 1025, Ca = 1.0;  // kg/m^3, -
-  constexpr double span = 10.0;           // m between the pins
-  constexpr double strain = 0.01;         // -, pretension T = EA strain = 10 kN
+  constexpr double D = 0.076, W = 4.73;       // m, kg/m
+  constexpr double EA = 1.0e6;                // N
+  constexpr double EI = 5000;                 // N m^2: bending adds 2.4, 9.4, 20 % to f1..f3
+  constexpr double rho = 1025, Ca = 1.0;      // kg/m^3, -
+  constexpr double span = 10.0;               // m between the pins
+  constexpr double strain = 0.01;             // -, pretension T = EA strain = 10 kN
   constexpr double L0 = span / (1 + strain);  // m, unstretched length
-  constexpr int N = 50;                   // segments (see the discretisation note below)
+  constexpr int N = 50;                       // segments (see the discretisation note below)
   DeckText d;
   d.line_types = {line_type("taut", D, W, EA, 0, EI, 0, Ca, 0, 0)};
   d.points = {point_row(1, "Fixed", {0, 0, -10}, 0, 0, 0, 0),
               point_row(2, "Fixed", {span, 0, -10}, 0, 0, 0, 0)};
   d.lines = {line_row(1, "taut", "1", "2", L0, N)};
-  d.options = {"rk4 tScheme", "0.0002 dtM", "50 WtrDpth", num(rho) + " WtrDnsty", "0 g",
-               "0 Currents", "0 TmaxIC"};
+  d.options = {"rk4 tScheme", "0.0002 dtM", "50 WtrDpth", num(rho) + " WtrDnsty",
+               "0 g",         "0 Currents", "0 TmaxIC"};
   Rig rig(d.str());
   ASSERT_TRUE(rig.ok()) << rig.error();
   const auto& m = rig.model();
@@ -65,7 +66,8 @@ TEST(NaturalFrequencies, TautLineWithBendingMatchesStringBeamTheory) {
     // s = sin(n pi / 2N). For N = 50 this is 0.02, 0.08, 0.19 % below the
     // continuum, so the 1 % bound tests the physics, not the lumping.
     const double l = span / N, s = std::sin(n * kPi / (2 * N));
-    f_discrete.push_back(std::sqrt((4 * T * s * s / (l * l) + 16 * EI * std::pow(s, 4) / std::pow(l, 4)) / m_eff) / (2 * kPi));
+    f_discrete.push_back(
+        std::sqrt((4 * T * s * s / (l * l) + 16 * EI * std::pow(s, 4) / std::pow(l, 4)) / m_eff) / (2 * kPi));
   }
 
   // Excite modes 1-3 at once with small amplitudes (1 mm on 10 m: the tension

@@ -35,9 +35,10 @@ TEST(SliderMomentum, FreeRodAndMassExchangeMomentumAndConserveIt) {
     const double dP = d.P, dH = d.H.y(), dE = d.energy, rod_swing = d.rod_swing;
     const Vec3& H_drift = d.H;
     dE_at[run] = dE / m0.energy;
-    std::printf("dt %.0e: |P0| %.4f kg m/s, the rod's share swings by %.4f, the total drifts by %.2e; "
-                "H_y drifts %.2e of |H| %.4f kg m^2/s; energy drifts %.2e of %.4f J\n",
-                dt, P_scale, rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
+    std::printf(
+        "dt %.0e: |P0| %.4f kg m/s, the rod's share swings by %.4f, the total drifts by %.2e; "
+        "H_y drifts %.2e of |H| %.4f kg m^2/s; energy drifts %.2e of %.4f J\n",
+        dt, P_scale, rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
     std::printf("        angular momentum drift about x, y, z: %.3e %.3e %.3e kg m^2/s\n", H_drift.x(),
                 H_drift.y(), H_drift.z());
     // The exchange is real: the chords move more momentum than the total.
@@ -73,16 +74,17 @@ TEST(SliderMomentum, SplitSchemeConservesMomentumWithStiffChordsAtTheCablesStep)
     StateVec x = rig.sys().initial_state();
     x.segment<3>(nv + m.rods[0].state_offset) = Vec3(0.2, -0.1, 0.3);
     x.segment<3>(nv + m.rods[0].state_offset + 3) = Vec3(0.8, 0.3, 0.0);
-    x[m.sliders[0].state_offset] = 0.0;       // m: in the dead band, chords slack
-    x[nv + m.sliders[0].state_offset] = 0.5;  // m/s: it reaches the walls and bounces
+    x[m.sliders[0].state_offset] = 0.0;         // m: in the dead band, chords slack
+    x[nv + m.sliders[0].state_offset] = 0.5;    // m/s: it reaches the walls and bounces
     const double dt = steps[run], t_end = 1.0;  // s
     const Drifts d = drifts(rig, "lsrk54-split", dt, t_end, x, EA);
     const Mechanics& m0 = d.start;
     const double dP = d.P, dH = d.H.y(), dE = d.energy, rod_swing = d.rod_swing;
     dE_at[run] = dE / m0.energy;
-    std::printf("split, EA 1e10, dt %.3g: |P0| %.4f, rod share swings by %.4f, P drift %.2e; H_y drift %.2e of "
-                "%.4f; energy drift %.2e of %.4f J\n",
-                dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
+    std::printf(
+        "split, EA 1e10, dt %.3g: |P0| %.4f, rod share swings by %.4f, P drift %.2e; H_y drift %.2e of "
+        "%.4f; energy drift %.2e of %.4f J\n",
+        dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
     EXPECT_GT(rod_swing, 0.5 * m0.P.norm());
     // Each flow alone conserves P (the chords' force on the rod is minus that
     // on the mass, and the Coriolis term that comes with moving s is in the
@@ -121,9 +123,10 @@ TEST(SliderMomentum, FreePointOnChordsConservesEveryMomentum) {
     const Mechanics& m0 = d.start;
     const double dP = d.P, dH = d.H_norm, dE = d.energy, rod_swing = d.rod_swing;
     dE_at[run] = dE / m0.energy;
-    std::printf("no slider, dt %.1e: |P0| %.4f, rod share swings by %.4f, P drift %.2e; |H| drift %.2e of %.4f; "
-                "energy drift %.2e of %.4f J\n",
-                dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
+    std::printf(
+        "no slider, dt %.1e: |P0| %.4f, rod share swings by %.4f, P drift %.2e; |H| drift %.2e of %.4f; "
+        "energy drift %.2e of %.4f J\n",
+        dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
     EXPECT_GT(rod_swing, 0.5 * m0.P.norm());
     // Measured 3e-14 and 1e-10 relative; bounds 1e-9.
     EXPECT_LT(dP, 1e-9 * m0.P.norm());
@@ -156,14 +159,15 @@ TEST(SliderMomentum, SplitSchemeCarriesAFreePointOnStiffChordsAndConservesEveryM
     x.segment<3>(nv + m.rods[0].state_offset + 3) = Vec3(0.8, 0.3, 0.0);
     x.segment<3>(m.points[0].state_offset) = Vec3(0, 0.02, kZc);  // m: inside both chords' reach, slack
     x.segment<3>(nv + m.points[0].state_offset) = Vec3(0.1, 0.5, -0.2);  // m/s: it bounces off them
-    const double dt = steps[run], t_end = 1.0;  // s
+    const double dt = steps[run], t_end = 1.0;                           // s
     const Drifts d = drifts(rig, "lsrk54-split", dt, t_end, x, EA);
     const Mechanics& m0 = d.start;
     const double dP = d.P, dH = d.H_norm, dE = d.energy, rod_swing = d.rod_swing;
     dE_at[run] = dE / m0.energy;
-    std::printf("split, no slider, EA 1e10, dt %.3g: |P0| %.4f, rod share swings by %.4f, P drift %.2e; |H| drift "
-                "%.2e of %.4f; energy drift %.2e of %.4f J\n",
-                dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
+    std::printf(
+        "split, no slider, EA 1e10, dt %.3g: |P0| %.4f, rod share swings by %.4f, P drift %.2e; |H| drift "
+        "%.2e of %.4f; energy drift %.2e of %.4f J\n",
+        dt, m0.P.norm(), rod_swing, dP, dH, m0.H.norm(), dE, m0.energy);
     dH_at[run] = dH / m0.H.norm();
     EXPECT_GT(rod_swing, 0.5 * m0.P.norm());
     // The chords' forces and the carrying force q are internal to rod + mass in
@@ -218,16 +222,17 @@ TEST(SliderMomentum, CarriedPointFlowsAddUpToTheFullEquations) {
     // Per block (positions, velocities): the mismatch against the block's scale.
     double worst = 0;
     for (const auto& [off, len] : {std::pair{0, nv}, std::pair{nv, nv}}) {
-      const double scale = fa.segment(off, len).cwiseAbs().maxCoeff() + fb.segment(off, len).cwiseAbs().maxCoeff();
+      const double scale =
+          fa.segment(off, len).cwiseAbs().maxCoeff() + fb.segment(off, len).cwiseAbs().maxCoeff();
       worst = std::max(worst, (fa + fb - f).segment(off, len).cwiseAbs().maxCoeff() / scale);
     }
-    std::printf("mass %.1e m above the centre: |f_cable + f_chords - f| up to %.2e of the block's scale\n", dz, worst);
+    std::printf("mass %.1e m above the centre: |f_cable + f_chords - f| up to %.2e of the block's scale\n",
+                dz, worst);
     // Measured 9e-9 and 2e-8. Bound 1e-6; a split with q left out of either
     // flow is off by O(1) in the velocities.
     EXPECT_LT(worst, 1e-6);
   }
 }
-
 
 }  // namespace
 }  // namespace vivfarm::verify

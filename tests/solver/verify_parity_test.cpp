@@ -68,8 +68,8 @@ nlohmann::json reference_metrics(const std::string& name) {
 }
 
 struct SensorSeries {
-  std::vector<double> t;                 // s
-  std::vector<std::vector<double>> y;    // m, per sensor
+  std::vector<double> t;               // s
+  std::vector<std::vector<double>> y;  // m, per sensor
 };
 
 // sensors.csv: `t,y_z-5,y_z-10,y_z-19,E_VIV,E_drag`, every 10 ms.
@@ -116,8 +116,9 @@ TEST_P(MoorDynParity, MetricsOverTenSecondsMatchMoorDyn) {
 
   const nlohmann::json ref = reference_metrics(c.name);
   const double ev = ref["E_VIV_10s_J"], ed = ref["E_drag_10s_J"];
-  std::printf("%s: E_VIV %.2f J (MoorDyn %.2f, %+.2f %%), E_drag %.2f J (MoorDyn %.2f, %+.2f %%)\n", c.name.c_str(),
-              r->E_VIV, ev, 100 * (r->E_VIV / ev - 1), r->E_drag, ed, 100 * (r->E_drag / ed - 1));
+  std::printf("%s: E_VIV %.2f J (MoorDyn %.2f, %+.2f %%), E_drag %.2f J (MoorDyn %.2f, %+.2f %%)\n",
+              c.name.c_str(), r->E_VIV, ev, 100 * (r->E_VIV / ev - 1), r->E_drag, ed,
+              100 * (r->E_drag / ed - 1));
   EXPECT_NEAR(r->E_VIV, ev, c.energy_tol * std::abs(ev));
   EXPECT_NEAR(r->E_drag, ed, c.energy_tol * std::abs(ed));
   ASSERT_EQ(r->sensors.size(), 3u);
@@ -172,7 +173,8 @@ TEST_P(MoorDynParity, SensorTimeSeriesTrackMoorDynOverTheFirstTwoSeconds) {
   sys.kinematics(x);
   const auto sample = [&] {
     for (size_t k = 0; k < 3; ++k)
-      y[k].push_back(sys.lines()[static_cast<size_t>(nodes[k].first)].r[static_cast<size_t>(nodes[k].second)].y());
+      y[k].push_back(
+          sys.lines()[static_cast<size_t>(nodes[k].first)].r[static_cast<size_t>(nodes[k].second)].y());
   };
   sample();
   const int per_row = static_cast<int>(std::lround(0.01 / ss.dt));
@@ -194,10 +196,11 @@ TEST_P(MoorDynParity, SensorTimeSeriesTrackMoorDynOverTheFirstTwoSeconds) {
         t_worst = series.t[i];
       }
     }
-    std::printf("%s sensor %zu (line %d node %d): peak |y| %.3e m over [0, 2] s, worst |y - y_MoorDyn| %.3e m "
-                "(%.2f %% of peak) at t %.2f s\n",
-                c.name.c_str(), k + 1, m.lines[static_cast<size_t>(nodes[k].first)].deck_id, nodes[k].second, peak,
-                worst, 100 * worst / peak, t_worst);
+    std::printf(
+        "%s sensor %zu (line %d node %d): peak |y| %.3e m over [0, 2] s, worst |y - y_MoorDyn| %.3e m "
+        "(%.2f %% of peak) at t %.2f s\n",
+        c.name.c_str(), k + 1, m.lines[static_cast<size_t>(nodes[k].first)].deck_id, nodes[k].second, peak,
+        worst, 100 * worst / peak, t_worst);
     EXPECT_GT(peak, 0.0);
     // Issue 2's bound: within 5 % of the series' peak, all along the first 2 s.
     EXPECT_LE(worst, 0.05 * peak) << "sensor " << k + 1;

@@ -5,9 +5,9 @@
 // paths to the same equilibrium, so both settle and agree on the shape.
 #include <gtest/gtest.h>
 
-#include "tests/solver/decks/deck_fixtures.hpp"
 #include "solver/deck/deck_reader.hpp"
 #include "solver/run/initial_condition.hpp"
+#include "tests/solver/decks/deck_fixtures.hpp"
 #include "tests/solver/verify_support.hpp"
 
 namespace vivfarm::verify {
@@ -36,13 +36,16 @@ Relaxed relax(int ic_gen_dynamic) {
 
 TEST(Relaxation, StaticAndDynamicReachTheSameShapeOfTheBnesCable) {
   const Relaxed stat = relax(0), dyn = relax(1);
-  ASSERT_TRUE(stat.report.converged) << "static: residual " << stat.report.residual << " after " << stat.report.t_used;
+  ASSERT_TRUE(stat.report.converged) << "static: residual " << stat.report.residual << " after "
+                                     << stat.report.t_used;
   ASSERT_TRUE(dyn.report.converged) << "dynamic: after " << dyn.report.t_used << " s";
   const double moved = (stat.positions - stat.start).cwiseAbs().maxCoeff();
   const double apart = (stat.positions - dyn.positions).cwiseAbs().maxCoeff();
-  std::printf("static relaxed in %.2f s (RMS residual %.2e of the start's), dynamic in %.2f s; the shape moved "
-              "%.3f m from the straight start, the two %.2e apart (largest position scalar)\n",
-              stat.report.t_used, stat.report.residual / stat.report.initial_residual, dyn.report.t_used, moved, apart);
+  std::printf(
+      "static relaxed in %.2f s (RMS residual %.2e of the start's), dynamic in %.2f s; the shape moved "
+      "%.3f m from the straight start, the two %.2e apart (largest position scalar)\n",
+      stat.report.t_used, stat.report.residual / stat.report.initial_residual, dyn.report.t_used, moved,
+      apart);
   EXPECT_GT(moved, 0.1);  // the current bends the cable: there is a shape to agree on
   // Both stop at threshIC 1e-3, each by its own measure (an RMS acceleration fallen 1000
   // times; tensions steady to 1e-3): agreement to a thousandth of the shape's deflection.

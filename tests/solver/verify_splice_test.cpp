@@ -23,9 +23,9 @@ constexpr double kRodD = 0.076, kRodW = 4.73, kRodLen = 1.0;  // m, kg/m, m
 constexpr double kPointMass = 2.0;                            // kg, each end
 
 struct Mechanics {
-  Vec3 P = Vec3::Zero();  // kg m/s
-  Vec3 H = Vec3::Zero();  // kg m^2/s, about the origin
-  double energy = 0;      // J: kinetic + axial strain + bending
+  Vec3 P = Vec3::Zero();       // kg m/s
+  Vec3 H = Vec3::Zero();       // kg m^2/s, about the origin
+  double energy = 0;           // J: kinetic + axial strain + bending
   double min_tension = 1e300;  // N, smallest segment tension (negative: slack)
 };
 
@@ -60,8 +60,8 @@ Mechanics mechanics(Rig& rig, const StateVec& x) {
   const Vec3 vc = x.segment<3>(nv + rod.state_offset), w = x.segment<3>(nv + rod.state_offset + 3);
   const double m_rod = kRodW * kRodLen, r = kRodD / 2;
   const model::Mat3 E = e * e.transpose();
-  const model::Mat3 I = m_rod * (r * r / 4 + kRodLen * kRodLen / 12) * (model::Mat3::Identity() - E) +
-                        m_rod * r * r / 2 * E;
+  const model::Mat3 I =
+      m_rod * (r * r / 4 + kRodLen * kRodLen / 12) * (model::Mat3::Identity() - E) + m_rod * r * r / 2 * E;
   out.P += m_rod * vc;
   out.H += m_rod * c.cross(vc) + I * w;
   out.energy += 0.5 * m_rod * vc.squaredNorm() + 0.5 * w.dot(I * w);
@@ -72,7 +72,8 @@ Mechanics mechanics(Rig& rig, const StateVec& x) {
   // Internal line nodes, strain and bending.
   for (size_t k = 0; k < m.lines.size(); ++k) {
     const auto& w_k = rig.sys().lines()[k];
-    for (int i = 1; i < kSegs; ++i) add_mass(kW * l, w_k.r[static_cast<size_t>(i)], w_k.rd[static_cast<size_t>(i)]);
+    for (int i = 1; i < kSegs; ++i)
+      add_mass(kW * l, w_k.r[static_cast<size_t>(i)], w_k.rd[static_cast<size_t>(i)]);
     std::vector<Vec3> s(kSegs);
     std::vector<double> lam(kSegs);
     for (int j = 0; j < kSegs; ++j) {
@@ -113,7 +114,8 @@ Drift run(Ends ends, bool rod_end_moments) {
   const std::string how = free ? "Free" : "Fixed";
   d.points = {point_row(1, how, {0, 0, -9.5 + reach}, free ? kPointMass : 0, 0, 0, 0),
               point_row(2, how, {0, 0, -10.5 - reach}, free ? kPointMass : 0, 0, 0, 0)};
-  d.lines = {line_row(1, "cable", "1", "R1A", kLineLen, kSegs), line_row(2, "cable", "R1B", "2", kLineLen, kSegs)};
+  d.lines = {line_row(1, "cable", "1", "R1A", kLineLen, kSegs),
+             line_row(2, "cable", "R1B", "2", kLineLen, kSegs)};
   d.options = {"rk4 tScheme", "0.0001 dtM", "50 WtrDpth", "0 WtrDnsty", "0 g", "0 Currents", "0 TmaxIC"};
   Rig rig(d.str());
   EXPECT_TRUE(rig.ok()) << rig.error();
@@ -149,10 +151,11 @@ Drift run(Ends ends, bool rod_end_moments) {
     const Vec3 e = x.segment<3>(m.rods[0].state_offset + 3).normalized();
     bend_max = std::max(bend_max, std::acos(std::clamp(s_last.dot(e), -1.0, 1.0)));
   }
-  std::printf("%s ends, rod_end_moments %d: drift of P %.2e, H %.2e, energy %.2e (relative); "
-              "largest clamp angle %.2f deg; smallest tension %.1f N\n",
-              free ? "free" : "fixed", rod_end_moments, dr.P, dr.H, dr.E, bend_max * 180 / std::numbers::pi,
-              dr.min_tension);
+  std::printf(
+      "%s ends, rod_end_moments %d: drift of P %.2e, H %.2e, energy %.2e (relative); "
+      "largest clamp angle %.2f deg; smallest tension %.1f N\n",
+      free ? "free" : "fixed", rod_end_moments, dr.P, dr.H, dr.E, bend_max * 180 / std::numbers::pi,
+      dr.min_tension);
   EXPECT_GT(bend_max, 0.01);  // the clamps work: more than half a degree
   return dr;
 }

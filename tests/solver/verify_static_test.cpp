@@ -27,8 +27,9 @@ constexpr double kEA = 1.0e5;  // N
 // Relaxed by the solver's static initial condition (ICgenDynamic 0: kinetic damping) for at most
 // `t_max` s, until the RMS acceleration at rest is below 1e-9 m/s^2 (threshIC g).
 std::vector<std::string> still_water_options(double t_max) {
-  return {"rk4 tScheme", "0.002 dtM", "100 WtrDpth", num(kRho) + " WtrDnsty", num(kG) + " g",
-          "0 Currents", num(t_max) + " TmaxIC", "0 ICgenDynamic", num(1e-9 / kG) + " threshIC"};
+  return {"rk4 tScheme",           "0.002 dtM",      "100 WtrDpth",
+          num(kRho) + " WtrDnsty", num(kG) + " g",   "0 Currents",
+          num(t_max) + " TmaxIC",  "0 ICgenDynamic", num(1e-9 / kG) + " threshIC"};
 }
 
 solver::RelaxationReport relax(Rig& rig, StateVec& x) {
@@ -82,9 +83,9 @@ TEST(StaticTension, VerticalLineCarriesItsWetWeightAndTheEndMass) {
 // is W ((N-1)/2 - j) by symmetry; its stretched length l (1 + T_j / EA).
 // H is the root of the span equation sum_j lambda_j H / T_j = X.
 struct ChainEquilibrium {
-  double H = 0;                 // N
-  std::vector<double> T;        // N, segment tensions
-  double sag = 0;               // m, depth of the middle node below the supports (N even)
+  double H = 0;           // N
+  std::vector<double> T;  // N, segment tensions
+  double sag = 0;         // m, depth of the middle node below the supports (N even)
 };
 
 ChainEquilibrium discrete_chain(double X, double L, int N, double wet, double EA) {
@@ -116,8 +117,8 @@ ChainEquilibrium discrete_chain(double X, double L, int N, double wet, double EA
 // with s the unstretched arc length from the lowest point,
 // x(s) = (H/w) asinh(w s / H) + H s / EA, z(s) = (H/w)(sqrt(1 + (w s/H)^2) - 1) + w s^2 / (2 EA).
 struct Catenary {
-  double H = 0;    // N, horizontal tension
-  double sag = 0;  // m, depth of the lowest point below the supports
+  double H = 0;          // N, horizontal tension
+  double sag = 0;        // m, depth of the lowest point below the supports
   double T_support = 0;  // N
 };
 
@@ -142,7 +143,8 @@ Catenary elastic_catenary(double X, double L, double wet, double EA) {
 TEST(StaticTension, APointsForceChannelAddsItsOwnWeightAndRefusesAFreePoint) {
   DeckText d;
   d.line_types = {line_type("chain", kD, kW, kEA, 0, 0, 0, 1.0, 0, 0)};
-  d.points = {point_row(1, "Fixed", {0, 0, -2}, 3.0, 0.001, 0, 0), point_row(2, "Free", {0, 0, -7}, 5, 0, 0, 0)};
+  d.points = {point_row(1, "Fixed", {0, 0, -2}, 3.0, 0.001, 0, 0),
+              point_row(2, "Free", {0, 0, -7}, 5, 0, 0, 0)};
   d.lines = {line_row(1, "chain", "1", "2", 5.0, 5)};
   d.options = still_water_options(1);
   Rig rig(d.str());
@@ -159,7 +161,8 @@ TEST(StaticTension, APointsForceChannelAddsItsOwnWeightAndRefusesAFreePoint) {
   with_outputs.outputs = {"POINT2FZ"};
   auto free_point = solver::output::resolve_main_channels(with_outputs, rig.model());
   ASSERT_FALSE(free_point);
-  EXPECT_NE(free_point.error().message.find("the net force of a Free point"), std::string::npos) << free_point.error().message;
+  EXPECT_NE(free_point.error().message.find("the net force of a Free point"), std::string::npos)
+      << free_point.error().message;
 }
 
 TEST(StaticTension, CatenaryBetweenTwoSupportsMatchesTheChainAndTheElasticCatenary) {

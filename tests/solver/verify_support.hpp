@@ -36,8 +36,9 @@ struct DeckText {
   std::vector<std::string> options;  // "value keyword"
 
   std::string str() const {
-    std::string t = "--------------------- MoorDyn Input File ------------------------------------\n"
-                    "verification deck\n";
+    std::string t =
+        "--------------------- MoorDyn Input File ------------------------------------\n"
+        "verification deck\n";
     const auto section = [&](const char* title, const char* names, const char* units,
                              const std::vector<std::string>& rows) {
       if (rows.empty()) return;
@@ -47,14 +48,14 @@ struct DeckText {
     };
     section("LINE TYPES", "TypeName Diam Mass/m EA BA/-zeta EI Cd Ca CdAx CaAx",
             "(name) (m) (kg/m) (N) (N-s/-) (N-m^2) (-) (-) (-) (-)", line_types);
-    section("ROD TYPES", "TypeName Diam Mass/m Cd Ca CdEnd CaEnd",
-            "(name) (m) (kg/m) (-) (-) (-) (-)", rod_types);
+    section("ROD TYPES", "TypeName Diam Mass/m Cd Ca CdEnd CaEnd", "(name) (m) (kg/m) (-) (-) (-) (-)",
+            rod_types);
     section("BODIES", "ID Attachment X0 Y0 Z0 r0 p0 y0 Mass CG I Volume CdA Ca",
             "(#) (word) (m) (m) (m) (deg) (deg) (deg) (kg) (m) (kg-m^2) (m^3) (m^2) (-)", bodies);
     section("RODS", "ID RodType Attachment Xa Ya Za Xb Yb Zb NumSegs RodOutputs",
             "(#) (name) (word/ID) (m) (m) (m) (m) (m) (m) (-) (-)", rods);
-    section("POINTS", "ID Attachment X Y Z Mass Volume CdA Ca",
-            "(#) (word) (m) (m) (m) (kg) (m^3) (m^2) (-)", points);
+    section("POINTS", "ID Attachment X Y Z Mass Volume CdA Ca", "(#) (word) (m) (m) (m) (kg) (m^3) (m^2) (-)",
+            points);
     section("LINES", "ID LineType AttachA AttachB UnstrLen NumSegs LineOutputs",
             "(#) (name) (ID) (ID) (m) (-) (-)", lines);
     section("SLIDERS", "ID Point Rod RefDir", "(#) (ID) (ID) (-)", sliders);
@@ -66,29 +67,29 @@ struct DeckText {
 };
 
 // `TypeName Diam Mass/m EA BA EI Cd Ca CdAx CaAx`: 10 columns, no VIV.
-inline std::string line_type(const std::string& name, double d, double w, double EA, double BA,
-                             double EI, double Cd, double Ca, double CdAx, double CaAx) {
-  return name + " " + num(d) + " " + num(w) + " " + num(EA) + " " + num(BA) + " " + num(EI) +
-         " " + num(Cd) + " " + num(Ca) + " " + num(CdAx) + " " + num(CaAx);
+inline std::string line_type(const std::string& name, double d, double w, double EA, double BA, double EI,
+                             double Cd, double Ca, double CdAx, double CaAx) {
+  return name + " " + num(d) + " " + num(w) + " " + num(EA) + " " + num(BA) + " " + num(EI) + " " + num(Cd) +
+         " " + num(Ca) + " " + num(CdAx) + " " + num(CaAx);
 }
 
-inline std::string point_row(int id, const std::string& attachment, const Vec3& r, double mass,
-                             double volume, double CdA, double Ca) {
-  return std::to_string(id) + " " + attachment + " " + num(r.x()) + " " + num(r.y()) + " " +
-         num(r.z()) + " " + num(mass) + " " + num(volume) + " " + num(CdA) + " " + num(Ca);
+inline std::string point_row(int id, const std::string& attachment, const Vec3& r, double mass, double volume,
+                             double CdA, double Ca) {
+  return std::to_string(id) + " " + attachment + " " + num(r.x()) + " " + num(r.y()) + " " + num(r.z()) +
+         " " + num(mass) + " " + num(volume) + " " + num(CdA) + " " + num(Ca);
 }
 
-inline std::string line_row(int id, const std::string& type, const std::string& a,
-                            const std::string& b, double length, int segs) {
+inline std::string line_row(int id, const std::string& type, const std::string& a, const std::string& b,
+                            double length, int segs) {
   return std::to_string(id) + " " + type + " " + a + " " + b + " " + num(length) + " " +
          std::to_string(segs) + " -";
 }
 
-inline std::string rod_row(int id, const std::string& type, const std::string& attachment,
-                           const Vec3& a, const Vec3& b, int segs) {
-  return std::to_string(id) + " " + type + " " + attachment + " " + num(a.x()) + " " +
-         num(a.y()) + " " + num(a.z()) + " " + num(b.x()) + " " + num(b.y()) + " " +
-         num(b.z()) + " " + std::to_string(segs) + " -";
+inline std::string rod_row(int id, const std::string& type, const std::string& attachment, const Vec3& a,
+                           const Vec3& b, int segs) {
+  return std::to_string(id) + " " + type + " " + attachment + " " + num(a.x()) + " " + num(a.y()) + " " +
+         num(a.z()) + " " + num(b.x()) + " " + num(b.y()) + " " + num(b.z()) + " " + std::to_string(segs) +
+         " -";
 }
 
 // A deck read and built into a model and a system. The model lives on the

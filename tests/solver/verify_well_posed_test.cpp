@@ -31,7 +31,8 @@ std::vector<double> objectives(const deck::Deck& deck, const current::CurrentFie
 }
 
 TEST(WellPosed, BareCableObjectivesBarelyMoveWhenTheCurrentChangesByOnePartIn1e12) {
-  const auto deck = deck::read_deck_file(std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1/cable_baseline.dat");
+  const auto deck =
+      deck::read_deck_file(std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1/cable_baseline.dat");
   ASSERT_TRUE(static_cast<bool>(deck));
   const auto cur = current::read_deck_current(*deck);
   ASSERT_TRUE(static_cast<bool>(cur));

@@ -11,17 +11,15 @@
 namespace vivfarm::storage {
 namespace {
 
-using testing::TempDir;
 using testing::sample_cases;
 using testing::sample_definition;
+using testing::TempDir;
 
 Expected<StudyDb> open_as(const std::string& path, bool read_only) {
   return read_only ? StudyDb::open_read_only(path) : StudyDb::open(path);
 }
 
-bool mentions(const Error& e, const std::string& what) {
-  return e.message.find(what) != std::string::npos;
-}
+bool mentions(const Error& e, const std::string& what) { return e.message.find(what) != std::string::npos; }
 
 // Runs one statement on the file through the plain SQLite API (outside StudyDb).
 void raw_exec(const std::string& path, const std::string& sql) {

@@ -12,10 +12,10 @@
 namespace vivfarm::storage {
 namespace {
 
-using testing::TempDir;
 using testing::sample_cases;
 using testing::sample_definition;
 using testing::sample_result;
+using testing::TempDir;
 
 class StudyDbOutcomes : public ::testing::Test {
  protected:
@@ -55,8 +55,7 @@ TEST_F(StudyDbOutcomes, FirstResultWinsLaterOnesAreDuplicates) {
   EXPECT_EQ(report->results_recorded, 0);
   EXPECT_EQ(report->failures_recorded, 0);
   EXPECT_EQ(report->duplicates, 2);
-  EXPECT_EQ(report->outcomes,
-            (std::vector<EventOutcome>{EventOutcome::duplicate, EventOutcome::duplicate}));
+  EXPECT_EQ(report->outcomes, (std::vector<EventOutcome>{EventOutcome::duplicate, EventOutcome::duplicate}));
 
   auto results = db().load_results();
   ASSERT_TRUE(results);
@@ -82,9 +81,8 @@ TEST_F(StudyDbOutcomes, DuplicatesInsideOneBatchAreCaughtToo) {
   batch.result(sample_result(2, 3, 3, {3, 3, 3}));
   auto report = db().apply(batch);
   ASSERT_TRUE(report);
-  EXPECT_EQ(report->outcomes, (std::vector<EventOutcome>{EventOutcome::applied,
-                                                          EventOutcome::duplicate,
-                                                          EventOutcome::applied}));
+  EXPECT_EQ(report->outcomes, (std::vector<EventOutcome>{EventOutcome::applied, EventOutcome::duplicate,
+                                                         EventOutcome::applied}));
   auto results = db().load_results();
   ASSERT_EQ(results->size(), 2u);
   EXPECT_EQ((*results)[0].metrics.e_viv, 1.0);
@@ -98,9 +96,8 @@ TEST_F(StudyDbOutcomes, FailureIsFinalAndKeepsItsReason) {
   batch.lease({4, "worker-c", 2000});
   auto report = db().apply(batch);
   ASSERT_TRUE(report);
-  EXPECT_EQ(report->outcomes,
-            (std::vector<EventOutcome>{EventOutcome::applied, EventOutcome::applied,
-                                       EventOutcome::duplicate, EventOutcome::stale}));
+  EXPECT_EQ(report->outcomes, (std::vector<EventOutcome>{EventOutcome::applied, EventOutcome::applied,
+                                                         EventOutcome::duplicate, EventOutcome::stale}));
   const CaseRecord c = fetch(4);
   EXPECT_EQ(c.state, CaseState::failed);
   EXPECT_EQ(c.failure_kind, "diverged");

@@ -12,10 +12,10 @@
 namespace vivfarm::storage {
 namespace {
 
-using testing::TempDir;
 using testing::sample_cases;
 using testing::sample_definition;
 using testing::sample_result;
+using testing::TempDir;
 
 // Every done case has exactly one result and every result belongs to a done
 // case: true of any committed state, false of a view torn between two commits.
@@ -49,8 +49,9 @@ TEST(StudyDbReaders, ReaderSeesLastCommitWhileAWriterHoldsAnOpenTransaction) {
   exec("PRAGMA cache_size = 2");
   exec("BEGIN IMMEDIATE");
   exec("UPDATE cases SET state = 'done'");
-  exec("INSERT INTO results (case_id, steps, scheme, worker, recorded_ms) "
-       "SELECT id, 1, 'rk4', 'raw', 0 FROM cases");
+  exec(
+      "INSERT INTO results (case_id, steps, scheme, worker, recorded_ms) "
+      "SELECT id, 1, 'rk4', 'raw', 0 FROM cases");
 
   auto reader = StudyDb::open_read_only(path);
   ASSERT_TRUE(reader) << reader.error().message;

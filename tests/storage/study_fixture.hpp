@@ -53,8 +53,8 @@ inline std::vector<CaseDefinition> sample_cases(int designs) {
   cases.push_back({0, true, "{}", "[]"});
   for (int id = 1; id <= designs; ++id) {
     std::string m1 = std::to_string(id / 10.0);
-    std::string design = "{\"m1\":" + m1 + ",\"m2\":" + std::to_string(2 * id) +
-                         ",\"EA\":" + std::to_string(1e6 * id) + "}";
+    std::string design =
+        "{\"m1\":" + m1 + ",\"m2\":" + std::to_string(2 * id) + ",\"EA\":" + std::to_string(1e6 * id) + "}";
     std::string overrides = "[[\"point.3.mass\"," + m1 + "]]";
     cases.push_back({id, false, design, overrides});
   }

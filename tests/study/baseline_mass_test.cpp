@@ -69,7 +69,7 @@ TEST(BaselineDeck, HasNoFreePointsChordsOrSlidersAndKeepsTheRods) {
   for (const auto& p : base.points) EXPECT_NE(p.attachment, deck::Attachment::Free) << p.id;
   EXPECT_EQ(base.points.size(), 2u);  // anchor and fairlead
   EXPECT_TRUE(base.sliders.empty());
-  ASSERT_EQ(base.lines.size(), 4u);   // the four cable lines between the rods
+  ASSERT_EQ(base.lines.size(), 4u);  // the four cable lines between the rods
   for (const auto& line : base.lines) {
     EXPECT_EQ(line.type, "cable");
     EXPECT_GT(line.num_segs, 1);
@@ -118,8 +118,8 @@ TEST(MassBudget, ExampleDeckWeighsWhatTheGeometrySays) {
   EXPECT_NEAR(budget->cable_lines, 22.50579 * 4.73, 1e-9);
   // Rods: 3 x 0.99807 m of 4.73 kg/m (ends at z_c +- 0.499035).
   EXPECT_NEAR(budget->rods, 3 * 0.99807 * 4.73, 1e-9);
-  EXPECT_EQ(budget->bnes_masses, 12.0);              // 3 x 4 kg
-  EXPECT_NEAR(budget->chords, 6 * 0.5 * 1e-6, 1e-18); // six 0.5 m chords of 1e-6 kg/m
+  EXPECT_EQ(budget->bnes_masses, 12.0);                // 3 x 4 kg
+  EXPECT_NEAR(budget->chords, 6 * 0.5 * 1e-6, 1e-18);  // six 0.5 m chords of 1e-6 kg/m
   EXPECT_EQ(budget->other_points, 0.0);
 }
 
@@ -153,8 +153,7 @@ TEST(MassMatching, ConservesTheBaselineTotalForRandomDesigns) {
     auto match = match_mass(design, *layout, base->total(), "trial");
     ASSERT_TRUE(match.ok()) << match.error().message;
     // f = (M_base - sum M_j - chords) / M_cable, from the budget definitions.
-    const double expected_f =
-        (base->total() - (m[0] + m[1] + m[2]) - 3e-6) / (25.5 * 4.73);
+    const double expected_f = (base->total() - (m[0] + m[1] + m[2]) - 3e-6) / (25.5 * 4.73);
     EXPECT_NEAR(match->factor, expected_f, 1e-12);
     ASSERT_EQ(match->overrides.size(), 2u);  // line type "cable", rod type "bnesrod"
     EXPECT_EQ(match->overrides[0].first, line_type_mass_path("cable"));
@@ -174,8 +173,7 @@ TEST(MassMatching, RefusesWhenTheBnesOutweighTheCable) {
   ASSERT_TRUE(deck::apply_override(design, "point.3.mass", 500.0).ok());
   auto match = match_mass(design, *layout, 120.615, "study t case 9");
   ASSERT_FALSE(match.ok());
-  EXPECT_NE(match.error().message.find("study t case 9: mass matching impossible"),
-            std::string::npos)
+  EXPECT_NE(match.error().message.find("study t case 9: mass matching impossible"), std::string::npos)
       << match.error().message;
 }
 
@@ -190,8 +188,7 @@ TEST(MassMatching, RefusesChordsThatShareTheCablesLineType) {
   shared.cable_line_types.insert("cable");
   auto match = match_mass(design, shared, 120.615, "t");
   ASSERT_FALSE(match.ok());
-  EXPECT_NE(match.error().message.find("chord line 5 uses the cable's line type"),
-            std::string::npos)
+  EXPECT_NE(match.error().message.find("chord line 5 uses the cable's line type"), std::string::npos)
       << match.error().message;
 }
 

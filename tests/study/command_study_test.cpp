@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <string>
 
-#include "solver/deck/deck_reader.hpp"
 #include "base/text_file.hpp"
+#include "solver/deck/deck_reader.hpp"
 
 namespace vivfarm::study {
 namespace {

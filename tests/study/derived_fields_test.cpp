@@ -19,15 +19,15 @@ TEST(DerivedFields, PaperDampingRuleHasItsFloorAndItsSlope) {
   auto eval = DerivedEvaluator::compile({rule("max(EA1/1e6, 300)")}, {"M1", "EA1"});
   ASSERT_TRUE(eval.ok()) << eval.error().message;
   auto at = [&](double ea) { return (*eval->evaluate({{"M1", 4.0}, {"EA1", ea}}))[0]; };
-  EXPECT_EQ(at(1e6), 300.0);     // 1e6 / 1e6 = 1 < 300: the floor
-  EXPECT_EQ(at(1e9), 1000.0);    // 1e9 / 1e6 = 1000 > 300
-  EXPECT_EQ(at(3e8), 300.0);     // exactly at the knee
-  EXPECT_EQ(at(3.81e9), 3810.0); // paper Table 1, BNES 2: d = 3.81e3 for EA = 3.81e9
+  EXPECT_EQ(at(1e6), 300.0);      // 1e6 / 1e6 = 1 < 300: the floor
+  EXPECT_EQ(at(1e9), 1000.0);     // 1e9 / 1e6 = 1000 > 300
+  EXPECT_EQ(at(3e8), 300.0);      // exactly at the knee
+  EXPECT_EQ(at(3.81e9), 3810.0);  // paper Table 1, BNES 2: d = 3.81e3 for EA = 3.81e9
 }
 
 TEST(DerivedFields, SeveralFieldsEvaluateInOrder) {
-  auto eval = DerivedEvaluator::compile(
-      {rule("max(EA1/1e6, 300)"), rule("2*M1 + EA1*0"), rule("M1^2")}, {"M1", "EA1"});
+  auto eval = DerivedEvaluator::compile({rule("max(EA1/1e6, 300)"), rule("2*M1 + EA1*0"), rule("M1^2")},
+                                        {"M1", "EA1"});
   ASSERT_TRUE(eval.ok()) << eval.error().message;
   auto values = eval->evaluate({{"M1", 3.0}, {"EA1", 2e9}});
   ASSERT_TRUE(values.ok());
@@ -50,7 +50,8 @@ TEST(DerivedFields, AnExpressionIsOneValueNeitherAnAssignmentNorAList) {
     EXPECT_NE(eval.error().message.find("p1.toml:40"), std::string::npos) << eval.error().message;
   }
   // Comparisons are expressions of one value.
-  auto eval = DerivedEvaluator::compile({rule("(EA1 >= 1e8) * 2 + (EA1 == 5) + (EA1 != 5) + (EA1 <= 0)")}, {"EA1"});
+  auto eval =
+      DerivedEvaluator::compile({rule("(EA1 >= 1e8) * 2 + (EA1 == 5) + (EA1 != 5) + (EA1 <= 0)")}, {"EA1"});
   ASSERT_TRUE(eval.ok()) << eval.error().message;
   EXPECT_EQ((*eval->evaluate({{"EA1", 1e9}}))[0], 3.0);
 }
@@ -66,8 +67,7 @@ TEST(DerivedFields, NonFiniteResultIsRefusedNamingTheDesign) {
   ASSERT_TRUE(eval.ok());
   auto values = eval->evaluate({{"EA1", 1e6}});
   ASSERT_FALSE(values.ok());
-  EXPECT_NE(values.error().message.find("EA1 = 1000000"), std::string::npos)
-      << values.error().message;
+  EXPECT_NE(values.error().message.find("EA1 = 1000000"), std::string::npos) << values.error().message;
 }
 
 }  // namespace

@@ -4,15 +4,15 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <numbers>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "solver/deck/deck_reader.hpp"
 #include "base/text_file.hpp"
+#include "solver/deck/deck_reader.hpp"
 
 namespace vivfarm::study {
 namespace {
@@ -60,12 +60,11 @@ TEST(Examples, P1CurrentIsTheMoorDynReferenceFileByteForByte) {
 
 TEST(Examples, CurrentFilesAreWhatTheGeneratorWrites) {
   const fs::path out = fs::temp_directory_path() / ("vivfarm_currents_" + std::to_string(::getpid()));
-  const std::string command = "python3 " + (kSource / "tools/make_current_profile.py").string() +
-                              " --all " + out.string();
+  const std::string command =
+      "python3 " + (kSource / "tools/make_current_profile.py").string() + " --all " + out.string();
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   for (const char* p : {"p1", "p2", "p3"}) {
-    EXPECT_EQ(text(out / p / "current_profile_dynamic.txt"),
-              text(kDecks / p / "current_profile_dynamic.txt"))
+    EXPECT_EQ(text(out / p / "current_profile_dynamic.txt"), text(kDecks / p / "current_profile_dynamic.txt"))
         << p;
   }
   fs::remove_all(out);
@@ -87,8 +86,8 @@ TEST(Examples, CurrentFilesFollowTheSpecFormulas) {
       const double z = -25.0 + iz;  // m, levels every 1 m from -25 to 0
       const double expected = p.upeak * std::exp(z / p.scale) * g2;
       EXPECT_NEAR(row[1 + iz], expected, 1e-9 * expected) << p.folder << " z " << z;  // 10 digits
-      EXPECT_EQ(row[1 + 26 + iz], 0.0);  // uy
-      EXPECT_EQ(row[1 + 52 + iz], 0.0);  // uz
+      EXPECT_EQ(row[1 + 26 + iz], 0.0);                                               // uy
+      EXPECT_EQ(row[1 + 52 + iz], 0.0);                                               // uz
     }
     EXPECT_EQ(current_row(file, "0.00").size(), row.size());   // starts at rest
     EXPECT_EQ(current_row(file, "10.50").size(), row.size());  // runs past 10 s (MoorDyn wraps)

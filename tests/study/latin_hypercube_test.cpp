@@ -67,9 +67,8 @@ std::vector<std::vector<double>> documented_values(const StudySpec& spec, std::u
   std::vector<std::vector<double>> values(nd, std::vector<double>(spec.variables.size()));
   for (std::size_t v = 0; v < spec.variables.size(); ++v) {
     const DesignVariable& var = spec.variables[v];
-    const std::uint32_t n = spec.tiles.count(var.group)
-                                ? static_cast<std::uint32_t>(spec.tiles.at(var.group))
-                                : static_cast<std::uint32_t>(nd);
+    const std::uint32_t n = spec.tiles.count(var.group) ? static_cast<std::uint32_t>(spec.tiles.at(var.group))
+                                                        : static_cast<std::uint32_t>(nd);
     std::vector<std::uint32_t> p(n);
     std::iota(p.begin(), p.end(), 0u);
     for (std::size_t i = n - 1; i >= 1; --i) std::swap(p[i], p[below(i + 1)]);
@@ -120,9 +119,8 @@ TEST(LatinHypercube, EachVariableFallsOncePerStratumInItsOwnRange) {
     for (std::size_t d = 0; d < n; ++d) {
       const double x = s.values[d][v];
       // Stratum in the variable's own coordinate: linear, or the exponent for log10.
-      const double r = var.scale == Scale::Log10
-                           ? (std::log10(x) - 6.0) / 4.0   // exponent range [6, 10]
-                           : (x - var.min) / (var.max - var.min);
+      const double r = var.scale == Scale::Log10 ? (std::log10(x) - 6.0) / 4.0  // exponent range [6, 10]
+                                                 : (x - var.min) / (var.max - var.min);
       ASSERT_GE(r, -1e-12) << var.name;
       ASSERT_LT(r, 1.0 + 1e-12) << var.name;
       const double k = std::floor(s.unit[d][v] * n);
@@ -172,8 +170,8 @@ TEST(LatinHypercube, MassTilingRepeatsTheTripletsAndKeepsStiffnessesDistinct) {
     ASSERT_EQ(x[0], s.values[d % 100][0]);
     ASSERT_EQ(x[2], s.values[d % 100][2]);
   }
-  EXPECT_EQ(masses.size(), 100u);        // [sampling.tiles] mass = 100
-  EXPECT_EQ(stiffnesses.size(), 10000u); // a full LHS over the 10,000 designs
+  EXPECT_EQ(masses.size(), 100u);         // [sampling.tiles] mass = 100
+  EXPECT_EQ(stiffnesses.size(), 10000u);  // a full LHS over the 10,000 designs
 }
 
 TEST(LatinHypercube, WithoutTilingMassesGetTheFullLhs) {

@@ -16,9 +16,9 @@ double ulps(double a, double b) { return std::fabs(a - b) / (std::nextafter(b, I
 TEST(PortableMath, ExactValues) {
   EXPECT_EQ(portable_exp(0.0), 1.0);
   EXPECT_EQ(portable_log(1.0), 0.0);
-  EXPECT_EQ(portable_log(2.0), 0.6931471805599453);       // ln 2 correctly rounded
-  EXPECT_LE(ulps(portable_exp(1.0), 2.718281828459045), 1.0);  // e correctly rounded
-  EXPECT_LE(ulps(portable_log(10.0), 2.302585092994046), 1.0); // ln 10 correctly rounded
+  EXPECT_EQ(portable_log(2.0), 0.6931471805599453);             // ln 2 correctly rounded
+  EXPECT_LE(ulps(portable_exp(1.0), 2.718281828459045), 1.0);   // e correctly rounded
+  EXPECT_LE(ulps(portable_log(10.0), 2.302585092994046), 1.0);  // ln 10 correctly rounded
 }
 
 TEST(PortableMath, WithinAFewUlpsOfTheCLibraryOverTheSamplingRange) {
@@ -30,8 +30,9 @@ TEST(PortableMath, WithinAFewUlpsOfTheCLibraryOverTheSamplingRange) {
     worst_exp = std::max(worst_exp, ulps(portable_exp(x), std::exp(x)));
     const double y = std::exp(x);  // spans 1e-13 .. 1e13
     const double ly = std::log(y);
-    if (ly != 0) worst_log = std::max(worst_log, std::fabs(portable_log(y) - ly) /
-                                                  (std::nextafter(std::fabs(ly), INFINITY) - std::fabs(ly)));
+    if (ly != 0)
+      worst_log = std::max(worst_log, std::fabs(portable_log(y) - ly) /
+                                          (std::nextafter(std::fabs(ly), INFINITY) - std::fabs(ly)));
   }
   EXPECT_LE(worst_exp, 4.0);  // the documented "few ulps"
   EXPECT_LE(worst_log, 4.0);

@@ -13,9 +13,9 @@ const std::string kExamples = std::string(VIVFARM_SOURCE_DIR) + "/examples/studi
 
 // A minimal valid spec; tests append or replace lines to make it wrong.
 std::string minimal(const std::string& extra = "") {
-  return "name = \"t\"\n"                         // line 1
-         "seed = 7\n"                             // line 2
-         "deck = \"deck.dat\"\n"                  // line 3
+  return "name = \"t\"\n"         // line 1
+         "seed = 7\n"             // line 2
+         "deck = \"deck.dat\"\n"  // line 3
          + extra +
          "[sampling]\n"
          "n_designs = 10\n"
@@ -153,8 +153,7 @@ TEST(SpecReader, TileGroupMustBeUsedAndNotLargerThanTheEnsemble) {
                "t.toml:12: [sampling.tiles] group 'mas' is not the group of any");
   std::string text = minimal();
   text.insert(text.find("[[variable]]"), "[sampling.tiles]\nmass = 11\n");
-  expect_error(parse_study_spec(text + "group = \"mass\"\n", "t.toml"),
-               "between 1 and n_designs (10)");
+  expect_error(parse_study_spec(text + "group = \"mass\"\n", "t.toml"), "between 1 and n_designs (10)");
 }
 
 TEST(SpecReader, AnEmptyCurrentPathIsRefused) {
@@ -174,8 +173,8 @@ TEST(SpecReader, TwoSpellingsOfOneTargetAreOneTarget) {
   // Field names match in any case and ids parse as integers, so point.03.MASS is point.3.mass:
   // a second variable on it is refused as a second writer (it overwrote the first's value).
   for (const std::string other : {"point.03.mass", "point.3.MASS", "point.+3.Mass"}) {
-    const std::string text = minimal() + "[[variable]]\nname = \"M2\"\ntarget = \"" + other +
-                             "\"\nmin = 3\nmax = 5\n";
+    const std::string text =
+        minimal() + "[[variable]]\nname = \"M2\"\ntarget = \"" + other + "\"\nmin = 3\nmax = 5\n";
     expect_error(parse_study_spec(text, "t.toml"), "target 'point.3.mass' is already set at t.toml:");
   }
   auto spec = parse_study_spec(minimal("[[fixed]]\ntarget = \"line.5.UnstrLen\"\nvalue = 25.5\n"), "t.toml");

@@ -32,8 +32,8 @@ class StoredStudy : public ::testing::Test {
     ASSERT_TRUE(created.ok()) << created.error().message;
     study_ = std::move(*created);
     db_path_ = (dir_ / "demo.db").string();
-    auto db = storage::StudyDb::create(db_path_, to_storage(study_.definition),
-                                       to_storage(study_.cases), /*overwrite=*/true);
+    auto db = storage::StudyDb::create(db_path_, to_storage(study_.definition), to_storage(study_.cases),
+                                       /*overwrite=*/true);
     ASSERT_TRUE(db.ok()) << db.error().message;
   }
   void TearDown() override { fs::remove_all(dir_); }

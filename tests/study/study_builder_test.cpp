@@ -11,13 +11,13 @@
 
 #include <unistd.h>
 
+#include "base/text_file.hpp"
 #include "solver/deck/deck_override.hpp"
 #include "solver/deck/deck_reader.hpp"
 #include "study/case_deck.hpp"
 #include "study/case_json.hpp"
 #include "study/mass_budget.hpp"
 #include "study/study_builder.hpp"
-#include "base/text_file.hpp"
 
 namespace vivfarm::study {
 namespace {
@@ -84,7 +84,7 @@ TEST_F(DemoStudy, OverridesAreVariablesThenDerivedThenMassMatching) {
   EXPECT_EQ(c.overrides[8].second, std::max(c.design.at("EA3") / 1e6, 300.0));
   EXPECT_EQ(c.overrides[9].first, line_type_mass_path("cable"));
   EXPECT_EQ(c.overrides[10].first, rod_type_mass_path("bnesrod"));
-  EXPECT_LT(c.overrides[9].second, 4.73);  // lowered from the deck's 4.73 kg/m
+  EXPECT_LT(c.overrides[9].second, 4.73);                    // lowered from the deck's 4.73 kg/m
   EXPECT_EQ(c.overrides[9].second, c.overrides[10].second);  // one factor, same 4.73 base
 }
 
@@ -198,8 +198,7 @@ fs::path scratch_dir() {
 struct ScratchCleanup : ::testing::Environment {
   void TearDown() override { fs::remove_all(scratch_dir()); }
 };
-[[maybe_unused]] const auto* const kCleanup =
-    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+[[maybe_unused]] const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
 // A spec that names the example deck by its absolute path, for the error cases.
 fs::path write_spec(const std::string& name, const std::string& body) {
@@ -258,14 +257,20 @@ TEST(StudyBuilder, AFixedPointsMassIsNoDesignVariable) {
 // Under auto, or with a [simulation] dt, the deck's dtM is only the relaxation step: a design
 // over it varied nothing the run measured. With a MoorDyn scheme and no dt it is the step.
 TEST(StudyBuilder, ADesignOverDtMIsRefusedWhenTheStudyChoosesItsOwnStep) {
-  std::string dtm = "[sampling]\nn_designs = 4\n[[variable]]\nname = \"h\"\ntarget = \"option.DT\"\nmin = 5e-5\nmax = 1e-4\n";
+  std::string dtm =
+      "[sampling]\nn_designs = 4\n[[variable]]\nname = \"h\"\ntarget = \"option.DT\"\nmin = 5e-5\nmax = "
+      "1e-4\n";
   const std::string under_auto = create_error(write_spec("dtm_auto.toml", dtm));
-  EXPECT_NE(under_auto.find("dtm_auto.toml:6: [[variable]] target 'option.dtM': the study steps at the auto scheme's own step"),
-            std::string::npos)
+  EXPECT_NE(
+      under_auto.find(
+          "dtm_auto.toml:6: [[variable]] target 'option.dtM': the study steps at the auto scheme's own step"),
+      std::string::npos)
       << under_auto;
   // The scheme's name in any case: "Auto" runs as auto.
-  const std::string under_auto_cap = create_error(write_spec("dtm_auto_cap.toml", "[simulation]\nscheme = \"Auto\"\n" + dtm));
-  EXPECT_NE(under_auto_cap.find("the study steps at the auto scheme's own step"), std::string::npos) << under_auto_cap;
+  const std::string under_auto_cap =
+      create_error(write_spec("dtm_auto_cap.toml", "[simulation]\nscheme = \"Auto\"\n" + dtm));
+  EXPECT_NE(under_auto_cap.find("the study steps at the auto scheme's own step"), std::string::npos)
+      << under_auto_cap;
   // CFL beside the deck's dtM sets nothing, under any scheme (cable_bnes3.dat gives dtM 1e-4).
   std::string cfl = dtm;
   cfl.replace(cfl.find("option.DT"), 9, "option.cfl");
@@ -282,47 +287,55 @@ TEST(StudyBuilder, ADesignOverDtMIsRefusedWhenTheStudyChoosesItsOwnStep) {
   deck_text.erase(deck_text.find("0.0001   dtM\n"), 13);
   const fs::path no_dtm_deck = scratch_dir() / "no_dtm.dat";
   std::ofstream(no_dtm_deck) << deck_text;
-  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", scratch_dir() / "current_profile_dynamic.txt",
-                fs::copy_options::overwrite_existing);
+  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt",
+                scratch_dir() / "current_profile_dynamic.txt", fs::copy_options::overwrite_existing);
   const fs::path fixed_dtm = scratch_dir() / "cfl_fixed.toml";
-  std::ofstream(fixed_dtm) << "name = \"t\"\nseed = 1\ndeck = \"no_dtm.dat\"\n[simulation]\nscheme = \"rk4\"\n"
-                           << "[[fixed]]\ntarget = \"option.dtM\"\nvalue = 1e-4\n" << cfl;
+  std::ofstream(fixed_dtm)
+      << "name = \"t\"\nseed = 1\ndeck = \"no_dtm.dat\"\n[simulation]\nscheme = \"rk4\"\n"
+      << "[[fixed]]\ntarget = \"option.dtM\"\nvalue = 1e-4\n"
+      << cfl;
   const std::string with_fixed = create_error(fixed_dtm);
   EXPECT_NE(with_fixed.find("CFL sets nothing under any scheme"), std::string::npos) << with_fixed;
   // Without any dtM, under rk4, CFL is the step's: allowed.
   const fs::path cfl_steps = scratch_dir() / "cfl_steps.toml";
-  std::ofstream(cfl_steps) << "name = \"t\"\nseed = 1\ndeck = \"no_dtm.dat\"\n[simulation]\nscheme = \"rk4\"\n" << cfl;
+  std::ofstream(cfl_steps)
+      << "name = \"t\"\nseed = 1\ndeck = \"no_dtm.dat\"\n[simulation]\nscheme = \"rk4\"\n"
+      << cfl;
   auto stepped_by_cfl = create_study(cfl_steps);
   EXPECT_TRUE(stepped_by_cfl.ok()) << stepped_by_cfl.error().message;
-  const std::string under_dt = create_error(write_spec("dtm_dt.toml", "[simulation]\ndt = 2e-5\nscheme = \"rk4\"\n" + dtm));
+  const std::string under_dt =
+      create_error(write_spec("dtm_dt.toml", "[simulation]\ndt = 2e-5\nscheme = \"rk4\"\n" + dtm));
   EXPECT_NE(under_dt.find("[simulation] dt = 2e-05 s"), std::string::npos) << under_dt;
   auto stepped = create_study(write_spec("dtm_rk4.toml", "[simulation]\nscheme = \"rk4\"\n" + dtm));
   ASSERT_TRUE(stepped.ok()) << stepped.error().message;
   EXPECT_EQ(stepped->cases.size(), 5u);  // n_designs 4 and the baseline
   // A [[fixed]] dtM under auto sets the relaxation step, and stays allowed.
-  auto fixed = create_study(write_spec("dtm_fixed.toml", "[[fixed]]\ntarget = \"option.dtM\"\nvalue = 5e-5\n" +
-                                                             one_variable("M1", "point.3.mass")));
+  auto fixed =
+      create_study(write_spec("dtm_fixed.toml", "[[fixed]]\ntarget = \"option.dtM\"\nvalue = 5e-5\n" +
+                                                    one_variable("M1", "point.3.mass")));
   EXPECT_TRUE(fixed.ok()) << fixed.error().message;
 }
 
 TEST(StudyBuilder, ASensorThatMeasuresNothingIsRefusedBeforeAnyCaseRuns) {
   // cable_bnes3.dat spans z = -25 (the anchor) to 0 (the fairlead): -30 m lies below it.
-  const std::string why = create_error(
-      write_spec("sensors.toml", "[metrics]\nsensors_z = [-5, -10, -30]\n" + one_variable("M1", "point.3.mass")));
-  EXPECT_NE(why.find("sensors.toml:5: [metrics] sensors_z: sensor at z = -30 m: outside the cable"), std::string::npos)
+  const std::string why = create_error(write_spec(
+      "sensors.toml", "[metrics]\nsensors_z = [-5, -10, -30]\n" + one_variable("M1", "point.3.mass")));
+  EXPECT_NE(why.find("sensors.toml:5: [metrics] sensors_z: sensor at z = -30 m: outside the cable"),
+            std::string::npos)
       << why;
 }
 
 TEST(StudyBuilder, AMissingCurrentFileIsNamedAtTheSpecLineThatChoseIt) {
   // current_kind 1 asks for current_profile.txt beside the deck, which examples/decks/p1 has not.
-  const std::string why = create_error(write_spec("kind1.toml", "current_kind = 1\n" + one_variable("M1", "point.3.mass")));
+  const std::string why =
+      create_error(write_spec("kind1.toml", "current_kind = 1\n" + one_variable("M1", "point.3.mass")));
   EXPECT_NE(why.find("kind1.toml:4: current: "), std::string::npos) << why;
   EXPECT_NE(why.find("current_profile.txt"), std::string::npos) << why;
 }
 
 TEST(StudyBuilder, MassMatchingOwnsTheCableMassPerLength) {
-  const std::string why = create_error(
-      write_spec("owned.toml", "mass_matching = true\n" + one_variable("W", "line_type.cable.mass_per_length")));
+  const std::string why = create_error(write_spec(
+      "owned.toml", "mass_matching = true\n" + one_variable("W", "line_type.cable.mass_per_length")));
   EXPECT_NE(why.find("which mass_matching sets"), std::string::npos) << why;
 }
 
@@ -334,21 +347,23 @@ TEST(StudyBuilder, MissingDeckIsNamed) {
   auto study = create_study(dir / "nodeck.toml");
   ASSERT_FALSE(study.ok());
   // Named with the spec's line, resolved beside the spec (an absolute folder here).
-  EXPECT_NE(study.error().message.find("nodeck.toml:2: deck: deck " + (dir / "absent.dat").lexically_normal().string() +
-                                       ": no such file"),
+  EXPECT_NE(study.error().message.find("nodeck.toml:2: deck: deck " +
+                                       (dir / "absent.dat").lexically_normal().string() + ": no such file"),
             std::string::npos)
       << study.error().message;
 }
 
 // The example deck with three BNES, as text to edit.
-std::string example_bnes_deck() { return *read_text_file(kSource / "examples/decks/p1/cable_bnes3.dat", "deck"); }
+std::string example_bnes_deck() {
+  return *read_text_file(kSource / "examples/decks/p1/cable_bnes3.dat", "deck");
+}
 
 // `deck` written as NAME.dat beside the P1 current, and a spec NAME.toml of one variable on it.
 fs::path spec_for_deck(const std::string& name, const std::string& deck) {
   const fs::path dir = write_spec("x.toml", "").parent_path();
   std::ofstream(dir / (name + ".dat")) << deck;
-  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt", dir / "current_profile_dynamic.txt",
-                fs::copy_options::overwrite_existing);
+  fs::copy_file(kSource / "examples/decks/p1/current_profile_dynamic.txt",
+                dir / "current_profile_dynamic.txt", fs::copy_options::overwrite_existing);
   std::ofstream(dir / (name + ".toml")) << "name = \"t\"\nseed = 1\ndeck = \"" << name << ".dat\"\n"
                                         << one_variable("M1", "point.3.mass");
   return dir / (name + ".toml");
@@ -362,7 +377,8 @@ TEST(StudyBuilder, TheStudyDecksWarningsReachTheUser) {
   auto study = create_study(spec_for_deck("cfl", deck));
   ASSERT_TRUE(study.ok()) << study.error().message;
   ASSERT_EQ(study->facts.deck_warnings.size(), 1u);
-  EXPECT_NE(study->facts.deck_warnings[0].find("cfl.dat:"), std::string::npos) << study->facts.deck_warnings[0];
+  EXPECT_NE(study->facts.deck_warnings[0].find("cfl.dat:"), std::string::npos)
+      << study->facts.deck_warnings[0];
   EXPECT_NE(study->facts.deck_warnings[0].find("option CFL is ignored"), std::string::npos)
       << study->facts.deck_warnings[0];
   // The example deck itself reads without a warning.

@@ -5,8 +5,7 @@
 
 namespace vivfarm::worker {
 
-SolverPool::SolverPool(int threads, CaseRunner runner, zmq::context_t& context,
-                       std::string wake_endpoint)
+SolverPool::SolverPool(int threads, CaseRunner runner, zmq::context_t& context, std::string wake_endpoint)
     : runner_(std::move(runner)), context_(context), wake_endpoint_(std::move(wake_endpoint)) {
   for (int i = 0; i < threads; ++i) threads_.emplace_back([this, i] { serve(i); });
 }

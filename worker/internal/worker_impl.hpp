@@ -11,8 +11,8 @@
 
 #include <zmq.hpp>
 
-#include "worker/reconnect_backoff.hpp"
 #include "worker/internal/solver_pool.hpp"
+#include "worker/reconnect_backoff.hpp"
 #include "worker/text_cache.hpp"
 #include "worker/worker.hpp"
 
@@ -49,7 +49,7 @@ struct Worker::Impl {
   WorkerConfig config;
   int slots = 1;  // jobs + prefetch: cases held at most
   zmq::context_t context{1};
-  zmq::socket_t wake;          // PULL, woken by the solver threads
+  zmq::socket_t wake;  // PULL, woken by the solver threads
   std::string wake_endpoint;
   std::unique_ptr<zmq::socket_t> dealer;  // recreated on every reconnect
   std::unique_ptr<SolverPool> pool;       // before context in destruction order
@@ -59,7 +59,7 @@ struct Worker::Impl {
 
   int held = 0;  // cases received whose outcome has not been produced yet
   std::map<std::string, std::vector<Waiting>> awaiting;  // missing text hash -> cases
-  std::map<std::string, Unacknowledged> outbox;         // outcome key -> outcome
+  std::map<std::string, Unacknowledged> outbox;          // outcome key -> outcome
   SteadyTime last_heard{}, last_sent{}, last_ready{};
   bool complete = false;
   std::optional<Error> fatal;

@@ -15,17 +15,17 @@ namespace vivfarm::deck {
 
 struct OptionSpec {
   enum class Kind { Real, Integer, Text };
-  std::string_view name;                    // canonical, as Options::given keys it
-  std::vector<std::string_view> aliases;    // matched case-insensitively, with name
+  std::string_view name;                  // canonical, as Options::given keys it
+  std::vector<std::string_view> aliases;  // matched case-insensitively, with name
   Kind kind = Kind::Real;
-  double Options::*real = nullptr;          // Kind::Real
-  int Options::*integer = nullptr;          // Kind::Integer
-  std::string Options::*text = nullptr;     // Kind::Text
-  double min = 0;                           // valid: value >= min (> min if min_exclusive)
+  double Options::*real = nullptr;       // Kind::Real
+  int Options::*integer = nullptr;       // Kind::Integer
+  std::string Options::*text = nullptr;  // Kind::Text
+  double min = 0;                        // valid: value >= min (> min if min_exclusive)
   bool min_exclusive = false;
   bool has_min = true;
-  std::vector<int> allowed;                 // Kind::Integer: if non-empty, the values allowed
-  std::string_view meaning;                 // for messages, e.g. "coupling time step"
+  std::vector<int> allowed;  // Kind::Integer: if non-empty, the values allowed
+  std::string_view meaning;  // for messages, e.g. "coupling time step"
 };
 
 // Every option vivfarm reads, in the order the writer emits them.

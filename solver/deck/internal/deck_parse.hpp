@@ -12,11 +12,11 @@
 #include "solver/deck/internal/deck_sections.hpp"
 
 // Assigns the value of an Expected to `target`, or returns its error.
-#define DECK_TRY_ASSIGN(target, expr)          \
-  do {                                         \
-    auto deck_try_value = (expr);              \
+#define DECK_TRY_ASSIGN(target, expr)                   \
+  do {                                                  \
+    auto deck_try_value = (expr);                       \
     if (!deck_try_value) return deck_try_value.error(); \
-    (target) = *deck_try_value;                \
+    (target) = *deck_try_value;                         \
   } while (0)
 
 namespace vivfarm::deck {
@@ -84,8 +84,7 @@ Status check_references(const Deck& deck);
 // Ids of bodies, rods, points and lines: MoorDyn indexes them by position, so
 // they must run 1, 2, 3... in file order. `items` are those already read.
 template <class Item>
-Status check_next_id(const Row& row, int id, const std::vector<Item>& items,
-                     std::string_view what) {
+Status check_next_id(const Row& row, int id, const std::vector<Item>& items, std::string_view what) {
   for (const Item& it : items) {
     if (it.id == id)
       return row.expected("a unique " + std::string(what) + " id (" + std::string(what) + " " +

@@ -12,23 +12,32 @@ struct SectionAlias {
 
 // Ordered so that no phrase is found inside a line meant for an earlier one.
 constexpr SectionAlias kAliases[] = {
-    {SectionKind::LineTypes, "LINE DICTIONARY"},  {SectionKind::LineTypes, "LINE TYPES"},
-    {SectionKind::RodTypes, "ROD DICTIONARY"},    {SectionKind::RodTypes, "ROD TYPES"},
-    {SectionKind::Bodies, "BODIES"},              {SectionKind::Bodies, "BODY LIST"},
-    {SectionKind::Bodies, "BODY PROPERTIES"},     {SectionKind::Points, "POINTS"},
-    {SectionKind::Points, "POINT LIST"},          {SectionKind::Points, "POINT PROPERTIES"},
-    {SectionKind::Points, "CONNECTION PROPERTIES"}, {SectionKind::Points, "NODE PROPERTIES"},
-    {SectionKind::Rods, "RODS"},                  {SectionKind::Rods, "ROD LIST"},
-    {SectionKind::Rods, "ROD PROPERTIES"},        {SectionKind::Lines, "LINES"},
-    {SectionKind::Lines, "LINE LIST"},            {SectionKind::Lines, "LINE PROPERTIES"},
-    {SectionKind::Sliders, "SLIDERS"},            {SectionKind::Options, "OPTIONS"},
+    {SectionKind::LineTypes, "LINE DICTIONARY"},
+    {SectionKind::LineTypes, "LINE TYPES"},
+    {SectionKind::RodTypes, "ROD DICTIONARY"},
+    {SectionKind::RodTypes, "ROD TYPES"},
+    {SectionKind::Bodies, "BODIES"},
+    {SectionKind::Bodies, "BODY LIST"},
+    {SectionKind::Bodies, "BODY PROPERTIES"},
+    {SectionKind::Points, "POINTS"},
+    {SectionKind::Points, "POINT LIST"},
+    {SectionKind::Points, "POINT PROPERTIES"},
+    {SectionKind::Points, "CONNECTION PROPERTIES"},
+    {SectionKind::Points, "NODE PROPERTIES"},
+    {SectionKind::Rods, "RODS"},
+    {SectionKind::Rods, "ROD LIST"},
+    {SectionKind::Rods, "ROD PROPERTIES"},
+    {SectionKind::Lines, "LINES"},
+    {SectionKind::Lines, "LINE LIST"},
+    {SectionKind::Lines, "LINE PROPERTIES"},
+    {SectionKind::Sliders, "SLIDERS"},
+    {SectionKind::Options, "OPTIONS"},
     {SectionKind::Outputs, "OUTPUT"},
 };
 
 // MoorDyn sections this solver cannot honour; reading past them would change
 // what the deck means.
-constexpr std::string_view kUnsupported[] = {"FAILURE", "CONTROL", "EXTERNAL LOADS",
-                                             "SYROPE IC"};
+constexpr std::string_view kUnsupported[] = {"FAILURE", "CONTROL", "EXTERNAL LOADS", "SYROPE IC"};
 
 constexpr std::string_view kKnownList =
     "LINE TYPES, ROD TYPES, BODIES, RODS, POINTS, LINES, SLIDERS, OPTIONS, OUTPUTS";
@@ -63,15 +72,24 @@ bool only_blank_after(const std::vector<text::NumberedLine>& lines, std::size_t 
 
 std::string_view section_name(SectionKind kind) {
   switch (kind) {
-    case SectionKind::LineTypes: return "LINE TYPES";
-    case SectionKind::RodTypes: return "ROD TYPES";
-    case SectionKind::Bodies: return "BODIES";
-    case SectionKind::Rods: return "RODS";
-    case SectionKind::Points: return "POINTS";
-    case SectionKind::Lines: return "LINES";
-    case SectionKind::Sliders: return "SLIDERS";
-    case SectionKind::Options: return "OPTIONS";
-    case SectionKind::Outputs: return "OUTPUTS";
+    case SectionKind::LineTypes:
+      return "LINE TYPES";
+    case SectionKind::RodTypes:
+      return "ROD TYPES";
+    case SectionKind::Bodies:
+      return "BODIES";
+    case SectionKind::Rods:
+      return "RODS";
+    case SectionKind::Points:
+      return "POINTS";
+    case SectionKind::Lines:
+      return "LINES";
+    case SectionKind::Sliders:
+      return "SLIDERS";
+    case SectionKind::Options:
+      return "OPTIONS";
+    case SectionKind::Outputs:
+      return "OUTPUTS";
   }
   return "";
 }
@@ -88,19 +106,17 @@ Expected<SectionedDeck> split_sections(const std::vector<text::NumberedLine>& li
     const text::NumberedLine& row = lines[i];
     if (is_dashed(row.text)) {
       if (skip_headers > 0)
-        return text::expected_error(
-            file, row.number,
-            "two header rows (column names, units) after the " +
-                std::string(section_name(out.sections[current].kind)) + " line",
-            text::trim(row.text));
+        return text::expected_error(file, row.number,
+                                    "two header rows (column names, units) after the " +
+                                        std::string(section_name(out.sections[current].kind)) + " line",
+                                    text::trim(row.text));
       if (const std::optional<SectionKind> kind = section_of(row.text)) {
         for (const Section& s : out.sections) {
           if (s.kind == *kind)
-            return text::expected_error(
-                file, row.number,
-                "one " + std::string(section_name(*kind)) + " section (the first is at line " +
-                    std::to_string(s.line) + ")",
-                text::trim(row.text));
+            return text::expected_error(file, row.number,
+                                        "one " + std::string(section_name(*kind)) +
+                                            " section (the first is at line " + std::to_string(s.line) + ")",
+                                        text::trim(row.text));
         }
         out.sections.push_back(Section{*kind, row.number, {}});
         current = out.sections.size() - 1;
@@ -109,9 +125,8 @@ Expected<SectionedDeck> split_sections(const std::vector<text::NumberedLine>& li
       }
       if (out.sections.empty()) continue;  // a dashed line in the front matter
       if (const std::string_view name = unsupported_of(row.text); !name.empty())
-        return text::located_error(file, row.number,
-                                   "the MoorDyn " + std::string(name) +
-                                       " section is not supported by vivfarm");
+        return text::located_error(
+            file, row.number, "the MoorDyn " + std::string(name) + " section is not supported by vivfarm");
       if (only_blank_after(lines, i)) {
         closed = true;
         break;
@@ -129,19 +144,19 @@ Expected<SectionedDeck> split_sections(const std::vector<text::NumberedLine>& li
     if (!text::is_blank(row.text)) out.sections[current].rows.push_back(row);
   }
   if (out.sections.empty())
-    return text::located_error(file, 0,
-                               "expected MoorDyn sections (a dashed line naming one of " +
-                                   std::string(kKnownList) + "), got none");
+    return text::located_error(
+        file, 0,
+        "expected MoorDyn sections (a dashed line naming one of " + std::string(kKnownList) + "), got none");
   if (skip_headers > 0)
     return text::located_error(file, static_cast<int>(lines.size()),
                                "expected two header rows after the " +
                                    std::string(section_name(out.sections[current].kind)) +
                                    " line, got the end of the file");
   if (!closed)
-    return text::located_error(
-        file, static_cast<int>(lines.size()),
-        "expected the closing dashed line after the last section (" +
-            std::string(section_name(out.sections[current].kind)) + "), got the end of the file");
+    return text::located_error(file, static_cast<int>(lines.size()),
+                               "expected the closing dashed line after the last section (" +
+                                   std::string(section_name(out.sections[current].kind)) +
+                                   "), got the end of the file");
   return out;
 }
 

@@ -27,8 +27,7 @@ struct SectionedDeck {
   std::vector<Section> sections;  // in file order, each kind at most once
 };
 
-Expected<SectionedDeck> split_sections(const std::vector<text::NumberedLine>& lines,
-                                       const std::string& file);
+Expected<SectionedDeck> split_sections(const std::vector<text::NumberedLine>& lines, const std::string& file);
 
 // Canonical section name, as the writer spells it ("LINE TYPES").
 std::string_view section_name(SectionKind kind);

@@ -82,13 +82,11 @@ Status parse_sliders(const Section& s, const std::string& file, Deck& deck) {
     for (const Slider& other : deck.sliders) {
       if (other.id == sl->id)
         return row.expected("a unique slider id (slider " + std::to_string(sl->id) +
-                                " is already defined at line " + std::to_string(other.loc.line) +
-                                ")",
+                                " is already defined at line " + std::to_string(other.loc.line) + ")",
                             row[0]);
       if (other.point_id == sl->point_id)
-        return row.expected("a point not held by another slider (slider " +
-                                std::to_string(other.id) + " at line " +
-                                std::to_string(other.loc.line) + " holds point " +
+        return row.expected("a point not held by another slider (slider " + std::to_string(other.id) +
+                                " at line " + std::to_string(other.loc.line) + " holds point " +
                                 std::to_string(sl->point_id) + ")",
                             row[1]);
     }

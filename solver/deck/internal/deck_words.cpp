@@ -79,13 +79,11 @@ std::optional<AttachmentWord> parse_rod_attachment(std::string_view word) {
   if (!runs) return std::nullopt;
   if (const auto a = plain_word(*runs, false)) return AttachmentWord{*a, 0};
   if (runs->size() == 1 && one_of((*runs)[0], kPinned)) return AttachmentWord{Attachment::Pinned, 0};
-  if ((runs->size() == 2 || runs->size() == 3) &&
-      ((*runs)[0] == "BODY" || (*runs)[0] == "TURBINE")) {
+  if ((runs->size() == 2 || runs->size() == 3) && ((*runs)[0] == "BODY" || (*runs)[0] == "TURBINE")) {
     const auto n = positive((*runs)[1]);
     if (!n) return std::nullopt;
     if ((*runs)[0] == "TURBINE")
-      return runs->size() == 2 ? std::optional(AttachmentWord{Attachment::Coupled, *n})
-                               : std::nullopt;
+      return runs->size() == 2 ? std::optional(AttachmentWord{Attachment::Coupled, *n}) : std::nullopt;
     if (runs->size() == 2) return AttachmentWord{Attachment::Body, *n};
     if (one_of((*runs)[2], kPinned)) return AttachmentWord{Attachment::Pinned, *n};
   }
@@ -105,15 +103,17 @@ std::optional<AttachmentWord> parse_body_attachment(std::string_view word) {
 
 std::string attachment_word(Holder holder, Attachment attachment, int body_id) {
   switch (attachment) {
-    case Attachment::Fixed: return "Fixed";
-    case Attachment::Free: return "Free";
+    case Attachment::Fixed:
+      return "Fixed";
+    case Attachment::Free:
+      return "Free";
     case Attachment::Coupled:
-      return body_id > 0 && holder != Holder::Body ? "Turbine" + std::to_string(body_id)
-                                                   : "Coupled";
+      return body_id > 0 && holder != Holder::Body ? "Turbine" + std::to_string(body_id) : "Coupled";
     case Attachment::Pinned:
       if (holder == Holder::Body) return "CoupledPinned";
       return body_id > 0 ? "Body" + std::to_string(body_id) + "Pinned" : "Pinned";
-    case Attachment::Body: return "Body" + std::to_string(body_id);
+    case Attachment::Body:
+      return "Body" + std::to_string(body_id);
   }
   return "";
 }
@@ -135,9 +135,12 @@ std::optional<LineEnd> parse_line_end(std::string_view word) {
 
 std::string line_end_word(const LineEnd& end) {
   switch (end.kind) {
-    case LineEnd::Kind::Point: return std::to_string(end.id);
-    case LineEnd::Kind::RodA: return std::string("R").append(std::to_string(end.id)).append("A");
-    case LineEnd::Kind::RodB: return std::string("R").append(std::to_string(end.id)).append("B");
+    case LineEnd::Kind::Point:
+      return std::to_string(end.id);
+    case LineEnd::Kind::RodA:
+      return std::string("R").append(std::to_string(end.id)).append("A");
+    case LineEnd::Kind::RodB:
+      return std::string("R").append(std::to_string(end.id)).append("B");
   }
   return "";
 }
