@@ -73,15 +73,15 @@ std::optional<Series> read_series(const fs::path& csv) {
 Series run(const Deck& deck, const CurrentField& cur, const std::string& scheme, std::optional<double> dt,
            double t_end, const fs::path& dir) {
   fs::remove_all(dir);
-  vivfarm::solver::RunSettings s;
+  vivfarm::run::RunSettings s;
   s.t_end = t_end;
   s.scheme = scheme;
   s.dt = dt;
   s.out_dir = dir;
   s.write_metric_series = true;
-  const auto r = vivfarm::solver::simulate(deck, cur, s);
+  const auto r = vivfarm::run::simulate(deck, cur, s);
   Series out;
-  if (!r || r->status != vivfarm::solver::RunStatus::Ok) {
+  if (!r || r->status != vivfarm::run::RunStatus::Ok) {
     std::fprintf(stderr, "run failed: %s\n", r ? r->reason.c_str() : r.error().message.c_str());
     return out;
   }

@@ -35,8 +35,8 @@ using vivfarm::bench::median;
 using vivfarm::bench::with_chords;
 using vivfarm::current::CurrentField;
 using vivfarm::deck::Deck;
-using vivfarm::solver::RunResult;
-using vivfarm::solver::RunSettings;
+using vivfarm::run::RunResult;
+using vivfarm::run::RunSettings;
 
 struct Metrics {
   std::vector<double> J;  // |E_drag|, |E_VIV|, P2P1..3
@@ -54,14 +54,14 @@ Metrics run(const Deck& deck, const CurrentField& cur, const std::string& scheme
   s.scheme = scheme;
   s.dt = dt;
   const auto t0 = std::chrono::steady_clock::now();
-  auto r = vivfarm::solver::simulate(deck, cur, s);
+  auto r = vivfarm::run::simulate(deck, cur, s);
   Metrics m;
   m.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!r) {
     std::fprintf(stderr, "error: %s\n", r.error().message.c_str());
     return m;
   }
-  m.ok = r->status == vivfarm::solver::RunStatus::Ok;
+  m.ok = r->status == vivfarm::run::RunStatus::Ok;
   m.J = {std::abs(r->E_drag), std::abs(r->E_VIV), r->P2P[0], r->P2P[1], r->P2P[2]};
   m.steps = r->steps;
   m.dt = r->dt;

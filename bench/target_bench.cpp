@@ -41,15 +41,15 @@ double thread_cpu_seconds() {
 }
 
 Timing time_auto(const Deck& deck, const CurrentField& cur) {
-  vivfarm::solver::RunSettings s;
+  vivfarm::run::RunSettings s;
   s.t_end = 10.0;
   s.scheme = "auto";
   const double c0 = thread_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  const auto r = vivfarm::solver::simulate(deck, cur, s);
+  const auto r = vivfarm::run::simulate(deck, cur, s);
   Timing t{std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
            thread_cpu_seconds() - c0};
-  if (!r || r->status != vivfarm::solver::RunStatus::Ok) {
+  if (!r || r->status != vivfarm::run::RunStatus::Ok) {
     std::fprintf(stderr, "error: the run did not finish ok\n");
     std::exit(1);
   }

@@ -45,7 +45,7 @@ struct SimulateArgs {
 struct CaseInput {
   deck::Deck deck;
   current::CurrentField current;
-  solver::RunSettings settings;
+  run::RunSettings settings;
   int current_kind = 2;      // the study's Currents kind, 1 or 2
   std::string current_name;  // the file the study read it from
 };
@@ -69,13 +69,13 @@ Expected<CaseInput> load_case(const std::string& db_path, std::int64_t id) {
                    def->current_name};
 }
 
-const char* status_name(solver::RunStatus s) {
+const char* status_name(run::RunStatus s) {
   switch (s) {
-    case solver::RunStatus::Ok:
+    case run::RunStatus::Ok:
       return "ok";
-    case solver::RunStatus::Diverged:
+    case run::RunStatus::Diverged:
       return "diverged";
-    case solver::RunStatus::Cancelled:
+    case run::RunStatus::Cancelled:
       return "cancelled";
   }
   return "unknown";
@@ -84,7 +84,7 @@ const char* status_name(solver::RunStatus s) {
 int run_simulate(const SimulateArgs& a) {
   deck::Deck the_deck;
   current::CurrentField field;
-  solver::RunSettings s;
+  run::RunSettings s;
   if (a.case_id >= 0) {
     if (a.db.empty()) {
       std::cerr << "vivfarm simulate: --case needs --db\n";
@@ -181,7 +181,7 @@ int run_simulate(const SimulateArgs& a) {
       return true;
     };
   }
-  auto res = solver::simulate(the_deck, field, s);
+  auto res = run::simulate(the_deck, field, s);
   if (s.progress) std::fprintf(stderr, "\n");
   if (!res) {
     // Errors located in the deck already start with its path.
@@ -197,7 +197,7 @@ int run_simulate(const SimulateArgs& a) {
     nlohmann::json j;
     j["deck"] = label;
     j["status"] = status_name(r.status);
-    if (r.status == solver::RunStatus::Diverged) {
+    if (r.status == run::RunStatus::Diverged) {
       j["t_diverged"] = r.t_diverged;
       j["reason"] = r.reason;
     }
@@ -222,7 +222,7 @@ int run_simulate(const SimulateArgs& a) {
     std::cout << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::printf("status   %s\n", status_name(r.status));
-    if (r.status == solver::RunStatus::Diverged)
+    if (r.status == run::RunStatus::Diverged)
       std::printf("diverged at t = %.6g s: %s\n", r.t_diverged, r.reason.c_str());
     std::printf("E_VIV    %.6g J\nE_drag   %.6g J\n", r.E_VIV, r.E_drag);
     for (size_t k = 0; k < r.P2P.size(); ++k)
@@ -235,7 +235,7 @@ int run_simulate(const SimulateArgs& a) {
   // The results are printed; output files that could not be written make it a failure.
   for (const auto& e : r.output_errors) std::cerr << "vivfarm simulate: " << e << "\n";
   if (!r.output_errors.empty()) return kExitFailure;
-  return r.status == solver::RunStatus::Diverged ? kExitDiverged : kExitOk;
+  return r.status == run::RunStatus::Diverged ? kExitDiverged : kExitOk;
 }
 
 // A list option takes the words after it up to the next option (CLI11's vector options are

@@ -25,8 +25,8 @@ Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef&
                    "study " + definition.name + " case " + std::to_string(c.id));
 }
 
-solver::RunSettings run_settings(const StudySettings& settings) {
-  solver::RunSettings run;
+run::RunSettings run_settings(const StudySettings& settings) {
+  run::RunSettings run;
   run.t_end = settings.t_end;
   run.dt = settings.dt;
   run.scheme = settings.scheme;

@@ -22,6 +22,6 @@ Expected<deck::Deck> case_deck(std::string_view deck_text, const std::string& de
                                const std::vector<Override>& overrides, std::string_view context);
 
 // The solver's settings for every case of a study.
-solver::RunSettings run_settings(const StudySettings& settings);
+run::RunSettings run_settings(const StudySettings& settings);
 
 }  // namespace vivfarm::study

@@ -189,11 +189,11 @@ Expected<StudyDefinition> define_study(const StudySpec& spec, const std::filesys
                  " does not read back: " + reread.error().message};
   } else {
     // A sensor that measures nothing would fail every case at run time: refuse it here.
-    const solver::RunSettings settings = run_settings(spec.settings);
+    const run::RunSettings settings = run_settings(spec.settings);
     for (const auto& [d, which] : {std::pair<const deck::Deck&, const char*>{with_fixed, "study deck"},
                                    std::pair<const deck::Deck&, const char*>{*reread, "baseline deck"}}) {
       std::vector<std::string> start;
-      auto problems = solver::sensor_problems(d, *field, settings, notes != nullptr ? &start : nullptr);
+      auto problems = run::sensor_problems(d, *field, settings, notes != nullptr ? &start : nullptr);
       if (notes != nullptr)
         for (const std::string& note : start) notes->push_back(std::string(which) + ": " + note);
       if (!problems) return Error{spec.source + ": " + which + ": " + problems.error().message};

@@ -26,7 +26,7 @@ namespace vivfarm::study {
 // `spec_dir`; the current defaults to MoorDyn's file name beside the deck),
 // checks every target against the deck and derives the baseline deck text.
 // `notes`, if given, receives what a run of the study deck and of the baseline deck
-// would warn of its start (solver::sensor_problems), prefixed with which deck.
+// would warn of its start (run::sensor_problems), prefixed with which deck.
 Expected<StudyDefinition> define_study(const StudySpec& spec, const std::filesystem::path& spec_dir,
                                        std::uint64_t seed, std::vector<std::string>* notes = nullptr);
 

@@ -21,7 +21,7 @@ wire::CaseOutcome run_with_solver(const CaseInput& input, const std::atomic<bool
     outcome.set_message(applied.error().message);
     return outcome;
   }
-  solver::RunSettings settings = input.settings;
+  run::RunSettings settings = input.settings;
   bool timed_out = false;
   settings.progress = [&](double) {
     if (cancel.load(std::memory_order_relaxed)) return false;
@@ -31,7 +31,7 @@ wire::CaseOutcome run_with_solver(const CaseInput& input, const std::atomic<bool
     }
     return true;
   };
-  auto run = solver::simulate(deck, *input.current, settings);
+  auto run = run::simulate(deck, *input.current, settings);
   outcome.set_wall_s(elapsed_s());
   if (!run) {
     outcome.set_kind(wire::OUTCOME_INVALID);
@@ -44,7 +44,7 @@ wire::CaseOutcome run_with_solver(const CaseInput& input, const std::atomic<bool
   stats->set_scheme(run->scheme);
   stats->set_t_reached(run->t_end);
   switch (run->status) {
-    case solver::RunStatus::Ok: {
+    case run::RunStatus::Ok: {
       outcome.set_kind(wire::OUTCOME_OK);
       wire::Metrics* metrics = outcome.mutable_metrics();
       metrics->set_e_viv(run->E_VIV);
@@ -52,13 +52,13 @@ wire::CaseOutcome run_with_solver(const CaseInput& input, const std::atomic<bool
       for (double p2p : run->P2P) metrics->add_p2p(p2p);
       break;
     }
-    case solver::RunStatus::Diverged:
+    case run::RunStatus::Diverged:
       outcome.set_kind(wire::OUTCOME_DIVERGED);
       outcome.set_t_diverged(run->t_diverged);
       outcome.set_message(input.context + ": diverged at t = " + std::to_string(run->t_diverged) +
                           " s: " + run->reason);
       break;
-    case solver::RunStatus::Cancelled:
+    case run::RunStatus::Cancelled:
       if (timed_out) {
         outcome.set_kind(wire::OUTCOME_TIMEOUT);
         outcome.set_message(input.context + ": stopped after the wall-time limit of " +

@@ -24,7 +24,7 @@ struct CaseInput {
   std::shared_ptr<const deck::Deck> deck;                 // shared, parsed once per text
   std::shared_ptr<const current::CurrentField> current;   // shared, parsed once per text
   std::vector<std::pair<std::string, double>> overrides;  // path, value; applied in order
-  solver::RunSettings settings;                           // progress is set by the runner
+  run::RunSettings settings;                              // progress is set by the runner
   double wall_limit_s = 0;                                // s, 0 = no limit
   std::string context;                                    // "case 17 (attempt 2)", for messages
 };

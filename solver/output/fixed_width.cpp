@@ -3,7 +3,7 @@
 #include <array>
 #include <charconv>
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 namespace {
 
 // std::to_chars writes what printf's %.Nf / %.Ne write (two-digit exponents,
@@ -40,4 +40,4 @@ void append_csv_value(std::string& row, double value) {
   row.append(format(buf, value, std::chars_format::scientific, 9));
 }
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

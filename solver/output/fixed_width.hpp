@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 
 constexpr int kTimeWidth = 10;
 constexpr int kValueWidth = 20;
@@ -19,4 +19,4 @@ void append_value(std::string& row, double value);  // "       8.5619862e-01"
 void append_csv_time(std::string& row, double t);
 void append_csv_value(std::string& row, double value);
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

@@ -6,7 +6,7 @@
 #include "solver/deck/internal/deck_words.hpp"
 #include "solver/output/segment_forces.hpp"
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 namespace {
 
 using model::Vec3;
@@ -285,4 +285,4 @@ Expected<std::vector<MainChannel>> resolve_main_channels(const deck::Deck& deck,
   return out;
 }
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

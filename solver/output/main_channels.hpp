@@ -17,7 +17,7 @@
 #include "solver/model/model.hpp"
 #include "solver/physics/system.hpp"
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 
 struct MainChannel {
   std::string name;  // as the deck writes it
@@ -33,4 +33,4 @@ Expected<std::vector<MainChannel>> resolve_main_channels(const deck::Deck& deck,
 using PointVelocityReader = std::function<model::Vec3(const physics::System&, const physics::StateVec&)>;
 Expected<PointVelocityReader> point_velocity_reader(const model::Model& model, int point);
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

@@ -5,20 +5,20 @@
 #include "solver/output/output_files.hpp"
 #include "solver/output/text_sink.hpp"
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 namespace {
 
 // "y_z-5", "y_z-10.5": the sensor's requested depth, as the reference
 // sensors.csv names its columns.
-std::string sensor_column(const SensorInfo& s) {
+std::string sensor_column(const run::SensorInfo& s) {
   std::array<char, 32> buf;
   const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), s.z_target);
   return "y_z" + std::string(buf.data(), res.ptr);
 }
 
-class MetricSeriesCsv final : public StepObserver {
+class MetricSeriesCsv final : public run::StepObserver {
  public:
-  MetricSeriesCsv(TextSink sink, const model::Model& model, const std::vector<SensorInfo>& sensors)
+  MetricSeriesCsv(TextSink sink, const model::Model& model, const std::vector<run::SensorInfo>& sensors)
       : sink_(std::move(sink)), n_sensors_(sensors.size()) {
     std::string header = "t,E_VIV,E_drag,P_VIV,P_drag";
     for (const auto& s : sensors) {
@@ -75,12 +75,13 @@ class MetricSeriesCsv final : public StepObserver {
 
 }  // namespace
 
-Expected<std::unique_ptr<StepObserver>> open_metric_series(const std::filesystem::path& path,
-                                                           const model::Model& model,
-                                                           const std::vector<SensorInfo>& sensors) {
+Expected<std::unique_ptr<run::StepObserver>> open_metric_series(const std::filesystem::path& path,
+                                                                const model::Model& model,
+                                                                const std::vector<run::SensorInfo>& sensors) {
   auto sink = TextSink::open(path);
   if (!sink) return sink.error();
-  return std::unique_ptr<StepObserver>(std::make_unique<MetricSeriesCsv>(std::move(*sink), model, sensors));
+  return std::unique_ptr<run::StepObserver>(
+      std::make_unique<MetricSeriesCsv>(std::move(*sink), model, sensors));
 }
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

@@ -5,7 +5,7 @@
 #include "solver/output/segment_forces.hpp"
 #include "solver/output/text_sink.hpp"
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 namespace {
 
 // MoorDyn's order of the line-file blocks, less K (curvature) and b (seabed).
@@ -46,7 +46,7 @@ Block block_of(char flag) {
   }
 }
 
-class LineOutFile final : public StepObserver {
+class LineOutFile final : public run::StepObserver {
  public:
   LineOutFile(TextSink sink, int line, int n_segs, std::string flags)
       : sink_(std::move(sink)), line_(static_cast<std::size_t>(line)), flags_(std::move(flags)) {
@@ -147,13 +147,14 @@ Expected<std::string> line_out_flags(const model::LineModel& line) {
   return out;
 }
 
-Expected<std::unique_ptr<StepObserver>> open_line_out(const std::filesystem::path& path,
-                                                      const model::Model& model, int line,
-                                                      const std::string& flags) {
+Expected<std::unique_ptr<run::StepObserver>> open_line_out(const std::filesystem::path& path,
+                                                           const model::Model& model, int line,
+                                                           const std::string& flags) {
   auto sink = TextSink::open(path);
   if (!sink) return sink.error();
   const int n_segs = model.lines[static_cast<std::size_t>(line)].n_segs;
-  return std::unique_ptr<StepObserver>(std::make_unique<LineOutFile>(std::move(*sink), line, n_segs, flags));
+  return std::unique_ptr<run::StepObserver>(
+      std::make_unique<LineOutFile>(std::move(*sink), line, n_segs, flags));
 }
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

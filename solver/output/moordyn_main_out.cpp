@@ -2,10 +2,10 @@
 #include "solver/output/output_files.hpp"
 #include "solver/output/text_sink.hpp"
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 namespace {
 
-class MainOutFile final : public StepObserver {
+class MainOutFile final : public run::StepObserver {
  public:
   MainOutFile(TextSink sink, std::vector<MainChannel> channels)
       : sink_(std::move(sink)), channels_(std::move(channels)) {
@@ -38,11 +38,12 @@ class MainOutFile final : public StepObserver {
 
 }  // namespace
 
-Expected<std::unique_ptr<StepObserver>> open_main_out(const std::filesystem::path& path,
-                                                      std::vector<MainChannel> channels) {
+Expected<std::unique_ptr<run::StepObserver>> open_main_out(const std::filesystem::path& path,
+                                                           std::vector<MainChannel> channels) {
   auto sink = TextSink::open(path);
   if (!sink) return sink.error();
-  return std::unique_ptr<StepObserver>(std::make_unique<MainOutFile>(std::move(*sink), std::move(channels)));
+  return std::unique_ptr<run::StepObserver>(
+      std::make_unique<MainOutFile>(std::move(*sink), std::move(channels)));
 }
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

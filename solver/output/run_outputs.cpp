@@ -4,12 +4,12 @@
 
 #include "solver/output/output_files.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 
-Expected<std::vector<std::unique_ptr<StepObserver>>> make_run_outputs(
+Expected<std::vector<std::unique_ptr<run::StepObserver>>> make_run_outputs(
     const deck::Deck& deck, const model::Model& model, const RunSettings& settings,
-    const std::vector<SensorInfo>& sensors) {
-  std::vector<std::unique_ptr<StepObserver>> out;
+    const std::vector<run::SensorInfo>& sensors) {
+  std::vector<std::unique_ptr<run::StepObserver>> out;
   const std::filesystem::path& dir = settings.out_dir;
   if (dir.empty()) return out;
   // Everything that can be refused is checked before any file is made.
@@ -48,4 +48,4 @@ Expected<std::vector<std::unique_ptr<StepObserver>>> make_run_outputs(
   return out;
 }
 
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

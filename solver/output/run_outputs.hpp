@@ -12,11 +12,10 @@
 #include "solver/run/simulate.hpp"
 #include "solver/run/step_observer.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 
-Expected<std::vector<std::unique_ptr<StepObserver>>> make_run_outputs(const deck::Deck& deck,
-                                                                      const model::Model& model,
-                                                                      const RunSettings& settings,
-                                                                      const std::vector<SensorInfo>& sensors);
+Expected<std::vector<std::unique_ptr<run::StepObserver>>> make_run_outputs(
+    const deck::Deck& deck, const model::Model& model, const RunSettings& settings,
+    const std::vector<run::SensorInfo>& sensors);
 
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

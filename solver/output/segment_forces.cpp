@@ -1,6 +1,6 @@
 #include "solver/output/segment_forces.hpp"
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 namespace {
 
 std::size_t at(int j) { return static_cast<std::size_t>(j); }
@@ -31,4 +31,4 @@ double node_tension(const model::LineModel& line, const physics::LineWork& w, in
   return 0.5 * sum.norm();
 }
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

@@ -6,7 +6,7 @@
 #include "solver/model/model.hpp"
 #include "solver/physics/line_forces.hpp"
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 
 // N, the axial spring force EA (l_s - l) / l along the segment; zero when slack.
 model::Vec3 segment_spring_force(const model::LineModel& line, const physics::LineWork& w, int j);
@@ -19,4 +19,4 @@ double segment_strain_rate(const model::LineModel& line, const physics::LineWork
 // node the mean of the two adjacent segments' spring plus damping forces.
 double node_tension(const model::LineModel& line, const physics::LineWork& w, int node);
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

@@ -3,7 +3,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 namespace {
 
 // Large enough that a line file of a 40-segment cable (about 10 kB a row)
@@ -57,4 +57,4 @@ Status TextSink::close() {
                (write_errno_ != 0 ? std::strerror(write_errno_) : "write failed")};
 }
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

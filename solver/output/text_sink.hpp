@@ -12,7 +12,7 @@
 
 #include "base/expected.hpp"
 
-namespace vivfarm::solver::output {
+namespace vivfarm::output {
 
 class TextSink {
  public:
@@ -44,4 +44,4 @@ class TextSink {
   int write_errno_ = 0;  // errno of the first failed write
 };
 
-}  // namespace vivfarm::solver::output
+}  // namespace vivfarm::output

@@ -7,7 +7,7 @@
 #include "solver/integrate/auto_scheme.hpp"
 #include "solver/integrate/stepper.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 namespace {
 
 std::vector<double> end_tensions(const physics::System& sys) {
@@ -188,4 +188,4 @@ RelaxationReport make_initial_state(physics::System& sys, const deck::Options& o
   return rep;
 }
 
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

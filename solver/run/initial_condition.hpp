@@ -12,7 +12,7 @@
 #include "solver/deck/deck.hpp"
 #include "solver/physics/system.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 
 struct RelaxationReport {
   bool relaxed = false;     // a relaxation ran
@@ -34,4 +34,4 @@ inline constexpr double kMaxSteps = 1e12;
 RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt, double dt,
                                     double rms_memory, physics::StateVec& x);
 
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

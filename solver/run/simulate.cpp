@@ -14,7 +14,7 @@
 #include "solver/physics/kinked_substeps.hpp"
 #include "solver/run/initial_condition.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 namespace {
 
 // A run is diverged when the state stops being finite, a node wanders farther
@@ -338,4 +338,4 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   return res;
 }
 
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

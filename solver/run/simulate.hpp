@@ -12,7 +12,7 @@
 #include "solver/current/current_field.hpp"
 #include "solver/deck/deck.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 
 struct RunSettings {
   double t_end = 10.0;                               // s
@@ -76,4 +76,4 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck,
                                                    const RunSettings& settings,
                                                    std::vector<std::string>* notes = nullptr);
 
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

@@ -6,7 +6,7 @@
 #include "solver/metrics/run_metrics.hpp"
 #include "solver/physics/system.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 
 class StepObserver {
  public:
@@ -18,4 +18,4 @@ class StepObserver {
   virtual Status finish() { return ok_status(); }
 };
 
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

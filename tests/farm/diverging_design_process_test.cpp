@@ -36,7 +36,7 @@ TEST(DivergingDesignProcess, RecordedFailedWithItsTimeAndTheStudyCompletes) {
   ASSERT_TRUE(definition) << definition.error().message;
   auto current = current::read_current_text(definition->current_text, definition->current_kind, "current");
   ASSERT_TRUE(current) << current.error().message;
-  const solver::RunSettings settings = study::run_settings(definition->settings);
+  const run::RunSettings settings = study::run_settings(definition->settings);
   std::set<std::int64_t> with_result;
   for (const auto& r : study.results) with_result.insert(r.case_id);
 
@@ -47,9 +47,9 @@ TEST(DivergingDesignProcess, RecordedFailedWithItsTimeAndTheStudyCompletes) {
     ASSERT_TRUE(c) << c.error().message;
     auto deck = study::case_deck(*definition, *c);
     ASSERT_TRUE(deck) << deck.error().message;
-    auto direct = solver::simulate(*deck, *current, settings);
+    auto direct = run::simulate(*deck, *current, settings);
     ASSERT_TRUE(direct) << direct.error().message;
-    if (direct->status == solver::RunStatus::Diverged) {
+    if (direct->status == run::RunStatus::Diverged) {
       ++diverged;
       EXPECT_EQ(record.state, storage::CaseState::failed) << "case " << id;
       EXPECT_EQ(record.failure_kind, "diverged") << "case " << id;

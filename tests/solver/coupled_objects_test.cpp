@@ -21,22 +21,22 @@ std::string deck_with_fairlead(const std::string& fairlead) {
   return d.str();
 }
 
-solver::RunResult run(const std::string& text) {
+run::RunResult run(const std::string& text) {
   auto deck = deck::read_deck_text(text, "c.dat");
   EXPECT_TRUE(deck.ok()) << (deck.ok() ? "" : deck.error().message);
   if (!deck) return {};
   const auto current = current::CurrentField::steady({-25, 0}, {{1.0, 0.3, 0}, {1.0, 0.3, 0}});
-  solver::RunSettings s;
+  run::RunSettings s;
   s.t_end = 0.5;
   s.window_b = 0.5;
   s.sensor_z = {-10};
-  auto r = solver::simulate(*deck, current, s);
+  auto r = run::simulate(*deck, current, s);
   EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
-  return r.ok() ? *r : solver::RunResult{};
+  return r.ok() ? *r : run::RunResult{};
 }
 
 TEST(CoupledObjects, ACoupledFairleadRunsAsAFixedOneAndIsNamedInAWarning) {
-  const solver::RunResult fixed = run(deck_with_fairlead("Fixed"));
+  const run::RunResult fixed = run(deck_with_fairlead("Fixed"));
   ASSERT_GT(std::abs(fixed.E_drag), 0.0);  // a run that does something
   ASSERT_GT(fixed.P2P.at(0), 0.0);
   for (const char* word : {"Vessel", "Coupled", "Cpld", "Turbine1"}) {
@@ -46,7 +46,7 @@ TEST(CoupledObjects, ACoupledFairleadRunsAsAFixedOneAndIsNamedInAWarning) {
     ASSERT_EQ(deck->warnings.size(), 1u) << word;  // the fairlead row is line 11 of DeckText's layout
     EXPECT_NE(deck->warnings[0].find("c.dat:11: point 2 is coupled"), std::string::npos) << deck->warnings[0];
     EXPECT_NE(deck->warnings[0].find("held where the deck puts it"), std::string::npos) << deck->warnings[0];
-    const solver::RunResult coupled = run(text);
+    const run::RunResult coupled = run(text);
     EXPECT_EQ(coupled.E_drag, fixed.E_drag) << word;
     EXPECT_EQ(coupled.E_VIV, fixed.E_VIV) << word;
     EXPECT_EQ(coupled.P2P, fixed.P2P) << word;
@@ -74,7 +74,7 @@ std::string deck_with_top_on(const std::string& holder, const std::string& attac
 
 TEST(CoupledObjects, ACoupledBodyOrRodRunsAsAFixedOne) {
   for (const char* holder : {"body", "rod"}) {
-    const solver::RunResult fixed = run(deck_with_top_on(holder, "Fixed"));
+    const run::RunResult fixed = run(deck_with_top_on(holder, "Fixed"));
     ASSERT_GT(std::abs(fixed.E_drag), 0.0) << holder;
     const std::string text = deck_with_top_on(holder, "Coupled");
     auto deck = deck::read_deck_text(text, "c.dat");
@@ -82,7 +82,7 @@ TEST(CoupledObjects, ACoupledBodyOrRodRunsAsAFixedOne) {
     ASSERT_EQ(deck->warnings.size(), 1u) << holder;
     EXPECT_NE(deck->warnings[0].find(std::string(holder) + " 1 is coupled"), std::string::npos)
         << deck->warnings[0];
-    const solver::RunResult coupled = run(text);
+    const run::RunResult coupled = run(text);
     EXPECT_EQ(coupled.E_drag, fixed.E_drag) << holder;
     EXPECT_EQ(coupled.P2P, fixed.P2P) << holder;
   }

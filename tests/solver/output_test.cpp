@@ -23,7 +23,7 @@
 #include "solver/deck/deck_reader.hpp"
 #include "solver/run/simulate.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -354,4 +354,4 @@ TEST_F(RunOutputs, UnwritableFolderIsAnErrorNamingIt) {
 }
 
 }  // namespace
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

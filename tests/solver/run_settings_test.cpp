@@ -13,7 +13,7 @@
 #include "solver/deck/deck_reader.hpp"
 #include "solver/run/simulate.hpp"
 
-namespace vivfarm::solver {
+namespace vivfarm::run {
 namespace {
 
 class RunSettingsCheck : public ::testing::Test {
@@ -142,4 +142,4 @@ TEST_F(RunSettingsCheck, TheReportedWindowAndEndAreTheOnesApplied) {
 }
 
 }  // namespace
-}  // namespace vivfarm::solver
+}  // namespace vivfarm::run

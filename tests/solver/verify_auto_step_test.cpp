@@ -163,12 +163,12 @@ TEST(AutoStep, WithSlidersSplitsTheChordsAndTakesTheCablesStep) {
   const deck::Deck deck = with_chord_ea(*d, 1e10);  // BA 1e4 N s
   auto cur = current::read_deck_current(deck);
   ASSERT_TRUE(cur.ok()) << cur.error().message;
-  solver::RunSettings rs;
+  run::RunSettings rs;
   rs.t_end = 2.0;
   rs.scheme = "auto";
-  auto r = solver::simulate(deck, *cur, rs);
+  auto r = run::simulate(deck, *cur, rs);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_EQ(r->status, solver::RunStatus::Ok) << r->reason;
+  EXPECT_EQ(r->status, run::RunStatus::Ok) << r->reason;
   EXPECT_NEAR(r->dt, dt_at[1], 0.01 * dt_at[1]);
   std::printf("EA 1e10, 2 s: %lld steps of %.4g s, P2P %.4f %.4f %.4f m\n", static_cast<long long>(r->steps),
               r->dt, r->P2P[0], r->P2P[1], r->P2P[2]);
@@ -183,7 +183,7 @@ std::vector<std::vector<double>> cable_y(const deck::Deck& deck, const current::
   rig.model().viv_memory_in_state = true;  // auto's and rk4c's continuous VIV memory
   physics::System sys(rig.model());
   StateVec x;
-  solver::make_initial_state(sys, deck.options, dt, 0.05, x);
+  run::make_initial_state(sys, deck.options, dt, 0.05, x);
   auto st = stepper(scheme, dt, true);
   const auto& m = rig.model();
   const auto sample = [&] {
@@ -291,19 +291,19 @@ TEST(AutoStep, AnUndampedChainStepsWithinTheImaginaryLimit) {
   auto deck = deck::read_deck_text(undamped_chain(), "chain.dat");
   ASSERT_TRUE(deck.ok()) << deck.error().message;
   const auto run = [&](const std::string& scheme, std::optional<double> dt) {
-    solver::RunSettings s;
+    run::RunSettings s;
     s.t_end = 10;
     s.window_b = 10;
     s.sensor_z = {-7};
     s.scheme = scheme;
     s.dt = dt;
-    auto r = solver::simulate(*deck, current::CurrentField{}, s);
+    auto r = run::simulate(*deck, current::CurrentField{}, s);
     EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
-    return r.ok() ? *r : solver::RunResult{};
+    return r.ok() ? *r : run::RunResult{};
   };
-  const solver::RunResult a = run("auto", std::nullopt);
+  const run::RunResult a = run("auto", std::nullopt);
   std::printf("auto: %s\n", a.scheme_detail.c_str());
-  EXPECT_EQ(a.status, solver::RunStatus::Ok);
+  EXPECT_EQ(a.status, run::RunStatus::Ok);
   // The chain's top axial mode, 2 sqrt(EA / (l m)) with l 0.5 m and m 10 kg: 283 1/s; the
   // step stays within 0.9 of the imaginary limit over it.
   const double top_mode = 2 * std::sqrt(1e5 / (0.5 * 10));
@@ -311,9 +311,9 @@ TEST(AutoStep, AnUndampedChainStepsWithinTheImaginaryLimit) {
             integrate::kDirectionMargin * integrate::kLsrk54ImagStabilityLimit / top_mode * (1 + 1e-12));
   // The step of the real-axis rule on its rho(J) (198.8 1/s) is unstable here: auto's step
   // before the rule looked at the eigenvalues' direction.
-  const solver::RunResult real_rule =
+  const run::RunResult real_rule =
       run("lsrk54", integrate::kAutoStabilityFraction * integrate::kLsrk54RealStabilityLimit / 198.8);
-  EXPECT_EQ(real_rule.status, solver::RunStatus::Diverged);
+  EXPECT_EQ(real_rule.status, run::RunStatus::Diverged);
 }
 
 TEST(AutoStep, AModelWithNothingFreeRuns) {
@@ -326,14 +326,14 @@ TEST(AutoStep, AModelWithNothingFreeRuns) {
   d.options = {"rk4 tScheme", "0.002 dtM", "100 WtrDpth", "0 Currents", "0 TmaxIC"};
   auto deck = deck::read_deck_text(d.str(), "held.dat");
   ASSERT_TRUE(deck.ok()) << deck.error().message;
-  solver::RunSettings s;
+  run::RunSettings s;
   s.t_end = 0.5;
   s.window_b = 0.5;
   s.scheme = "auto";
   s.sensors_must_measure = false;  // every node is held: the sensors warn
-  auto r = solver::simulate(*deck, current::CurrentField{}, s);
+  auto r = run::simulate(*deck, current::CurrentField{}, s);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_EQ(r->status, solver::RunStatus::Ok);
+  EXPECT_EQ(r->status, run::RunStatus::Ok);
   EXPECT_GE(r->steps, 1);
   EXPECT_TRUE(std::isfinite(r->dt) && r->dt > 0) << r->dt;
   EXPECT_EQ(r->E_VIV, 0.0);
@@ -351,13 +351,13 @@ TEST(AutoStep, AChordFarTooShortForItsMassDivergesAndSaysWhy) {
                             [](const deck::Line& l) { return l.type == "bungee1"; });
   ASSERT_NE(chord, deck.lines.end());
   chord->unstretched_length = 1e-9;
-  solver::RunSettings s;
+  run::RunSettings s;
   s.t_end = 0.01;
   s.window_b = 0.01;
   s.scheme = "auto";
-  auto r = solver::simulate(deck, current::CurrentField{}, s);
+  auto r = run::simulate(deck, current::CurrentField{}, s);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_EQ(r->status, solver::RunStatus::Diverged);
+  EXPECT_EQ(r->status, run::RunStatus::Diverged);
   EXPECT_NE(r->reason.find("needed more than 100000 sub-steps"), std::string::npos) << r->reason;
 }
 

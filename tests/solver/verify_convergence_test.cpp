@@ -55,19 +55,19 @@ current::CurrentField ramped_current() {
                                         {{0, 0, 0}, {0, 0, 0}, {1.0, 0.6, 0}, {1.0, 0.6, 0}});
 }
 
-solver::RunResult run(double h, bool viv, const std::string& scheme = "rk4",
-                      const current::CurrentField& current = steady_current()) {
+run::RunResult run(double h, bool viv, const std::string& scheme = "rk4",
+                   const current::CurrentField& current = steady_current()) {
   auto d = deck::read_deck_text(cable_deck(viv), "cable.dat");
   EXPECT_TRUE(d.ok());
-  solver::RunSettings s;
+  run::RunSettings s;
   s.t_end = kTEnd;
   s.dt = h;
   s.scheme = scheme;
   s.sensor_z = {-10};
   s.window_b = kTEnd;
-  auto r = solver::simulate(*d, current, s);
+  auto r = run::simulate(*d, current, s);
   EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
-  return r.ok() ? *r : solver::RunResult{};
+  return r.ok() ? *r : run::RunResult{};
 }
 
 // Observed order from errors at h and h/2.
@@ -144,7 +144,7 @@ TEST(Convergence, MetricsConvergeAtTheirQuadraturesOrder) {
   // so it converges like the state, at RK4's order 4. (An extreme inside the
   // window would be sampled to O(dt^2).)
   const std::vector<double> h{2e-3, 1e-3, 5e-4};
-  std::vector<solver::RunResult> r;
+  std::vector<run::RunResult> r;
   for (double dt : h) r.push_back(run(dt, false));
   ASSERT_EQ(r.size(), 3u);
   const double pd = order3(r[0].E_drag, r[1].E_drag, r[2].E_drag);
@@ -170,7 +170,7 @@ TEST(Convergence, VivMetricsConvergeAtFirstOrder) {
   // and use the previous evaluation's acceleration: both O(dt), so the whole
   // run is first order in dt whatever the scheme (error ratio 2).
   const std::vector<double> h{1e-3, 5e-4, 2.5e-4};
-  std::vector<solver::RunResult> r;
+  std::vector<run::RunResult> r;
   for (double dt : h) r.push_back(run(dt, true));
   ASSERT_EQ(r.size(), 3u);
   const double pv = order3(r[0].E_VIV, r[1].E_VIV, r[2].E_VIV);

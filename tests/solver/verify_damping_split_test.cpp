@@ -80,28 +80,28 @@ TEST(DampingSplit, TheAxialBoundCoversATautLinesModes) {
 
 // The example bare cable under P1, 2 s: its step limit is the axial damping
 // (rho(J) = 8617 1/s, so lsrk54 is unstable above 4.6567 / 8617 = 5.4e-4 s).
-solver::RunResult bare_cable(const std::string& scheme, std::optional<double> dt) {
+run::RunResult bare_cable(const std::string& scheme, std::optional<double> dt) {
   const std::string dir = std::string(VIVFARM_SOURCE_DIR) + "/examples/decks/p1";
   auto d = deck::read_deck_file(dir + "/cable_baseline.dat");
   EXPECT_TRUE(d.ok());
   auto cur = current::read_deck_current(*d);
   EXPECT_TRUE(cur.ok());
-  solver::RunSettings s;
+  run::RunSettings s;
   s.t_end = 2.0;
   s.window_b = 2.0;
   s.scheme = scheme;
   s.dt = dt;
-  auto r = solver::simulate(*d, *cur, s);
+  auto r = run::simulate(*d, *cur, s);
   EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
-  return r.ok() ? *r : solver::RunResult{};
+  return r.ok() ? *r : run::RunResult{};
 }
 
 TEST(DampingSplit, StableAndAccurateWhereLsrk54Diverges) {
   const auto fine = bare_cable("rk4c", 5e-5);
   const auto plain = bare_cable("lsrk54", 8e-4);
-  EXPECT_EQ(plain.status, solver::RunStatus::Diverged);  // 8e-4 * 8617 = 6.9 > 4.6567
+  EXPECT_EQ(plain.status, run::RunStatus::Diverged);  // 8e-4 * 8617 = 6.9 > 4.6567
   const auto split = bare_cable("lsrk54-damp", 8e-4);
-  ASSERT_EQ(split.status, solver::RunStatus::Ok);
+  ASSERT_EQ(split.status, run::RunStatus::Ok);
   // The bar for the bare cable is 1 %; measured over 10 s: at most 0.08 %.
   EXPECT_NEAR(split.E_VIV, fine.E_VIV, 0.01 * std::abs(fine.E_VIV));
   EXPECT_NEAR(split.E_drag, fine.E_drag, 0.01 * std::abs(fine.E_drag));
@@ -110,7 +110,7 @@ TEST(DampingSplit, StableAndAccurateWhereLsrk54Diverges) {
   // And auto, which takes this scheme here at 0.9 of lsrk54's imaginary limit over
   // hypot(rho(J) of the rest at t = 0, 878 1/s; the bound, 4328 1/s) = 4416 1/s: 6.8e-4 s.
   const auto aut = bare_cable("auto", std::nullopt);
-  ASSERT_EQ(aut.status, solver::RunStatus::Ok);
+  ASSERT_EQ(aut.status, run::RunStatus::Ok);
   EXPECT_NEAR(aut.dt, integrate::kDampBoundFraction * integrate::kLsrk54ImagStabilityLimit / 4416.0, 1e-6);
   EXPECT_NEAR(aut.E_VIV, fine.E_VIV, 0.01 * std::abs(fine.E_VIV));
   EXPECT_NEAR(aut.E_drag, fine.E_drag, 0.01 * std::abs(fine.E_drag));

@@ -105,11 +105,11 @@ TEST_P(MoorDynParity, MetricsOverTenSecondsMatchMoorDyn) {
   const deck::Deck d = reference_deck(c.name);
   auto cur = current::read_deck_current(d);
   ASSERT_TRUE(cur.ok()) << cur.error().message;
-  solver::RunSettings s;  // t_end 10, window [0, 10], sensors -5, -10, -19: the reference's
+  run::RunSettings s;  // t_end 10, window [0, 10], sensors -5, -10, -19: the reference's
   s.rod_end_moments = c.rod_end_moments;
-  auto r = solver::simulate(d, *cur, s);
+  auto r = run::simulate(d, *cur, s);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  ASSERT_EQ(r->status, solver::RunStatus::Ok) << r->reason;
+  ASSERT_EQ(r->status, run::RunStatus::Ok) << r->reason;
   EXPECT_EQ(r->scheme, "rk4");  // the deck's tScheme and dtM, as MoorDyn steps it
   EXPECT_DOUBLE_EQ(r->dt, 1e-4);
   EXPECT_NEAR(r->t_end, 10.0, 1e-9);
@@ -153,7 +153,7 @@ TEST_P(MoorDynParity, SensorTimeSeriesTrackMoorDynOverTheFirstTwoSeconds) {
   ASSERT_TRUE(made.ok()) << made.error().message;
   auto& stepper = *made;
   physics::StateVec x;
-  solver::make_initial_state(sys, d.options, ss.dt, ss.rms_memory, x);  // steady_uniform relaxes
+  run::make_initial_state(sys, d.options, ss.dt, ss.rms_memory, x);  // steady_uniform relaxes
 
   const nlohmann::json ref = reference_metrics(c.name);
   std::vector<std::pair<int, int>> nodes;  // (model line index, node)

@@ -14,7 +14,7 @@ namespace vivfarm::verify {
 namespace {
 
 struct Relaxed {
-  solver::RelaxationReport report;
+  run::RelaxationReport report;
   StateVec positions, start;  // the relaxed and the straight starting positions
 };
 
@@ -29,7 +29,7 @@ Relaxed relax(int ic_gen_dynamic) {
   Relaxed r;
   r.start = rig.sys().initial_state().head(rig.model().n_pos);
   StateVec x;
-  r.report = solver::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
+  r.report = run::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
   r.positions = x.head(rig.model().n_pos);
   return r;
 }
@@ -54,12 +54,12 @@ TEST(Relaxation, StaticAndDynamicReachTheSameShapeOfTheBnesCable) {
 
 // The static solver's stopping rule (residual relative to the start's, capped at g,
 // floored at 1e-9 m/s^2) on two edge cases.
-solver::RelaxationReport relax_text(const std::string& text) {
+run::RelaxationReport relax_text(const std::string& text) {
   Rig rig(text);
   EXPECT_TRUE(rig.ok()) << rig.error();
   if (!rig.ok()) return {};
   StateVec x;
-  return solver::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
+  return run::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
 }
 
 TEST(Relaxation, AStartAlreadyAtRestHasConvergedAtOnce) {

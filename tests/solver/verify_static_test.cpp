@@ -32,8 +32,8 @@ std::vector<std::string> still_water_options(double t_max) {
           num(t_max) + " TmaxIC",  "0 ICgenDynamic", num(1e-9 / kG) + " threshIC"};
 }
 
-solver::RelaxationReport relax(Rig& rig, StateVec& x) {
-  return solver::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
+run::RelaxationReport relax(Rig& rig, StateVec& x) {
+  return run::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
 }
 
 double wet_weight_per_length() { return (kW - kRho * kPi / 4 * kD * kD) * kG; }  // N/m
@@ -154,12 +154,12 @@ TEST(StaticTension, APointsForceChannelAddsItsOwnWeightAndRefusesAFreePoint) {
   rig.sys().derivative(0.0, x, dx, {});
   deck::Deck with_outputs = rig.deck();
   with_outputs.outputs = {"POINT1FZ"};
-  auto channels = solver::output::resolve_main_channels(with_outputs, rig.model());
+  auto channels = output::resolve_main_channels(with_outputs, rig.model());
   ASSERT_TRUE(channels) << channels.error().message;
   const double own = (kRho * 0.001 - 3.0) * kG;  // N, buoyancy minus weight
   EXPECT_NEAR((*channels)[0].read(0.0, rig.sys(), x), rig.sys().lines()[0].force[0].z() + own, 1e-9);
   with_outputs.outputs = {"POINT2FZ"};
-  auto free_point = solver::output::resolve_main_channels(with_outputs, rig.model());
+  auto free_point = output::resolve_main_channels(with_outputs, rig.model());
   ASSERT_FALSE(free_point);
   EXPECT_NE(free_point.error().message.find("the net force of a Free point"), std::string::npos)
       << free_point.error().message;
@@ -220,7 +220,7 @@ TEST(StaticTension, CatenaryBetweenTwoSupportsMatchesTheChainAndTheElasticCatena
   // the chain's H inward and half the wet weight down each, by symmetry; T its magnitude.
   deck::Deck with_outputs = rig.deck();
   with_outputs.outputs = {"POINT1FX", "POINT1FZ", "POINT2FX", "POINT2FZ", "POINT2T", "POINT1FY"};
-  auto channels = solver::output::resolve_main_channels(with_outputs, rig.model());
+  auto channels = output::resolve_main_channels(with_outputs, rig.model());
   ASSERT_TRUE(channels) << channels.error().message;
   std::vector<double> v;
   for (const auto& c : *channels) v.push_back(c.read(0.0, rig.sys(), x));

@@ -20,13 +20,13 @@ namespace vivfarm::verify {
 namespace {
 
 std::vector<double> objectives(const deck::Deck& deck, const current::CurrentField& cur) {
-  solver::RunSettings s;
+  run::RunSettings s;
   s.t_end = 10.0;
   s.scheme = "auto";
-  const auto r = solver::simulate(deck, cur, s);
+  const auto r = run::simulate(deck, cur, s);
   EXPECT_TRUE(static_cast<bool>(r));
   if (!r) return {};
-  EXPECT_EQ(r->status, solver::RunStatus::Ok);
+  EXPECT_EQ(r->status, run::RunStatus::Ok);
   return {r->E_VIV, r->E_drag, r->P2P.at(0), r->P2P.at(1), r->P2P.at(2)};
 }
 
