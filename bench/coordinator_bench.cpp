@@ -45,7 +45,7 @@
 #include "solver/current/current_reader.hpp"
 #include "solver/deck/deck_reader.hpp"
 #include "storage/study_db.hpp"
-#include "study/storage_adapter.hpp"
+#include "study/settings_codec.hpp"
 #include "study/study_builder.hpp"
 #include "worker/case_runner.hpp"
 
@@ -59,8 +59,8 @@ constexpr int kDriverThreads = 2;
 constexpr auto kRunBound = std::chrono::seconds(600);
 
 struct Study {
-  vivfarm::storage::StudyDefinition definition;
-  std::vector<vivfarm::storage::CaseDefinition> cases;
+  vivfarm::study::StudyDefinition definition;
+  std::vector<vivfarm::study::CaseDef> cases;
 };
 
 Study make_study(const fs::path& dir, int designs, double t_end) {
@@ -82,7 +82,7 @@ Study make_study(const fs::path& dir, int designs, double t_end) {
     std::fprintf(stderr, "coordinator_bench: %s\n", built.error().message.c_str());
     std::exit(1);
   }
-  return {vivfarm::study::to_storage(built->definition), vivfarm::study::to_storage(built->cases)};
+  return {built->definition, built->cases};
 }
 
 // What a connection needs to really run a case.
@@ -92,7 +92,7 @@ struct SolverInputs {
   vivfarm::worker::CaseRunner runner = vivfarm::worker::solver_case_runner();
 };
 
-SolverInputs parse_inputs(const vivfarm::storage::StudyDefinition& d) {
+SolverInputs parse_inputs(const vivfarm::study::StudyDefinition& d) {
   SolverInputs in;
   auto design = vivfarm::deck::read_deck_text(d.deck_text, "bench deck");
   auto baseline = vivfarm::deck::read_deck_text(d.baseline_deck_text, "bench baseline");
@@ -114,12 +114,12 @@ vivfarm::worker::CaseInput input_of(const vivfarm::wire::CaseAssignment& a, cons
   in.deck = a.deck_hash() == baseline_hash ? s.baseline : s.design;
   in.current = s.current;
   for (const auto& o : a.overrides()) in.overrides.emplace_back(o.path(), o.value());
-  in.settings.t_end = a.settings().t_end();
-  if (a.settings().has_dt()) in.settings.dt = a.settings().dt();
-  in.settings.scheme = a.settings().scheme();
-  in.settings.sensor_z.assign(a.settings().sensor_z().begin(), a.settings().sensor_z().end());
-  in.settings.window_a = a.settings().window_a();
-  in.settings.window_b = a.settings().window_b();
+  auto settings = vivfarm::study::settings_from_json(a.settings_json());
+  if (!settings) {
+    std::fprintf(stderr, "coordinator_bench: %s\n", settings.error().message.c_str());
+    std::exit(1);
+  }
+  in.settings = vivfarm::study::run_settings(*settings);
   in.context = "bench case " + std::to_string(a.case_id());
   return in;
 }
@@ -261,8 +261,8 @@ struct Figures {
 Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int connections, int credit,
                  bool simulate, const SolverInputs& solver, const vivfarm::wire::CaseOutcome& answer) {
   const fs::path db = dir / ("bench-" + std::to_string(connections) + (simulate ? "-sim" : "") + ".db");
-  std::vector<vivfarm::storage::CaseDefinition> subset(study.cases.begin(),
-                                                       study.cases.begin() + static_cast<long>(cases));
+  std::vector<vivfarm::study::CaseDef> subset(study.cases.begin(),
+                                              study.cases.begin() + static_cast<long>(cases));
   {
     auto made = vivfarm::storage::StudyDb::create(db.string(), study.definition, subset, true);
     if (!made) {
@@ -357,7 +357,9 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
   if (reader) {
     auto snapshot = reader->load_snapshot();
     if (snapshot)
-      f.front = vivfarm::results::rebuild_front(snapshot->cases, snapshot->results).archive.size();
+      f.front = vivfarm::results::rebuild_front(snapshot->cases, snapshot->results,
+                                                snapshot->definition.objective_names.size())
+                    .archive.size();
     auto counts = reader->state_counts();
     if (counts && counts->done != static_cast<std::int64_t>(cases)) {
       std::fprintf(stderr, "coordinator_bench: only %lld of %zu cases recorded done\n",
@@ -407,10 +409,7 @@ int main(int argc, char** argv) {
   // The answer mode's outcome: the baseline really simulated once.
   vivfarm::wire::CaseAssignment baseline;
   baseline.set_deck_hash(vivfarm::proto::content_hash(study.definition.baseline_deck_text));
-  baseline.mutable_settings()->set_t_end(t_end);
-  baseline.mutable_settings()->set_scheme("auto");
-  for (double z : {-5.0, -10.0, -19.0}) baseline.mutable_settings()->add_sensor_z(z);
-  baseline.mutable_settings()->set_window_b(t_end);
+  baseline.set_settings_json(vivfarm::study::settings_to_json(study.definition.settings));
   std::atomic<bool> cancel{false};
   const vivfarm::wire::CaseOutcome answer =
       solver.runner(input_of(baseline, solver, baseline.deck_hash()), cancel);

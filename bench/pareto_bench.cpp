@@ -16,7 +16,8 @@
 
 namespace {
 
-using vivfarm::results::kObjectiveCount;
+// J of a study with the paper's three sensors: |E_drag|, |E_VIV|, P2P1..P2P3.
+constexpr std::size_t kObjectiveCount = 5;
 using Points = std::vector<std::array<double, kObjectiveCount>>;
 
 // uniform: independent U(0,1). correlated: a shared "badness" plus small
@@ -79,7 +80,7 @@ int main(int argc, char** argv) {
   // What the coordinator does per result: archive update plus re-selection
   // of the design nearest the baseline-scaled origin whenever the front changes.
   const Points points = make_points("uniform", n, seed + 1);
-  vivfarm::results::StudyFront front;
+  vivfarm::results::StudyFront front(kObjectiveCount);
   vivfarm::storage::CaseResult baseline;
   baseline.metrics = {0.5, 0.5, {0.5, 0.5, 0.5}};
   vivfarm::results::offer_result(front, baseline, true);

@@ -18,24 +18,26 @@ namespace {
 
 using namespace vivfarm::storage;
 
-StudyDefinition bench_definition() {
-  StudyDefinition d;
+vivfarm::study::StudyDefinition bench_definition() {
+  vivfarm::study::StudyDefinition d;
   d.spec_text = "# storage benchmark\n";
   d.spec_name = "storage_bench";
   d.deck_text = std::string(20000, 'd');  // about the size of the paper's deck
   d.baseline_deck_text = std::string(20000, 'b');
   d.current_text = std::string(50000, 'c');
-  d.settings_json = R"({"t_end":10,"dt":null,"scheme":"auto","sensor_z":[-5,-10,-19],"window":[0,10]})";
   d.variable_names = {"m1", "m2", "m3", "EA1", "EA2", "EA3"};
   return d;
 }
 
-std::vector<CaseDefinition> bench_cases(std::int64_t n) {
-  std::vector<CaseDefinition> cases;
-  cases.push_back({0, true, "{}", "[]"});
+std::vector<vivfarm::study::CaseDef> bench_cases(std::int64_t n) {
+  std::vector<vivfarm::study::CaseDef> cases(1);
+  cases[0].deck_ref = vivfarm::study::kDeckRefBaseline;
   for (std::int64_t id = 1; id < n; ++id) {
-    cases.push_back({id, false, R"({"m1":1.25,"m2":2.5,"m3":3.75,"EA1":1e6,"EA2":2e6,"EA3":3e6})",
-                     R"([["point.3.mass",1.25],["point.4.mass",2.5],["linetype.2.EA",1e6]])"});
+    vivfarm::study::CaseDef c;
+    c.id = id;
+    c.design = {{"m1", 1.25}, {"m2", 2.5}, {"m3", 3.75}, {"EA1", 1e6}, {"EA2", 2e6}, {"EA3", 3e6}};
+    c.overrides = {{"point.3.mass", 1.25}, {"point.4.mass", 2.5}, {"linetype.2.EA", 1e6}};
+    cases.push_back(c);
   }
   return cases;
 }

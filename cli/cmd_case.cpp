@@ -20,7 +20,6 @@
 #include "solver/deck/deck_writer.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_deck.hpp"
-#include "study/storage_adapter.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -51,13 +50,12 @@ void print_state(const storage::CaseRecord& record, const std::vector<storage::C
   }
   for (const auto& r : results) {
     if (r.case_id != record.definition.id) continue;
-    std::printf(
-        "result: E_VIV %s J, E_drag %s J, P2P %s %s %s m (%lld steps of %s s, %s, %.3g s "
-        "on %s)\n",
-        exact(r.metrics.e_viv).c_str(), exact(r.metrics.e_drag).c_str(), exact(r.metrics.p2p[0]).c_str(),
-        exact(r.metrics.p2p[1]).c_str(), exact(r.metrics.p2p[2]).c_str(),
-        static_cast<long long>(r.stats.steps), exact(r.stats.dt_s).c_str(), r.stats.scheme.c_str(), r.wall_s,
-        r.worker.c_str());
+    std::string p2p;
+    for (double p : r.metrics.p2p) p2p += " " + exact(p);
+    std::printf("result: E_VIV %s J, E_drag %s J, P2P%s m (%lld steps of %s s, %s, %.3g s on %s)\n",
+                exact(r.metrics.e_viv).c_str(), exact(r.metrics.e_drag).c_str(), p2p.c_str(),
+                static_cast<long long>(r.stats.steps), exact(r.stats.dt_s).c_str(), r.stats.scheme.c_str(),
+                r.wall_s, r.worker.c_str());
   }
 }
 
@@ -76,9 +74,9 @@ std::variant<StoredCase, int> load_stored_case(const std::string& command, const
     std::cerr << "vivfarm " << command << ": " << db.error().message << "\n";
     return kExitBadInput;
   }
-  auto stored_def = db->load_definition();
-  if (!stored_def) {
-    std::cerr << "vivfarm " << command << ": " << stored_def.error().message << "\n";
+  auto def = db->load_definition();
+  if (!def) {
+    std::cerr << "vivfarm " << command << ": " << def.error().message << "\n";
     return kExitFailure;
   }
   auto record = db->load_case(id);
@@ -86,13 +84,8 @@ std::variant<StoredCase, int> load_stored_case(const std::string& command, const
     std::cerr << "vivfarm " << command << ": " << path << ": " << record.error().message << "\n";
     return kExitBadInput;
   }
-  auto def = study::from_storage(*stored_def);
-  auto c = def ? study::from_storage(record->definition) : Expected<study::CaseDef>(def.error());
-  if (!c) {
-    std::cerr << "vivfarm " << command << ": " << path << ": " << c.error().message << "\n";
-    return kExitFailure;
-  }
-  return StoredCase{std::move(*db), std::move(*record), std::move(*def), std::move(*c)};
+  study::CaseDef c = record->definition;
+  return StoredCase{std::move(*db), std::move(*record), std::move(*def), std::move(c)};
 }
 
 int run_case_show(const CaseShowArgs& a) {

@@ -38,8 +38,8 @@
 #include "solver/deck/deck_override.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_json.hpp"
-#include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
+#include "study/study_compare.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -170,41 +170,10 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
-// What in the stored study differs from `rebuilt` (the spec built again with the stored
-// seed), as words for the user; empty when they define the same study.
-std::string study_difference(const storage::StudyDefinition& stored,
-                             const std::vector<storage::CaseRecord>& cases, const study::Study& rebuilt) {
-  const storage::StudyDefinition now = study::to_storage(rebuilt.definition);
-  std::vector<std::string> parts;
-  if (stored.seed != now.seed) parts.push_back("the seed");
-  if (stored.deck_text != now.deck_text) parts.push_back("the study deck");
-  if (stored.baseline_deck_text != now.baseline_deck_text) parts.push_back("the baseline deck");
-  if (stored.current_text != now.current_text || stored.current_kind != now.current_kind)
-    parts.push_back("the current");
-  if (stored.settings_json != now.settings_json) parts.push_back("the simulation settings");
-  if (stored.variable_names != now.variable_names) parts.push_back("the design variables");
-  if (stored.objective_names != now.objective_names) parts.push_back("the objectives");
-  // Override paths compared in their one spelling (deck::canonical_path): a study stored
-  // before targets were stored canonically is the same study.
-  const auto canonical_overrides =
-      [](const std::string& json) -> std::optional<std::vector<study::Override>> {
-    auto parsed = study::overrides_from_json(json);
-    if (!parsed) return std::nullopt;
-    for (auto& [path, value] : *parsed) path = deck::canonical_path(path);
-    return *parsed;
-  };
-  bool same_cases = cases.size() == rebuilt.cases.size();
-  for (std::size_t k = 0; same_cases && k < cases.size(); ++k) {
-    const storage::CaseDefinition& a = cases[k].definition;
-    const storage::CaseDefinition b = study::to_storage(rebuilt.cases[k]);
-    same_cases = a.id == b.id && a.is_baseline == b.is_baseline && a.design_json == b.design_json &&
-                 (a.overrides_json == b.overrides_json ||
-                  canonical_overrides(a.overrides_json) == canonical_overrides(b.overrides_json));
-  }
-  if (!same_cases) parts.push_back("the cases");
-  std::string out;
-  for (std::size_t k = 0; k < parts.size(); ++k)
-    out += (k == 0 ? "" : k + 1 == parts.size() ? " and " : ", ") + parts[k];
+std::vector<study::CaseDef> case_definitions(const std::vector<storage::CaseRecord>& records) {
+  std::vector<study::CaseDef> out;
+  out.reserve(records.size());
+  for (const storage::CaseRecord& r : records) out.push_back(r.definition);
   return out;
 }
 
@@ -244,7 +213,8 @@ int ensure_study(const RunArgs& a) {
         return kExitBadInput;
       }
       spdlog::warn("{} is gone; resuming the study as stored in {}", missing.front().string(), a.db);
-    } else if (const std::string differs = study_difference(*definition, *cases, *rebuilt);
+    } else if (const std::string differs =
+                   study::study_difference(*definition, case_definitions(*cases), *rebuilt);
                !differs.empty()) {
       const std::int64_t finished = counts->done + counts->failed;
       std::cerr << "vivfarm run: " << a.db << " holds another study (created from " << definition->spec_name
@@ -268,8 +238,7 @@ int ensure_study(const RunArgs& a) {
     return kExitBadInput;
   }
   for (const auto& w : study->facts.deck_warnings) spdlog::warn("{}", w);
-  auto db = storage::StudyDb::create(a.db, study::to_storage(study->definition),
-                                     study::to_storage(study->cases), a.force);
+  auto db = storage::StudyDb::create(a.db, study->definition, study->cases, a.force);
   if (!db) {
     std::cerr << "vivfarm run: " << db.error().message << "\n";
     return kExitFailure;
@@ -350,10 +319,11 @@ int print_summary(const RunArgs& a) {
   bool baseline_failed = false;
   long long designs_done = 0;
   for (const auto& c : snapshot->cases) {
-    if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = true;
-    if (!c.definition.is_baseline && c.state == storage::CaseState::done) ++designs_done;
+    if (c.definition.is_baseline() && c.state == storage::CaseState::failed) baseline_failed = true;
+    if (!c.definition.is_baseline() && c.state == storage::CaseState::done) ++designs_done;
   }
-  const results::StudyFront front = results::rebuild_front(snapshot->cases, snapshot->results);
+  const results::StudyFront front =
+      results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
   std::printf("\nstudy %s: %lld cases, %lld done, %lld failed, %lld not run\n", a.db.c_str(),
               static_cast<long long>(counts.total()), static_cast<long long>(counts.done),
               static_cast<long long>(counts.failed), static_cast<long long>(counts.pending + counts.leased));

@@ -18,7 +18,8 @@
 #include "solver/deck/deck_reader.hpp"
 #include "solver/run/simulate.hpp"
 #include "storage/study_db.hpp"
-#include "study/storage_adapter.hpp"
+#include "study/case_deck.hpp"
+#include "study/settings_codec.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -53,15 +54,11 @@ struct CaseInput {
 Expected<CaseInput> load_case(const std::string& db_path, std::int64_t id) {
   auto db = storage::StudyDb::open_read_only(db_path);
   if (!db) return db.error();
-  auto def_rec = db->load_definition();
-  if (!def_rec) return def_rec.error();
-  auto def = study::from_storage(*def_rec);
+  auto def = db->load_definition();
   if (!def) return def.error();
   auto rec = db->load_case(id);
   if (!rec) return rec.error();
-  auto c = study::from_storage(rec->definition);
-  if (!c) return c.error();
-  auto d = study::case_deck(*def, *c);
+  auto d = study::case_deck(*def, rec->definition);
   if (!d) return d.error();
   auto cur = current::read_current_text(def->current_text, def->current_kind, def->current_name);
   if (!cur) return cur.error();

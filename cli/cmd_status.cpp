@@ -17,6 +17,8 @@
 #include "coordinator/status_client.hpp"
 #include "results/study_front.hpp"
 #include "storage/study_db.hpp"
+#include "study/case_json.hpp"
+#include "study/settings_codec.hpp"
 
 namespace vivfarm::cli {
 namespace {
@@ -29,19 +31,18 @@ struct StatusArgs {
 };
 
 // "t_end 10 s, scheme auto, P2P1..3 at z -5 -10 -19 m over [0, 10] s" from the stored settings.
-std::string settings_line(const nlohmann::json& s) {
-  const auto number = [](const nlohmann::json& v) {
+std::string settings_line(const study::StudySettings& s) {
+  const auto number = [](double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v.is_number() ? v.get<double>() : NAN);
+    std::snprintf(buf, sizeof buf, "%g", v);
     return std::string(buf);
   };
-  std::string line = "t_end " + number(s.value("t_end", nlohmann::json())) + " s, scheme " +
-                     s.value("scheme", std::string("?"));
-  if (s.contains("dt") && s["dt"].is_number()) line += ", dt " + number(s["dt"]) + " s";
-  line += ", P2P1..3 at z";
-  for (const auto& z : s.value("sensor_z", nlohmann::json::array())) line += " " + number(z);
-  const nlohmann::json w = s.value("window", nlohmann::json::array());
-  line += " m over [" + (w.size() == 2 ? number(w[0]) + ", " + number(w[1]) : std::string("?")) + "] s";
+  std::string line = "t_end " + number(s.t_end) + " s, scheme " + s.scheme;
+  if (s.dt) line += ", dt " + number(*s.dt) + " s";
+  const std::size_t n = s.sensor_z.size();
+  line += ", P2P1" + (n > 1 ? ".." + std::to_string(n) : std::string()) + " at z";
+  for (double z : s.sensor_z) line += " " + number(z);
+  line += " m over [" + number(s.window[0]) + ", " + number(s.window[1]) + "] s";
   return line;
 }
 
@@ -65,15 +66,16 @@ int status_from_db(const StatusArgs& a) {
   const storage::CaseRecord* selected = nullptr;
   bool baseline_done = false;
   const storage::CaseRecord* baseline_failed = nullptr;
-  const results::StudyFront front = results::rebuild_front(snapshot->cases, snapshot->results);
+  const results::StudyFront front =
+      results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
   for (const storage::CaseRecord& c : snapshot->cases) {
-    if (c.definition.is_baseline && c.state == storage::CaseState::done) baseline_done = true;
-    if (c.definition.is_baseline && c.state == storage::CaseState::failed) baseline_failed = &c;
+    if (c.definition.is_baseline() && c.state == storage::CaseState::done) baseline_done = true;
+    if (c.definition.is_baseline() && c.state == storage::CaseState::failed) baseline_failed = &c;
     if (front.selected && c.definition.id == *front.selected) selected = &c;
   }
   // What every case runs with: the P2P columns are these sensors, over this window.
-  nlohmann::json settings = nlohmann::json::parse(snapshot->definition.settings_json, nullptr, false);
-  if (settings.is_discarded()) settings = nullptr;  // unreadable: null in the JSON, no line in the text
+  const nlohmann::json settings =
+      nlohmann::json::parse(study::settings_to_json(snapshot->definition.settings));
   if (a.json) {
     nlohmann::json out;
     out["source"] = "database";
@@ -89,8 +91,9 @@ int status_from_db(const StatusArgs& a) {
     out["front_size"] = front.archive.size();
     out["settings"] = settings;
     if (selected != nullptr) {
-      out["selected"] = {{"case_id", selected->definition.id},
-                         {"design", nlohmann::json::parse(selected->definition.design_json, nullptr, false)}};
+      out["selected"] = {
+          {"case_id", selected->definition.id},
+          {"design", nlohmann::json::parse(study::design_to_json(selected->definition.design))}};
     } else {
       out["selected"] = nullptr;
     }
@@ -109,11 +112,11 @@ int status_from_db(const StatusArgs& a) {
   } else {
     std::printf("  baseline  %s\n", baseline_done ? "done" : "not done yet");
   }
-  if (settings.is_object()) std::printf("  run       %s\n", settings_line(settings).c_str());
+  std::printf("  run       %s\n", settings_line(snapshot->definition.settings).c_str());
   std::printf("  front     %zu designs\n", front.archive.size());
   if (selected != nullptr) {
     std::printf("  selected  case %lld %s\n", static_cast<long long>(selected->definition.id),
-                selected->definition.design_json.c_str());
+                study::design_to_json(selected->definition.design).c_str());
   } else {
     std::printf("  selected  none yet (needs the baseline and a design result)\n");
   }

@@ -13,7 +13,6 @@
 #include "cli/command_registry.hpp"
 #include "cli/output_guard.hpp"
 #include "storage/study_db.hpp"
-#include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
 
 namespace vivfarm::cli {
@@ -52,7 +51,7 @@ int run_study_create(const StudyCreateArgs& a) {
   }
   for (const auto& w : study->facts.deck_warnings) spdlog::warn("{}", w);
   const study::StudyDefinition& def = study->definition;
-  auto db = storage::StudyDb::create(a.db, study::to_storage(def), study::to_storage(study->cases), a.force);
+  auto db = storage::StudyDb::create(a.db, def, study->cases, a.force);
   if (!db) {
     std::cerr << "vivfarm study create: " << db.error().message << "\n";
     return kExitFailure;
@@ -71,9 +70,14 @@ int run_study_create(const StudyCreateArgs& a) {
                   ? "matched: every design weighs what the baseline weighs (mass_matching)"
                   : "not matched: a design weighs the baseline plus its BNES masses and chords "
                     "(mass_matching = true matches it, as the paper does)");
-  std::printf("  run      t_end %g s, scheme %s, sensors %g %g %g m, window [%g, %g] s\n", def.settings.t_end,
-              def.settings.scheme.c_str(), def.settings.sensor_z[0], def.settings.sensor_z[1],
-              def.settings.sensor_z[2], def.settings.window[0], def.settings.window[1]);
+  std::string sensors;
+  for (double z : def.settings.sensor_z) {
+    char text[32];
+    std::snprintf(text, sizeof text, " %g", z);
+    sensors += text;
+  }
+  std::printf("  run      t_end %g s, scheme %s, sensors%s m, window [%g, %g] s\n", def.settings.t_end,
+              def.settings.scheme.c_str(), sensors.c_str(), def.settings.window[0], def.settings.window[1]);
   std::printf("  stored in %s\n", a.db.c_str());
   spdlog::debug("study {}: deck mass {} kg, cable {} kg, BNES {} kg, chords {} kg", def.name,
                 facts.deck_mass.total(), facts.deck_mass.cable(), facts.deck_mass.bnes_masses,

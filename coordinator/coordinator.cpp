@@ -75,16 +75,16 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   auto reset = db->reset_leases();
   if (!reset) return Error{"coordinator: " + config.db_path + ": " + reset.error().message};
 
-  auto catalog = StudyCatalog::build(snapshot->definition, snapshot->cases, config.case_wall_limit_s);
-  if (!catalog) return Error{"coordinator: " + config.db_path + ": " + catalog.error().message};
+  StudyCatalog catalog = StudyCatalog::build(snapshot->definition, snapshot->cases, config.case_wall_limit_s);
 
   CaseScheduler scheduler(config.policy, steady_clock_ms());
   for (const storage::CaseRecord& record : snapshot->cases) {
     scheduler.add_case(record.definition.id, standing_of(record));
   }
 
-  auto impl = std::make_unique<Impl>(config, std::move(*db), std::move(*catalog), std::move(scheduler));
-  impl->front = results::rebuild_front(snapshot->cases, snapshot->results);
+  auto impl = std::make_unique<Impl>(config, std::move(*db), std::move(catalog), std::move(scheduler));
+  impl->front =
+      results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
   impl->started = impl->scheduler.now();
   try {
     impl->router.set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);

@@ -202,9 +202,10 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
   }
   std::optional<FailureKind> failure = failure_of(outcome);
   std::string why = outcome.message();
-  if (!failure && outcome.metrics().p2p_size() != 3) {
+  if (!failure && static_cast<std::size_t>(outcome.metrics().p2p_size()) != catalog.sensors()) {
     failure = FailureKind::Error;
-    why = "result without its three P2P values";
+    why = "result with " + std::to_string(outcome.metrics().p2p_size()) + " P2P values for the study's " +
+          std::to_string(catalog.sensors()) + " sensors";
   }
   const WorkerEntry* worker = scheduler.roster().find(peer);
   const std::string worker_name = !outcome.worker_name().empty()
@@ -224,7 +225,7 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
       result.case_id = outcome.case_id();
       result.metrics.e_viv = outcome.metrics().e_viv();
       result.metrics.e_drag = outcome.metrics().e_drag();
-      for (int k = 0; k < 3; ++k) result.metrics.p2p[static_cast<std::size_t>(k)] = outcome.metrics().p2p(k);
+      result.metrics.p2p.assign(outcome.metrics().p2p().begin(), outcome.metrics().p2p().end());
       result.stats.steps = outcome.stats().steps();
       result.stats.dt_s = outcome.stats().dt();
       result.stats.scheme = outcome.stats().scheme();

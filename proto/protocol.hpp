@@ -11,7 +11,8 @@ namespace vivfarm::proto {
 
 // Bumped on any change of meaning in proto/vivfarm.proto.
 // 2: Ready.token and REFUSAL_UNAUTHORIZED (a version-1 worker would not stop when refused).
-inline constexpr std::uint32_t kProtocolVersion = 2;
+// 3: CaseAssignment.settings_json replaces the RunSettings message; any number of sensors.
+inline constexpr std::uint32_t kProtocolVersion = 3;
 
 // Both sides send a heartbeat when they have sent nothing else for this long.
 inline constexpr std::chrono::milliseconds kHeartbeatInterval{500};

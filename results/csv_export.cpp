@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <system_error>
 
 #include "results/csv_format.hpp"
@@ -18,57 +17,34 @@
 namespace vivfarm::results {
 namespace {
 
-using nlohmann::json;
-
 // Design values of one case, one cell per study variable ("" when absent).
-std::vector<std::string> design_cells(const storage::StudyDefinition& d, const storage::CaseDefinition& c) {
-  json values = json::parse(c.design_json, nullptr, false);
+std::vector<std::string> design_cells(const study::StudyDefinition& d, const study::CaseDef& c) {
   std::vector<std::string> cells;
   for (const auto& name : d.variable_names) {
-    if (!values.is_object() || !values.contains(name)) {
-      cells.emplace_back();
-    } else if (values[name].is_number()) {
-      cells.push_back(csv::number(values[name].get<double>()));
-    } else {
-      cells.push_back(csv::field(values[name].dump()));
-    }
+    auto it = c.design.find(name);
+    cells.push_back(it == c.design.end() ? std::string() : csv::number(it->second));
   }
   return cells;
-}
-
-// A case's overrides as path -> value (a field has one writer, so no path comes twice).
-std::map<std::string, double> override_values(const storage::CaseDefinition& c) {
-  std::map<std::string, double> out;
-  const json pairs = json::parse(c.overrides_json, nullptr, false);
-  if (!pairs.is_array()) return out;
-  for (const json& p : pairs)
-    if (p.is_array() && p.size() == 2 && p[0].is_string() && p[1].is_number())
-      out[p[0].get<std::string>()] = p[1].get<double>();
-  return out;
 }
 
 // The deck fields the cases set, in the order the first case that sets each sets it.
 std::vector<std::string> deck_field_paths(const std::vector<storage::CaseRecord>& cases) {
   std::vector<std::string> paths;
   for (const auto& c : cases) {
-    const json pairs = json::parse(c.definition.overrides_json, nullptr, false);
-    if (!pairs.is_array()) continue;
-    for (const json& p : pairs) {
-      if (!p.is_array() || p.size() != 2 || !p[0].is_string()) continue;
-      const std::string path = p[0].get<std::string>();
+    for (const auto& [path, value] : c.definition.overrides) {
       if (std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
     }
   }
   return paths;
 }
 
-std::vector<std::string> deck_field_cells(const std::vector<std::string>& paths,
-                                          const storage::CaseDefinition& c) {
-  const std::map<std::string, double> values = override_values(c);
+// A field has one writer, so no path comes twice in a case's overrides.
+std::vector<std::string> deck_field_cells(const std::vector<std::string>& paths, const study::CaseDef& c) {
   std::vector<std::string> cells;
   for (const auto& path : paths) {
-    auto it = values.find(path);
-    cells.push_back(it == values.end() ? std::string() : csv::number(it->second));
+    auto it = std::find_if(c.overrides.begin(), c.overrides.end(),
+                           [&](const study::Override& o) { return o.first == path; });
+    cells.push_back(it == c.overrides.end() ? std::string() : csv::number(it->second));
   }
   return cells;
 }
@@ -78,23 +54,24 @@ void append(std::vector<std::string>& row, const std::vector<std::string>& more)
 }
 
 // Raw metrics then dK of each objective; all blank when there is no result.
-std::vector<std::string> metric_cells(const storage::CaseResult* r, const std::optional<Objectives>& base) {
+std::vector<std::string> metric_cells(const storage::CaseResult* r, const std::optional<Objectives>& base,
+                                      std::size_t sensors) {
   std::vector<std::string> cells;
   if (!r) {
-    cells.assign(5 + kObjectiveCount, "");
+    cells.assign(2 + sensors + 2 + sensors, "");
     return cells;
   }
   cells.push_back(csv::number(r->metrics.e_viv));
   cells.push_back(csv::number(r->metrics.e_drag));
   for (double p : r->metrics.p2p) cells.push_back(csv::number(p));
   const Objectives j = objectives_of(r->metrics);
-  for (std::size_t k = 0; k < kObjectiveCount; ++k) {
+  for (std::size_t k = 0; k < j.size(); ++k) {
     cells.push_back(base ? csv::number(normalised_percent(j[k], (*base)[k])) : std::string());
   }
   return cells;
 }
 
-std::vector<std::string> header(const storage::StudyDefinition& d, ExportKind kind,
+std::vector<std::string> header(const study::StudyDefinition& d, ExportKind kind,
                                 const std::vector<std::string>& fields) {
   std::vector<std::string> h{"case_id"};
   if (kind == ExportKind::results) {
@@ -102,9 +79,9 @@ std::vector<std::string> header(const storage::StudyDefinition& d, ExportKind ki
   }
   for (const auto& name : d.variable_names) h.push_back(csv::field(name));
   for (const auto& path : fields) h.push_back(csv::field(path));
-  append(h, {"E_VIV_J", "E_drag_J", "P2P1_m", "P2P2_m", "P2P3_m"});
-  const auto& names = d.objective_names.empty() ? study::objective_names() : d.objective_names;
-  for (const auto& name : names) h.push_back(csv::field("d_" + name + "_pct"));
+  append(h, {"E_VIV_J", "E_drag_J"});
+  for (std::size_t k = 1; k <= d.settings.sensor_z.size(); ++k) h.push_back("P2P" + std::to_string(k) + "_m");
+  for (const auto& name : d.objective_names) h.push_back(csv::field("d_" + name + "_pct"));
   if (kind == ExportKind::results) h.push_back("on_front");
   h.push_back("selected");
   if (kind == ExportKind::results) {
@@ -117,10 +94,10 @@ std::vector<std::string> header(const storage::StudyDefinition& d, ExportKind ki
 
 std::int64_t write_export_csv(const storage::StudySnapshot& snapshot, ExportKind kind, std::ostream& out,
                               const ExportOptions& options) {
-  const storage::StudyDefinition& d = snapshot.definition;
+  const study::StudyDefinition& d = snapshot.definition;
   std::map<std::int64_t, const storage::CaseResult*> result_of;
   for (const auto& r : snapshot.results) result_of[r.case_id] = &r;
-  const StudyFront front = rebuild_front(snapshot.cases, snapshot.results);
+  const StudyFront front = rebuild_front(snapshot.cases, snapshot.results, d.objective_names.size());
 
   const std::vector<std::string> fields =
       options.deck_fields ? deck_field_paths(snapshot.cases) : std::vector<std::string>{};
@@ -140,13 +117,13 @@ std::int64_t write_export_csv(const storage::StudySnapshot& snapshot, ExportKind
     std::vector<std::string> row{std::to_string(id)};
     if (kind == ExportKind::results) {
       const bool failed = c.state == storage::CaseState::failed;
-      append(row, {c.definition.is_baseline ? "1" : "0", storage::to_string(c.state),
+      append(row, {c.definition.is_baseline() ? "1" : "0", storage::to_string(c.state),
                    failed ? csv::field(c.failure_kind) : "", failed ? csv::field(c.failure_message) : "",
                    failed ? csv::number(c.failure_t_s) : "", std::to_string(c.attempts)});
     }
     append(row, design_cells(d, c.definition));
     append(row, deck_field_cells(fields, c.definition));
-    append(row, metric_cells(r, front.baseline));
+    append(row, metric_cells(r, front.baseline, d.settings.sensor_z.size()));
     if (kind == ExportKind::results) row.push_back(on_front ? "1" : "0");
     row.push_back(selected ? "1" : "0");
     if (kind == ExportKind::results) {

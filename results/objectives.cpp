@@ -6,7 +6,9 @@
 namespace vivfarm::results {
 
 Objectives objectives_of(const storage::CaseMetrics& m) {
-  return {std::abs(m.e_drag), std::abs(m.e_viv), m.p2p[0], m.p2p[1], m.p2p[2]};
+  Objectives j{std::abs(m.e_drag), std::abs(m.e_viv)};
+  j.insert(j.end(), m.p2p.begin(), m.p2p.end());
+  return j;
 }
 
 double normalised_percent(double value, double reference) {

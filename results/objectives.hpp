@@ -2,7 +2,6 @@
 // normalisation against the baseline.
 #pragma once
 
-#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -11,8 +10,9 @@
 
 namespace vivfarm::results {
 
-inline constexpr std::size_t kObjectiveCount = 5;
-using Objectives = std::array<double, kObjectiveCount>;
+// J = [|E_drag|, |E_VIV|, P2P1, ..., P2PN]: 2 + N values for a study of N sensors
+// (study::objective_names gives their names).
+using Objectives = std::vector<double>;
 
 Objectives objectives_of(const storage::CaseMetrics& metrics);
 

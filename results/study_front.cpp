@@ -28,12 +28,12 @@ ParetoInsertOutcome offer_result(StudyFront& front, const storage::CaseResult& r
 }
 
 StudyFront rebuild_front(const std::vector<storage::CaseRecord>& cases,
-                         const std::vector<storage::CaseResult>& results) {
+                         const std::vector<storage::CaseResult>& results, std::size_t objectives) {
   std::unordered_set<std::int64_t> baseline_ids;
   for (const auto& c : cases) {
-    if (c.definition.is_baseline) baseline_ids.insert(c.definition.id);
+    if (c.definition.is_baseline()) baseline_ids.insert(c.definition.id);
   }
-  StudyFront front;
+  StudyFront front(objectives);
   for (const auto& r : results) {
     const bool is_baseline = baseline_ids.count(r.case_id) != 0;
     if (is_baseline) {

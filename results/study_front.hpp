@@ -16,7 +16,8 @@ namespace vivfarm::results {
 // The front is over design cases: the baseline is the reference every design
 // is measured against, not a candidate (docs/model-equations.md sections 5 and 6).
 struct StudyFront {
-  ParetoArchive archive{kObjectiveCount};
+  explicit StudyFront(std::size_t objectives) : archive(objectives) {}
+  ParetoArchive archive;
   std::optional<Objectives> baseline;    // J of the baseline, once its result is in
   std::optional<std::int64_t> selected;  // needs the baseline and a non-empty front
 };
@@ -26,8 +27,9 @@ struct StudyFront {
 // outcome (entered = false for the baseline).
 ParetoInsertOutcome offer_result(StudyFront& front, const storage::CaseResult& result, bool is_baseline);
 
-// Rebuilds from everything recorded. `cases` tells which id is the baseline.
+// Rebuilds from everything recorded, over `objectives` objectives (the study's
+// objective_names). `cases` tells which id is the baseline.
 StudyFront rebuild_front(const std::vector<storage::CaseRecord>& cases,
-                         const std::vector<storage::CaseResult>& results);
+                         const std::vector<storage::CaseResult>& results, std::size_t objectives);
 
 }  // namespace vivfarm::results

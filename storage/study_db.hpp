@@ -18,8 +18,9 @@
 
 namespace vivfarm::storage {
 
-// The schema version this build reads and writes (PRAGMA user_version).
-inline constexpr int kSchemaVersion = 1;
+// The schema version this build writes (PRAGMA user_version). It reads every version
+// from 1 up; the writer upgrades an older file when it opens it (docs/storage.md).
+inline constexpr int kSchemaVersion = 2;
 
 // How much a committed write survives (docs/storage.md, "Durability").
 enum class Durability {
@@ -35,7 +36,7 @@ struct WriterOptions {
 
 // A consistent view of the whole study, read in one transaction.
 struct StudySnapshot {
-  StudyDefinition definition;
+  study::StudyDefinition definition;
   std::vector<CaseRecord> cases;    // ascending id
   std::vector<CaseResult> results;  // ascending case id
 };
@@ -46,14 +47,16 @@ class StudyDb {
   // opens it as the writer. Refuses an existing file unless `overwrite`; with
   // `overwrite` the old file and its -wal/-shm are removed first (refused while
   // another writer holds the study). Everything is written in one transaction.
-  static Expected<StudyDb> create(const std::string& path, const StudyDefinition& definition,
-                                  const std::vector<CaseDefinition>& cases, bool overwrite,
+  static Expected<StudyDb> create(const std::string& path, const study::StudyDefinition& definition,
+                                  const std::vector<study::CaseDef>& cases, bool overwrite,
                                   WriterOptions options = {});
   // Opens an existing study as its one writer. Refused when another process
   // already holds it as writer, when the file is not a vivfarm study, or when
-  // its schema version is not kSchemaVersion.
+  // its schema version is newer than kSchemaVersion; an older one is upgraded
+  // to kSchemaVersion first, in one transaction.
   static Expected<StudyDb> open(const std::string& path, WriterOptions options = {});
-  // Opens an existing study read-only; works while a writer is active.
+  // Opens an existing study read-only, of any schema version this build reads;
+  // works while a writer is active.
   static Expected<StudyDb> open_read_only(const std::string& path);
 
   StudyDb(StudyDb&&) noexcept;
@@ -64,7 +67,9 @@ class StudyDb {
   bool read_only() const;
 
   // --- reads (writer or reader) ---
-  Expected<StudyDefinition> load_definition();
+  // The definition as created. Its name, deck_name and current_name are not stored:
+  // they are named again (study::name_stored_definition).
+  Expected<study::StudyDefinition> load_definition();
   Expected<std::vector<CaseRecord>> load_cases();  // ascending id
   Expected<CaseRecord> load_case(std::int64_t case_id);
   Expected<std::vector<CaseResult>> load_results();  // ascending case id

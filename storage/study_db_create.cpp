@@ -7,6 +7,8 @@
 
 #include "storage/internal/schema.hpp"
 #include "storage/internal/study_db_impl.hpp"
+#include "study/case_json.hpp"
+#include "study/settings_codec.hpp"
 #include "study/study_definition.hpp"
 
 namespace vivfarm::storage {
@@ -14,23 +16,21 @@ namespace {
 
 using nlohmann::json;
 
-Status validate(const std::string& path, const StudyDefinition& definition,
-                const std::vector<CaseDefinition>& cases) {
+Status validate(const std::string& path, const study::StudyDefinition& definition,
+                const std::vector<study::CaseDef>& cases) {
   auto bad = [&](const std::string& why) { return Error{"study database " + path + ": " + why}; };
   if (definition.current_kind != 1 && definition.current_kind != 2) {
     return bad("current kind must be 1 or 2, got " + std::to_string(definition.current_kind));
   }
-  if (!json::parse(definition.settings_json, nullptr, false).is_object()) {
-    return bad("settings are not a JSON object: " + definition.settings_json.substr(0, 80));
-  }
+  if (definition.settings.sensor_z.empty()) return bad("the settings name no sensor");
   std::set<std::string> names;
   for (const auto& name : definition.variable_names) {
     if (name.empty()) return bad("a design variable has an empty name");
     if (!names.insert(name).second) return bad("design variable \"" + name + "\" is named twice");
   }
-  if (!definition.objective_names.empty() &&
-      definition.objective_names.size() != study::objective_names().size()) {
-    return bad("expected " + std::to_string(study::objective_names().size()) + " objective names, got " +
+  const std::size_t objectives = study::objective_names(definition.settings.sensor_z.size()).size();
+  if (!definition.objective_names.empty() && definition.objective_names.size() != objectives) {
+    return bad("expected " + std::to_string(objectives) + " objective names, got " +
                std::to_string(definition.objective_names.size()));
   }
   std::set<std::int64_t> ids;
@@ -38,24 +38,22 @@ Status validate(const std::string& path, const StudyDefinition& definition,
   for (const auto& c : cases) {
     const std::string where = "case " + std::to_string(c.id);
     if (!ids.insert(c.id).second) return bad(where + " appears twice");
-    if (c.is_baseline && ++baselines > 1) return bad(where + " is a second baseline");
-    if (!json::parse(c.design_json, nullptr, false).is_object()) {
-      return bad(where + ": design values are not a JSON object: " + c.design_json.substr(0, 80));
-    }
-    if (!json::parse(c.overrides_json, nullptr, false).is_array()) {
-      return bad(where + ": overrides are not a JSON array: " + c.overrides_json.substr(0, 80));
+    if (c.is_baseline() && ++baselines > 1) return bad(where + " is a second baseline");
+    if (!c.is_baseline() && c.deck_ref != study::kDeckRefDesign) {
+      return bad(where + ": unknown deck_ref '" + c.deck_ref + "' (baseline or design)");
     }
   }
   return ok_status();
 }
 
-Status insert_study(sqlite::Connection& connection, const StudyDefinition& d) {
+Status insert_study(sqlite::Connection& connection, const study::StudyDefinition& d) {
   auto stmt = connection.prepare(
       "INSERT INTO study (singleton, spec_text, spec_name, seed, deck_text, baseline_deck_text,"
       " current_text, current_kind, settings_json, variable_names_json, objective_names_json,"
       " created_ms, created_by) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!stmt) return stmt.error();
-  const auto& objective_names = d.objective_names.empty() ? study::objective_names() : d.objective_names;
+  const auto objective_names =
+      d.objective_names.empty() ? study::objective_names(d.settings.sensor_z.size()) : d.objective_names;
   stmt->bind(1, d.spec_text);
   stmt->bind(2, d.spec_name);
   stmt->bind(3, static_cast<std::int64_t>(d.seed));  // two's-complement bits; read back as uint64
@@ -63,7 +61,7 @@ Status insert_study(sqlite::Connection& connection, const StudyDefinition& d) {
   stmt->bind(5, d.baseline_deck_text);
   stmt->bind(6, d.current_text);
   stmt->bind(7, d.current_kind);
-  stmt->bind(8, d.settings_json);
+  stmt->bind(8, study::settings_to_json(d.settings));
   stmt->bind(9, json(d.variable_names).dump());
   stmt->bind(10, json(objective_names).dump());
   stmt->bind(11, now_ms());
@@ -71,15 +69,15 @@ Status insert_study(sqlite::Connection& connection, const StudyDefinition& d) {
   return stmt->run();
 }
 
-Status insert_cases(sqlite::Connection& connection, const std::vector<CaseDefinition>& cases) {
+Status insert_cases(sqlite::Connection& connection, const std::vector<study::CaseDef>& cases) {
   auto stmt = connection.prepare(
       "INSERT INTO cases (id, is_baseline, design_json, overrides_json) VALUES (?, ?, ?, ?)");
   if (!stmt) return stmt.error();
   for (const auto& c : cases) {
     stmt->bind(1, c.id);
-    stmt->bind(2, c.is_baseline ? 1 : 0);
-    stmt->bind(3, c.design_json);
-    stmt->bind(4, c.overrides_json);
+    stmt->bind(2, c.is_baseline() ? 1 : 0);
+    stmt->bind(3, study::design_to_json(c.design));
+    stmt->bind(4, study::overrides_to_json(c.overrides));
     if (auto st = stmt->run(); !st) return st;
   }
   return ok_status();
@@ -94,8 +92,8 @@ void remove_study_files(const std::string& path) {
 
 }  // namespace
 
-Expected<StudyDb> StudyDb::create(const std::string& path, const StudyDefinition& definition,
-                                  const std::vector<CaseDefinition>& cases, bool overwrite,
+Expected<StudyDb> StudyDb::create(const std::string& path, const study::StudyDefinition& definition,
+                                  const std::vector<study::CaseDef>& cases, bool overwrite,
                                   WriterOptions options) {
   if (auto st = validate(path, definition, cases); !st) return st.error();
   // The lock first: no writer may be using a file that is about to be replaced.

@@ -1,4 +1,6 @@
 // Opening a study database: as its writer or read-only, with the schema checked.
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <filesystem>
 #include <system_error>
@@ -36,6 +38,8 @@ bool file_exists(const std::string& path) {
 
 }  // namespace
 
+std::string p2p_json(const std::vector<double>& p2p) { return nlohmann::json(p2p).dump(); }
+
 std::int64_t now_ms() {
   using namespace std::chrono;
   return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
@@ -58,8 +62,12 @@ Expected<std::unique_ptr<StudyDb::Impl>> StudyDb::Impl::open_writer(const std::s
                                                                     const WriterOptions& options) {
   auto connection = sqlite::Connection::open(path, SQLITE_OPEN_READWRITE);
   if (!connection) return connection.error();
-  if (auto st = schema::check_version(*connection); !st) return st.error();
+  auto version = schema::check_version(*connection);
+  if (!version) return version.error();
   if (auto st = configure_writer(*connection, options); !st) return st.error();
+  if (*version < kSchemaVersion) {
+    if (auto st = schema::upgrade(*connection, *version); !st) return st.error();
+  }
   auto statements = WriterStatements::prepare(*connection);
   if (!statements) return statements.error();
 
@@ -87,11 +95,13 @@ Expected<StudyDb> StudyDb::open_read_only(const std::string& path) {
   if (!connection) return connection.error();
   // A reader waits briefly rather than fail while the writer recovers or checkpoints.
   sqlite3_busy_timeout(connection->handle(), 5000);
-  if (auto st = schema::check_version(*connection); !st) return st.error();
+  auto version = schema::check_version(*connection);
+  if (!version) return version.error();
 
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->read_only = true;
+  impl->schema_version = *version;
   impl->connection = std::move(*connection);
   return StudyDb(std::move(impl));
 }

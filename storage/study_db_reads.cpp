@@ -3,7 +3,12 @@
 // writer commits (WAL gives each read transaction a fixed view).
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <limits>
+
 #include "storage/internal/study_db_impl.hpp"
+#include "study/case_json.hpp"
+#include "study/settings_codec.hpp"
 
 namespace vivfarm::storage {
 namespace {
@@ -44,9 +49,14 @@ constexpr const char* kCaseColumns =
 Expected<CaseRecord> read_case(const std::string& path, const sqlite::Statement& row) {
   CaseRecord c;
   c.definition.id = row.column_int64(0);
-  c.definition.is_baseline = row.column_int64(1) != 0;
-  c.definition.design_json = row.column_text(2);
-  c.definition.overrides_json = row.column_text(3);
+  const std::string where = "study database " + path + ": case " + std::to_string(c.definition.id) + ": ";
+  c.definition.deck_ref = row.column_int64(1) != 0 ? study::kDeckRefBaseline : study::kDeckRefDesign;
+  auto design = study::design_from_json(row.column_text(2));
+  if (!design) return Error{where + design.error().message};
+  c.definition.design = std::move(*design);
+  auto overrides = study::overrides_from_json(row.column_text(3));
+  if (!overrides) return Error{where + overrides.error().message};
+  c.definition.overrides = std::move(*overrides);
   auto state = parse_state(path, c.definition.id, row.column_text(4));
   if (!state) return state.error();
   c.state = *state;
@@ -60,18 +70,49 @@ Expected<CaseRecord> read_case(const std::string& path, const sqlite::Statement&
   return c;
 }
 
-CaseResult read_result(const sqlite::Statement& row) {
+// The P2P of a result: a JSON array (version 2 on), where null is a NaN the run gave.
+Expected<std::vector<double>> p2p_values(const std::string& path, std::int64_t case_id,
+                                         const std::string& text) {
+  const json parsed = json::parse(text, nullptr, false);
+  std::vector<double> out;
+  bool ok = parsed.is_array() && !parsed.empty();
+  for (const auto& v : parsed) {
+    if (v.is_number()) {
+      out.push_back(v.get<double>());
+    } else if (v.is_null()) {
+      out.push_back(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok) {
+    return Error{"study database " + path + ": the result of case " + std::to_string(case_id) +
+                 " has a P2P that is not a JSON list of numbers"};
+  }
+  return out;
+}
+
+// Columns: case_id, e_viv, e_drag, then the P2P (p2p1, p2p2, p2p3 in version 1; p2p_json
+// from version 2), then steps, dt_s, scheme, wall_s, worker, recorded_ms.
+Expected<CaseResult> read_result(const std::string& path, const sqlite::Statement& row, int version) {
   CaseResult r;
   r.case_id = row.column_int64(0);
   r.metrics.e_viv = row.column_double(1);
   r.metrics.e_drag = row.column_double(2);
-  for (int k = 0; k < 3; ++k) r.metrics.p2p[static_cast<std::size_t>(k)] = row.column_double(3 + k);
-  r.stats.steps = row.column_int64(6);
-  r.stats.dt_s = row.column_double(7);
-  r.stats.scheme = row.column_text(8);
-  r.wall_s = row.column_double(9);
-  r.worker = row.column_text(10);
-  r.recorded_ms = row.column_int64(11);
+  int next = 3;
+  if (version == 1) {
+    for (; next < 6; ++next) r.metrics.p2p.push_back(row.column_double(next));
+  } else {
+    auto p2p = p2p_values(path, r.case_id, row.column_text(next++));
+    if (!p2p) return p2p.error();
+    r.metrics.p2p = std::move(*p2p);
+  }
+  r.stats.steps = row.column_int64(next);
+  r.stats.dt_s = row.column_double(next + 1);
+  r.stats.scheme = row.column_text(next + 2);
+  r.wall_s = row.column_double(next + 3);
+  r.worker = row.column_text(next + 4);
+  r.recorded_ms = row.column_int64(next + 5);
   return r;
 }
 
@@ -79,7 +120,7 @@ CaseResult read_result(const sqlite::Statement& row) {
 
 namespace reads {
 
-Expected<StudyDefinition> load_definition(sqlite::Connection& db) {
+Expected<study::StudyDefinition> load_definition(sqlite::Connection& db) {
   auto stmt = db.prepare(
       "SELECT spec_text, spec_name, seed, deck_text, baseline_deck_text, current_text,"
       " current_kind, settings_json, variable_names_json, objective_names_json FROM study");
@@ -87,7 +128,7 @@ Expected<StudyDefinition> load_definition(sqlite::Connection& db) {
   auto rc = stmt->step();
   if (!rc) return rc.error();
   if (*rc != SQLITE_ROW) return Error{"study database " + db.path() + ": holds no study definition"};
-  StudyDefinition d;
+  study::StudyDefinition d;
   d.spec_text = stmt->column_text(0);
   d.spec_name = stmt->column_text(1);
   d.seed = static_cast<std::uint64_t>(stmt->column_int64(2));
@@ -95,13 +136,17 @@ Expected<StudyDefinition> load_definition(sqlite::Connection& db) {
   d.baseline_deck_text = stmt->column_text(4);
   d.current_text = stmt->column_text(5);
   d.current_kind = static_cast<int>(stmt->column_int64(6));
-  d.settings_json = stmt->column_text(7);
+  auto settings = study::settings_from_json(stmt->column_text(7));
+  if (!settings) return Error{"study database " + db.path() + ": stored " + settings.error().message};
+  d.settings = std::move(*settings);
   auto variables = string_list(db.path(), "variable_names_json", stmt->column_text(8));
   if (!variables) return variables.error();
   d.variable_names = std::move(*variables);
   auto objectives = string_list(db.path(), "objective_names_json", stmt->column_text(9));
   if (!objectives) return objectives.error();
-  d.objective_names = std::move(*objectives);
+  d.objective_names =
+      objectives->empty() ? study::objective_names(d.settings.sensor_z.size()) : std::move(*objectives);
+  study::name_stored_definition(d);
   return d;
 }
 
@@ -120,17 +165,19 @@ Expected<std::vector<CaseRecord>> load_cases(sqlite::Connection& db) {
   return cases;
 }
 
-Expected<std::vector<CaseResult>> load_results(sqlite::Connection& db) {
-  auto stmt = db.prepare(
-      "SELECT case_id, e_viv, e_drag, p2p1, p2p2, p2p3, steps, dt_s, scheme, wall_s, worker,"
-      " recorded_ms FROM results ORDER BY case_id");
+Expected<std::vector<CaseResult>> load_results(sqlite::Connection& db, int version) {
+  auto stmt = db.prepare(std::string("SELECT case_id, e_viv, e_drag, ") +
+                         (version == 1 ? "p2p1, p2p2, p2p3" : "p2p_json") +
+                         ", steps, dt_s, scheme, wall_s, worker, recorded_ms FROM results ORDER BY case_id");
   if (!stmt) return stmt.error();
   std::vector<CaseResult> results;
   for (;;) {
     auto rc = stmt->step();
     if (!rc) return rc.error();
     if (*rc != SQLITE_ROW) break;
-    results.push_back(read_result(*stmt));
+    auto r = read_result(db.path(), *stmt, version);
+    if (!r) return r.error();
+    results.push_back(std::move(*r));
   }
   return results;
 }
@@ -151,11 +198,15 @@ Expected<T> in_read_transaction(sqlite::Connection& db, Body body) {
 
 }  // namespace
 
-Expected<StudyDefinition> StudyDb::load_definition() { return reads::load_definition(impl_->connection); }
+Expected<study::StudyDefinition> StudyDb::load_definition() {
+  return reads::load_definition(impl_->connection);
+}
 
 Expected<std::vector<CaseRecord>> StudyDb::load_cases() { return reads::load_cases(impl_->connection); }
 
-Expected<std::vector<CaseResult>> StudyDb::load_results() { return reads::load_results(impl_->connection); }
+Expected<std::vector<CaseResult>> StudyDb::load_results() {
+  return reads::load_results(impl_->connection, impl_->schema_version);
+}
 
 Expected<CaseRecord> StudyDb::load_case(std::int64_t case_id) {
   auto stmt = impl_->connection.prepare(std::string(kCaseColumns) + " WHERE id = ?");
@@ -200,7 +251,7 @@ Expected<StudySnapshot> StudyDb::load_snapshot() {
     auto cases = reads::load_cases(impl_->connection);
     if (!cases) return cases.error();
     snapshot.cases = std::move(*cases);
-    auto results = reads::load_results(impl_->connection);
+    auto results = reads::load_results(impl_->connection, impl_->schema_version);
     if (!results) return results.error();
     snapshot.results = std::move(*results);
     return snapshot;

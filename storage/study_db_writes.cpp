@@ -27,8 +27,8 @@ Expected<WriterStatements> WriterStatements::prepare(sqlite::Connection& connect
        "UPDATE cases SET state = 'done', lease_worker = NULL, lease_deadline_ms = NULL"
        " WHERE id = ?1 AND state IN ('pending', 'leased')"},
       {&s.insert_result,
-       "INSERT INTO results (case_id, e_viv, e_drag, p2p1, p2p2, p2p3, steps, dt_s, scheme,"
-       " wall_s, worker, recorded_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"},
+       "INSERT INTO results (case_id, e_viv, e_drag, p2p_json, steps, dt_s, scheme,"
+       " wall_s, worker, recorded_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"},
       {&s.mark_failed,
        "UPDATE cases SET state = 'failed', lease_worker = NULL, lease_deadline_ms = NULL,"
        " failure_kind = ?2, failure_message = ?3, failure_t_s = ?4, failure_worker = ?5"
@@ -80,13 +80,13 @@ Expected<EventOutcome> apply_one(sqlite::Connection& db, WriterStatements& s, co
   ins.bind(1, e.case_id);
   ins.bind(2, e.metrics.e_viv);
   ins.bind(3, e.metrics.e_drag);
-  for (int k = 0; k < 3; ++k) ins.bind(4 + k, e.metrics.p2p[static_cast<std::size_t>(k)]);
-  ins.bind(7, e.stats.steps);
-  ins.bind(8, e.stats.dt_s);
-  ins.bind(9, e.stats.scheme);
-  ins.bind(10, e.wall_s);
-  ins.bind(11, e.worker);
-  ins.bind(12, e.recorded_ms != 0 ? e.recorded_ms : now_ms());
+  ins.bind(4, p2p_json(e.metrics.p2p));
+  ins.bind(5, e.stats.steps);
+  ins.bind(6, e.stats.dt_s);
+  ins.bind(7, e.stats.scheme);
+  ins.bind(8, e.wall_s);
+  ins.bind(9, e.worker);
+  ins.bind(10, e.recorded_ms != 0 ? e.recorded_ms : now_ms());
   if (auto st = ins.run(); !st) return st.error();
   return EventOutcome::applied;
 }

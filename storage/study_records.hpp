@@ -1,37 +1,16 @@
-// Plain data the study database holds: the study definition, its cases, and
-// what happened to each case. No behaviour here; StudyDb reads and writes these.
+// Plain data the study database holds beside the study's own definition
+// (study::StudyDefinition and study::CaseDef, which it persists): what happened
+// to each case. No behaviour here; StudyDb reads and writes these.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "study/study_definition.hpp"
+
 namespace vivfarm::storage {
-
-// Everything a stateless worker needs, stored once when the study is created.
-// A resumed study reads it back and never regenerates anything.
-struct StudyDefinition {
-  std::string spec_text;           // the study spec file as the user wrote it (TOML)
-  std::string spec_name;           // where the spec came from, for messages
-  std::uint64_t seed = 0;          // sampling seed the ensemble was drawn with
-  std::string deck_text;           // study deck; a design case applies its overrides to it
-  std::string baseline_deck_text;  // baseline deck (BNES removed), run as it is
-  std::string current_text;        // current file text
-  int current_kind = 1;            // MoorDyn `Currents` kind: 1 or 2
-  std::string settings_json;       // JSON object: t_end, dt (or null), scheme, sensor_z[3], window [ta, tb]
-  std::vector<std::string> variable_names;   // design variables, in spec order
-  std::vector<std::string> objective_names;  // J, in order; empty means study::objective_names()
-};
-
-// One member of the ensemble as created. Immutable once stored.
-struct CaseDefinition {
-  std::int64_t id = 0;         // 0 is the baseline by convention; unique in a study
-  bool is_baseline = false;    // runs baseline_deck_text (deck_ref "baseline") instead of the study deck
-  std::string design_json;     // JSON object: variable name -> value (SI units of the target field)
-  std::string overrides_json;  // JSON array of [path, value] pairs, applied in order to the study deck
-};
 
 enum class CaseState { pending, leased, done, failed };
 
@@ -40,7 +19,7 @@ const char* to_string(CaseState state);
 
 // A case as it stands in the database.
 struct CaseRecord {
-  CaseDefinition definition;
+  study::CaseDef definition;  // as created; immutable once stored
   CaseState state = CaseState::pending;
   std::string lease_worker;            // worker id holding the lease; empty unless leased
   std::int64_t lease_deadline_ms = 0;  // lease deadline, ms since the Unix epoch; 0 unless leased
@@ -56,9 +35,9 @@ struct CaseRecord {
 
 // The paper's metrics (docs/model-equations.md section 6) of one run.
 struct CaseMetrics {
-  double e_viv = 0.0;           // J: VIV energy input E_VIV(t_b), signed
-  double e_drag = 0.0;          // J: drag energy E_drag(t_b), signed
-  std::array<double, 3> p2p{};  // m: peak-to-peak y displacement at sensors 1..3
+  double e_viv = 0.0;       // J: VIV energy input E_VIV(t_b), signed
+  double e_drag = 0.0;      // J: drag energy E_drag(t_b), signed
+  std::vector<double> p2p;  // m: peak-to-peak y displacement at sensors 1..N
 };
 
 // How the solver ran.

@@ -25,15 +25,4 @@ Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef&
                    "study " + definition.name + " case " + std::to_string(c.id));
 }
 
-run::RunSettings run_settings(const StudySettings& settings) {
-  run::RunSettings run;
-  run.t_end = settings.t_end;
-  run.dt = settings.dt;
-  run.scheme = settings.scheme;
-  run.sensor_z.assign(settings.sensor_z.begin(), settings.sensor_z.end());
-  run.window_a = settings.window[0];
-  run.window_b = settings.window[1];
-  return run;
-}
-
 }  // namespace vivfarm::study

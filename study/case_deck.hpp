@@ -9,7 +9,6 @@
 
 #include "base/expected.hpp"
 #include "solver/deck/deck.hpp"
-#include "solver/run/simulate.hpp"
 #include "study/study_definition.hpp"
 
 namespace vivfarm::study {
@@ -20,8 +19,5 @@ Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef&
 // messages; `context` names the case ("study p1 case 17").
 Expected<deck::Deck> case_deck(std::string_view deck_text, const std::string& deck_name,
                                const std::vector<Override>& overrides, std::string_view context);
-
-// The solver's settings for every case of a study.
-run::RunSettings run_settings(const StudySettings& settings);
 
 }  // namespace vivfarm::study

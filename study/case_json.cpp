@@ -59,36 +59,4 @@ Expected<std::vector<Override>> overrides_from_json(std::string_view text) {
   return overrides;
 }
 
-std::string settings_to_json(const StudySettings& s) {
-  json out = json::object();
-  out["t_end"] = s.t_end;
-  out["dt"] = s.dt ? json(*s.dt) : json(nullptr);
-  out["scheme"] = s.scheme;
-  out["sensor_z"] = json::array({s.sensor_z[0], s.sensor_z[1], s.sensor_z[2]});
-  out["window"] = json::array({s.window[0], s.window[1]});
-  return out.dump();
-}
-
-Expected<StudySettings> settings_from_json(std::string_view text) {
-  auto value = parse(text, "settings");
-  if (!value) return value.error();
-  const json& v = *value;
-  auto numbers = [&](const char* key, std::size_t n) {
-    return v.contains(key) && v[key].is_array() && v[key].size() == n &&
-           std::all_of(v[key].begin(), v[key].end(), finite_number);
-  };
-  if (!v.is_object() || !v.contains("t_end") || !finite_number(v["t_end"]) || !v.contains("scheme") ||
-      !v["scheme"].is_string() || !numbers("sensor_z", 3) || !numbers("window", 2) ||
-      (v.contains("dt") && !v["dt"].is_null() && !finite_number(v["dt"]))) {
-    return Error{"settings: expected {t_end, dt|null, scheme, sensor_z[3], window[2]}"};
-  }
-  StudySettings s;
-  s.t_end = v["t_end"].get<double>();
-  if (v.contains("dt") && !v["dt"].is_null()) s.dt = v["dt"].get<double>();
-  s.scheme = v["scheme"].get<std::string>();
-  for (std::size_t i = 0; i < 3; ++i) s.sensor_z[i] = v["sensor_z"][i].get<double>();
-  for (std::size_t i = 0; i < 2; ++i) s.window[i] = v["window"][i].get<double>();
-  return s;
-}
-
 }  // namespace vivfarm::study

@@ -1,6 +1,6 @@
-// The JSON texts a study database stores for a case and its settings
-// (spec/farm.md, "A study"): design values as an object, overrides as an
-// ordered array of [path, value], settings as an object. Numbers are written
+// The JSON texts a study database stores for a case (spec/farm.md, "A study"):
+// design values as an object, overrides as an ordered array of [path, value]
+// (the settings' codec is settings_codec.hpp). Numbers are written
 // in shortest round-trip form, so a value read back is the same double.
 #pragma once
 
@@ -11,7 +11,6 @@
 
 #include "base/expected.hpp"
 #include "study/case_overrides.hpp"
-#include "study/study_spec.hpp"
 
 namespace vivfarm::study {
 
@@ -22,9 +21,5 @@ Expected<std::map<std::string, double>> design_from_json(std::string_view text);
 // [["point.3.mass", 4.2], ["line_type.bungee1.EA", 1e6]]
 std::string overrides_to_json(const std::vector<Override>& overrides);
 Expected<std::vector<Override>> overrides_from_json(std::string_view text);
-
-// {"t_end": 10, "dt": null, "scheme": "auto", "sensor_z": [-5, -10, -19], "window": [0, 10]}
-std::string settings_to_json(const StudySettings& settings);
-Expected<StudySettings> settings_from_json(std::string_view text);
 
 }  // namespace vivfarm::study

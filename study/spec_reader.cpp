@@ -61,9 +61,8 @@ void read_settings(SpecTable& top, StudySpec& spec, const std::string& source) {
   s.window = {0.0, std::min(10.0, s.t_end)};
   if (const toml::table* metrics = top.subtable("metrics")) {
     SpecTable t(*metrics, source, "[metrics]");
-    auto z = t.numbers("sensors_z", 3, {s.sensor_z.begin(), s.sensor_z.end()});
+    s.sensor_z = t.number_list("sensors_z", 1, s.sensor_z);
     spec.sensors_loc = {source, t.line_of("sensors_z")};
-    for (int i = 0; i < 3; ++i) s.sensor_z[i] = z[i];
     auto w = t.numbers("window", 2, {s.window[0], s.window[1]});
     if (!(w[0] >= 0 && w[0] < w[1] && w[1] <= s.t_end)) {
       char t_end[32];  // the shortest text that reads back to t_end

@@ -16,14 +16,10 @@
 #include "study/case_deck.hpp"
 #include "study/derived_fields.hpp"
 #include "study/latin_hypercube.hpp"
+#include "study/settings_codec.hpp"
 #include "study/spec_reader.hpp"
 
 namespace vivfarm::study {
-
-const std::vector<std::string>& objective_names() {
-  static const std::vector<std::string> names{"abs_E_drag", "abs_E_VIV", "P2P1", "P2P2", "P2P3"};
-  return names;
-}
 
 namespace {
 
@@ -216,7 +212,7 @@ Expected<StudyDefinition> define_study(const StudySpec& spec, const std::filesys
   def.current_kind = kind;
   def.settings = spec.settings;
   for (const auto& v : spec.variables) def.variable_names.push_back(v.name);
-  def.objective_names = objective_names();
+  def.objective_names = objective_names(spec.settings.sensor_z.size());
   return def;
 }
 

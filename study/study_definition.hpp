@@ -4,6 +4,7 @@
 // alone from what is stored; nothing is sampled again.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -28,7 +29,7 @@ struct StudyDefinition {
   int current_kind = 2;            // MoorDyn Currents kind: 1 steady, 2 dynamic
   StudySettings settings;
   std::vector<std::string> variable_names;   // spec order
-  std::vector<std::string> objective_names;  // J = [abs_E_drag, abs_E_VIV, P2P1, P2P2, P2P3]
+  std::vector<std::string> objective_names;  // J = [abs_E_drag, abs_E_VIV, P2P1, ..., P2PN]
 };
 
 inline constexpr const char* kDeckRefBaseline = "baseline";
@@ -43,7 +44,13 @@ struct CaseDef {
   bool is_baseline() const { return deck_ref == kDeckRefBaseline; }
 };
 
-// The objective names of docs/model-equations.md section 6, in J's order.
-const std::vector<std::string>& objective_names();
+// The objective names of docs/model-equations.md section 6, in J's order, for a study
+// with `sensors` P2P sensors: abs_E_drag, abs_E_VIV, P2P1, ..., P2P<sensors>.
+std::vector<std::string> objective_names(std::size_t sensors);
+
+// What a stored definition does not keep, named again from what it does: the study's
+// name from its spec text (the spec's file name when the text does not parse), and the
+// deck and current named after the study, for messages.
+void name_stored_definition(StudyDefinition& definition);
 
 }  // namespace vivfarm::study

@@ -48,11 +48,11 @@ struct FixedField {
 
 // How each case is simulated and measured (docs/model-equations.md section 6).
 struct StudySettings {
-  double t_end = 10.0;                                 // s, simulated time
-  std::optional<double> dt;                            // s; unset: the scheme chooses
-  std::string scheme = "auto";                         // solver scheme name
-  std::array<double, 3> sensor_z{-5.0, -10.0, -19.0};  // m, P2P sensing depths at t = 0
-  std::array<double, 2> window{0.0, 10.0};             // s, P2P window [t_a, t_b]
+  double t_end = 10.0;                               // s, simulated time
+  std::optional<double> dt;                          // s; unset: the scheme chooses
+  std::string scheme = "auto";                       // solver scheme name
+  std::vector<double> sensor_z{-5.0, -10.0, -19.0};  // m, P2P sensing depths at t = 0, one or more
+  std::array<double, 2> window{0.0, 10.0};           // s, P2P window [t_a, t_b]
 };
 
 struct StudySpec {

@@ -3,6 +3,7 @@
 
 #include "proto/frame_codec.hpp"
 #include "proto/protocol.hpp"
+#include "study/settings_codec.hpp"
 #include "worker/internal/worker_impl.hpp"
 
 namespace vivfarm::worker {
@@ -118,9 +119,13 @@ void Worker::Impl::dispatch_or_wait(wire::CaseAssignment assignment, SteadyTime 
 
   auto deck = texts.deck(assignment.deck_hash());
   auto current = texts.current(assignment.current_hash(), assignment.current_kind());
-  if (!deck || !current) {
+  auto settings = study::settings_from_json(assignment.settings_json());
+  if (!deck || !current || !settings) {
     header.set_kind(wire::OUTCOME_INVALID);
-    header.set_message(label + ": " + (!deck ? deck.error().message : current.error().message));
+    header.set_message(label + ": " +
+                       (!deck      ? deck.error().message
+                        : !current ? current.error().message
+                                   : settings.error().message));
     finish(std::move(header));
     return;
   }
@@ -133,13 +138,7 @@ void Worker::Impl::dispatch_or_wait(wire::CaseAssignment assignment, SteadyTime 
   for (const wire::Override& o : assignment.overrides()) {
     job.input.overrides.emplace_back(o.path(), o.value());
   }
-  const wire::RunSettings& s = assignment.settings();
-  job.input.settings.t_end = s.t_end();
-  if (s.has_dt()) job.input.settings.dt = s.dt();
-  job.input.settings.scheme = s.scheme();
-  job.input.settings.sensor_z.assign(s.sensor_z().begin(), s.sensor_z().end());
-  job.input.settings.window_a = s.window_a();
-  job.input.settings.window_b = s.window_b();
+  job.input.settings = study::run_settings(*settings);
   job.input.wall_limit_s = assignment.wall_limit_s();
   job.input.context = label;
   pool->submit(std::move(job));

@@ -59,7 +59,7 @@ struct Coordinator::Impl {
   storage::StudyDb db;
   StudyCatalog catalog;
   CaseScheduler scheduler;
-  results::StudyFront front;
+  results::StudyFront front{0};  // rebuilt over the study's objectives when it opens
 
   zmq::context_t context{1};
   zmq::socket_t router;

@@ -1,14 +1,15 @@
 #include "coordinator/internal/study_catalog.hpp"
 
 #include "proto/content_hash.hpp"
-#include "study/case_json.hpp"
+#include "study/settings_codec.hpp"
 
 namespace vivfarm::coordinator {
 
-std::string study_key_of(const storage::StudyDefinition& d) {
+std::string study_key_of(const study::StudyDefinition& d) {
   std::string all;
+  const std::string settings = study::settings_to_json(d.settings);
   for (const std::string* part :
-       {&d.spec_text, &d.deck_text, &d.baseline_deck_text, &d.current_text, &d.settings_json}) {
+       {&d.spec_text, &d.deck_text, &d.baseline_deck_text, &d.current_text, &settings}) {
     all += *part;
     all += '\0';
   }
@@ -16,9 +17,8 @@ std::string study_key_of(const storage::StudyDefinition& d) {
   return proto::content_hash(all);
 }
 
-Expected<StudyCatalog> StudyCatalog::build(const storage::StudyDefinition& definition,
-                                           const std::vector<storage::CaseRecord>& cases,
-                                           double wall_limit_s) {
+StudyCatalog StudyCatalog::build(const study::StudyDefinition& definition,
+                                 const std::vector<storage::CaseRecord>& cases, double wall_limit_s) {
   StudyCatalog catalog;
   catalog.study_key_ = study_key_of(definition);
   catalog.wall_limit_s_ = wall_limit_s;
@@ -31,25 +31,11 @@ Expected<StudyCatalog> StudyCatalog::build(const storage::StudyDefinition& defin
   catalog.baseline_deck_hash_ = proto::content_hash(definition.baseline_deck_text);
   catalog.current_hash_ = proto::content_hash(definition.current_text);
 
-  auto settings = study::settings_from_json(definition.settings_json);
-  if (!settings) {
-    return Error{definition.spec_name + ": stored settings: " + settings.error().message};
-  }
-  catalog.settings_.set_t_end(settings->t_end);
-  if (settings->dt) catalog.settings_.set_dt(*settings->dt);
-  catalog.settings_.set_scheme(settings->scheme);
-  for (double z : settings->sensor_z) catalog.settings_.add_sensor_z(z);
-  catalog.settings_.set_window_a(settings->window[0]);
-  catalog.settings_.set_window_b(settings->window[1]);
-
+  catalog.settings_json_ = study::settings_to_json(definition.settings);
+  catalog.sensors_ = definition.settings.sensor_z.size();
   for (const storage::CaseRecord& record : cases) {
-    const storage::CaseDefinition& c = record.definition;
-    auto overrides = study::overrides_from_json(c.overrides_json);
-    if (!overrides) {
-      return Error{definition.spec_name + ": case " + std::to_string(c.id) +
-                   ": stored overrides: " + overrides.error().message};
-    }
-    catalog.cases_[c.id] = CaseEntry{c.is_baseline, std::move(*overrides)};
+    const study::CaseDef& c = record.definition;
+    catalog.cases_[c.id] = CaseEntry{c.is_baseline(), c.overrides};
   }
   return catalog;
 }
@@ -78,7 +64,7 @@ wire::CaseAssignment StudyCatalog::assignment(std::int64_t case_id, int attempt)
     o->set_path(path);
     o->set_value(value);
   }
-  *a.mutable_settings() = settings_;
+  a.set_settings_json(settings_json_);
   a.set_wall_limit_s(wall_limit_s_);
   return a;
 }

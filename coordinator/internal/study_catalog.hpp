@@ -12,17 +12,19 @@
 #include "base/expected.hpp"
 #include "proto/vivfarm.pb.h"
 #include "storage/study_db.hpp"
+#include "study/study_definition.hpp"
 
 namespace vivfarm::coordinator {
 
 class StudyCatalog {
  public:
-  // Fails (naming the case) when a stored settings or overrides text does not parse.
-  static Expected<StudyCatalog> build(const storage::StudyDefinition& definition,
-                                      const std::vector<storage::CaseRecord>& cases, double wall_limit_s);
+  static StudyCatalog build(const study::StudyDefinition& definition,
+                            const std::vector<storage::CaseRecord>& cases, double wall_limit_s);
 
   const std::string& study_key() const { return study_key_; }
   bool is_baseline(std::int64_t case_id) const;
+  // How many P2P sensors the study measures: a result carries one P2P for each.
+  std::size_t sensors() const { return sensors_; }
   // nullptr when no text has that hash.
   const std::string* text(const std::string& hash) const;
 
@@ -38,14 +40,15 @@ class StudyCatalog {
   std::string study_key_;
   std::string design_deck_hash_, baseline_deck_hash_, current_hash_;
   int current_kind_ = 0;
-  double wall_limit_s_ = 0;  // s
-  wire::RunSettings settings_;
+  double wall_limit_s_ = 0;    // s
+  std::string settings_json_;  // study::settings_to_json of the study's settings
+  std::size_t sensors_ = 0;
   std::unordered_map<std::string, std::string> texts_;  // hash -> text
   std::unordered_map<std::int64_t, CaseEntry> cases_;
 };
 
 // A key naming the study's content: the same spec, seed, texts and settings
 // give the same key, so a result is never recorded into another study.
-std::string study_key_of(const storage::StudyDefinition& definition);
+std::string study_key_of(const study::StudyDefinition& definition);
 
 }  // namespace vivfarm::coordinator

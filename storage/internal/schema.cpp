@@ -1,14 +1,17 @@
 #include "storage/internal/schema.hpp"
 
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "storage/internal/study_db_impl.hpp"
 #include "storage/study_db.hpp"
 
 namespace vivfarm::storage::schema {
 namespace {
 
-// Version 1. Any change to a table here is a new kSchemaVersion and a new
-// section in docs/storage.md.
+// Version 2. Any change to a table here is a new kSchemaVersion, an upgrade step
+// below and a new section in docs/storage.md.
 constexpr const char* kTables = R"sql(
 CREATE TABLE study (
   singleton            INTEGER PRIMARY KEY CHECK (singleton = 1),
@@ -45,9 +48,7 @@ CREATE TABLE results (
   case_id     INTEGER PRIMARY KEY REFERENCES cases (id),
   e_viv       REAL,
   e_drag      REAL,
-  p2p1        REAL,
-  p2p2        REAL,
-  p2p3        REAL,
+  p2p_json    TEXT    NOT NULL,
   steps       INTEGER NOT NULL,
   dt_s        REAL,
   scheme      TEXT    NOT NULL,
@@ -66,7 +67,7 @@ Status create_tables(sqlite::Connection& connection) {
   return connection.exec(stamp);
 }
 
-Status check_version(sqlite::Connection& connection) {
+Expected<int> check_version(sqlite::Connection& connection) {
   const std::string& path = connection.path();
   // The first read of the file: a file that is not SQLite fails here.
   auto application_id = connection.query_int("PRAGMA application_id");
@@ -88,10 +89,59 @@ Status check_version(sqlite::Connection& connection) {
     return Error{"study database " + path + ": not a vivfarm study (application_id " +
                  std::to_string(*application_id) + ")"};
   }
-  if (*version != kSchemaVersion) {
+  if (*version < 1 || *version > kSchemaVersion) {
     return Error{"study database " + path + ": schema version " + std::to_string(*version) +
-                 ", but this vivfarm reads version " + std::to_string(kSchemaVersion) +
+                 ", but this vivfarm reads version 1 up to version " + std::to_string(kSchemaVersion) +
                  " only (docs/storage.md)"};
+  }
+  return static_cast<int>(*version);
+}
+
+namespace {
+
+// 1 -> 2: a result's P2P, three columns p2p1..p2p3, becomes one JSON list p2p_json, so
+// that a study may have any number of sensors. The values are rewritten by this code, not
+// SQLite's json_array (which prints 15 digits), so that every double keeps its bits.
+Status upgrade_1_to_2(sqlite::Connection& db) {
+  if (auto st = db.exec("ALTER TABLE results ADD COLUMN p2p_json TEXT NOT NULL DEFAULT '[]'"); !st) return st;
+  auto read = db.prepare("SELECT case_id, p2p1, p2p2, p2p3 FROM results");
+  if (!read) return read.error();
+  std::vector<std::pair<std::int64_t, std::string>> rows;  // read all before writing any
+  for (;;) {
+    auto rc = read->step();
+    if (!rc) return rc.error();
+    if (*rc != SQLITE_ROW) break;
+    rows.emplace_back(read->column_int64(0),
+                      p2p_json({read->column_double(1), read->column_double(2), read->column_double(3)}));
+  }
+  auto write = db.prepare("UPDATE results SET p2p_json = ?2 WHERE case_id = ?1");
+  if (!write) return write.error();
+  for (const auto& [case_id, json] : rows) {
+    write->bind(1, case_id);
+    write->bind(2, json);
+    if (auto st = write->run(); !st) return st;
+  }
+  for (const char* column : {"p2p1", "p2p2", "p2p3"}) {
+    if (auto st = db.exec(std::string("ALTER TABLE results DROP COLUMN ") + column); !st) return st;
+  }
+  return ok_status();
+}
+
+}  // namespace
+
+Status upgrade(sqlite::Connection& connection, int from) {
+  if (auto st = connection.exec("BEGIN IMMEDIATE"); !st) return st;
+  Status done = [&]() -> Status {
+    if (from < 2) {
+      if (auto st = upgrade_1_to_2(connection); !st) return st;
+    }
+    if (auto st = connection.exec("PRAGMA user_version = " + std::to_string(kSchemaVersion)); !st) return st;
+    return connection.exec("COMMIT");
+  }();
+  if (!done) {
+    connection.exec("ROLLBACK");
+    return Error{"study database " + connection.path() + ": cannot upgrade it from schema version " +
+                 std::to_string(from) + ": " + done.error().message};
   }
   return ok_status();
 }

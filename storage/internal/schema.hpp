@@ -15,8 +15,12 @@ inline constexpr std::int64_t kApplicationId = 0x56495646;
 // the creating transaction, on an empty database.
 Status create_tables(sqlite::Connection& connection);
 
-// Refuses a file that is not a SQLite database, not a vivfarm study, or a
-// study of another schema version, with a message saying which.
-Status check_version(sqlite::Connection& connection);
+// The file's schema version, 1 to kSchemaVersion. Refuses a file that is not a SQLite
+// database, not a vivfarm study, or a study of a newer schema, with a message saying which.
+Expected<int> check_version(sqlite::Connection& connection);
+
+// Upgrades a study of schema version `from` to kSchemaVersion, in one transaction
+// (docs/storage.md, "Versions"). Nothing a study holds changes meaning or bits.
+Status upgrade(sqlite::Connection& connection, int from);
 
 }  // namespace vivfarm::storage::schema

@@ -26,7 +26,8 @@ struct WriterStatements {
 struct StudyDb::Impl {
   std::string path;
   bool read_only = true;
-  WriterLock lock;  // held by the writer only; released last
+  int schema_version = kSchemaVersion;  // of the file; a reader may hold an older one
+  WriterLock lock;                      // held by the writer only; released last
   sqlite::Connection connection;
   std::optional<WriterStatements> writer;  // set for the writer only
 
@@ -39,5 +40,9 @@ struct StudyDb::Impl {
 };
 
 std::int64_t now_ms();
+
+// P2P values as the results table stores them (version 2 on): a JSON array in shortest
+// round-trip form, so a value read back is the same double; a NaN is null.
+std::string p2p_json(const std::vector<double>& p2p);
 
 }  // namespace vivfarm::storage

@@ -82,8 +82,23 @@ class SpecTable {
     if (!array || array->size() != count) {
       fail(key, "expected an array of " + std::to_string(count) + " numbers");
     }
+    return numbers_of(*array, key);
+  }
+
+  // An array of at least `min_count` numbers, of any length above.
+  std::vector<double> number_list(std::string_view key, std::size_t min_count, std::vector<double> fallback) {
+    if (!has(key)) return fallback;
+    const toml::array* array = table_.get(key)->as_array();
+    if (!array || array->size() < min_count) {
+      fail(key, "expected an array of at least " + std::to_string(min_count) + " number" +
+                    (min_count == 1 ? "" : "s"));
+    }
+    return numbers_of(*array, key);
+  }
+
+  std::vector<double> numbers_of(const toml::array& array, std::string_view key) {
     std::vector<double> out;
-    for (const toml::node& node : *array) out.push_back(as_number(node, key));
+    for (const toml::node& node : array) out.push_back(as_number(node, key));
     return out;
   }
 

@@ -91,7 +91,8 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
   }
   EXPECT_EQ(w.counters().ok, cases);
   EXPECT_EQ(w.counters().cases_received, cases);
-  const auto front = results::rebuild_front(snapshot->cases, snapshot->results);
+  const auto front =
+      results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
   const std::set<std::int64_t> expected = brute_force_front(snapshot->cases, snapshot->results);
   const auto ids = front.archive.case_ids();
   EXPECT_EQ(std::set<std::int64_t>(ids.begin(), ids.end()), expected);

@@ -8,7 +8,7 @@
 #include "solver/current/current_reader.hpp"
 #include "solver/run/simulate.hpp"
 #include "study/case_deck.hpp"
-#include "study/storage_adapter.hpp"
+#include "study/settings_codec.hpp"
 #include "tests/farm/farm_processes.hpp"
 #include "tests/farm/farm_study.hpp"
 
@@ -32,8 +32,7 @@ TEST(DivergingDesignProcess, RecordedFailedWithItsTimeAndTheStudyCompletes) {
   ASSERT_EQ(*code, 0) << run.log_text();
 
   const storage::StudySnapshot study = read_study(db);
-  auto definition = study::from_storage(study.definition);
-  ASSERT_TRUE(definition) << definition.error().message;
+  const study::StudyDefinition* definition = &study.definition;
   auto current = current::read_current_text(definition->current_text, definition->current_kind, "current");
   ASSERT_TRUE(current) << current.error().message;
   const run::RunSettings settings = study::run_settings(definition->settings);
@@ -43,9 +42,7 @@ TEST(DivergingDesignProcess, RecordedFailedWithItsTimeAndTheStudyCompletes) {
   int diverged = 0;
   for (const storage::CaseRecord& record : study.cases) {
     const std::int64_t id = record.definition.id;
-    auto c = study::from_storage(record.definition);
-    ASSERT_TRUE(c) << c.error().message;
-    auto deck = study::case_deck(*definition, *c);
+    auto deck = study::case_deck(*definition, record.definition);
     ASSERT_TRUE(deck) << deck.error().message;
     auto direct = run::simulate(*deck, *current, settings);
     ASSERT_TRUE(direct) << direct.error().message;

@@ -2,7 +2,6 @@
 // (every result against every other), independent of storage's archive.
 #pragma once
 
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -12,15 +11,17 @@
 
 namespace vivfarm::farm_test {
 
-using Objectives5 = std::array<double, 5>;
+using ObjectiveVector = std::vector<double>;
 
-// J = [|E_drag|, |E_VIV|, P2P1, P2P2, P2P3] (docs/model-equations.md section 6).
-inline Objectives5 objectives(const storage::CaseMetrics& m) {
-  return {std::abs(m.e_drag), std::abs(m.e_viv), m.p2p[0], m.p2p[1], m.p2p[2]};
+// J = [|E_drag|, |E_VIV|, P2P1, ..., P2PN] (docs/model-equations.md section 6).
+inline ObjectiveVector objectives(const storage::CaseMetrics& m) {
+  ObjectiveVector j{std::abs(m.e_drag), std::abs(m.e_viv)};
+  j.insert(j.end(), m.p2p.begin(), m.p2p.end());
+  return j;
 }
 
 // a dominates b under minimisation: no worse anywhere, better somewhere.
-inline bool brute_dominates(const Objectives5& a, const Objectives5& b) {
+inline bool brute_dominates(const ObjectiveVector& a, const ObjectiveVector& b) {
   bool better = false;
   for (std::size_t k = 0; k < a.size(); ++k) {
     if (a[k] > b[k]) return false;
@@ -35,9 +36,9 @@ inline std::set<std::int64_t> brute_force_front(const std::vector<storage::CaseR
                                                 const std::vector<storage::CaseResult>& results) {
   std::set<std::int64_t> baseline;
   for (const auto& c : cases) {
-    if (c.definition.is_baseline) baseline.insert(c.definition.id);
+    if (c.definition.is_baseline()) baseline.insert(c.definition.id);
   }
-  std::vector<std::pair<std::int64_t, Objectives5>> designs;
+  std::vector<std::pair<std::int64_t, ObjectiveVector>> designs;
   for (const auto& r : results) {
     if (baseline.count(r.case_id) == 0) designs.emplace_back(r.case_id, objectives(r.metrics));
   }

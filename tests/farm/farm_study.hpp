@@ -16,7 +16,6 @@
 #include <vector>
 
 #include "storage/study_db.hpp"
-#include "study/storage_adapter.hpp"
 #include "study/study_builder.hpp"
 
 namespace vivfarm::farm_test {
@@ -56,6 +55,7 @@ struct TestStudyOptions {
   double m1_min = 3.0;   // kg, lower bound of the first BNES mass
   bool m1_log = false;   // sample the first mass on a log10 scale
   std::uint64_t seed = 11;
+  std::vector<double> sensors_z;  // m; empty: the spec gives none (the default three)
 };
 
 inline std::string test_spec_text(const TestStudyOptions& o) {
@@ -70,8 +70,13 @@ inline std::string test_spec_text(const TestStudyOptions& o) {
        << "t_end = " << o.t_end << "\n"
        << "scheme = \"" << o.scheme << "\"\n";
   if (o.dt > 0) spec << "dt = " << o.dt << "\n";
-  spec << "[metrics]\n"
-       << "window = [0.0, " << o.t_end << "]\n"
+  spec << "[metrics]\n";
+  if (!o.sensors_z.empty()) {
+    spec << "sensors_z = [";
+    for (std::size_t k = 0; k < o.sensors_z.size(); ++k) spec << (k ? ", " : "") << o.sensors_z[k];
+    spec << "]\n";
+  }
+  spec << "window = [0.0, " << o.t_end << "]\n"
        << "[sampling]\n"
        << "n_designs = " << o.n_designs << "\n";
   for (int k = 1; k <= 3; ++k) {
@@ -100,8 +105,7 @@ inline fs::path write_test_spec(const fs::path& dir, const TestStudyOptions& o) 
 inline void create_study_db(const fs::path& spec, const fs::path& db) {
   auto built = study::create_study(spec);
   ASSERT_TRUE(built) << built.error().message;
-  auto db_made = storage::StudyDb::create(db.string(), study::to_storage(built->definition),
-                                          study::to_storage(built->cases), false);
+  auto db_made = storage::StudyDb::create(db.string(), built->definition, built->cases, false);
   ASSERT_TRUE(db_made) << db_made.error().message;
 }
 

@@ -21,9 +21,11 @@ constexpr auto kRunBound = std::chrono::seconds(240);
 constexpr auto kQuickBound = std::chrono::seconds(60);
 
 // J of a results/pareto row from its raw columns (docs/storage.md, "Export").
-Objectives5 row_objectives(const std::map<std::string, std::string>& row) {
-  return {std::abs(cell_number(row, "E_drag_J")), std::abs(cell_number(row, "E_VIV_J")),
-          cell_number(row, "P2P1_m"), cell_number(row, "P2P2_m"), cell_number(row, "P2P3_m")};
+ObjectiveVector row_objectives(const std::map<std::string, std::string>& row) {
+  ObjectiveVector j{std::abs(cell_number(row, "E_drag_J")), std::abs(cell_number(row, "E_VIV_J"))};
+  for (int k = 1; row.count("P2P" + std::to_string(k) + "_m") != 0; ++k)
+    j.push_back(cell_number(row, "P2P" + std::to_string(k) + "_m"));
+  return j;
 }
 
 TEST(RunStudyProcess, EveryCaseDoneOnceAndTheExportedFrontIsTheBruteForceFront) {
@@ -54,8 +56,8 @@ TEST(RunStudyProcess, EveryCaseDoneOnceAndTheExportedFrontIsTheBruteForceFront) 
   const std::size_t cases = static_cast<std::size_t>(options.n_designs) + 1;
   ASSERT_EQ(results.rows.size(), cases);
   std::set<long> ids;
-  std::vector<std::pair<std::int64_t, Objectives5>> designs;
-  Objectives5 baseline{};
+  std::vector<std::pair<std::int64_t, ObjectiveVector>> designs;
+  ObjectiveVector baseline;
   for (const auto& row : results.rows) {
     const long id = std::stol(row.at("case_id"));
     EXPECT_TRUE(ids.insert(id).second) << "case " << id << " exported twice";
@@ -243,18 +245,19 @@ TEST(RunStudyProcess, AStudyStoredWithAnotherSpellingOfItsTargetsResumes) {
   const fs::path spec = write_test_spec(dir.path(), o);
   auto built = study::create_study(spec);
   ASSERT_TRUE(built) << built.error().message;
-  std::vector<storage::CaseDefinition> cases = study::to_storage(built->cases);
+  std::vector<study::CaseDef> cases = built->cases;
   int respelled = 0;
   for (auto& c : cases) {
-    const std::string canonical = "line_type.bungee1.BA";
-    if (const auto at = c.overrides_json.find(canonical); at != std::string::npos) {
-      c.overrides_json.replace(at, canonical.size(), "line_type.bungee1.ba");
-      ++respelled;
+    for (auto& [path, value] : c.overrides) {
+      if (path == "line_type.bungee1.BA") {
+        path = "line_type.bungee1.ba";
+        ++respelled;
+      }
     }
   }
   ASSERT_EQ(respelled, o.n_designs);  // every design derives bungee1's BA
   const fs::path db = dir.path() / "study.db";
-  ASSERT_TRUE(storage::StudyDb::create(db.string(), study::to_storage(built->definition), cases, false));
+  ASSERT_TRUE(storage::StudyDb::create(db.string(), built->definition, cases, false));
   EXPECT_EQ(run_vivfarm({"run", spec.string(), "--db", db.string(), "--workers", "1"}, dir.path() / "run.log",
                         kQuickBound),
             0)

@@ -166,9 +166,10 @@ TEST_F(CsvExport, FrontIsTheBruteForceFrontOfTheResultsExport) {
 TEST_F(CsvExport, RebuiltFrontMatchesTheIncrementalOne) {
   auto snapshot = writer_->load_snapshot();
   ASSERT_TRUE(snapshot);
-  StudyFront incremental;
+  const std::size_t objectives = snapshot->definition.objective_names.size();
+  StudyFront incremental(objectives);
   for (const auto& r : snapshot->results) offer_result(incremental, r, r.case_id == 0);
-  StudyFront rebuilt = rebuild_front(snapshot->cases, snapshot->results);
+  StudyFront rebuilt = rebuild_front(snapshot->cases, snapshot->results, objectives);
   EXPECT_EQ(incremental.archive.case_ids(), rebuilt.archive.case_ids());
   EXPECT_EQ(incremental.selected, rebuilt.selected);
   EXPECT_EQ(rebuilt.selected, 1);

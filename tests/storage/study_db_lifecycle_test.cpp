@@ -34,7 +34,7 @@ void raw_exec(const std::string& path, const std::string& sql) {
 TEST(StudyDbLifecycle, CreateThenReopenGivesBackEverything) {
   TempDir dir;
   const std::string path = dir.file("study.db");
-  const StudyDefinition d = sample_definition();
+  const study::StudyDefinition d = sample_definition();
   const auto cases = sample_cases(4);
   {
     auto db = StudyDb::create(path, d, cases, false);
@@ -52,7 +52,11 @@ TEST(StudyDbLifecycle, CreateThenReopenGivesBackEverything) {
   EXPECT_EQ(loaded->baseline_deck_text, d.baseline_deck_text);
   EXPECT_EQ(loaded->current_text, d.current_text);
   EXPECT_EQ(loaded->current_kind, 2);
-  EXPECT_EQ(loaded->settings_json, d.settings_json);
+  EXPECT_EQ(loaded->settings.t_end, d.settings.t_end);
+  EXPECT_EQ(loaded->settings.dt, d.settings.dt);
+  EXPECT_EQ(loaded->settings.scheme, d.settings.scheme);
+  EXPECT_EQ(loaded->settings.sensor_z, d.settings.sensor_z);
+  EXPECT_EQ(loaded->settings.window, d.settings.window);
   EXPECT_EQ(loaded->variable_names, d.variable_names);
   // Not given, so the default J names were stored.
   EXPECT_EQ(loaded->objective_names,
@@ -64,9 +68,9 @@ TEST(StudyDbLifecycle, CreateThenReopenGivesBackEverything) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const auto& c = (*stored)[i];
     EXPECT_EQ(c.definition.id, cases[i].id);
-    EXPECT_EQ(c.definition.is_baseline, cases[i].is_baseline);
-    EXPECT_EQ(c.definition.design_json, cases[i].design_json);
-    EXPECT_EQ(c.definition.overrides_json, cases[i].overrides_json);
+    EXPECT_EQ(c.definition.is_baseline(), cases[i].is_baseline());
+    EXPECT_EQ(c.definition.design, cases[i].design);  // every double to the bit
+    EXPECT_EQ(c.definition.overrides, cases[i].overrides);
     EXPECT_EQ(c.state, CaseState::pending);
     EXPECT_EQ(c.attempts, 0);
   }
@@ -240,15 +244,38 @@ TEST(StudyDbLifecycle, InvalidInputIsRefusedAndLeavesNoFile) {
   EXPECT_TRUE(mentions(dup.error(), "case 1 appears twice")) << dup.error().message;
 
   cases = sample_cases(2);
-  cases[2].design_json = "[1, 2]";
-  auto not_object = StudyDb::create(path, sample_definition(), cases, false);
-  ASSERT_FALSE(not_object);
-  EXPECT_TRUE(mentions(not_object.error(), "case 2")) << not_object.error().message;
+  cases[2].deck_ref = "neither";
+  auto unknown_deck = StudyDb::create(path, sample_definition(), cases, false);
+  ASSERT_FALSE(unknown_deck);
+  EXPECT_TRUE(mentions(unknown_deck.error(), "case 2")) << unknown_deck.error().message;
 
   auto d = sample_definition();
-  d.settings_json = "{broken";
-  EXPECT_FALSE(StudyDb::create(path, d, sample_cases(1), false));
+  d.settings.sensor_z.clear();
+  auto no_sensor = StudyDb::create(path, d, sample_cases(1), false);
+  ASSERT_FALSE(no_sensor);
+  EXPECT_TRUE(mentions(no_sensor.error(), "no sensor")) << no_sensor.error().message;
+
+  d = sample_definition();
+  d.objective_names = {"abs_E_drag", "abs_E_VIV", "P2P1"};  // three sensors need five
+  auto objectives = StudyDb::create(path, d, sample_cases(1), false);
+  ASSERT_FALSE(objectives);
+  EXPECT_TRUE(mentions(objectives.error(), "expected 5 objective names")) << objectives.error().message;
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+// A scribbled stored design (the file edited or damaged outside vivfarm) is refused when
+// the cases are read, naming the case: it is never read as a design without values.
+TEST(StudyDbLifecycle, CorruptStoredDesignIsRefusedNamingTheCase) {
+  TempDir dir;
+  const std::string path = dir.file("study.db");
+  { ASSERT_TRUE(StudyDb::create(path, sample_definition(), sample_cases(3), false)); }
+  raw_exec(path, "UPDATE cases SET design_json = '{\"m1\": 0.3, \"m2' WHERE id = 2");
+  auto db = StudyDb::open_read_only(path);
+  ASSERT_TRUE(db) << db.error().message;
+  auto cases = db->load_cases();
+  ASSERT_FALSE(cases);
+  EXPECT_TRUE(mentions(cases.error(), "case 2")) << cases.error().message;
+  EXPECT_TRUE(mentions(cases.error(), "design values")) << cases.error().message;
 }
 
 TEST(StudyDbLifecycle, FileIsInWalMode) {

@@ -64,7 +64,7 @@ TEST_F(StudyDbOutcomes, FirstResultWinsLaterOnesAreDuplicates) {
   EXPECT_EQ(r.case_id, 3);
   EXPECT_EQ(r.metrics.e_drag, -1.5);  // the first result's numbers, bit for bit
   EXPECT_EQ(r.metrics.e_viv, 2.5);
-  EXPECT_EQ(r.metrics.p2p, (std::array<double, 3>{0.1, 0.2, 0.3}));
+  EXPECT_EQ(r.metrics.p2p, (std::vector<double>{0.1, 0.2, 0.3}));
   EXPECT_EQ(r.stats.steps, 1003);
   EXPECT_EQ(r.stats.dt_s, 1e-4);
   EXPECT_EQ(r.stats.scheme, "rk4");

@@ -50,8 +50,8 @@ TEST(StudyDbReaders, ReaderSeesLastCommitWhileAWriterHoldsAnOpenTransaction) {
   exec("BEGIN IMMEDIATE");
   exec("UPDATE cases SET state = 'done'");
   exec(
-      "INSERT INTO results (case_id, steps, scheme, worker, recorded_ms) "
-      "SELECT id, 1, 'rk4', 'raw', 0 FROM cases");
+      "INSERT INTO results (case_id, p2p_json, steps, scheme, worker, recorded_ms) "
+      "SELECT id, '[0.1, 0.2, 0.3]', 1, 'rk4', 'raw', 0 FROM cases");
 
   auto reader = StudyDb::open_read_only(path);
   ASSERT_TRUE(reader) << reader.error().message;

@@ -33,8 +33,8 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-inline StudyDefinition sample_definition() {
-  StudyDefinition d;
+inline study::StudyDefinition sample_definition() {
+  study::StudyDefinition d;
   d.spec_text = "# demo study\n[study]\nname = \"demo, with \\\"quotes\\\"\"\n";
   d.spec_name = "examples/demo/study.toml";
   d.seed = 0xFFFFFFFFFFFFFFF1ULL;  // above INT64_MAX: the uint64 must survive the INTEGER column
@@ -42,27 +42,32 @@ inline StudyDefinition sample_definition() {
   d.baseline_deck_text = "--- MoorDyn v2 deck (baseline) ---\nline 1\n";
   d.current_text = "--- currents ---\n0 0 0\n";
   d.current_kind = 2;
-  d.settings_json = R"({"t_end":10.0,"dt":null,"scheme":"auto","sensor_z":[-5,-10,-19],"window":[0,10]})";
+  d.settings.t_end = 10.0;
+  d.settings.scheme = "auto";
+  d.settings.sensor_z = {-5, -10, -19};
+  d.settings.window = {0, 10};
   d.variable_names = {"m1", "m2", "EA"};
   return d;
 }
 
 // Case 0 is the baseline; cases 1..n are designs with m1 = id/10, m2 = 2*id, EA = 1e6*id.
-inline std::vector<CaseDefinition> sample_cases(int designs) {
-  std::vector<CaseDefinition> cases;
-  cases.push_back({0, true, "{}", "[]"});
+inline std::vector<study::CaseDef> sample_cases(int designs) {
+  std::vector<study::CaseDef> cases;
+  study::CaseDef baseline;
+  baseline.id = 0;
+  baseline.deck_ref = study::kDeckRefBaseline;
+  cases.push_back(baseline);
   for (int id = 1; id <= designs; ++id) {
-    std::string m1 = std::to_string(id / 10.0);
-    std::string design =
-        "{\"m1\":" + m1 + ",\"m2\":" + std::to_string(2 * id) + ",\"EA\":" + std::to_string(1e6 * id) + "}";
-    std::string overrides = "[[\"point.3.mass\"," + m1 + "]]";
-    cases.push_back({id, false, design, overrides});
+    study::CaseDef c;
+    c.id = id;
+    c.design = {{"m1", id / 10.0}, {"m2", 2.0 * id}, {"EA", 1e6 * id}};
+    c.overrides = {{"point.3.mass", id / 10.0}};
+    cases.push_back(c);
   }
   return cases;
 }
 
-inline CaseResult sample_result(std::int64_t case_id, double e_drag, double e_viv,
-                                std::array<double, 3> p2p) {
+inline CaseResult sample_result(std::int64_t case_id, double e_drag, double e_viv, std::vector<double> p2p) {
   CaseResult r;
   r.case_id = case_id;
   r.metrics.e_viv = e_viv;

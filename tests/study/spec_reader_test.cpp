@@ -46,7 +46,7 @@ TEST(SpecReader, PaperStudyP1ReadsAsWritten) {
   EXPECT_EQ(spec->settings.t_end, 10.0);
   EXPECT_FALSE(spec->settings.dt.has_value());
   EXPECT_EQ(spec->settings.scheme, "auto");
-  EXPECT_EQ(spec->settings.sensor_z, (std::array<double, 3>{-5, -10, -19}));
+  EXPECT_EQ(spec->settings.sensor_z, (std::vector<double>{-5, -10, -19}));
   EXPECT_EQ(spec->settings.window, (std::array<double, 2>{0, 10}));
   ASSERT_EQ(spec->variables.size(), 6u);
   EXPECT_EQ(spec->variables[0].name, "M1");

@@ -17,6 +17,7 @@
 #include "study/case_deck.hpp"
 #include "study/case_json.hpp"
 #include "study/mass_budget.hpp"
+#include "study/settings_codec.hpp"
 #include "study/study_builder.hpp"
 
 namespace vivfarm::study {

@@ -9,7 +9,7 @@
 
 #include "solver/deck/deck_override.hpp"
 #include "storage/study_db.hpp"
-#include "study/storage_adapter.hpp"
+#include "study/case_deck.hpp"
 #include "study/study_builder.hpp"
 
 namespace vivfarm::study {
@@ -32,7 +32,7 @@ class StoredStudy : public ::testing::Test {
     ASSERT_TRUE(created.ok()) << created.error().message;
     study_ = std::move(*created);
     db_path_ = (dir_ / "demo.db").string();
-    auto db = storage::StudyDb::create(db_path_, to_storage(study_.definition), to_storage(study_.cases),
+    auto db = storage::StudyDb::create(db_path_, study_.definition, study_.cases,
                                        /*overwrite=*/true);
     ASSERT_TRUE(db.ok()) << db.error().message;
   }
@@ -46,9 +46,7 @@ class StoredStudy : public ::testing::Test {
 TEST_F(StoredStudy, DefinitionReadsBackWithItsSettings) {
   auto db = storage::StudyDb::open_read_only(db_path_);
   ASSERT_TRUE(db.ok()) << db.error().message;
-  auto stored = db->load_definition();
-  ASSERT_TRUE(stored.ok()) << stored.error().message;
-  auto def = from_storage(*stored);
+  auto def = db->load_definition();
   ASSERT_TRUE(def.ok()) << def.error().message;
   const StudyDefinition& made = study_.definition;
   EXPECT_EQ(def->name, "demo");
@@ -59,7 +57,7 @@ TEST_F(StoredStudy, DefinitionReadsBackWithItsSettings) {
   EXPECT_EQ(def->current_text, made.current_text);
   EXPECT_EQ(def->current_kind, 2);
   EXPECT_EQ(def->variable_names, made.variable_names);
-  EXPECT_EQ(def->objective_names, objective_names());
+  EXPECT_EQ(def->objective_names, objective_names(3));
   EXPECT_EQ(def->settings.t_end, 2.0);  // demo.toml
   EXPECT_EQ(def->settings.window, made.settings.window);
   EXPECT_EQ(def->settings.sensor_z, made.settings.sensor_z);
@@ -70,14 +68,13 @@ TEST_F(StoredStudy, DefinitionReadsBackWithItsSettings) {
 TEST_F(StoredStudy, EveryStoredCaseRebuildsTheSameDeck) {
   auto db = storage::StudyDb::open_read_only(db_path_);
   ASSERT_TRUE(db.ok());
-  auto def = from_storage(*db->load_definition());
+  auto def = db->load_definition();
   ASSERT_TRUE(def.ok());
   auto records = db->load_cases();
   ASSERT_TRUE(records.ok()) << records.error().message;
   ASSERT_EQ(records->size(), study_.cases.size());
   for (std::size_t i = 0; i < records->size(); ++i) {
-    auto stored = from_storage((*records)[i].definition);
-    ASSERT_TRUE(stored.ok()) << stored.error().message;
+    const CaseDef* stored = &(*records)[i].definition;
     const CaseDef& made = study_.cases[i];
     ASSERT_EQ(stored->id, made.id);
     ASSERT_EQ(stored->deck_ref, made.deck_ref);
