@@ -15,6 +15,7 @@ packages=(
   nlohmann-json3-dev       # JSON output (--json, status)
   libtomlplusplus-dev      # study spec files
   libmuparser-dev          # derived-field expressions in study specs
+  libboost-dev             # Boost.Math: Student-t quantiles of the robust-study race
   slurm-wlm munge          # the one-node Slurm cluster test (deploy/)
 )
 
