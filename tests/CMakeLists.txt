@@ -44,6 +44,6 @@ function(vivfarm_add_tests prefix)
   endforeach()
 endfunction()
 
-foreach(area architecture solver study storage results farm slurm)
+foreach(area architecture solver study storage results farm launch slurm)
   add_subdirectory(${area})
 endforeach()
