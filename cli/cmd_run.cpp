@@ -18,7 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -32,9 +31,8 @@
 #include "cli/output_guard.hpp"
 #include "cli/study_token.hpp"
 #include "coordinator/status_client.hpp"
+#include "launch/run_summary.hpp"
 #include "proto/protocol.hpp"
-#include "results/objectives.hpp"
-#include "results/study_front.hpp"
 #include "solver/deck/deck_override.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_json.hpp"
@@ -271,31 +269,21 @@ void print_progress(const wire::StatusReply& s, bool tty) {
 
 // The selected design, and how far the next front member lies behind it: the choice between
 // designs a few % apart is not resolved by one chaotic run each (README, "chaotic").
-void print_selection(const results::StudyFront& front, const std::string& db) {
-  std::printf("selected design (* above): case %lld", static_cast<long long>(*front.selected));
-  if (!front.baseline || front.archive.size() < 2) {
+void print_selection(const launch::SelectionGap& s, const std::string& db) {
+  std::printf("selected design (* above): case %lld", static_cast<long long>(s.selected));
+  if (!s.compared) {
     std::printf("\n");
     return;
   }
-  double chosen = 0, next = INFINITY;
-  std::int64_t next_id = -1;
-  for (const results::ParetoMember& m : front.archive.members()) {
-    const double norm = results::scaled_norm(m.objectives, *front.baseline);
-    if (m.case_id == *front.selected) {
-      chosen = norm;
-    } else if (norm < next) {
-      next = norm, next_id = m.case_id;
-    }
-  }
-  std::printf(", its objectives over the baseline's of norm %.5g; next case %lld at %.5g", chosen,
-              static_cast<long long>(next_id), next);
-  if (!(chosen > 0)) {  // a member with J = 0: no relative gap to give
+  std::printf(", its objectives over the baseline's of norm %.5g; next case %lld at %.5g", s.norm,
+              static_cast<long long>(s.next_id), s.next_norm);
+  if (!s.gap_percent) {  // a member with J = 0: no relative gap to give
     std::printf("\n");
     return;
   }
-  const double gap = (next - chosen) / chosen * 100;
+  const double gap = *s.gap_percent;
   std::printf(gap < 1000 ? " (%.3g %% further)\n" : " (%.0f %% further)\n", gap);
-  if (gap < 10)
+  if (!s.resolved())
     std::printf(
         "  with BNES a 1e-4 change of the current moves a design's objectives by a few %%, so this choice "
         "is\n"
@@ -305,67 +293,48 @@ void print_selection(const results::StudyFront& front, const std::string& db) {
 }
 
 int print_summary(const RunArgs& a) {
-  auto db = storage::StudyDb::open_read_only(a.db);
-  if (!db) {
-    std::cerr << "vivfarm run: " << db.error().message << "\n";
+  const auto summary = launch::summarize_study(a.db);
+  if (!summary) {
+    std::cerr << "vivfarm run: " << summary.error().message << "\n";
     return kExitFailure;
   }
-  auto snapshot = db->load_snapshot();
-  if (!snapshot) {
-    std::cerr << "vivfarm run: " << snapshot.error().message << "\n";
-    return kExitFailure;
-  }
-  const storage::StateCounts counts = storage::count_states(snapshot->cases);
-  bool baseline_failed = false;
-  long long designs_done = 0;
-  for (const auto& c : snapshot->cases) {
-    if (c.definition.is_baseline() && c.state == storage::CaseState::failed) baseline_failed = true;
-    if (!c.definition.is_baseline() && c.state == storage::CaseState::done) ++designs_done;
-  }
-  const results::StudyFront front =
-      results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
+  const storage::StateCounts& counts = summary->counts;
   std::printf("\nstudy %s: %lld cases, %lld done, %lld failed, %lld not run\n", a.db.c_str(),
               static_cast<long long>(counts.total()), static_cast<long long>(counts.done),
               static_cast<long long>(counts.failed), static_cast<long long>(counts.pending + counts.leased));
-  for (const auto& c : snapshot->cases) {
-    if (c.state != storage::CaseState::failed) continue;
-    std::printf("  case %lld failed (%s): %s\n", static_cast<long long>(c.definition.id),
-                c.failure_kind.c_str(), c.failure_message.c_str());
+  for (const launch::FailedCase& c : summary->failures) {
+    std::printf("  case %lld failed (%s): %s\n", static_cast<long long>(c.case_id), c.kind.c_str(),
+                c.message.c_str());
   }
   std::printf(
       "Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..3 m; then each in %% against the "
       "baseline)%s\n",
-      front.archive.size(), front.baseline ? "" : "; no baseline result");
+      summary->front.size(), summary->has_baseline ? "" : "; no baseline result");
   std::printf("  %6s %12s %12s %10s %10s %10s   %8s %8s %8s %8s %8s\n", "case", "|E_drag|", "|E_VIV|", "P2P1",
               "P2P2", "P2P3", "E_drag %", "E_VIV %", "P2P1 %", "P2P2 %", "P2P3 %");
   std::size_t shown = 0;
-  for (const results::ParetoMember& m : front.archive.members()) {
+  for (const launch::FrontRow& row : summary->front) {
     if (shown++ == kFrontRowsShown) {
       std::printf("  ... %zu more: vivfarm export pareto --db %s -o front.csv\n",
-                  front.archive.size() - kFrontRowsShown, a.db.c_str());
+                  summary->front.size() - kFrontRowsShown, a.db.c_str());
       break;
     }
-    std::printf("%s %6lld", front.selected && *front.selected == m.case_id ? " *" : "  ",
-                static_cast<long long>(m.case_id));
-    for (std::size_t k = 0; k < m.objectives.size(); ++k) {
-      std::printf(k < 2 ? " %12.6g" : " %10.4g", m.objectives[k]);
+    std::printf("%s %6lld", row.selected ? " *" : "  ", static_cast<long long>(row.case_id));
+    for (std::size_t k = 0; k < row.objectives.size(); ++k) {
+      std::printf(k < 2 ? " %12.6g" : " %10.4g", row.objectives[k]);
     }
-    for (std::size_t k = 0; k < m.objectives.size(); ++k) {
-      const double d = front.baseline ? results::normalised_percent(m.objectives[k], (*front.baseline)[k])
-                                      : std::numeric_limits<double>::quiet_NaN();
-      std::printf(" %8.2f", d);
-    }
+    for (const double d : row.percent) std::printf(" %8.2f", d);
     std::printf("\n");
   }
-  if (front.selected) print_selection(front, a.db);
+  if (summary->selection) print_selection(*summary->selection, a.db);
   std::printf("export: vivfarm export pareto --db %s -o front.csv\n", a.db.c_str());
-  if (counts.pending + counts.leased != 0) return kExitFailure;
+  if (!summary->complete()) return kExitFailure;
   // Complete, but nothing to compare: say so on stderr and in the exit code.
-  if (baseline_failed || designs_done == 0) {
+  if (!summary->comparable()) {
     std::fflush(stdout);
     std::cerr << "vivfarm run: the study is complete but "
-              << (baseline_failed ? "its baseline failed, so no design can be measured against it"
-                                  : "no design case succeeded")
+              << (summary->baseline_failed ? "its baseline failed, so no design can be measured against it"
+                                           : "no design case succeeded")
               << "; the failures are listed above\n";
     return kExitFailure;
   }
