@@ -1,20 +1,17 @@
 // `vivfarm run SPEC --db FILE --workers N`: a whole study on this machine in
-// one command. Creates the study (or resumes it), starts one coordinator and
-// N workers as child processes of this same program, shows progress, and
-// ends with a summary and the Pareto front. No child outlives it: each is
-// stopped by its pid, and each dies with its parent (PR_SET_PDEATHSIG).
-#include <fcntl.h>
+// one command. Creates the study (or resumes it), runs it on a local farm (one
+// coordinator and N workers, child processes of this same program, supervised
+// by launch/local_farm.hpp), shows progress, and ends with a summary and the
+// Pareto front. This file holds the options, the checks of the arguments and
+// of the study, and what is printed.
 #include <spdlog/spdlog.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -22,7 +19,6 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli/command_registry.hpp"
@@ -30,8 +26,10 @@
 #include "cli/number_checks.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/study_token.hpp"
-#include "coordinator/status_client.hpp"
+#include "launch/child_process.hpp"
+#include "launch/local_farm.hpp"
 #include "launch/run_summary.hpp"
+#include "launch/stop_signals.hpp"
 #include "proto/protocol.hpp"
 #include "solver/deck/deck_override.hpp"
 #include "storage/study_db.hpp"
@@ -45,12 +43,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-std::atomic<bool> g_interrupted{false};
-void on_run_signal(int) { g_interrupted.store(true); }
-
-constexpr auto kStartupBound = std::chrono::seconds(30);  // coordinator to be listening
-constexpr auto kWorkerExitBound = std::chrono::seconds(10);
-constexpr auto kTermBound = std::chrono::seconds(5);  // after SIGTERM, before SIGKILL
 constexpr std::size_t kFrontRowsShown = 40;
 
 struct RunArgs {
@@ -63,103 +55,6 @@ struct RunArgs {
   bool force = false;
   double wall_limit_s = proto::kDefaultCaseWallLimitS;
 };
-
-// One child process of this program.
-struct Child {
-  pid_t pid = -1;
-  std::string role;  // "coordinator", "worker 2"
-  bool running() const { return pid > 0; }
-};
-
-std::string self_exe() {
-  std::error_code ec;
-  fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("/proc/self/exe") : p.string();
-}
-
-// fork + exec of this program with `args`; stdout and stderr go to log_fd.
-pid_t spawn(const std::string& exe, const std::vector<std::string>& args, int log_fd) {
-  std::vector<std::string> argv_text;
-  argv_text.push_back(exe);
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid != 0) return pid;
-  // Child: only async-signal-safe calls until exec.
-  prctl(PR_SET_PDEATHSIG, SIGTERM);
-  if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
-  if (log_fd >= 0) {
-    dup2(log_fd, STDOUT_FILENO);
-    dup2(log_fd, STDERR_FILENO);
-  }
-  execv(exe.c_str(), argv.data());
-  _exit(127);
-}
-
-// Non-blocking reap: true (and the exit code in *code) when the child has ended.
-bool reaped(Child& child, int* code) {
-  if (!child.running()) return true;
-  int status = 0;
-  const pid_t got = waitpid(child.pid, &status, WNOHANG);
-  if (got != child.pid) return false;
-  *code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  child.pid = -1;
-  return true;
-}
-
-// Waits for the children together up to `bound` (cut short by an interrupt); then SIGTERM,
-// and SIGKILL for any still there after kTermBound.
-void stop_children(const std::vector<Child*>& children, std::chrono::seconds bound) {
-  int code = 0;
-  auto all_ended_by = [&](Clock::time_point deadline, bool interruptible) {
-    for (;;) {
-      bool all = true;
-      for (Child* c : children) all = reaped(*c, &code) && all;
-      if (all) return true;
-      if (Clock::now() >= deadline || (interruptible && g_interrupted.load())) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  };
-  if (all_ended_by(Clock::now() + bound, true)) return;
-  for (Child* c : children)
-    if (c->running()) kill(c->pid, SIGTERM);
-  if (all_ended_by(Clock::now() + kTermBound, false)) return;
-  for (Child* c : children) {
-    if (!c->running()) continue;
-    kill(c->pid, SIGKILL);
-    waitpid(c->pid, nullptr, 0);
-    c->pid = -1;
-  }
-}
-
-// SIGTERM to the children at once, then stop_children's wait (and SIGKILL) for them.
-void terminate_children(const std::vector<Child*>& children) {
-  for (Child* c : children)
-    if (c->running()) kill(c->pid, SIGTERM);
-  stop_children(children, kTermBound);
-}
-
-// The last non-empty line of a log written after byte `from` (what a child of this run
-// said before it stopped, not an earlier run's), or "".
-std::string last_line(const fs::path& path, std::streamoff from) {
-  std::ifstream in(path);
-  in.seekg(from);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return last;
-}
-
-// A double as text that reads back to the same value (std::to_string keeps 6 decimals:
-// a limit of 1e-7 s became "0.000000", which means none).
-std::string exact_text(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
-}
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -246,26 +141,56 @@ int ensure_study(const RunArgs& a) {
   return kExitOk;
 }
 
-void print_progress(const wire::StatusReply& s, bool tty) {
-  const double total = static_cast<double>(std::max<std::uint64_t>(1, s.cases_total()));
-  const double finished = static_cast<double>(s.done() + s.failed());
+void print_progress(const launch::FarmProgress& s, bool tty) {
+  const double total = static_cast<double>(std::max<std::uint64_t>(1, s.cases_total));
+  const double finished = static_cast<double>(s.done + s.failed);
   constexpr int kBar = 24;
   const int filled = static_cast<int>(kBar * finished / total);
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.resize(kBar, '.');
   char eta[32];
-  if (s.eta_s() >= 0 && s.workers_alive() > 0) {
-    std::snprintf(eta, sizeof eta, "%.0f s", s.eta_s());
+  if (s.eta_s >= 0 && s.workers_alive > 0) {
+    std::snprintf(eta, sizeof eta, "%.0f s", s.eta_s);
   } else {
     std::snprintf(eta, sizeof eta, "?");
   }
   std::fprintf(stderr, "%s[%s] %llu/%llu done, %llu failed, %llu running | %.1f/s | ETA %s | %u workers%s",
-               tty ? "\r" : "", bar.c_str(), static_cast<unsigned long long>(s.done()),
-               static_cast<unsigned long long>(s.cases_total()), static_cast<unsigned long long>(s.failed()),
-               static_cast<unsigned long long>(s.running()), s.results_per_s(), eta, s.workers_alive(),
+               tty ? "\r" : "", bar.c_str(), static_cast<unsigned long long>(s.done),
+               static_cast<unsigned long long>(s.cases_total), static_cast<unsigned long long>(s.failed),
+               static_cast<unsigned long long>(s.running), s.results_per_s, eta, s.workers_alive,
                tty ? "   " : "\n");
   std::fflush(stderr);
 }
+
+// What the farm says while it runs: the coordinator's endpoint on stdout; workers that
+// exit, and progress, on stderr (on a terminal one line redrawn in place, else a line
+// every 5 s).
+class RunProgress final : public launch::FarmObserver {
+ public:
+  explicit RunProgress(const RunArgs& a) : a_(a), tty_(isatty(STDERR_FILENO) != 0) {}
+  bool tty() const { return tty_; }
+
+  void listening(const std::string& endpoint) override {
+    std::printf("coordinator on %s; %d workers x %d jobs; log in %s\n", endpoint.c_str(), a_.workers, a_.jobs,
+                a_.log.c_str());
+    std::fflush(stdout);
+  }
+  void worker_exited(int worker, int code, bool replaced) override {
+    std::fprintf(stderr, "\nvivfarm run: worker %d exited (code %d); %s\n", worker, code,
+                 replaced ? "starting another" : "no restarts left");
+  }
+  void progress(const launch::FarmProgress& p) override {
+    if (tty_ || Clock::now() - last_line_ > std::chrono::seconds(5)) {
+      print_progress(p, tty_);
+      last_line_ = Clock::now();
+    }
+  }
+
+ private:
+  const RunArgs& a_;
+  const bool tty_;
+  Clock::time_point last_line_ = Clock::now() - std::chrono::hours(1);
+};
 
 // The selected design, and how far the next front member lies behind it: the choice between
 // designs a few % apart is not resolved by one chaotic run each (README, "chaotic").
@@ -359,172 +284,60 @@ int run_study(const RunArgs& a_in) {
   }
   if (int made = ensure_study(a); made != kExitOk) return made;
 
-  const int log_fd = open(a.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  const std::streamoff log_start = log_fd >= 0 ? static_cast<std::streamoff>(lseek(log_fd, 0, SEEK_END)) : 0;
-  if (log_fd < 0) {
-    std::cerr << "vivfarm run: cannot open the log " << a.log << "\n";
-    return kExitFailure;
-  }
-  const std::string exe = self_exe();
-  const std::string endpoint_file = a.db + ".endpoint";
-  std::error_code ec;
-  fs::remove(endpoint_file, ec);
-  std::signal(SIGINT, on_run_signal);
-  std::signal(SIGTERM, on_run_signal);
-
   // Its own workers only: a fresh token (unless one is set) reaches the children through
   // their environment, never their command lines.
   if (const char* set = std::getenv(kTokenVariable); set == nullptr || *set == '\0')
     setenv(kTokenVariable, new_token().c_str(), 1);
-  std::vector<std::string> coordinator_args{"coordinator",
-                                            "--db",
-                                            a.db,
-                                            "--bind",
-                                            a.bind,
-                                            "--exit-when-done",
-                                            "--endpoint-file",
-                                            endpoint_file,
-                                            "--case-wall-limit",
-                                            exact_text(a.wall_limit_s)};
-  Child coordinator{spawn(exe, coordinator_args, log_fd), "coordinator"};
-  std::vector<Child> workers;
-  auto worker_children = [&] {
-    std::vector<Child*> out;
-    for (Child& w : workers) out.push_back(&w);
-    return out;
-  };
-  auto stop_all = [&] {
-    std::vector<Child*> all = worker_children();
-    all.push_back(&coordinator);
-    terminate_children(all);
-    close(log_fd);
-    fs::remove(endpoint_file, ec);  // its coordinator is gone
-  };
-
-  // The coordinator writes its endpoint once it listens (tcp://...:* picks a port).
-  std::string endpoint;
-  const auto started = Clock::now();
-  int code = 0;
-  while (endpoint.empty()) {
-    if (reaped(coordinator, &code)) {
-      std::cerr << "vivfarm run: the coordinator exited (code " << code << ") before listening";
-      if (const std::string why = last_line(a.log, log_start); !why.empty()) std::cerr << ": " << why;
+  launch::FarmPlan plan;
+  plan.program = launch::current_program();
+  plan.db = a.db;
+  plan.log = a.log;
+  plan.workers = a.workers;
+  plan.jobs = a.jobs;
+  plan.bind = a.bind;
+  plan.case_wall_limit_s = a.wall_limit_s;
+  const launch::StopSignals signals;  // Ctrl-C stops every child first
+  RunProgress progress(a);
+  const auto farm = launch::run_local_farm(plan, progress, signals.requested());
+  if (!farm) {
+    std::cerr << "vivfarm run: " << farm.error().message << "\n";
+    return kExitFailure;
+  }
+  switch (farm->end) {
+    case launch::FarmEnd::coordinator_quit_early:
+      std::cerr << "vivfarm run: the coordinator exited (code " << farm->coordinator_code
+                << ") before listening";
+      if (!farm->last_log_line.empty()) std::cerr << ": " << farm->last_log_line;
       std::cerr << "; see " << a.log << "\n";
-      stop_all();
       return kExitFailure;
-    }
-    if (g_interrupted.load() || Clock::now() - started > kStartupBound) {
-      std::cerr << "vivfarm run: "
-                << (g_interrupted ? "interrupted" : "the coordinator did not start listening") << "; see "
-                << a.log << "\n";
-      stop_all();
+    case launch::FarmEnd::coordinator_not_listening:
+      std::cerr << "vivfarm run: the coordinator did not start listening; see " << a.log << "\n";
       return kExitFailure;
-    }
-    std::ifstream in(endpoint_file);
-    std::getline(in, endpoint);
-    if (endpoint.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  std::printf("coordinator on %s; %d workers x %d jobs; log in %s\n", endpoint.c_str(), a.workers, a.jobs,
-              a.log.c_str());
-  std::fflush(stdout);
-  const std::vector<std::string> worker_args{
-      "worker", "--connect", endpoint, "--jobs", std::to_string(a.jobs), "--until-done"};
-  for (int i = 0; i < a.workers; ++i) {
-    workers.push_back({spawn(exe, worker_args, log_fd), "worker " + std::to_string(i + 1)});
-  }
-
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  auto last_line = Clock::now() - std::chrono::hours(1);
-  int restarts_left = 3 * a.workers;
-  int coordinator_code = -1;
-  int workers_told_done = 0;             // workers that left because the study is complete
-  std::vector<Child*> exits_to_confirm;  // workers that exited 0, until the coordinator says why
-  bool coordinator_stopped = false;
-  const auto restart = [&](Child& w, int worker_code) {
-    if (restarts_left > 0) {
-      --restarts_left;
-      std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); starting another\n", w.role.c_str(),
-                   worker_code);
-      w.pid = spawn(exe, worker_args, log_fd);
-    } else {
-      std::fprintf(stderr, "\nvivfarm run: %s exited (code %d); no restarts left\n", w.role.c_str(),
-                   worker_code);
-    }
-  };
-  while (coordinator_code < 0) {
-    // Every worker has heard the study is complete: the coordinator's
-    // farewell time (for workers that might still come back) is not needed.
-    if (workers_told_done == a.workers && !coordinator_stopped) {
-      kill(coordinator.pid, SIGTERM);
-      coordinator_stopped = true;
-    }
-    if (g_interrupted.load()) {
-      std::cerr << "\nvivfarm run: interrupted; stopping the coordinator and the workers (the "
-                   "study resumes with the same command)\n";
-      stop_all();
-      return kExitFailure;
-    }
-    if (reaped(coordinator, &code)) {
-      coordinator_code = code;
-      break;
-    }
-    for (Child& w : workers) {
-      int worker_code = 0;
-      if (!w.running() || !reaped(w, &worker_code)) continue;
-      // Exit 0 is a worker told the study is complete, or one stopped by a signal from
-      // outside (it also exits 0): the coordinator says which, below. Anything else died.
-      if (worker_code == 0)
-        exits_to_confirm.push_back(&w);
-      else
-        restart(w, worker_code);
-    }
-    if (!exits_to_confirm.empty()) {
-      // Unanswered (a busy coordinator): asked again on the next pass.
-      if (const auto s = coordinator::request_live_status(endpoint, std::chrono::milliseconds(1000)); s) {
-        const bool complete = s->done() + s->failed() >= s->cases_total();
-        for (Child* w : exits_to_confirm) {
-          if (complete)
-            ++workers_told_done;
-          else
-            restart(*w, 0);
-        }
-        exits_to_confirm.clear();
+    case launch::FarmEnd::interrupted:
+      if (!farm->listened) {
+        std::cerr << "vivfarm run: interrupted; see " << a.log << "\n";
+      } else {
+        std::cerr
+            << "\nvivfarm run: interrupted; stopping the coordinator and the workers (the study resumes "
+               "with the same command)\n";
       }
-    }
-    // No worker left and none to start, while the study is not complete (no worker was told
-    // so): the coordinator would wait for workers forever.
-    const bool any_running =
-        std::any_of(workers.begin(), workers.end(), [](const Child& w) { return w.running(); });
-    if (!any_running && workers_told_done == 0 && exits_to_confirm.empty()) {
-      std::cerr << "\nvivfarm run: every worker died and the " << 3 * a.workers
+      return kExitFailure;
+    case launch::FarmEnd::workers_used_up:
+      std::cerr << "\nvivfarm run: every worker died and the " << farm->restart_limit
                 << " restarts are used up (see " << a.log
                 << ": workers that die on every case, out of memory for one, use them up); stopping. "
                    "The same command resumes.\n";
-      stop_all();
       return kExitFailure;
-    }
-    if (auto s = coordinator::request_live_status(endpoint, std::chrono::milliseconds(500)); s) {
-      if (tty || Clock::now() - last_line > std::chrono::seconds(5)) {
-        print_progress(*s, tty);
-        last_line = Clock::now();
-      }
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    case launch::FarmEnd::coordinator_failed:
+    case launch::FarmEnd::coordinator_done:
+      break;
   }
-  // The last progress line can be a moment old; the summary below has the
-  // final counts, so on a terminal the line is cleared rather than left.
-  if (tty) std::fprintf(stderr, "\r\033[K");
-  // Workers leave by themselves once told the study is complete; after a coordinator that
-  // failed they would wait for it, so they are stopped at once.
-  if (coordinator_code != 0)
-    terminate_children(worker_children());
-  else
-    stop_children(worker_children(), kWorkerExitBound);
-  close(log_fd);
-  fs::remove(endpoint_file, ec);  // its coordinator is gone
-  if (coordinator_code != 0) {
-    std::cerr << "vivfarm run: the coordinator failed (exit code " << coordinator_code << "); see " << a.log
-              << ". Run the same command again to resume.\n";
+  // The last progress line can be a moment old; the summary below has the final counts,
+  // so on a terminal the line is cleared rather than left.
+  if (progress.tty()) std::fprintf(stderr, "\r\033[K");
+  if (farm->end == launch::FarmEnd::coordinator_failed) {
+    std::cerr << "vivfarm run: the coordinator failed (exit code " << farm->coordinator_code << "); see "
+              << a.log << ". Run the same command again to resume.\n";
     return kExitFailure;
   }
   return print_summary(a);

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "launch/child_log.hpp"
 #include "launch/child_process.hpp"
 #include "tests/launch/scratch.hpp"
 
@@ -38,8 +39,13 @@ inline fs::path stored_study(const fs::path& dir, const LaunchStudy& o) {
   const fs::path spec = dir / "study.toml";
   const fs::path db = dir / "study.db";
   std::ofstream(spec) << study_spec_text(o);
-  auto create =
-      launch::ChildProcess::start(VIVFARM_BIN, {"study", "create", spec.string(), "--db", db.string()}, -1);
+  auto log = launch::ChildLog::open(dir / "create.log");
+  if (!log) {
+    ADD_FAILURE() << log.error().message;
+    return {};
+  }
+  auto create = launch::ChildProcess::start(
+      VIVFARM_BIN, {"study", "create", spec.string(), "--db", db.string()}, log->fd());
   if (!create) {
     ADD_FAILURE() << create.error().message;
     return {};
@@ -47,7 +53,8 @@ inline fs::path stored_study(const fs::path& dir, const LaunchStudy& o) {
   std::optional<int> code;
   wait_until([&] { return (code = create->poll()).has_value(); }, kSoon);
   if (code != 0) {
-    ADD_FAILURE() << "vivfarm study create exited " << (code ? std::to_string(*code) : "not at all");
+    ADD_FAILURE() << "vivfarm study create exited " << (code ? std::to_string(*code) : "not at all") << ":\n"
+                  << file_text(log->path());
     return {};
   }
   return db;
