@@ -266,6 +266,49 @@ int print_summary(const RunArgs& a) {
   return kExitOk;
 }
 
+// Says how the farm ended and gives the exit code: for a study served to its end, the
+// summary's.
+int report_end(const launch::FarmOutcome& farm, const RunArgs& a, bool tty) {
+  switch (farm.end) {
+    case launch::FarmEnd::coordinator_quit_early:
+      std::cerr << "vivfarm run: the coordinator exited (code " << farm.coordinator_code
+                << ") before listening";
+      if (!farm.last_log_line.empty()) std::cerr << ": " << farm.last_log_line;
+      std::cerr << "; see " << a.log << "\n";
+      return kExitFailure;
+    case launch::FarmEnd::coordinator_not_listening:
+      std::cerr << "vivfarm run: the coordinator did not start listening; see " << a.log << "\n";
+      return kExitFailure;
+    case launch::FarmEnd::interrupted:
+      if (!farm.listened) {
+        std::cerr << "vivfarm run: interrupted; see " << a.log << "\n";
+      } else {
+        std::cerr
+            << "\nvivfarm run: interrupted; stopping the coordinator and the workers (the study resumes "
+               "with the same command)\n";
+      }
+      return kExitFailure;
+    case launch::FarmEnd::workers_used_up:
+      std::cerr << "\nvivfarm run: every worker died and the " << farm.restart_limit
+                << " restarts are used up (see " << a.log
+                << ": workers that die on every case, out of memory for one, use them up); stopping. "
+                   "The same command resumes.\n";
+      return kExitFailure;
+    case launch::FarmEnd::coordinator_failed:
+    case launch::FarmEnd::coordinator_done:
+      break;
+  }
+  // The last progress line can be a moment old; the summary below has the final counts,
+  // so on a terminal the line is cleared rather than left.
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  if (farm.end == launch::FarmEnd::coordinator_failed) {
+    std::cerr << "vivfarm run: the coordinator failed (exit code " << farm.coordinator_code << "); see "
+              << a.log << ". Run the same command again to resume.\n";
+    return kExitFailure;
+  }
+  return print_summary(a);
+}
+
 int run_study(const RunArgs& a_in) {
   RunArgs a = a_in;
   if (a.log.empty()) a.log = a.db + ".log";
@@ -303,44 +346,7 @@ int run_study(const RunArgs& a_in) {
     std::cerr << "vivfarm run: " << farm.error().message << "\n";
     return kExitFailure;
   }
-  switch (farm->end) {
-    case launch::FarmEnd::coordinator_quit_early:
-      std::cerr << "vivfarm run: the coordinator exited (code " << farm->coordinator_code
-                << ") before listening";
-      if (!farm->last_log_line.empty()) std::cerr << ": " << farm->last_log_line;
-      std::cerr << "; see " << a.log << "\n";
-      return kExitFailure;
-    case launch::FarmEnd::coordinator_not_listening:
-      std::cerr << "vivfarm run: the coordinator did not start listening; see " << a.log << "\n";
-      return kExitFailure;
-    case launch::FarmEnd::interrupted:
-      if (!farm->listened) {
-        std::cerr << "vivfarm run: interrupted; see " << a.log << "\n";
-      } else {
-        std::cerr
-            << "\nvivfarm run: interrupted; stopping the coordinator and the workers (the study resumes "
-               "with the same command)\n";
-      }
-      return kExitFailure;
-    case launch::FarmEnd::workers_used_up:
-      std::cerr << "\nvivfarm run: every worker died and the " << farm->restart_limit
-                << " restarts are used up (see " << a.log
-                << ": workers that die on every case, out of memory for one, use them up); stopping. "
-                   "The same command resumes.\n";
-      return kExitFailure;
-    case launch::FarmEnd::coordinator_failed:
-    case launch::FarmEnd::coordinator_done:
-      break;
-  }
-  // The last progress line can be a moment old; the summary below has the final counts,
-  // so on a terminal the line is cleared rather than left.
-  if (progress.tty()) std::fprintf(stderr, "\r\033[K");
-  if (farm->end == launch::FarmEnd::coordinator_failed) {
-    std::cerr << "vivfarm run: the coordinator failed (exit code " << farm->coordinator_code << "); see "
-              << a.log << ". Run the same command again to resume.\n";
-    return kExitFailure;
-  }
-  return print_summary(a);
+  return report_end(*farm, a, progress.tty());
 }
 
 const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
