@@ -51,7 +51,10 @@ void print_state(const storage::CaseRecord& record, const std::vector<storage::C
   for (const auto& r : results) {
     if (r.case_id != record.definition.id) continue;
     std::string p2p;
-    for (double p : r.metrics.p2p) p2p += " " + exact(p);
+    for (double p : r.metrics.p2p) {
+      p2p += ' ';
+      p2p += exact(p);
+    }
     std::printf("result: E_VIV %s J, E_drag %s J, P2P%s m (%lld steps of %s s, %s, %.3g s on %s)\n",
                 exact(r.metrics.e_viv).c_str(), exact(r.metrics.e_drag).c_str(), p2p.c_str(),
                 static_cast<long long>(r.stats.steps), exact(r.stats.dt_s).c_str(), r.stats.scheme.c_str(),

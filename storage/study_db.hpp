@@ -20,7 +20,7 @@ namespace vivfarm::storage {
 
 // The schema version this build writes (PRAGMA user_version). It reads every version
 // from 1 up; the writer upgrades an older file when it opens it (docs/storage.md).
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 // How much a committed write survives (docs/storage.md, "Durability").
 enum class Durability {
@@ -34,11 +34,21 @@ struct WriterOptions {
   int busy_timeout_ms = 5000;  // ms: wait for a checkpointing reader before giving up
 };
 
+// One decision of a robust study's race, as recorded when its round ended (the decision
+// itself is results::RaceDecision, kept as JSON: storage does not interpret it).
+struct RaceRoundRecord {
+  int round = 0;               // the round that ended
+  std::int64_t scenarios = 0;  // scenarios every design still in the race had then
+  std::string decision_json;
+  std::int64_t recorded_ms = 0;
+};
+
 // A consistent view of the whole study, read in one transaction.
 struct StudySnapshot {
   study::StudyDefinition definition;
-  std::vector<CaseRecord> cases;    // ascending id
-  std::vector<CaseResult> results;  // ascending case id
+  std::vector<CaseRecord> cases;             // ascending id
+  std::vector<CaseResult> results;           // ascending case id
+  std::vector<RaceRoundRecord> race_rounds;  // ascending round; empty without a race
 };
 
 class StudyDb {
@@ -75,6 +85,7 @@ class StudyDb {
   Expected<std::vector<CaseResult>> load_results();  // ascending case id
   Expected<StateCounts> state_counts();
   Expected<StudySnapshot> load_snapshot();
+  Expected<std::vector<RaceRoundRecord>> load_race_rounds();  // ascending round
 
   // --- writes (writer only; each returns after COMMIT) ---
   // Applies the batch's events in order, in ONE transaction. Results and
@@ -88,6 +99,10 @@ class StudyDb {
   // On resume: every leased case goes back to pending (no lease survives the
   // coordinator that granted it). Returns how many were reset.
   Expected<std::int64_t> reset_leases();
+  // A race's round boundary, in ONE transaction: the decision of the round that ended and
+  // the cases of the next (all pending; none when the race ends). Refused when that round
+  // is already recorded: a decision is made once.
+  Status record_race_round(const RaceRoundRecord& decision, const std::vector<study::CaseDef>& next_cases);
 
  private:
   struct Impl;

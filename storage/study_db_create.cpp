@@ -8,6 +8,7 @@
 #include "storage/internal/schema.hpp"
 #include "storage/internal/study_db_impl.hpp"
 #include "study/case_json.hpp"
+#include "study/robust_plan.hpp"
 #include "study/settings_codec.hpp"
 #include "study/study_definition.hpp"
 
@@ -38,10 +39,16 @@ Status validate(const std::string& path, const study::StudyDefinition& definitio
   for (const auto& c : cases) {
     const std::string where = "case " + std::to_string(c.id);
     if (!ids.insert(c.id).second) return bad(where + " appears twice");
-    if (c.is_baseline() && ++baselines > 1) return bad(where + " is a second baseline");
+    if (c.is_baseline() && !definition.robust && ++baselines > 1) return bad(where + " is a second baseline");
     if (!c.is_baseline() && c.deck_ref != study::kDeckRefDesign) {
       return bad(where + ": unknown deck_ref '" + c.deck_ref + "' (baseline or design)");
     }
+    const std::size_t scenarios = definition.robust ? definition.robust->scenarios.size() : 0;
+    if (definition.robust &&
+        (!c.scenario || *c.scenario < 0 || static_cast<std::size_t>(*c.scenario) >= scenarios))
+      return bad(where + ": a case of a robust study runs one of its " + std::to_string(scenarios) +
+                 " scenarios");
+    if (!definition.robust && c.scenario) return bad(where + ": a scenario, in a study without [scenarios]");
   }
   return ok_status();
 }
@@ -50,7 +57,7 @@ Status insert_study(sqlite::Connection& connection, const study::StudyDefinition
   auto stmt = connection.prepare(
       "INSERT INTO study (singleton, spec_text, spec_name, seed, deck_text, baseline_deck_text,"
       " current_text, current_kind, settings_json, variable_names_json, objective_names_json,"
-      " created_ms, created_by) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      " created_ms, created_by, robust_json) VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!stmt) return stmt.error();
   const auto objective_names =
       d.objective_names.empty() ? study::objective_names(d.settings.sensor_z.size()) : d.objective_names;
@@ -66,22 +73,56 @@ Status insert_study(sqlite::Connection& connection, const study::StudyDefinition
   stmt->bind(10, json(objective_names).dump());
   stmt->bind(11, now_ms());
   stmt->bind(12, std::string_view("vivfarm " VIVFARM_VERSION));
-  return stmt->run();
+  if (d.robust) {
+    stmt->bind(13, study::robust_plan_to_json(*d.robust));
+  } else {
+    stmt->bind_null(13);
+  }
+  if (auto st = stmt->run(); !st) return st;
+  if (!d.robust) return ok_status();
+  auto scenario = connection.prepare(
+      "INSERT INTO scenarios (idx, source, source_name, weight, scale, time_shift_s, shear, current_text)"
+      " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  if (!scenario) return scenario.error();
+  for (const study::Scenario& sc : d.robust->scenarios) {
+    scenario->bind(1, sc.index);
+    scenario->bind(2, sc.source);
+    scenario->bind(3, sc.source_name);
+    scenario->bind(4, sc.weight);
+    scenario->bind(5, sc.perturbation.scale);
+    scenario->bind(6, sc.perturbation.time_shift);
+    scenario->bind(7, sc.perturbation.shear);
+    scenario->bind(8, sc.current_text);
+    if (auto st = scenario->run(); !st) return st;
+  }
+  return ok_status();
 }
+
+}  // namespace
 
 Status insert_cases(sqlite::Connection& connection, const std::vector<study::CaseDef>& cases) {
   auto stmt = connection.prepare(
-      "INSERT INTO cases (id, is_baseline, design_json, overrides_json) VALUES (?, ?, ?, ?)");
+      "INSERT INTO cases (id, is_baseline, design_json, overrides_json, design_id, scenario, round)"
+      " VALUES (?, ?, ?, ?, ?, ?, ?)");
   if (!stmt) return stmt.error();
   for (const auto& c : cases) {
     stmt->bind(1, c.id);
     stmt->bind(2, c.is_baseline() ? 1 : 0);
     stmt->bind(3, study::design_to_json(c.design));
     stmt->bind(4, study::overrides_to_json(c.overrides));
+    stmt->bind(5, c.design_id);
+    if (c.scenario) {
+      stmt->bind(6, *c.scenario);
+    } else {
+      stmt->bind_null(6);
+    }
+    stmt->bind(7, c.round);
     if (auto st = stmt->run(); !st) return st;
   }
   return ok_status();
 }
+
+namespace {
 
 void remove_study_files(const std::string& path) {
   std::error_code ec;

@@ -8,6 +8,7 @@
 
 #include "storage/internal/study_db_impl.hpp"
 #include "study/case_json.hpp"
+#include "study/robust_plan.hpp"
 #include "study/settings_codec.hpp"
 
 namespace vivfarm::storage {
@@ -41,10 +42,14 @@ Expected<CaseState> parse_state(const std::string& path, std::int64_t id, const 
                "\""};
 }
 
-constexpr const char* kCaseColumns =
-    "SELECT id, is_baseline, design_json, overrides_json, state, lease_worker,"
-    " lease_deadline_ms, attempts, failure_kind, failure_message, failure_t_s, failure_worker"
-    " FROM cases";
+// The case columns of a schema version: a robust study's design, scenario and round from
+// version 3 on (before it, every case is its own design).
+std::string case_select(int version) {
+  return std::string(
+             "SELECT id, is_baseline, design_json, overrides_json, state, lease_worker,"
+             " lease_deadline_ms, attempts, failure_kind, failure_message, failure_t_s, failure_worker") +
+         (version >= 3 ? ", design_id, scenario, round" : ", id, NULL, 0") + " FROM cases";
+}
 
 Expected<CaseRecord> read_case(const std::string& path, const sqlite::Statement& row) {
   CaseRecord c;
@@ -67,7 +72,34 @@ Expected<CaseRecord> read_case(const std::string& path, const sqlite::Statement&
   c.failure_message = row.column_text(9);
   c.failure_t_s = row.column_double(10);
   c.failure_worker = row.column_text(11);
+  c.definition.design_id = row.column_int64(12);
+  if (!row.column_is_null(13)) c.definition.scenario = row.column_int64(13);
+  c.definition.round = static_cast<int>(row.column_int64(14));
   return c;
+}
+
+Expected<std::vector<study::Scenario>> load_scenarios(sqlite::Connection& db) {
+  auto stmt = db.prepare(
+      "SELECT idx, source, source_name, weight, scale, time_shift_s, shear, current_text FROM scenarios"
+      " ORDER BY idx");
+  if (!stmt) return stmt.error();
+  std::vector<study::Scenario> out;
+  for (;;) {
+    auto rc = stmt->step();
+    if (!rc) return rc.error();
+    if (*rc != SQLITE_ROW) break;
+    study::Scenario s;
+    s.index = stmt->column_int64(0);
+    s.source = static_cast<int>(stmt->column_int64(1));
+    s.source_name = stmt->column_text(2);
+    s.weight = stmt->column_double(3);
+    s.perturbation.scale = stmt->column_double(4);
+    s.perturbation.time_shift = stmt->column_double(5);
+    s.perturbation.shear = stmt->column_double(6);
+    s.current_text = stmt->column_text(7);
+    out.push_back(std::move(s));
+  }
+  return out;
 }
 
 // The P2P of a result: a JSON array (version 2 on), where null is a NaN the run gave.
@@ -120,10 +152,11 @@ Expected<CaseResult> read_result(const std::string& path, const sqlite::Statemen
 
 namespace reads {
 
-Expected<study::StudyDefinition> load_definition(sqlite::Connection& db) {
-  auto stmt = db.prepare(
-      "SELECT spec_text, spec_name, seed, deck_text, baseline_deck_text, current_text,"
-      " current_kind, settings_json, variable_names_json, objective_names_json FROM study");
+Expected<study::StudyDefinition> load_definition(sqlite::Connection& db, int version) {
+  auto stmt =
+      db.prepare(std::string("SELECT spec_text, spec_name, seed, deck_text, baseline_deck_text, current_text,"
+                             " current_kind, settings_json, variable_names_json, objective_names_json") +
+                 (version >= 3 ? ", robust_json" : ", NULL") + " FROM study");
   if (!stmt) return stmt.error();
   auto rc = stmt->step();
   if (!rc) return rc.error();
@@ -146,12 +179,20 @@ Expected<study::StudyDefinition> load_definition(sqlite::Connection& db) {
   if (!objectives) return objectives.error();
   d.objective_names =
       objectives->empty() ? study::objective_names(d.settings.sensor_z.size()) : std::move(*objectives);
+  if (!stmt->column_is_null(10)) {
+    auto plan = study::robust_plan_from_json(stmt->column_text(10));
+    if (!plan) return Error{"study database " + db.path() + ": stored " + plan.error().message};
+    auto scenarios = load_scenarios(db);
+    if (!scenarios) return scenarios.error();
+    plan->scenarios = std::move(*scenarios);
+    d.robust = std::move(*plan);
+  }
   study::name_stored_definition(d);
   return d;
 }
 
-Expected<std::vector<CaseRecord>> load_cases(sqlite::Connection& db) {
-  auto stmt = db.prepare(std::string(kCaseColumns) + " ORDER BY id");
+Expected<std::vector<CaseRecord>> load_cases(sqlite::Connection& db, int version) {
+  auto stmt = db.prepare(case_select(version) + " ORDER BY id");
   if (!stmt) return stmt.error();
   std::vector<CaseRecord> cases;
   for (;;) {
@@ -182,6 +223,26 @@ Expected<std::vector<CaseResult>> load_results(sqlite::Connection& db, int versi
   return results;
 }
 
+Expected<std::vector<RaceRoundRecord>> load_race_rounds(sqlite::Connection& db, int version) {
+  std::vector<RaceRoundRecord> out;
+  if (version < 3) return out;
+  auto stmt =
+      db.prepare("SELECT round, scenarios, decision_json, recorded_ms FROM race_rounds ORDER BY round");
+  if (!stmt) return stmt.error();
+  for (;;) {
+    auto rc = stmt->step();
+    if (!rc) return rc.error();
+    if (*rc != SQLITE_ROW) break;
+    RaceRoundRecord r;
+    r.round = static_cast<int>(stmt->column_int64(0));
+    r.scenarios = stmt->column_int64(1);
+    r.decision_json = stmt->column_text(2);
+    r.recorded_ms = stmt->column_int64(3);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
 }  // namespace reads
 
 namespace {
@@ -199,17 +260,23 @@ Expected<T> in_read_transaction(sqlite::Connection& db, Body body) {
 }  // namespace
 
 Expected<study::StudyDefinition> StudyDb::load_definition() {
-  return reads::load_definition(impl_->connection);
+  return reads::load_definition(impl_->connection, impl_->schema_version);
 }
 
-Expected<std::vector<CaseRecord>> StudyDb::load_cases() { return reads::load_cases(impl_->connection); }
+Expected<std::vector<RaceRoundRecord>> StudyDb::load_race_rounds() {
+  return reads::load_race_rounds(impl_->connection, impl_->schema_version);
+}
+
+Expected<std::vector<CaseRecord>> StudyDb::load_cases() {
+  return reads::load_cases(impl_->connection, impl_->schema_version);
+}
 
 Expected<std::vector<CaseResult>> StudyDb::load_results() {
   return reads::load_results(impl_->connection, impl_->schema_version);
 }
 
 Expected<CaseRecord> StudyDb::load_case(std::int64_t case_id) {
-  auto stmt = impl_->connection.prepare(std::string(kCaseColumns) + " WHERE id = ?");
+  auto stmt = impl_->connection.prepare(case_select(impl_->schema_version) + " WHERE id = ?");
   if (!stmt) return stmt.error();
   stmt->bind(1, case_id);
   auto rc = stmt->step();
@@ -245,15 +312,18 @@ Expected<StateCounts> StudyDb::state_counts() {
 Expected<StudySnapshot> StudyDb::load_snapshot() {
   return in_read_transaction<StudySnapshot>(impl_->connection, [&]() -> Expected<StudySnapshot> {
     StudySnapshot snapshot;
-    auto definition = reads::load_definition(impl_->connection);
+    auto definition = reads::load_definition(impl_->connection, impl_->schema_version);
     if (!definition) return definition.error();
     snapshot.definition = std::move(*definition);
-    auto cases = reads::load_cases(impl_->connection);
+    auto cases = reads::load_cases(impl_->connection, impl_->schema_version);
     if (!cases) return cases.error();
     snapshot.cases = std::move(*cases);
     auto results = reads::load_results(impl_->connection, impl_->schema_version);
     if (!results) return results.error();
     snapshot.results = std::move(*results);
+    auto rounds = reads::load_race_rounds(impl_->connection, impl_->schema_version);
+    if (!rounds) return rounds.error();
+    snapshot.race_rounds = std::move(*rounds);
     return snapshot;
   });
 }

@@ -166,4 +166,25 @@ Expected<std::int64_t> StudyDb::reset_leases() {
   return db.changes();
 }
 
+Status StudyDb::record_race_round(const RaceRoundRecord& decision,
+                                  const std::vector<study::CaseDef>& next_cases) {
+  if (!impl_->writer) return Error{"study database " + impl_->path + ": opened read-only"};
+  auto& db = impl_->connection;
+  if (auto st = db.exec("BEGIN IMMEDIATE"); !st) return st;
+  Status written = [&]() -> Status {
+    auto stmt = db.prepare(
+        "INSERT INTO race_rounds (round, scenarios, decision_json, recorded_ms) VALUES (?, ?, ?, ?)");
+    if (!stmt) return stmt.error();
+    stmt->bind(1, decision.round);
+    stmt->bind(2, decision.scenarios);
+    stmt->bind(3, decision.decision_json);
+    stmt->bind(4, decision.recorded_ms != 0 ? decision.recorded_ms : now_ms());
+    if (auto st = stmt->run(); !st) return st;
+    if (auto st = insert_cases(db, next_cases); !st) return st;
+    return db.exec("COMMIT");
+  }();
+  if (!written) return impl_->abort(written.error());
+  return ok_status();
+}
+
 }  // namespace vivfarm::storage

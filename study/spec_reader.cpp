@@ -12,6 +12,7 @@
 #include "solver/deck/deck_override.hpp"
 #include "solver/integrate/stepper.hpp"
 #include "study/derived_fields.hpp"
+#include "study/internal/scenario_reader.hpp"
 #include "study/internal/spec_table.hpp"
 
 namespace vivfarm::study {
@@ -20,6 +21,7 @@ std::string SpecLoc::where() const { return line > 0 ? file + ":" + std::to_stri
 
 namespace {
 
+using spec_detail::read_scenarios;
 using spec_detail::SpecError;
 using spec_detail::SpecTable;
 
@@ -242,6 +244,7 @@ Expected<StudySpec> parse_study_spec(std::string_view text, std::string_view sou
     read_sampling(top, spec, source);
     read_variables(top, spec, source);
     read_derived_and_fixed(top, spec, source);
+    read_scenarios(top, spec, source);
     top.reject_unknown_keys();
     check_consistency(spec, source);
   } catch (const SpecError& e) {

@@ -16,6 +16,7 @@
 #include "study/case_deck.hpp"
 #include "study/derived_fields.hpp"
 #include "study/latin_hypercube.hpp"
+#include "study/robust_plan.hpp"
 #include "study/settings_codec.hpp"
 #include "study/spec_reader.hpp"
 
@@ -242,6 +243,7 @@ Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec, const Study
   for (std::size_t d = 0; d < sampled.values.size(); ++d) {
     CaseDef c;
     c.id = static_cast<std::int64_t>(d) + 1;
+    c.design_id = c.id;
     const std::string context = "study " + def.name + " case " + std::to_string(c.id);
     c.overrides = fixed;
     for (std::size_t v = 0; v < spec.variables.size(); ++v) {
@@ -349,6 +351,12 @@ Expected<Study> create_study(const std::filesystem::path& spec_file,
   if (!def) return def.error();
   auto cases = build_ensemble(*spec, *def);
   if (!cases) return cases.error();
+  if (spec->scenarios) {
+    auto plan = plan_robust(*spec, spec_file.parent_path(), *def);
+    if (!plan) return plan.error();
+    def->robust = std::move(*plan);
+    *cases = scenario_cases(*cases, 0, def->robust->first_round_scenarios(), 0, 0);
+  }
 
   auto deck = deck::read_deck_text(def->deck_text, def->deck_name);
   if (!deck) return deck.error();

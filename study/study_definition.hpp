@@ -7,14 +7,30 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "study/case_overrides.hpp"
+#include "study/scenarios.hpp"
 #include "study/study_spec.hpp"
 
 namespace vivfarm::study {
+
+// What a robust study adds (docs/robust-studies.md): every design runs under scenarios,
+// its objectives aggregated over them, and a race may decide how many.
+struct RobustPlan {
+  std::string aggregate = "mean";  // mean | worst | cvar
+  double cvar_level = 0.9;
+  std::int64_t count = 0;                // without a race: scenarios every design runs
+  std::optional<RaceSpec> race;          // the race's settings, if the study races
+  std::int64_t scenarios_per_block = 1;  // one scenario of each current: the study's and the extra ones
+  std::uint64_t scenario_seed = 0;
+  std::vector<Scenario> scenarios;  // every scenario a case may run: count, or the race's max
+  // Scenarios every design runs in the first round: count, or the race's min (whole blocks).
+  std::int64_t first_round_scenarios() const;
+};
 
 struct StudyDefinition {
   std::string name;                // the spec's name
@@ -30,6 +46,7 @@ struct StudyDefinition {
   StudySettings settings;
   std::vector<std::string> variable_names;   // spec order
   std::vector<std::string> objective_names;  // J = [abs_E_drag, abs_E_VIV, P2P1, ..., P2PN]
+  std::optional<RobustPlan> robust;          // unset: one run per design under the study's current
 };
 
 inline constexpr const char* kDeckRefBaseline = "baseline";
@@ -40,6 +57,12 @@ struct CaseDef {
   std::map<std::string, double> design;   // variable name -> value; empty for the baseline
   std::vector<Override> overrides;        // applied in order to the deck deck_ref names
   std::string deck_ref = kDeckRefDesign;  // kDeckRefBaseline or kDeckRefDesign
+  // A robust study's case is one design under one scenario: the design's id (0 the
+  // baseline), the scenario's index and the race round that created it. A plain study's
+  // case is its design: design_id is the case's id, no scenario, round 0.
+  std::int64_t design_id = 0;
+  std::optional<std::int64_t> scenario;
+  int round = 0;
 
   bool is_baseline() const { return deck_ref == kDeckRefBaseline; }
 };

@@ -55,6 +55,51 @@ struct StudySettings {
   std::array<double, 2> window{0.0, 10.0};           // s, P2P window [t_a, t_b]
 };
 
+// The [scenarios] section (docs/study-spec.md, "Scenarios"): the currents every design is
+// judged under, how a design's runs make its objectives, and the race that spends runs
+// where the answer is still open.
+enum class Distribution { normal, uniform };  // normal: spread is the SD; uniform: +- spread
+
+// One seeded perturbation of the study's current, drawn for each scenario.
+struct Perturbation {
+  bool on = false;
+  Distribution distribution = Distribution::normal;
+  double spread = 0;  // scale and shear: a fraction; time_shift: s
+  SpecLoc loc;
+};
+
+// A current file the designs also run under, with its weight among the currents.
+struct ExtraCurrent {
+  std::string file;  // path as written, relative to the spec's folder
+  double weight = 1.0;
+  SpecLoc loc;
+};
+
+// The race (results/race_policy.hpp); without it every design runs `count` scenarios.
+struct RaceSpec {
+  std::int64_t min_scenarios = 4;
+  std::int64_t max_scenarios = 32;
+  double confidence = 0.95;
+  double tolerance = 0.01;  // relative, of the best norm
+  std::int64_t budget = 0;  // cases in all, 0: no limit
+  bool keep_front = false;  // also keep designs that may be on the front
+  SpecLoc loc;
+};
+
+struct ScenarioSpec {
+  std::int64_t count = 0;              // without a race: scenarios every design runs
+  std::optional<std::uint64_t> seed;   // unset: the study's seed
+  double current_weight = 1.0;         // the study's own current's weight
+  Perturbation scale;                  // u -> (1 + e) u, the whole field
+  Perturbation time_shift;             // u(z, t) -> u(z, t - tau): the same current, tau s later
+  Perturbation shear;                  // u -> (1 + s (z - z_mid) / (z_top - z_bottom)) u
+  std::vector<ExtraCurrent> currents;  // more currents, each a scenario of every block
+  std::string aggregate = "mean";      // mean | worst | cvar
+  double cvar_level = 0.9;             // cvar: the mean of the worst 1 - level
+  std::optional<RaceSpec> race;
+  SpecLoc loc;
+};
+
 struct StudySpec {
   std::string name;                   // study name, for messages and exports
   std::optional<std::uint64_t> seed;  // unset: create_study draws one and stores it
@@ -69,6 +114,7 @@ struct StudySpec {
   std::vector<FixedField> fixed;          // spec order = override order
   bool mass_matching = false;             // docs/model-equations.md section 5
   std::optional<std::vector<int>> bnes_points;  // unset: detect BNES masses in the deck
+  std::optional<ScenarioSpec> scenarios;        // unset: one run per design, the study's current
   std::string source;                           // spec file name, for messages
   std::string text;                             // spec text as given
   // Where keys checked after parsing are written, for messages.

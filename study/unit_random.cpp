@@ -1,6 +1,9 @@
 #include "study/unit_random.hpp"
 
+#include <cmath>
 #include <utility>
+
+#include "study/portable_math.hpp"
 
 namespace vivfarm::study {
 
@@ -23,6 +26,15 @@ void UnitRandom::shuffle(std::vector<std::uint32_t>& items) {
   for (std::size_t i = items.size(); i > 1; --i) {
     std::size_t j = static_cast<std::size_t>(below(i));
     std::swap(items[i - 1], items[j]);
+  }
+}
+
+double UnitRandom::normal() {
+  for (;;) {
+    const double a = 2.0 * unit() - 1.0;
+    const double b = 2.0 * unit() - 1.0;
+    const double s = a * a + b * b;
+    if (s > 0.0 && s < 1.0) return a * std::sqrt(-2.0 * portable_log(s) / s);
   }
 }
 

@@ -9,6 +9,10 @@
 //                draw x until x < limit, return x mod m. Unbiased.
 //   shuffle(v):  Fisher-Yates from the back: for i = n-1 down to 1,
 //                swap(v[i], v[below(i + 1)]).
+//   normal():    Marsaglia's polar method: a = 2 unit() - 1, b = 2 unit() - 1 until
+//                0 < s = a^2 + b^2 < 1, then a sqrt(-2 ln s / s), with portable_log
+//                (portable_math.hpp) and the correctly rounded sqrt; the second
+//                normal of the pair is not kept.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +29,7 @@ class UnitRandom {
   double unit();
   std::uint64_t below(std::uint64_t m);  // m >= 1
   void shuffle(std::vector<std::uint32_t>& items);
+  double normal();  // standard normal
 
  private:
   std::mt19937_64 engine_;

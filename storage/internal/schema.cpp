@@ -10,7 +10,7 @@
 namespace vivfarm::storage::schema {
 namespace {
 
-// Version 2. Any change to a table here is a new kSchemaVersion, an upgrade step
+// Version 3. Any change to a table here is a new kSchemaVersion, an upgrade step
 // below and a new section in docs/storage.md.
 constexpr const char* kTables = R"sql(
 CREATE TABLE study (
@@ -26,7 +26,8 @@ CREATE TABLE study (
   variable_names_json  TEXT    NOT NULL,
   objective_names_json TEXT    NOT NULL,
   created_ms           INTEGER NOT NULL,
-  created_by           TEXT    NOT NULL
+  created_by           TEXT    NOT NULL,
+  robust_json          TEXT
 );
 CREATE TABLE cases (
   id                INTEGER PRIMARY KEY,
@@ -41,9 +42,28 @@ CREATE TABLE cases (
   failure_kind      TEXT,
   failure_message   TEXT,
   failure_t_s       REAL,
-  failure_worker    TEXT
+  failure_worker    TEXT,
+  design_id         INTEGER NOT NULL,
+  scenario          INTEGER,
+  round             INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX cases_by_state ON cases (state);
+CREATE TABLE scenarios (
+  idx           INTEGER PRIMARY KEY,
+  source        INTEGER NOT NULL,
+  source_name   TEXT    NOT NULL,
+  weight        REAL    NOT NULL,
+  scale         REAL    NOT NULL,
+  time_shift_s  REAL    NOT NULL,
+  shear         REAL    NOT NULL,
+  current_text  TEXT    NOT NULL
+);
+CREATE TABLE race_rounds (
+  round         INTEGER PRIMARY KEY,
+  scenarios     INTEGER NOT NULL,
+  decision_json TEXT    NOT NULL,
+  recorded_ms   INTEGER NOT NULL
+);
 CREATE TABLE results (
   case_id     INTEGER PRIMARY KEY REFERENCES cases (id),
   e_viv       REAL,
@@ -127,6 +147,25 @@ Status upgrade_1_to_2(sqlite::Connection& db) {
   return ok_status();
 }
 
+// 2 -> 3: robust studies. A case is a design under a scenario: cases gain their design
+// (design_id, the case's own id in a study without scenarios), scenario and round; the
+// study its robust plan; new tables hold the scenarios and the race's decisions.
+Status upgrade_2_to_3(sqlite::Connection& db) {
+  for (const char* sql :
+       {"ALTER TABLE study ADD COLUMN robust_json TEXT",
+        "ALTER TABLE cases ADD COLUMN design_id INTEGER NOT NULL DEFAULT 0",
+        "ALTER TABLE cases ADD COLUMN scenario INTEGER",
+        "ALTER TABLE cases ADD COLUMN round INTEGER NOT NULL DEFAULT 0", "UPDATE cases SET design_id = id",
+        "CREATE TABLE scenarios (idx INTEGER PRIMARY KEY, source INTEGER NOT NULL,"
+        " source_name TEXT NOT NULL, weight REAL NOT NULL, scale REAL NOT NULL,"
+        " time_shift_s REAL NOT NULL, shear REAL NOT NULL, current_text TEXT NOT NULL)",
+        "CREATE TABLE race_rounds (round INTEGER PRIMARY KEY, scenarios INTEGER NOT NULL,"
+        " decision_json TEXT NOT NULL, recorded_ms INTEGER NOT NULL)"}) {
+    if (auto st = db.exec(sql); !st) return st;
+  }
+  return ok_status();
+}
+
 }  // namespace
 
 Status upgrade(sqlite::Connection& connection, int from) {
@@ -134,6 +173,9 @@ Status upgrade(sqlite::Connection& connection, int from) {
   Status done = [&]() -> Status {
     if (from < 2) {
       if (auto st = upgrade_1_to_2(connection); !st) return st;
+    }
+    if (from < 3) {
+      if (auto st = upgrade_2_to_3(connection); !st) return st;
     }
     if (auto st = connection.exec("PRAGMA user_version = " + std::to_string(kSchemaVersion)); !st) return st;
     return connection.exec("COMMIT");

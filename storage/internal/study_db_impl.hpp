@@ -41,6 +41,9 @@ struct StudyDb::Impl {
 
 std::int64_t now_ms();
 
+// Inserts cases (all pending) at the current schema; inside the caller's transaction.
+Status insert_cases(sqlite::Connection& connection, const std::vector<study::CaseDef>& cases);
+
 // P2P values as the results table stores them (version 2 on): a JSON array in shortest
 // round-trip form, so a value read back is the same double; a NaN is null.
 std::string p2p_json(const std::vector<double>& p2p);
