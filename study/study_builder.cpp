@@ -10,8 +10,8 @@
 #include "solver/deck/deck_override.hpp"
 #include "solver/deck/deck_reader.hpp"
 #include "solver/deck/deck_writer.hpp"
-#include "solver/integrate/stepper.hpp"
 #include "solver/run/simulate.hpp"
+#include "solver/run/step_plan.hpp"
 #include "study/baseline_deck.hpp"
 #include "study/case_deck.hpp"
 #include "study/derived_fields.hpp"
@@ -76,11 +76,11 @@ Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLa
     }
     return ok_status();
   };
-  // The deck's dtM (or, without one, the CFL that derives it) is the step only when the study
-  // steps as the deck says; under auto or a [simulation] dt it sets just the relaxation step,
+  // The deck's dtM (or, without one, the CFL that derives it) is the step only when the run's
+  // step plan reads it; otherwise (auto, a [simulation] dt) it sets just the relaxation step,
   // and a design over it varies nothing the run measures. Beside a dtM, CFL is ignored
   // altogether (as MoorDyn ignores it). (A [[fixed]] one, for the relaxation, stays.)
-  const bool own_step = integrate::scheme_key(spec.settings.scheme) == "auto" || spec.settings.dt.has_value();
+  const bool own_step = !run::steps_at_deck_step(deck, run_settings(spec.settings));
   // A dtM from the deck, or from the spec itself (a fixed, variable or derived option.dtM).
   bool dtM_given = deck.options.given.count("dtM") > 0;
   for (const auto& v : spec.variables) dtM_given = dtM_given || v.target == "option.dtM";

@@ -33,4 +33,10 @@ Rod* Deck::find_rod(int id) {
   return find_in(rods, [&](const Rod& r) { return r.id == id; });
 }
 
+std::string Deck::option_row(const std::string& keyword) const {
+  const auto at = options.given_at.find(keyword);
+  return at == options.given_at.end() ? path.string()
+                                      : at->second.file + ":" + std::to_string(at->second.line);
+}
+
 }  // namespace vivfarm::deck

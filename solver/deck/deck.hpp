@@ -6,7 +6,6 @@
 #include <array>
 #include <filesystem>
 #include <map>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -116,7 +115,9 @@ struct Slider {
 // The OPTIONS section. Defaults are MoorDyn v2's; `given` records which
 // keywords the deck set (canonical names), `unknown` what the solver ignores.
 struct Options {
-  double dtM = 0.001;           // s, integration time step (from CFL when not given)
+  // s, the time step as the deck gives it (given["dtM"]); without one a run steps at
+  // MoorDyn's CFL step (deck_time_step.hpp; which rule applies: run/step_plan.hpp).
+  double dtM = 0.001;
   double CFL = 0.5;             // -, MoorDyn's Courant factor, used only when dtM is not given
   std::string tScheme = "RK2";  // MoorDyn scheme name as written
   double g = 9.80665;           // m/s^2
@@ -138,10 +139,9 @@ struct Options {
   std::map<std::string, std::string> given;   // canonical keyword -> raw value text
   std::map<std::string, SourceLoc> given_at;  // canonical keyword -> the row that gave it
   std::map<std::string, SourceLoc> unknown;   // keyword as written -> where
-  // When dtM is derived from CFL: the index in Deck::warnings of the note that
-  // quotes it, so that an override deriving it again can say the new step.
-  std::optional<std::size_t> derived_dtM_note;
-  SourceLoc derived_dtM_at;  // the row that note names
+  // The OPTIONS header row (line 0 when the deck has none): where a note on an option the
+  // deck leaves out points (the CFL step that stands in for dtM).
+  SourceLoc section_at;
 };
 
 struct Deck {
@@ -162,6 +162,9 @@ struct Deck {
   const RodType* find_rod_type(const std::string& name) const;
   const Point* find_point(int id) const;
   const Rod* find_rod(int id) const;
+  // "file:line" of the row that gave an OPTIONS keyword (canonical name), or the deck's
+  // path when it gave none.
+  std::string option_row(const std::string& keyword) const;
   LineType* find_line_type(const std::string& name);
   Point* find_point(int id);
   Rod* find_rod(int id);

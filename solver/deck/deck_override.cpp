@@ -5,8 +5,8 @@
 #include <type_traits>
 
 #include "base/text.hpp"
+#include "solver/deck/deck_time_step.hpp"
 #include "solver/deck/internal/deck_options.hpp"
-#include "solver/deck/internal/deck_parse.hpp"
 
 namespace vivfarm::deck {
 namespace {
@@ -278,10 +278,11 @@ Status apply_override(Deck& deck, std::string_view path, double value) {
   Deck changed = deck;
   Expected<double> r = access_path(changed, path, &value);
   if (!r) return r.error();
-  // A step derived from CFL follows what it is derived from (EA, Mass/m, lengths, CFL).
+  // Without dtM a run steps at the CFL step of the deck as it is: one this override makes 0
+  // (a Mass/m of 0) is refused, as the reader refuses it.
   if (changed.options.given.count("dtM") == 0) {
-    if (Status s = apply_cfl_time_step(changed); !s)
-      return Error{"override path '" + std::string(path) + "': expected " + s.error().message};
+    if (Expected<CflStep> step = cfl_time_step(changed); !step)
+      return Error{"override path '" + std::string(path) + "': expected " + step.error().message};
   }
   deck = std::move(changed);
   return ok_status();

@@ -89,7 +89,8 @@ Expected<Deck> read_deck_text(std::string_view text, const std::string& name) {
                                 "a LINES section with at least one line", "none");
   if (Status s = check_references(deck); !s) return s.error();
   const Section* options_sec = find_section(*sectioned, SectionKind::Options);
-  if (Status s = derive_time_step(deck, name, options_sec ? options_sec->line : 0); !s) return s.error();
+  deck.options.section_at = SourceLoc{name, options_sec ? options_sec->line : 0};
+  if (Status s = check_time_step(deck); !s) return s.error();
   deepen_to_points(deck);
   note_coupled(deck);
   if (const Section* out = find_section(*sectioned, SectionKind::Outputs))

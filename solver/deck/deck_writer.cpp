@@ -147,8 +147,8 @@ void write_options(std::string& out, const Deck& d) {
     const std::string value = option_text(d.options, spec);
     const bool given = d.options.given.count(std::string(spec.name)) > 0;
     if (!given && value == option_text(defaults, spec)) continue;
-    // A step derived from CFL is derived again when the deck is read, from the
-    // line types as they are then (a study may have changed EA).
+    // Without dtM a run takes the CFL step from the line types as they are (a study may
+    // change EA): no step is written for it.
     if (!given && spec.name == "dtM") continue;
     rows.emplace_back(value, std::string(spec.name));
   }

@@ -1,5 +1,4 @@
 #include <algorithm>
-#include <cctype>
 
 #include "solver/integrate/damping_split.hpp"
 #include "solver/integrate/stepper.hpp"
@@ -112,34 +111,27 @@ std::unique_ptr<Stepper> make_rk2(StepSettings s) { return std::make_unique<Rk2>
 std::unique_ptr<Stepper> make_heun(StepSettings s) { return std::make_unique<Heun>(s); }
 std::unique_ptr<Stepper> make_euler(StepSettings s) { return std::make_unique<Euler>(s); }
 
-std::string scheme_key(const std::string& scheme) {
-  std::string n = scheme;
-  std::transform(n.begin(), n.end(), n.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return n;
-}
-
-bool carries_viv_memory(const std::string& scheme) {
-  const std::string n = scheme_key(scheme);
-  return n == "auto" || n == "rk4c" || n == "lsrk54" || n == "lsrk54-split" || n == "lsrk54-damp";
-}
-
-Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s) {
-  const std::string n = scheme_key(scheme);
-  if (n == "rk4") return make_rk4(s);
-  if (n == "rk2") return make_rk2(s);
-  if (n == "heun") return make_heun(s);
-  if (n == "euler") return make_euler(s);
-  if (n == "rk4c") return make_rk4(s);
-  if (n == "lsrk54") return make_lsrk54(s);
-  if (n == "lsrk54-split") return make_lsrk54_split(s);
-  if (n == "lsrk54-damp") return make_lsrk54_damp(s);
-  return Error{"unknown time scheme '" + scheme + "' (supported: " + kKnownSchemes + ")"};
-}
-
-bool is_known_scheme(const std::string& scheme) {
-  // make_stepper holds the one list of names; auto is planned per run instead.
-  return scheme_key(scheme) == "auto" || make_stepper(scheme, StepSettings{}).ok();
+Expected<std::unique_ptr<Stepper>> make_stepper(Scheme scheme, StepSettings s) {
+  switch (scheme) {
+    case Scheme::Rk4:
+    case Scheme::Rk4c:
+      return make_rk4(s);
+    case Scheme::Rk2:
+      return make_rk2(s);
+    case Scheme::Heun:
+      return make_heun(s);
+    case Scheme::Euler:
+      return make_euler(s);
+    case Scheme::Lsrk54:
+      return make_lsrk54(s);
+    case Scheme::Lsrk54Split:
+      return make_lsrk54_split(s);
+    case Scheme::Lsrk54Damp:
+      return make_lsrk54_damp(s);
+    case Scheme::Auto:
+      break;
+  }
+  return Error{"the auto scheme is planned per run (integrate::make_auto_stepper), not made by name"};
 }
 
 }  // namespace vivfarm::integrate

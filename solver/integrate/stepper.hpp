@@ -6,6 +6,7 @@
 #include <string>
 
 #include "base/expected.hpp"
+#include "solver/integrate/scheme.hpp"
 #include "solver/physics/system.hpp"
 
 namespace vivfarm::integrate {
@@ -51,21 +52,8 @@ std::unique_ptr<Stepper> make_lsrk54(StepSettings s);
 // whose own flow is sub-stepped in a Strang splitting around it (slider_split.cpp).
 std::unique_ptr<Stepper> make_lsrk54_split(StepSettings s);
 
-// A scheme name as the solver compares it (lower case).
-std::string scheme_key(const std::string& scheme);
-
-// Whether simulate() knows a scheme name (case-insensitive; "auto" included), and the names
-// it knows, for messages.
-bool is_known_scheme(const std::string& scheme);
-inline constexpr const char* kKnownSchemes =
-    "rk4, rk2, heun, euler, rk4c, lsrk54, lsrk54-split, lsrk54-damp, auto";
-
-// Whether a scheme integrates Thorsen's mean squares as state (the continuous
-// form: auto, rk4c, lsrk54, lsrk54-split) rather than MoorDyn's per-step update.
-bool carries_viv_memory(const std::string& scheme);
-
-// The stepper of a scheme name (case-insensitive: rk4, rk2, heun, euler; rk4c and
-// lsrk54 are RK4 and lsrk54 for runs with the VIV mean squares as state).
-Expected<std::unique_ptr<Stepper>> make_stepper(const std::string& scheme, StepSettings s);
+// The stepper of a scheme (rk4c and lsrk54 are RK4 and lsrk54 for runs with the VIV mean
+// squares as state). Auto has none of its own: it is planned per run (make_auto_stepper).
+Expected<std::unique_ptr<Stepper>> make_stepper(Scheme scheme, StepSettings s);
 
 }  // namespace vivfarm::integrate

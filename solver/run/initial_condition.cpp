@@ -89,8 +89,8 @@ void relax_dynamic(physics::System& sys, const deck::Options& opt, double dt, do
 // largest: near a free end the bending curvature, sqrt(1 - q1.q2) as MoorDyn
 // computes it, is rounded at small angles, which alone leaves ~1e-3 m/s^2 at the
 // last nodes of a 40-segment cantilever.
-void relax_static(physics::System& sys, const deck::Options& opt, double dt, double rms_memory,
-                  physics::StateVec& x, RelaxationReport& rep) {
+void relax_static(physics::System& sys, const deck::Options& opt, const RelaxationStep& step,
+                  double rms_memory, physics::StateVec& x, RelaxationReport& rep) {
   const int n_pos = sys.model().n_pos;
   const auto rms_at_rest = [&](const physics::StateVec& state) {
     physics::StateVec rest = state, dx;
@@ -103,7 +103,8 @@ void relax_static(physics::System& sys, const deck::Options& opt, double dt, dou
     return;
   }
   std::unique_ptr<integrate::Stepper> stepper;
-  if (opt.given.count("dtM") > 0) {
+  double dt = step.dt;
+  if (step.rule != StepRule::AutoStable) {
     stepper = relaxation_stepper(dt, rms_memory, 1.0);
   } else {
     const integrate::AutoPlan plan = integrate::plan_auto_scheme(sys, x, std::nullopt, rms_memory);
@@ -167,8 +168,8 @@ void relax_static(physics::System& sys, const deck::Options& opt, double dt, dou
 
 }  // namespace
 
-RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt, double dt,
-                                    double rms_memory, physics::StateVec& x) {
+RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt,
+                                    const RelaxationStep& step, double rms_memory, physics::StateVec& x) {
   RelaxationReport rep;
   x = sys.initial_state();
   if (!(opt.TmaxIC > 0)) return rep;
@@ -176,9 +177,9 @@ RelaxationReport make_initial_state(physics::System& sys, const deck::Options& o
   rep.stationary = opt.ICgenDynamic == 0;
   const auto phases = x.segment(2 * sys.model().n_pos, sys.model().n_phase).eval();
   if (rep.stationary)
-    relax_static(sys, opt, dt, rms_memory, x, rep);
+    relax_static(sys, opt, step, rms_memory, x, rep);
   else
-    relax_dynamic(sys, opt, dt, rms_memory, x, rep);
+    relax_dynamic(sys, opt, step.dt, rms_memory, x, rep);
   // Start the run at rest in the relaxed shape, lift phases as at t = 0.
   const auto& m = sys.model();
   x.segment(m.n_pos, m.n_pos).setZero();

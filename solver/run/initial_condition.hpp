@@ -7,10 +7,12 @@
 // equilibrium by kinetic damping, stepped by RK4 at dtM (by the auto scheme at
 // its own step when the deck gives no dtM), stopped when the RMS acceleration
 // at rest has fallen to threshIC times the starting state's (or g's, if less).
+// Which step: the run's step plan (step_plan.hpp, RelaxationStep).
 #pragma once
 
 #include "solver/deck/deck.hpp"
 #include "solver/physics/system.hpp"
+#include "solver/run/step_plan.hpp"
 
 namespace vivfarm::run {
 
@@ -26,12 +28,7 @@ struct RelaxationReport {
   bool too_long = false;        // TmaxIC / dt is more than kMaxSteps: not run (the run refuses it)
 };
 
-// More steps than this, of a run or of its relaxation, is a t_end, TmaxIC or step that
-// cannot be meant (at a microsecond a step it is eleven days of wall time); it also keeps a
-// step count exact in a double.
-inline constexpr double kMaxSteps = 1e12;
-
-RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt, double dt,
-                                    double rms_memory, physics::StateVec& x);
+RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt,
+                                    const RelaxationStep& step, double rms_memory, physics::StateVec& x);
 
 }  // namespace vivfarm::run

@@ -6,13 +6,13 @@
 #include <memory>
 #include <optional>
 
-#include "solver/integrate/auto_scheme.hpp"
-#include "solver/integrate/stepper.hpp"
 #include "solver/metrics/run_metrics.hpp"
 #include "solver/model/model_builder.hpp"
 #include "solver/output/run_outputs.hpp"
 #include "solver/physics/kinked_substeps.hpp"
 #include "solver/run/initial_condition.hpp"
+#include "solver/run/internal/seconds.hpp"
+#include "solver/run/step_plan.hpp"
 
 namespace vivfarm::run {
 namespace {
@@ -37,12 +37,6 @@ std::string check_state(const model::Model& m, const physics::StateVec& x) {
   return {};
 }
 
-std::string seconds(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 // The run's own numbers: finite, a positive span, and a P2P window that starts inside the run.
 std::optional<Error> check_settings(const RunSettings& s) {
   if (!std::isfinite(s.t_end) || !(s.t_end > 0))
@@ -64,46 +58,34 @@ std::optional<Error> check_settings(const RunSettings& s) {
   return std::nullopt;
 }
 
-std::string scheme_of(const deck::Deck& deck, const RunSettings& settings) {
-  return settings.scheme.empty() ? deck.options.tScheme : settings.scheme;
-}
+// The model a run of these settings steps (the settings checked first), and its step choice.
+struct RunSetup {
+  model::Model model;
+  StepChoice choice;
+};
 
-// "file:line" of the deck row that gave an option, or the deck's path if none did.
-std::string option_row(const deck::Deck& deck, const std::string& keyword) {
-  const auto at = deck.options.given_at.find(keyword);
-  return at == deck.options.given_at.end() ? deck.path.string()
-                                           : at->second.file + ":" + std::to_string(at->second.line);
-}
-
-// The model a run of these settings steps (the settings checked first).
-Expected<model::Model> run_model(const deck::Deck& deck, const current::CurrentField& current,
-                                 const RunSettings& settings) {
+Expected<RunSetup> run_setup(const deck::Deck& deck, const current::CurrentField& current,
+                             const RunSettings& settings) {
   auto built = model::build_model(deck, current);
   if (!built) return built.error();
   if (auto bad = check_settings(settings)) return *bad;
-  if (const std::string scheme = scheme_of(deck, settings); !integrate::is_known_scheme(scheme)) {
-    // Refused before the initial condition is relaxed, naming where the deck says it.
-    if (!settings.scheme.empty())
-      return Error{"unknown time scheme '" + scheme + "' (supported: " + integrate::kKnownSchemes + ")"};
-    return Error{option_row(deck, "tScheme") + ": expected tScheme to be one that vivfarm steps (" +
-                 integrate::kKnownSchemes + "; MoorDyn's others are not supported), got '" + scheme +
-                 "'; or choose one with --scheme"};
-  }
+  // Refused before the initial condition is relaxed (a scheme named at the deck's row).
+  auto choice = choose_step(deck, settings);
+  if (!choice) return choice.error();
   built->rod_end_moments = settings.rod_end_moments;
-  built->viv_memory_in_state = integrate::carries_viv_memory(scheme_of(deck, settings));
-  return built;
+  built->viv_memory_in_state = integrate::carries_viv_memory(choice->scheme);
+  return RunSetup{std::move(*built), std::move(*choice)};
 }
 
-// The state a run starts from: the deck's initial condition, relaxed at its dtM.
-RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const RunSettings& settings,
-                             physics::StateVec& x) {
-  const double dt_ic = deck.options.dtM > 0 ? deck.options.dtM : settings.dt.value_or(1e-4);
-  return make_initial_state(sys, deck.options, dt_ic, settings.viv_rms_memory, x);
+// The state a run starts from: the deck's initial condition, relaxed at the plan's step.
+RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const StepChoice& choice,
+                             const RunSettings& settings, physics::StateVec& x) {
+  return make_initial_state(sys, deck.options, choice.relaxation, settings.viv_rms_memory, x);
 }
 
 // A relaxation too long to run (RelaxationReport::too_long), refused at the TmaxIC row.
 Error relaxation_too_long(const RelaxationReport& rep, const deck::Deck& deck) {
-  return Error{option_row(deck, "TmaxIC") + ": TmaxIC " + seconds(deck.options.TmaxIC) +
+  return Error{deck.option_row("TmaxIC") + ": TmaxIC " + seconds(deck.options.TmaxIC) +
                " s at the relaxation's step of " + seconds(rep.dt) + " s takes more than " +
                seconds(kMaxSteps) + " steps; shorten TmaxIC (0: start from the deck's geometry at rest)"};
 }
@@ -128,71 +110,13 @@ std::string relaxation_warning(const RelaxationReport& rep, const deck::Options&
          "(raise TmaxIC or CdScaleIC, or use ICgenDynamic 0)";
 }
 
-// MoorDyn's "heun" is a one-evaluation scheme; the deck's heun runs a two-stage one.
-std::string scheme_note(const deck::Deck& deck, const RunSettings& settings) {
-  if (!settings.scheme.empty() || integrate::scheme_key(deck.options.tScheme) != "heun") return "";
-  return option_row(deck, "tScheme") +
-         ": tScheme heun runs Heun's two-stage method here, not MoorDyn's one-evaluation heun";
-}
-
-// What a run warns of its start.
+// What a run warns of its start: its step choice's notes, then the relaxation's.
 std::vector<std::string> start_notes(const RelaxationReport& relaxation, const deck::Deck& deck,
-                                     const RunSettings& settings) {
-  std::vector<std::string> notes;
-  for (std::string note : {relaxation_warning(relaxation, deck.options), scheme_note(deck, settings)})
-    if (!note.empty()) notes.push_back(std::move(note));
+                                     const StepChoice& choice) {
+  std::vector<std::string> notes = choice.notes;
+  if (std::string note = relaxation_warning(relaxation, deck.options); !note.empty())
+    notes.push_back(std::move(note));
   return notes;
-}
-
-// The steps of a run: the scheme's stepper at a step that ends exactly at t_end, and how many.
-struct StepPlan {
-  std::unique_ptr<integrate::Stepper> stepper;
-  std::string text;  // auto's plan, empty for a named scheme
-  std::int64_t steps = 0;
-};
-
-Expected<StepPlan> plan_steps(physics::System& sys, const physics::StateVec& x, const deck::Deck& deck,
-                              const RunSettings& settings, integrate::StepSettings& ss) {
-  const std::string scheme = scheme_of(deck, settings);
-  std::optional<integrate::AutoPlan> plan;
-  double dt = 0;
-  if (integrate::scheme_key(scheme) == "auto") {
-    plan = integrate::plan_auto_scheme(sys, x, settings.dt, ss.rms_memory);
-    dt = plan->dt;
-  } else {
-    dt = settings.dt.value_or(deck.options.dtM);
-    if (!(dt > 0)) return Error{"the time step must be positive (dtM in OPTIONS or --dt)"};
-  }
-  // Whole steps that end exactly at t_end, so E(t_end) and the window end are exact.
-  const double whole = std::max(1.0, std::ceil(settings.t_end / dt - 1e-9));
-  if (!(whole <= kMaxSteps)) {
-    // Named where the step comes from: the deck's dtM row, --dt, or auto's stable step.
-    const std::string count =
-        " is " + seconds(whole) + " steps, more than " + seconds(kMaxSteps) + "; shorten t_end";
-    const std::string span = "t_end " + seconds(settings.t_end) + " s at ";
-    if (settings.dt) return Error{span + "--dt " + seconds(dt) + " s" + count + " or lengthen --dt"};
-    if (plan)
-      return Error{
-          span + "the auto scheme's stable step of " + seconds(dt) +
-          " s (set by the model's fastest mode: check the deck's stiffnesses and masses and the current's "
-          "speeds)" +
-          count};
-    return Error{option_row(deck, "dtM") + ": " + span + "dtM " + seconds(dt) + " s" + count +
-                 " or lengthen dtM"};
-  }
-  StepPlan out;
-  out.steps = static_cast<std::int64_t>(whole);
-  ss.dt = settings.t_end / whole;
-  if (plan) {
-    plan->dt = ss.dt;
-    out.text = integrate::describe_auto_plan(*plan);
-    out.stepper = integrate::make_auto_stepper(ss, *plan);
-  } else {
-    auto made = integrate::make_stepper(scheme, ss);
-    if (!made) return made.error();
-    out.stepper = std::move(*made);
-  }
-  return out;
 }
 
 }  // namespace
@@ -201,17 +125,15 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck,
                                                    const current::CurrentField& current,
                                                    const RunSettings& settings,
                                                    std::vector<std::string>* notes) {
-  auto built = run_model(deck, current, settings);
-  if (!built) return built.error();
-  physics::System sys(*built);
+  auto setup = run_setup(deck, current, settings);
+  if (!setup) return setup.error();
+  physics::System sys(setup->model);
   physics::StateVec x;
-  const RelaxationReport relaxation = start_state(sys, deck, settings, x);
+  const RelaxationReport relaxation = start_state(sys, deck, setup->choice, settings, x);
   if (relaxation.too_long) return relaxation_too_long(relaxation, deck);
-  if (notes != nullptr) *notes = start_notes(relaxation, deck, settings);
+  if (notes != nullptr) *notes = start_notes(relaxation, deck, setup->choice);
   if (!x.allFinite()) return std::vector<std::string>{};  // a relaxation that blew up: the run reports it
-  integrate::StepSettings ss;
-  ss.rms_memory = settings.viv_rms_memory;
-  if (auto steps = plan_steps(sys, x, deck, settings, ss); !steps) return steps.error();
+  if (auto steps = plan_steps(setup->choice, sys, x, deck, settings); !steps) return steps.error();
   sys.kinematics(x);
   return metrics::sensor_problems(sys, metrics::find_sensors(sys, settings.sensor_z));
 }
@@ -219,31 +141,31 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck,
 Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
                              const RunSettings& settings) {
   const auto wall0 = std::chrono::steady_clock::now();
-  auto built = run_model(deck, current, settings);
-  if (!built) return built.error();
-  const model::Model& m = *built;
+  auto setup = run_setup(deck, current, settings);
+  if (!setup) return setup.error();
+  const model::Model& m = setup->model;
+  const StepChoice& choice = setup->choice;
 
-  integrate::StepSettings ss;
-  ss.rms_memory = settings.viv_rms_memory;
   physics::System sys(m);
   physics::StateVec x;
-  const RelaxationReport relaxation = start_state(sys, deck, settings, x);
+  const RelaxationReport relaxation = start_state(sys, deck, choice, settings, x);
   if (relaxation.too_long) return relaxation_too_long(relaxation, deck);
-  auto planned = plan_steps(sys, x, deck, settings, ss);
+  auto planned = plan_steps(choice, sys, x, deck, settings);
   if (!planned) return planned.error();
   std::unique_ptr<integrate::Stepper> stepper = std::move(planned->stepper);
-  const std::string& plan_text = planned->text;
+  const double dt = planned->dt;
+  const double rms_memory = settings.viv_rms_memory;
   const std::int64_t n_steps = planned->steps;
   sys.kinematics(x);
 
   RunResult res;
   // rk4c is RK4's stepper on the continuous VIV memory: a different model form, named apart.
-  res.scheme = integrate::scheme_key(scheme_of(deck, settings)) == "rk4c" ? "rk4c" : stepper->name();
-  res.scheme_detail = plan_text.empty() ? stepper->name() : plan_text;
-  res.dt = ss.dt;
+  res.scheme = choice.scheme == integrate::Scheme::Rk4c ? "rk4c" : stepper->name();
+  res.scheme_detail = planned->auto_plan.empty() ? stepper->name() : planned->auto_plan;
+  res.dt = dt;
   auto sensors = metrics::find_sensors(sys, settings.sensor_z);
   res.warnings = metrics::sensor_problems(sys, sensors);
-  res.notes = start_notes(relaxation, deck, settings);
+  res.notes = start_notes(relaxation, deck, choice);
   if (settings.sensors_must_measure && !res.warnings.empty()) return Error{res.warnings.front()};
   for (const auto& s : sensors) {
     SensorInfo info;
@@ -268,8 +190,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
                             "' make no file here (no <deck>_Rod<n>.out); its ROD" + std::to_string(rod.id) +
                             "PX..VZ channels in OUTPUTS give the rod's motion");
   }
-  const double dt_out = deck.options.dtOut > 0 ? deck.options.dtOut : ss.dt;
-  const auto out_every = std::max<std::int64_t>(1, std::llround(dt_out / ss.dt));
+  const double dt_out = deck.options.dtOut > 0 ? deck.options.dtOut : dt;
+  const auto out_every = std::max<std::int64_t>(1, std::llround(dt_out / dt));
 
   const auto progress_every = std::max<std::int64_t>(1, n_steps / 100);
   double t = 0;
@@ -277,8 +199,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   if (!observers.empty()) {
     // A first row at t = 0 (MoorDyn's files start one dtOut later; docs/outputs.md).
     physics::EvalOptions eo;
-    eo.rms_weight = std::min(1.0, ss.dt / ss.rms_memory);
-    eo.rms_memory = ss.rms_memory;
+    eo.rms_weight = std::min(1.0, dt / rms_memory);
+    eo.rms_memory = rms_memory;
     sys.derivative(0.0, x, dx, eo);
     for (auto& o : observers) o->on_sample(0.0, sys, x, run_metrics);
   }
@@ -289,7 +211,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     // and the sensors' y at x_k.
     sys.kinematics(x_start);
     run_metrics.sample(t, stepper->start_power(), sys);
-    t = static_cast<double>(k + 1) * ss.dt;
+    t = static_cast<double>(k + 1) * dt;
     if (!observers.empty() && (k + 1) % out_every == 0 && k + 1 < n_steps) {
       // Output rows as MoorDyn writes them: the accepted state at t, the loads of
       // the step's last stage.
@@ -317,15 +239,15 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   if (res.status == RunStatus::Ok) {
     // Final sample at t_end from one more evaluation (it also feeds the outputs).
     physics::EvalOptions eo;
-    eo.rms_weight = std::min(1.0, ss.dt / ss.rms_memory);
-    eo.rms_memory = ss.rms_memory;
+    eo.rms_weight = std::min(1.0, dt / rms_memory);
+    eo.rms_memory = rms_memory;
     sys.derivative(t, x, dx, eo);
     run_metrics.sample(t, sys.cable_power(), sys);
     for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
   }
   for (auto& o : observers)
     if (Status done = o->finish(); !done) res.output_errors.push_back(done.error().message);
-  res.steps = static_cast<std::int64_t>(std::llround(t / ss.dt));
+  res.steps = static_cast<std::int64_t>(std::llround(t / dt));
   // The steps end at t_end to rounding; report the time asked for when the run got there.
   res.t_end = res.status == RunStatus::Ok ? settings.t_end : t;
   res.window_a = settings.window_a;

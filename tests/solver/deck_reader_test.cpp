@@ -6,9 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "base/text.hpp"
-#include "solver/deck/deck_override.hpp"
 #include "solver/deck/deck_reader.hpp"
+#include "solver/deck/deck_time_step.hpp"
 #include "tests/solver/decks/deck_fixtures.hpp"
 
 namespace vivfarm::deck {
@@ -353,36 +352,22 @@ TEST(DeckReaderForms, UnknownOptionIsAWarning) {
 // cable's segments (0.6 m, 4.73 kg/m, 9e6 N) take 2.7e-3 s.
 constexpr double kChordPeriod = 2.0 * std::numbers::pi * 0.5 * 1e-6;
 
-TEST(DeckReaderTimeStep, WithoutDtMTheStepIsMoorDynsCflStep) {
+TEST(DeckReaderTimeStep, WithoutDtMTheReaderRecordsThatAndTheCflStepComesFromTheDeck) {
+  // The run chooses its step (run/step_plan.hpp, step_plan_test.cpp); the reader leaves dtM as
+  // the deck gives it, here not at all, and says nothing of a step no run has chosen yet.
   const Deck d = read_ok(small_deck_with("0.0001 dtM\n", ""));
-  EXPECT_NEAR(d.options.dtM, 0.5 * kChordPeriod, 1e-15 * kChordPeriod);  // CFL's default, 0.5
   EXPECT_EQ(d.options.given.count("dtM"), 0u);
-  ASSERT_EQ(d.warnings.size(), 1u);
-  EXPECT_TRUE(has(d.warnings[0], "t.dat:29: dtM is not given: the time step is MoorDyn's CFL step, CFL 0.5"))
-      << d.warnings[0];
-  EXPECT_TRUE(has(d.warnings[0], "of line 3 = ")) << d.warnings[0];
+  EXPECT_EQ(d.options.dtM, Options{}.dtM);
+  EXPECT_TRUE(d.warnings.empty()) << d.warnings.front();
+  EXPECT_EQ(d.options.section_at.file, "t.dat");
+  EXPECT_EQ(d.options.section_at.line, 29);
+  Expected<CflStep> step = cfl_time_step(d);
+  ASSERT_TRUE(step.ok()) << step.error().message;
+  EXPECT_NEAR(step->dt, 0.5 * kChordPeriod, 1e-15 * kChordPeriod);  // CFL's default, 0.5
+  EXPECT_EQ(step->line->id, 3);
 
   const Deck c = read_ok(small_deck_with("0.0001 dtM\n", "0.1 cfl\n"));  // any case, as MoorDyn
-  EXPECT_NEAR(c.options.dtM, 0.1 * kChordPeriod, 1e-15 * kChordPeriod);
-
-  // No OPTIONS section at all: MoorDyn's defaults, the same CFL step.
-  std::string no_options(kSmallDeck);
-  no_options.erase(
-      no_options.find("---------------------- OPTIONS"),
-      no_options.find("---------------------- OUTPUTS") - no_options.find("---------------------- OPTIONS"));
-  EXPECT_NEAR(read_ok(no_options).options.dtM, 0.5 * kChordPeriod, 1e-15 * kChordPeriod);
-}
-
-TEST(DeckReaderTimeStep, AnOverrideDerivesTheStepAgainAndItsWarningSaysSo) {
-  Deck d = read_ok(small_deck_with("0.0001 dtM\n", ""));
-  const std::string before = d.warnings.at(0);
-  // Four times the chord's EA halves its period 2 pi (L/N) sqrt(w/EA).
-  ASSERT_TRUE(apply_override(d, "line_type.chord.EA", 4e6).ok());
-  EXPECT_NEAR(d.options.dtM, 0.25 * kChordPeriod, 1e-15 * kChordPeriod);
-  ASSERT_EQ(d.warnings.size(), 1u);
-  EXPECT_NE(d.warnings[0], before);
-  EXPECT_TRUE(has(d.warnings[0], "t.dat:29: dtM is not given")) << d.warnings[0];
-  EXPECT_TRUE(has(d.warnings[0], "= " + text::format_real(d.options.dtM) + " s")) << d.warnings[0];
+  EXPECT_NEAR(cfl_time_step(c)->dt, 0.1 * kChordPeriod, 1e-15 * kChordPeriod);
 }
 
 TEST(DeckReaderTimeStep, DtMWinsOverCflWithAWarning) {

@@ -7,6 +7,7 @@
 
 #include "solver/deck/deck_override.hpp"
 #include "solver/deck/deck_reader.hpp"
+#include "solver/deck/deck_time_step.hpp"
 #include "solver/deck/deck_writer.hpp"
 #include "tests/solver/decks/deck_fixtures.hpp"
 
@@ -148,15 +149,16 @@ TEST(DeckWriter, AStepFromCflIsDerivedAgainFromTheWrittenLineTypes) {
   ASSERT_TRUE(apply_override(*d, "line_type.chord.EA", 1e8).ok());
   const double period = 2.0 * std::numbers::pi * 0.5 * std::sqrt(1e-6 / 1e8);
   // In memory too (a worker overrides the stored deck and runs it unwritten).
-  EXPECT_NEAR(d->options.dtM, 0.5 * period, 1e-15 * period);
+  EXPECT_NEAR(cfl_time_step(*d)->dt, 0.5 * period, 1e-15 * period);
   const std::string written = write_deck(*d);
   EXPECT_EQ(written.find("dtM"), std::string::npos) << written;
   Expected<Deck> back = read_deck_text(written, "written.dat");
   ASSERT_TRUE(back.ok()) << back.error().message;
-  EXPECT_NEAR(back->options.dtM, 0.5 * period, 1e-15 * period);
+  EXPECT_EQ(back->options.given.count("dtM"), 0u);
+  EXPECT_NEAR(cfl_time_step(*back)->dt, 0.5 * period, 1e-15 * period);
   // So does an override of CFL itself, and a massless chord is refused as the reader refuses it.
   ASSERT_TRUE(apply_override(*d, "option.CFL", 0.1).ok());
-  EXPECT_NEAR(d->options.dtM, 0.1 * period, 1e-15 * period);
+  EXPECT_NEAR(cfl_time_step(*d)->dt, 0.1 * period, 1e-15 * period);
   const Status massless = apply_override(*d, "line_type.chord.mass_per_length", 0);
   ASSERT_FALSE(massless.ok());
   EXPECT_NE(massless.error().message.find("line 3 (type chord, Mass/m 0) makes that step 0"),

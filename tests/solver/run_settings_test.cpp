@@ -107,14 +107,14 @@ TEST_F(RunSettingsCheck, ARelaxationOfMoreThan1e12StepsIsRefusedAtTheTmaxICRow) 
       << why;
   EXPECT_NE(why.find("cable_baseline.dat:"), std::string::npos) << why;
   // Without dtM the static solver steps at auto's stable step (6.8e-4 s on this cable), not
-  // at the CFL step dtM holds: 1e9 s of it is 1.5e12 steps.
+  // at the CFL step (0.5 x 2 pi (25.5/40) sqrt(4.73/9e6) = 1.45190893e-3 s, which the run
+  // steps at): 1e9 s of it is 1.5e12 steps.
   deck_.options.given.erase("dtM");
-  deck_.options.dtM = 1.45e-3;  // about the CFL step the reader derives
   deck_.options.ICgenDynamic = 0;
   deck_.options.TmaxIC = 1e9;
   const std::string auto_why = refusal();
   EXPECT_NE(auto_why.find("takes more than 1e+12 steps"), std::string::npos) << auto_why;
-  EXPECT_EQ(auto_why.find("step of 0.00145 s"), std::string::npos) << auto_why;
+  EXPECT_EQ(auto_why.find("step of 0.00145190893 s"), std::string::npos) << auto_why;
 }
 
 TEST_F(RunSettingsCheck, WindowsThatMeasureNothingAreRefused) {

@@ -183,7 +183,7 @@ std::vector<std::vector<double>> cable_y(const deck::Deck& deck, const current::
   rig.model().viv_memory_in_state = true;  // auto's and rk4c's continuous VIV memory
   physics::System sys(rig.model());
   StateVec x;
-  run::make_initial_state(sys, deck.options, dt, 0.05, x);
+  run::make_initial_state(sys, deck.options, {run::StepRule::DeckDtM, dt}, 0.05, x);
   auto st = stepper(scheme, dt, true);
   const auto& m = rig.model();
   const auto sample = [&] {

@@ -46,7 +46,8 @@ Sag sag(int segs) {
   if (!rig.ok()) return {};
   StateVec x, dx;
   Sag s;
-  s.report = run::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
+  s.report = run::make_initial_state(rig.sys(), rig.deck().options,
+                                     {run::StepRule::DeckDtM, rig.deck().options.dtM}, 0.05, x);
   rig.sys().derivative(0.0, x, dx, {false, 1.0, 0.0, false});
   const auto& r = rig.sys().lines()[0].r;  // nodes 0..N, node 0 at the clamp
   s.tip = -5 - r.back().z();
@@ -87,7 +88,8 @@ TEST(Cantilever, ADynamicRelaxationOfTheUndampedBeamSaysItDidNotSettle) {
   Rig rig(text);
   ASSERT_TRUE(rig.ok()) << rig.error();
   StateVec x;
-  const auto rep = run::make_initial_state(rig.sys(), rig.deck().options, 1e-5, 0.05, x);
+  const auto rep =
+      run::make_initial_state(rig.sys(), rig.deck().options, {run::StepRule::DeckDtM, 1e-5}, 0.05, x);
   EXPECT_TRUE(rep.relaxed);
   EXPECT_FALSE(rep.stationary);
   EXPECT_FALSE(rep.converged);

@@ -149,11 +149,12 @@ TEST_P(MoorDynParity, SensorTimeSeriesTrackMoorDynOverTheFirstTwoSeconds) {
   integrate::StepSettings ss;
   ss.dt = d.options.dtM;  // 1e-4 s
   ss.rms_memory = 0.05;   // s, = 500 MoorDyn steps at this dtM
-  auto made = integrate::make_stepper(d.options.tScheme, ss);
+  auto made = integrate::make_stepper(*integrate::parse_scheme(d.options.tScheme), ss);
   ASSERT_TRUE(made.ok()) << made.error().message;
   auto& stepper = *made;
   physics::StateVec x;
-  run::make_initial_state(sys, d.options, ss.dt, ss.rms_memory, x);  // steady_uniform relaxes
+  run::make_initial_state(sys, d.options, {run::StepRule::DeckDtM, ss.dt}, ss.rms_memory,
+                          x);  // steady_uniform relaxes
 
   const nlohmann::json ref = reference_metrics(c.name);
   std::vector<std::pair<int, int>> nodes;  // (model line index, node)

@@ -29,7 +29,8 @@ Relaxed relax(int ic_gen_dynamic) {
   Relaxed r;
   r.start = rig.sys().initial_state().head(rig.model().n_pos);
   StateVec x;
-  r.report = run::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
+  r.report = run::make_initial_state(rig.sys(), rig.deck().options,
+                                     {run::StepRule::DeckDtM, rig.deck().options.dtM}, 0.05, x);
   r.positions = x.head(rig.model().n_pos);
   return r;
 }
@@ -59,7 +60,8 @@ run::RelaxationReport relax_text(const std::string& text) {
   EXPECT_TRUE(rig.ok()) << rig.error();
   if (!rig.ok()) return {};
   StateVec x;
-  return run::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
+  return run::make_initial_state(rig.sys(), rig.deck().options,
+                                 {run::StepRule::DeckDtM, rig.deck().options.dtM}, 0.05, x);
 }
 
 TEST(Relaxation, AStartAlreadyAtRestHasConvergedAtOnce) {

@@ -33,7 +33,8 @@ std::vector<std::string> still_water_options(double t_max) {
 }
 
 run::RelaxationReport relax(Rig& rig, StateVec& x) {
-  return run::make_initial_state(rig.sys(), rig.deck().options, rig.deck().options.dtM, 0.05, x);
+  return run::make_initial_state(rig.sys(), rig.deck().options,
+                                 {run::StepRule::DeckDtM, rig.deck().options.dtM}, 0.05, x);
 }
 
 double wet_weight_per_length() { return (kW - kRho * kPi / 4 * kD * kD) * kG; }  // N/m

@@ -144,7 +144,10 @@ inline std::unique_ptr<integrate::Stepper> stepper(const std::string& scheme, do
   integrate::StepSettings s;
   s.dt = dt;
   s.viv_on = viv_on;
-  auto made = integrate::make_stepper(scheme, s);
+  const auto known = integrate::parse_scheme(scheme);
+  EXPECT_TRUE(known.has_value()) << scheme;
+  if (!known) return nullptr;
+  auto made = integrate::make_stepper(*known, s);
   EXPECT_TRUE(made.ok()) << (made.ok() ? "" : made.error().message);
   return made.ok() ? std::move(*made) : nullptr;
 }

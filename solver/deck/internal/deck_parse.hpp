@@ -64,18 +64,11 @@ Status parse_options(const Section& s, const std::string& file, Deck& deck);
 // Needs lines, rods, points and bodies already read, to check the objects named.
 Status parse_outputs(const Section& s, const std::string& file, Deck& deck);
 
-// MoorDyn's CFL step of a deck: CFL times the shortest line-segment period, and
-// the line that sets it; an error (unlocated) when that step would be 0.
-struct CflStep {
-  double dt = 0;               // s
-  const Line* line = nullptr;  // the line whose segments set it
-};
-Expected<CflStep> cfl_time_step(const Deck& deck);
-// Sets dtM to that step and says so in the deck's note on it (made by derive_time_step).
-Status apply_cfl_time_step(Deck& deck);
-// Without dtM, the step from CFL (default 0.5) as MoorDyn sets it, with a warning;
-// warns when CFL is given beside dtM (ignored). Needs lines and line types read and checked.
-Status derive_time_step(Deck& deck, const std::string& file, int options_line);
+// Without dtM, checks that MoorDyn's CFL step (deck_time_step.hpp) is not 0, refused at the
+// OPTIONS row; warns when CFL is given beside dtM (ignored). The deck's dtM is left as given:
+// a run takes the CFL step from the deck as it is then (run/step_plan.hpp). Needs lines and
+// line types read and checked, and Options::section_at set.
+Status check_time_step(Deck& deck);
 
 // Cross-section checks: types, points, rods and bodies referenced exist;
 // sliders hold free points on free rods.
