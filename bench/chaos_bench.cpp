@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "bench/bench_decks.hpp"
+#include "solver/output/run_outputs.hpp"
 #include "solver/run/simulate.hpp"
 
 namespace {
@@ -77,9 +78,9 @@ Series run(const Deck& deck, const CurrentField& cur, const std::string& scheme,
   s.t_end = t_end;
   s.scheme = scheme;
   s.dt = dt;
-  s.out_dir = dir;
-  s.write_metric_series = true;
-  const auto r = vivfarm::run::simulate(deck, cur, s);
+  const auto files = vivfarm::output::open_run_outputs(dir, /*metric_series=*/true);
+  vivfarm::run::StepObserver* const observers[] = {files.get()};
+  const auto r = vivfarm::run::simulate(deck, cur, s, observers);
   Series out;
   if (!r || r->status != vivfarm::run::RunStatus::Ok) {
     std::fprintf(stderr, "run failed: %s\n", r ? r->reason.c_str() : r.error().message.c_str());

@@ -16,6 +16,7 @@
 #include "cli/output_guard.hpp"
 #include "solver/current/current_reader.hpp"
 #include "solver/deck/deck_reader.hpp"
+#include "solver/output/run_outputs.hpp"
 #include "solver/run/simulate.hpp"
 #include "storage/study_db.hpp"
 #include "study/storage_adapter.hpp"
@@ -168,8 +169,13 @@ int run_simulate(const SimulateArgs& a) {
       return kExitFailure;
     }
   }
-  s.out_dir = a.out_dir;
-  s.write_metric_series = !a.out_dir.empty();
+  // The output files, with the metric time series, opened when the run starts.
+  std::unique_ptr<run::StepObserver> files;
+  std::vector<run::StepObserver*> observers;
+  if (!a.out_dir.empty()) {
+    files = output::open_run_outputs(a.out_dir, /*metric_series=*/true);
+    observers.push_back(files.get());
+  }
   const std::string label = a.case_id >= 0 ? a.db + " case " + std::to_string(a.case_id) : a.deck;
   double next_report = 0;
   if (!a.json && isatty(STDERR_FILENO)) {
@@ -181,7 +187,7 @@ int run_simulate(const SimulateArgs& a) {
       return true;
     };
   }
-  auto res = run::simulate(the_deck, field, s);
+  auto res = run::simulate(the_deck, field, s, observers);
   if (s.progress) std::fprintf(stderr, "\n");
   if (!res) {
     // Errors located in the deck already start with its path.

@@ -16,7 +16,7 @@ std::string sensor_column(const run::SensorInfo& s) {
   return "y_z" + std::string(buf.data(), res.ptr);
 }
 
-class MetricSeriesCsv final : public run::StepObserver {
+class MetricSeriesCsv final : public OutputFile {
  public:
   MetricSeriesCsv(TextSink sink, const model::Model& model, const std::vector<run::SensorInfo>& sensors)
       : sink_(std::move(sink)), n_sensors_(sensors.size()) {
@@ -39,8 +39,8 @@ class MetricSeriesCsv final : public run::StepObserver {
     sink_.append(header + '\n');
   }
 
-  void on_sample(double t, const physics::System& sys, const physics::StateVec& x,
-                 const metrics::RunMetrics& metrics) override {
+  void write(double t, const physics::System& sys, const physics::StateVec& x,
+             const metrics::RunMetrics& metrics) override {
     const physics::CablePower p = sys.cable_power();
     row_.clear();
     append_csv_time(row_, t);
@@ -63,7 +63,7 @@ class MetricSeriesCsv final : public run::StepObserver {
     sink_.append(row_);
   }
 
-  Status finish() override { return sink_.close(); }
+  Status close() override { return sink_.close(); }
 
  private:
   TextSink sink_;
@@ -75,13 +75,12 @@ class MetricSeriesCsv final : public run::StepObserver {
 
 }  // namespace
 
-Expected<std::unique_ptr<run::StepObserver>> open_metric_series(const std::filesystem::path& path,
-                                                                const model::Model& model,
-                                                                const std::vector<run::SensorInfo>& sensors) {
+Expected<std::unique_ptr<OutputFile>> open_metric_series(const std::filesystem::path& path,
+                                                         const model::Model& model,
+                                                         const std::vector<run::SensorInfo>& sensors) {
   auto sink = TextSink::open(path);
   if (!sink) return sink.error();
-  return std::unique_ptr<run::StepObserver>(
-      std::make_unique<MetricSeriesCsv>(std::move(*sink), model, sensors));
+  return std::unique_ptr<OutputFile>(std::make_unique<MetricSeriesCsv>(std::move(*sink), model, sensors));
 }
 
 }  // namespace vivfarm::output

@@ -46,7 +46,7 @@ Block block_of(char flag) {
   }
 }
 
-class LineOutFile final : public run::StepObserver {
+class LineOutFile final : public OutputFile {
  public:
   LineOutFile(TextSink sink, int line, int n_segs, std::string flags)
       : sink_(std::move(sink)), line_(static_cast<std::size_t>(line)), flags_(std::move(flags)) {
@@ -72,8 +72,8 @@ class LineOutFile final : public run::StepObserver {
     sink_.append(names + '\n' + units + '\n');
   }
 
-  void on_sample(double t, const physics::System& sys, const physics::StateVec&,
-                 const metrics::RunMetrics&) override {
+  void write(double t, const physics::System& sys, const physics::StateVec&,
+             const metrics::RunMetrics&) override {
     const auto& line = sys.model().lines[line_];
     const auto& w = sys.lines()[line_];
     const int N = line.n_segs;
@@ -121,7 +121,7 @@ class LineOutFile final : public run::StepObserver {
     sink_.append(row_);
   }
 
-  Status finish() override { return sink_.close(); }
+  Status close() override { return sink_.close(); }
 
  private:
   TextSink sink_;
@@ -147,14 +147,13 @@ Expected<std::string> line_out_flags(const model::LineModel& line) {
   return out;
 }
 
-Expected<std::unique_ptr<run::StepObserver>> open_line_out(const std::filesystem::path& path,
-                                                           const model::Model& model, int line,
-                                                           const std::string& flags) {
+Expected<std::unique_ptr<OutputFile>> open_line_out(const std::filesystem::path& path,
+                                                    const model::Model& model, int line,
+                                                    const std::string& flags) {
   auto sink = TextSink::open(path);
   if (!sink) return sink.error();
   const int n_segs = model.lines[static_cast<std::size_t>(line)].n_segs;
-  return std::unique_ptr<run::StepObserver>(
-      std::make_unique<LineOutFile>(std::move(*sink), line, n_segs, flags));
+  return std::unique_ptr<OutputFile>(std::make_unique<LineOutFile>(std::move(*sink), line, n_segs, flags));
 }
 
 }  // namespace vivfarm::output

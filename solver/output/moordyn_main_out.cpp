@@ -5,7 +5,7 @@
 namespace vivfarm::output {
 namespace {
 
-class MainOutFile final : public run::StepObserver {
+class MainOutFile final : public OutputFile {
  public:
   MainOutFile(TextSink sink, std::vector<MainChannel> channels)
       : sink_(std::move(sink)), channels_(std::move(channels)) {
@@ -19,8 +19,8 @@ class MainOutFile final : public run::StepObserver {
     sink_.append(row_);
   }
 
-  void on_sample(double t, const physics::System& sys, const physics::StateVec& x,
-                 const metrics::RunMetrics&) override {
+  void write(double t, const physics::System& sys, const physics::StateVec& x,
+             const metrics::RunMetrics&) override {
     row_.clear();
     append_time(row_, t);
     for (const auto& c : channels_) append_value(row_, c.read(t, sys, x));
@@ -28,7 +28,7 @@ class MainOutFile final : public run::StepObserver {
     sink_.append(row_);
   }
 
-  Status finish() override { return sink_.close(); }
+  Status close() override { return sink_.close(); }
 
  private:
   TextSink sink_;
@@ -38,12 +38,11 @@ class MainOutFile final : public run::StepObserver {
 
 }  // namespace
 
-Expected<std::unique_ptr<run::StepObserver>> open_main_out(const std::filesystem::path& path,
-                                                           std::vector<MainChannel> channels) {
+Expected<std::unique_ptr<OutputFile>> open_main_out(const std::filesystem::path& path,
+                                                    std::vector<MainChannel> channels) {
   auto sink = TextSink::open(path);
   if (!sink) return sink.error();
-  return std::unique_ptr<run::StepObserver>(
-      std::make_unique<MainOutFile>(std::move(*sink), std::move(channels)));
+  return std::unique_ptr<OutputFile>(std::make_unique<MainOutFile>(std::move(*sink), std::move(channels)));
 }
 
 }  // namespace vivfarm::output

@@ -8,7 +8,6 @@
 
 #include "solver/metrics/run_metrics.hpp"
 #include "solver/model/model_builder.hpp"
-#include "solver/output/run_outputs.hpp"
 #include "solver/physics/kinked_substeps.hpp"
 #include "solver/run/initial_condition.hpp"
 #include "solver/run/internal/seconds.hpp"
@@ -139,7 +138,7 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck,
 }
 
 Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
-                             const RunSettings& settings) {
+                             const RunSettings& settings, std::span<StepObserver* const> observers) {
   const auto wall0 = std::chrono::steady_clock::now();
   auto setup = run_setup(deck, current, settings);
   if (!setup) return setup.error();
@@ -177,19 +176,9 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   }
   metrics::RunMetrics run_metrics(sensors, settings.window_a, settings.window_b);
 
-  std::vector<std::unique_ptr<StepObserver>> observers;
-  if (!settings.out_dir.empty()) {
-    auto made = make_run_outputs(deck, m, settings, res.sensors);
-    if (!made) return made.error();
-    observers = std::move(*made);
-    // MoorDyn writes <deck>_Rod<n>.out for a rod's RodOutputs flags; here a rod is read through
-    // the main file's ROD<n> channels only. Said, not silently dropped.
-    for (const auto& rod : deck.rods)
-      if (!rod.outputs.empty() && rod.outputs != "-")
-        res.notes.push_back("rod " + std::to_string(rod.id) + "'s RodOutputs '" + rod.outputs +
-                            "' make no file here (no <deck>_Rod<n>.out); its ROD" + std::to_string(rod.id) +
-                            "PX..VZ channels in OUTPUTS give the rod's motion");
-  }
+  for (StepObserver* o : observers)
+    if (Status started = o->on_start(RunStart{deck, m, res.sensors}, res.notes); !started)
+      return started.error();
   const double dt_out = deck.options.dtOut > 0 ? deck.options.dtOut : dt;
   const auto out_every = std::max<std::int64_t>(1, std::llround(dt_out / dt));
 
@@ -202,7 +191,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     eo.rms_weight = std::min(1.0, dt / rms_memory);
     eo.rms_memory = rms_memory;
     sys.derivative(0.0, x, dx, eo);
-    for (auto& o : observers) o->on_sample(0.0, sys, x, run_metrics);
+    for (StepObserver* o : observers) o->on_sample(0.0, sys, x, run_metrics);
   }
   for (std::int64_t k = 0; k < n_steps; ++k) {
     x_start = x;
@@ -216,7 +205,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
       // Output rows as MoorDyn writes them: the accepted state at t, the loads of
       // the step's last stage.
       sys.kinematics(x);
-      for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
+      for (StepObserver* o : observers) o->on_sample(t, sys, x, run_metrics);
     }
     std::string why = check_state(m, x);
     if (!why.empty() && sys.chord_substeps_ran_out())
@@ -243,10 +232,10 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     eo.rms_memory = rms_memory;
     sys.derivative(t, x, dx, eo);
     run_metrics.sample(t, sys.cable_power(), sys);
-    for (auto& o : observers) o->on_sample(t, sys, x, run_metrics);
+    for (StepObserver* o : observers) o->on_sample(t, sys, x, run_metrics);
   }
-  for (auto& o : observers)
-    if (Status done = o->finish(); !done) res.output_errors.push_back(done.error().message);
+  for (StepObserver* o : observers)
+    for (std::string& error : o->finish()) res.output_errors.push_back(std::move(error));
   res.steps = static_cast<std::int64_t>(std::llround(t / dt));
   // The steps end at t_end to rounding; report the time asked for when the run got there.
   res.t_end = res.status == RunStatus::Ok ? settings.t_end : t;

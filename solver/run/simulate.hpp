@@ -2,15 +2,17 @@
 #pragma once
 
 #include <cstdint>
-#include <filesystem>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "base/expected.hpp"
 #include "solver/current/current_field.hpp"
 #include "solver/deck/deck.hpp"
+#include "solver/run/sensor_info.hpp"
+#include "solver/run/step_observer.hpp"
 
 namespace vivfarm::run {
 
@@ -24,20 +26,11 @@ struct RunSettings {
   // false: drop the bending moment of clamped lines on rods, as MoorDyn v2.7.1
   // does (for comparisons with it); true: carry it (physically consistent).
   bool rod_end_moments = true;
-  std::filesystem::path out_dir;     // MoorDyn-style .out files when non-empty
-  bool write_metric_series = false;  // metric time series CSV into out_dir
   // A sensor that cannot measure anything (metrics::sensor_problems): true, the run is refused;
   // false, it runs and the problem is a warning in the result (P2P 0 at that sensor).
   bool sensors_must_measure = true;
   // Called now and then with simulated time (s); return false to cancel.
   std::function<bool(double t)> progress;
-};
-
-struct SensorInfo {
-  double z_target = 0;  // m, requested depth
-  int line_id = 0;      // deck line id
-  int node = 0;         // node index in that line, 0 = end A
-  double z0 = 0;        // m, node depth at t = 0
 };
 
 enum class RunStatus { Ok, Diverged, Cancelled };
@@ -58,14 +51,16 @@ struct RunResult {
   double window_a = 0, window_b = 0;       // s, the P2P window applied (its end cut at t_end)
   std::vector<std::string> warnings;       // sensors that measure nothing, when allowed
   std::vector<std::string> notes;          // other warnings: the initial relaxation, the deck's scheme
-  std::vector<std::string> output_errors;  // output files that could not be written (disk full)
+  std::vector<std::string> output_errors;  // what the observers could not write (a full disk)
   double wall_s = 0;                       // s, wall time of the time loop and setup
 };
 
 // Runs the deck in the given current. Errors are bad input (unknown scheme,
-// inconsistent deck); numerical blow-up is a RunResult with status Diverged.
+// inconsistent deck, or what an observer refuses at the start); numerical blow-up is a
+// RunResult with status Diverged. `observers` (the caller's: the output files of
+// output/run_outputs.hpp, say) see the run's start, every dtOut of it from t = 0, and its end.
 Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField& current,
-                             const RunSettings& settings);
+                             const RunSettings& settings, std::span<StepObserver* const> observers = {});
 
 // Why each sensor of `settings` would measure nothing in a run of this deck (empty when all
 // can), from the state the run would start from; for checking a study before its cases run.

@@ -37,8 +37,9 @@ SOLVER_ALLOWED = {
     'physics': {'model', 'current', 'deck'},
     'integrate': {'physics', 'model'},
     'metrics': {'physics', 'model'},
+    'run': {'integrate', 'physics', 'model', 'metrics', 'current', 'deck'},
+    # The run's observers (run::StepObserver): output hangs on the run, never the reverse.
     'output': {'physics', 'model', 'metrics', 'deck', 'run'},
-    'run': {'integrate', 'physics', 'model', 'metrics', 'current', 'deck', 'output'},
 }
 GENERATED = {'proto/vivfarm.pb.h'}
 

@@ -21,6 +21,7 @@
 
 #include "solver/current/current_field.hpp"
 #include "solver/deck/deck_reader.hpp"
+#include "solver/output/run_outputs.hpp"
 #include "solver/run/simulate.hpp"
 
 namespace vivfarm::run {
@@ -149,9 +150,9 @@ class RunOutputs : public ::testing::Test {
     RunSettings s;
     s.t_end = 0.05;
     s.sensor_z = {-2.0, -18.0};
-    s.out_dir = out_dir;
-    s.write_metric_series = true;
-    return simulate(*deck, test_current(), s);
+    const auto files = output::open_run_outputs(out_dir, /*metric_series=*/true);
+    StepObserver* const observers[] = {files.get()};
+    return simulate(*deck, test_current(), s, observers);
   }
 
   fs::path dir_;
