@@ -1,6 +1,7 @@
 // The immutable description of a simulated system, built once from a deck
 // (model_builder.hpp). Many runs can share one Model; everything that changes
-// in time lives in the integrator's state vector (state_layout.hpp).
+// in time lives in the integrator's state vector, laid out as Model::state_size()
+// below says (the offsets set by model_lines.cpp and model_state.cpp).
 #pragma once
 
 #include <Eigen/Dense>

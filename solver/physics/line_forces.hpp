@@ -17,7 +17,8 @@ using model::Mat3;
 using model::Vec3;
 
 // Per-node running mean squares of Thorsen's synchronisation model. Not part of
-// the integrated state: advanced once per accepted step (viv_memory.hpp).
+// the integrated state: held per line by physics::System and advanced once per
+// accepted step (update_lift_phases in line_forces.cpp, LineEvalOptions::advance_memory).
 struct VivNodeMemory {
   double ms_yd = 0;              // (m/s)^2, mean square of the cross-flow velocity
   double ms_ydd = 0;             // (m/s^2)^2, mean square of the cross-flow acceleration
