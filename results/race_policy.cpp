@@ -174,6 +174,37 @@ double scaled_aggregate_norm(const std::vector<ScenarioSample>& design,
   return scaled_norm(a, r);
 }
 
+NormEstimate scaled_aggregate_norm_se(const std::vector<ScenarioSample>& design,
+                                      const std::vector<ScenarioSample>& baseline, const AggregateRule& rule,
+                                      std::int64_t scenarios_per_block) {
+  NormEstimate out;
+  out.norm = scaled_aggregate_norm(design, baseline, rule);
+  out.se = kNaN;
+  if (!std::isfinite(out.norm)) return out;
+  const std::int64_t per_block = std::max<std::int64_t>(1, scenarios_per_block);
+  std::int64_t last = 0;
+  for (const auto& s : design) last = std::max(last, s.scenario);
+  const auto g = static_cast<std::size_t>(last / per_block + 1);
+  const Blocks d = by_block(design, per_block, g);
+  // The baseline over the design's own scenarios only.
+  std::map<std::int64_t, const ScenarioSample*> base;
+  for (const auto& s : baseline) base[s.scenario] = &s;
+  std::vector<ScenarioSample> same;
+  for (const auto& s : design) same.push_back(*base.at(s.scenario));
+  const Blocks b = by_block(same, per_block, g);
+  std::vector<double> leave_out;
+  for (std::size_t k = 0; k < g; ++k) {
+    if (d.samples[k].empty()) continue;
+    std::vector<std::size_t> picks;
+    for (std::size_t j = 0; j < g; ++j)
+      if (j != k && !d.samples[j].empty()) picks.push_back(j);
+    if (picks.empty()) return out;
+    leave_out.push_back(norm_over(d, b, picks, rule));
+  }
+  out.se = jackknife_se(leave_out);
+  return out;
+}
+
 RaceDecision decide_round(const RaceState& state, const RaceSettings& settings) {
   RaceDecision out;
   const std::int64_t per_block = std::max<std::int64_t>(1, settings.scenarios_per_block);

@@ -94,4 +94,14 @@ std::int64_t next_scenario_count(std::int64_t now, const RaceSettings& settings)
 double scaled_aggregate_norm(const std::vector<ScenarioSample>& design,
                              const std::vector<ScenarioSample>& baseline, const AggregateRule& rule);
 
+// The same norm with its standard error: the jackknife over scenario blocks, the baseline's
+// samples of each block left out with the design's. The error is NaN with one block.
+struct NormEstimate {
+  double norm = 0;
+  double se = 0;
+};
+NormEstimate scaled_aggregate_norm_se(const std::vector<ScenarioSample>& design,
+                                      const std::vector<ScenarioSample>& baseline, const AggregateRule& rule,
+                                      std::int64_t scenarios_per_block);
+
 }  // namespace vivfarm::results
