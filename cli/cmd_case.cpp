@@ -186,9 +186,10 @@ int run_case_export(const CaseExportArgs& a) {
   // A file of that name holding something else (the current beside a study's own deck, say)
   // is not replaced: the folder would no longer hold what it held.
   const std::string deck_text = deck::write_deck(*deck);
+  const std::string& current_text = *study::case_current(def, c).text;  // its scenario's, in a robust study
   for (const auto& [file, text] :
        {std::pair<const std::filesystem::path&, const std::string&>{deck_file, deck_text},
-        {current_file, def.current_text}}) {
+        {current_file, current_text}}) {
     if (!std::filesystem::exists(file, ec)) continue;
     if (const auto held = read_text_file(file, "file"); !held || *held != text) {
       std::cerr << "vivfarm case export: " << file.string()
@@ -196,7 +197,7 @@ int run_case_export(const CaseExportArgs& a) {
       return kExitBadInput;
     }
   }
-  if (!write_file(deck_file, deck_text) || !write_file(current_file, def.current_text)) return kExitFailure;
+  if (!write_file(deck_file, deck_text) || !write_file(current_file, current_text)) return kExitFailure;
   const study::StudySettings& s = def.settings;
   // A relative path that begins with '-' would read as an option.
   const std::string deck_word =
@@ -206,8 +207,10 @@ int run_case_export(const CaseExportArgs& a) {
   if (s.dt) command += " --dt " + exact(*s.dt);
   command += " --sensors " + number_list(s.sensor_z.data(), s.sensor_z.size()) + " --window " +
              number_list(s.window.data(), s.window.size());
-  std::printf("wrote %s and %s (the study's current)\nrun it as the study does: %s\n",
-              deck_file.string().c_str(), current_file.string().c_str(), command.c_str());
+  const std::string whose = c.scenario ? "the current of scenario " + std::to_string(*c.scenario)
+                                       : std::string("the study's current");
+  std::printf("wrote %s and %s (%s)\nrun it as the study does: %s\n", deck_file.string().c_str(),
+              current_file.string().c_str(), whose.c_str(), command.c_str());
   return kExitOk;
 }
 

@@ -61,10 +61,11 @@ Expected<CaseInput> load_case(const std::string& db_path, std::int64_t id) {
   if (!rec) return rec.error();
   auto d = study::case_deck(*def, rec->definition);
   if (!d) return d.error();
-  auto cur = current::read_current_text(def->current_text, def->current_kind, def->current_name);
+  const study::CaseCurrent case_current = study::case_current(*def, rec->definition);
+  auto cur = current::read_current_text(*case_current.text, def->current_kind, case_current.name);
   if (!cur) return cur.error();
   return CaseInput{std::move(*d), std::move(*cur), study::run_settings(def->settings), def->current_kind,
-                   def->current_name};
+                   case_current.name};
 }
 
 const char* status_name(run::RunStatus s) {

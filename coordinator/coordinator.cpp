@@ -85,6 +85,15 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   auto impl = std::make_unique<Impl>(config, std::move(*db), std::move(catalog), std::move(scheduler));
   impl->front =
       results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
+  if (snapshot->definition.robust) {
+    auto robust = results::RobustStudy::from_snapshot(*snapshot);
+    if (!robust) return Error{"coordinator: " + config.db_path + ": " + robust.error().message};
+    impl->robust = std::move(*robust);
+    // Killed between a round's last result and its decision: decide now, as then.
+    if (impl->robust->decision_due()) {
+      if (Status advanced = impl->advance_race(); !advanced) return advanced.error();
+    }
+  }
   impl->started = impl->scheduler.now();
   try {
     impl->router.set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);
@@ -109,8 +118,7 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   spdlog::info(
       "coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
       "front {} designs",
-      config.db_path, counts.total(), counts.done, counts.failed, counts.pending, *reset,
-      impl->front.archive.size());
+      config.db_path, counts.total(), counts.done, counts.failed, counts.pending, *reset, impl->front_size());
   spdlog::info("coordinator: listening on {}", impl->endpoint);
   return Coordinator(std::move(impl));
 }

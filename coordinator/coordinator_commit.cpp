@@ -56,8 +56,19 @@ Status Coordinator::Impl::commit_and_reply() {
                      storage::to_string(report->outcomes[index]));
         continue;
       }
-      results::offer_result(front, result, catalog.is_baseline(result.case_id));
+      if (robust) {
+        robust->offer_result(result);
+      } else {
+        results::offer_result(front, result, catalog.is_baseline(result.case_id));
+      }
       spdlog::debug("coordinator: case {} done on {}", result.case_id, result.worker);
+    }
+    if (robust) {
+      for (std::size_t i = 0; i < batch.events().size(); ++i) {
+        const auto* failure = std::get_if<storage::CaseFailure>(&batch.events()[i]);
+        if (failure && report->outcomes[i] == storage::EventOutcome::applied)
+          robust->offer_failure(failure->case_id);
+      }
     }
     // The rate is of work handed out here; outcomes re-sent from before a restart would
     // make the first seconds' ETA far too short.
@@ -76,6 +87,9 @@ Status Coordinator::Impl::commit_and_reply() {
     send(pending.peer, envelope);
   }
   acks.clear();
+  if (robust && robust->decision_due()) {
+    if (Status advanced = advance_race(); !advanced) return advanced;
+  }
   // The rate is measured from the first case handed out (workers may join long after the
   // coordinator starts).
   if (!to_send.empty()) rate.start(scheduler.now());
@@ -88,13 +102,57 @@ Status Coordinator::Impl::commit_and_reply() {
   return ok_status();
 }
 
+Status Coordinator::Impl::advance_race() {
+  const auto t0 = std::chrono::steady_clock::now();
+  const int round = robust->current_round();
+  const results::RaceDecision decision = robust->decide();
+  const std::vector<study::CaseDef> next = robust->next_round_cases(decision, robust->next_case_id());
+  storage::RaceRoundRecord record;
+  record.round = round;
+  record.scenarios = robust->race_state().scenarios;
+  record.decision_json = results::decision_to_json(decision);
+  if (Status recorded = db.record_race_round(record, next); !recorded) {
+    return Error{"coordinator: recording the race's round " + std::to_string(round) + " in " +
+                 config.db_path + " failed: " + recorded.error().message};
+  }
+  robust->apply_decision(round, decision);
+  CaseStanding pending;
+  pending.stage = CaseStage::Pending;
+  for (const study::CaseDef& c : next) {
+    robust->add_case(c, storage::CaseState::pending);
+    catalog.add_case(c);
+    scheduler.add_case(c.id, pending);
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  spdlog::info(
+      "coordinator: race round {} decided in {:.0f} ms: {} scenarios, {} designs stop, {} go on{}; selected "
+      "{} "
+      "(probability best {:.3f}{}); {}",
+      round, ms, record.scenarios, decision.stopped.size(), decision.continuing.size(),
+      next.empty() ? "" : " to " + std::to_string(decision.next_scenarios) + " scenarios",
+      decision.selected ? std::to_string(*decision.selected) : std::string("none"), decision.p_best,
+      decision.resolved ? ", resolved" : "",
+      next.empty() ? std::string("the race ends: ") + results::to_string(decision.ending)
+                   : std::to_string(next.size()) + " cases added");
+  return ok_status();
+}
+
+std::int64_t Coordinator::Impl::front_size() const {
+  return robust ? static_cast<std::int64_t>(robust->front().size())
+                : static_cast<std::int64_t>(front.archive.size());
+}
+
+std::optional<std::int64_t> Coordinator::Impl::selected_case() const {
+  return robust ? robust->selected() : front.selected;
+}
+
 void Coordinator::Impl::announce_complete_if_done() {
   if (!scheduler.complete()) return;
   if (complete_since < 0) {
     complete_since = scheduler.now();
     const CaseCounts& counts = scheduler.counts();
     spdlog::info("coordinator: study complete: {} done, {} failed; front {} designs", counts.done,
-                 counts.failed, front.archive.size());
+                 counts.failed, front_size());
   }
   for (const WorkerId& id : scheduler.roster().ids()) {
     if (!told_complete.insert(id).second) continue;
@@ -125,8 +183,9 @@ wire::StatusReply Coordinator::Impl::status_reply() {
   r->set_unauthorized(rejected.unauthorized);
   r->set_unexpected(rejected.unexpected);
   reply.set_duplicates(duplicates);
-  reply.set_front_size(front.archive.size());
-  reply.set_selected_case(front.selected ? *front.selected : -1);
+  reply.set_front_size(static_cast<std::uint64_t>(front_size()));
+  const std::optional<std::int64_t> selected = selected_case();
+  reply.set_selected_case(selected ? *selected : -1);
   reply.set_uptime_s(static_cast<double>(now - started) / 1000.0);
   reply.set_retries(static_cast<std::uint64_t>(scheduler.retries()));
   return reply;

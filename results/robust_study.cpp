@@ -48,6 +48,7 @@ AggregateRule RobustStudy::rule() const {
 }
 
 void RobustStudy::add_case(const study::CaseDef& c, storage::CaseState state) {
+  changed();
   Design& d = designs_[c.design_id];
   if (d.planned == 0) {
     d.id = c.design_id;
@@ -67,6 +68,7 @@ void RobustStudy::add_case(const study::CaseDef& c, storage::CaseState state) {
 void RobustStudy::offer_result(const storage::CaseResult& result) {
   auto it = case_design_.find(result.case_id);
   if (it == case_design_.end()) return;
+  changed();
   Design& d = designs_[it->second];
   d.samples[case_scenario_[result.case_id]] = objectives_of(result.metrics);
   bool& final = final_[result.case_id];
@@ -79,6 +81,7 @@ void RobustStudy::offer_result(const storage::CaseResult& result) {
 void RobustStudy::offer_failure(std::int64_t case_id) {
   auto it = case_design_.find(case_id);
   if (it == case_design_.end()) return;
+  changed();
   designs_[it->second].failed = true;
   bool& final = final_[case_id];
   if (!final) {
@@ -88,6 +91,7 @@ void RobustStudy::offer_failure(std::int64_t case_id) {
 }
 
 void RobustStudy::apply_decision(int round, const RaceDecision& decision) {
+  changed();
   if (static_cast<int>(decisions_.size()) <= round) decisions_.resize(static_cast<std::size_t>(round) + 1);
   decisions_[static_cast<std::size_t>(round)] = decision;
   for (std::int64_t id : decision.stopped) {
@@ -181,6 +185,7 @@ std::vector<study::CaseDef> RobustStudy::next_round_cases(const RaceDecision& de
 }
 
 std::vector<DesignAggregate> RobustStudy::designs() const {
+  if (designs_cache_) return *designs_cache_;
   std::vector<DesignAggregate> out;
   const Design* base = baseline();
   const std::vector<ScenarioSample> base_samples =
@@ -205,10 +210,12 @@ std::vector<DesignAggregate> RobustStudy::designs() const {
   if (base) add(*base);
   for (const auto& [id, d] : designs_)
     if (!d.baseline) add(d);
+  designs_cache_ = out;
   return out;
 }
 
 std::vector<std::int64_t> RobustStudy::front() const {
+  if (front_cache_) return *front_cache_;
   ParetoArchive archive(objectives_);
   for (const DesignAggregate& a : designs()) {
     if (a.baseline || a.failed || a.scenarios_done < plan_.first_round_scenarios()) continue;
@@ -217,7 +224,8 @@ std::vector<std::int64_t> RobustStudy::front() const {
     for (double v : a.objectives.value) finite = finite && std::isfinite(v);
     if (finite) archive.insert(a.design_id, a.objectives.value);
   }
-  return archive.case_ids();
+  front_cache_ = archive.case_ids();
+  return *front_cache_;
 }
 
 std::optional<std::int64_t> RobustStudy::selected() const {

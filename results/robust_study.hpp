@@ -72,6 +72,7 @@ class RobustStudy {
   // last decision has it); nullopt before the baseline has the scenarios to compare.
   std::optional<std::int64_t> selected() const;
   std::int64_t cases_total() const { return static_cast<std::int64_t>(case_design_.size()); }
+  std::int64_t next_case_id() const { return case_design_.empty() ? 0 : case_design_.rbegin()->first + 1; }
 
   AggregateRule rule() const;
 
@@ -99,6 +100,13 @@ class RobustStudy {
   int current_round_ = 0;
   std::vector<RaceDecision> decisions_;  // by round
   std::optional<RaceEnding> ended_;
+  // designs() and front(), kept until the next change (status asks for them often).
+  mutable std::optional<std::vector<DesignAggregate>> designs_cache_;
+  mutable std::optional<std::vector<std::int64_t>> front_cache_;
+  void changed() {
+    designs_cache_.reset();
+    front_cache_.reset();
+  }
 };
 
 // A decision as the study database records it (storage::RaceRoundRecord::decision_json).

@@ -25,4 +25,14 @@ Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef&
                    "study " + definition.name + " case " + std::to_string(c.id));
 }
 
+CaseCurrent case_current(const StudyDefinition& definition, const CaseDef& c) {
+  if (definition.robust && c.scenario && *c.scenario >= 0 &&
+      static_cast<std::size_t>(*c.scenario) < definition.robust->scenarios.size()) {
+    const Scenario& s = definition.robust->scenarios[static_cast<std::size_t>(*c.scenario)];
+    return {&s.current_text, "scenario " + std::to_string(s.index) + " of study " + definition.name + " (" +
+                                 s.source_name + ")"};
+  }
+  return {&definition.current_text, definition.current_name};
+}
+
 }  // namespace vivfarm::study

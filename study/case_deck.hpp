@@ -20,4 +20,12 @@ Expected<deck::Deck> case_deck(const StudyDefinition& definition, const CaseDef&
 Expected<deck::Deck> case_deck(std::string_view deck_text, const std::string& deck_name,
                                const std::vector<Override>& overrides, std::string_view context);
 
+// The current a case runs: its scenario's (a robust study's case), else the study's, with a
+// name for messages.
+struct CaseCurrent {
+  const std::string* text = nullptr;
+  std::string name;
+};
+CaseCurrent case_current(const StudyDefinition& definition, const CaseDef& c);
+
 }  // namespace vivfarm::study

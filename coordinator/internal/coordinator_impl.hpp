@@ -19,6 +19,7 @@
 #include "coordinator/coordinator.hpp"
 #include "coordinator/internal/study_catalog.hpp"
 #include "coordinator/rate_meter.hpp"
+#include "results/robust_study.hpp"
 #include "results/study_front.hpp"
 #include "storage/case_update_batch.hpp"
 
@@ -51,6 +52,11 @@ struct Coordinator::Impl {
   void add_setback(const CaseSetback& setback, const std::string& why,
                    double t_s = std::numeric_limits<double>::quiet_NaN());
   Status commit_and_reply();
+  // A robust study's race at a round boundary: decide, record the decision with the next
+  // round's cases, and schedule them.
+  Status advance_race();
+  std::int64_t front_size() const;
+  std::optional<std::int64_t> selected_case() const;
   void announce_complete_if_done();
   wire::StatusReply status_reply();
   std::int64_t epoch_ms_of(TimeMs deadline) const;
@@ -59,7 +65,8 @@ struct Coordinator::Impl {
   storage::StudyDb db;
   StudyCatalog catalog;
   CaseScheduler scheduler;
-  results::StudyFront front{0};  // rebuilt over the study's objectives when it opens
+  results::StudyFront front{0};                // rebuilt over the study's objectives when it opens
+  std::optional<results::RobustStudy> robust;  // a study with scenarios: its aggregates and race
 
   zmq::context_t context{1};
   zmq::socket_t router;

@@ -1,6 +1,7 @@
 #include "coordinator/internal/study_catalog.hpp"
 
 #include "proto/content_hash.hpp"
+#include "study/robust_plan.hpp"
 #include "study/settings_codec.hpp"
 
 namespace vivfarm::coordinator {
@@ -14,6 +15,10 @@ std::string study_key_of(const study::StudyDefinition& d) {
     all += '\0';
   }
   all += std::to_string(d.seed) + '\0' + std::to_string(d.current_kind);
+  if (d.robust) {
+    all += '\0' + study::robust_plan_to_json(*d.robust);
+    for (const study::Scenario& s : d.robust->scenarios) all += '\0' + proto::content_hash(s.current_text);
+  }
   return proto::content_hash(all);
 }
 
@@ -31,13 +36,23 @@ StudyCatalog StudyCatalog::build(const study::StudyDefinition& definition,
   catalog.baseline_deck_hash_ = proto::content_hash(definition.baseline_deck_text);
   catalog.current_hash_ = proto::content_hash(definition.current_text);
 
+  if (definition.robust) {
+    for (const study::Scenario& s : definition.robust->scenarios) {
+      catalog.scenario_hashes_.push_back(proto::content_hash(s.current_text));
+      catalog.texts_[catalog.scenario_hashes_.back()] = s.current_text;
+    }
+  }
   catalog.settings_json_ = study::settings_to_json(definition.settings);
   catalog.sensors_ = definition.settings.sensor_z.size();
-  for (const storage::CaseRecord& record : cases) {
-    const study::CaseDef& c = record.definition;
-    catalog.cases_[c.id] = CaseEntry{c.is_baseline(), c.overrides};
-  }
+  for (const storage::CaseRecord& record : cases) catalog.add_case(record.definition);
   return catalog;
+}
+
+void StudyCatalog::add_case(const study::CaseDef& c) {
+  const bool scenario = c.scenario && static_cast<std::size_t>(*c.scenario) < scenario_hashes_.size();
+  cases_[c.id] =
+      CaseEntry{c.is_baseline(), c.overrides,
+                scenario ? scenario_hashes_[static_cast<std::size_t>(*c.scenario)] : current_hash_};
 }
 
 bool StudyCatalog::is_baseline(std::int64_t case_id) const {
@@ -57,7 +72,7 @@ wire::CaseAssignment StudyCatalog::assignment(std::int64_t case_id, int attempt)
   a.set_case_id(case_id);
   a.set_attempt(static_cast<std::uint32_t>(attempt));
   a.set_deck_hash(entry.baseline ? baseline_deck_hash_ : design_deck_hash_);
-  a.set_current_hash(current_hash_);
+  a.set_current_hash(entry.current_hash);
   a.set_current_kind(current_kind_);
   for (const auto& [path, value] : entry.overrides) {
     wire::Override* o = a.add_overrides();

@@ -30,15 +30,19 @@ class StudyCatalog {
 
   // The message for one lease; case_id must be in the study.
   wire::CaseAssignment assignment(std::int64_t case_id, int attempt) const;
+  // A case added after the study opened (a race's next round).
+  void add_case(const study::CaseDef& c);
 
  private:
   struct CaseEntry {
     bool baseline = false;
     std::vector<std::pair<std::string, double>> overrides;  // path, value (field's SI unit)
+    std::string current_hash;                               // its scenario's current, or the study's
   };
 
   std::string study_key_;
   std::string design_deck_hash_, baseline_deck_hash_, current_hash_;
+  std::vector<std::string> scenario_hashes_;  // a robust study's scenario currents, by index
   int current_kind_ = 0;
   double wall_limit_s_ = 0;    // s
   std::string settings_json_;  // study::settings_to_json of the study's settings
