@@ -84,20 +84,31 @@ void add_kind(CLI::App& parent, const char* name, const char* description, resul
 
 const RegisterCommand reg(60, "export", [](CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
-      "export", "Write a study's Pareto front or all its results as CSV (safe while a coordinator runs)");
+      "export",
+      "Write a study's Pareto front, all its results or all its runs as CSV (safe while a coordinator runs)");
   cmd->require_subcommand(1);
   cmd->footer(
       "Columns: case_id, the design variables, E_VIV_J, E_drag_J, P2P1_m..P2P3_m, and\n"
       "d_<objective>_pct = (K - K_baseline) / |K_baseline| * 100 for J = |E_drag|, |E_VIV|,\n"
       "P2P1..3, then selected (1 for the design nearest the baseline-scaled origin).\n"
       "`results` adds is_baseline, status, failure columns, on_front and solver statistics.\n"
+      "In a study with [scenarios], pareto and results have one row per design: for each\n"
+      "objective its aggregate over the design's scenarios with _sd and _se, d_ against the\n"
+      "baseline's aggregate over the same scenarios, scenarios (the count), norm and norm_se;\n"
+      "`cases` has one row per run (docs/robust-studies.md).\n"
       "--deck-fields adds, after the variables, the value of each deck field the cases set.\n"
       "Exit codes: 0 ok, 1 runtime failure (writing the CSV), 2 bad input (missing or\n"
       "unreadable study database, bad arguments). See docs/storage.md.");
   add_kind(*cmd, "pareto", "The Pareto front: one row per non-dominated design, by case id",
            results::ExportKind::pareto, exit_code);
-  add_kind(*cmd, "results", "Every case with an outcome (done or failed), by case id",
+  add_kind(*cmd, "results",
+           "Every case with an outcome (done or failed), by case id; in a study with scenarios, every "
+           "design with its aggregate objectives",
            results::ExportKind::results, exit_code);
+  add_kind(*cmd, "cases",
+           "One row per run with an outcome: its design, scenario, current, raw metrics and solver "
+           "statistics",
+           results::ExportKind::cases, exit_code);
 });
 
 }  // namespace

@@ -217,6 +217,42 @@ void print_selection(const launch::SelectionGap& s, const std::string& db) {
         db.c_str());
 }
 
+// A robust study's choice: the selected design's change against the baseline per objective,
+// with its interval, whether the selection is resolved, and the designs it could not be
+// told from (docs/robust-studies.md).
+void print_robust_choice(const results::RobustSummary& r, const std::vector<std::string>& names) {
+  if (r.races)
+    std::printf("race: %lld rounds, %lld of %lld designs left, %lld scenarios each, %lld runs in all; %s\n",
+                static_cast<long long>(r.round + 1), static_cast<long long>(r.designs_in_race),
+                static_cast<long long>(r.designs), static_cast<long long>(r.scenarios_per_design),
+                static_cast<long long>(r.runs_planned),
+                r.ending ? results::to_string(*r.ending) : "not ended");
+  if (!r.selected) {
+    std::printf("selected design: none yet\n");
+    return;
+  }
+  std::printf(
+      "selected design (* above): %lld, norm %.4g +- %.2g; against the baseline under the same scenarios,\n",
+      static_cast<long long>(*r.selected), r.norm, r.norm_se);
+  for (std::size_t k = 0; k < r.change.size() && k < names.size(); ++k)
+    std::printf("  %-11s %+7.2f %%  [%+7.2f, %+7.2f] at %.0f %%\n", names[k].c_str(), r.change[k].pct,
+                r.change[k].low, r.change[k].high, r.confidence * 100);
+  if (r.races) {
+    std::printf("the selection is %s (probability it is the best %.2f)",
+                r.resolved ? "resolved" : "NOT resolved", r.p_best);
+    if (r.indistinguishable.empty()) {
+      std::printf("\n");
+    } else {
+      std::printf("; it cannot be told from design%s", r.indistinguishable.size() == 1 ? "" : "s");
+      for (std::size_t k = 0; k < r.indistinguishable.size() && k < 10; ++k)
+        std::printf("%s %lld", k ? "," : "", static_cast<long long>(r.indistinguishable[k]));
+      std::printf("%s\n", r.indistinguishable.size() > 10 ? ", ..." : "");
+    }
+  } else if (r.runner_up) {
+    std::printf("next: design %lld at norm %.4g\n", static_cast<long long>(*r.runner_up), r.runner_up_norm);
+  }
+}
+
 int print_summary(const RunArgs& a) {
   const auto summary = launch::summarize_study(a.db);
   if (!summary) {
@@ -231,12 +267,17 @@ int print_summary(const RunArgs& a) {
     std::printf("  case %lld failed (%s): %s\n", static_cast<long long>(c.case_id), c.kind.c_str(),
                 c.message.c_str());
   }
+  const std::size_t sensors = summary->objective_names.size() > 2 ? summary->objective_names.size() - 2 : 0;
   std::printf(
-      "Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..3 m; then each in %% against the "
+      "Pareto front: %zu designs (J = |E_drag| J, |E_VIV| J, P2P1..%zu m%s; then each in %% against the "
       "baseline)%s\n",
-      summary->front.size(), summary->has_baseline ? "" : "; no baseline result");
-  std::printf("  %6s %12s %12s %10s %10s %10s   %8s %8s %8s %8s %8s\n", "case", "|E_drag|", "|E_VIV|", "P2P1",
-              "P2P2", "P2P3", "E_drag %", "E_VIV %", "P2P1 %", "P2P2 %", "P2P3 %");
+      summary->front.size(), sensors, summary->robust ? ", each its aggregate over its scenarios" : "",
+      summary->has_baseline ? "" : "; no baseline result");
+  std::printf("  %6s %12s %12s", summary->robust ? "design" : "case", "|E_drag|", "|E_VIV|");
+  for (std::size_t k = 1; k <= sensors; ++k) std::printf(" %10s", ("P2P" + std::to_string(k)).c_str());
+  std::printf("   %8s %8s", "E_drag %", "E_VIV %");
+  for (std::size_t k = 1; k <= sensors; ++k) std::printf(" %8s", ("P2P" + std::to_string(k) + " %").c_str());
+  std::printf("\n");
   std::size_t shown = 0;
   for (const launch::FrontRow& row : summary->front) {
     if (shown++ == kFrontRowsShown) {
@@ -252,6 +293,7 @@ int print_summary(const RunArgs& a) {
     std::printf("\n");
   }
   if (summary->selection) print_selection(*summary->selection, a.db);
+  if (summary->robust) print_robust_choice(*summary->robust, summary->objective_names);
   std::printf("export: vivfarm export pareto --db %s -o front.csv\n", a.db.c_str());
   if (!summary->complete()) return kExitFailure;
   // Complete, but nothing to compare: say so on stderr and in the exit code.

@@ -5,16 +5,20 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/command_registry.hpp"
 #include "cli/endpoint_check.hpp"
 #include "cli/number_checks.hpp"
 #include "coordinator/status_client.hpp"
+#include "results/objectives.hpp"
+#include "results/robust_summary.hpp"
 #include "results/study_front.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_json.hpp"
@@ -46,6 +50,84 @@ std::string settings_line(const study::StudySettings& s) {
   return line;
 }
 
+// A number, or null for a NaN or infinity.
+nlohmann::json json_number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+std::string pct(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.1f", v);
+  return buf;
+}
+
+// "|E_drag| -12.3 % [-18.0, -6.5], ..." (the interval in a robust study only).
+std::string change_line(const std::vector<std::string>& names,
+                        const std::vector<results::RobustStudy::Change>& change, bool intervals) {
+  std::string line;
+  for (std::size_t k = 0; k < change.size() && k < names.size(); ++k) {
+    if (k > 0) line += ", ";
+    line += names[k] + " " + pct(change[k].pct) + " %";
+    if (intervals && std::isfinite(change[k].low))
+      line += " [" + pct(change[k].low) + ", " + pct(change[k].high) + "]";
+  }
+  return line.empty() ? "not known yet" : line;
+}
+
+nlohmann::json robust_json(const results::RobustSummary& r) {
+  nlohmann::json out;
+  out["races"] = r.races;
+  out["round"] = r.round;
+  out["designs"] = r.designs;
+  out["designs_in_race"] = r.designs_in_race;
+  out["scenarios_per_design"] = r.scenarios_per_design;
+  out["runs_done"] = r.runs_done;
+  out["runs_planned"] = r.runs_planned;
+  out["budget"] = r.budget;
+  out["budget_left"] = r.budget > 0 ? nlohmann::json(std::max<std::int64_t>(0, r.budget - r.runs_planned))
+                                    : nlohmann::json(nullptr);
+  out["ending"] = r.ending ? nlohmann::json(results::to_string(*r.ending)) : nlohmann::json(nullptr);
+  out["confidence"] = r.confidence;
+  out["selected_norm"] = json_number(r.norm);
+  out["selected_norm_se"] = json_number(r.norm_se);
+  out["p_best"] = r.p_best;
+  out["resolved"] = r.resolved;
+  out["indistinguishable"] = r.indistinguishable;
+  out["runner_up"] = r.runner_up ? nlohmann::json(*r.runner_up) : nlohmann::json(nullptr);
+  return out;
+}
+
+void print_robust(const results::RobustSummary& r, const study::StudyDefinition& def) {
+  if (r.races) {
+    std::printf("  race      round %d: %lld of %lld designs in the race, %lld scenarios each; %s\n", r.round,
+                static_cast<long long>(r.designs_in_race), static_cast<long long>(r.designs),
+                static_cast<long long>(r.scenarios_per_design),
+                r.ending ? (std::string("ended: ") + results::to_string(*r.ending)).c_str() : "running");
+  } else {
+    std::printf("  scenarios %lld per design, %lld designs\n", static_cast<long long>(r.scenarios_per_design),
+                static_cast<long long>(r.designs));
+  }
+  std::printf("  runs      %lld done of %lld planned%s\n", static_cast<long long>(r.runs_done),
+              static_cast<long long>(r.runs_planned),
+              r.budget > 0 ? (", budget " + std::to_string(r.budget) + " (" +
+                              std::to_string(std::max<std::int64_t>(0, r.budget - r.runs_planned)) + " left)")
+                                 .c_str()
+                           : "");
+  if (r.selected) {
+    char norm[96];
+    std::snprintf(norm, sizeof norm, "norm %.4g +- %.2g (se), probability best %.2f", r.norm, r.norm_se,
+                  r.p_best);
+    std::string told;
+    for (std::size_t k = 0; k < r.indistinguishable.size() && k < 8; ++k)
+      told += (k ? ", " : "") + std::to_string(r.indistinguishable[k]);
+    if (r.indistinguishable.size() > 8) told += ", ...";
+    std::printf("  choice    design %lld, %s: %s%s%s\n", static_cast<long long>(*r.selected), norm,
+                r.resolved ? "resolved" : "not resolved",
+                r.indistinguishable.empty() ? "" : "; cannot be told from ", told.c_str());
+  }
+  (void)def;
+}
+
 int status_from_db(const StatusArgs& a) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(a.db, ec)) {
@@ -62,20 +144,53 @@ int status_from_db(const StatusArgs& a) {
     std::cerr << "vivfarm status: " << snapshot.error().message << "\n";
     return kExitFailure;
   }
+  const study::StudyDefinition& def = snapshot->definition;
   const storage::StateCounts counts = storage::count_states(snapshot->cases);
-  const storage::CaseRecord* selected = nullptr;
   bool baseline_done = false;
   const storage::CaseRecord* baseline_failed = nullptr;
-  const results::StudyFront front =
-      results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
   for (const storage::CaseRecord& c : snapshot->cases) {
     if (c.definition.is_baseline() && c.state == storage::CaseState::done) baseline_done = true;
     if (c.definition.is_baseline() && c.state == storage::CaseState::failed) baseline_failed = &c;
-    if (front.selected && c.definition.id == *front.selected) selected = &c;
   }
+  // The selected design: its definition, and its change against the baseline per objective.
+  std::size_t front_size = 0;
+  const study::CaseDef* selected = nullptr;
+  std::vector<results::RobustStudy::Change> change;
+  std::optional<results::RobustSummary> robust;
+  if (def.robust) {
+    auto summary = results::summarize_robust(*snapshot);
+    if (!summary) {
+      std::cerr << "vivfarm status: " << a.db << ": " << summary.error().message << "\n";
+      return kExitFailure;
+    }
+    robust = std::move(*summary);
+    auto study = results::RobustStudy::from_snapshot(*snapshot);
+    front_size = study->front().size();
+    if (robust->selected)
+      for (const storage::CaseRecord& c : snapshot->cases)
+        if (c.definition.design_id == *robust->selected && !selected) selected = &c.definition;
+    change = robust->change;
+  } else {
+    const results::StudyFront front =
+        results::rebuild_front(snapshot->cases, snapshot->results, def.objective_names.size());
+    front_size = front.archive.size();
+    for (const storage::CaseRecord& c : snapshot->cases)
+      if (front.selected && c.definition.id == *front.selected) selected = &c.definition;
+    if (selected && front.baseline) {
+      for (const storage::CaseResult& r : snapshot->results) {
+        if (r.case_id != selected->id) continue;
+        const results::Objectives j = results::objectives_of(r.metrics);
+        for (std::size_t k = 0; k < j.size() && k < front.baseline->size(); ++k) {
+          const double pct = results::normalised_percent(j[k], (*front.baseline)[k]);
+          change.push_back({pct, pct, pct});
+        }
+      }
+    }
+  }
+  const bool complete =
+      counts.pending == 0 && counts.leased == 0 && (!robust || robust->ending || !robust->races);
   // What every case runs with: the P2P columns are these sensors, over this window.
-  const nlohmann::json settings =
-      nlohmann::json::parse(study::settings_to_json(snapshot->definition.settings));
+  const nlohmann::json settings = nlohmann::json::parse(study::settings_to_json(def.settings));
   if (a.json) {
     nlohmann::json out;
     out["source"] = "database";
@@ -85,18 +200,28 @@ int status_from_db(const StatusArgs& a) {
                     {"failed", counts.failed},
                     {"running", counts.leased},
                     {"pending", counts.pending}};
-    out["complete"] = counts.pending == 0 && counts.leased == 0;
+    out["complete"] = complete;
     out["baseline_done"] = baseline_done;
     out["baseline_failed"] = baseline_failed != nullptr;
-    out["front_size"] = front.archive.size();
+    out["front_size"] = front_size;
     out["settings"] = settings;
     if (selected != nullptr) {
-      out["selected"] = {
-          {"case_id", selected->definition.id},
-          {"design", nlohmann::json::parse(study::design_to_json(selected->definition.design))}};
+      nlohmann::json changes = nlohmann::json::object();
+      for (std::size_t k = 0; k < change.size() && k < def.objective_names.size(); ++k) {
+        nlohmann::json c = {{"pct", json_number(change[k].pct)}};
+        if (robust) {
+          c["low"] = json_number(change[k].low);
+          c["high"] = json_number(change[k].high);
+        }
+        changes[def.objective_names[k]] = c;
+      }
+      out["selected"] = {{robust ? "design_id" : "case_id", robust ? selected->design_id : selected->id},
+                         {"design", nlohmann::json::parse(study::design_to_json(selected->design))},
+                         {"change_against_baseline", changes}};
     } else {
       out["selected"] = nullptr;
     }
+    if (robust) out["robust"] = robust_json(*robust);
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return kExitOk;
   }
@@ -104,19 +229,21 @@ int status_from_db(const StatusArgs& a) {
   std::printf("  cases     %lld total: %lld done, %lld failed, %lld running, %lld pending%s\n",
               static_cast<long long>(counts.total()), static_cast<long long>(counts.done),
               static_cast<long long>(counts.failed), static_cast<long long>(counts.leased),
-              static_cast<long long>(counts.pending),
-              counts.pending == 0 && counts.leased == 0 ? " (complete)" : "");
+              static_cast<long long>(counts.pending), complete ? " (complete)" : "");
   if (baseline_failed != nullptr) {
     std::printf("  baseline  failed (%s): %s\n", baseline_failed->failure_kind.c_str(),
                 baseline_failed->failure_message.c_str());
   } else {
     std::printf("  baseline  %s\n", baseline_done ? "done" : "not done yet");
   }
-  std::printf("  run       %s\n", settings_line(snapshot->definition.settings).c_str());
-  std::printf("  front     %zu designs\n", front.archive.size());
+  std::printf("  run       %s\n", settings_line(def.settings).c_str());
+  if (robust) print_robust(*robust, def);
+  std::printf("  front     %zu designs\n", front_size);
   if (selected != nullptr) {
-    std::printf("  selected  case %lld %s\n", static_cast<long long>(selected->definition.id),
-                study::design_to_json(selected->definition.design).c_str());
+    std::printf("  selected  %s %lld %s\n", robust ? "design" : "case",
+                static_cast<long long>(robust ? selected->design_id : selected->id),
+                study::design_to_json(selected->design).c_str());
+    std::printf("  change    %s\n", change_line(def.objective_names, change, robust.has_value()).c_str());
   } else {
     std::printf("  selected  none yet (needs the baseline and a design result)\n");
   }

@@ -1,5 +1,6 @@
 #include "launch/run_summary.hpp"
 
+#include <algorithm>
 #include <exception>
 
 #include "results/objectives.hpp"
@@ -39,6 +40,30 @@ Expected<RunSummary> summarize_study(const std::string& db) {
       if (!c.definition.is_baseline() && c.state == storage::CaseState::done) ++s.designs_done;
       if (c.state == storage::CaseState::failed)
         s.failures.push_back({c.definition.id, c.failure_kind, c.failure_message});
+    }
+    s.objective_names = snapshot->definition.objective_names;
+    if (snapshot->definition.robust) {
+      auto robust = results::summarize_robust(*snapshot);
+      if (!robust) return robust.error();
+      auto study = results::RobustStudy::from_snapshot(*snapshot);
+      if (!study) return study.error();
+      const std::vector<std::int64_t> front = study->front();
+      for (const results::DesignAggregate& a : study->designs()) {
+        if (a.baseline) s.has_baseline = a.scenarios_done > 0;
+        if (std::find(front.begin(), front.end(), a.design_id) == front.end()) continue;
+        FrontRow row;
+        row.case_id = a.design_id;
+        row.selected = robust->selected && *robust->selected == a.design_id;
+        row.objectives = a.objectives.value;
+        const std::vector<double> reference = study->baseline_aggregate_over(a.design_id);
+        for (std::size_t k = 0; k < row.objectives.size(); ++k)
+          row.percent.push_back(k < reference.size()
+                                    ? results::normalised_percent(row.objectives[k], reference[k])
+                                    : std::numeric_limits<double>::quiet_NaN());
+        s.front.push_back(std::move(row));
+      }
+      s.robust = std::move(*robust);
+      return s;
     }
     const results::StudyFront front = results::rebuild_front(snapshot->cases, snapshot->results,
                                                              snapshot->definition.objective_names.size());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "base/expected.hpp"
+#include "results/robust_summary.hpp"
 #include "results/study_front.hpp"
 #include "storage/study_records.hpp"
 
@@ -27,7 +28,7 @@ struct FailedCase {
 };
 
 struct FrontRow {
-  std::int64_t case_id = 0;
+  std::int64_t case_id = 0;  // in a study with scenarios, the design's id
   bool selected = false;
   std::vector<double> objectives;  // J: |E_drag| J, |E_VIV| J, P2P1..N m
   std::vector<double> percent;     // each against the baseline's, %; NaN without a baseline
@@ -49,10 +50,12 @@ struct RunSummary {
   storage::StateCounts counts;
   bool baseline_failed = false;
   std::int64_t designs_done = 0;
-  std::vector<FailedCase> failures;  // ascending case id
-  bool has_baseline = false;         // the baseline's result is in
-  std::vector<FrontRow> front;       // ascending case id
-  std::optional<SelectionGap> selection;
+  std::vector<FailedCase> failures;              // ascending case id
+  bool has_baseline = false;                     // the baseline's result is in
+  std::vector<FrontRow> front;                   // ascending case id
+  std::optional<SelectionGap> selection;         // a plain study's
+  std::optional<results::RobustSummary> robust;  // a study with scenarios: the front rows are designs
+  std::vector<std::string> objective_names;
 
   bool complete() const { return counts.pending + counts.leased == 0; }
   // The baseline done and at least one design: the front means something.

@@ -11,47 +11,18 @@
 #include <system_error>
 
 #include "results/csv_format.hpp"
+#include "results/internal/export_cells.hpp"
+#include "results/robust_export.hpp"
 #include "results/study_front.hpp"
 #include "study/study_definition.hpp"
 
 namespace vivfarm::results {
 namespace {
 
-// Design values of one case, one cell per study variable ("" when absent).
-std::vector<std::string> design_cells(const study::StudyDefinition& d, const study::CaseDef& c) {
-  std::vector<std::string> cells;
-  for (const auto& name : d.variable_names) {
-    auto it = c.design.find(name);
-    cells.push_back(it == c.design.end() ? std::string() : csv::number(it->second));
-  }
-  return cells;
-}
-
-// The deck fields the cases set, in the order the first case that sets each sets it.
-std::vector<std::string> deck_field_paths(const std::vector<storage::CaseRecord>& cases) {
-  std::vector<std::string> paths;
-  for (const auto& c : cases) {
-    for (const auto& [path, value] : c.definition.overrides) {
-      if (std::find(paths.begin(), paths.end(), path) == paths.end()) paths.push_back(path);
-    }
-  }
-  return paths;
-}
-
-// A field has one writer, so no path comes twice in a case's overrides.
-std::vector<std::string> deck_field_cells(const std::vector<std::string>& paths, const study::CaseDef& c) {
-  std::vector<std::string> cells;
-  for (const auto& path : paths) {
-    auto it = std::find_if(c.overrides.begin(), c.overrides.end(),
-                           [&](const study::Override& o) { return o.first == path; });
-    cells.push_back(it == c.overrides.end() ? std::string() : csv::number(it->second));
-  }
-  return cells;
-}
-
-void append(std::vector<std::string>& row, const std::vector<std::string>& more) {
-  row.insert(row.end(), more.begin(), more.end());
-}
+using cells::append;
+using cells::deck_field_cells;
+using cells::deck_field_paths;
+using cells::design_cells;
 
 // Raw metrics then dK of each objective; all blank when there is no result.
 std::vector<std::string> metric_cells(const storage::CaseResult* r, const std::optional<Objectives>& base,
@@ -94,6 +65,8 @@ std::vector<std::string> header(const study::StudyDefinition& d, ExportKind kind
 
 std::int64_t write_export_csv(const storage::StudySnapshot& snapshot, ExportKind kind, std::ostream& out,
                               const ExportOptions& options) {
+  if (kind == ExportKind::cases) return write_cases_export(snapshot, out);
+  if (snapshot.definition.robust) return write_robust_export(snapshot, kind, out, options);
   const study::StudyDefinition& d = snapshot.definition;
   std::map<std::int64_t, const storage::CaseResult*> result_of;
   for (const auto& r : snapshot.results) result_of[r.case_id] = &r;

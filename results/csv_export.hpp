@@ -12,8 +12,9 @@
 namespace vivfarm::results {
 
 enum class ExportKind {
-  pareto,   // front members, ascending case id
-  results,  // every case with an outcome (done or failed), ascending case id
+  pareto,   // front members, ascending case id (a robust study: design id)
+  results,  // every case with an outcome (done or failed), ascending case id (a robust study: every design)
+  cases,    // every case with an outcome, one row per run (design, scenario)
 };
 
 // With deck_fields, a column per deck field the cases set (fixed, variable, derived and mass

@@ -136,6 +136,12 @@ bool confidently_dominated(const Candidate& d, const Candidate& c, const Blocks&
 
 }  // namespace
 
+double student_t_quantile(double p, std::size_t dof) {
+  if (dof < 1 || !(p > 0 && p < 1)) return kNaN;
+  const boost::math::students_t dist(static_cast<double>(dof));
+  return boost::math::quantile(dist, p);
+}
+
 const char* to_string(RaceEnding ending) {
   switch (ending) {
     case RaceEnding::running:

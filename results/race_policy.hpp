@@ -104,4 +104,7 @@ NormEstimate scaled_aggregate_norm_se(const std::vector<ScenarioSample>& design,
                                       const std::vector<ScenarioSample>& baseline, const AggregateRule& rule,
                                       std::int64_t scenarios_per_block);
 
+// The Student-t quantile at probability p with dof degrees of freedom (Boost.Math).
+double student_t_quantile(double p, std::size_t dof);
+
 }  // namespace vivfarm::results

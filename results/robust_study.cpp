@@ -214,6 +214,71 @@ std::vector<DesignAggregate> RobustStudy::designs() const {
   return out;
 }
 
+std::vector<RobustStudy::Change> RobustStudy::change_against_baseline(std::int64_t design_id,
+                                                                      double confidence) const {
+  const Design* base = baseline();
+  auto it = designs_.find(design_id);
+  if (base == nullptr || it == designs_.end()) return {};
+  const std::vector<ScenarioSample> mine = samples_of(it->second, std::numeric_limits<std::int64_t>::max());
+  std::vector<ScenarioSample> reference;
+  for (const ScenarioSample& s : mine) {
+    auto b = base->samples.find(s.scenario);
+    if (b == base->samples.end()) return {};
+    reference.push_back({s.scenario, s.weight, b->second});
+  }
+  const AggregateRule r = rule();
+  const auto ratio = [&](const std::vector<ScenarioSample>& a, const std::vector<ScenarioSample>& b) {
+    const std::vector<double> x = aggregate(a, r), y = aggregate(b, r);
+    std::vector<double> out(x.size());
+    for (std::size_t j = 0; j < x.size(); ++j) out[j] = (x[j] / std::abs(y[j]) - 1.0) * 100.0;
+    return out;
+  };
+  const std::vector<double> point = ratio(mine, reference);
+  // Leave one block out of both.
+  const std::int64_t per_block = std::max<std::int64_t>(1, plan_.scenarios_per_block);
+  std::map<std::int64_t, std::vector<std::size_t>> blocks;
+  for (std::size_t i = 0; i < mine.size(); ++i) blocks[mine[i].scenario / per_block].push_back(i);
+  std::vector<std::vector<double>> leave;  // [block][objective]
+  for (const auto& [b, members] : blocks) {
+    std::vector<ScenarioSample> a, c;
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+      if (std::find(members.begin(), members.end(), i) != members.end()) continue;
+      a.push_back(mine[i]);
+      c.push_back(reference[i]);
+    }
+    if (!a.empty()) leave.push_back(ratio(a, c));
+  }
+  const std::size_t g = leave.size();
+  const double t = g >= 2 ? student_t_quantile(1.0 - (1.0 - confidence) / 2.0, g - 1) : kNaN;
+  std::vector<Change> out;
+  for (std::size_t j = 0; j < point.size(); ++j) {
+    double se = kNaN;
+    if (g >= 2) {
+      double mean = 0;
+      for (const auto& l : leave) mean += l[j];
+      mean /= static_cast<double>(g);
+      double ss = 0;
+      for (const auto& l : leave) ss += (l[j] - mean) * (l[j] - mean);
+      se = std::sqrt(static_cast<double>(g - 1) / static_cast<double>(g) * ss);
+    }
+    out.push_back({point[j], point[j] - t * se, point[j] + t * se});
+  }
+  return out;
+}
+
+std::vector<double> RobustStudy::baseline_aggregate_over(std::int64_t design_id) const {
+  const Design* base = baseline();
+  auto it = designs_.find(design_id);
+  if (base == nullptr || it == designs_.end()) return {};
+  std::vector<ScenarioSample> reference;
+  for (const ScenarioSample& s : samples_of(it->second, std::numeric_limits<std::int64_t>::max())) {
+    auto b = base->samples.find(s.scenario);
+    if (b == base->samples.end()) return {};
+    reference.push_back({s.scenario, s.weight, b->second});
+  }
+  return aggregate(reference, rule());
+}
+
 std::vector<std::int64_t> RobustStudy::front() const {
   if (front_cache_) return *front_cache_;
   ParetoArchive archive(objectives_);

@@ -65,6 +65,15 @@ class RobustStudy {
 
   // Every design with at least one result, the baseline first (design 0), ascending id.
   std::vector<DesignAggregate> designs() const;
+  // A design's change against the baseline per objective, (A_d / A_baseline - 1) * 100 over
+  // the design's scenarios, with a two-sided interval at `confidence` (Student t on the
+  // jackknife over blocks of the paired ratio; NaN bounds with one block).
+  struct Change {
+    double pct = 0, low = 0, high = 0;
+  };
+  std::vector<Change> change_against_baseline(std::int64_t design_id, double confidence) const;
+  // The baseline's aggregate over the scenarios `design_id` has run (its d_ columns' reference).
+  std::vector<double> baseline_aggregate_over(std::int64_t design_id) const;
   // Designs on the front: no failed run, at least the first round's scenarios, and not
   // dominated by another such design's aggregate (exact, brute force over the aggregates).
   std::vector<std::int64_t> front() const;
