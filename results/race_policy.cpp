@@ -339,7 +339,10 @@ RaceDecision decide_round(const RaceState& state, const RaceSettings& settings) 
     if (!(s.diff_low >= -band && s.diff_high <= band)) within_tolerance = false;
     if (s.diff_low <= 0) out.indistinguishable.push_back(s.id);
   }
-  out.resolved = out.p_best >= settings.confidence || within_tolerance;
+  // A resample of a few blocks cannot show a spread the blocks did not show: with fewer than
+  // kBlocksForProbability blocks the bootstrap's probability is reported, not trusted.
+  const bool enough_blocks = g >= kBlocksForProbability || remain.size() == 1;
+  out.resolved = (enough_blocks && out.p_best >= settings.confidence) || within_tolerance;
 
   out.next_scenarios = state.scenarios;
   if (out.resolved) {

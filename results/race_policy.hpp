@@ -67,6 +67,10 @@ struct DesignStanding {
   bool alive = true;
 };
 
+// The fewest scenario blocks whose bootstrap probability may resolve a selection: a design
+// that wins in every one of 8 blocks has a one-sided sign-test p of 2^-8 against each rival.
+inline constexpr std::size_t kBlocksForProbability = 8;
+
 enum class RaceEnding { running, resolved, max_reached, budget_spent, no_candidate };
 const char* to_string(RaceEnding ending);
 
