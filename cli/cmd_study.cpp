@@ -58,9 +58,26 @@ int run_study_create(const StudyCreateArgs& a) {
   }
   const auto& facts = study->facts;
   const std::size_t designs = study->cases.size() - 1;
-  std::printf("study %s: %zu cases (baseline + %zu designs), seed %llu%s\n", def.name.c_str(),
-              study->cases.size(), designs, static_cast<unsigned long long>(def.seed),
-              facts.seed_drawn ? " (drawn: the spec gives none)" : "");
+  if (def.robust) {
+    const std::int64_t first = def.robust->first_round_scenarios();
+    const std::size_t robust_designs = study->cases.size() / static_cast<std::size_t>(first) - 1;
+    std::printf("study %s: %zu cases (baseline + %zu designs, %lld scenarios each%s), seed %llu%s\n",
+                def.name.c_str(), study->cases.size(), robust_designs, static_cast<long long>(first),
+                def.robust->race ? " in the race's first round" : "", static_cast<unsigned long long>(def.seed),
+                facts.seed_drawn ? " (drawn: the spec gives none)" : "");
+    std::printf("  scenarios %zu drawn (%lld current%s; scenario seed %llu)%s\n", def.robust->scenarios.size(),
+                static_cast<long long>(def.robust->scenarios_per_block),
+                def.robust->scenarios_per_block == 1 ? "" : "s, taking turns",
+                static_cast<unsigned long long>(def.robust->scenario_seed),
+                def.robust->race ? (", the race runs " + std::to_string(def.robust->race->min_scenarios) + " to " +
+                                    std::to_string(def.robust->race->max_scenarios) + " per design")
+                                       .c_str()
+                                 : "");
+  } else {
+    std::printf("study %s: %zu cases (baseline + %zu designs), seed %llu%s\n", def.name.c_str(),
+                study->cases.size(), designs, static_cast<unsigned long long>(def.seed),
+                facts.seed_drawn ? " (drawn: the spec gives none)" : "");
+  }
   std::printf("  deck     %s\n  current  %s (Currents %d)\n", def.deck_name.c_str(), def.current_name.c_str(),
               def.current_kind);
   std::printf("  BNES     points %s; baseline without them weighs %.6g kg\n",
