@@ -16,6 +16,8 @@ packages=(
   libtomlplusplus-dev      # study spec files
   libmuparser-dev          # derived-field expressions in study specs
   libboost-dev             # Boost.Math: Student-t quantiles of the robust-study race
+  librsvg2-dev libcairo2-dev  # `vivfarm report`: its SVG figures rendered to PNG (report/svg_to_png.cpp)
+  fonts-dejavu-core        # the figures' font, the same in the PNGs on every machine
   slurm-wlm munge          # the one-node Slurm cluster test (deploy/)
 )
 

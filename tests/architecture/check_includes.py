@@ -28,6 +28,9 @@ ALLOWED = {
     'coordinator': {'base', 'proto', 'storage', 'results', 'study', 'solver'},
     'worker': {'base', 'proto', 'study', 'solver'},
     'launch': {'base', 'storage', 'results', 'study', 'solver', 'coordinator', 'worker'},
+    # The report reads a study (storage read-only, results), re-runs cases (study, solver) and
+    # draws spectra with analysis/.
+    'report': {'base', 'solver', 'study', 'storage', 'results', 'analysis'},
 }
 # Inside the solver, from the ground up.
 SOLVER_ALLOWED = {
