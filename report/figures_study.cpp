@@ -35,6 +35,16 @@ double ratio_of(const std::vector<double>& pct, std::size_t k) {
   return k < pct.size() ? 1 + pct[k] / 100 : std::nan("");
 }
 
+// 10000 -> "10,000".
+std::string thousands(std::size_t n) {
+  std::string digits = std::to_string(n), out;
+  for (std::size_t k = 0; k < digits.size(); ++k) {
+    if (k > 0 && (digits.size() - k) % 3 == 0) out += ',';
+    out += digits[k];
+  }
+  return out;
+}
+
 std::string design_title(const StudyDigest& d, const DesignPoint& p) {
   std::string t = "design " + std::to_string(p.design_id) +
                   (p.selected   ? " (selected)"
@@ -78,7 +88,7 @@ std::string depth_text(double z) {
 Figure performance_map_figure(const StudyDigest& d) {
   Figure f;
   f.id = "performance_map";
-  f.title = "Performance maps: every design against the baseline (" + std::to_string(d.designs.size()) +
+  f.title = "Performance maps: every design against the baseline (" + thousands(d.designs.size()) +
             (d.designs.size() == 1 ? " design" : " designs") + ")";
   const std::size_t sensors = d.sensor_z.size();
   f.columns = static_cast<int>(std::max<std::size_t>(sensors, 1));
@@ -157,7 +167,7 @@ Figure performance_map_figure(const StudyDigest& d) {
 Figure rank_correlation_figure(const StudyDigest& d) {
   Figure f;
   f.id = "rank_correlation";
-  f.title = "Design variables against objectives: rank correlation over " + std::to_string(d.designs.size()) +
+  f.title = "Design variables against objectives: rank correlation over " + thousands(d.designs.size()) +
             (d.designs.size() == 1 ? " design" : " designs");
   const std::size_t nv = d.variable_names.size(), no = d.objective_names.size();
   f.panel_width = std::max(700.0, 120.0 * static_cast<double>(no) + 120);
