@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
         std::any_of(entries.begin(), entries.end(), [&](const CommandEntry& e) { return e.name == word; });
     if (!known) {
       std::string names;
-      for (const auto& e : entries) names += (names.empty() ? "" : ", ") + e.name;
+      for (const auto& e : entries)  // "case series" adds to a group: not a command of its own
+        if (e.name.find(' ') == std::string::npos) names += (names.empty() ? "" : ", ") + e.name;
       std::cerr << "vivfarm: unknown command '" << word << "' (commands: " << names
                 << "; see vivfarm --help)\n";
       return kExitBadInput;

@@ -33,7 +33,8 @@ TEST(CliMessages, AnUnknownCommandOfAGroupIsNamedWithItsCommands) {
       << file_text(log);
   const fs::path log2 = dir.path() / "out2.txt";
   EXPECT_EQ(run_vivfarm({"case", "list"}, log2, kBound), 2);
-  EXPECT_NE(file_text(log2).find("unknown command 'list' (commands: show, export;"), std::string::npos)
+  EXPECT_NE(file_text(log2).find("unknown command 'list' (commands: show, export, series;"),
+            std::string::npos)
       << file_text(log2);
 }
 

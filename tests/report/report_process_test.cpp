@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 
+#include "tests/farm/farm_processes.hpp"
 #include "tests/report/report_study.hpp"
 
 namespace vivfarm::report_test {
@@ -231,6 +232,24 @@ TEST(ReportProcess, AStudyWithoutResultsIsToldWhatIsMissing) {
   EXPECT_EQ(json.at("reruns").at(0).at("status"), "ok");
   EXPECT_FALSE(json.at("reruns").at(0).at("has_stored").get<bool>());
   EXPECT_NE(file_text(dir.path() / "report.log").find("no case has a result yet"), std::string::npos);
+}
+
+TEST(ReportProcess, ReadsAStudyWhileItsCoordinatorHoldsIt) {
+  TempDir dir;
+  const fs::path db = run_small_study(dir.path(), 3, /*run=*/false);
+  // The study's one writer, with no worker: every design stays pending, and the baseline too.
+  ChildProcess coordinator;
+  ASSERT_NE(start_coordinator(coordinator, db, "tcp://127.0.0.1:*", dir.path() / "coordinator.log", false),
+            "")
+      << file_text(dir.path() / "coordinator.log");
+  const fs::path out = dir.path() / "report";
+  ASSERT_EQ(make_report(dir.path(), db, out), 0) << file_text(dir.path() / "report.log");
+  EXPECT_TRUE(coordinator.running()) << "the report did not disturb the writer";
+  const std::string html = file_text(out / "report.html");
+  EXPECT_NE(html.find("the study is not finished: 0 of 4 cases have an outcome"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(file_text(out / "report.json")).at("counts").at("pending").get<int>() +
+                nlohmann::json::parse(file_text(out / "report.json")).at("counts").at("leased").get<int>(),
+            4);
 }
 
 TEST(ReportProcess, RefusesAFileThatIsNotAStudy) {
