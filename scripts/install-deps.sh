@@ -16,6 +16,8 @@ packages=(
   libtomlplusplus-dev      # study spec files
   libmuparser-dev          # derived-field expressions in study specs
   libboost-dev             # Boost.Math: Student-t quantiles of the robust-study race
+  libfftw3-dev             # FFTs of the wavelet spectra (analysis/)
+  python3-pywt             # PyWavelets: the reference of the wavelet tests (tests/analysis/)
   slurm-wlm munge          # the one-node Slurm cluster test (deploy/)
 )
 

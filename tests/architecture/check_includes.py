@@ -25,6 +25,7 @@ ALLOWED = {
     'study': {'base', 'solver'},
     'storage': {'base', 'study', 'solver'},
     'results': {'base', 'storage', 'study', 'solver'},
+    'analysis': {'base'},  # spectra of series; cli and report (not listed) include it
     'coordinator': {'base', 'proto', 'storage', 'results', 'study', 'solver'},
     'worker': {'base', 'proto', 'study', 'solver'},
     'launch': {'base', 'storage', 'results', 'study', 'solver', 'coordinator', 'worker'},
