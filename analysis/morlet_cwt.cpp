@@ -114,8 +114,8 @@ Status check_frequencies(const SampledSignal& signal, std::span<const double> fr
     if (outside.first == outside.last)
       return Error{"wavelet transform: at " + format_real(f) +
                    " Hz the wavelet's e-folding time sqrt(B) C / f = " + brief(efolding_time(wavelet, f)) +
-                   " s is more than half the record (" + brief(record) +
-                   " s), so the cone of influence covers every sample; the lowest frequency with samples "
+                   " s is more than half of the record's " + brief(record) +
+                   " s, so the cone of influence covers every sample; the lowest frequency with samples "
                    "outside it is about " +
                    brief(2.0 * std::sqrt(wavelet.bandwidth) * wavelet.centre / record) + " Hz"};
   }

@@ -24,7 +24,8 @@ std::vector<std::string> split_commas(std::string_view row) {
 }  // namespace
 
 Expected<SeriesColumns> read_series_csv(const std::filesystem::path& file, const std::string& time_column,
-                                        const std::string& value_column) {
+                                        const std::vector<std::string>& value_columns) {
+  if (value_columns.empty()) return Error{file.string() + ": no value column asked for"};
   auto bytes = read_text_file(file, "time-series CSV");
   if (!bytes) return bytes.error();
   const std::string name = file.string();
@@ -44,10 +45,16 @@ Expected<SeriesColumns> read_series_csv(const std::filesystem::path& file, const
   };
   auto t_col = column(time_column, "time");
   if (!t_col) return t_col.error();
-  auto v_col = column(value_column, "value");
-  if (!v_col) return v_col.error();
+  std::vector<std::size_t> v_cols;
+  for (const auto& wanted : value_columns) {
+    auto v_col = column(wanted, "value");
+    if (!v_col) return v_col.error();
+    v_cols.push_back(*v_col);
+  }
 
   SeriesColumns out;
+  out.names = value_columns;
+  out.values.resize(value_columns.size());
   for (std::size_t i = first + 1; i < lines.size(); ++i) {
     if (text::is_blank(lines[i].text)) continue;
     const std::vector<std::string> fields = split_commas(lines[i].text);
@@ -59,12 +66,14 @@ Expected<SeriesColumns> read_series_csv(const std::filesystem::path& file, const
     if (!t)
       return text::expected_error(name, lines[i].number, "a finite number in column " + time_column,
                                   fields[*t_col]);
-    const auto v = text::parse_real(fields[*v_col]);
-    if (!v)
-      return text::expected_error(name, lines[i].number, "a finite number in column " + value_column,
-                                  fields[*v_col]);
+    for (std::size_t c = 0; c < v_cols.size(); ++c) {
+      const auto v = text::parse_real(fields[v_cols[c]]);
+      if (!v)
+        return text::expected_error(name, lines[i].number, "a finite number in column " + value_columns[c],
+                                    fields[v_cols[c]]);
+      out.values[c].push_back(*v);
+    }
     out.time.push_back(*t);
-    out.values.push_back(*v);
     out.lines.push_back(lines[i].number);
   }
   if (out.time.empty()) return Error{name + ": a header and no rows"};
@@ -77,10 +86,12 @@ Expected<SeriesColumns> window_of(const SeriesColumns& series, double from, doub
     return Error{"window " + format_real(from) + "," + format_real(to) +
                  ": the start must come before the end"};
   SeriesColumns out;
+  out.names = series.names;
+  out.values.resize(series.values.size());
   for (std::size_t i = 0; i < series.time.size(); ++i) {
     if (series.time[i] < from || series.time[i] > to) continue;
     out.time.push_back(series.time[i]);
-    out.values.push_back(series.values[i]);
+    for (std::size_t c = 0; c < series.values.size(); ++c) out.values[c].push_back(series.values[c][i]);
     out.lines.push_back(series.lines[i]);
   }
   if (out.time.size() < min_rows)
