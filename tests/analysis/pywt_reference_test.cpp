@@ -6,7 +6,8 @@
 // same script). docs/wavelets.md, "Against PyWavelets".
 //
 // Without python3-pywt the test is skipped with the reason, unless VIVFARM_REQUIRE_PYWT is
-// set (CI sets it, .ci/run): there a missing reference is a failure.
+// set (CI sets it, .ci/run): there a missing reference is a failure. VIVFARM_PYWT_PYTHON
+// names another interpreter than the one found at configure time.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -73,7 +74,9 @@ Reference read_reference(const std::string& path, std::size_t n_freq) {
 // VIVFARM_REQUIRE_PYWT is set) without PyWavelets.
 std::optional<Reference> pywt_reference(const ScratchDir& dir, const SampledSignal& x,
                                         const std::vector<double>& f, std::string& why_not) {
-  const std::string python = VIVFARM_PYWT_PYTHON;
+  // The interpreter found at configure time (tests/analysis/CMakeLists.txt), or another.
+  const char* chosen = std::getenv("VIVFARM_PYWT_PYTHON");
+  const std::string python = chosen != nullptr ? chosen : VIVFARM_PYWT_PYTHON;
   if (const auto probe = analysis_test::run_shell(dir.path(), python + " -c 'import pywt, numpy'");
       probe.code != 0) {
     why_not =
