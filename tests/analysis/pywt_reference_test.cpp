@@ -169,21 +169,21 @@ TEST(AgainstPyWavelets, CmorModuliAgreeWithPywtCwtAndCoefficientsWithTheDirectSu
   // The same sum in another order: rounding only.
   EXPECT_LT(worst_direct, 1e-9);
   // pywt 1.1.1 samples the integral of psi on 1024 points over [-8, 8] and takes each
-  // kernel tap at the grid point below the true one (its issues 531 and 570): a tap's
+  // kernel tap at the grid point below the true one (PyWavelets issues #531, #570): a tap's
   // width jitters by up to one grid step, 16 / 1023 in units of the scale, which is 36 % of
   // a sample at 2.3 Hz here; its kernel is psi averaged over one sample (a factor
   // sinc(f dt) on a component at f: 0.997 at 4.1 Hz); and it is centred up to a sample
-  // early (issue 535), which moves phases, not moduli. Together 9.3e-3 of the peak modulus
-  // on this signal (numpy's own sum of pywt's kernel says the same), the largest at 2.29
-  // Hz; 1e-2 bounds that, while a wrong normalisation (a factor sqrt(s), 2.8 to 18 here)
-  // or a wrong scale for a frequency (a voice off is 19 %) breaks it many times over.
+  // off (PyWavelets issue #535), which moves phases, not moduli. Together 9.3e-3 of the
+  // peak modulus on this signal, the largest at 2.29 Hz; 1e-2 bounds that, while a wrong
+  // normalisation (a factor sqrt(s), 2.8 to 18 here) or a wrong scale for a frequency (a
+  // voice off is 19 %) breaks it many times over.
   EXPECT_LT(worst_modulus, 1e-2);
 }
 
 TEST(AgainstPyWavelets, CmorPhaseOfAToneIsOursShiftedByLessThanOneSample) {
   // The same conjugation: on cos(2 pi f0 t + phi) at f = f0 both give (A / 2)
   // exp(i (2 pi f0 t + phi)) with one fixed offset: pywt's kernel is centred up to a sample
-  // off (its issue 535: measured -0.39 to +0.91 samples at these four tones), so the phase
+  // off (PyWavelets issue #535: measured -0.39 to +0.91 samples at these four tones), so the phase
   // difference is a constant 2 pi f0 delta dt with |delta| < 1. The opposite conjugation
   // would turn the difference at 4 pi f0 rad/s, over every angle in 2 s.
   const MorletWavelet w{1.5, 1.0};
@@ -206,7 +206,7 @@ TEST(AgainstPyWavelets, CmorPhaseOfAToneIsOursShiftedByLessThanOneSample) {
     std::printf("tone %.2f Hz: pywt's phase lags ours by %.3f to %.3f samples (spread %.1e rad)\n", f0,
                 least / per_sample, most / per_sample, most - least);
     EXPECT_LT(std::max(std::abs(least), std::abs(most)), per_sample) << f0 << " Hz";
-    // 0.01 rad: the jitter of pywt's taps (its issue 531) moves the phase by 4e-3 rad at
+    // 0.01 rad: the jitter of pywt's taps (PyWavelets issue #531) moves the phase by 4e-3 rad at
     // most at these tones.
     EXPECT_LT(most - least, 0.01) << f0 << " Hz";
   }
