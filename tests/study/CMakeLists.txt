@@ -1,3 +1,3 @@
 # Study tests: every *_test.cpp here is one GoogleTest program, named study_<file>.
-# storage_*_test.cpp drive the study database too; command_*_test.cpp the real program.
+# stored_study_test.cpp drives the study database too.
 vivfarm_add_tests(study_ vivfarm_study vivfarm_storage)
