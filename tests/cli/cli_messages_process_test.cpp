@@ -170,7 +170,8 @@ TEST(CliMessages, AWorkersHostThatDoesNotResolveIsNamed) {
   const std::string said = "the host 'nosuchhost.invalid' of tcp://nosuchhost.invalid:5609 does not resolve";
   // The look runs beside the worker, which gets ready meanwhile (a resolver that does not
   // answer held it, deaf to signals, for seconds).
-  EXPECT_TRUE(wait_until(
+  EXPECT_TRUE(wait_for(
+      "the worker to say its host does not resolve, and to get ready",
       [&] {
         const std::string text = worker.log_text();
         return text.find(said) != std::string::npos &&

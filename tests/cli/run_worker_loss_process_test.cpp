@@ -7,14 +7,18 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "tests/farm/child_process.hpp"
+#include "tests/farm/farm_processes.hpp"
 #include "tests/farm/farm_study.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
+
+// For a worker of `run` to start, connect and take a case, or to be gone once killed: well
+// under a second each on an idle machine; generous for a loaded one.
+constexpr auto kWorkerBound = std::chrono::seconds(60);
 
 // The pids of live processes whose command line holds `word` (from /proc): children of
 // `parent` only, unless it is 0.
@@ -40,6 +44,25 @@ std::vector<pid_t> children_running(pid_t parent, const std::string& word) {
   return out;
 }
 
+// A worker child of `run` (the first /proc lists), or 0 if it has none.
+pid_t worker_of(ChildProcess& run) {
+  const std::vector<pid_t> workers = children_running(run.pid(), " worker ");
+  return workers.empty() ? 0 : workers.front();
+}
+
+// Whether the study at `db` has a case leased to the worker process `pid` (a worker names
+// itself HOST:PID): it has connected and holds a case.
+bool holds_a_case(const fs::path& db, pid_t pid) {
+  const std::string id = std::to_string(pid);
+  for (const auto& c : read_study(db).cases) {
+    const std::size_t colon = c.lease_worker.rfind(':');
+    if (c.state == storage::CaseState::leased && colon != std::string::npos &&
+        c.lease_worker.substr(colon + 1) == id)
+      return true;
+  }
+  return false;
+}
+
 TEST(RunWorkerLoss, WhenEveryRestartIsUsedUpRunStopsAndExitsOne) {
   TempDir dir;
   TestStudyOptions o;
@@ -50,26 +73,26 @@ TEST(RunWorkerLoss, WhenEveryRestartIsUsedUpRunStopsAndExitsOne) {
   const fs::path log = dir.path() / "run.log";
   ChildProcess run({"run", spec.string(), "--db", db.string(), "--workers", "1"}, log);
 
-  // One worker and 3 restarts: the fourth kill leaves none.
-  int kills = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
-  while (kills < 4 && run.running() && std::chrono::steady_clock::now() < deadline) {
-    const std::vector<pid_t> workers = children_running(run.pid(), " worker ");
-    if (workers.empty()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      continue;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let it connect and take a case
-    ::kill(workers.front(), SIGKILL);
-    ++kills;
+  // One worker and 3 restarts: the fourth kill leaves none. Each kill lands on a worker
+  // that has connected and holds a case.
+  for (int death = 1; death <= 4; ++death) {
+    SCOPED_TRACE("kill " + std::to_string(death) + " of 4");
+    pid_t worker = 0;
+    ASSERT_TRUE(wait_for(
+        "a worker of run", [&] { return (worker = worker_of(run)) != 0 || !run.running(); }, kWorkerBound))
+        << file_text(log);
+    ASSERT_NE(worker, 0) << "run ended before its worker was killed:\n" << file_text(log);
+    ASSERT_TRUE(wait_for(
+        "worker " + std::to_string(worker) + " to hold a case",
+        [&] { return holds_a_case(db, worker) || !run.running(); }, kWorkerBound))
+        << file_text(log);
+    ::kill(worker, SIGKILL);
     // Until the killed worker is gone (reaped, or replaced by a new one).
-    for (;;) {
-      const std::vector<pid_t> now = children_running(run.pid(), " worker ");
-      if (!run.running() || now.empty() || now.front() != workers.front()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    ASSERT_TRUE(wait_for(
+        "killed worker " + std::to_string(worker) + " to be gone",
+        [&] { return worker_of(run) != worker || !run.running(); }, kWorkerBound))
+        << file_text(log);
   }
-  ASSERT_EQ(kills, 4) << file_text(log);
   const auto code = run.wait_for(std::chrono::seconds(30));
   ASSERT_TRUE(code.has_value()) << "run did not stop after its last worker died:\n" << file_text(log);
   EXPECT_EQ(*code, 1) << file_text(log);
@@ -91,15 +114,16 @@ TEST(RunWorkerLoss, AWorkerStoppedFromOutsideIsReplacedAndTheStudyCompletes) {
   const fs::path db = dir.path() / "study.db";
   const fs::path log = dir.path() / "run.log";
   ChildProcess run({"run", spec.string(), "--db", db.string(), "--workers", "1"}, log);
-  std::vector<pid_t> workers;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (workers.empty() && run.running() && std::chrono::steady_clock::now() < deadline) {
-    workers = children_running(run.pid(), " worker ");
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_FALSE(workers.empty()) << file_text(log);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // connected, a case in hand
-  ::kill(workers.front(), SIGTERM);
+  pid_t worker = 0;
+  ASSERT_TRUE(wait_for(
+      "a worker of run", [&] { return (worker = worker_of(run)) != 0 || !run.running(); }, kWorkerBound))
+      << file_text(log);
+  ASSERT_NE(worker, 0) << "run ended before it started a worker:\n" << file_text(log);
+  ASSERT_TRUE(wait_for(
+      "worker " + std::to_string(worker) + " to hold a case",
+      [&] { return holds_a_case(db, worker) || !run.running(); }, kWorkerBound))
+      << file_text(log);
+  ::kill(worker, SIGTERM);
   const auto code = run.wait_for(std::chrono::seconds(120));
   ASSERT_TRUE(code.has_value()) << file_text(log);
   EXPECT_EQ(*code, 0) << file_text(log);

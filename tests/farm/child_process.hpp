@@ -1,4 +1,4 @@
-// Real processes for the farm tests: the built `vivfarm` program (VIVFARM_BIN)
+// Real processes for the farm and CLI tests: the built `vivfarm` program (VIVFARM_BIN)
 // started with fork/exec, its output in a log file, waited for with a bound,
 // and always stopped by its pid: a ChildProcess kills (SIGKILL) and reaps its
 // process when it goes out of scope, and the child dies with the test.
@@ -16,10 +16,13 @@
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "tests/support/wait_for.hpp"
+
 namespace vivfarm::farm_test {
+
+using test_support::wait_for;
 
 class ChildProcess {
  public:
@@ -69,12 +72,8 @@ class ChildProcess {
   // The exit code (128 + signal when killed) once the process has ended
   // within `bound`; nullopt while it is still running.
   std::optional<int> wait_for(std::chrono::milliseconds bound) {
-    const auto deadline = std::chrono::steady_clock::now() + bound;
-    while (pid_ > 0 && std::chrono::steady_clock::now() < deadline) {
-      if (poll()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    poll();
+    test_support::wait_for(
+        "the end of vivfarm", [this] { return poll(); }, bound);
     return code_;
   }
 
@@ -118,18 +117,6 @@ inline int run_vivfarm(const std::vector<std::string>& args, const std::filesyst
   ChildProcess child(args, log);
   auto code = child.wait_for(bound);
   return code ? *code : -1;
-}
-
-// Waits up to `bound` for `ready()`; true once it holds.
-template <class Predicate>
-bool wait_until(Predicate ready, std::chrono::milliseconds bound,
-                std::chrono::milliseconds every = std::chrono::milliseconds(20)) {
-  const auto deadline = std::chrono::steady_clock::now() + bound;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (ready()) return true;
-    std::this_thread::sleep_for(every);
-  }
-  return ready();
 }
 
 }  // namespace vivfarm::farm_test

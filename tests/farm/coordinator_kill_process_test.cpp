@@ -6,8 +6,10 @@
 
 #include <map>
 #include <random>
+#include <string>
 #include <thread>
 #include <tuple>
+#include <vector>
 
 #include "proto/protocol.hpp"
 #include "tests/farm/csv_table.hpp"
@@ -19,6 +21,13 @@ namespace vivfarm::farm_test {
 namespace {
 
 using ResultKey = std::tuple<double, double, double, double, double, std::int64_t, std::string>;
+
+// How many times `word` occurs in `text`.
+std::size_t count_of(const std::string& text, const std::string& word) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + word.size())) ++n;
+  return n;
+}
 
 ResultKey key_of(const storage::CaseResult& r) {
   return {r.metrics.e_viv,  r.metrics.e_drag, r.metrics.p2p[0], r.metrics.p2p[1],
@@ -70,9 +79,12 @@ TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled)
     std::uniform_int_distribution<std::size_t> at(cases * k / (kKills + 1) + 1,
                                                   cases * (k + 1) / (kKills + 1));
     const std::size_t target = at(rng);
-    const bool reached = wait_until([&] { return read_study(db).results.size() >= target; },
-                                    std::chrono::seconds(120), std::chrono::milliseconds(10));
-    ASSERT_TRUE(reached) << "no progress to " << target << " results\n" << coordinator.log_text();
+    ASSERT_TRUE(wait_for(
+        std::to_string(target) + " results in the study",
+        [&] { return read_study(db).results.size() >= target; }, std::chrono::seconds(120)))
+        << coordinator.log_text();
+    // Not a wait for anything: the random delay is the test's, a kill at a moment that no
+    // event of the study marks.
     std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 150)(rng)));
     if (!coordinator.running()) break;  // the study finished first
     coordinator.kill9();
@@ -80,10 +92,19 @@ TEST(CoordinatorKillProcess, StudySurvivesRepeatedKillsWithNothingLostOrDoubled)
     const storage::StudySnapshot after_kill = read_study(db);
     check_committed(after_kill);
     if (after_kill.results.size() == cases) break;
-    // Once, stay away longer than the peer timeout: the workers then give the
-    // coordinator up, recreate their sockets and come back with back-off.
+    // Once, stay away until every worker has heard nothing for its peer timeout and given
+    // the coordinator up: they then recreate their sockets and come back with back-off.
     if (kills == 2) {
-      std::this_thread::sleep_for(proto::kPeerTimeout + std::chrono::seconds(1));
+      std::vector<std::size_t> said;  // "reconnecting" in each worker's log so far
+      for (ChildProcess& w : workers) said.push_back(count_of(w.log_text(), "reconnecting"));
+      for (std::size_t i = 0; i < workers.size(); ++i) {
+        // The peer timeout, and ample room for a loaded machine's scheduling.
+        ASSERT_TRUE(wait_for(
+            "worker " + std::to_string(i) + " to give the killed coordinator up",
+            [&] { return count_of(workers[i].log_text(), "reconnecting") > said[i]; },
+            proto::kPeerTimeout + std::chrono::seconds(30)))
+            << workers[i].log_text();
+      }
       long_absence = true;
     }
     ASSERT_FALSE(start_coordinator(coordinator, db, endpoint, coordinator_log).empty())

@@ -6,7 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <future>
-#include <thread>
+#include <string>
 
 #include <zmq.hpp>
 
@@ -17,6 +17,7 @@
 #include "results/study_front.hpp"
 #include "tests/farm/farm_checks.hpp"
 #include "tests/farm/farm_study.hpp"
+#include "tests/support/wait_for.hpp"
 #include "worker/worker.hpp"
 
 namespace vivfarm::farm_test {
@@ -174,20 +175,29 @@ TEST(CoordinatorWorker, WithoutAWallLimitALeaseHasNoDeadlineToSpeakOf) {
   Runner worker_run([&] { return w.run(stop_worker); });
 
   std::int64_t seen_deadline = 0;
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (seen_deadline == 0 && std::chrono::steady_clock::now() < until) {
-    auto reader = storage::StudyDb::open_read_only(db.string());
-    ASSERT_TRUE(reader) << reader.error().message;
-    auto cases = reader->load_cases();
-    ASSERT_TRUE(cases) << cases.error().message;
-    for (const auto& c : *cases)
-      if (c.state == storage::CaseState::leased) seen_deadline = c.lease_deadline_ms;
-    if (seen_deadline == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  std::string unreadable;  // why the database could not be read; the wait stops on it
+  ASSERT_TRUE(test_support::wait_for(
+      "a case leased",
+      [&] {
+        auto reader = storage::StudyDb::open_read_only(db.string());
+        if (!reader) {
+          unreadable = reader.error().message;
+          return true;
+        }
+        auto cases = reader->load_cases();
+        if (!cases) {
+          unreadable = cases.error().message;
+          return true;
+        }
+        for (const auto& c : *cases)
+          if (c.state == storage::CaseState::leased) seen_deadline = c.lease_deadline_ms;
+        return seen_deadline != 0;
+      },
+      std::chrono::seconds(60)));
+  ASSERT_EQ(unreadable, "");
   const std::int64_t now_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
                                   std::chrono::system_clock::now().time_since_epoch())
                                   .count();
-  ASSERT_GT(seen_deadline, 0) << "no case was seen leased";
   // Beyond 1e9 s from now (the largest limit one can give); the default would be 3630 s.
   EXPECT_GT(seen_deadline - now_ms, std::int64_t{1000} * 1'000'000'000);
   EXPECT_TRUE(coordinator_run.finished_within(kStudyTimeout));

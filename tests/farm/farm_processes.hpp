@@ -29,13 +29,14 @@ inline std::string start_coordinator(ChildProcess& child, const std::filesystem:
   if (exit_when_done) args.push_back("--exit-when-done");
   child.start(args, log);
   std::string endpoint;
-  wait_until(
+  EXPECT_TRUE(wait_for(
+      "the coordinator on " + db.string() + " to write its endpoint or end",
       [&] {
         std::ifstream in(endpoint_file);
         std::getline(in, endpoint);
         return !endpoint.empty() || !child.running();
       },
-      kListenBound);
+      kListenBound));
   return endpoint;
 }
 

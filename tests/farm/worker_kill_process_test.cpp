@@ -26,7 +26,8 @@ TEST(WorkerKillProcess, CaseOfAKilledWorkerIsRerunElsewhereAndRecordedOnce) {
   ChildProcess victim({"worker", "--connect", endpoint, "--jobs", "1", "--prefetch", "0", "--name", "victim"},
                       dir.path() / "victim.log");
   std::int64_t victim_case = -1;
-  ASSERT_TRUE(wait_until(
+  ASSERT_TRUE(wait_for(
+      "a case leased to the victim",
       [&] {
         for (const auto& c : read_study(db).cases) {
           if (c.state == storage::CaseState::leased && c.lease_worker == "victim") {

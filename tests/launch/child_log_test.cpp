@@ -21,7 +21,8 @@ TEST(ChildLog, ItsLastLineIsThisRunsNotAnEarlierOnes) {
   auto child =
       launch::ChildProcess::start("/bin/sh", {"-c", "printf 'first\\n\\nthe reason\\n\\n'"}, log->fd());
   ASSERT_TRUE(child) << child.error().message;
-  ASSERT_TRUE(wait_until([&] { return child->poll().has_value(); }, kSoon));
+  ASSERT_TRUE(wait_for(
+      "the child's end", [&] { return child->poll().has_value(); }, kSoon));
   EXPECT_EQ(log->last_line(), "the reason") << "empty lines do not count";
   EXPECT_EQ(file_text(path), "an earlier run's last words\nfirst\n\nthe reason\n\n") << "appended";
 }
@@ -45,7 +46,8 @@ TEST(ChildLog, IsClosedOnExecSoAChildHoldsItOnlyAsItsOutput) {
       "/bin/sh", {"-c", "for f in /proc/$$/fd/*; do readlink $f; done | grep -q run.log"}, -1);
   ASSERT_TRUE(child) << child.error().message;
   std::optional<int> code;
-  ASSERT_TRUE(wait_until([&] { return (code = child->poll()).has_value(); }, kSoon));
+  ASSERT_TRUE(wait_for(
+      "the child's end", [&] { return (code = child->poll()).has_value(); }, kSoon));
   EXPECT_EQ(code, 1) << "grep -q exits 1 when no line names the log";
 }
 

@@ -25,7 +25,8 @@ ChildProcess shell(const std::string& script, int log_fd = -1) {
 // The exit code once the child has ended within kSoon; nullopt if it had not.
 std::optional<int> ended(ChildProcess& child) {
   std::optional<int> code;
-  wait_until([&] { return (code = child.poll()).has_value(); }, kSoon);
+  wait_for(
+      "the child's end", [&] { return (code = child.poll()).has_value(); }, kSoon);
   return code;
 }
 
@@ -80,7 +81,8 @@ TEST(StopChildren, AChildThatIgnoresSigtermIsKilledAfterTheBound) {
   ChildProcess stubborn = shell("trap '' TERM; echo ready; exec sleep 600", log->fd());
   ChildProcess obedient = shell("exec sleep 600");
   // SIGTERM only once the trap is set, or it would end the shell before.
-  ASSERT_TRUE(wait_until([&] { return log->last_line() == "ready"; }, kSoon));
+  ASSERT_TRUE(wait_for(
+      "the stubborn child to say ready", [&] { return log->last_line() == "ready"; }, kSoon));
   ChildProcess* both[] = {&stubborn, &obedient};
   launch::stop_children(both, std::chrono::milliseconds(0), std::chrono::milliseconds(500));
   EXPECT_FALSE(stubborn.running());

@@ -51,7 +51,8 @@ inline fs::path stored_study(const fs::path& dir, const LaunchStudy& o) {
     return {};
   }
   std::optional<int> code;
-  wait_until([&] { return (code = create->poll()).has_value(); }, kSoon);
+  wait_for(
+      "the end of vivfarm study create", [&] { return (code = create->poll()).has_value(); }, kSoon);
   if (code != 0) {
     ADD_FAILURE() << "vivfarm study create exited " << (code ? std::to_string(*code) : "not at all") << ":\n"
                   << file_text(log->path());

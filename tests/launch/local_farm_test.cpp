@@ -195,7 +195,8 @@ TEST(LocalFarm, SigtermStopsTheFarmAndEveryChild) {
   // SIGTERM to this process once the workers run (a progress report comes after they start).
   std::atomic<bool> sent{false};
   std::thread terminator([&] {
-    if (wait_until([&] { return recorder.progress_reports() > 0; }, kSoon)) {
+    if (wait_for(
+            "a progress report", [&] { return recorder.progress_reports() > 0; }, kSoon)) {
       ::kill(getpid(), SIGTERM);
       sent = true;
     }
@@ -226,7 +227,9 @@ TEST(LocalFarm, ChildrenThatIgnoreSigtermAreKilled) {
   std::atomic<bool> stop{false};
   // The stop once both workers have set their trap (SIGTERM before would end them).
   std::thread stopper([&] {
-    wait_until([&] { return count_of(file_text(plan.log), "ignoring TERM\n") == 2; }, kSoon);
+    wait_for(
+        "both workers to set their trap",
+        [&] { return count_of(file_text(plan.log), "ignoring TERM\n") == 2; }, kSoon);
     stop = true;
   });
   const auto farm = launch::run_local_farm(plan, recorder, stop);

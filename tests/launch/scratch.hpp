@@ -12,7 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
+
+#include "tests/support/wait_for.hpp"
 
 namespace vivfarm::launch_test {
 
@@ -55,16 +56,7 @@ inline fs::path write_script(const fs::path& path, const std::string& body) {
   return path;
 }
 
-// Waits up to `bound` for `ready()`; true once it holds.
-template <class Predicate>
-bool wait_until(Predicate ready, std::chrono::milliseconds bound) {
-  const auto deadline = std::chrono::steady_clock::now() + bound;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (ready()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return ready();
-}
+using test_support::wait_for;  // a condition polled up to a deadline
 
 // Bounds for conditions that hold within milliseconds on an idle machine; generous for a
 // loaded one.

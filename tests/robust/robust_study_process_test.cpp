@@ -205,9 +205,13 @@ TEST(RobustStudyProcess, KilledAndResumedItEndsAsAnUninterruptedRunDoes) {
   int kills = 0;
   for (std::size_t target : {3u, 9u, 16u, 27u, 36u}) {
     // At a random moment after the target-th result: some land on a round's boundary.
-    const bool reached = wait_until([&] { return read_study(db).results.size() >= target; },
-                                    std::chrono::seconds(200), std::chrono::milliseconds(5));
-    if (!reached || !coordinator.running()) break;
+    if (!wait_for(
+            std::to_string(target) + " results in the study",
+            [&] { return read_study(db).results.size() >= target; }, std::chrono::seconds(200),
+            std::chrono::milliseconds(5)) ||
+        !coordinator.running())
+      break;
+    // Not a wait for anything: the random delay is the test's own (the kill's moment).
     std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 200)(rng)));
     if (!coordinator.running()) break;
     coordinator.kill9();
