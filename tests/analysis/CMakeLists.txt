@@ -1,5 +1,6 @@
 # Analysis tests: the Morlet transform against closed forms (a tone, a chirp, a spike, two
-# tones), against PyWavelets' cwt (Debian's python3-pywt), and `vivfarm wavelet` as a process.
+# tones) and against PyWavelets' cwt (Debian's python3-pywt); `vivfarm wavelet` as a process
+# is in tests/cli/.
 vivfarm_add_tests("" vivfarm_analysis)
 # The interpreter that imports pywt: Debian's own python3 (a python3 earlier on PATH, such as
 # a pyenv one, does not see Debian's python3-pywt). pywt_reference_test fails, never skips,
