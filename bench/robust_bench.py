@@ -125,12 +125,17 @@ def main():
         path = os.path.join(work, f"fresh_{k}.txt")
         open(path, "w").write(scaled_current(base_current, 1 + 1e-4 * rng.gauss(0, 1)))
         fresh.append(path)
-    cache = {}
+    # Runs under the fresh scenarios are kept in the work folder: a second call of the
+    # benchmark (after an interruption, or with other seeds) reuses them.
+    cache_path = os.path.join(work, "fresh_runs.json")
+    cache = {int(k): v for k, v in json.load(open(cache_path)).items()} if os.path.exists(cache_path) else {}
 
     def under_fresh(case):
-        if case not in cache:
+        if case not in cache or len(cache[case]) != len(fresh):
             print(f"  case {case} under {a.fresh} fresh scenarios ...", flush=True)
             cache[case] = [simulate(a.vivfarm, plain_db, case, f) for f in fresh]
+            json.dump(cache, open(cache_path + ".tmp", "w"))
+            os.replace(cache_path + ".tmp", cache_path)
         return cache[case]
 
     baseline_fresh = under_fresh(0)
