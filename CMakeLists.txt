@@ -39,6 +39,6 @@ enable_testing()
 
 # Each part of the system is one folder, listed from the ground up. Every part is
 # required: one that fails to configure or build fails the whole build.
-foreach(part base solver proto study storage results coordinator worker launch cli tests bench)
+foreach(part base solver proto study storage results coordinator worker launch web cli tests bench)
   add_subdirectory(${part})
 endforeach()

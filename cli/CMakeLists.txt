@@ -3,5 +3,5 @@
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(vivfarm ${cli_sources})
 target_link_libraries(vivfarm PRIVATE vivfarm_solver vivfarm_study vivfarm_storage
-  vivfarm_results vivfarm_coordinator vivfarm_worker vivfarm_launch CLI11::CLI11 spdlog::spdlog
+  vivfarm_results vivfarm_coordinator vivfarm_worker vivfarm_launch vivfarm_web CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json vivfarm_warnings)

@@ -15,6 +15,7 @@
 
 #include "cli/command_registry.hpp"
 #include "cli/endpoint_check.hpp"
+#include "cli/live_page_option.hpp"
 #include "cli/number_checks.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/study_token.hpp"
@@ -37,6 +38,7 @@ struct CoordinatorArgs {
   int same_failure_limit = 2;
   int worker_loss_limit = 3;
   std::string token_file;
+  LivePageOption page;
 };
 
 // Written to a temporary name and renamed, so a reader never sees half of it.
@@ -85,12 +87,21 @@ int run_coordinator(const CoordinatorArgs& a) {
     return kExitBadInput;
   }
   config.token = *token;
+  if (const std::string why = a.page.check(config.token, inputs); !why.empty()) {
+    std::cerr << "vivfarm coordinator: " << why << "\n";
+    return kExitBadInput;
+  }
   auto opened = coordinator::Coordinator::open(config);
   if (!opened) {
     std::cerr << "vivfarm " << opened.error().message << "\n";
     return kExitFailure;
   }
   coordinator::Coordinator coord = std::move(*opened);
+  auto page = a.page.start(config.token, a.db, coord.endpoint());
+  if (!page) {
+    std::cerr << "vivfarm coordinator: " << page.error().message << "\n";
+    return kExitFailure;
+  }
   std::printf("vivfarm coordinator: listening on %s\n", coord.endpoint().c_str());
   std::fflush(stdout);
   if (!a.endpoint_file.empty() && !write_endpoint_file(a.endpoint_file, coord.endpoint())) {
@@ -141,6 +152,7 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
   cmd->add_option("--token-file", args->token_file,
                   "a file whose first line is the study's token: only workers that present it get cases "
                   "(default: the VIVFARM_TOKEN environment variable; neither: any worker may join)");
+  args->page.add_to(cmd, true);
   cmd->add_flag("--fsync", args->fsync,
                 "fsync every commit (survives power loss; default survives any process crash)");
   cmd->footer(

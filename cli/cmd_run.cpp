@@ -23,6 +23,7 @@
 
 #include "cli/command_registry.hpp"
 #include "cli/endpoint_check.hpp"
+#include "cli/live_page_option.hpp"
 #include "cli/number_checks.hpp"
 #include "cli/output_guard.hpp"
 #include "cli/study_token.hpp"
@@ -54,6 +55,7 @@ struct RunArgs {
   std::string log;
   bool force = false;
   double wall_limit_s = proto::kDefaultCaseWallLimitS;
+  std::string http;  // the coordinator's live page, [ADDR:]PORT
 };
 
 std::string read_text(const fs::path& path) {
@@ -173,6 +175,8 @@ class RunProgress final : public launch::FarmObserver {
   void listening(const std::string& endpoint) override {
     std::printf("coordinator on %s; %d workers x %d jobs; log in %s\n", endpoint.c_str(), a_.workers, a_.jobs,
                 a_.log.c_str());
+    if (const char* token = std::getenv(kTokenVariable); !a_.http.empty())
+      std::printf("%s\n", live_page_line(launch::http_url_file_of(a_.db), token ? token : "").c_str());
     std::fflush(stdout);
   }
   void worker_exited(int worker, int code, bool replaced) override {
@@ -367,6 +371,10 @@ int run_study(const RunArgs& a_in) {
     std::cerr << "vivfarm run: " << why << "\n";
     return kExitBadInput;
   }
+  if (auto page = web::parse_http_address(a.http); !a.http.empty() && !page) {
+    std::cerr << "vivfarm run: " << page.error().message << "\n";
+    return kExitBadInput;
+  }
   if (int made = ensure_study(a); made != kExitOk) return made;
 
   // Its own workers only: a fresh token (unless one is set) reaches the children through
@@ -381,6 +389,7 @@ int run_study(const RunArgs& a_in) {
   plan.jobs = a.jobs;
   plan.bind = a.bind;
   plan.case_wall_limit_s = a.wall_limit_s;
+  plan.http = a.http;
   const launch::StopSignals signals;  // Ctrl-C stops every child first
   RunProgress progress(a);
   const auto farm = launch::run_local_farm(plan, progress, signals.requested());
@@ -418,6 +427,10 @@ const RegisterCommand reg(70, "run", [](CLI::App& app, int& exit_code) {
                   "s of wall time per case before it counts as timed out; 0 = none")
       ->capture_default_str()
       ->check(wall_limit_number());
+  cmd->add_option("--http", args->http,
+                  "the coordinator's live page at [ADDRESS:]PORT (PORT alone: 127.0.0.1; 0: any free port); "
+                  "its address, with the run's token, is printed once it listens (docs/live-page.md)")
+      ->type_name("[ADDR:]PORT");
   cmd->add_flag("--force", args->force, "replace an existing database (its results are lost)");
   cmd->footer(
       "Progress goes to stderr; the summary and the Pareto front (selected design marked *)\n"

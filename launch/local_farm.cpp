@@ -39,6 +39,9 @@ std::vector<std::string> coordinator_args(const FarmPlan& plan, const std::strin
     args.push_back("--case-wall-limit");
     args.push_back(exact_text(*plan.case_wall_limit_s));
   }
+  if (!plan.http.empty()) {
+    args.insert(args.end(), {"--http", plan.http, "--http-url-file", http_url_file_of(plan.db)});
+  }
   return args;
 }
 
@@ -56,6 +59,7 @@ class LocalFarm {
         endpoint_file_(endpoint_file_of(plan.db)) {
     std::error_code ec;
     std::filesystem::remove(endpoint_file_, ec);  // an earlier coordinator's
+    std::filesystem::remove(http_url_file_of(plan.db), ec);
     outcome_.restart_limit = restarts_left_ = plan.workers * plan.limits.restarts_per_worker;
   }
   LocalFarm(const LocalFarm&) = delete;
@@ -214,11 +218,13 @@ void LocalFarm::stop_all() {
   log_.close();
   std::error_code ec;
   std::filesystem::remove(endpoint_file_, ec);  // its coordinator is gone
+  std::filesystem::remove(http_url_file_of(plan_.db), ec);
 }
 
 }  // namespace
 
 std::string endpoint_file_of(const std::string& db) { return db + ".endpoint"; }
+std::string http_url_file_of(const std::string& db) { return db + ".http-url"; }
 
 Expected<FarmOutcome> run_local_farm(const FarmPlan& plan, FarmObserver& observer,
                                      const std::atomic<bool>& stop) noexcept {

@@ -38,12 +38,15 @@ struct FarmPlan {
   int jobs = 1;  // solver threads per worker
   std::string bind = "tcp://127.0.0.1:*";
   std::optional<double> case_wall_limit_s;  // s; the coordinator's default when none
+  std::string http;                         // the coordinator's live page, `--http` ADDR:PORT; "" = none
   FarmLimits limits;
 };
 
 // Where the coordinator of a farm on `db` writes its endpoint once it listens; removed
 // before it starts and once it has gone.
 std::string endpoint_file_of(const std::string& db);
+// Where it writes its live page's address (FarmPlan::http) before its endpoint; removed likewise.
+std::string http_url_file_of(const std::string& db);
 
 // What happens during a run, called on the thread of run_local_farm. What an observer
 // throws ends the run: the children are stopped and run_local_farm returns an error.

@@ -28,6 +28,13 @@ ALLOWED = {
     'coordinator': {'base', 'proto', 'storage', 'results', 'study', 'solver'},
     'worker': {'base', 'proto', 'study', 'solver'},
     'launch': {'base', 'storage', 'results', 'study', 'solver', 'coordinator', 'worker'},
+    # The live page reads the study as `status` does: the database read-only, and the
+    # coordinator through its status socket only (ONLY_HEADERS), never its internals.
+    'web': {'base', 'proto', 'storage', 'results', 'study', 'coordinator'},
+}
+# Rooms a room may reach through the named headers only.
+ONLY_HEADERS = {
+    ('web', 'coordinator'): {'coordinator/status_client.hpp'},
 }
 # Inside the solver, from the ground up.
 SOLVER_ALLOWED = {
@@ -76,6 +83,9 @@ def main():
                     breaches.append(f'{where} is private to {owner}/')
             if room in ALLOWED and target_room != room and target_room not in ALLOWED[room]:
                 breaches.append(f'{where}: {room}/ may not include {target_room}/')
+            elif inc not in ONLY_HEADERS.get((room, target_room), {inc}):
+                breaches.append(f'{where}: {room}/ may include only '
+                                f'{", ".join(sorted(ONLY_HEADERS[(room, target_room)]))} of {target_room}/')
             if room == 'solver' and target_room == 'solver' and sub != target_sub:
                 if target_sub not in SOLVER_ALLOWED.get(sub, set()):
                     breaches.append(f'{where}: solver/{sub}/ may not include solver/{target_sub}/')
