@@ -4,7 +4,7 @@
 # package.json and installed into node_modules/ by scripts/install-deps.sh) are built into
 # the binary: the page works offline and needs no files at run time.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 
 set(chartjs ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/chart.js/dist/chart.umd.min.js)
 if(NOT EXISTS ${chartjs})

@@ -272,7 +272,7 @@
       const row = document.createElement('tr');
       cell(row, f.baseline ? 'baseline' : String(f.case_id));
       cell(row, f.kind, 'text');
-      cell(row, f.message + (f.t_s !== null ? ' (t = ' + fmt(f.t_s) + ' s)' : ''), 'text');
+      cell(row, f.message, 'text');
       cell(row, f.worker || '-');
       return row;
     });
