@@ -5,12 +5,16 @@
 # the binary: the page works offline and needs no files at run time.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+find_package(ZLIB REQUIRED)  # gzip of the answers (web/gzip_text.hpp); cpp-httplib's own dependency
 
 set(chartjs ${CMAKE_CURRENT_SOURCE_DIR}/node_modules/chart.js/dist/chart.umd.min.js)
 if(NOT EXISTS ${chartjs})
   message(FATAL_ERROR "The live page's plotting library is missing: ${chartjs}. "
                       "Install it with scripts/install-deps.sh (npm ci in web/).")
 endif()
+# Checked again whenever the build runs: a library removed after configuring fails the build
+# with the message above, not with a bare missing-file error.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${chartjs})
 set(page_parts ${CMAKE_CURRENT_SOURCE_DIR}/assets/live.html ${CMAKE_CURRENT_SOURCE_DIR}/assets/live.css
                ${CMAKE_CURRENT_SOURCE_DIR}/assets/live.js ${chartjs})
 set(page_cpp ${CMAKE_CURRENT_BINARY_DIR}/live_page_generated.cpp)
@@ -28,4 +32,4 @@ add_library(vivfarm_web STATIC ${web_sources} ${page_cpp})
 target_link_libraries(vivfarm_web
   PUBLIC vivfarm_root vivfarm_proto vivfarm_storage
   PRIVATE vivfarm_coordinator vivfarm_results vivfarm_study
-          PkgConfig::CPPHTTPLIB nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads vivfarm_warnings)
+          PkgConfig::CPPHTTPLIB ZLIB::ZLIB nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads vivfarm_warnings)

@@ -3,6 +3,7 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <mutex>
@@ -13,6 +14,7 @@
 #include "coordinator/status_client.hpp"
 #include "storage/study_db.hpp"
 #include "study/study_definition.hpp"
+#include "web/gzip_text.hpp"
 #include "web/live_page.hpp"
 #include "web/status_document.hpp"
 
@@ -61,6 +63,31 @@ void common_headers(httplib::Response& res) {
   res.set_header("X-Frame-Options", "DENY");
 }
 
+// A body as sent: as it is, and gzipped for a client that takes gzip.
+struct Body {
+  std::shared_ptr<const std::string> plain;
+  std::shared_ptr<const std::string> gzip;  // empty when zlib failed
+};
+
+Body body_of(std::string text) {
+  auto plain = std::make_shared<const std::string>(std::move(text));
+  return {plain, std::make_shared<const std::string>(gzip_text(*plain))};
+}
+
+// Sent byte for byte (a sized content provider, which the library does not compress again).
+void send(const httplib::Request& req, httplib::Response& res, const Body& body, const std::string& type) {
+  res.set_header("Vary", "Accept-Encoding");
+  std::shared_ptr<const std::string> bytes = body.plain;
+  if (!body.gzip->empty() && accepts_gzip(req.get_header_value("Accept-Encoding"))) {
+    bytes = body.gzip;
+    res.set_header("Content-Encoding", "gzip");
+  }
+  res.set_content_provider(bytes->size(), type,
+                           [bytes](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             return sink.write(bytes->data() + offset, length);
+                           });
+}
+
 }  // namespace
 
 std::string local_endpoint_of(const std::string& endpoint) {
@@ -78,10 +105,13 @@ struct LiveServer::Impl {
   int port = 0;
   std::string url;
 
+  Body page;  // built once
+
   std::mutex document_mutex;  // guards what follows
   std::optional<storage::StudyDb> db;
-  std::string document;
+  Body document;
   Clock::time_point document_at{};
+  Clock::duration document_took{};  // to build the last one
   bool have_document = false;
   std::set<std::string> readers;  // remote addresses served a status so far, each logged once
 
@@ -120,11 +150,16 @@ struct LiveServer::Impl {
     return true;
   }
 
-  std::string status_now(const std::string& remote) {
+  // The status document, rebuilt when older than max_age or than 5 times what the last one
+  // took to build: however many look, and however large the study, building it takes at most
+  // a sixth of one thread's time.
+  Body status_now(const std::string& remote) {
     std::lock_guard<std::mutex> lock(document_mutex);
     if (readers.insert(remote).second) spdlog::info("live page: serving the study's status to {}", remote);
     const Clock::time_point now = Clock::now();
-    if (have_document && now - document_at < config.max_age) return document;
+    const Clock::duration fresh = std::max<Clock::duration>(config.max_age, 5 * document_took);
+    if (have_document && now - document_at < fresh) return document;
+    std::string text;
     CoordinatorReading live;
     live.endpoint = config.coordinator_endpoint;
     auto reply = coordinator::request_live_status(local_endpoint_of(config.coordinator_endpoint),
@@ -138,19 +173,21 @@ struct LiveServer::Impl {
       auto opened = storage::StudyDb::open_read_only(config.db_path);
       if (opened) db.emplace(std::move(*opened));
       if (!opened)
-        document = status_document_without_study(live, config.db_path, opened.error().message, epoch_ms());
+        text = status_document_without_study(live, config.db_path, opened.error().message, epoch_ms());
     }
     if (db) {
       auto snapshot = db->load_snapshot();
       if (snapshot) {
         study::name_stored_definition(snapshot->definition);
-        document = status_document(*snapshot, live, config.db_path, epoch_ms());
+        text = status_document(*snapshot, live, config.db_path, epoch_ms());
       } else {
-        document = status_document_without_study(live, config.db_path, snapshot.error().message, epoch_ms());
+        text = status_document_without_study(live, config.db_path, snapshot.error().message, epoch_ms());
         db.reset();  // opened again next time
       }
     }
+    document = body_of(std::move(text));
     document_at = Clock::now();
+    document_took = document_at - now;
     have_document = true;
     return document;
   }
@@ -176,15 +213,15 @@ Expected<std::unique_ptr<LiveServer>> LiveServer::start(const LiveServerConfig& 
     return self->refuse(req, res) ? httplib::Server::HandlerResponse::Handled
                                   : httplib::Server::HandlerResponse::Unhandled;
   });
-  http.Get("/", [](const httplib::Request&, httplib::Response& res) {
+  impl->page = body_of(std::string(live_page_html()));
+  http.Get("/", [self](const httplib::Request& req, httplib::Response& res) {
     res.set_header("Content-Security-Policy",
                    "default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; "
                    "connect-src 'self'; img-src data:; base-uri 'none'; form-action 'none'");
-    const std::string_view page = live_page_html();
-    res.set_content(page.data(), page.size(), "text/html; charset=utf-8");
+    send(req, res, self->page, "text/html; charset=utf-8");
   });
   http.Get("/status.json", [self](const httplib::Request& req, httplib::Response& res) {
-    res.set_content(self->status_now(req.remote_addr), "application/json");
+    send(req, res, self->status_now(req.remote_addr), "application/json");
   });
   http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
     std::string what = "unknown error";

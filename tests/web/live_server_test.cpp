@@ -86,6 +86,30 @@ TEST_F(LiveServerTest, ServesOnePageWithItsScriptAndChartJsInlined) {
   EXPECT_EQ(page.find("sourceMappingURL"), std::string::npos);
 }
 
+TEST_F(LiveServerTest, SendsGzipToWhoTakesItAndNeverBrotli) {
+  // The library's own brotli takes seconds on a large study's document: never used.
+  client->set_decompress(false);
+  const std::string auth = std::string("Bearer ") + kToken;
+  auto plain = client->Get("/", {{"Authorization", auth}, {"Accept-Encoding", "br"}});
+  auto packed = client->Get("/", {{"Authorization", auth}, {"Accept-Encoding", "gzip, deflate, br, zstd"}});
+  auto refused = client->Get("/", {{"Authorization", auth}, {"Accept-Encoding", "gzip;q=0, br"}});
+  ASSERT_TRUE(plain && packed && refused);
+  EXPECT_FALSE(plain->has_header("Content-Encoding"));
+  EXPECT_NE(plain->body.find("<!doctype html>"), std::string::npos);
+  EXPECT_FALSE(refused->has_header("Content-Encoding"));
+  EXPECT_EQ(refused->body, plain->body);
+  EXPECT_EQ(packed->get_header_value("Content-Encoding"), "gzip");
+  EXPECT_EQ(packed->get_header_value("Vary"), "Accept-Encoding");
+  ASSERT_GE(packed->body.size(), 2u);
+  EXPECT_EQ(static_cast<unsigned char>(packed->body[0]), 0x1f);
+  EXPECT_LT(packed->body.size(), plain->body.size() / 2);
+  // Read back by the client's own gzip, the same page.
+  httplib::Client reader("127.0.0.1", server->port());
+  auto unpacked = reader.Get("/", {{"Authorization", auth}, {"Accept-Encoding", "gzip"}});
+  ASSERT_TRUE(unpacked);
+  EXPECT_EQ(unpacked->body, plain->body);
+}
+
 TEST_F(LiveServerTest, OnLoopbackAnswersOnlyLoopbackHostNames) {
   const httplib::Headers token{{"Authorization", std::string("Bearer ") + kToken}};
   for (const char* host : {"attacker.example", "attacker.example:80", "10.0.0.1"}) {

@@ -18,7 +18,7 @@
   const refreshS = Math.max(0.25, Number(params.get('refresh')) || 2);
 
   const $ = (id) => document.getElementById(id);
-  const live = { updates: 0, failures: 0, document: null, charts: [] };
+  const live = { updates: 0, failures: 0, document: null, charts: [], mapKey: '' };
   window.vivfarmLive = live;
 
   function fmt(v, digits) {
@@ -162,7 +162,16 @@
   function renderMap(doc) {
     const map = doc.map;
     const names = doc.study.objective_names || [];
-    if (live.charts.length !== 2 * Math.max(0, names.length - 2)) buildCharts(doc);
+    if (live.charts.length !== 2 * Math.max(0, names.length - 2)) {
+      buildCharts(doc);
+      live.mapKey = '';
+    }
+    // Redrawn only when the points changed: six panels of 10,000 points take half a second.
+    // A plain study's points only come; a robust study's also move as scenarios come in.
+    const scenarios = map.points.reduce((n, p) => n + (p.scenarios || 0), 0);
+    const key = [map.points.length, scenarios, map.normalised, doc.front.size, doc.selected ? doc.selected.id : ''].join('|');
+    if (key === live.mapKey) return;
+    live.mapKey = key;
     const value = (p, i) => {
       const v = map.normalised ? (p.n ? p.n[i] : null) : p.j[i];
       return v === null || v === undefined ? NaN : v;
