@@ -335,6 +335,7 @@ Status put_robust_results(json& doc, const storage::StudySnapshot& s, const Docu
   doc["race"] = nullptr;
   if (r.races) {
     doc["race"] = {{"round", r.round},
+                   {"decisions", s.race_rounds.size()},
                    {"designs", r.designs},
                    {"designs_in_race", r.designs_in_race},
                    {"scenarios_per_design", r.scenarios_per_design},

@@ -224,6 +224,71 @@ TEST(LivePageProcess, FollowsTheRunningStudyAndEndsWithEveryDoneDesignOnTheMap) 
   EXPECT_EQ(coordinator.process.wait_for(std::chrono::seconds(30)), 0) << file_text(coordinator.log);
 }
 
+// Four designs so alike that the race cannot stop any of them (the robust study test's
+// spec): it doubles their scenarios from 2 to 4 to 8, three rounds, in 0.3 s runs.
+fs::path raced_study(const fs::path& dir) {
+  const fs::path deck = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_bnes3.dat";
+  const fs::path spec = dir / "robust.toml";
+  std::ofstream(spec)
+      << "name = \"robust-test\"\nseed = 11\ndeck = \"" + deck.string() +
+             "\"\nmass_matching = true\n"
+             "[simulation]\nt_end = 0.3\nscheme = \"auto\"\n"
+             "[metrics]\nwindow = [0.0, 0.3]\n"
+             "[sampling]\nn_designs = 4\n"
+             "[[variable]]\nname = \"M1\"\ntarget = \"point.3.mass\"\nmin = 4.0\nmax = 4.001\n"
+             "[[variable]]\nname = \"EA1\"\ntarget = \"line_type.bungee1.EA\"\nmin = 1e6\n"
+             "max = 1.001e6\nscale = \"log10\"\n"
+             "[[derived]]\ntarget = \"line_type.bungee1.BA\"\nexpr = \"max(EA1/1e6, 300)\"\n"
+             "[scenarios]\n[scenarios.scale]\nspread = 0.05\n"
+             "[scenarios.time_shift]\ndistribution = \"uniform\"\nspread = 0.05\n"
+             "[scenarios.race]\nmin = 2\nmax = 8\nconfidence = 0.95\ntolerance = 0\n";
+  return spec;
+}
+
+TEST(LivePageProcess, ARobustStudysRaceAndChoiceAreThoseStatusGives) {
+  TempDir dir;
+  const StudyToken none(nullptr);
+  const fs::path db = dir.path() / "study.db";
+  ASSERT_EQ(
+      farm_test::run_vivfarm({"run", raced_study(dir.path()).string(), "--db", db.string(), "--workers", "2"},
+                             dir.path() / "run.log", kStudyBound),
+      0)
+      << file_text(dir.path() / "run.log");
+  const json status = status_from_db(db, dir.path());
+  ASSERT_TRUE(status["robust"].is_object()) << status.dump(2);
+
+  LiveCoordinator coordinator(dir.path(), db);  // on the finished study: the page as it ended
+  ASSERT_FALSE(coordinator.url.empty()) << file_text(coordinator.log);
+  httplib::Client client("127.0.0.1", coordinator.port());
+  auto answer = client.Get("/status.json");
+  ASSERT_TRUE(answer);
+  ASSERT_EQ(answer->status, 200) << answer->body;
+  const json doc = json::parse(answer->body);
+  const json& race = doc["race"];
+  const json& robust = status["robust"];
+  ASSERT_TRUE(race.is_object()) << doc.dump(2);
+  for (const char* key : {"round", "designs", "designs_in_race", "scenarios_per_design", "runs_done",
+                          "runs_planned", "resolved", "ending", "indistinguishable"})
+    EXPECT_EQ(race[key], robust[key]) << key;
+  EXPECT_NEAR(race["p_best"].get<double>(), robust["p_best"].get<double>(), 1e-5) << "6 significant digits";
+  EXPECT_EQ(race["round"], 2) << "three rounds: 2, 4 and 8 scenarios";
+  EXPECT_EQ(race["decisions"], 3);
+  EXPECT_EQ(doc["selected"]["kind"], "design");
+  EXPECT_EQ(doc["selected"]["id"], status["selected"]["design_id"]);
+  EXPECT_EQ(doc["front"]["size"], status["front_size"]);
+  // Each design a point: its aggregate over the 8 scenarios it ran.
+  ASSERT_EQ(doc["map"]["points"].size(), 4u);
+  for (const json& p : doc["map"]["points"]) EXPECT_EQ(p["scenarios"], 8) << p;
+  for (const json& c : doc["selected"]["change_against_baseline"]) {
+    const std::string name = c["objective"];
+    EXPECT_NEAR(c["pct"].get<double>(),
+                status["selected"]["change_against_baseline"][name]["pct"].get<double>(),
+                1e-5 * std::abs(c["pct"].get<double>()))
+        << name;
+    EXPECT_TRUE(c.contains("low") && c.contains("high")) << "a robust change has its interval";
+  }
+}
+
 TEST(LivePageProcess, RefusesARequestWithoutTheStudysToken) {
   VIVFARM_REQUIRE_BROWSER();
   TempDir dir;

@@ -259,7 +259,7 @@
     fact('designs in the race', r.designs_in_race + ' of ' + r.designs);
     fact('scenarios each', r.scenarios_per_design);
     fact('runs', r.runs_done + ' done of ' + r.runs_planned + ' planned' + (r.budget ? ', budget ' + r.budget : ''));
-    fact('p_best', fmt(r.p_best, 3));
+    fact('p_best', r.decisions > 0 ? fmt(r.p_best, 3) : 'no decision yet');
     fact('resolved', r.resolved ? 'yes' : 'not yet');
     fact('ended', r.ending || 'running');
   }
