@@ -175,8 +175,11 @@ class RunProgress final : public launch::FarmObserver {
   void listening(const std::string& endpoint) override {
     std::printf("coordinator on %s; %d workers x %d jobs; log in %s\n", endpoint.c_str(), a_.workers, a_.jobs,
                 a_.log.c_str());
-    if (const char* token = std::getenv(kTokenVariable); !a_.http.empty())
-      std::printf("%s\n", live_page_line(launch::http_url_file_of(a_.db), token ? token : "").c_str());
+    const char* token = std::getenv(kTokenVariable);
+    if (const std::string page =
+            a_.http.empty() ? "" : live_page_line(launch::http_url_file_of(a_.db), token ? token : "");
+        !page.empty())
+      std::printf("%s\n", page.c_str());
     std::fflush(stdout);
   }
   void worker_exited(int worker, int code, bool replaced) override {
