@@ -66,10 +66,20 @@ struct Cell {
   std::string title;
 };
 
+// A raster (a spectrum) spanning [x0, x1] x [y0, y1] in data coordinates, as an <image> of a
+// PNG data: URI (raster_png.hpp), stretched to it.
+struct RasterImage {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  std::string href;  // data:image/png;base64,...
+  std::string css_class = "raster";
+  std::string title;
+};
+
 struct Panel {
   std::string id;     // unique in the page: "performance-map-drag-p2p1"
   std::string title;  // "(a) P2P at z = -5 m against |E_drag|"
   Axis x, y;
+  std::vector<RasterImage> images;
   std::vector<Cell> cells;
   std::vector<ReferenceLine> references;
   std::vector<ErrorBars> bars;

@@ -50,6 +50,10 @@ void gather(const Panel& p, std::vector<double>& xs, std::vector<double>& ys) {
     for (const auto* v : {&b.x, &b.x_low, &b.x_high}) xs.insert(xs.end(), v->begin(), v->end());
     for (const auto* v : {&b.y, &b.y_low, &b.y_high}) ys.insert(ys.end(), v->begin(), v->end());
   }
+  for (const auto& r : p.images) {
+    xs.insert(xs.end(), {r.x0, r.x1});
+    ys.insert(ys.end(), {r.y0, r.y1});
+  }
   for (const auto& c : p.cells) {
     xs.insert(xs.end(), {c.x0, c.x1});
     ys.insert(ys.end(), {c.y0, c.y1});
@@ -156,6 +160,14 @@ void draw_panel(std::string& out, const Panel& p, double ox, double oy, double w
   out += "<clipPath id=\"" + xml_escape(clip) + "\"><rect x=\"" + num(ax0) + "\" y=\"" + num(ay0) +
          "\" width=\"" + num(ax1 - ax0) + "\" height=\"" + num(ay1 - ay0) + "\"/></clipPath>\n";
   out += "<g clip-path=\"url(#" + xml_escape(clip) + ")\">\n";
+  for (const RasterImage& r : p.images) {
+    const double x0 = std::min(sx(r.x0), sx(r.x1)), y0 = std::min(sy(r.y0), sy(r.y1));
+    out += "<image class=\"" + xml_escape(r.css_class) + "\" x=\"" + num(x0) + "\" y=\"" + num(y0) +
+           "\" width=\"" + num(std::abs(sx(r.x1) - sx(r.x0))) + "\" height=\"" +
+           num(std::abs(sy(r.y1) - sy(r.y0))) + "\" preserveAspectRatio=\"none\" href=\"" + r.href + "\">";
+    if (!r.title.empty()) out += "<title>" + xml_escape(r.title) + "</title>";
+    out += "</image>\n";
+  }
   for (const Cell& c : p.cells) {
     const double x0 = std::min(sx(c.x0), sx(c.x1)), y0 = std::min(sy(c.y0), sy(c.y1));
     const double cw = std::abs(sx(c.x1) - sx(c.x0)), ch = std::abs(sy(c.y1) - sy(c.y0));

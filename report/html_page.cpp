@@ -189,14 +189,21 @@ std::string html_page(const ReportContent& c) {
   reruns_section(out, c);
 
   std::string section;
+  bool spectra_noted = c.spectra_note.empty();
+  auto spectra_note = [&] {
+    out += "<p class=\"note\" id=\"spectra-note\">" + esc(c.spectra_note) + "</p>\n";
+    spectra_noted = true;
+  };
   for (const FigureEntry& e : c.figures) {
     if (e.section != section) {
       section = e.section;
-      // The spectra come after the power, as in the paper; without them, the note stands there.
-      if (section == "Design variables and objectives" && !c.spectra_note.empty())
-        out += "<h2>Wavelet spectra</h2>\n<p class=\"note\" id=\"spectra-note\">" + esc(c.spectra_note) +
-               "</p>\n";
+      // The spectra come after the power, as in the paper; without them their note stands there.
+      if (section == "Design variables and objectives" && !spectra_noted) {
+        out += "<h2>Wavelet spectra</h2>\n";
+        spectra_note();
+      }
       out += "<h2>" + esc(section) + "</h2>\n";
+      if (section == "Wavelet spectra" && !spectra_noted) spectra_note();
     }
     out += "<figure id=\"figure-" + esc(e.figure.id) + "\">\n" + e.svg + "<figcaption>" + esc(e.caption) +
            " <a href=\"" + esc(e.png_file) + "\">PNG</a> <a href=\"" + esc(e.svg_file) +

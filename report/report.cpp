@@ -130,8 +130,9 @@ std::string paper(const char* figures) { return std::string("As the paper's ") +
 
 std::vector<std::string> report_file_names() {
   std::vector<std::string> names{"report.html", "report.json", "report.html.tmp", "report.json.tmp"};
-  for (const char* id : {"performance_map", "energy_cumulative", "sensor_displacement", "bnes_displacement",
-                         "viv_power", "rank_correlation", "race"})
+  for (const char* id :
+       {"performance_map", "energy_cumulative", "sensor_displacement", "bnes_displacement", "viv_power",
+        "spectra_sensors", "spectra_bnes", "spectra_power", "rank_correlation", "race"})
     for (const char* ext : {".svg", ".png", ".svg.tmp"}) names.push_back(std::string(id) + ext);
   return names;
 }
@@ -268,10 +269,28 @@ Expected<ReportFiles> write_report(const ReportOptions& options) {
           "The instantaneous VIV power input to the cable, the sum over cable nodes of F_VIV,y v_y.");
   WaveletSpectra spectra = wavelet_spectra_figures(runs, content.bnes);
   content.spectra_note = spectra.note;
-  for (auto& f : spectra.figures)
-    add(std::move(f), "Wavelet spectra",
-        paper("Figs. 8b-c, 9d-f and 12b-c") +
-            "Baseline and selected design side by side, on one colour scale.");
+  const std::string how =
+      " Morlet wavelet (cmor1.5-1.0, as `vivfarm wavelet`), colour the amplitude |W| from 0 (dark) to the "
+      "largest outside the cone of influence (yellow), inside the cone paler; frequency on a log scale.";
+  for (auto& f : spectra.figures) {
+    std::string caption;
+    if (f.id == "spectra_sensors")
+      caption = paper("Figs. 8b-c") +
+                "The y displacement at each sensor, the baseline left and the selected "
+                "design right, on one colour scale per sensor." +
+                how;
+    else if (f.id == "spectra_bnes")
+      caption = paper("Figs. 9d-f") +
+                "Each BNES mass's displacement against the cable, the selected design, on "
+                "one colour scale for all the devices." +
+                how;
+    else
+      caption = paper("Figs. 12b-c") +
+                "The VIV power input, the baseline left and the selected design right, "
+                "on one colour scale." +
+                how;
+    add(std::move(f), "Wavelet spectra", caption);
+  }
   add(rank_correlation_figure(*digest), "Design variables and objectives",
       "Not in the paper. Spearman's rank correlation of each design variable with each objective over the "
       "designs with results: +1 when the objective always grows with the variable, -1 when it always falls, "

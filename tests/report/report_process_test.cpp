@@ -69,8 +69,11 @@ TEST(ReportProcess, WritesThePageAndEveryFigureAsSvgAndPng) {
     // A figure drawn, not a blank canvas: a white 1000 x 600 PNG compresses to a few kB.
     EXPECT_GT(png.size(), 20'000u) << id;
   }
-  // A plain study has no race to draw.
+  // A plain study has no race to draw; 0.05 s runs are too short for a spectrum, and the
+  // page says so.
   EXPECT_FALSE(fs::exists(out / "race.svg"));
+  EXPECT_FALSE(fs::exists(out / "spectra_sensors.svg"));
+  EXPECT_NE(html.find("too short for a spectrum"), std::string::npos);
 }
 
 TEST(ReportProcess, TheMapsHoldOneDotPerDoneDesignTheFrontAndOneSelected) {
@@ -232,6 +235,34 @@ TEST(ReportProcess, AStudyWithoutResultsIsToldWhatIsMissing) {
   EXPECT_EQ(json.at("reruns").at(0).at("status"), "ok");
   EXPECT_FALSE(json.at("reruns").at(0).at("has_stored").get<bool>());
   EXPECT_NE(file_text(dir.path() / "report.log").find("no case has a result yet"), std::string::npos);
+}
+
+TEST(ReportProcess, DrawsTheWaveletSpectraOfRunsLongEnoughForThem) {
+  TempDir dir;
+  TestStudyOptions o;
+  o.n_designs = 2;
+  o.t_end = 1.0;  // 1001 rows at 1 ms: spectra from 4 sqrt(1.5) / 1 s = 4.9 Hz to 25 Hz
+  const fs::path db = dir.path() / "study.db";
+  ASSERT_EQ(
+      run_vivfarm({"run", write_test_spec(dir.path(), o).string(), "--db", db.string(), "--workers", "2"},
+                  dir.path() / "run.log", kBound),
+      0)
+      << file_text(dir.path() / "run.log");
+  const fs::path out = dir.path() / "report";
+  ASSERT_EQ(make_report(dir.path(), db, out), 0) << file_text(dir.path() / "report.log");
+  // Figs. 8b-c: the three sensors, baseline and selected side by side; Figs. 9d-f: the
+  // selected design's three BNES; Figs. 12b-c: the power, baseline and selected.
+  const std::pair<const char*, std::size_t> spectra[] = {
+      {"spectra_sensors", 6}, {"spectra_bnes", 3}, {"spectra_power", 2}};
+  const std::string html = file_text(out / "report.html");
+  for (const auto& [id, panels] : spectra) {
+    const std::string svg = file_text(out / (std::string(id) + ".svg"));
+    EXPECT_EQ(count_matches(svg, "<image class=\"spectrum\""), panels) << id;
+    EXPECT_EQ(count_matches(svg, "href=\"data:image/png;base64,"), panels) << id;
+    EXPECT_NE(html.find(svg), std::string::npos) << id;
+    EXPECT_GT(fs::file_size(out / (std::string(id) + ".png")), 20'000u) << id;
+  }
+  EXPECT_EQ(html.find("id=\"spectra-note\""), std::string::npos) << "every spectrum drawn, no note";
 }
 
 TEST(ReportProcess, ReadsAStudyWhileItsCoordinatorHoldsIt) {
