@@ -101,6 +101,7 @@ def main():
     ap.add_argument("--seeds", default="101,202", help="the two races' scenario seeds")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--work", default="robust-bench")
+    ap.add_argument("--plain-only", action="store_true", help="only the winner's curse of the plain study")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     work = os.path.abspath(a.work)
@@ -140,6 +141,11 @@ def main():
 
     baseline_fresh = under_fresh(0)
     plain_fresh = fresh_changes(under_fresh(plain_id), baseline_fresh)
+    if a.plain_only:
+        print(f"plain study, {a.designs} designs, selected case {plain_id}; {a.fresh} fresh scenarios:")
+        for o, c, f in zip(OBJECTIVES, plain_change, plain_fresh):
+            print(f"  {o:11s} one run {c:+7.2f} %   fresh mean {f:+7.2f} %")
+        return
 
     # 2. The races.
     races = []
