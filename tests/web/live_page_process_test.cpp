@@ -13,6 +13,7 @@
 #include "tests/common/csv_table.hpp"
 #include "tests/farm/child_process.hpp"
 #include "tests/farm/farm_study.hpp"
+#include "tests/support/wait_for.hpp"
 #include "tests/web/page_check.hpp"
 
 namespace vivfarm::web_test {
@@ -22,7 +23,7 @@ using farm_test::ChildProcess;
 using farm_test::file_text;
 using farm_test::TempDir;
 using farm_test::TestStudyOptions;
-using farm_test::wait_until;
+using test_support::wait_for;
 using nlohmann::json;
 
 constexpr auto kListenBound = std::chrono::seconds(30);
@@ -68,7 +69,8 @@ struct LiveCoordinator {
     process.start({"coordinator", "--db", db.string(), "--bind", "tcp://127.0.0.1:*", "--endpoint-file",
                    endpoint_file.string(), "--http", "127.0.0.1:0", "--http-url-file", url_file.string()},
                   log);
-    wait_until(
+    (void)wait_for(
+        "the coordinator's endpoint file",
         [&] {
           std::ifstream(endpoint_file) >> endpoint;
           return !endpoint.empty() || !process.running();
@@ -146,7 +148,8 @@ TEST(LivePageProcess, FollowsTheRunningStudyAndEndsWithEveryDoneDesignOnTheMap) 
   ProgramRun watching(check_page_command(page, {"--wait-for", seen_done_counts(4), "--eval", "window.__seen",
                                                 "--timeout", "150"}),
                       dir.path() / "watch.json", dir.path() / "watch.err");
-  ASSERT_TRUE(wait_until(
+  ASSERT_TRUE(wait_for(
+      "the page to ask for the status",
       [&] {
         return file_text(coordinator.log).find("live page: serving the study's status") != std::string::npos;
       },
@@ -363,7 +366,8 @@ TEST(LivePageProcess, RunPrintsThePagesAddressWithItsTokenAndServesIt) {
   const std::regex line("live page: (http://127\\.0\\.0\\.1:([0-9]+)/)\\?token=([0-9a-f]{32})\n");
   std::smatch m;
   std::string text;
-  ASSERT_TRUE(wait_until(
+  ASSERT_TRUE(wait_for(
+      "run to print the live page's address",
       [&] {
         text = file_text(log);
         return std::regex_search(text, m, line) || !run.running();
