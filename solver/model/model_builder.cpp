@@ -1,6 +1,7 @@
 #include "solver/model/model_builder.hpp"
 
 #include "solver/model/internal/model_parts.hpp"
+#include "solver/model/run_memory.hpp"
 
 namespace vivfarm::model {
 
@@ -35,6 +36,7 @@ bool is_chord(const deck::Deck& deck, const deck::Line& line) {
 }
 
 Expected<Model> build_model(const deck::Deck& deck, const current::CurrentField& current) {
+  if (auto too_big = run_memory_problem(deck)) return *too_big;
   Model m;
   m.current = current;
   if (Status s = set_environment(deck, m); !s) return s.error();
