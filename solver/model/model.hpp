@@ -29,6 +29,7 @@ struct LineModel {
   int deck_id = 0;
   int n_segs = 1;                             // N; nodes 0..N, internal nodes 1..N-1 are state
   double seg_length = 0;                      // m, unstretched segment length l
+  double unstr_length = 0;                    // m, unstretched length L as given (N l to rounding)
   double d = 0;                               // m, diameter
   double area = 0;                            // m^2, pi d^2 / 4
   double w = 0;                               // kg/m, mass per length

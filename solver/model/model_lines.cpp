@@ -44,6 +44,7 @@ Expected<LineModel> line_of(const deck::Deck& deck, const deck::Line& l) {
     return Error{where(l.loc) + ": line " + std::to_string(l.id) + ": UnstrLen must be positive"};
   lm.n_segs = l.num_segs;
   lm.seg_length = l.unstretched_length / l.num_segs;
+  lm.unstr_length = l.unstretched_length;
   lm.d = type->diameter;
   lm.area = std::numbers::pi / 4 * lm.d * lm.d;
   lm.w = type->mass_per_length;

@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <vector>
 
+#include "solver/physics/catenary.hpp"
 #include "solver/physics/point_loads.hpp"
 
 namespace vivfarm::physics {
@@ -47,6 +49,45 @@ void System::reset_viv_memory() {
     for (auto& n : v) n = VivNodeMemory{};
 }
 
+namespace {
+
+// Of the mass per length: a line's weight in water this small is zero to rounding.
+constexpr double kNeutralFraction = 1e-9;
+
+// A line whose ends are apart horizontally starts on its elastic catenary, as MoorDyn's
+// Line::initialize lays it: the seabed under it when an end rests there (within 1e-5 of
+// the depth), the arc lengths accumulated segment by segment; straight (as laid before)
+// where the catenary gives up, or where the line's weight in water is zero to rounding (a
+// neutrally buoyant line is straight; the catenary's equations divide by that weight).
+void lay_on_catenary(const model::LineModel& line, const model::Environment& env, const Vec3& ra,
+                     const Vec3& rb, StateVec& x) {
+  const int N = line.n_segs;
+  const Vec3 span = rb - ra;
+  CatenaryInput c;
+  c.XF = span.head<2>().norm();
+  if (!(c.XF > kCatenarySpan) || N < 2 || !(line.EA > 0)) return;
+  c.ZF = span.z();
+  c.L = line.unstr_length > 0 ? line.unstr_length : line.seg_length * N;
+  c.EA = line.EA;
+  const double wet = line.w - env.rho_w * line.area;
+  if (!(std::abs(wet) > kNeutralFraction * line.w)) return;
+  c.W = wet * env.g;
+  for (const Vec3* e : {&ra, &rb})
+    if (e->z() <= -env.depth * (1.0 - c.tol)) c.seabed = true;
+  std::vector<double> s(static_cast<size_t>(N) + 1, 0.0);
+  for (size_t i = 1; i <= static_cast<size_t>(N); ++i) s[i] = s[i - 1] + c.L / N;
+  s.back() = c.L;
+  const auto p = catenary_profile(c, s);
+  if (!p) return;
+  const double cx = span.x() / c.XF, cy = span.y() / c.XF;
+  for (int i = 1; i < N; ++i) {
+    const auto k = static_cast<size_t>(i);
+    x.segment<3>(line.state_offset + 3 * (i - 1)) = ra + Vec3(p->X[k] * cx, p->X[k] * cy, p->Z[k]);
+  }
+}
+
+}  // namespace
+
 StateVec System::initial_state() const {
   const auto& m = model_;
   StateVec x = StateVec::Zero(m.state_size());
@@ -72,6 +113,7 @@ StateVec System::initial_state() const {
     const Vec3 ra = end_pos(line.end_a), rb = end_pos(line.end_b);
     for (int i = 1; i < line.n_segs; ++i)
       x.segment<3>(line.state_offset + 3 * (i - 1)) = ra + (rb - ra) * (double(i) / line.n_segs);
+    lay_on_catenary(line, m.env, ra, rb, x);
     // Lift phases start spread over [0, 2 pi): phi_i(0) = 2 pi i / N.
     for (int i = 1; i < line.n_segs; ++i)
       x[2 * m.n_pos + line.phase_offset + (i - 1)] = 2 * M_PI * i / line.n_segs;

@@ -88,6 +88,11 @@ TEST(EnergyConservation, SwingingLineWithoutDampingKeepsItsMechanicalEnergy) {
   ASSERT_TRUE(rig.ok()) << rig.error();
   const auto& m = rig.model();
   StateVec x = rig.sys().initial_state();
+  // Released straight at its unstretched length (the solver would start it on its catenary,
+  // stretched to span the same ends: axial waves that are not this test's subject).
+  const auto& line = m.lines[0];
+  for (int i = 1; i < kSegs; ++i)
+    x.segment<3>(line.state_offset + 3 * (i - 1)) = top + (end - top) * (double(i) / kSegs);
   x[m.n_pos + m.points[1].state_offset + 1] = 1.0;  // m/s sideways: a 3-D swing
 
   constexpr double dt = 2e-4, t_end = 4.0;  // s: about one swing period
