@@ -136,6 +136,10 @@ struct Options {
   double FricDamp = 200;           // -, seabed friction damping (MoorDyn's FricDamp)
   double StatDynFricScale = 1.0;   // -, static/kinetic friction ratio
   int writeLog = 0;
+  // MoorDyn's fileIC (alias ICfile): a state MoorDyn saved (MoorDyn_SaveState, MoorPy's
+  // moorpy_ic), a path relative to the deck's folder, loaded over the start geometry before
+  // the relaxation (run/ic_file.hpp). Empty: none.
+  std::string fileIC;
   std::map<std::string, std::string> given;   // canonical keyword -> raw value text
   std::map<std::string, SourceLoc> given_at;  // canonical keyword -> the row that gave it
   std::map<std::string, SourceLoc> unknown;   // keyword as written -> where

@@ -56,11 +56,20 @@ std::vector<OptionSpec> make_table() {
   t.push_back(real("kBot", {"kb"}, &Options::kBot, 0, false, "seabed stiffness"));
   t.push_back(real("cBot", {"cb"}, &Options::cBot, 0, false, "seabed damping"));
   t.push_back(real("CdScaleIC", {"ICDfac"}, &Options::CdScaleIC, 0, true, "drag scale during IC relaxation"));
-  t.push_back(integer("ICgenDynamic", {}, &Options::ICgenDynamic, {0, 1}, "dynamic relaxation switch"));
+  t.push_back(
+      integer("ICgenDynamic", {"GenDynamicIC"}, &Options::ICgenDynamic, {0, 1}, "dynamic relaxation switch"));
   t.push_back(real("dtIC", {"ICdt"}, &Options::dtIC, 0, true, "IC convergence period"));
   t.push_back(real("TmaxIC", {"ICTmax"}, &Options::TmaxIC, 0, false, "IC relaxation time"));
   t.push_back(real("threshIC", {"ICthresh"}, &Options::threshIC, 0, true, "IC convergence threshold"));
   t.push_back(real("dtOut", {}, &Options::dtOut, 0, false, "output period"));
+  OptionSpec file_ic;
+  file_ic.name = "fileIC";
+  file_ic.aliases = {"ICfile"};
+  file_ic.kind = Kind::Text;
+  file_ic.text = &Options::fileIC;
+  file_ic.has_min = false;
+  file_ic.meaning = "saved state to start from";
+  t.push_back(file_ic);
   // MoorDyn-F calls the friction damping CV and the static/kinetic ratio MC.
   t.push_back(real("FrictionCoefficient", {}, &Options::FrictionCoefficient, 0, false,
                    "seabed friction coefficient"));

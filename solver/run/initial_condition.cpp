@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 #include "solver/integrate/auto_scheme.hpp"
 #include "solver/integrate/stepper.hpp"
+#include "solver/run/ic_file.hpp"
 
 namespace vivfarm::run {
 namespace {
@@ -169,9 +171,24 @@ void relax_static(physics::System& sys, const deck::Options& opt, const Relaxati
 }  // namespace
 
 RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt,
-                                    const RelaxationStep& step, double rms_memory, physics::StateVec& x) {
+                                    const RelaxationStep& step, double rms_memory, physics::StateVec& x,
+                                    const StartOptions& start) {
   RelaxationReport rep;
   x = sys.initial_state();
+  if (start.deck != nullptr && !opt.fileIC.empty()) {
+    // Relative to the deck's folder, as MoorDyn reads it.
+    if (start.deck->path.empty()) {
+      rep.file_error = "fileIC " + opt.fileIC +
+                       ": a deck that was not read from a file (a study's stored deck) has no folder to find "
+                       "it in";
+      return rep;
+    }
+    const std::filesystem::path file = start.deck->path.parent_path() / opt.fileIC;
+    if (Status loaded = load_ic_file(file, *start.deck, sys.model(), x); !loaded) {
+      rep.file_error = loaded.error().message;
+      return rep;
+    }
+  }
   if (!(opt.TmaxIC > 0)) return rep;
   rep.relaxed = true;
   rep.stationary = opt.ICgenDynamic == 0;

@@ -7,14 +7,24 @@
 // equilibrium by kinetic damping, stepped by RK4 at dtM (by the auto scheme at
 // its own step when the deck gives no dtM), stopped when the RMS acceleration
 // at rest has fallen to threshIC times the starting state's (or g's, if less).
+// Lines start on their catenaries (physics::System::initial_state); a deck's fileIC is
+// loaded over that start, whatever TmaxIC, as MoorDyn loads it.
 // Which step: the run's step plan (step_plan.hpp, RelaxationStep).
 #pragma once
+
+#include <string>
 
 #include "solver/deck/deck.hpp"
 #include "solver/physics/system.hpp"
 #include "solver/run/step_plan.hpp"
 
 namespace vivfarm::run {
+
+// What else a start may need. deck: for fileIC (the deck's folder, and its objects in the
+// order the file lists them); without it fileIC is not read.
+struct StartOptions {
+  const deck::Deck* deck = nullptr;
+};
 
 struct RelaxationReport {
   bool relaxed = false;     // a relaxation ran
@@ -26,9 +36,11 @@ struct RelaxationReport {
   double initial_residual = 0;  // static solver: RMS acceleration at rest of the start, m/s^2
   double residual = 0;          // static solver: the same when it stopped
   bool too_long = false;        // TmaxIC / dt is more than kMaxSteps: not run (the run refuses it)
+  std::string file_error;       // fileIC could not be loaded: the run is refused with this
 };
 
 RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt,
-                                    const RelaxationStep& step, double rms_memory, physics::StateVec& x);
+                                    const RelaxationStep& step, double rms_memory, physics::StateVec& x,
+                                    const StartOptions& start = {});
 
 }  // namespace vivfarm::run

@@ -79,7 +79,14 @@ Expected<RunSetup> run_setup(const deck::Deck& deck, const current::CurrentField
 // The state a run starts from: the deck's initial condition, relaxed at the plan's step.
 RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const StepChoice& choice,
                              const RunSettings& settings, physics::StateVec& x) {
-  return make_initial_state(sys, deck.options, choice.relaxation, settings.viv_rms_memory, x);
+  StartOptions start;
+  start.deck = &deck;
+  return make_initial_state(sys, deck.options, choice.relaxation, settings.viv_rms_memory, x, start);
+}
+
+// A fileIC that could not be loaded (RelaxationReport::file_error), refused at its row.
+Error file_ic_refused(const RelaxationReport& rep, const deck::Deck& deck) {
+  return Error{deck.option_row("fileIC") + ": " + rep.file_error};
 }
 
 // A relaxation too long to run (RelaxationReport::too_long), refused at the TmaxIC row.
@@ -129,6 +136,7 @@ Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck,
   physics::System sys(setup->model);
   physics::StateVec x;
   const RelaxationReport relaxation = start_state(sys, deck, setup->choice, settings, x);
+  if (!relaxation.file_error.empty()) return file_ic_refused(relaxation, deck);
   if (relaxation.too_long) return relaxation_too_long(relaxation, deck);
   if (notes != nullptr) *notes = start_notes(relaxation, deck, setup->choice);
   if (!x.allFinite()) return std::vector<std::string>{};  // a relaxation that blew up: the run reports it
@@ -148,6 +156,7 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
   physics::System sys(m);
   physics::StateVec x;
   const RelaxationReport relaxation = start_state(sys, deck, choice, settings, x);
+  if (!relaxation.file_error.empty()) return file_ic_refused(relaxation, deck);
   if (relaxation.too_long) return relaxation_too_long(relaxation, deck);
   auto planned = plan_steps(choice, sys, x, deck, settings);
   if (!planned) return planned.error();
