@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <vector>
 
 #include "solver/integrate/auto_scheme.hpp"
+#include "solver/integrate/damping_split.hpp"
 #include "solver/integrate/stepper.hpp"
 #include "solver/run/ic_file.hpp"
 
@@ -28,6 +30,27 @@ std::unique_ptr<integrate::Stepper> relaxation_stepper(double dt, double rms_mem
   s.viv_on = false;
   s.drag_scale = drag_scale;
   return integrate::make_rk4(s);
+}
+
+// The longest step at which auto's lsrk54 stays stable on the lines' axial modes when they
+// are taut, with auto's margin (kAutoStabilityFraction): the elastic ones within its
+// imaginary-axis limit (integrate::axial_mode_bound), the axial damping's within its
+// real-axis one (Gershgorin: 4 (BA / l) / m_ax per node) unless the plan applies it
+// implicitly (lsrk54-damp). A slack start hides both from the Jacobian the plan is made on
+// (a slack pendulum's plan took 0.042 s and diverged).
+double taut_stable_step(const model::Model& m, const integrate::AutoPlan& plan) {
+  double damping = 0;  // 1/s
+  for (const auto& line : m.lines) {
+    if (plan.damp) break;
+    const double l = line.seg_length, m_ax = (line.w + m.env.rho_w * line.area * line.CaAx) * l;
+    if (m_ax > 0 && l > 0) damping = std::max(damping, 4 * std::abs(line.BA) / l / m_ax);
+  }
+  double dt = std::numeric_limits<double>::infinity();
+  if (const double elastic = integrate::axial_mode_bound(m); elastic > 0)
+    dt = integrate::kAutoStabilityFraction * integrate::kLsrk54ImagStabilityLimit / elastic;
+  if (damping > 0)
+    dt = std::min(dt, integrate::kAutoStabilityFraction * integrate::kLsrk54RealStabilityLimit / damping);
+  return dt;
 }
 
 // Records the relaxation's step; true (and too_long) when TmaxIC takes more than kMaxSteps of it.
@@ -109,7 +132,10 @@ void relax_static(physics::System& sys, const deck::Options& opt, const Relaxati
   if (step.rule != StepRule::AutoStable) {
     stepper = relaxation_stepper(dt, rms_memory, 1.0);
   } else {
-    const integrate::AutoPlan plan = integrate::plan_auto_scheme(sys, x, std::nullopt, rms_memory);
+    integrate::AutoPlan plan = integrate::plan_auto_scheme(sys, x, std::nullopt, rms_memory);
+    // The plan sees the start's Jacobian, in which a slack line has no axial stiffness: the
+    // relaxation must also be stable once the lines are taut.
+    plan.dt = std::min(plan.dt, taut_stable_step(sys.model(), plan));
     dt = plan.dt;
     integrate::StepSettings ss;
     ss.dt = dt;
