@@ -37,10 +37,11 @@ struct SimulateArgs {
   std::string out_dir;
   bool json = false;
   std::string rod_moments = "carried";
+  std::string compat = "none";
   std::string db;  // with case_id: re-run one case of a study
   std::int64_t case_id = -1;
   bool t_end_given = false, dt_given = false, scheme_given = false, sensors_given = false,
-       window_given = false;
+       window_given = false, rod_moments_given = false;
 };
 
 // The deck, current and settings of one stored case, so it re-runs alone.
@@ -152,7 +153,9 @@ int run_simulate(const SimulateArgs& a) {
   // Sensors the user chose must measure something; the defaults only warn on a deck they do
   // not fit.
   s.sensors_must_measure = a.sensors_given || a.case_id >= 0;
-  s.rod_end_moments = a.rod_moments == "carried";
+  s.moordyn_compat = a.compat == "moordyn";
+  // --compat moordyn drops the clamped lines' end moments too, unless --rod-moments says otherwise.
+  s.rod_end_moments = a.rod_moments_given ? a.rod_moments == "carried" : !s.moordyn_compat;
   if (!a.out_dir.empty()) {  // an I/O failure (exit 1), found before the run rather than after it
     std::error_code ec;
     std::filesystem::create_directories(a.out_dir, ec);
@@ -325,6 +328,15 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
                   "MoorDyn v2.7.1 does")
       ->transform(CLI::IsMember({"carried", "moordyn"}, CLI::ignore_case))
       ->default_str("carried");
+  cmd->add_option("--compat", args->compat,
+                  "none (default): vivfarm's own start and free-rod equations where MoorDyn v2.7.1's are "
+                  "wrong or weaker; moordyn: as MoorDyn v2.7.1 runs a deck, for comparisons with it: its "
+                  "relaxations (the stationary solver's stopping rule; the dynamic one checked every "
+                  "dtIC/100, velocities kept; the CFL step without dtM), lines on a free rod's end B laid "
+                  "toward A + L B/|B|, free rods without velocity terms, rk4's VIV mean squares stored on "
+                  "its stage clock, and --rod-moments moordyn unless --rod-moments is given")
+      ->transform(CLI::IsMember({"none", "moordyn"}, CLI::ignore_case))
+      ->default_str("none");
   cmd->add_flag("--json", args->json, "print one JSON object on stdout");
   cmd->footer(
       "Exit codes: 0 ok, 1 the output folder or an output file cannot be created or written (or stdout "
@@ -335,6 +347,7 @@ const RegisterCommand reg(10, "simulate", [](CLI::App& app, int& exit_code) {
     args->scheme_given = cmd->count("--scheme") > 0;
     args->sensors_given = cmd->count("--sensors") > 0;
     args->window_given = cmd->count("--window") > 0;
+    args->rod_moments_given = cmd->count("--rod-moments") > 0;
     if (args->deck.empty() && args->case_id < 0) {
       take_deck_from_list("--sensors", args->sensors_text, args->deck);
       take_deck_from_list("--window", args->window_text, args->deck);

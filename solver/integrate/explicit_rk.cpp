@@ -30,23 +30,35 @@ class Rk4 final : public Stepper {
   std::string name() const override { return "rk4"; }
   void step(physics::System& sys, double t, StateVec& x) override {
     const double h = settings_.dt;
-    // The VIV mean squares are stored once per step, at the stage that reaches
-    // t + h (and at the very first evaluation), as MoorDyn v2.7 does.
     const auto store = eval_options(true), later = eval_options(false);
-    sys.derivative(t, x, k1_, t == 0.0 ? store : later);
+    // Which evaluations store the VIV mean squares: by default the stage that reaches t + h
+    // (and the very first evaluation); on MoorDyn's clock (StepSettings::moordyn_viv_clock)
+    // each stage whose accumulated time is a dtM past the last store.
+    bool at[4] = {t == 0.0, false, false, true};
+    if (settings_.moordyn_viv_clock) {
+      if (t == 0.0) clock_ = t_old_ = 0.0;
+      const double stage[4] = {clock_, clock_ + 0.5 * h, clock_ + 0.5 * h, clock_ + 0.5 * h + 0.5 * h};
+      for (int k = 0; k < 4; ++k) {
+        at[k] = stage[k] >= t_old_ + h || stage[k] == 0.0;
+        if (at[k]) t_old_ = stage[k];
+      }
+      clock_ = stage[3];
+    }
+    sys.derivative(t, x, k1_, at[0] ? store : later);
     start_power_ = sys.cable_power();
     tmp_ = x + 0.5 * h * k1_;
-    sys.derivative(t + 0.5 * h, tmp_, k2_, later);
+    sys.derivative(t + 0.5 * h, tmp_, k2_, at[1] ? store : later);
     tmp_ = x + 0.5 * h * k2_;
-    sys.derivative(t + 0.5 * h, tmp_, k3_, later);
+    sys.derivative(t + 0.5 * h, tmp_, k3_, at[2] ? store : later);
     tmp_ = x + h * k3_;
-    sys.derivative(t + h, tmp_, k4_, store);
+    sys.derivative(t + h, tmp_, k4_, at[3] ? store : later);
     x += (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
     normalize_rod_axes(sys.model(), x);
   }
 
  private:
   StateVec k1_, k2_, k3_, k4_, tmp_;
+  double clock_ = 0, t_old_ = 0;  // s, MoorDyn's accumulated stage time and its last store's
 };
 
 // MoorDyn's RK2 (its default scheme): the midpoint method. MoorDyn stores the

@@ -16,6 +16,12 @@ struct StepSettings {
   double rms_memory = 0.05;  // s, Thorsen running-RMS memory T_rms
   bool viv_on = true;
   double drag_scale = 1.0;
+  // rk4: store the VIV mean squares when MoorDyn v2.7.1 does (Line::getStateDeriv: at an
+  // evaluation whose time t >= t_old + dtM, or t == 0, then t_old = t), on the stage clock
+  // its RK4 accumulates (t += h/2 twice a step). In floating point that stores mostly at
+  // the k2 stage, in some stretches only every 1.5 steps. For comparisons; by default the
+  // store is at the stage that reaches t + h, once a step.
+  bool moordyn_viv_clock = false;
 };
 
 class Stepper {

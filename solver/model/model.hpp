@@ -92,6 +92,14 @@ struct Model {
   // third law; conserves angular momentum and energy). MoorDyn v2.7.1 drops it:
   // false reproduces MoorDyn for comparisons (docs/solver-model.md).
   bool rod_end_moments = true;
+  // MoorDyn v2.7.1's start of a line on a free rod's end B: laid toward A + L B/|B| (its
+  // Rod::setup quaternion's end) while the rod starts on its deck axis. For comparisons;
+  // by default such a line is laid toward the rod's end B.
+  bool moordyn_rod_b_lines = false;
+  // MoorDyn v2.7.1's free-rod inertia: solved about end A with no velocity terms (no
+  // centripetal force of the rod's masses, no gyroscopic moment). For comparisons; by
+  // default the rod has its full rigid-body equations.
+  bool moordyn_rod_inertia = false;
   // Thorsen's running mean squares as integrated state (the continuous form,
   // d ms/dt = (y^2 - ms)/T_rms) instead of MoorDyn's once-per-step update.
   bool viv_memory_in_state = false;

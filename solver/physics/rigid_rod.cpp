@@ -18,6 +18,7 @@ void RodLoads::add_point_mass(const RodKinematics& k, const Vec3& p, const Mat3&
   const Vec3 centripetal = m * k.w.cross(k.w.cross(d));
   force.head<3>() -= centripetal;
   force.tail<3>() -= d.cross(centripetal);
+  if (moordyn_inertia) add_force(k, p, Vec3(m * k.w.cross(k.w.cross(Vec3(p - k.end_a())))));
 }
 
 void RodLoads::add_force(const RodKinematics& k, const Vec3& p, const Vec3& f) {
@@ -63,6 +64,10 @@ void add_rod_own_loads(const model::RodModel& rod, const model::Model& m, const 
     // The node's centripetal load, its mass matrix times w x (w x d) with d = s e.
     const Vec3 cw = s * (m_i * w_x_w_x_e + c_p * (P * w_x_w_x_e) + c_q * (Q * w_x_w_x_e));
     f -= cw;
+    if (loads.moordyn_inertia) {
+      const Vec3 wwr = k.w.cross(k.w.cross(Vec3((s + 0.5 * L) * k.e)));
+      f += m_i * wwr + c_p * (P * wwr) + c_q * (Q * wwr);
+    }
     sum_m += m_i;
     sum_cp += c_p;
     sum_cq += c_q;

@@ -33,6 +33,10 @@ struct RodLoads {
   Mat6 mass = Mat6::Zero();        // kg, kg m, kg m^2 blocks
   Vec6 force = Vec6::Zero();       // N, N m; includes the inertial (centripetal) terms
   Vec3 drag_force = Vec3::Zero();  // N, net Morison drag on the rod itself
+  // MoorDyn v2.7.1's rod inertia (model::Model::moordyn_rod_inertia): every mass m_i at
+  // rho_i from end A also gets m_i w x (w x rho_i), which turns the full equations into
+  // MoorDyn's, solved about end A without velocity terms.
+  bool moordyn_inertia = false;
   void add_point_mass(const RodKinematics& k, const Vec3& p, const Mat3& m);  // m symmetric
   void add_force(const RodKinematics& k, const Vec3& p, const Vec3& f);
   void add_moment(const Vec3& moment) { force.tail<3>() += moment; }

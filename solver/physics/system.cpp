@@ -49,6 +49,11 @@ void System::reset_viv_memory() {
     for (auto& n : v) n = VivNodeMemory{};
 }
 
+void System::keep_last_accelerations_for_viv() {
+  for (size_t k = 0; k < viv_memory_.size(); ++k)
+    for (size_t i = 0; i < viv_memory_[k].size(); ++i) viv_memory_[k][i].acc_prev = line_work_[k].acc[i + 1];
+}
+
 namespace {
 
 // Of the mass per length: a line's weight in water this small is zero to rounding.
@@ -110,7 +115,17 @@ StateVec System::initial_state() const {
         }
       }
     };
-    const Vec3 ra = end_pos(line.end_a), rb = end_pos(line.end_b);
+    const auto line_end = [&](const EndRef& e) -> Vec3 {
+      // MoorDyn v2.7.1 lays a line on a free rod's end B toward A + L B/|B| (the end its
+      // Rod::setup quaternion, FromTwoVectors(q0, B), would give), though the rod itself
+      // starts on its deck axis: reproduced only for comparisons.
+      if (m.moordyn_rod_b_lines && e.kind == EndRef::Kind::RodB) {
+        const auto& rod = m.rods[static_cast<size_t>(e.index)];
+        if (rod.free && rod.r_b0.norm() > 0) return rod.r_a0 + rod.length * rod.r_b0.normalized();
+      }
+      return end_pos(e);
+    };
+    const Vec3 ra = line_end(line.end_a), rb = line_end(line.end_b);
     for (int i = 1; i < line.n_segs; ++i)
       x.segment<3>(line.state_offset + 3 * (i - 1)) = ra + (rb - ra) * (double(i) / line.n_segs);
     lay_on_catenary(line, m.env, ra, rb, x);
@@ -253,7 +268,10 @@ void System::derivative(double t, const StateVec& x, StateVec& dxdt, const EvalO
     point_mass_[k] = own.mass;
     point_force_[k] = own.force;
   }
-  for (auto& loads : rod_loads_) loads = RodLoads{};
+  for (auto& loads : rod_loads_) {
+    loads = RodLoads{};
+    loads.moordyn_inertia = m.moordyn_rod_inertia;
+  }
   for (size_t k = 0; k < m.rods.size(); ++k)
     if (m.rods[k].state_offset >= 0)
       add_rod_own_loads(m.rods[k], m, current_, rod_kin_[k], opt.drag_scale, rod_loads_[k]);

@@ -66,6 +66,9 @@ class System {
   double slider_offset(const StateVec& x, int k) const;
 
   void reset_viv_memory();
+  // The VIV model's previous acceleration of every internal node set to the last
+  // evaluation's (MoorDyn v2.7.1 starts the run with those of its relaxation's last one).
+  void keep_last_accelerations_for_viv();
 
   // The BNES chords' own flow over tau seconds: the slider chords
   // (physics/slider_chords.hpp) and the chords of carried points

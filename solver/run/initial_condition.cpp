@@ -10,6 +10,7 @@
 #include "solver/integrate/damping_split.hpp"
 #include "solver/integrate/stepper.hpp"
 #include "solver/run/ic_file.hpp"
+#include "solver/run/internal/moordyn_relaxation.hpp"
 
 namespace vivfarm::run {
 namespace {
@@ -53,11 +54,8 @@ double taut_stable_step(const model::Model& m, const integrate::AutoPlan& plan) 
   return dt;
 }
 
-// Records the relaxation's step; true (and too_long) when TmaxIC takes more than kMaxSteps of it.
 bool too_long(const deck::Options& opt, double dt, RelaxationReport& rep) {
-  rep.dt = dt;
-  rep.too_long = !(opt.TmaxIC / dt <= kMaxSteps);
-  return rep.too_long;
+  return relaxation_too_long(opt, dt, rep);
 }
 
 // ICgenDynamic 1 (MoorDyn's legacy): the motion itself, drag scaled by CdScaleIC,
@@ -218,13 +216,26 @@ RelaxationReport make_initial_state(physics::System& sys, const deck::Options& o
   if (!(opt.TmaxIC > 0)) return rep;
   rep.relaxed = true;
   rep.stationary = opt.ICgenDynamic == 0;
-  const auto phases = x.segment(2 * sys.model().n_pos, sys.model().n_phase).eval();
+  const auto& m = sys.model();
+  const auto phases = x.segment(2 * m.n_pos, m.n_phase).eval();
+  if (start.moordyn) {
+    if (rep.stationary)
+      relax_static_moordyn(sys, opt, step.dt, x, rep);
+    else
+      relax_dynamic_moordyn(sys, opt, step.dt, rms_memory, start.scheme, x, rep);
+    // The run starts from the relaxed state as MoorDyn hands it over: velocities kept, lift
+    // phases untouched, the VIV model's previous accelerations the last evaluation's.
+    x.segment(2 * m.n_pos, m.n_phase) = phases;
+    x.tail(x.size() - m.memory_offset()).setZero();
+    sys.reset_viv_memory();
+    sys.keep_last_accelerations_for_viv();
+    return rep;
+  }
   if (rep.stationary)
     relax_static(sys, opt, step, rms_memory, x, rep);
   else
     relax_dynamic(sys, opt, step.dt, rms_memory, x, rep);
   // Start the run at rest in the relaxed shape, lift phases as at t = 0.
-  const auto& m = sys.model();
   x.segment(m.n_pos, m.n_pos).setZero();
   x.segment(2 * m.n_pos, m.n_phase) = phases;
   x.tail(x.size() - m.memory_offset()).setZero();

@@ -15,15 +15,22 @@
 #include <string>
 
 #include "solver/deck/deck.hpp"
+#include "solver/integrate/scheme.hpp"
 #include "solver/physics/system.hpp"
 #include "solver/run/step_plan.hpp"
 
 namespace vivfarm::run {
 
 // What else a start may need. deck: for fileIC (the deck's folder, and its objects in the
-// order the file lists them); without it fileIC is not read.
+// order the file lists them); without it fileIC is not read. moordyn: MoorDyn v2.7.1's
+// relaxations as it runs them (RunSettings::moordyn_compat): its stationary iteration and
+// stopping rule for ICgenDynamic 0; for ICgenDynamic 1 its dynamic relaxation at `scheme`,
+// checked every dtIC/100 against the nine checks before, the velocities kept; the VIV
+// model's previous accelerations those of the relaxation's last evaluation.
 struct StartOptions {
   const deck::Deck* deck = nullptr;
+  integrate::Scheme scheme = integrate::Scheme::Rk2;
+  bool moordyn = false;
 };
 
 struct RelaxationReport {
@@ -36,6 +43,7 @@ struct RelaxationReport {
   double initial_residual = 0;  // static solver: RMS acceleration at rest of the start, m/s^2
   double residual = 0;          // static solver: the same when it stopped
   bool too_long = false;        // TmaxIC / dt is more than kMaxSteps: not run (the run refuses it)
+  bool moordyn = false;         // MoorDyn's relaxation; static: residual is its summed |a|, m/s^2
   std::string file_error;       // fileIC could not be loaded: the run is refused with this
 };
 

@@ -72,6 +72,8 @@ Expected<RunSetup> run_setup(const deck::Deck& deck, const current::CurrentField
   auto choice = choose_step(deck, settings);
   if (!choice) return choice.error();
   built->rod_end_moments = settings.rod_end_moments;
+  built->moordyn_rod_b_lines = settings.moordyn_compat;
+  built->moordyn_rod_inertia = settings.moordyn_compat;
   built->viv_memory_in_state = integrate::carries_viv_memory(choice->scheme);
   return RunSetup{std::move(*built), std::move(*choice)};
 }
@@ -81,6 +83,9 @@ RelaxationReport start_state(physics::System& sys, const deck::Deck& deck, const
                              const RunSettings& settings, physics::StateVec& x) {
   StartOptions start;
   start.deck = &deck;
+  start.moordyn = settings.moordyn_compat;
+  // MoorDyn relaxes with the deck's scheme; one of vivfarm's own schemes relaxes by RK4.
+  start.scheme = integrate::carries_viv_memory(choice.scheme) ? integrate::Scheme::Rk4 : choice.scheme;
   return make_initial_state(sys, deck.options, choice.relaxation, settings.viv_rms_memory, x, start);
 }
 
@@ -104,6 +109,12 @@ std::string relaxation_warning(const RelaxationReport& rep, const deck::Options&
   if (rep.diverged)
     return which + " became non-finite after " + seconds(rep.t_used) + " s at a step of " + seconds(rep.dt) +
            " s; the run starts from it and stops at once";
+  if (rep.moordyn)
+    return which + ", as MoorDyn v2.7.1 runs it, reached TmaxIC = " + seconds(o.TmaxIC) + " s with " +
+           (rep.stationary ? "a summed acceleration of " + seconds(rep.residual) + " m/s^2, " +
+                                 seconds(rep.residual / rep.initial_residual) + " of the start's"
+                           : std::string("the fairlead tensions still changing")) +
+           ", short of threshIC = " + seconds(o.threshIC) + "; the run starts from the state reached";
   if (rep.stationary)
     return which + " reached TmaxIC = " + seconds(o.TmaxIC) + " s with an RMS acceleration at rest of " +
            seconds(rep.residual) + " m/s^2, " + seconds(rep.residual / rep.initial_residual) +

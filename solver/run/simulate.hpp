@@ -26,6 +26,13 @@ struct RunSettings {
   // false: drop the bending moment of clamped lines on rods, as MoorDyn v2.7.1
   // does (for comparisons with it); true: carry it (physically consistent).
   bool rod_end_moments = true;
+  // true: MoorDyn v2.7.1's behaviours where vivfarm does otherwise, for comparisons with it
+  // (docs/solver-model.md, "MoorDyn compatibility"): its relaxations (the stationary
+  // iteration and its stopping rule; the dynamic relaxation checked every dtIC/100 with the
+  // velocities kept; without dtM, the CFL step), lines on a free rod's end B laid toward
+  // A + L B/|B|, free rods without velocity terms about end A, and rk4's VIV mean squares
+  // stored on its stage clock. The clamped line's end moment is rod_end_moments, apart.
+  bool moordyn_compat = false;
   // A sensor that cannot measure anything (metrics::sensor_problems): true, the run is refused;
   // false, it runs and the problem is a warning in the result (P2P 0 at that sensor).
   bool sensors_must_measure = true;

@@ -48,9 +48,11 @@ Expected<StepChoice> choose_step(const deck::Deck& deck, const RunSettings& sett
   if (!scheme) return scheme.error();
   choice.scheme = *scheme;
   choice.rule = run_rule(choice.scheme, settings, o);
-  const bool dynamic_relaxation = o.ICgenDynamic != 0;
+  // MoorDyn relaxes at its CFL step when the deck gives no dtM, as its dynamic relaxation
+  // does here; vivfarm's static solver at auto's stable step.
+  const bool cfl_relaxation = o.ICgenDynamic != 0 || settings.moordyn_compat;
   std::optional<deck::CflStep> cfl;
-  if (!gives_dtM(o) && (choice.rule == StepRule::CflStep || dynamic_relaxation)) {
+  if (!gives_dtM(o) && (choice.rule == StepRule::CflStep || cfl_relaxation)) {
     auto step = deck::cfl_time_step(deck);
     if (!step)
       return text::expected_error(o.section_at.file, o.section_at.line, step.error().message, "none");
@@ -72,7 +74,7 @@ Expected<StepChoice> choose_step(const deck::Deck& deck, const RunSettings& sett
   }
   if (gives_dtM(o))
     choice.relaxation = {StepRule::DeckDtM, o.dtM};
-  else if (dynamic_relaxation)
+  else if (cfl_relaxation)
     choice.relaxation = {StepRule::CflStep, cfl->dt};
   else
     choice.relaxation = {StepRule::AutoStable, 0.0};
@@ -127,6 +129,7 @@ Expected<StepPlan> plan_steps(const StepChoice& choice, physics::System& sys, co
   integrate::StepSettings ss;
   ss.dt = out.dt;
   ss.rms_memory = settings.viv_rms_memory;
+  ss.moordyn_viv_clock = settings.moordyn_compat;
   if (plan) {
     plan->dt = out.dt;
     out.auto_plan = integrate::describe_auto_plan(*plan);

@@ -7,7 +7,9 @@
 //   4. without one, MoorDyn's CFL step (deck/deck_time_step.hpp), with a warning.
 // That step is then shortened, if need be, so that t_end is a whole number of steps. The
 // initial relaxation (TmaxIC > 0) steps at the deck's dtM whatever the run's scheme and step;
-// without one, the dynamic relaxation at the CFL step, the static solver at auto's stable step.
+// without one, the dynamic relaxation at the CFL step, the static solver at auto's stable step
+// (capped by the lines' taut axial modes: a slack start hides them), or, under
+// RunSettings::moordyn_compat, at the CFL step as MoorDyn's stationary solver.
 #pragma once
 
 #include <cstdint>
