@@ -17,6 +17,12 @@ physics::EvalOptions Stepper::eval_options(bool first_of_step) const {
   return o;
 }
 
+void Stepper::step_by(physics::System& sys, double t, StateVec& x, double h) {
+  h_ = h;
+  step(sys, t, x);
+  h_ = 0;
+}
+
 void Stepper::normalize_rod_axes(const model::Model& m, StateVec& x) {
   for (const auto& rod : m.rods)
     if (rod.state_offset >= 0) x.segment<3>(rod.state_offset + 3).normalize();
@@ -28,18 +34,19 @@ class Rk4 final : public Stepper {
  public:
   explicit Rk4(StepSettings s) : Stepper(s) {}
   std::string name() const override { return "rk4"; }
+  bool steps_by() const override { return true; }
   void step(physics::System& sys, double t, StateVec& x) override {
-    const double h = settings_.dt;
+    const double h = step_length();
     const auto store = eval_options(true), later = eval_options(false);
     // Which evaluations store the VIV mean squares: by default the stage that reaches t + h
     // (and the very first evaluation); on MoorDyn's clock (StepSettings::moordyn_viv_clock)
-    // each stage whose accumulated time is a dtM past the last store.
+    // each stage whose accumulated time is a dtM (the settings' dt) past the last store.
     bool at[4] = {t == 0.0, false, false, true};
     if (settings_.moordyn_viv_clock) {
       if (t == 0.0) clock_ = t_old_ = 0.0;
       const double stage[4] = {clock_, clock_ + 0.5 * h, clock_ + 0.5 * h, clock_ + 0.5 * h + 0.5 * h};
       for (int k = 0; k < 4; ++k) {
-        at[k] = stage[k] >= t_old_ + h || stage[k] == 0.0;
+        at[k] = stage[k] >= t_old_ + settings_.dt || stage[k] == 0.0;
         if (at[k]) t_old_ = stage[k];
       }
       clock_ = stage[3];
@@ -67,8 +74,9 @@ class Rk2 final : public Stepper {
  public:
   explicit Rk2(StepSettings s) : Stepper(s) {}
   std::string name() const override { return "rk2"; }
+  bool steps_by() const override { return true; }
   void step(physics::System& sys, double t, StateVec& x) override {
-    const double h = settings_.dt;
+    const double h = step_length();
     sys.derivative(t, x, k1_, eval_options(true));
     start_power_ = sys.cable_power();
     tmp_ = x + 0.5 * h * k1_;
@@ -87,8 +95,9 @@ class Heun final : public Stepper {
  public:
   explicit Heun(StepSettings s) : Stepper(s) {}
   std::string name() const override { return "heun"; }
+  bool steps_by() const override { return true; }
   void step(physics::System& sys, double t, StateVec& x) override {
-    const double h = settings_.dt;
+    const double h = step_length();
     sys.derivative(t, x, k1_, eval_options(true));
     start_power_ = sys.cable_power();
     tmp_ = x + h * k1_;
@@ -105,10 +114,11 @@ class Euler final : public Stepper {
  public:
   explicit Euler(StepSettings s) : Stepper(s) {}
   std::string name() const override { return "euler"; }
+  bool steps_by() const override { return true; }
   void step(physics::System& sys, double t, StateVec& x) override {
     sys.derivative(t, x, k1_, eval_options(true));
     start_power_ = sys.cable_power();
-    x += settings_.dt * k1_;
+    x += step_length() * k1_;
     normalize_rod_axes(sys.model(), x);
   }
 

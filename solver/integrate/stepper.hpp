@@ -30,17 +30,28 @@ class Stepper {
   virtual std::string name() const = 0;
   // Advances x from t to t + dt.
   virtual void step(physics::System& sys, double t, physics::StateVec& x) = 0;
+  // Advances x from t to t + h, a step of another length, for the remainder steps of a run
+  // stepped to each output time as MoorDyn's C API steps it (RunSettings::moordyn_compat):
+  // the VIV memory's weight and store interval stay those of the step. Honoured by rk4,
+  // rk2, heun and euler (steps_by()); the others take their own step.
+  void step_by(physics::System& sys, double t, physics::StateVec& x, double h);
+  virtual bool steps_by() const { return false; }
   // Cable y-power at the start of the last step (from its first evaluation), W.
   physics::CablePower start_power() const { return start_power_; }
   const StepSettings& settings() const { return settings_; }
 
  protected:
   explicit Stepper(StepSettings s) : settings_(s) {}
+  // The length of the step being taken: the settings' dt, or step_by's h.
+  double step_length() const { return h_ > 0 ? h_ : settings_.dt; }
   physics::EvalOptions eval_options(bool first_of_step) const;
   // Keeps each free rod's axis a unit vector after a step.
   static void normalize_rod_axes(const model::Model& m, physics::StateVec& x);
   StepSettings settings_;
   physics::CablePower start_power_;
+
+ private:
+  double h_ = 0;  // s, step_by's length while it runs
 };
 
 // "rk4": classic 4-stage Runge-Kutta over the whole state, as MoorDyn steps it.

@@ -213,19 +213,26 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     sys.derivative(0.0, x, dx, eo);
     for (StepObserver* o : observers) o->on_sample(0.0, sys, x, run_metrics);
   }
-  for (std::int64_t k = 0; k < n_steps; ++k) {
+  // One step of length h from t_from to t_to (the stepper's own, or a remainder step of
+  // MoorDyn's clock), its output row if row_at >= 0, then the checks; false when the run ends
+  // there (diverged or cancelled).
+  std::int64_t k = 0;  // steps taken
+  const auto advance = [&](double t_from, double h, double t_to, double row_at) {
     x_start = x;
-    stepper->step(sys, t, x);
-    // The sample of time t: the power of the step's first evaluation at (t, x_k)
+    if (h == dt)
+      stepper->step(sys, t_from, x);
+    else
+      stepper->step_by(sys, t_from, x, h);
+    // The sample of time t_from: the power of the step's first evaluation at (t_from, x_k)
     // and the sensors' y at x_k.
     sys.kinematics(x_start);
-    run_metrics.sample(t, stepper->start_power(), sys);
-    t = static_cast<double>(k + 1) * dt;
-    if (!observers.empty() && (k + 1) % out_every == 0 && k + 1 < n_steps) {
-      // Output rows as MoorDyn writes them: the accepted state at t, the loads of
-      // the step's last stage.
+    run_metrics.sample(t_from, stepper->start_power(), sys);
+    t = t_to;
+    if (row_at >= 0 && !observers.empty()) {
+      // Output rows as MoorDyn writes them: the accepted state at t, the loads of the step's
+      // last stage.
       sys.kinematics(x);
-      for (StepObserver* o : observers) o->on_sample(t, sys, x, run_metrics);
+      for (StepObserver* o : observers) o->on_sample(row_at, sys, x, run_metrics);
     }
     std::string why = check_state(m, x);
     if (!why.empty() && sys.chord_substeps_ran_out())
@@ -237,12 +244,41 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
       res.status = RunStatus::Diverged;
       res.t_diverged = t;
       res.reason = why;
-      break;
+      return false;
     }
     if (settings.progress && k % progress_every == 0 && !settings.progress(t)) {
       res.status = RunStatus::Cancelled;
       res.reason = "cancelled";
-      break;
+      return false;
+    }
+    ++k;
+    return true;
+  };
+  const bool moordyn_clock = settings.moordyn_compat && stepper->steps_by() && deck.options.dtOut > 0;
+  if (!moordyn_clock) {
+    for (bool going = true; going && k < n_steps;) {
+      const double t_to = static_cast<double>(k + 1) * dt;
+      going = advance(t, dt, t_to, (k + 1) % out_every == 0 && k + 1 < n_steps ? t_to : -1.0);
+    }
+  } else {
+    // The steps MoorDyn's C API takes when it is stepped to each output time t_j = j dtOut, as
+    // MoorDyn's own runs of its test decks were made (MoorDyn::Step): from its clock t, steps
+    // of dtM while what is left of t_j - t is more than dtM, then one of what is left (often a
+    // rounding residue of 1e-18 s, whose last stage gives the row's loads), the clock growing
+    // as its scheme adds it up (h/2 twice a step for rk2 and rk4).
+    const bool halves = res.scheme == "rk4" || res.scheme == "rk2";
+    const auto n_rows = static_cast<std::int64_t>(std::floor(settings.t_end / dt_out * (1 + 1e-12)));
+    // A last, shorter interval to t_end when t_end is not a whole number of dtOut.
+    const bool tail = settings.t_end - static_cast<double>(n_rows) * dt_out > 1e-9 * dt_out;
+    bool going = true;
+    for (std::int64_t j = 1; j <= n_rows + (tail ? 1 : 0) && going; ++j) {
+      const double t_row = j <= n_rows ? static_cast<double>(j) * dt_out : settings.t_end;
+      double left = t_row - t, h;
+      while ((h = left) > 0 && going) {
+        h = std::min(h, dt);
+        left -= h;
+        going = advance(t, h, halves ? t + 0.5 * h + 0.5 * h : t + h, left > 0 ? -1.0 : t_row);
+      }
     }
   }
   if (res.status == RunStatus::Ok) {
@@ -252,7 +288,8 @@ Expected<RunResult> simulate(const deck::Deck& deck, const current::CurrentField
     eo.rms_memory = rms_memory;
     sys.derivative(t, x, dx, eo);
     run_metrics.sample(t, sys.cable_power(), sys);
-    for (StepObserver* o : observers) o->on_sample(t, sys, x, run_metrics);
+    if (!moordyn_clock)  // (on MoorDyn's clock the last row is written)
+      for (StepObserver* o : observers) o->on_sample(t, sys, x, run_metrics);
   }
   for (StepObserver* o : observers)
     for (std::string& error : o->finish()) res.output_errors.push_back(std::move(error));
