@@ -2,10 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <limits>
 #include <vector>
 
 #include "solver/integrate/auto_scheme.hpp"
+#include "solver/integrate/damping_split.hpp"
 #include "solver/integrate/stepper.hpp"
+#include "solver/run/ic_file.hpp"
+#include "solver/run/internal/moordyn_relaxation.hpp"
 
 namespace vivfarm::run {
 namespace {
@@ -28,11 +33,29 @@ std::unique_ptr<integrate::Stepper> relaxation_stepper(double dt, double rms_mem
   return integrate::make_rk4(s);
 }
 
-// Records the relaxation's step; true (and too_long) when TmaxIC takes more than kMaxSteps of it.
+// The longest step at which auto's lsrk54 stays stable on the lines' axial modes when they
+// are taut, with auto's margin (kAutoStabilityFraction): the elastic ones within its
+// imaginary-axis limit (integrate::axial_mode_bound), the axial damping's within its
+// real-axis one (Gershgorin: 4 (BA / l) / m_ax per node) unless the plan applies it
+// implicitly (lsrk54-damp). A slack start hides both from the Jacobian the plan is made on
+// (a slack pendulum's plan took 0.042 s and diverged).
+double taut_stable_step(const model::Model& m, const integrate::AutoPlan& plan) {
+  double damping = 0;  // 1/s
+  for (const auto& line : m.lines) {
+    if (plan.damp) break;
+    const double l = line.seg_length, m_ax = (line.w + m.env.rho_w * line.area * line.CaAx) * l;
+    if (m_ax > 0 && l > 0) damping = std::max(damping, 4 * std::abs(line.BA) / l / m_ax);
+  }
+  double dt = std::numeric_limits<double>::infinity();
+  if (const double elastic = integrate::axial_mode_bound(m); elastic > 0)
+    dt = integrate::kAutoStabilityFraction * integrate::kLsrk54ImagStabilityLimit / elastic;
+  if (damping > 0)
+    dt = std::min(dt, integrate::kAutoStabilityFraction * integrate::kLsrk54RealStabilityLimit / damping);
+  return dt;
+}
+
 bool too_long(const deck::Options& opt, double dt, RelaxationReport& rep) {
-  rep.dt = dt;
-  rep.too_long = !(opt.TmaxIC / dt <= kMaxSteps);
-  return rep.too_long;
+  return relaxation_too_long(opt, dt, rep);
 }
 
 // ICgenDynamic 1 (MoorDyn's legacy): the motion itself, drag scaled by CdScaleIC,
@@ -107,7 +130,10 @@ void relax_static(physics::System& sys, const deck::Options& opt, const Relaxati
   if (step.rule != StepRule::AutoStable) {
     stepper = relaxation_stepper(dt, rms_memory, 1.0);
   } else {
-    const integrate::AutoPlan plan = integrate::plan_auto_scheme(sys, x, std::nullopt, rms_memory);
+    integrate::AutoPlan plan = integrate::plan_auto_scheme(sys, x, std::nullopt, rms_memory);
+    // The plan sees the start's Jacobian, in which a slack line has no axial stiffness: the
+    // relaxation must also be stable once the lines are taut.
+    plan.dt = std::min(plan.dt, taut_stable_step(sys.model(), plan));
     dt = plan.dt;
     integrate::StepSettings ss;
     ss.dt = dt;
@@ -169,19 +195,47 @@ void relax_static(physics::System& sys, const deck::Options& opt, const Relaxati
 }  // namespace
 
 RelaxationReport make_initial_state(physics::System& sys, const deck::Options& opt,
-                                    const RelaxationStep& step, double rms_memory, physics::StateVec& x) {
+                                    const RelaxationStep& step, double rms_memory, physics::StateVec& x,
+                                    const StartOptions& start) {
   RelaxationReport rep;
   x = sys.initial_state();
+  if (start.deck != nullptr && !opt.fileIC.empty()) {
+    // Relative to the deck's folder, as MoorDyn reads it.
+    if (start.deck->path.empty()) {
+      rep.file_error = "fileIC " + opt.fileIC +
+                       ": a deck that was not read from a file (a study's stored deck) has no folder to find "
+                       "it in";
+      return rep;
+    }
+    const std::filesystem::path file = start.deck->path.parent_path() / opt.fileIC;
+    if (Status loaded = load_ic_file(file, *start.deck, sys.model(), x); !loaded) {
+      rep.file_error = loaded.error().message;
+      return rep;
+    }
+  }
   if (!(opt.TmaxIC > 0)) return rep;
   rep.relaxed = true;
   rep.stationary = opt.ICgenDynamic == 0;
-  const auto phases = x.segment(2 * sys.model().n_pos, sys.model().n_phase).eval();
+  const auto& m = sys.model();
+  const auto phases = x.segment(2 * m.n_pos, m.n_phase).eval();
+  if (start.moordyn) {
+    if (rep.stationary)
+      relax_static_moordyn(sys, opt, step.dt, x, rep);
+    else
+      relax_dynamic_moordyn(sys, opt, step.dt, rms_memory, start.scheme, x, rep);
+    // The run starts from the relaxed state as MoorDyn hands it over: velocities kept, lift
+    // phases untouched, the VIV model's previous accelerations the last evaluation's.
+    x.segment(2 * m.n_pos, m.n_phase) = phases;
+    x.tail(x.size() - m.memory_offset()).setZero();
+    sys.reset_viv_memory();
+    sys.keep_last_accelerations_for_viv();
+    return rep;
+  }
   if (rep.stationary)
     relax_static(sys, opt, step, rms_memory, x, rep);
   else
     relax_dynamic(sys, opt, step.dt, rms_memory, x, rep);
   // Start the run at rest in the relaxed shape, lift phases as at t = 0.
-  const auto& m = sys.model();
   x.segment(m.n_pos, m.n_pos).setZero();
   x.segment(2 * m.n_pos, m.n_phase) = phases;
   x.tail(x.size() - m.memory_offset()).setZero();
