@@ -23,6 +23,8 @@ packages=(
   python3-pywt             # PyWavelets: the reference of the wavelet tests (tests/analysis/)
   libcpp-httplib-dev       # the coordinator's live page (web/): HTTP server
   chromium                 # headless browser of the browser tests (tests/browser/)
+  librsvg2-dev libcairo2-dev  # `vivfarm report`: its SVG figures rendered to PNG (report/svg_to_png.cpp)
+  fonts-dejavu-core        # the figures' font, the same in the PNGs on every machine
   slurm-wlm munge          # the one-node Slurm cluster test (deploy/)
 )
 

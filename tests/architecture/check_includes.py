@@ -29,6 +29,9 @@ ALLOWED = {
     'coordinator': {'base', 'proto', 'storage', 'results', 'study', 'solver'},
     'worker': {'base', 'proto', 'study', 'solver'},
     'launch': {'base', 'storage', 'results', 'study', 'solver', 'coordinator', 'worker'},
+    # The report reads a study (storage read-only, results), re-runs cases (study, solver) and
+    # draws spectra with analysis/.
+    'report': {'base', 'solver', 'study', 'storage', 'results', 'analysis'},
     # The live page reads the study as `status` does: the database read-only, and the
     # coordinator through its status socket only (ONLY_HEADERS), never its internals.
     'web': {'base', 'proto', 'storage', 'results', 'study', 'coordinator'},
