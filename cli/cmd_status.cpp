@@ -280,7 +280,9 @@ int status_live(const StatusArgs& a) {
                               {"oversized", r.oversized()},
                               {"wrong_version", r.wrong_version()},
                               {"unexpected", r.unexpected()},
-                              {"unauthorized", r.unauthorized()}};
+                              {"unauthorized", r.unauthorized()},
+                              {"outcomes_not_held", r.outcomes_not_held()},
+                              {"outcomes_invalid", r.outcomes_invalid()}};
     out["duplicates"] = s.duplicates();
     out["retries"] = s.retries();
     out["uptime_s"] = s.uptime_s();
@@ -305,6 +307,9 @@ int status_live(const StatusArgs& a) {
       static_cast<unsigned long long>(r.malformed()), static_cast<unsigned long long>(r.oversized()),
       static_cast<unsigned long long>(r.wrong_version()), static_cast<unsigned long long>(r.unexpected()),
       static_cast<unsigned long long>(r.unauthorized()));
+  std::printf("            outcomes: %llu for leases not held, %llu invalid results\n",
+              static_cast<unsigned long long>(r.outcomes_not_held()),
+              static_cast<unsigned long long>(r.outcomes_invalid()));
   std::printf("  ignored   %llu late or duplicate outcomes; %llu cases retried\n",
               static_cast<unsigned long long>(s.duplicates()), static_cast<unsigned long long>(s.retries()));
   return kExitOk;

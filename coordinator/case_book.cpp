@@ -35,6 +35,10 @@ void CaseBook::add(std::int64_t case_id, const CaseStanding& standing) {
   // coordinator is then not counted a second time.
   if (standing.stage == CaseStage::Pending && standing.attempts > 0 && standing.last_failure)
     entry.failed_attempts.push_back(static_cast<std::uint32_t>(standing.attempts));
+  // The worker of a voided lease may still report it (it re-sends its outbox to a restarted
+  // coordinator): its outcome counts until the case is leased again.
+  if (standing.stage == CaseStage::Leased && !standing.lease_worker.empty() && standing.attempts > 0)
+    voided_[case_id] = {standing.lease_worker, standing.attempts};
   auto [it, inserted] = cases_.insert_or_assign(case_id, entry);
   (void)it;
   (void)inserted;
@@ -52,7 +56,20 @@ std::optional<std::int64_t> CaseBook::next_pending() const {
   return *pending_.begin();
 }
 
+bool CaseBook::held_by(std::int64_t case_id, const WorkerId& id, const std::string& name,
+                       std::uint32_t attempt) const {
+  const CaseEntry* entry = find(case_id);
+  if (entry == nullptr || attempt == 0) return false;
+  if (entry->stage == CaseStage::Leased)
+    return entry->holder == id && attempt == static_cast<std::uint32_t>(entry->attempts);
+  if (entry->stage != CaseStage::Pending) return false;
+  auto voided = voided_.find(case_id);
+  return voided != voided_.end() && !name.empty() && voided->second.worker == name &&
+         static_cast<std::uint32_t>(voided->second.attempt) == attempt;
+}
+
 void CaseBook::set_stage(CaseEntry& entry, std::int64_t case_id, CaseStage stage) {
+  voided_.erase(case_id);
   if (entry.stage == CaseStage::Pending) pending_.erase(case_id);
   if (entry.stage == CaseStage::Leased) {
     deadlines_.erase({entry.deadline, case_id});

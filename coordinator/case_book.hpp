@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <set>
+#include <string>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -26,6 +27,7 @@ struct CaseStanding {
   CaseStage stage = CaseStage::Pending;
   int attempts = 0;                         // leases granted so far, every session
   std::optional<FailureKind> last_failure;  // why it last came back, if it did
+  std::string lease_worker;                 // Leased: the worker name its lease was stored with
 };
 
 struct CaseEntry {
@@ -60,6 +62,12 @@ class CaseBook {
   const CaseEntry* find(std::int64_t case_id) const;
   std::optional<std::int64_t> next_pending() const;
 
+  // Whether an outcome of `attempt` for the case comes from its lease holder: the worker `id`
+  // holds the case's current lease, `attempt`; or, after a restart, the case's voided lease
+  // was `attempt`, stored for a worker of that `name`, and no one has been given it since.
+  bool held_by(std::int64_t case_id, const WorkerId& id, const std::string& name,
+               std::uint32_t attempt) const;
+
   // Pending -> Leased. Returns the attempt number (1 for the first lease).
   int lease(std::int64_t case_id, const WorkerId& worker, TimeMs deadline);
 
@@ -83,8 +91,14 @@ class CaseBook {
   void set_stage(CaseEntry& entry, std::int64_t case_id, CaseStage stage);
   bool exhausted(const CaseEntry& entry, FailureKind kind) const;
 
+  struct VoidedLease {
+    std::string worker;  // its name, as stored
+    int attempt = 0;
+  };
+
   SchedulingPolicy policy_;
   std::unordered_map<std::int64_t, CaseEntry> cases_;
+  std::unordered_map<std::int64_t, VoidedLease> voided_;  // leases of a previous coordinator
   std::set<std::int64_t> pending_;
   std::set<std::pair<TimeMs, std::int64_t>> deadlines_;  // (deadline, case id) of leased cases
   CaseCounts counts_;

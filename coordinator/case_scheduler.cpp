@@ -1,5 +1,6 @@
 #include "coordinator/case_scheduler.hpp"
 
+#include <algorithm>
 #include <utility>
 
 namespace vivfarm::coordinator {
@@ -38,6 +39,15 @@ OutcomeDecision CaseScheduler::on_outcome(const WorkerId& from, std::int64_t cas
   OutcomeDecision decision;
   const CaseEntry* entry = book_.find(case_id);
   if (entry == nullptr) return decision;
+  if (entry->stage == CaseStage::Done || entry->stage == CaseStage::Failed) return decision;
+  const WorkerEntry* sender = roster_.find(from);
+  if (!book_.held_by(case_id, from, sender != nullptr ? sender->name : std::string{}, attempt)) {
+    const auto& counted = entry->failed_attempts;
+    const bool late = attempt != 0 && (attempt < static_cast<std::uint32_t>(entry->attempts) ||
+                                       std::find(counted.begin(), counted.end(), attempt) != counted.end());
+    decision.not_held = !late;
+    return decision;
+  }
   const WorkerId holder = entry->stage == CaseStage::Leased ? entry->holder : WorkerId{};
   decision.leased_here = !holder.empty();
   if (!failure) {

@@ -41,6 +41,8 @@ struct OutcomeDecision {
   // The case was leased when the outcome came: work this coordinator handed out (an outcome
   // re-sent from before a restart finds its case pending, and is no measure of throughput).
   bool leased_here = false;
+  // Not taken: the case is not final, but the peer does not hold it (or not that lease).
+  bool not_held = false;
 };
 
 // Workers dropped as silent and leases taken back, found by expire().
@@ -65,10 +67,12 @@ class CaseScheduler {
   // Hands pending cases to workers with credit, in turn, lowest id first.
   std::vector<Assignment> assign();
   // An outcome for `case_id` from worker `from`; failure unset means success. `attempt` is
-  // the lease the outcome answers (0: not known): a failure of one attempt counts once,
+  // the lease the outcome answers. It is taken only from the worker that holds that lease
+  // (CaseBook::held_by): any other is Ignore, with not_held set unless it is a late one (an
+  // earlier attempt, or a failure already counted); a failure of one attempt counts once,
   // however often it is re-sent.
   OutcomeDecision on_outcome(const WorkerId& from, std::int64_t case_id, std::optional<FailureKind> failure,
-                             std::uint32_t attempt = 0);
+                             std::uint32_t attempt);
   // Drops workers silent for longer than the peer timeout and takes back
   // their cases (WorkerLost), then takes back overdue leases (Timeout).
   Expiry expire();

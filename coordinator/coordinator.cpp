@@ -36,6 +36,7 @@ CaseStanding standing_of(const storage::CaseRecord& record) {
   }
   standing.attempts = record.attempts;
   standing.last_failure = failure_kind_from_string(record.failure_kind);
+  standing.lease_worker = record.lease_worker;
   return standing;
 }
 

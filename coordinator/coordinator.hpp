@@ -43,7 +43,12 @@ struct RejectedFrames {
   std::uint64_t wrong_version = 0;
   std::uint64_t unexpected = 0;
   std::uint64_t unauthorized = 0;
-  std::uint64_t total() const { return malformed + oversized + wrong_version + unexpected + unauthorized; }
+  std::uint64_t outcomes_not_held = 0;  // outcomes for a case or lease the peer did not hold
+  std::uint64_t outcomes_invalid = 0;   // results whose metrics are not finite, negative P2P, wrong shape
+  std::uint64_t total() const {
+    return malformed + oversized + wrong_version + unexpected + unauthorized + outcomes_not_held +
+           outcomes_invalid;
+  }
 };
 
 class Coordinator {

@@ -182,6 +182,8 @@ wire::StatusReply Coordinator::Impl::status_reply() {
   r->set_wrong_version(rejected.wrong_version);
   r->set_unauthorized(rejected.unauthorized);
   r->set_unexpected(rejected.unexpected);
+  r->set_outcomes_not_held(rejected.outcomes_not_held);
+  r->set_outcomes_invalid(rejected.outcomes_invalid);
   reply.set_duplicates(duplicates);
   reply.set_front_size(static_cast<std::uint64_t>(front_size()));
   const std::optional<std::int64_t> selected = selected_case();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "coordinator/internal/coordinator_impl.hpp"
@@ -18,6 +19,9 @@ namespace {
 // coordinator queue unbounded work for one connection.
 constexpr std::uint32_t kMaxJobs = 4096;
 constexpr std::uint32_t kMaxCredit = 1024;
+// Peer text kept: a worker's name (logs, the database), and a failure's message.
+constexpr std::size_t kMaxPeerName = 128;
+constexpr std::size_t kMaxPeerMessage = 1024;
 
 std::optional<FailureKind> failure_of(const wire::CaseOutcome& outcome) {
   switch (outcome.kind()) {
@@ -34,12 +38,37 @@ std::optional<FailureKind> failure_of(const wire::CaseOutcome& outcome) {
   }
 }
 
-// A peer-given name for a log line: at most 64 characters, non-printable ones as '?'.
-std::string printable(const std::string& name) {
-  std::string out = name.substr(0, 64);
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7e) c = '?';
-  return name.size() > 64 ? out + "..." : out;
+// What a result may hold: beyond these no run of a cable gives, and a front over them (each
+// objective over the baseline's, in %) would overflow.
+constexpr double kMaxEnergyJ = 1e30;  // J, |E_VIV| and |E_drag|
+constexpr double kMaxP2PM = 1e6;      // m
+
+// Why a result cannot be stored ("" when it can): metrics finite and within bounds, one P2P
+// per sensor of the study, none negative; the solver's step and wall time finite.
+std::string invalid_result(const wire::CaseOutcome& outcome, std::size_t sensors) {
+  const wire::Metrics& m = outcome.metrics();
+  const auto bad_energy = [](double v) { return !std::isfinite(v) || std::fabs(v) > kMaxEnergyJ; };
+  const auto number = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return std::string(text);
+  };
+  if (bad_energy(m.e_viv())) return "E_VIV of " + number(m.e_viv()) + " J";
+  if (bad_energy(m.e_drag())) return "E_drag of " + number(m.e_drag()) + " J";
+  if (static_cast<std::size_t>(m.p2p_size()) != sensors)
+    return std::to_string(m.p2p_size()) + " P2P values for the study's " + std::to_string(sensors) +
+           " sensors";
+  for (int k = 0; k < m.p2p_size(); ++k) {
+    const double p = m.p2p(k);
+    if (!std::isfinite(p) || p < 0 || p > kMaxP2PM)
+      return "P2P" + std::to_string(k + 1) + " of " + number(p) +
+             " m (a peak-to-peak is finite and not negative)";
+  }
+  if (!std::isfinite(outcome.stats().dt()) || outcome.stats().dt() < 0)
+    return "a step of " + number(outcome.stats().dt()) + " s";
+  if (!std::isfinite(outcome.wall_s()) || outcome.wall_s() < 0)
+    return "a wall time of " + number(outcome.wall_s()) + " s";
+  return {};
 }
 
 // Compares two secrets in a time that does not depend on where they first differ.
@@ -122,14 +151,12 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
       const wire::Ready& ready = envelope.ready();
       if (!config.token.empty() && !same_secret(ready.token(), config.token)) {
         ++rejected.unauthorized;
-        // At most one line a second, the peer's name cut and made printable: a stranger
-        // sending Ready after Ready must not fill the disk the database is on.
-        const auto now = std::chrono::steady_clock::now();
-        if (now - last_refusal_log >= std::chrono::seconds(1)) {
-          last_refusal_log = now;
-          spdlog::warn("coordinator: refused a worker ('{}'): {} token ({} refused so far)",
+        // The peer's name cut and made printable: a stranger sending Ready after Ready must
+        // not fill the disk the database is on.
+        if (auto left_out = refusal_log.admit("token")) {
+          spdlog::warn("coordinator: refused a worker ('{}'): {} token ({} refused so far){}",
                        printable(ready.worker_name()), ready.token().empty() ? "no" : "a wrong",
-                       rejected.unauthorized);
+                       rejected.unauthorized, RefusalLog::note(*left_out));
         }
         refuse(peer, wire::REFUSAL_UNAUTHORIZED,
                ready.token().empty()
@@ -139,8 +166,9 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
       }
       const int jobs = static_cast<int>(std::min(ready.jobs(), kMaxJobs));
       const int credit = static_cast<int>(std::min(ready.credit(), kMaxCredit));
-      scheduler.worker_ready(peer, ready.worker_name(), jobs, credit);
-      spdlog::info("coordinator: worker {} ready ({} jobs, {} free)", ready.worker_name(), jobs, credit);
+      const std::string name = printable(ready.worker_name(), kMaxPeerName);
+      scheduler.worker_ready(peer, name, jobs, credit);
+      spdlog::info("coordinator: worker {} ready ({} jobs, {} free)", name, jobs, credit);
       told_complete.erase(peer);
       return;
     }
@@ -186,9 +214,9 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
 }
 
 void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOutcome& outcome) {
-  if (scheduler.knows(peer)) {
-    scheduler.add_credit(peer, static_cast<int>(std::min(outcome.credit(), kMaxCredit)));
-  } else {
+  const bool known = scheduler.knows(peer);
+  const int credit = static_cast<int>(std::min(outcome.credit(), kMaxCredit));
+  if (!known) {
     // Its slot is counted again when it answers the Rejoin with Ready.
     wire::Envelope rejoin = proto::make_envelope();
     rejoin.mutable_rejoin();
@@ -196,22 +224,44 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
   }
   acks.push_back({peer, outcome.study_key(), outcome.case_id(), outcome.attempt()});
   if (outcome.study_key() != catalog.study_key()) {
+    if (known) scheduler.add_credit(peer, credit);
     ++duplicates;
     spdlog::debug("coordinator: outcome for case {} of another study ignored", outcome.case_id());
     return;
   }
   std::optional<FailureKind> failure = failure_of(outcome);
-  std::string why = outcome.message();
-  if (!failure && static_cast<std::size_t>(outcome.metrics().p2p_size()) != catalog.sensors()) {
-    failure = FailureKind::Error;
-    why = "result with " + std::to_string(outcome.metrics().p2p_size()) + " P2P values for the study's " +
-          std::to_string(catalog.sensors()) + " sensors";
-  }
+  std::string why = printable(outcome.message(), kMaxPeerMessage);
+  // A result is checked before it can be recorded (a first result is final): what no run
+  // can give is refused, and the case goes back to the queue as an error of its holder.
+  std::string invalid;
+  if (!failure) invalid = invalid_result(outcome, catalog.sensors());
   const WorkerEntry* worker = scheduler.roster().find(peer);
-  const std::string worker_name = !outcome.worker_name().empty()
-                                      ? outcome.worker_name()
-                                      : (worker != nullptr ? worker->name : std::string{});
-  const OutcomeDecision decision = scheduler.on_outcome(peer, outcome.case_id(), failure, outcome.attempt());
+  // The name the peer announced (made printable and cut when it did), never the outcome's own.
+  const std::string worker_name = worker != nullptr ? worker->name : std::string{};
+  const OutcomeDecision decision = scheduler.on_outcome(
+      peer, outcome.case_id(), invalid.empty() ? failure : FailureKind::Error, outcome.attempt());
+  // A refused outcome gives back no credit either: it frees no slot this coordinator gave.
+  if (known && !decision.not_held) scheduler.add_credit(peer, credit);
+  if (decision.not_held) {
+    ++rejected.outcomes_not_held;
+    if (auto left_out = refusal_log.admit("not held")) {
+      spdlog::warn(
+          "coordinator: refused an outcome for case {} (attempt {}) from '{}': it does not hold "
+          "that lease ({} refused so far){}",
+          outcome.case_id(), outcome.attempt(), worker != nullptr ? worker_name : "an unknown peer",
+          rejected.outcomes_not_held, RefusalLog::note(*left_out));
+    }
+    return;
+  }
+  if (!invalid.empty() && decision.verdict != OutcomeDecision::Verdict::Ignore) {
+    ++rejected.outcomes_invalid;
+    why = "refused result: " + invalid;
+    if (auto left_out = refusal_log.admit("invalid")) {
+      spdlog::warn("coordinator: refused a result for case {} from {}: {} ({} refused so far){}",
+                   outcome.case_id(), worker_name, invalid, rejected.outcomes_invalid,
+                   RefusalLog::note(*left_out));
+    }
+  }
   const bool final_outcome = decision.verdict == OutcomeDecision::Verdict::Record ||
                              (decision.verdict == OutcomeDecision::Verdict::Setback &&
                               decision.setback.action == FailureAction::Fail);
@@ -228,7 +278,7 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
       result.metrics.p2p.assign(outcome.metrics().p2p().begin(), outcome.metrics().p2p().end());
       result.stats.steps = outcome.stats().steps();
       result.stats.dt_s = outcome.stats().dt();
-      result.stats.scheme = outcome.stats().scheme();
+      result.stats.scheme = printable(outcome.stats().scheme(), kMaxPeerName);
       result.wall_s = outcome.wall_s();
       result.worker = worker_name;
       result_events.push_back(batch.size());
@@ -238,8 +288,9 @@ void Coordinator::Impl::handle_outcome(const WorkerId& peer, const wire::CaseOut
     case OutcomeDecision::Verdict::Setback: {
       CaseSetback setback = decision.setback;
       setback.worker_name = worker_name;
-      const double t_s = setback.kind == FailureKind::Diverged ? outcome.t_diverged()
-                                                               : std::numeric_limits<double>::quiet_NaN();
+      const double t_s = setback.kind == FailureKind::Diverged && std::isfinite(outcome.t_diverged())
+                             ? outcome.t_diverged()
+                             : std::numeric_limits<double>::quiet_NaN();
       add_setback(setback, why, t_s);
       return;
     }

@@ -17,6 +17,7 @@
 
 #include "coordinator/case_scheduler.hpp"
 #include "coordinator/coordinator.hpp"
+#include "coordinator/internal/refusal_log.hpp"
 #include "coordinator/internal/study_catalog.hpp"
 #include "coordinator/rate_meter.hpp"
 #include "results/robust_study.hpp"
@@ -81,8 +82,8 @@ struct Coordinator::Impl {
 
   RateMeter rate;
   RejectedFrames rejected;
-  std::chrono::steady_clock::time_point last_refusal_log{};  // refused Readies: one log line a second
-  std::uint64_t duplicates = 0;                              // late or duplicate outcomes, and foreign ones
+  RefusalLog refusal_log;        // one line a second per kind of refusal
+  std::uint64_t duplicates = 0;  // late or duplicate outcomes, and foreign ones
   std::unordered_map<WorkerId, TimeMs> last_sent;
   std::unordered_set<WorkerId> told_complete;
   TimeMs started = 0;

@@ -75,10 +75,10 @@ TEST_F(SchedulerTest, ResultIsRecordedOnceLateAndDuplicateChangeNothing) {
   CaseScheduler s = make(2);
   s.worker_ready("A", "a:1", 1, 1);
   ASSERT_EQ(s.assign().size(), 1u);
-  EXPECT_EQ(s.on_outcome("A", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Record);
-  EXPECT_EQ(s.on_outcome("A", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Ignore);
-  EXPECT_EQ(s.on_outcome("A", 0, FailureKind::Diverged).verdict, OutcomeDecision::Verdict::Ignore);
-  EXPECT_EQ(s.on_outcome("A", 99, std::nullopt).verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.on_outcome("A", 0, std::nullopt, 1).verdict, OutcomeDecision::Verdict::Record);
+  EXPECT_EQ(s.on_outcome("A", 0, std::nullopt, 1).verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.on_outcome("A", 0, FailureKind::Diverged, 1).verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.on_outcome("A", 99, std::nullopt, 1).verdict, OutcomeDecision::Verdict::Ignore);
   EXPECT_EQ(s.counts().done, 1);
   EXPECT_EQ(s.find_case(0)->stage, CaseStage::Done);
   EXPECT_TRUE(s.roster().find("A")->leases.empty());
@@ -138,7 +138,9 @@ TEST_F(SchedulerTest, SameFailureTwiceEndsTheCaseDifferentFailuresDoNot) {
     EXPECT_EQ(given.size(), 1u);
     EXPECT_EQ(given.empty() ? -1 : given[0].case_id, expect_case);
     s.add_credit("A", 1);
-    return s.on_outcome("A", expect_case, kind).setback.action;
+    return s
+        .on_outcome("A", expect_case, kind, given.empty() ? 0u : static_cast<std::uint32_t>(given[0].attempt))
+        .setback.action;
   };
   EXPECT_EQ(run_once(0, FailureKind::Diverged), FailureAction::Requeue);
   EXPECT_EQ(run_once(0, FailureKind::Invalid), FailureAction::Requeue);
@@ -159,9 +161,10 @@ TEST_F(SchedulerTest, AttemptLimitEndsACaseWhateverTheMixOfReasons) {
   const FailureKind kinds[] = {FailureKind::Diverged, FailureKind::Invalid, FailureKind::Timeout};
   FailureAction last = FailureAction::Ignore;
   for (FailureKind kind : kinds) {
-    ASSERT_EQ(s.assign().size(), 1u);
+    auto given = s.assign();
+    ASSERT_EQ(given.size(), 1u);
     s.add_credit("A", 1);
-    last = s.on_outcome("A", 0, kind).setback.action;
+    last = s.on_outcome("A", 0, kind, static_cast<std::uint32_t>(given[0].attempt)).setback.action;
   }
   EXPECT_EQ(last, FailureAction::Fail);  // third lease reached attempt_limit = 3
 }
@@ -183,7 +186,7 @@ TEST_F(SchedulerTest, LeaseRunsOutAtItsDeadline) {
   EXPECT_TRUE(s.roster().find("A")->leases.empty());
 }
 
-TEST_F(SchedulerTest, ResultFromATakenBackWorkerCountsOnceAndFreesTheNewHolder) {
+TEST_F(SchedulerTest, ResultFromATakenBackWorkerIsRefusedAndTheNewHolderKeepsItsLease) {
   CaseScheduler s = make(1);
   s.worker_ready("A", "a:1", 1, 1);
   ASSERT_EQ(s.assign().size(), 1u);
@@ -193,15 +196,17 @@ TEST_F(SchedulerTest, ResultFromATakenBackWorkerCountsOnceAndFreesTheNewHolder) 
   auto given = s.assign();
   ASSERT_EQ(given.size(), 1u);
   EXPECT_EQ(given[0].worker, "B");
-  // A reconnected under a new routing id and delivers its result first.
+  // A reconnected under a new routing id and delivers its result of attempt 1 first: late.
   s.worker_ready("A2", "a:1", 1, 0);
-  EXPECT_EQ(s.on_outcome("A2", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Record);
-  EXPECT_TRUE(s.roster().find("B")->leases.empty());
-  EXPECT_EQ(s.on_outcome("B", 0, std::nullopt).verdict, OutcomeDecision::Verdict::Ignore);
+  const OutcomeDecision late = s.on_outcome("A2", 0, std::nullopt, 1);
+  EXPECT_EQ(late.verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_FALSE(late.not_held);  // an earlier attempt: late, not forged
+  EXPECT_EQ(s.find_case(0)->holder, "B");
+  EXPECT_EQ(s.on_outcome("B", 0, std::nullopt, 2).verdict, OutcomeDecision::Verdict::Record);
   EXPECT_EQ(s.counts().done, 1);
 }
 
-TEST_F(SchedulerTest, FailureFromAFormerHolderCountsButLeavesTheCurrentLease) {
+TEST_F(SchedulerTest, FailureFromAFormerHolderIsNotCountedAndLeavesTheCurrentLease) {
   CaseScheduler s = make(1);
   s.worker_ready("A", "a:1", 1, 1);
   ASSERT_EQ(s.assign().size(), 1u);
@@ -209,20 +214,20 @@ TEST_F(SchedulerTest, FailureFromAFormerHolderCountsButLeavesTheCurrentLease) {
   s.worker_ready("B", "b:1", 1, 1);
   s.expire();
   ASSERT_EQ(s.assign().size(), 1u);
-  auto late = s.on_outcome("A2", 0, FailureKind::Diverged);
-  EXPECT_EQ(late.setback.action, FailureAction::Counted);
+  auto late = s.on_outcome("A2", 0, FailureKind::Diverged, 1);
+  EXPECT_EQ(late.verdict, OutcomeDecision::Verdict::Ignore);
   EXPECT_EQ(s.find_case(0)->stage, CaseStage::Leased);
   EXPECT_EQ(s.find_case(0)->holder, "B");
-  // B diverges too: the second divergence ends the case.
-  EXPECT_EQ(s.on_outcome("B", 0, FailureKind::Diverged).setback.action, FailureAction::Fail);
+  // B diverges: its first divergence, so the case is run again.
+  EXPECT_EQ(s.on_outcome("B", 0, FailureKind::Diverged, 2).setback.action, FailureAction::Requeue);
 }
 
 TEST_F(SchedulerTest, ResumeKeepsFinalCasesVoidsLeasesAndRemembersTheLastFailure) {
   CaseScheduler s(policy_, [this] { return now_; });
-  s.add_case(0, {CaseStage::Done, 1, std::nullopt});
-  s.add_case(1, {CaseStage::Leased, 2, std::nullopt});
-  s.add_case(2, {CaseStage::Pending, 1, FailureKind::Diverged});
-  s.add_case(3, {CaseStage::Failed, 2, FailureKind::Invalid});
+  s.add_case(0, {CaseStage::Done, 1, std::nullopt, {}});
+  s.add_case(1, {CaseStage::Leased, 2, std::nullopt, {}});
+  s.add_case(2, {CaseStage::Pending, 1, FailureKind::Diverged, {}});
+  s.add_case(3, {CaseStage::Failed, 2, FailureKind::Invalid, {}});
   EXPECT_EQ(s.counts().done, 1);
   EXPECT_EQ(s.counts().pending, 2);
   EXPECT_EQ(s.counts().leased, 0);
@@ -234,7 +239,7 @@ TEST_F(SchedulerTest, ResumeKeepsFinalCasesVoidsLeasesAndRemembersTheLastFailure
   EXPECT_EQ(given[0].attempt, 3);  // two stored leases before this one
   EXPECT_EQ(given[1].case_id, 2);
   // Case 2 diverged once before the restart: once more ends it.
-  const OutcomeDecision second = s.on_outcome("A", 2, FailureKind::Diverged);
+  const OutcomeDecision second = s.on_outcome("A", 2, FailureKind::Diverged, 2);
   EXPECT_EQ(second.setback.action, FailureAction::Fail);
   EXPECT_TRUE(second.leased_here);
 }
@@ -243,8 +248,8 @@ TEST_F(SchedulerTest, AFailureReSentToARestartedCoordinatorCountsOnce) {
   // Case 2 was stored pending after its first lease failed (diverged): that failure is
   // counted. Its worker, not acknowledged before the crash, sends it again for attempt 1.
   CaseScheduler s(policy_, [this] { return now_; });
-  s.add_case(0, {CaseStage::Done, 1, std::nullopt});
-  s.add_case(2, {CaseStage::Pending, 1, FailureKind::Diverged});
+  s.add_case(0, {CaseStage::Done, 1, std::nullopt, {}});
+  s.add_case(2, {CaseStage::Pending, 1, FailureKind::Diverged, {}});
   s.worker_ready("A", "a:1", 1, 1);
   EXPECT_EQ(s.on_outcome("A", 2, FailureKind::Diverged, 1).verdict, OutcomeDecision::Verdict::Ignore);
   auto given = s.assign();
@@ -259,8 +264,8 @@ TEST_F(SchedulerTest, AFailureOfALeaseThatWasNeverCommittedCounts) {
   // coordinator stopped (the coordinator reads the stages before it voids the leases): the
   // failure of attempt 2 that its worker now sends is new, and the second of the limit.
   CaseScheduler s(policy_, [this] { return now_; });
-  s.add_case(0, {CaseStage::Done, 1, std::nullopt});
-  s.add_case(2, {CaseStage::Leased, 2, FailureKind::Diverged});
+  s.add_case(0, {CaseStage::Done, 1, std::nullopt, {}});
+  s.add_case(2, {CaseStage::Leased, 2, FailureKind::Diverged, "a:1"});
   s.worker_ready("A", "a:1", 1, 1);
   EXPECT_EQ(s.on_outcome("A", 2, FailureKind::Diverged, 2).setback.action, FailureAction::Fail);
 }
@@ -268,12 +273,42 @@ TEST_F(SchedulerTest, AFailureOfALeaseThatWasNeverCommittedCounts) {
 TEST_F(SchedulerTest, AnOutcomeReSentFromBeforeARestartIsRecordedButNotLeasedHere) {
   // The stored lease of case 1 was voided; its worker's result arrives before any new lease.
   CaseScheduler s(policy_, [this] { return now_; });
-  s.add_case(0, {CaseStage::Done, 1, std::nullopt});
-  s.add_case(1, {CaseStage::Leased, 1, std::nullopt});
-  s.worker_ready("A", "a:1", 1, 1);
-  const OutcomeDecision carried = s.on_outcome("A", 1, std::nullopt);
+  s.add_case(0, {CaseStage::Done, 1, std::nullopt, {}});
+  s.add_case(1, {CaseStage::Leased, 1, std::nullopt, "a:1"});
+  s.add_case(2, {CaseStage::Leased, 1, std::nullopt, "a:1"});
+  s.worker_ready("A", "a:1", 1, 0);
+  s.worker_ready("F", "f:1", 1, 0);
+  // Another name, or another attempt, is not the voided lease's worker.
+  EXPECT_TRUE(s.on_outcome("F", 1, std::nullopt, 1).not_held);
+  EXPECT_TRUE(s.on_outcome("A", 1, std::nullopt, 2).not_held);
+  const OutcomeDecision carried = s.on_outcome("A", 1, std::nullopt, 1);
   EXPECT_EQ(carried.verdict, OutcomeDecision::Verdict::Record);
   EXPECT_FALSE(carried.leased_here);
+  // Once the case is leased again, the voided lease no longer counts: its outcome is late.
+  s.add_credit("F", 1);
+  ASSERT_EQ(s.assign().size(), 1u);
+  const OutcomeDecision late = s.on_outcome("A", 2, std::nullopt, 1);
+  EXPECT_EQ(late.verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_FALSE(late.not_held);
+  EXPECT_EQ(s.find_case(2)->holder, "F");
+}
+
+TEST_F(SchedulerTest, AnOutcomeIsTakenOnlyFromTheHolderOfThatLease) {
+  CaseScheduler s = make(3);
+  s.worker_ready("A", "a:1", 1, 1);
+  s.worker_ready("F", "f:1", 1, 0);  // registered, but given nothing
+  auto given = s.assign();
+  ASSERT_EQ(given.size(), 1u);
+  // A case it was never given, a case another holds, and its own case under another attempt.
+  EXPECT_TRUE(s.on_outcome("F", 2, std::nullopt, 1).not_held);
+  EXPECT_TRUE(s.on_outcome("F", 0, std::nullopt, 1).not_held);
+  EXPECT_TRUE(s.on_outcome("F", 2, FailureKind::Diverged, 1).not_held);
+  EXPECT_TRUE(s.on_outcome("F", 2, FailureKind::Diverged, 2).not_held);
+  EXPECT_TRUE(s.on_outcome("A", 0, std::nullopt, 2).not_held);
+  EXPECT_EQ(s.counts().done, 0);
+  EXPECT_EQ(s.counts().failed, 0);
+  EXPECT_EQ(s.find_case(2)->failures[static_cast<std::size_t>(FailureKind::Diverged)], 0);
+  EXPECT_EQ(s.on_outcome("A", 0, std::nullopt, 1).verdict, OutcomeDecision::Verdict::Record);
 }
 
 }  // namespace
