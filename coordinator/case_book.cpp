@@ -38,7 +38,7 @@ void CaseBook::add(std::int64_t case_id, const CaseStanding& standing) {
   // The worker of a voided lease may still report it (it re-sends its outbox to a restarted
   // coordinator): its outcome counts until the case is leased again.
   if (standing.stage == CaseStage::Leased && !standing.lease_worker.empty() && standing.attempts > 0)
-    voided_[case_id] = {standing.lease_worker, standing.attempts};
+    ended_[case_id] = {standing.lease_worker, standing.attempts};
   auto [it, inserted] = cases_.insert_or_assign(case_id, entry);
   (void)it;
   (void)inserted;
@@ -63,18 +63,19 @@ bool CaseBook::held_by(std::int64_t case_id, const WorkerId& id, const std::stri
   if (entry->stage == CaseStage::Leased)
     return entry->holder == id && attempt == static_cast<std::uint32_t>(entry->attempts);
   if (entry->stage != CaseStage::Pending) return false;
-  auto voided = voided_.find(case_id);
-  return voided != voided_.end() && !name.empty() && voided->second.worker == name &&
-         static_cast<std::uint32_t>(voided->second.attempt) == attempt;
+  auto ended = ended_.find(case_id);
+  return ended != ended_.end() && !name.empty() && ended->second.worker == name &&
+         static_cast<std::uint32_t>(ended->second.attempt) == attempt;
 }
 
 void CaseBook::set_stage(CaseEntry& entry, std::int64_t case_id, CaseStage stage) {
-  voided_.erase(case_id);
+  ended_.erase(case_id);
   if (entry.stage == CaseStage::Pending) pending_.erase(case_id);
   if (entry.stage == CaseStage::Leased) {
     deadlines_.erase({entry.deadline, case_id});
     entry.holder.clear();
     entry.deadline = 0;
+    entry.started = false;
   }
   --counter(counts_, entry.stage);
   entry.stage = stage;
@@ -103,7 +104,45 @@ bool CaseBook::finish(std::int64_t case_id) {
 bool CaseBook::exhausted(const CaseEntry& entry, FailureKind kind) const {
   const int seen = entry.failures[slot(kind)];
   const int limit = kind == FailureKind::WorkerLost ? policy_.worker_loss_limit : policy_.same_failure_limit;
-  return seen >= limit || entry.attempts >= policy_.attempt_limit;
+  // Only what was charged counts: not the leases voided by a restart, nor those that waited
+  // in the prefetch of a worker that was lost.
+  int charged = 0;
+  for (int n : entry.failures) charged += n;
+  return seen >= limit || charged >= policy_.attempt_limit;
+}
+
+FailureAction CaseBook::take_back(std::int64_t case_id, std::optional<FailureKind> charge,
+                                  const std::string& name) {
+  auto it = cases_.find(case_id);
+  if (it == cases_.end() || it->second.stage != CaseStage::Leased) return FailureAction::Ignore;
+  CaseEntry& entry = it->second;
+  const int attempt = entry.attempts;
+  FailureAction action = FailureAction::Requeue;
+  if (charge) {
+    // Its worker may still report this lease's failure: that is the same failure, not another.
+    entry.failed_attempts.push_back(static_cast<std::uint32_t>(attempt));
+    ++entry.failures[slot(*charge)];
+    entry.last_failure = *charge;
+    if (exhausted(entry, *charge)) action = FailureAction::Fail;
+  }
+  set_stage(entry, case_id, action == FailureAction::Fail ? CaseStage::Failed : CaseStage::Pending);
+  if (action == FailureAction::Requeue && !name.empty()) ended_[case_id] = {name, attempt};
+  return action;
+}
+
+void CaseBook::mark_started(std::int64_t case_id, const WorkerId& worker, std::uint32_t attempt) {
+  auto it = cases_.find(case_id);
+  if (it == cases_.end()) return;
+  CaseEntry& entry = it->second;
+  if (entry.stage == CaseStage::Leased && entry.holder == worker &&
+      static_cast<std::uint32_t>(entry.attempts) == attempt)
+    entry.started = true;
+}
+
+void CaseBook::transfer(std::int64_t case_id, const WorkerId& from, const WorkerId& to) {
+  auto it = cases_.find(case_id);
+  if (it != cases_.end() && it->second.stage == CaseStage::Leased && it->second.holder == from)
+    it->second.holder = to;
 }
 
 FailureAction CaseBook::fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker,

@@ -37,7 +37,8 @@ struct CaseEntry {
   std::optional<FailureKind> last_failure;
   WorkerId holder;                             // when Leased
   TimeMs deadline = 0;                         // when Leased
-  std::vector<std::uint32_t> failed_attempts;  // attempts whose reported failure was counted
+  std::vector<std::uint32_t> failed_attempts;  // attempts whose failure was counted
+  bool started = false;                        // when Leased: its worker has begun to run it
 };
 
 // What to do with a case after a failure or a lost lease.
@@ -63,8 +64,9 @@ class CaseBook {
   std::optional<std::int64_t> next_pending() const;
 
   // Whether an outcome of `attempt` for the case comes from its lease holder: the worker `id`
-  // holds the case's current lease, `attempt`; or, after a restart, the case's voided lease
-  // was `attempt`, stored for a worker of that `name`, and no one has been given it since.
+  // holds the case's current lease, `attempt`; or the case's last lease, `attempt`, ended
+  // without an outcome (voided by a restart, its worker dropped as silent, run out) while
+  // held by a worker of that `name`, and no one has been given the case since.
   bool held_by(std::int64_t case_id, const WorkerId& id, const std::string& name,
                std::uint32_t attempt) const;
 
@@ -75,11 +77,22 @@ class CaseBook {
   // final). Any lease on it ends.
   bool finish(std::int64_t case_id);
 
-  // A failure reported for the case by `worker`, or (worker empty) a lease
-  // taken back by the coordinator. A second report of the same `attempt` (a worker
-  // re-sending an outcome it had no acknowledgement for) is ignored; 0 = not known.
-  FailureAction fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker,
-                     std::uint32_t attempt = 0);
+  // A failure reported for the case by `worker`. A second report of the same `attempt` (a
+  // worker re-sending an outcome it had no acknowledgement for) is ignored. The case fails
+  // when it has failed the same way too often, or been charged attempt_limit times in all.
+  FailureAction fail(std::int64_t case_id, FailureKind kind, const WorkerId& worker, std::uint32_t attempt);
+
+  // The coordinator takes back the lease of the case, held by a worker called `name`: charged
+  // as `kind` (its worker fell silent while running it, or the lease ran out), or uncharged
+  // (it waited in the prefetch of a worker that is gone). Requeue or Fail; Ignore when the
+  // case is not leased. Either way that worker may still report this lease (held_by).
+  FailureAction take_back(std::int64_t case_id, std::optional<FailureKind> charge, const std::string& name);
+
+  // The holder of the case's lease `attempt` has begun to run it (CaseStarted).
+  void mark_started(std::int64_t case_id, const WorkerId& worker, std::uint32_t attempt);
+
+  // The lease `from` holds on the case passes to `to` (the same worker on a new connection).
+  void transfer(std::int64_t case_id, const WorkerId& from, const WorkerId& to);
 
   // Leased cases whose deadline is at or before `now`, ascending deadline.
   std::vector<std::int64_t> overdue(TimeMs now) const;
@@ -91,14 +104,15 @@ class CaseBook {
   void set_stage(CaseEntry& entry, std::int64_t case_id, CaseStage stage);
   bool exhausted(const CaseEntry& entry, FailureKind kind) const;
 
-  struct VoidedLease {
-    std::string worker;  // its name, as stored
+  // A lease that ended without an outcome; its worker may still report it.
+  struct EndedLease {
+    std::string worker;  // its name
     int attempt = 0;
   };
 
   SchedulingPolicy policy_;
   std::unordered_map<std::int64_t, CaseEntry> cases_;
-  std::unordered_map<std::int64_t, VoidedLease> voided_;  // leases of a previous coordinator
+  std::unordered_map<std::int64_t, EndedLease> ended_;  // pending cases' last leases, by case
   std::set<std::int64_t> pending_;
   std::set<std::pair<TimeMs, std::int64_t>> deadlines_;  // (deadline, case id) of leased cases
   CaseCounts counts_;

@@ -12,13 +12,34 @@ void CaseScheduler::add_case(std::int64_t case_id, const CaseStanding& standing)
   book_.add(case_id, standing);
 }
 
-void CaseScheduler::worker_ready(const WorkerId& id, std::string name, int jobs, int credit) {
-  roster_.ready(id, std::move(name), jobs, credit, clock_());
+std::size_t CaseScheduler::worker_ready(const WorkerId& id, std::string name, int jobs, int credit,
+                                        std::uint64_t instance) {
+  std::set<std::int64_t> held;
+  if (std::optional<WorkerId> old = roster_.other_with_instance(id, instance)) {
+    held = roster_.remove(*old);
+    for (std::int64_t case_id : held) book_.transfer(case_id, *old, id);
+  }
+  roster_.ready(id, std::move(name), jobs, credit, clock_(), instance);
+  for (std::int64_t case_id : held) roster_.hold(id, case_id);
+  return held.size();
 }
 
 void CaseScheduler::heard_from(const WorkerId& id) { roster_.heard(id, clock_()); }
 
 void CaseScheduler::add_credit(const WorkerId& id, int cases) { roster_.add_credit(id, cases); }
+
+void CaseScheduler::case_started(const WorkerId& id, std::int64_t case_id, std::uint32_t attempt) {
+  const WorkerEntry* worker = roster_.find(id);
+  if (worker == nullptr || worker->leases.count(case_id) == 0) return;
+  int running = 0;
+  for (std::int64_t held : worker->leases) {
+    const CaseEntry* entry = book_.find(held);
+    if (entry != nullptr && entry->started) ++running;
+  }
+  // A peer that says it runs more cases than it has threads cannot make them all count.
+  if (running >= std::max(worker->jobs, 1)) return;
+  book_.mark_started(case_id, id, attempt);
+}
 
 std::vector<Assignment> CaseScheduler::assign() {
   std::vector<Assignment> out;
@@ -63,16 +84,22 @@ OutcomeDecision CaseScheduler::on_outcome(const WorkerId& from, std::int64_t cas
   if (action == FailureAction::Requeue) ++retries_;
   const WorkerEntry* worker = roster_.find(from);
   decision.verdict = OutcomeDecision::Verdict::Setback;
-  decision.setback = {case_id, *failure, action, worker != nullptr ? worker->name : std::string{},
+  decision.setback = {case_id,
+                      *failure,
+                      action,
+                      true,
+                      worker != nullptr ? worker->name : std::string{},
                       book_.find(case_id)->attempts};
   return decision;
 }
 
-CaseSetback CaseScheduler::take_back(std::int64_t case_id, FailureKind kind, const std::string& worker_name) {
-  const FailureAction action = book_.fail(case_id, kind, WorkerId{});
+CaseSetback CaseScheduler::take_back(std::int64_t case_id, std::optional<FailureKind> charge,
+                                     const std::string& worker_name) {
+  const FailureAction action = book_.take_back(case_id, charge, worker_name);
   if (action == FailureAction::Requeue) ++retries_;
   const CaseEntry* entry = book_.find(case_id);
-  return {case_id, kind, action, worker_name, entry != nullptr ? entry->attempts : 0};
+  return {case_id,     charge.value_or(FailureKind::WorkerLost), action, charge.has_value(),
+          worker_name, entry != nullptr ? entry->attempts : 0};
 }
 
 Expiry CaseScheduler::expire() {
@@ -81,7 +108,12 @@ Expiry CaseScheduler::expire() {
   for (const WorkerId& id : roster_.silent_since(now - policy_.peer_timeout_ms)) {
     const std::string name = roster_.find(id)->name;
     for (std::int64_t case_id : roster_.remove(id)) {
-      expiry.setbacks.push_back(take_back(case_id, FailureKind::WorkerLost, name));
+      const CaseEntry* entry = book_.find(case_id);
+      if (entry == nullptr || entry->stage != CaseStage::Leased) continue;
+      const bool started = entry->started;
+      CaseSetback setback =
+          take_back(case_id, started ? std::optional(FailureKind::WorkerLost) : std::nullopt, name);
+      if (setback.action != FailureAction::Ignore) expiry.setbacks.push_back(std::move(setback));
     }
     expiry.dropped.push_back(id);
   }

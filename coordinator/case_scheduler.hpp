@@ -27,6 +27,7 @@ struct CaseSetback {
   std::int64_t case_id = 0;
   FailureKind kind = FailureKind::Error;
   FailureAction action = FailureAction::Ignore;
+  bool charged = true;      // false: it waited in a lost worker's prefetch, back uncharged
   std::string worker_name;  // the worker it was with
   int attempts = 0;         // leases granted so far
 };
@@ -58,10 +59,18 @@ class CaseScheduler {
   void add_case(std::int64_t case_id, const CaseStanding& standing);
 
   // --- workers ---
-  void worker_ready(const WorkerId& id, std::string name, int jobs, int credit);
+  // A worker announces itself. A Ready on a new connection from a worker process already
+  // known on another (the same `instance`, drawn at random when the process starts: it
+  // reconnected before the coordinator noticed the old connection was gone) moves the cases
+  // it holds to the new connection; returns how many moved. Instance 0: not known.
+  std::size_t worker_ready(const WorkerId& id, std::string name, int jobs, int credit,
+                           std::uint64_t instance = 0);
   bool knows(const WorkerId& id) const { return roster_.contains(id); }
   void heard_from(const WorkerId& id);
   void add_credit(const WorkerId& id, int cases);
+  // The worker began to run a case of its lease `attempt` (CaseStarted). At most as many of
+  // a worker's cases count as started as it has solver threads.
+  void case_started(const WorkerId& id, std::int64_t case_id, std::uint32_t attempt);
 
   // --- cases ---
   // Hands pending cases to workers with credit, in turn, lowest id first.
@@ -73,9 +82,13 @@ class CaseScheduler {
   // however often it is re-sent.
   OutcomeDecision on_outcome(const WorkerId& from, std::int64_t case_id, std::optional<FailureKind> failure,
                              std::uint32_t attempt);
-  // Drops workers silent for longer than the peer timeout and takes back
-  // their cases (WorkerLost), then takes back overdue leases (Timeout).
+  // Drops workers silent for longer than the peer timeout and takes back their cases: one it
+  // had started is charged (WorkerLost); one still in its prefetch goes back uncharged. Then
+  // takes back overdue leases (Timeout).
   Expiry expire();
+  // The coordinator was not listening for `ms` (stopped, swapped out, a long commit): that
+  // time does not count as any worker's silence.
+  void excuse_silence(TimeMs ms) { roster_.excuse(ms); }
 
   // --- views ---
   const CaseCounts& counts() const { return book_.counts(); }
@@ -87,7 +100,8 @@ class CaseScheduler {
   const SchedulingPolicy& policy() const { return policy_; }
 
  private:
-  CaseSetback take_back(std::int64_t case_id, FailureKind kind, const std::string& worker_name);
+  CaseSetback take_back(std::int64_t case_id, std::optional<FailureKind> charge,
+                        const std::string& worker_name);
 
   SchedulingPolicy policy_;
   Clock clock_;

@@ -194,6 +194,15 @@ Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
 
 void Coordinator::Impl::tick() {
   const TimeMs now = scheduler.now();
+  // Silence is counted in the time this coordinator listened: after a stall (SIGSTOP, swap, a
+  // long commit) its workers' heartbeats are still queued, or they are reconnecting.
+  if (last_tick > 0 && now - last_tick > proto::kHeartbeatInterval.count()) {
+    scheduler.excuse_silence(now - last_tick);
+    spdlog::warn(
+        "coordinator: did not look at its workers for {} ms; that time is not counted as their silence",
+        now - last_tick);
+  }
+  last_tick = now;
   Expiry expiry = scheduler.expire();
   for (const WorkerId& id : expiry.dropped) {
     last_sent.erase(id);
@@ -206,7 +215,9 @@ void Coordinator::Impl::tick() {
                 config.policy.peer_timeout_ms);
   }
   for (const CaseSetback& setback : expiry.setbacks) {
-    const std::string why = setback.kind == FailureKind::WorkerLost
+    const std::string why = !setback.charged ? "worker " + setback.worker_name +
+                                                   " fell silent before it began to run it (not charged)"
+                            : setback.kind == FailureKind::WorkerLost
                                 ? "worker " + setback.worker_name + " fell silent while running it"
                                 : "lease ran out on worker " + setback.worker_name + " after " +
                                       std::to_string(config.policy.lease_duration_ms) + " ms";

@@ -15,10 +15,17 @@ namespace vivfarm::coordinator {
 
 void Coordinator::Impl::add_setback(const CaseSetback& setback, const std::string& why, double t_s) {
   switch (setback.action) {
-    case FailureAction::Requeue:
-      batch.requeue({setback.case_id, to_string(setback.kind), why});
+    case FailureAction::Requeue: {
+      // An uncharged requeue keeps the reason the case last came back (a restart seeds one
+      // failure of the stored reason), or none.
+      const CaseEntry* entry = scheduler.find_case(setback.case_id);
+      const std::string kind = setback.charged                           ? to_string(setback.kind)
+                               : entry != nullptr && entry->last_failure ? to_string(*entry->last_failure)
+                                                                         : "";
+      batch.requeue({setback.case_id, kind, why});
       spdlog::info("coordinator: case {} back to pending ({}, attempt {}): {}", setback.case_id,
-                   to_string(setback.kind), setback.attempts, why);
+                   setback.charged ? to_string(setback.kind) : "uncharged", setback.attempts, why);
+    }
       return;
     case FailureAction::Fail: {
       storage::CaseFailure failure;

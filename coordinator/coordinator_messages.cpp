@@ -138,7 +138,8 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
   if (known) scheduler.heard_from(peer);
   // With a token, work is taken only from peers whose Ready carried it: any other is asked to
   // rejoin (a worker of this study then sends Ready, with the token, and re-sends its outbox).
-  const bool work = envelope.has_outcome() || envelope.has_credit() || envelope.has_text_request();
+  const bool work = envelope.has_outcome() || envelope.has_credit() || envelope.has_text_request() ||
+                    envelope.has_started();
   if (!config.token.empty() && !known && work) {
     // Not counted: a worker of this study meets it after every coordinator restart.
     wire::Envelope rejoin = proto::make_envelope();
@@ -167,8 +168,10 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
       const int jobs = static_cast<int>(std::min(ready.jobs(), kMaxJobs));
       const int credit = static_cast<int>(std::min(ready.credit(), kMaxCredit));
       const std::string name = printable(ready.worker_name(), kMaxPeerName);
-      scheduler.worker_ready(peer, name, jobs, credit);
-      spdlog::info("coordinator: worker {} ready ({} jobs, {} free)", name, jobs, credit);
+      const std::size_t moved = scheduler.worker_ready(peer, name, jobs, credit, ready.instance());
+      spdlog::info(
+          "coordinator: worker {} ready ({} jobs, {} free{})", name, jobs, credit,
+          moved > 0 ? ", " + std::to_string(moved) + " cases kept from its previous connection" : "");
       told_complete.erase(peer);
       return;
     }
@@ -187,6 +190,11 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
     }
     case wire::Envelope::kOutcome:
       handle_outcome(peer, envelope.outcome());
+      return;
+    case wire::Envelope::kStarted:
+      // Only the holder of that lease marks it started; anything else changes nothing.
+      if (known && envelope.started().study_key() == catalog.study_key())
+        scheduler.case_started(peer, envelope.started().case_id(), envelope.started().attempt());
       return;
     case wire::Envelope::kTextRequest: {
       wire::Envelope reply = proto::make_envelope();

@@ -10,9 +10,11 @@ void WorkerRoster::enqueue(const WorkerId& id, WorkerEntry& entry) {
   turns_.push_back(id);
 }
 
-void WorkerRoster::ready(const WorkerId& id, std::string name, int jobs, int credit, TimeMs now) {
+void WorkerRoster::ready(const WorkerId& id, std::string name, int jobs, int credit, TimeMs now,
+                         std::uint64_t instance) {
   WorkerEntry& entry = workers_[id];
   entry.name = std::move(name);
+  entry.instance = instance;
   entry.jobs = jobs;
   entry.credit = credit;
   entry.last_heard = now;
@@ -27,6 +29,17 @@ const WorkerEntry* WorkerRoster::find(const WorkerId& id) const {
 void WorkerRoster::heard(const WorkerId& id, TimeMs now) {
   auto it = workers_.find(id);
   if (it != workers_.end()) it->second.last_heard = now;
+}
+
+void WorkerRoster::excuse(TimeMs ms) {
+  for (auto& [id, entry] : workers_) entry.last_heard += ms;
+}
+
+std::optional<WorkerId> WorkerRoster::other_with_instance(const WorkerId& id, std::uint64_t instance) const {
+  if (instance == 0) return std::nullopt;
+  for (const auto& [other, entry] : workers_)
+    if (other != id && entry.instance == instance) return other;
+  return std::nullopt;
 }
 
 void WorkerRoster::add_credit(const WorkerId& id, int cases) {
@@ -59,6 +72,11 @@ void WorkerRoster::spend(const WorkerId& id, std::int64_t case_id) {
 void WorkerRoster::release(const WorkerId& id, std::int64_t case_id) {
   auto it = workers_.find(id);
   if (it != workers_.end()) it->second.leases.erase(case_id);
+}
+
+void WorkerRoster::hold(const WorkerId& id, std::int64_t case_id) {
+  auto it = workers_.find(id);
+  if (it != workers_.end()) it->second.leases.insert(case_id);
 }
 
 std::vector<WorkerId> WorkerRoster::silent_since(TimeMs cutoff) const {

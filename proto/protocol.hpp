@@ -12,7 +12,9 @@ namespace vivfarm::proto {
 // Bumped on any change of meaning in proto/vivfarm.proto.
 // 2: Ready.token and REFUSAL_UNAUTHORIZED (a version-1 worker would not stop when refused).
 // 3: CaseAssignment.settings_json replaces the RunSettings message; any number of sensors.
-inline constexpr std::uint32_t kProtocolVersion = 3;
+// 4: CaseStarted (a lost worker charges only the cases it had started); outcomes only from
+//    the lease holder.
+inline constexpr std::uint32_t kProtocolVersion = 4;
 
 // Both sides send a heartbeat when they have sent nothing else for this long.
 inline constexpr std::chrono::milliseconds kHeartbeatInterval{500};

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <random>
 #include <thread>
 #include <utility>
 
@@ -32,7 +33,10 @@ std::string outcome_key(const std::string& study_key, std::int64_t case_id, std:
 Worker::Impl::Impl(WorkerConfig config_in)
     : config(std::move(config_in)),
       wake(context, zmq::socket_type::pull),
-      backoff(proto::kReconnectBackoffMin, proto::kReconnectBackoffMax) {}
+      backoff(proto::kReconnectBackoffMin, proto::kReconnectBackoffMax) {
+  std::random_device entropy;
+  while (instance == 0) instance = (std::uint64_t{entropy()} << 32) ^ entropy();
+}
 
 Expected<Worker> Worker::create(WorkerConfig config) {
   if (config.connect.empty()) return Error{"worker: no coordinator endpoint given"};
@@ -82,7 +86,10 @@ void Worker::Impl::announce() {
   ready.mutable_ready()->set_jobs(static_cast<std::uint32_t>(config.jobs));
   ready.mutable_ready()->set_credit(static_cast<std::uint32_t>(std::max(0, slots - held)));
   ready.mutable_ready()->set_token(config.token);
+  ready.mutable_ready()->set_instance(instance);
   send(ready);
+  // A coordinator that did not keep this worker's cases across the reconnect ignores these.
+  for (const auto& [key, header] : running) send_started(header);
   last_ready = std::chrono::steady_clock::now();
   for (auto& [key, entry] : outbox) {
     wire::Envelope again = proto::make_envelope();
@@ -118,7 +125,7 @@ void Worker::Impl::wait_backoff(const std::atomic<bool>& stop) {
   while (!stop.load() && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(
         std::min<std::chrono::steady_clock::duration>(kPollSlice, until - std::chrono::steady_clock::now()));
-    for (wire::CaseOutcome& outcome : pool->take_finished()) finish(std::move(outcome));
+    collect();  // no session: started cases are told with the next Ready
   }
 }
 
@@ -138,7 +145,7 @@ Status Worker::run(const std::atomic<bool>& stop) {
       zmq::message_t signal;
       while (w.wake.recv(signal, zmq::recv_flags::dontwait)) {
       }
-      for (wire::CaseOutcome& outcome : w.pool->take_finished()) w.finish(std::move(outcome));
+      w.collect();
       zmq::message_t frame;
       while (w.dealer->recv(frame, zmq::recv_flags::dontwait)) {
         // A DEALER from a ROUTER sees payload frames only; a multi-frame

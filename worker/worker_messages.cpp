@@ -162,6 +162,25 @@ void Worker::Impl::on_text(const wire::TextReply& reply) {
   for (Waiting& w : cases) dispatch_or_wait(std::move(w.assignment), w.arrived);
 }
 
+void Worker::Impl::collect() {
+  for (wire::CaseOutcome& outcome : pool->take_finished()) finish(std::move(outcome));
+  for (wire::CaseOutcome& header : pool->take_started()) {
+    const std::string key = outcome_key(header.study_key(), header.case_id(), header.attempt());
+    if (outbox.count(key) != 0) continue;  // already finished
+    send_started(header);
+    running[key] = std::move(header);
+  }
+}
+
+void Worker::Impl::send_started(const wire::CaseOutcome& header) {
+  wire::Envelope envelope = proto::make_envelope();
+  wire::CaseStarted* started = envelope.mutable_started();
+  started->set_study_key(header.study_key());
+  started->set_case_id(header.case_id());
+  started->set_attempt(header.attempt());
+  send(envelope);
+}
+
 void Worker::Impl::finish(wire::CaseOutcome outcome) {
   --held;
   switch (outcome.kind()) {
@@ -181,6 +200,7 @@ void Worker::Impl::finish(wire::CaseOutcome outcome) {
   }
   const auto now = std::chrono::steady_clock::now();
   const std::string key = outcome_key(outcome.study_key(), outcome.case_id(), outcome.attempt());
+  running.erase(key);
   outcome.set_credit(0);
   auto& entry = outbox[key];
   entry.outcome = outcome;

@@ -88,6 +88,7 @@ struct Coordinator::Impl {
   std::unordered_set<WorkerId> told_complete;
   TimeMs started = 0;
   TimeMs next_tick = 0;
+  TimeMs last_tick = 0;        // when tick() last ran
   TimeMs complete_since = -1;  // when every case first had an outcome
 };
 

@@ -89,6 +89,7 @@ TEST_F(SchedulerTest, SilentWorkerIsDroppedAfterIntervalTimesLivenessAndItsCases
   s.worker_ready("A", "a:1", 2, 2);
   s.worker_ready("B", "b:1", 1, 0);
   ASSERT_EQ(s.assign().size(), 2u);  // 0 and 1 to A
+  s.case_started("A", 0, 1);         // case 1 waits in A's prefetch
   now_ += policy_.peer_timeout_ms;   // exactly at the limit: still alive
   s.heard_from("B");
   auto none = s.expire();
@@ -101,6 +102,12 @@ TEST_F(SchedulerTest, SilentWorkerIsDroppedAfterIntervalTimesLivenessAndItsCases
   EXPECT_EQ(expiry.setbacks[0].kind, FailureKind::WorkerLost);
   EXPECT_EQ(expiry.setbacks[0].action, FailureAction::Requeue);
   EXPECT_EQ(expiry.setbacks[0].worker_name, "a:1");
+  // The case it was running is charged; the one it had not begun goes back uncharged.
+  EXPECT_TRUE(expiry.setbacks[0].charged);
+  EXPECT_EQ(expiry.setbacks[1].action, FailureAction::Requeue);
+  EXPECT_FALSE(expiry.setbacks[1].charged);
+  EXPECT_EQ(s.find_case(0)->failures[static_cast<std::size_t>(FailureKind::WorkerLost)], 1);
+  EXPECT_EQ(s.find_case(1)->failures[static_cast<std::size_t>(FailureKind::WorkerLost)], 0);
   EXPECT_FALSE(s.knows("A"));
   EXPECT_EQ(s.counts().pending, 3);
   EXPECT_EQ(s.retries(), 2);
@@ -118,7 +125,9 @@ TEST_F(SchedulerTest, CaseLostWithItsWorkerIsRetriedUpToTheLimit) {
     WorkerId id = "W";
     id += std::to_string(loss);  // (not "W" + ...: GCC 12 warns -Wrestrict on it, falsely)
     s.worker_ready(id, id, 1, 1);
-    ASSERT_EQ(s.assign().size(), 1u) << "loss " << loss;
+    auto given = s.assign();
+    ASSERT_EQ(given.size(), 1u) << "loss " << loss;
+    s.case_started(id, 0, static_cast<std::uint32_t>(given[0].attempt));
     now_ += policy_.peer_timeout_ms + 1;
     auto expiry = s.expire();
     ASSERT_EQ(expiry.setbacks.size(), 1u);
@@ -309,6 +318,97 @@ TEST_F(SchedulerTest, AnOutcomeIsTakenOnlyFromTheHolderOfThatLease) {
   EXPECT_EQ(s.counts().failed, 0);
   EXPECT_EQ(s.find_case(2)->failures[static_cast<std::size_t>(FailureKind::Diverged)], 0);
   EXPECT_EQ(s.on_outcome("A", 0, std::nullopt, 1).verdict, OutcomeDecision::Verdict::Record);
+}
+
+TEST_F(SchedulerTest, PrefetchedCasesOfALostWorkerGoBackUnchargedWhateverTheLosses) {
+  // A worker with a deep prefetch holds every case and runs one: lost twelve times (four times
+  // the loss limit), it charges only the case it was running when it said so; and a peer that
+  // takes cases and never says it began one charges nothing, however often it comes back.
+  CaseScheduler s = make(20);
+  for (int loss = 1; loss <= 12; ++loss) {
+    WorkerId id = "P";
+    id += std::to_string(loss);
+    s.worker_ready(id, id, 1, 100);
+    auto given = s.assign();
+    ASSERT_EQ(given.size(), 20u);
+    if (loss <= 2) s.case_started(id, 0, static_cast<std::uint32_t>(given[0].attempt));
+    now_ += policy_.peer_timeout_ms + 1;
+    auto expiry = s.expire();
+    ASSERT_EQ(expiry.setbacks.size(), 20u);
+  }
+  EXPECT_EQ(s.counts().failed, 0);
+  EXPECT_EQ(s.counts().pending, 20);
+  EXPECT_EQ(s.find_case(0)->failures[static_cast<std::size_t>(FailureKind::WorkerLost)], 2);
+  EXPECT_EQ(s.find_case(5)->failures[static_cast<std::size_t>(FailureKind::WorkerLost)], 0);
+}
+
+TEST_F(SchedulerTest, AWorkerCountsAsRunningNoMoreCasesThanItHasThreads) {
+  CaseScheduler s = make(10);
+  s.worker_ready("A", "a:1", 2, 10);  // two threads
+  auto given = s.assign();
+  ASSERT_EQ(given.size(), 10u);
+  for (const Assignment& a : given) s.case_started("A", a.case_id, static_cast<std::uint32_t>(a.attempt));
+  s.case_started("B", 0, 1);  // not its lease: nothing
+  now_ += policy_.peer_timeout_ms + 1;
+  int charged = 0;
+  for (const CaseSetback& setback : s.expire().setbacks) charged += setback.charged ? 1 : 0;
+  EXPECT_EQ(charged, 2);
+}
+
+TEST_F(SchedulerTest, AWorkerThatReconnectsKeepsItsCasesOnTheNewConnection) {
+  CaseScheduler s = make(3);
+  s.worker_ready("A", "a:1", 1, 2, 77);
+  auto given = s.assign();
+  ASSERT_EQ(given.size(), 2u);
+  s.case_started("A", 0, 1);
+  // Its new connection announces the same instance before the old one is found silent.
+  now_ += policy_.peer_timeout_ms / 2;
+  EXPECT_EQ(s.worker_ready("A2", "a:1", 1, 0, 77), 2u);
+  EXPECT_FALSE(s.knows("A"));
+  EXPECT_EQ(s.find_case(0)->holder, "A2");
+  EXPECT_TRUE(s.find_case(0)->started);
+  EXPECT_EQ(s.roster().find("A2")->leases.size(), 2u);
+  // Another process of the same name is another worker: it takes nothing over.
+  EXPECT_EQ(s.worker_ready("X", "a:1", 1, 0, 78), 0u);
+  EXPECT_EQ(s.on_outcome("A2", 0, std::nullopt, 1).verdict, OutcomeDecision::Verdict::Record);
+  now_ += policy_.peer_timeout_ms;
+  s.heard_from("A2");
+  s.heard_from("X");
+  EXPECT_TRUE(s.expire().setbacks.empty());
+  EXPECT_EQ(s.find_case(1)->holder, "A2");
+}
+
+TEST_F(SchedulerTest, TimeTheCoordinatorWasNotListeningIsNoWorkersSilence) {
+  CaseScheduler s = make(1);
+  s.worker_ready("A", "a:1", 1, 1);
+  ASSERT_EQ(s.assign().size(), 1u);
+  now_ += 5 * policy_.peer_timeout_ms;  // the coordinator was stopped this long
+  s.excuse_silence(5 * policy_.peer_timeout_ms);
+  EXPECT_TRUE(s.expire().dropped.empty());
+  now_ += policy_.peer_timeout_ms + 1;  // and then the worker is silent while it listens
+  EXPECT_EQ(s.expire().dropped.size(), 1u);
+}
+
+TEST_F(SchedulerTest, AWorkerDroppedAsSilentMayStillReportItsLeaseUntilTheCaseIsLeasedAgain) {
+  CaseScheduler s = make(2);
+  s.worker_ready("A", "a:1", 1, 2);
+  ASSERT_EQ(s.assign().size(), 2u);
+  s.case_started("A", 0, 1);
+  now_ += policy_.peer_timeout_ms + 1;
+  ASSERT_EQ(s.expire().setbacks.size(), 2u);
+  // It comes back on a new connection (a new instance: say it restarted) with its outcomes:
+  // case 0's divergence is counted once, beside the loss it was charged; case 1's result is taken.
+  s.worker_ready("A2", "a:1", 1, 0);
+  const OutcomeDecision diverged = s.on_outcome("A2", 0, FailureKind::Diverged, 1);
+  EXPECT_EQ(diverged.verdict, OutcomeDecision::Verdict::Ignore);  // the lease's loss was its failure
+  EXPECT_EQ(s.on_outcome("A2", 1, std::nullopt, 1).verdict, OutcomeDecision::Verdict::Record);
+  // Once a case is leased again, the old lease is late.
+  s.worker_ready("B", "b:1", 1, 1);
+  auto given = s.assign();
+  ASSERT_EQ(given.size(), 1u);
+  EXPECT_EQ(given[0].case_id, 0);
+  EXPECT_EQ(s.on_outcome("A2", 0, std::nullopt, 1).verdict, OutcomeDecision::Verdict::Ignore);
+  EXPECT_EQ(s.find_case(0)->holder, "B");
 }
 
 }  // namespace

@@ -27,11 +27,25 @@ class RawPeer {
   }
   void send_bytes(const std::string& bytes) { socket_.send(zmq::buffer(bytes), zmq::send_flags::dontwait); }
 
-  void ready(const std::string& name, std::uint32_t credit, std::uint32_t jobs = 1) {
+  void ready(const std::string& name, std::uint32_t credit, std::uint32_t jobs = 1,
+             std::uint64_t instance = 0) {
     wire::Envelope e = proto::make_envelope();
     e.mutable_ready()->set_worker_name(name);
     e.mutable_ready()->set_jobs(jobs);
     e.mutable_ready()->set_credit(credit);
+    e.mutable_ready()->set_instance(instance);
+    send(e);
+  }
+  void heartbeat() {
+    wire::Envelope e = proto::make_envelope();
+    e.mutable_heartbeat();
+    send(e);
+  }
+  void started(const std::string& study_key, std::int64_t case_id, std::uint32_t attempt) {
+    wire::Envelope e = proto::make_envelope();
+    e.mutable_started()->set_study_key(study_key);
+    e.mutable_started()->set_case_id(case_id);
+    e.mutable_started()->set_attempt(attempt);
     send(e);
   }
 

@@ -27,6 +27,13 @@ std::vector<wire::CaseOutcome> SolverPool::take_finished() {
   return out;
 }
 
+std::vector<wire::CaseOutcome> SolverPool::take_started() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<wire::CaseOutcome> out;
+  out.swap(started_);
+  return out;
+}
+
 void SolverPool::stop() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -53,7 +60,9 @@ void SolverPool::serve(int /*index*/) {
       if (cancel_.load()) return;
       job = std::move(queue_.front());
       queue_.pop_front();
+      started_.push_back(job.header);
     }
+    wake.send(zmq::str_buffer("."), zmq::send_flags::dontwait);
     const auto started = std::chrono::steady_clock::now();
     const double queued_s = std::chrono::duration<double>(started - job.arrived).count();
     // The coordinator's lease runs from the assignment, so time spent queued

@@ -34,6 +34,8 @@ class SolverPool {
 
   void submit(SolverJob job);
   std::vector<wire::CaseOutcome> take_finished();
+  // The headers (study_key, case_id, attempt) of the jobs a thread took up since the last call.
+  std::vector<wire::CaseOutcome> take_started();
   // Cancels running cases, drops queued ones and joins the threads.
   void stop();
 
@@ -48,6 +50,7 @@ class SolverPool {
   std::condition_variable ready_;
   std::deque<SolverJob> queue_;
   std::vector<wire::CaseOutcome> finished_;
+  std::vector<wire::CaseOutcome> started_;
   std::vector<std::thread> threads_;
 };
 

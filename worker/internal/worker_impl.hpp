@@ -35,6 +35,10 @@ struct Worker::Impl {
   void on_text(const wire::TextReply& reply);
   void dispatch_or_wait(wire::CaseAssignment assignment, SteadyTime arrived);
   void finish(wire::CaseOutcome outcome);
+  // Takes the finished and the newly started cases from the pool: outcomes first, so that the
+  // coordinator hears a thread is free before it hears what the thread took up next.
+  void collect();
+  void send_started(const wire::CaseOutcome& header);
   void resend_unacknowledged(SteadyTime now);
 
   struct Waiting {
@@ -60,6 +64,8 @@ struct Worker::Impl {
   int held = 0;  // cases received whose outcome has not been produced yet
   std::map<std::string, std::vector<Waiting>> awaiting;  // missing text hash -> cases
   std::map<std::string, Unacknowledged> outbox;          // outcome key -> outcome
+  std::map<std::string, wire::CaseOutcome> running;      // outcome key -> header, of started cases
+  std::uint64_t instance = 0;                            // random, the same in every session
   SteadyTime last_heard{}, last_sent{}, last_ready{};
   bool complete = false;
   std::optional<Error> fatal;
