@@ -12,8 +12,12 @@
 //   simulate  each case is really simulated (the study's deck with its
 //             overrides, t_end of a few ms) before it is answered.
 //
+// With --curve every connection is CurveZMQ, as a farm with keys runs (docs/protocol.md,
+// "Keys"): the coordinator's ZAP handler admits each connection's key, and every frame is
+// encrypted both ways; --curve both runs each row in clear and then with CURVE.
+//
 //   build/bench/coordinator_bench [--cases N] [--simulate-cases M] [--t-end S]
-//                                 [--connections 50,200] [--credit K]
+//                                 [--connections 50,200] [--credit K] [--curve off|on|both]
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -39,6 +43,7 @@
 
 #include "coordinator/coordinator.hpp"
 #include "proto/content_hash.hpp"
+#include "proto/curve_keys.hpp"
 #include "proto/frame_codec.hpp"
 #include "proto/protocol.hpp"
 #include "results/study_front.hpp"
@@ -148,10 +153,16 @@ struct DriverReport {
 // Drives `count` connections until each hears the study is complete, or
 // until every case is acknowledged (a connection whose Ready arrives after
 // the coordinator left is never told).
+// The keys of a CURVE run: the coordinator's pair and one pair every connection shares.
+struct BenchKeys {
+  vivfarm::proto::CurveKeyPair coordinator, client;
+  vivfarm::proto::CurveClientKeys client_keys() const { return {coordinator.public_key, client}; }
+};
+
 DriverReport drive(const std::string& endpoint, int first, int count, int credit, bool simulate,
                    const SolverInputs* solver, const std::string& baseline_hash,
                    const vivfarm::wire::CaseOutcome& answer, std::atomic<std::size_t>& all_acks,
-                   std::size_t cases) {
+                   std::size_t cases, const BenchKeys* keys) {
   DriverReport report;
   zmq::context_t context(1);
   std::vector<zmq::socket_t> sockets;
@@ -160,6 +171,11 @@ DriverReport drive(const std::string& endpoint, int first, int count, int credit
   for (int i = 0; i < count; ++i) {
     sockets.emplace_back(context, zmq::socket_type::dealer);
     sockets.back().set(zmq::sockopt::linger, 0);
+    if (keys != nullptr &&
+        !vivfarm::proto::apply_curve_client(sockets.back().handle(), keys->client_keys())) {
+      std::fprintf(stderr, "coordinator_bench: cannot set the CURVE keys\n");
+      std::exit(1);
+    }
     sockets.back().connect(endpoint);
     Envelope ready = vivfarm::proto::make_envelope();
     ready.mutable_ready()->set_worker_name("bench-" + std::to_string(first + i));
@@ -259,8 +275,10 @@ struct Figures {
 };
 
 Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int connections, int credit,
-                 bool simulate, const SolverInputs& solver, const vivfarm::wire::CaseOutcome& answer) {
-  const fs::path db = dir / ("bench-" + std::to_string(connections) + (simulate ? "-sim" : "") + ".db");
+                 bool simulate, const SolverInputs& solver, const vivfarm::wire::CaseOutcome& answer,
+                 const BenchKeys* keys) {
+  const fs::path db = dir / ("bench-" + std::to_string(connections) + (simulate ? "-sim" : "") +
+                             (keys != nullptr ? "-curve" : "") + ".db");
   std::vector<vivfarm::study::CaseDef> subset(study.cases.begin(),
                                               study.cases.begin() + static_cast<long>(cases));
   {
@@ -281,6 +299,10 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
     config.bind = "tcp://127.0.0.1:*";
     config.exit_when_done = true;
     config.farewell_ms = 2000;
+    if (keys != nullptr) {
+      config.curve_secret_key = keys->coordinator.secret_key;
+      config.authorized_keys = {{keys->client.public_key, "bench"}};
+    }
     auto opened = vivfarm::coordinator::Coordinator::open(config);
     if (!opened) _exit(2);
     const std::string endpoint = opened->endpoint() + "\n";
@@ -309,7 +331,7 @@ Figures run_once(const fs::path& dir, const Study& study, std::size_t cases, int
     const int count = t + 1 == kDriverThreads ? connections - per_thread * t : per_thread;
     threads.emplace_back([&, t, count] {
       reports[static_cast<std::size_t>(t)] = drive(endpoint, t * per_thread, count, credit, simulate, &solver,
-                                                   baseline_hash, answer, all_acks, cases);
+                                                   baseline_hash, answer, all_acks, cases, keys);
     });
   }
   for (auto& t : threads) t.join();
@@ -390,6 +412,7 @@ int main(int argc, char** argv) {
   double t_end = 0.002;
   std::string connection_list = "50,200";
   int credit = 2;
+  std::string curve = "off";
   app.add_option("--cases", cases, "cases per run in answer mode")->capture_default_str();
   app.add_option("--simulate-cases", simulate_cases, "cases per run in simulate mode (0 = skip)")
       ->capture_default_str();
@@ -397,6 +420,9 @@ int main(int argc, char** argv) {
   app.add_option("--connections", connection_list, "worker connections, comma separated")
       ->capture_default_str();
   app.add_option("--credit", credit, "cases in flight per connection")->capture_default_str();
+  app.add_option("--curve", curve, "CurveZMQ on every connection: off, on, or both (each row twice)")
+      ->check(CLI::IsMember({"off", "on", "both"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   spdlog::set_level(spdlog::level::warn);
 
@@ -416,18 +442,35 @@ int main(int argc, char** argv) {
 
   std::printf("coordinator_bench: %d cores, credit %d per connection, t_end %g s\n",
               static_cast<int>(std::thread::hardware_concurrency()), credit, t_end);
-  std::printf("%-9s %6s %7s %12s %10s %15s %8s %8s %10s %6s\n", "mode", "conns", "cases", "sustained/s",
-              "overall/s", "coord CPU/case", "p50 ms", "p99 ms", "solver ms", "front");
+  std::optional<BenchKeys> keys;
+  if (curve != "off") {
+    auto coordinator_pair = vivfarm::proto::new_curve_key_pair();
+    auto client_pair = vivfarm::proto::new_curve_key_pair();
+    if (!coordinator_pair || !client_pair) {
+      std::fprintf(stderr, "coordinator_bench: %s\n",
+                   (!coordinator_pair ? coordinator_pair : client_pair).error().message.c_str());
+      return 1;
+    }
+    keys = BenchKeys{*coordinator_pair, *client_pair};
+  }
+  std::vector<const BenchKeys*> transports;
+  if (curve != "on") transports.push_back(nullptr);
+  if (curve != "off") transports.push_back(&*keys);
+  std::printf("%-9s %5s %6s %7s %12s %10s %15s %8s %8s %10s %6s\n", "mode", "curve", "conns", "cases",
+              "sustained/s", "overall/s", "coord CPU/case", "p50 ms", "p99 ms", "solver ms", "front");
   for (bool simulate : {false, true}) {
     const int n = simulate ? simulate_cases : cases;
     if (n <= 0) continue;
     for (int connections : parse_list(connection_list)) {
-      const Figures f = run_once(dir, study, static_cast<std::size_t>(n) + 1, connections, credit, simulate,
-                                 solver, answer);
-      std::printf("%-9s %6d %7zu %12.0f %10.0f %12.1f us %8.2f %8.2f %10.3f %6zu\n",
-                  simulate ? "simulate" : "answer", connections, f.cases, f.sustained_per_s, f.overall_per_s,
-                  f.coordinator_cpu_us, f.latency_p50_ms, f.latency_p99_ms, f.solver_ms, f.front);
-      std::fflush(stdout);
+      for (const BenchKeys* transport : transports) {
+        const Figures f = run_once(dir, study, static_cast<std::size_t>(n) + 1, connections, credit, simulate,
+                                   solver, answer, transport);
+        std::printf("%-9s %5s %6d %7zu %12.0f %10.0f %12.1f us %8.2f %8.2f %10.3f %6zu\n",
+                    simulate ? "simulate" : "answer", transport != nullptr ? "on" : "off", connections,
+                    f.cases, f.sustained_per_s, f.overall_per_s, f.coordinator_cpu_us, f.latency_p50_ms,
+                    f.latency_p99_ms, f.solver_ms, f.front);
+        std::fflush(stdout);
+      }
     }
   }
   std::error_code ignored;

@@ -20,6 +20,7 @@
 #include "cli/output_guard.hpp"
 #include "cli/study_token.hpp"
 #include "coordinator/coordinator.hpp"
+#include "proto/curve_keys.hpp"
 #include "storage/study_db.hpp"
 
 namespace vivfarm::cli {
@@ -39,6 +40,9 @@ struct CoordinatorArgs {
   int worker_loss_limit = 3;
   std::string token_file;
   LivePageOption page;
+  std::string key;              // its CURVE secret key file
+  std::string authorized_keys;  // the public keys it admits
+  bool insecure = false;
 };
 
 // Written to a temporary name and renamed, so a reader never sees half of it.
@@ -63,6 +67,8 @@ int run_coordinator(const CoordinatorArgs& a) {
   }
   auto inputs = database_files(a.db);
   inputs.emplace_back(a.token_file, "the token file");
+  inputs.emplace_back(a.key, "the key file");
+  inputs.emplace_back(a.authorized_keys, "the authorized-keys file");
   if (const std::string why = overwrites_input("--endpoint-file", a.endpoint_file, inputs); !why.empty()) {
     std::cerr << "vivfarm coordinator: " << why << "\n";
     return kExitBadInput;
@@ -87,17 +93,54 @@ int run_coordinator(const CoordinatorArgs& a) {
     return kExitBadInput;
   }
   config.token = *token;
+  proto::CurveClientKeys page_keys;  // the live page's, with CURVE
   if (const std::string why = a.page.check(config.token, inputs); !why.empty()) {
     std::cerr << "vivfarm coordinator: " << why << "\n";
     return kExitBadInput;
   }
+  if (a.key.empty() != a.authorized_keys.empty()) {
+    std::cerr << "vivfarm coordinator: give --key and --authorized-keys together (`vivfarm keys new`)\n";
+    return kExitBadInput;
+  }
+  if (!a.key.empty()) {
+    auto keys = proto::read_secret_key_file(a.key);
+    if (!keys) {
+      std::cerr << "vivfarm coordinator: " << keys.error().message << "\n";
+      return kExitBadInput;
+    }
+    auto authorized = proto::read_authorized_keys(a.authorized_keys);
+    if (!authorized) {
+      std::cerr << "vivfarm coordinator: " << authorized.error().message << "\n";
+      return kExitBadInput;
+    }
+    config.curve_secret_key = keys->secret_key;
+    config.authorized_keys = std::move(*authorized);
+    if (!a.page.http.empty()) {
+      // The live page asks this coordinator's status socket like any client: with a key pair
+      // of its own, made for this process and admitted beside the listed ones.
+      auto page_pair = proto::new_curve_key_pair();
+      if (!page_pair) {
+        std::cerr << "vivfarm coordinator: " << page_pair.error().message << "\n";
+        return kExitFailure;
+      }
+      page_keys = {keys->public_key, *page_pair};
+      config.authorized_keys.push_back({page_pair->public_key, "the live page"});
+    }
+  } else if (!a.insecure && !coordinator::loopback_endpoint(a.bind)) {
+    std::cerr << "vivfarm coordinator: refusing to serve " << a.bind
+              << " in clear text: without keys anyone who reaches it could read the cases and forge "
+                 "results. Give --key and --authorized-keys (`vivfarm keys new`), bind a loopback address "
+                 "(tcp://127.0.0.1:PORT), or give --insecure to serve in clear on a network you trust\n";
+    return kExitBadInput;
+  }
+  config.allow_insecure = a.insecure;
   auto opened = coordinator::Coordinator::open(config);
   if (!opened) {
     std::cerr << "vivfarm " << opened.error().message << "\n";
     return kExitFailure;
   }
   coordinator::Coordinator coord = std::move(*opened);
-  auto page = a.page.start(config.token, a.db, coord.endpoint());
+  auto page = a.page.start(config.token, a.db, coord.endpoint(), page_keys);
   if (!page) {
     std::cerr << "vivfarm coordinator: " << page.error().message << "\n";
     return kExitFailure;
@@ -153,6 +196,17 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
                   "a file whose first line is the study's token: only workers that present it get cases "
                   "(default: the VIVFARM_TOKEN environment variable; neither: any worker may join)");
   args->page.add_to(cmd, true);
+  cmd->add_option(
+         "--key", args->key,
+         "its CURVE secret key file (`vivfarm keys new`): serve encrypted, admitting only the keys in "
+         "--authorized-keys")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--authorized-keys", args->authorized_keys,
+                  "the public keys (one a line, as in NAME.pub) of the workers and status clients it admits")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--insecure", args->insecure,
+                "serve in clear text, admitting any peer, on an endpoint other hosts reach (without it, only "
+                "a loopback endpoint may go without keys)");
   cmd->add_flag("--fsync", args->fsync,
                 "fsync every commit (survives power loss; default survives any process crash)");
   cmd->footer(
@@ -160,7 +214,8 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
       "resumes the study; workers reconnect by themselves.\n"
       "Exit codes: 0 stopped by SIGINT/SIGTERM or done (--exit-when-done), 1 runtime failure\n"
       "(cannot bind, study held by another coordinator, database commit failed), 2 bad input\n"
-      "(no such database, or not a vivfarm study). See docs/protocol.md.");
+      "(no such database, or not a vivfarm study; clear text beyond loopback without --insecure).\n"
+      "See docs/protocol.md and deploy/README.md (trust model).");
   cmd->callback([args, &exit_code] { exit_code = run_coordinator(*args); });
 });
 

@@ -19,6 +19,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/command_registry.hpp"
@@ -31,6 +32,7 @@
 #include "launch/local_farm.hpp"
 #include "launch/run_summary.hpp"
 #include "launch/stop_signals.hpp"
+#include "proto/curve_keys.hpp"
 #include "proto/protocol.hpp"
 #include "solver/deck/deck_override.hpp"
 #include "storage/study_db.hpp"
@@ -71,6 +73,47 @@ std::vector<study::CaseDef> case_definitions(const std::vector<storage::CaseReco
   for (const storage::CaseRecord& r : records) out.push_back(r.definition);
   return out;
 }
+
+// A private folder (0700) of this run's CURVE keys: the coordinator's pair and one pair its
+// workers and status requests share, removed when the run ends.
+class RunKeys {
+ public:
+  static Expected<RunKeys> make() {
+    std::string pattern = (fs::temp_directory_path() / "vivfarm-keys-XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr) return Error{"cannot make a private folder for the run's keys"};
+    RunKeys keys;
+    keys.dir_ = pattern;
+    for (const char* name : {"coordinator", "worker"}) {
+      auto pair = proto::new_curve_key_pair();
+      if (!pair) return pair.error();
+      if (Status written = proto::write_curve_key_files((fs::path(keys.dir_) / name).string(), *pair, false);
+          !written)
+        return written.error();
+    }
+    std::error_code ec;
+    fs::copy_file(fs::path(keys.dir_) / "worker.pub", fs::path(keys.dir_) / "authorized_keys", ec);
+    if (ec) return Error{"cannot write the run's authorized keys: " + ec.message()};
+    return keys;
+  }
+  RunKeys(RunKeys&& other) noexcept : dir_(std::exchange(other.dir_, std::string())) {}
+  RunKeys& operator=(RunKeys&&) = delete;
+  RunKeys(const RunKeys&) = delete;
+  ~RunKeys() {
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+  void hand_to(launch::FarmPlan& plan) const {
+    const fs::path d(dir_);
+    plan.coordinator_key = (d / "coordinator.key").string();
+    plan.coordinator_pub = (d / "coordinator.pub").string();
+    plan.client_key = (d / "worker.key").string();
+    plan.authorized_keys = (d / "authorized_keys").string();
+  }
+
+ private:
+  RunKeys() = default;
+  std::string dir_;
+};
 
 // Creates the study, or checks that an existing database holds this spec's study: the
 // same study built again from the spec and the files it names (its text may differ in
@@ -393,6 +436,19 @@ int run_study(const RunArgs& a_in) {
   plan.bind = a.bind;
   plan.case_wall_limit_s = a.wall_limit_s;
   plan.http = a.http;
+  // Its coordinator admits its own workers only, over CURVE (docs/protocol.md, "Keys").
+  std::optional<RunKeys> keys;
+  if (proto::curve_available()) {
+    auto made = RunKeys::make();
+    if (!made) {
+      std::cerr << "vivfarm run: " << made.error().message << "\n";
+      return kExitFailure;
+    }
+    keys.emplace(std::move(*made));
+    keys->hand_to(plan);
+  } else {
+    spdlog::warn("this libzmq has no CURVE: the farm talks in clear text on {}", a.bind);
+  }
   const launch::StopSignals signals;  // Ctrl-C stops every child first
   RunProgress progress(a);
   const auto farm = launch::run_local_farm(plan, progress, signals.requested());

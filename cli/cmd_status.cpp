@@ -14,6 +14,7 @@
 #include <string>
 
 #include "cli/command_registry.hpp"
+#include "cli/curve_options.hpp"
 #include "cli/endpoint_check.hpp"
 #include "cli/number_checks.hpp"
 #include "coordinator/status_client.hpp"
@@ -32,6 +33,7 @@ struct StatusArgs {
   std::string connect;
   bool json = false;
   double timeout_s = 5.0;
+  CurveClientArgs curve;  // --connect to a coordinator with keys
 };
 
 // "t_end 10 s, scheme auto, P2P1..3 at z -5 -10 -19 m over [0, 10] s" from the stored settings.
@@ -252,7 +254,12 @@ int status_from_db(const StatusArgs& a) {
 
 int status_live(const StatusArgs& a) {
   const auto timeout = std::chrono::milliseconds(static_cast<long long>(a.timeout_s * 1000));
-  auto reply = coordinator::request_live_status(a.connect, timeout);
+  auto keys = proto::read_client_keys(a.curve.server_key, a.curve.key);
+  if (!keys) {
+    std::cerr << "vivfarm status: " << keys.error().message << "\n";
+    return kExitBadInput;
+  }
+  auto reply = coordinator::request_live_status(a.connect, timeout, *keys);
   if (!reply) {
     std::cerr << "vivfarm status: " << reply.error().message << "\n";
     return kExitFailure;
@@ -281,6 +288,7 @@ int status_live(const StatusArgs& a) {
                               {"wrong_version", r.wrong_version()},
                               {"unexpected", r.unexpected()},
                               {"unauthorized", r.unauthorized()},
+                              {"refused_keys", r.refused_keys()},
                               {"outcomes_not_held", r.outcomes_not_held()},
                               {"outcomes_invalid", r.outcomes_invalid()}};
     out["duplicates"] = s.duplicates();
@@ -307,9 +315,11 @@ int status_live(const StatusArgs& a) {
       static_cast<unsigned long long>(r.malformed()), static_cast<unsigned long long>(r.oversized()),
       static_cast<unsigned long long>(r.wrong_version()), static_cast<unsigned long long>(r.unexpected()),
       static_cast<unsigned long long>(r.unauthorized()));
-  std::printf("            outcomes: %llu for leases not held, %llu invalid results\n",
-              static_cast<unsigned long long>(r.outcomes_not_held()),
-              static_cast<unsigned long long>(r.outcomes_invalid()));
+  std::printf(
+      "            %llu keys not authorized; outcomes: %llu for leases not held, %llu invalid results\n",
+      static_cast<unsigned long long>(r.refused_keys()),
+      static_cast<unsigned long long>(r.outcomes_not_held()),
+      static_cast<unsigned long long>(r.outcomes_invalid()));
   std::printf("  ignored   %llu late or duplicate outcomes; %llu cases retried\n",
               static_cast<unsigned long long>(s.duplicates()), static_cast<unsigned long long>(s.retries()));
   return kExitOk;
@@ -326,6 +336,7 @@ const RegisterCommand reg(50, "status", [](CLI::App& app, int& exit_code) {
       cmd->add_option("--connect", args->connect, "a running coordinator's endpoint, for its live view")
           ->check(zmq_endpoint(false));
   db->excludes(connect);
+  add_curve_client_options(cmd, args->curve);
   cmd->add_flag("--json", args->json, "print one JSON object instead of a table");
   cmd->add_option("--timeout", args->timeout_s, "s to wait for the coordinator's answer")
       ->capture_default_str()

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cli/command_registry.hpp"
+#include "cli/curve_options.hpp"
 #include "cli/endpoint_check.hpp"
 #include "cli/number_checks.hpp"
 #include "cli/output_guard.hpp"
@@ -33,6 +34,7 @@ struct WorkerArgs {
   std::string name;
   bool until_done = false;
   std::string token_file;
+  CurveClientArgs curve;
 };
 
 // What one getaddrinfo says of `host`: its error code (0 when it resolves), and whether any
@@ -90,6 +92,12 @@ int run_worker(const WorkerArgs& a) {
     return kExitBadInput;
   }
   config.token = *token;
+  auto keys = proto::read_client_keys(a.curve.server_key, a.curve.key);
+  if (!keys) {
+    std::cerr << "vivfarm worker: " << keys.error().message << "\n";
+    return kExitBadInput;
+  }
+  config.curve = *keys;
   warn_if_unresolved(a.connect);
   auto made = worker::Worker::create(config);
   if (!made) {
@@ -127,6 +135,7 @@ const RegisterCommand reg(40, "worker", [](CLI::App& app, int& exit_code) {
       "--token-file", args->token_file,
       "a file whose first line is the coordinator's token (default: the VIVFARM_TOKEN environment "
       "variable)");
+  add_curve_client_options(cmd, args->curve);
   cmd->footer(
       "The worker never touches the database. If the coordinator goes away it reconnects\n"
       "with back-off (100 ms doubling to 4 s) and re-sends outcomes not yet acknowledged.\n"

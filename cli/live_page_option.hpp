@@ -57,9 +57,11 @@ struct LivePageOption {
   }
 
   // Starts the page beside the coordinator bound at `endpoint`, says where on stdout and in
-  // url_file; nullptr when no page is asked. `check` must have passed.
+  // url_file; nullptr when no page is asked. `check` must have passed. `status_keys`: the
+  // page's own key pair, when the coordinator serves CURVE and admits it.
   Expected<std::unique_ptr<web::LiveServer>> start(const std::string& token, const std::string& db,
-                                                   const std::string& endpoint) const {
+                                                   const std::string& endpoint,
+                                                   const proto::CurveClientKeys& status_keys = {}) const {
     if (http.empty()) return std::unique_ptr<web::LiveServer>();
     auto address = web::parse_http_address(http);
     if (!address) return address.error();
@@ -68,6 +70,7 @@ struct LivePageOption {
     config.token = token;
     config.db_path = db;
     config.coordinator_endpoint = endpoint;
+    config.status_keys = status_keys;
     auto server = web::LiveServer::start(config);
     if (!server) return server.error();
     std::printf("vivfarm coordinator: live page on %s%s\n", (*server)->url().c_str(),

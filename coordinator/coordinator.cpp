@@ -105,6 +105,13 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     // backlog of 100 would make the rest wait for TCP's SYN retries.
     impl->router.set(zmq::sockopt::backlog, 4096);
     if (proto::is_ipv6_endpoint(config.bind)) impl->router.set(zmq::sockopt::ipv6, true);
+    if (Status curve = impl->set_up_curve(); !curve) return curve.error();
+    if (config.curve_secret_key.empty() && !config.allow_insecure && !loopback_endpoint(config.bind)) {
+      return Error{"coordinator: refusing to serve " + config.bind +
+                   " in clear text without keys: anyone who reaches it could read the cases and forge "
+                   "results. Give --key and --authorized-keys (`vivfarm keys new`), bind a loopback "
+                   "address, or --insecure to serve in clear on a network you trust"};
+    }
     impl->router.bind(config.bind);
     impl->endpoint = impl->router.get(zmq::sockopt::last_endpoint);
   } catch (const zmq::error_t& e) {
@@ -120,7 +127,14 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
       "coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
       "front {} designs",
       config.db_path, counts.total(), counts.done, counts.failed, counts.pending, *reset, impl->front_size());
-  spdlog::info("coordinator: listening on {}", impl->endpoint);
+  if (config.curve_secret_key.empty()) {
+    spdlog::log(loopback_endpoint(config.bind) ? spdlog::level::info : spdlog::level::warn,
+                "coordinator: listening on {} in clear text, admitting any peer{}", impl->endpoint,
+                loopback_endpoint(config.bind) ? " of this host" : " that reaches it (--insecure)");
+  } else {
+    spdlog::info("coordinator: listening on {} (CURVE, {} authorized keys)", impl->endpoint,
+                 impl->authorized.size());
+  }
   return Coordinator(std::move(impl));
 }
 
@@ -155,13 +169,14 @@ Status Coordinator::run(const std::atomic<bool>& stop) {
 }
 
 Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
-  zmq::pollitem_t item{router.handle(), 0, ZMQ_POLLIN, 0};
+  zmq::pollitem_t items[] = {{router.handle(), 0, ZMQ_POLLIN, 0}, {zap.handle(), 0, ZMQ_POLLIN, 0}};
   try {
-    zmq::poll(&item, 1, std::chrono::milliseconds(poll_timeout_ms));
+    zmq::poll(items, zap ? 2 : 1, std::chrono::milliseconds(poll_timeout_ms));
   } catch (const zmq::error_t& e) {
     if (e.num() != EINTR) throw;
     return ok_status();  // a signal: the caller checks its stop flag
   }
+  if (zap) answer_zap();
   std::size_t handled = 0;
   std::vector<zmq::message_t> frames;
   while (handled < config.max_messages_per_commit) {

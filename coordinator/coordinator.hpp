@@ -9,9 +9,11 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "base/expected.hpp"
 #include "coordinator/scheduling_policy.hpp"
+#include "proto/curve_keys.hpp"
 #include "proto/protocol.hpp"
 #include "proto/vivfarm.pb.h"
 #include "storage/study_db.hpp"
@@ -34,7 +36,17 @@ struct CoordinatorConfig {
   // outcomes, credit and text requests from any other peer are not taken (it is asked to
   // rejoin). "" = any worker that can reach the endpoint may join.
   std::string token;
+  // CURVE (docs/protocol.md, "Keys"): with a secret key the coordinator serves encrypted, and
+  // admits only peers (workers and status clients alike) whose public key is listed. Without
+  // one it speaks in clear, which it does only on a loopback endpoint unless allow_insecure.
+  std::string curve_secret_key;  // Z85; "" = clear text
+  std::vector<proto::AuthorizedKey> authorized_keys;
+  bool allow_insecure = false;  // serve in clear on an endpoint other peers can reach
 };
+
+// Whether `endpoint` is reachable from this host only: tcp on 127.0.0.0/8, [::1], localhost or
+// the interface lo; ipc and inproc.
+bool loopback_endpoint(const std::string& endpoint);
 
 // Frames refused since start, by reason (also in the live status).
 struct RejectedFrames {
@@ -43,11 +55,12 @@ struct RejectedFrames {
   std::uint64_t wrong_version = 0;
   std::uint64_t unexpected = 0;
   std::uint64_t unauthorized = 0;
+  std::uint64_t refused_keys = 0;       // handshakes of keys not in the authorized-keys file
   std::uint64_t outcomes_not_held = 0;  // outcomes for a case or lease the peer did not hold
   std::uint64_t outcomes_invalid = 0;   // results whose metrics are not finite, negative P2P, wrong shape
   std::uint64_t total() const {
-    return malformed + oversized + wrong_version + unexpected + unauthorized + outcomes_not_held +
-           outcomes_invalid;
+    return malformed + oversized + wrong_version + unexpected + unauthorized + refused_keys +
+           outcomes_not_held + outcomes_invalid;
   }
 };
 

@@ -189,6 +189,7 @@ wire::StatusReply Coordinator::Impl::status_reply() {
   r->set_wrong_version(rejected.wrong_version);
   r->set_unauthorized(rejected.unauthorized);
   r->set_unexpected(rejected.unexpected);
+  r->set_refused_keys(rejected.refused_keys);
   r->set_outcomes_not_held(rejected.outcomes_not_held);
   r->set_outcomes_invalid(rejected.outcomes_invalid);
   reply.set_duplicates(duplicates);

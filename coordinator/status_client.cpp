@@ -8,13 +8,15 @@
 namespace vivfarm::coordinator {
 
 Expected<wire::StatusReply> request_live_status(const std::string& endpoint,
-                                                std::chrono::milliseconds timeout) {
+                                                std::chrono::milliseconds timeout,
+                                                const proto::CurveClientKeys& keys) {
   try {
     zmq::context_t context(1);
     zmq::socket_t socket(context, zmq::socket_type::dealer);
     socket.set(zmq::sockopt::linger, 0);
     socket.set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);
     if (proto::is_ipv6_endpoint(endpoint)) socket.set(zmq::sockopt::ipv6, true);
+    if (!proto::apply_curve_client(socket.handle(), keys)) throw zmq::error_t();
     socket.connect(endpoint);
     wire::Envelope request = proto::make_envelope();
     request.mutable_status_request();
@@ -42,8 +44,10 @@ Expected<wire::StatusReply> request_live_status(const std::string& endpoint,
       }
       // Anything else (a heartbeat) is not the answer; keep waiting.
     }
-    return Error{"no coordinator answered at " + endpoint + " within " + std::to_string(timeout.count()) +
-                 " ms"};
+    return Error{
+        "no coordinator answered at " + endpoint + " within " + std::to_string(timeout.count()) + " ms" +
+        (keys.enabled() ? " (over CURVE: is this its public key, and is this side's key authorized?)"
+                        : " (a coordinator with keys answers only a client with --server-key and --key)")};
   } catch (const zmq::error_t& e) {
     return Error{"status request to " + endpoint + ": " + e.what()};
   }

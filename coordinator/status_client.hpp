@@ -7,11 +7,14 @@
 #include <string>
 
 #include "base/expected.hpp"
+#include "proto/curve_keys.hpp"
 #include "proto/vivfarm.pb.h"
 
 namespace vivfarm::coordinator {
 
+// With `keys` enabled, over CURVE: the coordinator must list keys.own's public key.
 Expected<wire::StatusReply> request_live_status(const std::string& endpoint,
-                                                std::chrono::milliseconds timeout);
+                                                std::chrono::milliseconds timeout,
+                                                const proto::CurveClientKeys& keys = {});
 
 }  // namespace vivfarm::coordinator

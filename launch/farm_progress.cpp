@@ -6,9 +6,11 @@
 
 namespace vivfarm::launch {
 
-Expected<FarmProgress> ask_progress(const std::string& endpoint, std::chrono::milliseconds timeout) {
+Expected<FarmProgress> ask_progress(const std::string& endpoint, std::chrono::milliseconds timeout,
+                                    const proto::CurveClientKeys* keys) {
   try {
-    const auto reply = coordinator::request_live_status(endpoint, timeout);
+    const auto reply = coordinator::request_live_status(endpoint, timeout,
+                                                        keys != nullptr ? *keys : proto::CurveClientKeys{});
     if (!reply) return reply.error();
     FarmProgress p;
     p.cases_total = reply->cases_total();

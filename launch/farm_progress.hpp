@@ -8,6 +8,10 @@
 
 #include "base/expected.hpp"
 
+namespace vivfarm::proto {
+struct CurveClientKeys;
+}  // namespace vivfarm::proto
+
 namespace vivfarm::launch {
 
 struct FarmProgress {
@@ -21,7 +25,9 @@ struct FarmProgress {
   bool complete() const { return done + failed >= cases_total; }
 };
 
-// Asks the coordinator at `endpoint`; an error when it does not answer within `timeout`.
-Expected<FarmProgress> ask_progress(const std::string& endpoint, std::chrono::milliseconds timeout);
+// Asks the coordinator at `endpoint` (over CURVE with `keys`); an error when it does not answer
+// within `timeout`.
+Expected<FarmProgress> ask_progress(const std::string& endpoint, std::chrono::milliseconds timeout,
+                                    const proto::CurveClientKeys* keys = nullptr);
 
 }  // namespace vivfarm::launch

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "coordinator/status_client.hpp"
 #include "launch/child_log.hpp"
 #include "launch/child_process.hpp"
 
@@ -42,11 +43,17 @@ std::vector<std::string> coordinator_args(const FarmPlan& plan, const std::strin
   if (!plan.http.empty()) {
     args.insert(args.end(), {"--http", plan.http, "--http-url-file", http_url_file_of(plan.db)});
   }
+  if (!plan.coordinator_key.empty())
+    args.insert(args.end(), {"--key", plan.coordinator_key, "--authorized-keys", plan.authorized_keys});
   return args;
 }
 
 std::vector<std::string> worker_args(const FarmPlan& plan, const std::string& endpoint) {
-  return {"worker", "--connect", endpoint, "--jobs", std::to_string(plan.jobs), "--until-done"};
+  std::vector<std::string> args{"worker",      "--connect", endpoint, "--jobs", std::to_string(plan.jobs),
+                                "--until-done"};
+  if (!plan.client_key.empty())
+    args.insert(args.end(), {"--server-key", plan.coordinator_pub, "--key", plan.client_key});
+  return args;
 }
 
 class LocalFarm {
@@ -85,6 +92,7 @@ class LocalFarm {
   std::vector<std::string> worker_args_;
   int restarts_left_ = 0;
   FarmOutcome outcome_;
+  proto::CurveClientKeys keys_;  // for status requests
 };
 
 // The endpoint once the coordinator has written it (tcp://...:* picks a port); nullopt
@@ -111,6 +119,11 @@ std::optional<std::string> LocalFarm::wait_for_endpoint() {
 }
 
 Expected<FarmOutcome> LocalFarm::run() {
+  if (!plan_.client_key.empty()) {
+    auto keys = proto::read_client_keys(plan_.coordinator_pub, plan_.client_key);
+    if (!keys) return keys.error();
+    keys_ = *keys;
+  }
   auto coordinator = ChildProcess::start(plan_.program, coordinator_args(plan_, endpoint_file_), log_.fd());
   if (!coordinator) return coordinator.error();
   coordinator_ = std::move(*coordinator);
@@ -154,7 +167,7 @@ Expected<FarmOutcome> LocalFarm::run() {
     }
     if (!to_confirm.empty()) {
       // Unanswered (a busy coordinator): asked again on the next pass.
-      if (const auto p = ask_progress(*endpoint, kConfirmTimeout); p) {
+      if (const auto p = ask_progress(*endpoint, kConfirmTimeout, &keys_); p) {
         for (const std::size_t i : to_confirm) {
           if (p->complete()) {
             ++told_done;
@@ -170,7 +183,7 @@ Expected<FarmOutcome> LocalFarm::run() {
     const bool any_running =
         std::any_of(workers_.begin(), workers_.end(), [](const ChildProcess& w) { return w.running(); });
     if (!any_running && told_done == 0 && to_confirm.empty()) return finish(FarmEnd::workers_used_up);
-    if (const auto p = ask_progress(*endpoint, kProgressTimeout); p) observer_.progress(*p);
+    if (const auto p = ask_progress(*endpoint, kProgressTimeout, &keys_); p) observer_.progress(*p);
     std::this_thread::sleep_for(plan_.limits.poll);
   }
   // Workers leave by themselves once told the study is complete; after a coordinator that

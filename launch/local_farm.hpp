@@ -39,6 +39,10 @@ struct FarmPlan {
   std::string bind = "tcp://127.0.0.1:*";
   std::optional<double> case_wall_limit_s;  // s; the coordinator's default when none
   std::string http;                         // the coordinator's live page, `--http` ADDR:PORT; "" = none
+  // CURVE key files (a private folder's): the coordinator serves with coordinator_key and admits
+  // the keys in authorized_keys; the workers and this supervisor's status requests use
+  // coordinator_pub and client_key. All "" = clear text.
+  std::string coordinator_key, coordinator_pub, client_key, authorized_keys;
   FarmLimits limits;
 };
 

@@ -9,5 +9,5 @@ protobuf_generate(TARGET vivfarm_proto_schema LANGUAGE cpp
 target_include_directories(vivfarm_proto_schema SYSTEM PUBLIC ${PROJECT_BINARY_DIR})
 target_link_libraries(vivfarm_proto_schema PUBLIC protobuf::libprotobuf)
 
-add_library(vivfarm_proto STATIC frame_codec.cpp content_hash.cpp)
-target_link_libraries(vivfarm_proto PUBLIC vivfarm_base vivfarm_proto_schema PRIVATE vivfarm_warnings)
+add_library(vivfarm_proto STATIC frame_codec.cpp content_hash.cpp curve_keys.cpp)
+target_link_libraries(vivfarm_proto PUBLIC vivfarm_base vivfarm_proto_schema cppzmq PRIVATE vivfarm_warnings)

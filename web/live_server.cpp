@@ -163,7 +163,7 @@ struct LiveServer::Impl {
     CoordinatorReading live;
     live.endpoint = config.coordinator_endpoint;
     auto reply = coordinator::request_live_status(local_endpoint_of(config.coordinator_endpoint),
-                                                  config.status_timeout);
+                                                  config.status_timeout, config.status_keys);
     if (reply) {
       live.reply = std::move(*reply);
     } else {

@@ -20,15 +20,17 @@
 #include <string>
 
 #include "base/expected.hpp"
+#include "proto/curve_keys.hpp"
 #include "web/http_address.hpp"
 
 namespace vivfarm::web {
 
 struct LiveServerConfig {
-  HttpAddress address;               // where to listen; port 0 takes a free port
-  std::string token;                 // the study's shared secret; "" = none
-  std::string db_path;               // the study database, opened read-only
-  std::string coordinator_endpoint;  // the coordinator's bound endpoint (Coordinator::endpoint())
+  HttpAddress address;                 // where to listen; port 0 takes a free port
+  std::string token;                   // the study's shared secret; "" = none
+  std::string db_path;                 // the study database, opened read-only
+  std::string coordinator_endpoint;    // the coordinator's bound endpoint (Coordinator::endpoint())
+  proto::CurveClientKeys status_keys;  // when the coordinator serves CURVE: a key pair it admits
   std::chrono::milliseconds status_timeout{1000};  // for the coordinator's answer
   std::chrono::milliseconds max_age{1000};         // a document is served again for this long
 };

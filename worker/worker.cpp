@@ -75,6 +75,7 @@ void Worker::Impl::open_session() {
   dealer->set(zmq::sockopt::linger, 0);
   dealer->set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);
   if (proto::is_ipv6_endpoint(config.connect)) dealer->set(zmq::sockopt::ipv6, true);
+  if (!proto::apply_curve_client(dealer->handle(), config.curve)) throw zmq::error_t();
   dealer->connect(config.connect);
   last_heard = std::chrono::steady_clock::now();
   announce();

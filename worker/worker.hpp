@@ -11,18 +11,20 @@
 #include <string>
 
 #include "base/expected.hpp"
+#include "proto/curve_keys.hpp"
 #include "worker/case_runner.hpp"
 
 namespace vivfarm::worker {
 
 struct WorkerConfig {
-  std::string connect;      // coordinator endpoint, tcp://HOST:PORT
-  int jobs = 1;             // solver threads
-  int prefetch = 1;         // cases held beyond `jobs`, so no thread waits a round trip
-  std::string name;         // in logs and the database; "" = host:pid
-  bool until_done = false;  // return from run() when the coordinator says the study is complete
-  CaseRunner runner;        // empty = solver_case_runner()
-  std::string token;        // the coordinator's shared secret, when it has one
+  std::string connect;           // coordinator endpoint, tcp://HOST:PORT
+  int jobs = 1;                  // solver threads
+  int prefetch = 1;              // cases held beyond `jobs`, so no thread waits a round trip
+  std::string name;              // in logs and the database; "" = host:pid
+  bool until_done = false;       // return from run() when the coordinator says the study is complete
+  CaseRunner runner;             // empty = solver_case_runner()
+  std::string token;             // the coordinator's shared secret, when it has one
+  proto::CurveClientKeys curve;  // the coordinator's public key and this worker's key pair; empty = clear
 };
 
 struct WorkerCounters {

@@ -42,6 +42,12 @@ struct Coordinator::Impl {
   Status serve_once(int poll_timeout_ms);
   void tick();
 
+  // --- admission (coordinator_admission.cpp) ---
+  // With a secret key: the ZAP handler, and the ROUTER as a CURVE server. Before bind.
+  Status set_up_curve();
+  // Answers every waiting ZAP request: admitted only a CURVE key in `authorized`.
+  void answer_zap();
+
   // --- messages (coordinator_messages.cpp) ---
   void receive(std::vector<zmq::message_t>& frames);
   void handle(const WorkerId& peer, const wire::Envelope& envelope);
@@ -71,6 +77,8 @@ struct Coordinator::Impl {
 
   zmq::context_t context{1};
   zmq::socket_t router;
+  zmq::socket_t zap;                                        // the ZAP handler (REP), when CURVE is on
+  std::unordered_map<std::string, std::string> authorized;  // public key bytes -> its name
   std::string endpoint;
 
   // What the current batch will commit, and what to send once it is committed.

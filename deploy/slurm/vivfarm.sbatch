@@ -35,6 +35,11 @@
 #   VIVFARM_PORT        TCP port of the coordinator (default: * = a free port)
 #   VIVFARM_TOKEN       the secret the job's workers present (default: 128 random bits
 #                       drawn for the job; docs/protocol.md, "Token")
+#   VIVFARM_KEY_DIR     where the job makes its private folder of CURVE keys (default: the
+#                       submit folder; every node of the job must see it)
+#   VIVFARM_AUTHORIZED_KEYS  a file of more public keys the coordinator admits (yours, to
+#                       watch it with `vivfarm status --connect` from another host)
+#   VIVFARM_INSECURE    1: no keys, clear text on the network (--insecure); default 0
 #   VIVFARM_WORKERS     worker tasks (default: SLURM_NTASKS)
 #   VIVFARM_JOBS        solver threads per worker (default: SLURM_CPUS_PER_TASK, else 1)
 #   VIVFARM_LOG_DIR     folder of the coordinator's log (default: the submit folder)
@@ -83,6 +88,8 @@ cpus_per_task=${SLURM_CPUS_PER_TASK:-1}
 jobs=${VIVFARM_JOBS:-$cpus_per_task}
 log_dir=${VIVFARM_LOG_DIR:-$submit_dir}
 log_level=${VIVFARM_LOG_LEVEL:-info}
+key_dir=${VIVFARM_KEY_DIR:-$submit_dir}/vivfarm-$job_id-keys
+server_key_file=$db.server-key     # the coordinator's public key, for `vivfarm status --connect`
 # A whole number, read in base 10 (a leading 0 must not make it octal).
 whole() {
   case $2 in '' | *[!0-9]*) fail "$1=$2: not a whole number" 2 ;; esac
@@ -169,7 +176,9 @@ on_exit() {
   rm -f "$bound_file"
   if [ -f "$endpoint_file" ] && [ "$(cat "$endpoint_file" 2> /dev/null)" = "${worker_endpoint:-}" ]; then
     rm -f "$endpoint_file"
+    [ -z "${made_keys:-}" ] || rm -f "$server_key_file"
   fi
+  [ -z "${made_keys:-}" ] || rm -rf "$key_dir"
 }
 trap on_exit EXIT
 # scancel --batch --signal=TERM, or the time limit coming (--signal=B:TERM@120):
@@ -200,9 +209,38 @@ if [ -z "${VIVFARM_TOKEN:-}" ]; then
   VIVFARM_TOKEN=$(od -An -N16 -tx1 /dev/urandom | tr -d ' \n') || fail "cannot draw a token from /dev/urandom"
 fi
 export VIVFARM_TOKEN
+# The job's CURVE keys (docs/protocol.md, "Keys"): the traffic is encrypted and the
+# coordinator admits only the keys it lists, the job's own workers' (one pair they share)
+# and VIVFARM_AUTHORIZED_KEYS. The secret keys live in a folder only this user can open,
+# on a file system the workers' nodes see, removed when the job ends.
+curve_server=()
+curve_client=()
+case ${VIVFARM_INSECURE:-0} in
+  1)
+    say "VIVFARM_INSECURE=1: no keys; cases and results cross the network in clear text"
+    curve_server=(--insecure) ;;
+  0)
+    rm -rf "$key_dir"
+    (umask 077 && mkdir -p "$key_dir") || fail "cannot make the job's key folder $key_dir"
+    made_keys=1
+    chmod 700 "$key_dir"
+    for pair in coordinator worker; do
+      "$bin" keys new "$key_dir/$pair" > /dev/null ||
+        fail "cannot make the job's CURVE keys in $key_dir (VIVFARM_INSECURE=1 runs without them)"
+    done
+    (umask 077 && cp "$key_dir/worker.pub" "$key_dir/authorized_keys") || fail "cannot write $key_dir/authorized_keys"
+    if [ -n "${VIVFARM_AUTHORIZED_KEYS:-}" ]; then
+      cat "$VIVFARM_AUTHORIZED_KEYS" >> "$key_dir/authorized_keys" ||
+        fail "cannot read VIVFARM_AUTHORIZED_KEYS=$VIVFARM_AUTHORIZED_KEYS" 2
+    fi
+    curve_server=(--key "$key_dir/coordinator.key" --authorized-keys "$key_dir/authorized_keys")
+    curve_client=(--server-key "$key_dir/coordinator.pub" --key "$key_dir/worker.key")
+    say "CURVE keys of the job in $key_dir" ;;
+  *) fail "VIVFARM_INSECURE=$VIVFARM_INSECURE: 0 or 1" 2 ;;
+esac
 "$bin" --log-level "$log_level" coordinator --db "$db" --bind "tcp://$bind_addr:$port" \
-  --exit-when-done --endpoint-file "$bound_file" ${coordinator_extra[@]+"${coordinator_extra[@]}"} \
-  < /dev/null >> "$coordinator_log" 2>&1 &
+  --exit-when-done --endpoint-file "$bound_file" ${curve_server[@]+"${curve_server[@]}"} \
+  ${coordinator_extra[@]+"${coordinator_extra[@]}"} < /dev/null >> "$coordinator_log" 2>&1 &
 coordinator_pid=$!
 say "coordinator pid $coordinator_pid, log $coordinator_log"
 
@@ -236,6 +274,9 @@ the compute nodes (pick the interface of the network they share);" ;;
 esac
 # 0600: the port is no secret (it is in the logs), but there is no need to publish it.
 (umask 077 && rm -f "$endpoint_file" && echo "$worker_endpoint" > "$endpoint_file")
+if [ -n "${made_keys:-}" ]; then
+  (umask 077 && rm -f "$server_key_file" && cp "$key_dir/coordinator.pub" "$server_key_file")
+fi
 say "coordinator listening on $bound; workers connect to $worker_endpoint"
 
 start_workers() {
@@ -243,7 +284,7 @@ start_workers() {
   srun --ntasks="$workers" --cpus-per-task="$cpus_per_task" --exact --label --kill-on-bad-exit=0 --export=ALL \
     --job-name="$step_name" \
     "$bin" --log-level "$log_level" worker --connect "$worker_endpoint" --jobs "$jobs" --until-done \
-    < /dev/null &
+    ${curve_client[@]+"${curve_client[@]}"} < /dev/null &
   workers_pid=$!
   say "worker step started (srun pid $workers_pid)"
 }
@@ -252,7 +293,8 @@ start_workers
 # A worker that cannot reach the coordinator retries for ever: make sure one joins.
 workers_joined() {
   local live
-  live=$("$bin" status --connect "$status_endpoint" --json --timeout 5 2> /dev/null) || return 1
+  live=$("$bin" status --connect "$status_endpoint" --json --timeout 5 ${curve_client[@]+"${curve_client[@]}"} \
+    2> /dev/null) || return 1
   case $live in *'"workers_alive": '[1-9]*) return 0 ;; *) return 1 ;; esac
 }
 no_worker_joined() {

@@ -64,7 +64,7 @@ TEST(CoordinatorWorker, WholeStudyRecordsEveryCaseOnceAndKeepsTheExactFront) {
 
   std::atomic<bool> stop_coordinator{false}, stop_worker{false};
   Runner coordinator_run([&] { return coord.run(stop_coordinator); });
-  auto made = worker::Worker::create({endpoint, 2, 1, "w-test", true, {}, {}});
+  auto made = worker::Worker::create({endpoint, 2, 1, "w-test", true, {}, {}, {}});
   ASSERT_TRUE(made) << made.error().message;
   worker::Worker w = std::move(*made);
   Runner worker_run([&] { return w.run(stop_worker); });
@@ -122,7 +122,7 @@ TEST(CoordinatorWorker, AStudyRunsOverIPv6) {
   auto status = coordinator::request_live_status(endpoint, std::chrono::milliseconds(5000));
   ASSERT_TRUE(status) << status.error().message;
   EXPECT_EQ(status->cases_total(), 3u);  // the baseline and 2 designs
-  auto made = worker::Worker::create({endpoint, 1, 1, "w-ipv6", true, {}, {}});
+  auto made = worker::Worker::create({endpoint, 1, 1, "w-ipv6", true, {}, {}, {}});
   ASSERT_TRUE(made) << made.error().message;
   worker::Worker w = std::move(*made);
   Runner worker_run([&] { return w.run(stop_worker); });
@@ -169,7 +169,7 @@ TEST(CoordinatorWorker, WithoutAWallLimitALeaseHasNoDeadlineToSpeakOf) {
   coordinator::Coordinator coord = std::move(*opened);
   std::atomic<bool> stop_coordinator{false}, stop_worker{false};
   Runner coordinator_run([&] { return coord.run(stop_coordinator); });
-  auto made = worker::Worker::create({coord.endpoint(), 1, 1, "w-nolimit", true, {}, {}});
+  auto made = worker::Worker::create({coord.endpoint(), 1, 1, "w-nolimit", true, {}, {}, {}});
   ASSERT_TRUE(made) << made.error().message;
   worker::Worker w = std::move(*made);
   Runner worker_run([&] { return w.run(stop_worker); });
@@ -224,7 +224,7 @@ TEST(CoordinatorWorker, WithATokenOnlyAWorkerThatPresentsItGivesOutcomes) {
 
   // Workers with a wrong token, and with none, are refused and stop with an error.
   for (const std::string& token : {std::string("guess"), std::string()}) {
-    auto made = worker::Worker::create({endpoint, 1, 1, "w-" + token, false, {}, token});
+    auto made = worker::Worker::create({endpoint, 1, 1, "w-" + token, false, {}, token, {}});
     ASSERT_TRUE(made) << made.error().message;
     worker::Worker w = std::move(*made);
     Runner refused([&] { return w.run(stop_worker); });
@@ -262,7 +262,7 @@ TEST(CoordinatorWorker, WithATokenOnlyAWorkerThatPresentsItGivesOutcomes) {
   EXPECT_TRUE(answer.envelope.has_rejoin()) << "asked to rejoin, not acknowledged";
 
   // The worker with the token runs the whole study; every result is its own.
-  auto made = worker::Worker::create({endpoint, 1, 1, "w-good", true, {}, "s3cret"});
+  auto made = worker::Worker::create({endpoint, 1, 1, "w-good", true, {}, "s3cret", {}});
   ASSERT_TRUE(made) << made.error().message;
   worker::Worker good = std::move(*made);
   Runner good_run([&] { return good.run(stop_worker); });

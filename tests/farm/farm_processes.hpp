@@ -20,13 +20,14 @@ constexpr auto kListenBound = std::chrono::seconds(30);
 // returns the endpoint it bound ("" if it did not come up in time).
 inline std::string start_coordinator(ChildProcess& child, const std::filesystem::path& db,
                                      const std::string& bind, const std::filesystem::path& log,
-                                     bool exit_when_done = true) {
+                                     bool exit_when_done = true, const std::vector<std::string>& more = {}) {
   const std::filesystem::path endpoint_file = db.string() + ".test-endpoint";
   std::error_code ignored;
   std::filesystem::remove(endpoint_file, ignored);
   std::vector<std::string> args{"coordinator",         "--db", db.string(), "--bind", bind, "--endpoint-file",
                                 endpoint_file.string()};
   if (exit_when_done) args.push_back("--exit-when-done");
+  args.insert(args.end(), more.begin(), more.end());
   child.start(args, log);
   std::string endpoint;
   EXPECT_TRUE(wait_for(

@@ -10,14 +10,17 @@
 
 #include <zmq.hpp>
 
+#include "proto/curve_keys.hpp"
 #include "proto/frame_codec.hpp"
 
 namespace vivfarm::farm_test {
 
 class RawPeer {
  public:
-  RawPeer(zmq::context_t& context, const std::string& endpoint) : socket_(context, zmq::socket_type::dealer) {
+  RawPeer(zmq::context_t& context, const std::string& endpoint, const proto::CurveClientKeys& keys = {})
+      : socket_(context, zmq::socket_type::dealer) {
     socket_.set(zmq::sockopt::linger, 0);
+    proto::apply_curve_client(socket_.handle(), keys);
     socket_.connect(endpoint);
   }
 

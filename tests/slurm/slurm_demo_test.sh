@@ -7,7 +7,10 @@
 # 2. creates the study from SPEC, submits it with sbatch (coordinator bound to the
 #    interface lo, a VIVFARM_HOST that must be ignored) and, once some but not all
 #    cases are recorded, stops it the clean way, `scancel --batch --signal=TERM`
-#    (the time limit's path): the workers stop by themselves, srun kills nothing;
+#    (the time limit's path): the workers stop by themselves, srun kills nothing.
+#    The job runs encrypted: the script made CURVE keys in a private folder (0700,
+#    secret keys 0600), the coordinator admits only its workers' key, and a status
+#    client without the job's keys gets no answer; the folder is gone after the job;
 # 3. submits a job whose workers are told an endpoint they cannot reach, with a
 #    short VIVFARM_JOIN_TIMEOUT: it must stop with exit code 2, naming that endpoint;
 # 4. submits the same job again with no VIVFARM_HOST/BIND_ADDR (bind *, `hostname`),
@@ -91,7 +94,7 @@ say "study of $cases cases in $db; $tasks worker tasks per job"
 # coordinator listens on every interface and workers use `hostname`, which
 # local-cluster.sh start has checked is in /etc/hosts (127.0.0.1).
 unset VIVFARM_HOST VIVFARM_BIND_ADDR VIVFARM_PORT VIVFARM_JOIN_TIMEOUT
-export VIVFARM_DB=$db VIVFARM_BIN=$bin VIVFARM_LOG_DIR=$work VIVFARM_WORKER_GRACE=10
+export VIVFARM_DB=$db VIVFARM_BIN=$bin VIVFARM_LOG_DIR=$work VIVFARM_KEY_DIR=$work VIVFARM_WORKER_GRACE=10
 
 # submit [VAR=VALUE...]: the study's job, with these settings on top of the environment.
 submit() {
@@ -139,6 +142,20 @@ until [ "$(done_count)" -ge 2 ] && grep -q "a worker joined the coordinator" "$o
 done
 mode=$(stat -c %a "$db.endpoint" 2> /dev/null) || fail "job $job1 wrote no $db.endpoint"
 [ "$mode" = 600 ] || fail "$db.endpoint has mode $mode, not 600"
+keys1=$work/vivfarm-$job1-keys
+mode=$(stat -c %a "$keys1" 2> /dev/null) || fail "job $job1 made no key folder $keys1"
+[ "$mode" = 700 ] || fail "$keys1 has mode $mode, not 700"
+for f in coordinator.key worker.key; do
+  mode=$(stat -c %a "$keys1/$f" 2> /dev/null) || fail "job $job1 has no $keys1/$f"
+  [ "$mode" = 600 ] || fail "$keys1/$f has mode $mode, not 600"
+done
+grep -q "listening on tcp://127\.0\.0\.1:[0-9]* (CURVE, 1 authorized keys)" "$work/vivfarm-$job1-coordinator.log" ||
+  fail "job $job1's coordinator does not serve CURVE with its workers' key only"
+endpoint1=$(cat "$db.endpoint")
+"$bin" status --connect "$endpoint1" --json --timeout 2 > /dev/null 2>&1 &&
+  fail "job $job1's coordinator answered a status client without keys"
+"$bin" status --connect "$endpoint1" --json --timeout 10 --server-key "$db.server-key" \
+  --key "$keys1/worker.key" > /dev/null || fail "job $job1's coordinator did not answer a client with its keys"
 scancel --batch --signal=TERM "$job1"
 state1=$(wait_job "$job1")
 recorded=$(done_count)
@@ -158,6 +175,8 @@ grep -Eq "^ *0: .*worker .*: stopping \(" "$out1" ||
 ! grep -q "forcing job termination" "$out1" ||
   fail "job $job1: srun killed the workers (forcing job termination) instead of a clean stop"
 [ ! -e "$db.endpoint" ] || fail "job $job1 left $db.endpoint behind"
+[ ! -e "$keys1" ] || fail "job $job1 left its key folder $keys1 behind"
+[ ! -e "$db.server-key" ] || fail "job $job1 left $db.server-key behind"
 "$bin" export results --db "$db" -o "$work/results-cancelled.csv" > /dev/null ||
   fail "export results after the cancel failed"
 
@@ -191,6 +210,8 @@ for ((t = 0; t < tasks; t++)); do
     fail "job $job2: no worker ran as task $t of the srun step, connected to tcp://$(hostname):PORT"
 done
 grep -q "a worker joined the coordinator" "$out2" || fail "job $job2 did not see a worker join"
+grep -q "(CURVE, 1 authorized keys)" "$work/vivfarm-$job2-coordinator.log" ||
+  fail "job $job2's coordinator, bound to every interface, did not serve CURVE"
 # The resumed coordinator starts from what the cancelled job committed.
 coordinator_log=$work/vivfarm-$job2-coordinator.log
 opened=$(grep -o "($cases cases: [0-9]* done, [0-9]* failed" "$coordinator_log" | head -n 1)
