@@ -36,6 +36,7 @@ CaseStanding standing_of(const storage::CaseRecord& record) {
   }
   standing.attempts = record.attempts;
   standing.last_failure = failure_kind_from_string(record.failure_kind);
+  standing.lease_worker = record.lease_worker;
   return standing;
 }
 
@@ -104,6 +105,13 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     // backlog of 100 would make the rest wait for TCP's SYN retries.
     impl->router.set(zmq::sockopt::backlog, 4096);
     if (proto::is_ipv6_endpoint(config.bind)) impl->router.set(zmq::sockopt::ipv6, true);
+    if (Status curve = impl->set_up_curve(); !curve) return curve.error();
+    if (config.curve_secret_key.empty() && !config.allow_insecure && !loopback_endpoint(config.bind)) {
+      return Error{"coordinator: refusing to serve " + config.bind +
+                   " in clear text without keys: anyone who reaches it could read the cases and forge "
+                   "results. Give --key and --authorized-keys (`vivfarm keys new`), bind a loopback "
+                   "address, or --insecure to serve in clear on a network you trust"};
+    }
     impl->router.bind(config.bind);
     impl->endpoint = impl->router.get(zmq::sockopt::last_endpoint);
   } catch (const zmq::error_t& e) {
@@ -119,7 +127,14 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
       "coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
       "front {} designs",
       config.db_path, counts.total(), counts.done, counts.failed, counts.pending, *reset, impl->front_size());
-  spdlog::info("coordinator: listening on {}", impl->endpoint);
+  if (config.curve_secret_key.empty()) {
+    spdlog::log(loopback_endpoint(config.bind) ? spdlog::level::info : spdlog::level::warn,
+                "coordinator: listening on {} in clear text, admitting any peer{}", impl->endpoint,
+                loopback_endpoint(config.bind) ? " of this host" : " that reaches it (--insecure)");
+  } else {
+    spdlog::info("coordinator: listening on {} (CURVE, {} authorized keys)", impl->endpoint,
+                 impl->authorized.size());
+  }
   return Coordinator(std::move(impl));
 }
 
@@ -154,13 +169,14 @@ Status Coordinator::run(const std::atomic<bool>& stop) {
 }
 
 Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
-  zmq::pollitem_t item{router.handle(), 0, ZMQ_POLLIN, 0};
+  zmq::pollitem_t items[] = {{router.handle(), 0, ZMQ_POLLIN, 0}, {zap.handle(), 0, ZMQ_POLLIN, 0}};
   try {
-    zmq::poll(&item, 1, std::chrono::milliseconds(poll_timeout_ms));
+    zmq::poll(items, zap ? 2 : 1, std::chrono::milliseconds(poll_timeout_ms));
   } catch (const zmq::error_t& e) {
     if (e.num() != EINTR) throw;
     return ok_status();  // a signal: the caller checks its stop flag
   }
+  if (zap) answer_zap();
   std::size_t handled = 0;
   std::vector<zmq::message_t> frames;
   while (handled < config.max_messages_per_commit) {
@@ -193,6 +209,15 @@ Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
 
 void Coordinator::Impl::tick() {
   const TimeMs now = scheduler.now();
+  // Silence is counted in the time this coordinator listened: after a stall (SIGSTOP, swap, a
+  // long commit) its workers' heartbeats are still queued, or they are reconnecting.
+  if (last_tick > 0 && now - last_tick > proto::kHeartbeatInterval.count()) {
+    scheduler.excuse_silence(now - last_tick);
+    spdlog::warn(
+        "coordinator: did not look at its workers for {} ms; that time is not counted as their silence",
+        now - last_tick);
+  }
+  last_tick = now;
   Expiry expiry = scheduler.expire();
   for (const WorkerId& id : expiry.dropped) {
     last_sent.erase(id);
@@ -205,7 +230,9 @@ void Coordinator::Impl::tick() {
                 config.policy.peer_timeout_ms);
   }
   for (const CaseSetback& setback : expiry.setbacks) {
-    const std::string why = setback.kind == FailureKind::WorkerLost
+    const std::string why = !setback.charged ? "worker " + setback.worker_name +
+                                                   " fell silent before it began to run it (not charged)"
+                            : setback.kind == FailureKind::WorkerLost
                                 ? "worker " + setback.worker_name + " fell silent while running it"
                                 : "lease ran out on worker " + setback.worker_name + " after " +
                                       std::to_string(config.policy.lease_duration_ms) + " ms";

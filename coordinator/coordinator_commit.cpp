@@ -15,10 +15,17 @@ namespace vivfarm::coordinator {
 
 void Coordinator::Impl::add_setback(const CaseSetback& setback, const std::string& why, double t_s) {
   switch (setback.action) {
-    case FailureAction::Requeue:
-      batch.requeue({setback.case_id, to_string(setback.kind), why});
+    case FailureAction::Requeue: {
+      // An uncharged requeue keeps the reason the case last came back (a restart seeds one
+      // failure of the stored reason), or none.
+      const CaseEntry* entry = scheduler.find_case(setback.case_id);
+      const std::string kind = setback.charged                           ? to_string(setback.kind)
+                               : entry != nullptr && entry->last_failure ? to_string(*entry->last_failure)
+                                                                         : "";
+      batch.requeue({setback.case_id, kind, why});
       spdlog::info("coordinator: case {} back to pending ({}, attempt {}): {}", setback.case_id,
-                   to_string(setback.kind), setback.attempts, why);
+                   setback.charged ? to_string(setback.kind) : "uncharged", setback.attempts, why);
+    }
       return;
     case FailureAction::Fail: {
       storage::CaseFailure failure;
@@ -182,6 +189,9 @@ wire::StatusReply Coordinator::Impl::status_reply() {
   r->set_wrong_version(rejected.wrong_version);
   r->set_unauthorized(rejected.unauthorized);
   r->set_unexpected(rejected.unexpected);
+  r->set_refused_keys(rejected.refused_keys);
+  r->set_outcomes_not_held(rejected.outcomes_not_held);
+  r->set_outcomes_invalid(rejected.outcomes_invalid);
   reply.set_duplicates(duplicates);
   reply.set_front_size(static_cast<std::uint64_t>(front_size()));
   const std::optional<std::int64_t> selected = selected_case();

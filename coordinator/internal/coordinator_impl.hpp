@@ -17,6 +17,7 @@
 
 #include "coordinator/case_scheduler.hpp"
 #include "coordinator/coordinator.hpp"
+#include "coordinator/internal/refusal_log.hpp"
 #include "coordinator/internal/study_catalog.hpp"
 #include "coordinator/rate_meter.hpp"
 #include "results/robust_study.hpp"
@@ -40,6 +41,12 @@ struct Coordinator::Impl {
   // --- loop (coordinator.cpp) ---
   Status serve_once(int poll_timeout_ms);
   void tick();
+
+  // --- admission (coordinator_admission.cpp) ---
+  // With a secret key: the ZAP handler, and the ROUTER as a CURVE server. Before bind.
+  Status set_up_curve();
+  // Answers every waiting ZAP request: admitted only a CURVE key in `authorized`.
+  void answer_zap();
 
   // --- messages (coordinator_messages.cpp) ---
   void receive(std::vector<zmq::message_t>& frames);
@@ -70,6 +77,8 @@ struct Coordinator::Impl {
 
   zmq::context_t context{1};
   zmq::socket_t router;
+  zmq::socket_t zap;                                        // the ZAP handler (REP), when CURVE is on
+  std::unordered_map<std::string, std::string> authorized;  // public key bytes -> its name
   std::string endpoint;
 
   // What the current batch will commit, and what to send once it is committed.
@@ -81,12 +90,13 @@ struct Coordinator::Impl {
 
   RateMeter rate;
   RejectedFrames rejected;
-  std::chrono::steady_clock::time_point last_refusal_log{};  // refused Readies: one log line a second
-  std::uint64_t duplicates = 0;                              // late or duplicate outcomes, and foreign ones
+  RefusalLog refusal_log;        // one line a second per kind of refusal
+  std::uint64_t duplicates = 0;  // late or duplicate outcomes, and foreign ones
   std::unordered_map<WorkerId, TimeMs> last_sent;
   std::unordered_set<WorkerId> told_complete;
   TimeMs started = 0;
   TimeMs next_tick = 0;
+  TimeMs last_tick = 0;        // when tick() last ran
   TimeMs complete_since = -1;  // when every case first had an outcome
 };
 
