@@ -11,6 +11,8 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+# Presets for the usual builds (release, debug, asan, tsan): CMakePresets.json.
+include(cmake/sanitizers.cmake)
 
 # Every dependency comes from Debian's packages (scripts/install-deps.sh).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -28,6 +30,12 @@ find_package(Threads REQUIRED)
 add_library(vivfarm_warnings INTERFACE)
 target_compile_options(vivfarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion -Werror=return-type)
+# CI builds with warnings as errors (scripts/test.sh); off by default, so that a newer
+# compiler's new warning does not stop a user's build.
+option(VIVFARM_WERROR "Treat the project's own warnings as errors" OFF)
+if(VIVFARM_WERROR)
+  target_compile_options(vivfarm_warnings INTERFACE -Werror)
+endif()
 
 # One include root: every include is written from the project's top folder
 # ("storage/study_db.hpp"); headers under a room's internal/ are that room's own
@@ -42,3 +50,5 @@ enable_testing()
 foreach(part base solver proto study storage results coordinator worker launch cli tests bench)
   add_subdirectory(${part})
 endforeach()
+
+include(cmake/farm_tests.cmake)
