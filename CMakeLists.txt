@@ -43,6 +43,8 @@ endif()
 add_library(vivfarm_root INTERFACE)
 target_include_directories(vivfarm_root INTERFACE ${PROJECT_SOURCE_DIR})
 
+include(cmake/version.cmake)
+
 enable_testing()
 
 # Each part of the system is one folder, listed from the ground up. Every part is
@@ -52,3 +54,5 @@ foreach(part base solver proto study storage results coordinator worker launch c
 endforeach()
 
 include(cmake/farm_tests.cmake)
+# The build's own products, checked (the version header; the install rules).
+add_subdirectory(tests/packaging)

@@ -5,3 +5,4 @@ add_executable(vivfarm ${cli_sources})
 target_link_libraries(vivfarm PRIVATE vivfarm_solver vivfarm_study vivfarm_storage
   vivfarm_results vivfarm_coordinator vivfarm_worker vivfarm_launch CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json vivfarm_warnings)
+target_link_libraries(vivfarm PRIVATE vivfarm_version)  # base/version.hpp: --version

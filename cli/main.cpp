@@ -9,7 +9,9 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <string>
 
+#include "base/version.hpp"
 #include "cli/command_registry.hpp"
 
 namespace vivfarm::cli {
@@ -28,7 +30,8 @@ int main(int argc, char** argv) {
   CLI::App app{"vivfarm: VIV of subsea cables with BNES attachments, simulated and optimised as a job farm"};
   app.require_subcommand(1);
   app.fallthrough();  // --log-level after the command too (the commands, made below, inherit it)
-  app.set_version_flag("--version", "vivfarm 0.1.0");
+  app.set_version_flag("--version",
+                       std::string("vivfarm ") + vivfarm::kVersion + " (git " + vivfarm::kGitRevision + ")");
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));

@@ -3,6 +3,6 @@
 file(GLOB storage_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cpp)
 add_library(vivfarm_storage STATIC ${storage_sources})
-target_compile_definitions(vivfarm_storage PRIVATE VIVFARM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(vivfarm_storage PRIVATE vivfarm_version)  # VIVFARM_VERSION, stamped into databases
 target_link_libraries(vivfarm_storage PUBLIC vivfarm_base vivfarm_study SQLite::SQLite3
   PRIVATE nlohmann_json::nlohmann_json vivfarm_warnings)

@@ -41,7 +41,7 @@ SOLVER_ALLOWED = {
     # The run's observers (run::StepObserver): output hangs on the run, never the reverse.
     'output': {'physics', 'model', 'metrics', 'deck', 'run'},
 }
-GENERATED = {'proto/vivfarm.pb.h'}
+GENERATED = {'proto/vivfarm.pb.h', 'base/version.hpp'}
 
 
 def room_of(path):
