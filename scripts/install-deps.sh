@@ -17,6 +17,7 @@ packages=(
   libmuparser-dev          # derived-field expressions in study specs
   libboost-dev             # Boost.Math: Student-t quantiles of the robust-study race
   slurm-wlm munge          # the one-node Slurm cluster test (deploy/)
+  clang-format clang-tidy  # the layout test (architecture.format) and static analysis
 )
 
 missing=()
