@@ -44,6 +44,8 @@ add_library(vivfarm_root INTERFACE)
 target_include_directories(vivfarm_root INTERFACE ${PROJECT_SOURCE_DIR})
 
 include(cmake/version.cmake)
+# Install folders (bin, share/doc/vivfarm, ...) as GNU and Debian lay them out.
+include(GNUInstallDirs)
 
 enable_testing()
 
@@ -54,5 +56,6 @@ foreach(part base solver proto study storage results coordinator worker launch c
 endforeach()
 
 include(cmake/farm_tests.cmake)
+include(cmake/install.cmake)
 # The build's own products, checked (the version header; the install rules).
 add_subdirectory(tests/packaging)

@@ -6,3 +6,4 @@ target_link_libraries(vivfarm PRIVATE vivfarm_solver vivfarm_study vivfarm_stora
   vivfarm_results vivfarm_coordinator vivfarm_worker vivfarm_launch CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json vivfarm_warnings)
 target_link_libraries(vivfarm PRIVATE vivfarm_version)  # base/version.hpp: --version
+install(TARGETS vivfarm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # cmake/install.cmake
