@@ -11,6 +11,8 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+# Presets for the usual builds (release, debug, asan, tsan): CMakePresets.json.
+include(cmake/sanitizers.cmake)
 
 # Every dependency comes from Debian's packages (scripts/install-deps.sh).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -28,12 +30,22 @@ find_package(Threads REQUIRED)
 add_library(vivfarm_warnings INTERFACE)
 target_compile_options(vivfarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion -Werror=return-type)
+# CI builds with warnings as errors (scripts/test.sh); off by default, so that a newer
+# compiler's new warning does not stop a user's build.
+option(VIVFARM_WERROR "Treat the project's own warnings as errors" OFF)
+if(VIVFARM_WERROR)
+  target_compile_options(vivfarm_warnings INTERFACE -Werror)
+endif()
 
 # One include root: every include is written from the project's top folder
 # ("storage/study_db.hpp"); headers under a room's internal/ are that room's own
 # (docs/architecture.md, checked by tests/architecture).
 add_library(vivfarm_root INTERFACE)
 target_include_directories(vivfarm_root INTERFACE ${PROJECT_SOURCE_DIR})
+
+include(cmake/version.cmake)
+# Install folders (bin, share/doc/vivfarm, ...) as GNU and Debian lay them out.
+include(GNUInstallDirs)
 
 enable_testing()
 
@@ -42,3 +54,8 @@ enable_testing()
 foreach(part base solver proto study storage results analysis report coordinator worker launch web cli tests bench)
   add_subdirectory(${part})
 endforeach()
+
+include(cmake/farm_tests.cmake)
+include(cmake/install.cmake)
+# The build's own products, checked (the version header; the install rules).
+add_subdirectory(tests/packaging)

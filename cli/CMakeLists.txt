@@ -5,3 +5,5 @@ add_executable(vivfarm ${cli_sources})
 target_link_libraries(vivfarm PRIVATE vivfarm_solver vivfarm_study vivfarm_storage
   vivfarm_results vivfarm_analysis vivfarm_report vivfarm_coordinator vivfarm_worker vivfarm_launch vivfarm_web CLI11::CLI11 spdlog::spdlog
   nlohmann_json::nlohmann_json vivfarm_warnings)
+target_link_libraries(vivfarm PRIVATE vivfarm_version)  # base/version.hpp: --version
+install(TARGETS vivfarm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # cmake/install.cmake

@@ -26,6 +26,7 @@ packages=(
   librsvg2-dev libcairo2-dev  # `vivfarm report`: its SVG figures rendered to PNG (report/svg_to_png.cpp)
   fonts-dejavu-core        # the figures' font, the same in the PNGs on every machine
   slurm-wlm munge          # the one-node Slurm cluster test (deploy/)
+  clang-format clang-tidy  # the layout test (architecture.format) and static analysis
 )
 
 # Node.js and npm install the pinned JavaScript packages; a Node.js from elsewhere (with its
