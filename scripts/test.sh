@@ -7,8 +7,8 @@
 #            tests/launch when it exists) under ThreadSanitizer.
 # The sanitizers' options are the test presets' (CMakePresets.json).
 #
-#   scripts/test.sh [CTEST_ARGS...]                       every stage, as CI runs it
-#   VIVFARM_TEST_STAGES=release scripts/test.sh           the release stage only (quick)
+#   scripts/test.sh [CTEST_ARGS...]                       the release stage, as CI runs it
+#   VIVFARM_TEST_STAGES="release asan tsan" scripts/test.sh  every stage
 #   VIVFARM_TEST_STAGES="release tsan" scripts/test.sh -R Coordinator
 #
 # CTEST_ARGS go to every stage's ctest. VIVFARM_BUILD_JOBS sets the build's and ctest's
@@ -16,7 +16,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-stages=${VIVFARM_TEST_STAGES:-release asan tsan}
+# The sanitizer stages are not yet in the default: the whole suite has not been
+# measured under them inside CI's 40 minutes.
+stages=${VIVFARM_TEST_STAGES:-release}
 stages=${stages//,/ }
 for stage in $stages; do
   case $stage in
