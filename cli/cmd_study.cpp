@@ -63,14 +63,15 @@ int run_study_create(const StudyCreateArgs& a) {
     const std::size_t robust_designs = study->cases.size() / static_cast<std::size_t>(first) - 1;
     std::printf("study %s: %zu cases (baseline + %zu designs, %lld scenarios each%s), seed %llu%s\n",
                 def.name.c_str(), study->cases.size(), robust_designs, static_cast<long long>(first),
-                def.robust->race ? " in the race's first round" : "", static_cast<unsigned long long>(def.seed),
+                def.robust->race ? " in the race's first round" : "",
+                static_cast<unsigned long long>(def.seed),
                 facts.seed_drawn ? " (drawn: the spec gives none)" : "");
-    std::printf("  scenarios %zu drawn (%lld current%s; scenario seed %llu)%s\n", def.robust->scenarios.size(),
-                static_cast<long long>(def.robust->scenarios_per_block),
+    std::printf("  scenarios %zu drawn (%lld current%s; scenario seed %llu)%s\n",
+                def.robust->scenarios.size(), static_cast<long long>(def.robust->scenarios_per_block),
                 def.robust->scenarios_per_block == 1 ? "" : "s, taking turns",
                 static_cast<unsigned long long>(def.robust->scenario_seed),
-                def.robust->race ? (", the race runs " + std::to_string(def.robust->race->min_scenarios) + " to " +
-                                    std::to_string(def.robust->race->max_scenarios) + " per design")
+                def.robust->race ? (", the race runs " + std::to_string(def.robust->race->min_scenarios) +
+                                    " to " + std::to_string(def.robust->race->max_scenarios) + " per design")
                                        .c_str()
                                  : "");
   } else {

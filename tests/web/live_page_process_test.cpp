@@ -23,8 +23,8 @@ using farm_test::ChildProcess;
 using farm_test::file_text;
 using farm_test::TempDir;
 using farm_test::TestStudyOptions;
-using test_support::wait_for;
 using nlohmann::json;
+using test_support::wait_for;
 
 constexpr auto kListenBound = std::chrono::seconds(30);
 constexpr auto kBrowserBound = std::chrono::seconds(180);
