@@ -271,10 +271,33 @@ RaceDecision decide_round(const RaceState& state, const RaceSettings& settings) 
     for (std::int64_t i : archive.case_ids()) front.push_back(static_cast<std::size_t>(i));
   }
 
+  // The rivals a design is compared with: the designs of least norm (ties to the lowest id),
+  // at most kRivals of them. Any one of them confidently better stops it.
+  std::vector<std::size_t> rivals(k);
+  for (std::size_t i = 0; i < k; ++i) rivals[i] = i;
+  std::sort(rivals.begin(), rivals.end(), [&](std::size_t a, std::size_t b) {
+    return alive[a].norm < alive[b].norm || (alive[a].norm == alive[b].norm && alive[a].id < alive[b].id);
+  });
+  if (rivals.size() > kRivals) rivals.resize(kRivals);
+  const auto confidently_worse = [&](std::size_t i, std::size_t j) {
+    const double d = alive[i].norm - alive[j].norm;
+    if (!(d > 0)) return false;
+    std::vector<double> leave(g);
+    for (std::size_t b = 0; b < g; ++b) leave[b] = alive[i].leave_out[b] - alive[j].leave_out[b];
+    const double se = jackknife_se(leave);
+    return std::isfinite(se) && d - t * se > 0;
+  };
+
   std::vector<bool> stays(k, true);
   for (std::size_t i = 0; i < k; ++i) {
-    if (i == lead || !std::isfinite(diff_se[i])) continue;
-    if (!(diff[i] - t * diff_se[i] > 0)) continue;  // not confidently worse than the leader
+    if (i == lead) continue;
+    bool worse = false;
+    for (std::size_t j : rivals)
+      if (j != i && confidently_worse(i, j)) {
+        worse = true;
+        break;
+      }
+    if (!worse) continue;  // no rival is confidently better
     if (settings.keep_front) {
       bool out_of_front = false;
       for (std::size_t c : front)

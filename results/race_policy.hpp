@@ -6,8 +6,9 @@
 //
 // The rule is successive elimination on common random numbers (every design and the
 // baseline run the same scenarios, so designs are compared pairwise, scenario by
-// scenario): after each round a design stops when its norm is worse than the leader's with
-// a paired, Bonferroni-corrected Student-t confidence bound (the jackknife over scenario
+// scenario): after each round a design stops when its norm is worse than that of one of the
+// best designs (kRivals, the leader first) with a paired, Bonferroni-corrected Student-t
+// confidence bound (the jackknife over scenario
 // blocks gives the standard error of the norm's difference, a nonlinear function of the
 // aggregates). The error budget 1 - confidence is spent over rounds, half in the first, a
 // quarter in the second, and so on, so that the true best survives every round with at
@@ -66,6 +67,12 @@ struct DesignStanding {
   std::int64_t scenarios = 0;
   bool alive = true;
 };
+
+// The designs of least norm that every design is compared with at a round boundary: a design
+// stops when any of them is confidently better. Comparing with more than the leader costs no
+// error (the true best is still tested at most K - 1 times); the cap keeps a round of 10^5
+// designs at a few million pair bounds.
+inline constexpr std::size_t kRivals = 64;
 
 // The fewest scenario blocks whose bootstrap probability may resolve a selection: a design
 // that wins in every one of 8 blocks has a one-sided sign-test p of 2^-8 against each rival.

@@ -22,6 +22,7 @@ struct SyntheticStudy {
   std::vector<std::vector<double>> truth;  // [design][objective]; design 0 is the baseline
   double spread = 0.2;                     // relative noise of one run
   double shared = 0.3;                     // share of the noise common to all designs of a scenario
+  std::vector<double> spreads;             // [design]: its own spread, when not `spread`
 };
 
 // Runs the race as a coordinator would: each round runs the new scenarios of every design
@@ -48,9 +49,10 @@ RaceRun run_race(const SyntheticStudy& s, const RaceSettings& settings, std::uin
       const auto sample = [&](std::size_t design) {
         ScenarioSample x;
         x.scenario = k;
+        const double spread = design < s.spreads.size() ? s.spreads[design] : s.spread;
         for (std::size_t j = 0; j < kObjectives; ++j) {
           const double e = std::sqrt(s.shared) * common[j] + std::sqrt(1 - s.shared) * normal(rng);
-          x.objectives.push_back(s.truth[design][j] * std::max(0.01, 1.0 + s.spread * e));
+          x.objectives.push_back(s.truth[design][j] * std::max(0.01, 1.0 + spread * e));
         }
         return x;
       };
@@ -136,6 +138,49 @@ TEST(RacePolicy, DropsClearlyWorseDesignsEarly) {
   }
   EXPECT_LE(late, worse / 20) << late << " of " << worse << " clearly worse designs stayed past round 1";
   EXPECT_LT(cases / trials, 31 * 32 * 4 / 10) << "mean cases per race " << cases / trials;
+}
+
+// The case a chaotic study makes: the best design is also the noisiest (a BNES that snaps
+// through in some currents and not in others), so after a few scenarios it is often the
+// leader, and every difference to it has its spread. 20 designs: the best at 0.55 of the
+// baseline with a 50 % spread per run, a steady one at 0.7 with 5 %, and 18 steady ones at
+// the baseline's 1.0 with 5 %. A steady design at 1.0 is 0.67 worse in norm than the steady
+// one at 0.7 (sqrt(5) * 0.3), with a paired standard error of about 0.025 after 4 scenarios:
+// the rival at 0.7 stops it in round 0, whether or not the noisy best leads.
+SyntheticStudy a_noisy_best() {
+  SyntheticStudy s;
+  s.truth.push_back(std::vector<double>(kObjectives, 1.0));
+  s.truth.push_back(std::vector<double>(kObjectives, 0.55));
+  s.truth.push_back(std::vector<double>(kObjectives, 0.7));
+  for (int i = 0; i < 18; ++i) s.truth.push_back(std::vector<double>(kObjectives, 1.0));
+  s.spreads.assign(s.truth.size(), 0.05);
+  s.spreads[1] = 0.5;
+  return s;
+}
+
+TEST(RacePolicy, ASteadyRivalStopsDesignsWhenTheNoisyBestLeads) {
+  const SyntheticStudy s = a_noisy_best();
+  RaceSettings settings;
+  settings.bootstrap_replicates = 200;
+  // The best is dropped with probability at most 1 - 0.95 per race; over 300 seeded trials
+  // a Binomial(300, 0.05) count exceeds 25 with probability 0.1 %.
+  const int trials = 300;
+  int dropped = 0, late = 0, worse = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    settings.seed = static_cast<std::uint64_t>(trial);
+    const RaceRun run = run_race(s, settings, 9000 + static_cast<std::uint64_t>(trial));
+    dropped += run.stopped_after_round.count(1) ? 1 : 0;
+    for (std::int64_t id = 3; id <= 20; ++id) {
+      ++worse;
+      auto it = run.stopped_after_round.find(id);
+      if (it == run.stopped_after_round.end() || it->second > 0) ++late;
+    }
+  }
+  EXPECT_LE(dropped, 25) << dropped << " of " << trials << " trials dropped the best design";
+  // The paired bound against the steady rival at 0.7 is about 27 standard errors from zero:
+  // every such design should stop in round 0 (allow 1 % for the trials in which the steady
+  // rival itself has not been measured well).
+  EXPECT_LE(late, worse / 100) << late << " of " << worse << " designs at 1.0 stayed past round 0";
 }
 
 TEST(RacePolicy, SelectsTheLeastNormAndSaysHowSure) {
