@@ -183,6 +183,32 @@ TEST(RacePolicy, ASteadyRivalStopsDesignsWhenTheNoisyBestLeads) {
   EXPECT_LE(late, worse / 100) << late << " of " << worse << " designs at 1.0 stayed past round 0";
 }
 
+// The least favourable case for the error of a race: every design as good as the best, so
+// that any stop of design 1 is an error. Design 1 scatters by 50 % per run, the 29 others by
+// 5 % to 40 %: every rival is tested against it, and it must not be stopped more often than
+// 1 - confidence. (A variance pooled over the pairs, an empirical-Bayes prior as limma's
+// moderated t, stopped it in 22 of these 300 trials, 7.3 %; each pair's own variance, 9.)
+TEST(RacePolicy, ANoisyDesignAmongEqualsIsKeptWithTheStatedConfidence) {
+  SyntheticStudy s;
+  s.truth.push_back(std::vector<double>(kObjectives, 1.0));
+  for (int i = 0; i < 30; ++i) s.truth.push_back(std::vector<double>(kObjectives, 0.6));
+  s.spreads.push_back(0.05);
+  s.spreads.push_back(0.5);
+  for (int i = 0; i < 29; ++i) s.spreads.push_back(0.05 + 0.35 * i / 28.0);
+  RaceSettings settings;
+  settings.bootstrap_replicates = 200;
+  settings.max_scenarios = 16;
+  // Over 300 seeded trials a Binomial(300, 0.05) count exceeds 25 with probability 0.1 %.
+  const int trials = 300;
+  int dropped = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    settings.seed = static_cast<std::uint64_t>(trial);
+    const RaceRun run = run_race(s, settings, 13000 + static_cast<std::uint64_t>(trial));
+    dropped += run.stopped_after_round.count(1) ? 1 : 0;
+  }
+  EXPECT_LE(dropped, 25) << dropped << " of " << trials << " trials stopped design 1";
+}
+
 TEST(RacePolicy, SelectsTheLeastNormAndSaysHowSure) {
   SyntheticStudy s;
   s.truth = {std::vector<double>(kObjectives, 1.0), std::vector<double>(kObjectives, 0.5),
