@@ -38,7 +38,7 @@ def run(cmd, **kw):
     return out.stdout
 
 
-def p1_spec(designs, scenarios=None):
+def p1_spec(designs, scenarios=None, budget=0):
     """examples/studies/p1.toml with `designs` designs, its paths absolute; a [scenarios] race if asked."""
     text = open(os.path.join(ROOT, "examples/studies/p1.toml")).read()
     text = re.sub(r"(?m)^n_designs = \d+", f"n_designs = {designs}", text)
@@ -47,7 +47,8 @@ def p1_spec(designs, scenarios=None):
     if scenarios is not None:
         text += (
             f"\n[scenarios]\nseed = {scenarios}\n[scenarios.scale]\ndistribution = \"normal\"\nspread = 1e-4\n"
-            "[scenarios.race]\nmin = 4\nmax = 32\nconfidence = 0.95\ntolerance = 0.01\n")
+            "[scenarios.race]\nmin = 4\nmax = 32\nconfidence = 0.95\ntolerance = 0.01\n"
+            + (f"budget = {budget}\n" if budget > 0 else ""))
     return text
 
 
@@ -102,6 +103,8 @@ def main():
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--work", default="robust-bench")
     ap.add_argument("--plain-only", action="store_true", help="only the winner's curse of the plain study")
+    ap.add_argument("--budget-fraction", type=float, default=0,
+                    help="give the races a budget of this fraction of the fixed maximum's cases (0: none)")
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     work = os.path.abspath(a.work)
@@ -149,10 +152,13 @@ def main():
 
     # 2. The races.
     races = []
+    fixed_max = (a.designs + 1) * 32
+    budget = int(a.budget_fraction * fixed_max)
+    suffix = f"_budget{budget}" if budget > 0 else ""
     for seed in [int(s) for s in a.seeds.split(",")]:
-        spec = os.path.join(work, f"race_{seed}.toml")
-        open(spec, "w").write(p1_spec(a.designs, seed))
-        db = os.path.join(work, f"race_{seed}.db")
+        spec = os.path.join(work, f"race_{seed}{suffix}.toml")
+        open(spec, "w").write(p1_spec(a.designs, seed, budget))
+        db = os.path.join(work, f"race_{seed}{suffix}.db")
         print(f"race with scenario seed {seed} ...", flush=True)
         run([a.vivfarm, "run", spec, "--db", db, "--workers", str(a.workers)])
         status = json.loads(run([a.vivfarm, "status", "--db", db, "--json"]))
@@ -169,7 +175,8 @@ def main():
     t = mean(diffs) / (sd(diffs) / math.sqrt(len(diffs))) if a_id != b_id and sd(diffs) > 0 else 0.0
 
     print()
-    print(f"P1, {a.designs} designs, 10 s, auto; validation: {a.fresh} fresh scenarios (scale 1 + N(0, 1e-4))")
+    print(f"P1, {a.designs} designs, 10 s, auto; validation: {a.fresh} fresh scenarios (scale 1 + N(0, 1e-4))"
+          + (f"; races' budget {budget} cases" if budget > 0 else ""))
     print("winner's curse, plain study (one run per design):")
     print(f"  selected case {plain_id}: " + ", ".join(
         f"{o} one run {c:+.1f} % / fresh mean {f:+.1f} %" for o, c, f in zip(OBJECTIVES, plain_change, plain_fresh)))
