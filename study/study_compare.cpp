@@ -31,9 +31,13 @@ std::string study_difference(const StudyDefinition& stored, const std::vector<Ca
     parts.push_back("the simulation settings");
   if (stored.variable_names != now.variable_names) parts.push_back("the design variables");
   if (stored.objective_names != now.objective_names) parts.push_back("the objectives");
-  bool same_cases = stored_cases.size() == rebuilt.cases.size();
-  for (std::size_t k = 0; same_cases && k < stored_cases.size(); ++k) {
-    same_cases = same_case(stored_cases[k], rebuilt.cases[k]);
+  // The spec defines the first round; a race's later rounds come from stored results.
+  std::vector<const CaseDef*> first_round;
+  for (const CaseDef& c : stored_cases)
+    if (c.round == 0) first_round.push_back(&c);
+  bool same_cases = first_round.size() == rebuilt.cases.size();
+  for (std::size_t k = 0; same_cases && k < first_round.size(); ++k) {
+    same_cases = same_case(*first_round[k], rebuilt.cases[k]);
   }
   if (!same_cases) parts.push_back("the cases");
   std::string out;

@@ -116,6 +116,15 @@ TEST(RobustStudyProcess, EveryRunOnceAndTheAggregatesAndFrontFollowFromTheRuns) 
   EXPECT_EQ(status.at("robust").at("round"), 2);
   EXPECT_EQ(status.at("robust").at("scenarios_per_design"), 8);
   EXPECT_TRUE(status.at("complete").get<bool>());
+  // Run again, the finished race resumes as the same study (its later rounds are the race's,
+  // not the spec's) and runs nothing more.
+  ASSERT_EQ(run_vivfarm({"run", spec.string(), "--db", db.string(), "--workers", "1"},
+                        dir.path() / "rerun.log", kBound),
+            0)
+      << file_text(dir.path() / "rerun.log");
+  EXPECT_NE(file_text(dir.path() / "rerun.log").find("resuming the study"), std::string::npos)
+      << file_text(dir.path() / "rerun.log");
+  EXPECT_EQ(exported(dir.path(), db, "cases").rows.size(), cases.rows.size());
 
   // Each design's exported aggregate is the weighted mean of its runs' objectives, summed
   // in scenario order as the study sums them (exact to a few ulps).
