@@ -89,6 +89,25 @@ def fresh_changes(per_scenario, baseline):
             for j in range(len(OBJECTIVES))]
 
 
+def fresh_change_se(per_scenario, baseline):
+    """The jackknife standard error (%) of each fresh_changes value, paired over the scenarios."""
+    n = len(per_scenario)
+    out = []
+    for j in range(len(OBJECTIVES)):
+        loo = [(mean([s[j] for i, s in enumerate(per_scenario) if i != k]) /
+                mean([b[j] for i, b in enumerate(baseline) if i != k]) - 1) * 100 for k in range(n)]
+        m = mean(loo)
+        out.append(math.sqrt((n - 1) / n * sum((v - m) ** 2 for v in loo)))
+    return out
+
+
+def t975(dof):
+    """Student's t at 0.975 (Cornish-Fisher in 1/dof; within 2e-3 from 5 degrees of freedom)."""
+    z = 1.959963984540054
+    return (z + (z ** 3 + z) / (4 * dof) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * dof ** 2)
+            + (3 * z ** 7 + 19 * z ** 5 + 17 * z ** 3 - 15 * z) / (384 * dof ** 3))
+
+
 def norms(per_scenario, baseline):
     """Each scenario's norm of J over the baseline's J under that scenario."""
     return [math.sqrt(sum((s[j] / b[j]) ** 2 for j in range(len(s)))) for s, b in zip(per_scenario, baseline)]
@@ -166,7 +185,9 @@ def main():
         design = sel["design_id"]
         change = sel["change_against_baseline"]
         validation = fresh_changes(under_fresh(design), baseline_fresh)
+        validation_se = fresh_change_se(under_fresh(design), baseline_fresh)
         races.append({"seed": seed, "design": design, "change": change, "fresh": validation,
+                      "fresh_se": validation_se,
                       "cases": status["cases"]["total"], "robust": status["robust"]})
 
     # 3. Agreement under the fresh scenarios.
@@ -184,14 +205,22 @@ def main():
         print(f"race, scenario seed {r['seed']}: design {r['design']}, {r['cases']} cases "
               f"({100 * r['cases'] / ((a.designs + 1) * 32):.1f} % of {(a.designs + 1) * 32} at the maximum), "
               f"rounds {r['robust']['round'] + 1}, ended {r['robust']['ending']}, p_best {r['robust']['p_best']:.2f}")
-        covered = 0
-        for o, f in zip(OBJECTIVES, r["fresh"]):
+        # The fresh mean is an estimate too: beside coverage, the difference of the two
+        # estimates in units of its standard error (the reported interval's half-width over
+        # Student's t at the race's scenarios, and the fresh mean's jackknife error).
+        covered = consistent = 0
+        n = r["robust"]["scenarios_per_design"]
+        for o, f, fse in zip(OBJECTIVES, r["fresh"], r["fresh_se"]):
             c = r["change"][o]
             inside = c["low"] is not None and c["low"] <= f <= c["high"]
             covered += inside
-            print(f"  {o:11s} reported {c['pct']:+7.2f} % [{c['low']:+7.2f}, {c['high']:+7.2f}]  fresh mean {f:+7.2f} %"
-                  f"  {'covered' if inside else 'NOT covered'}")
-        print(f"  intervals covering the fresh mean: {covered} of {len(OBJECTIVES)}")
+            rse = (c["high"] - c["low"]) / (2 * t975(n - 1))
+            z = (c["pct"] - f) / math.sqrt(rse ** 2 + fse ** 2)
+            consistent += abs(z) < 1.96
+            print(f"  {o:11s} reported {c['pct']:+7.2f} % [{c['low']:+7.2f}, {c['high']:+7.2f}]  fresh mean {f:+7.2f} "
+                  f"+- {fse:4.2f} %  {'covered' if inside else 'NOT covered'}, z {z:+5.2f}")
+        print(f"  intervals covering the fresh mean: {covered} of {len(OBJECTIVES)}; "
+              f"differences within 1.96 standard errors: {consistent} of {len(OBJECTIVES)}")
     verdict = "the same design" if a_id == b_id else (
         f"designs {a_id} and {b_id}, paired t of their fresh norms {t:+.2f} over {len(diffs)} scenarios: " +
         ("cannot be told apart (|t| < 2.04, 95 %)" if abs(t) < 2.04 else "told apart"))
