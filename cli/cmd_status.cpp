@@ -290,7 +290,8 @@ int status_live(const StatusArgs& a) {
                               {"unauthorized", r.unauthorized()},
                               {"refused_keys", r.refused_keys()},
                               {"outcomes_not_held", r.outcomes_not_held()},
-                              {"outcomes_invalid", r.outcomes_invalid()}};
+                              {"outcomes_invalid", r.outcomes_invalid()},
+                              {"silent_connections", r.silent_connections()}};
     out["duplicates"] = s.duplicates();
     out["retries"] = s.retries();
     out["uptime_s"] = s.uptime_s();

@@ -43,6 +43,10 @@ CaseStanding standing_of(const storage::CaseRecord& record) {
 // Far beyond any run, and far enough from the type's end that now + it cannot overflow.
 constexpr TimeMs kUnboundedLeaseMs = std::numeric_limits<TimeMs>::max() / 4;
 constexpr double kMaxCaseWallLimitS = 1e9;
+// Descriptors kept free for workers and status clients that speak (ConnectionGuard), and
+// below how many the coordinator warns that it cannot serve a cluster.
+constexpr std::uint64_t kDescriptorReserve = 64;
+constexpr std::uint64_t kFewDescriptors = 1024;
 
 }  // namespace
 
@@ -96,7 +100,12 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     }
   }
   impl->started = impl->scheduler.now();
+  const DescriptorLimit descriptors = raise_descriptor_limit();
   try {
+    // A connection that has not finished its ZeroMQ handshake within a peer timeout is closed
+    // (libzmq's default waits 30 s), and the guard keeps the last descriptors for peers that
+    // speak (connection_guard.hpp).
+    impl->router.set(zmq::sockopt::handshake_ivl, static_cast<int>(proto::kPeerTimeout.count()));
     impl->router.set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);
     impl->router.set(zmq::sockopt::linger, 2000);
     impl->router.set(zmq::sockopt::sndhwm, 10000);
@@ -112,6 +121,9 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
                    "results. Give --key and --authorized-keys (`vivfarm keys new`), bind a loopback "
                    "address, or --insecure to serve in clear on a network you trust"};
     }
+    auto guard = ConnectionGuard::watch(impl->context, impl->router, descriptors.now, kDescriptorReserve);
+    if (!guard) return guard.error();
+    impl->guard = std::move(*guard);
     impl->router.bind(config.bind);
     impl->endpoint = impl->router.get(zmq::sockopt::last_endpoint);
   } catch (const zmq::error_t& e) {
@@ -122,6 +134,13 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
                                  : "";
     return Error{"coordinator: cannot bind " + config.bind + ": " + e.what() + hint};
   }
+  spdlog::log(
+      descriptors.now < kFewDescriptors ? spdlog::level::warn : spdlog::level::info,
+      "coordinator: {} file descriptors{} for about {} connections; a connection that has sent "
+      "nothing is closed after {} ms, or at once when the last {} are needed",
+      descriptors.now,
+      descriptors.now > descriptors.before ? " (raised from " + std::to_string(descriptors.before) + ")" : "",
+      impl->guard.capacity(), proto::kPeerTimeout.count(), kDescriptorReserve);
   const CaseCounts& counts = impl->scheduler.counts();
   spdlog::info(
       "coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
@@ -169,12 +188,25 @@ Status Coordinator::run(const std::atomic<bool>& stop) {
 }
 
 Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
-  zmq::pollitem_t items[] = {{router.handle(), 0, ZMQ_POLLIN, 0}, {zap.handle(), 0, ZMQ_POLLIN, 0}};
+  zmq::pollitem_t items[] = {{router.handle(), 0, ZMQ_POLLIN, 0},
+                             {guard.events().handle(), 0, ZMQ_POLLIN, 0},
+                             {zap.handle(), 0, ZMQ_POLLIN, 0}};
   try {
-    zmq::poll(items, zap ? 2 : 1, std::chrono::milliseconds(poll_timeout_ms));
+    zmq::poll(items, zap ? 3 : 2, std::chrono::milliseconds(poll_timeout_ms));
   } catch (const zmq::error_t& e) {
     if (e.num() != EINTR) throw;
     return ok_status();  // a signal: the caller checks its stop flag
+  }
+  guard.drain(scheduler.now());
+  if (const std::size_t closed = guard.shed_if_crowded(scheduler.now()); closed > 0) {
+    rejected.silent_connections += closed;
+    if (auto left_out = refusal_log.admit("silent")) {
+      spdlog::warn(
+          "coordinator: {} connections near the descriptor limit ({}); closed {} that had sent nothing "
+          "({} so far){}",
+          guard.open_connections() + closed, guard.capacity(), closed, rejected.silent_connections,
+          RefusalLog::note(*left_out));
+    }
   }
   if (zap) answer_zap();
   std::size_t handled = 0;

@@ -55,12 +55,13 @@ struct RejectedFrames {
   std::uint64_t wrong_version = 0;
   std::uint64_t unexpected = 0;
   std::uint64_t unauthorized = 0;
-  std::uint64_t refused_keys = 0;       // handshakes of keys not in the authorized-keys file
-  std::uint64_t outcomes_not_held = 0;  // outcomes for a case or lease the peer did not hold
-  std::uint64_t outcomes_invalid = 0;   // results whose metrics are not finite, negative P2P, wrong shape
+  std::uint64_t refused_keys = 0;        // handshakes of keys not in the authorized-keys file
+  std::uint64_t outcomes_not_held = 0;   // outcomes for a case or lease the peer did not hold
+  std::uint64_t outcomes_invalid = 0;    // results whose metrics are not finite, negative P2P, wrong shape
+  std::uint64_t silent_connections = 0;  // closed near the descriptor limit, having sent nothing
   std::uint64_t total() const {
     return malformed + oversized + wrong_version + unexpected + unauthorized + refused_keys +
-           outcomes_not_held + outcomes_invalid;
+           outcomes_not_held + outcomes_invalid + silent_connections;
   }
 };
 

@@ -192,6 +192,7 @@ wire::StatusReply Coordinator::Impl::status_reply() {
   r->set_refused_keys(rejected.refused_keys);
   r->set_outcomes_not_held(rejected.outcomes_not_held);
   r->set_outcomes_invalid(rejected.outcomes_invalid);
+  r->set_silent_connections(rejected.silent_connections);
   reply.set_duplicates(duplicates);
   reply.set_front_size(static_cast<std::uint64_t>(front_size()));
   const std::optional<std::int64_t> selected = selected_case();

@@ -17,6 +17,7 @@
 
 #include "coordinator/case_scheduler.hpp"
 #include "coordinator/coordinator.hpp"
+#include "coordinator/internal/connection_guard.hpp"
 #include "coordinator/internal/refusal_log.hpp"
 #include "coordinator/internal/study_catalog.hpp"
 #include "coordinator/rate_meter.hpp"
@@ -77,6 +78,7 @@ struct Coordinator::Impl {
 
   zmq::context_t context{1};
   zmq::socket_t router;
+  ConnectionGuard guard;                                    // after router: it watches it
   zmq::socket_t zap;                                        // the ZAP handler (REP), when CURVE is on
   std::unordered_map<std::string, std::string> authorized;  // public key bytes -> its name
   std::string endpoint;

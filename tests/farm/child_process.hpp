@@ -7,6 +7,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -39,6 +40,18 @@ class ChildProcess {
   }
   ~ChildProcess() { kill9(); }
 
+  // For the next start(): the child runs under this resource limit (setrlimit before exec),
+  // and with `ignored` signals ignored (say SIGXFSZ, so that a write beyond RLIMIT_FSIZE
+  // fails with EFBIG as on a full disk, instead of killing it).
+  ChildProcess& with_limit(int resource, rlim_t soft, rlim_t hard) {
+    limits_.push_back({resource, soft, hard});
+    return *this;
+  }
+  ChildProcess& ignoring(int signal_number) {
+    ignored_.push_back(signal_number);
+    return *this;
+  }
+
   void start(const std::vector<std::string>& args, const std::filesystem::path& log) {
     log_ = log;
     std::vector<std::string> text{VIVFARM_BIN};
@@ -56,6 +69,11 @@ class ChildProcess {
         dup2(fd, STDOUT_FILENO);
         dup2(fd, STDERR_FILENO);
       }
+      for (const Limit& l : limits_) {
+        const rlimit value{l.soft, l.hard};
+        if (setrlimit(l.resource, &value) != 0) _exit(126);
+      }
+      for (int sig : ignored_) ::signal(sig, SIG_IGN);
       execv(argv[0], argv.data());
       _exit(127);
     }
@@ -106,6 +124,12 @@ class ChildProcess {
     return true;
   }
 
+  struct Limit {
+    int resource;
+    rlim_t soft, hard;
+  };
+  std::vector<Limit> limits_;
+  std::vector<int> ignored_;
   pid_t pid_ = -1;
   std::optional<int> code_;
   std::filesystem::path log_;
