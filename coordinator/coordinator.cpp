@@ -106,10 +106,10 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
     // (libzmq's default waits 30 s), and the guard keeps the last descriptors for peers that
     // speak (connection_guard.hpp).
     impl->router.set(zmq::sockopt::handshake_ivl, static_cast<int>(proto::kPeerTimeout.count()));
-    impl->router.set(zmq::sockopt::maxmsgsize, proto::kTransportMaxMessageBytes);
+    impl->router.set(zmq::sockopt::maxmsgsize, proto::kPeerTransportMaxBytes);
     impl->router.set(zmq::sockopt::linger, 2000);
     impl->router.set(zmq::sockopt::sndhwm, 10000);
-    impl->router.set(zmq::sockopt::rcvhwm, 10000);
+    impl->router.set(zmq::sockopt::rcvhwm, proto::kPeerQueueMessages);
     // A whole cluster reconnects at once after a restart; libzmq's default
     // backlog of 100 would make the rest wait for TCP's SYN retries.
     impl->router.set(zmq::sockopt::backlog, 4096);

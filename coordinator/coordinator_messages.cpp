@@ -109,7 +109,8 @@ void Coordinator::Impl::receive(std::vector<zmq::message_t>& frames) {
     return;
   }
   const proto::DecodedFrame decoded =
-      proto::decode_frame(std::string_view(static_cast<const char*>(frames[1].data()), frames[1].size()));
+      proto::decode_frame(std::string_view(static_cast<const char*>(frames[1].data()), frames[1].size()),
+                          proto::kMaxPeerFrameBytes);
   if (!decoded.ok()) {
     const proto::FrameRejection& why = *decoded.rejection;
     wire::RefusalReason reason = wire::REFUSAL_MALFORMED;

@@ -16,12 +16,12 @@ const char* to_string(FrameFault fault) {
   return "unknown";
 }
 
-DecodedFrame decode_frame(std::string_view bytes) {
+DecodedFrame decode_frame(std::string_view bytes, std::size_t max_bytes) {
   DecodedFrame out;
-  if (bytes.size() > kMaxFrameBytes) {
+  if (bytes.size() > max_bytes) {
     out.rejection = FrameRejection{FrameFault::Oversized,
                                    "frame of " + std::to_string(bytes.size()) +
-                                       " bytes exceeds the limit of " + std::to_string(kMaxFrameBytes),
+                                       " bytes exceeds the limit of " + std::to_string(max_bytes),
                                    0};
     return out;
   }

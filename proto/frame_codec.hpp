@@ -8,13 +8,14 @@
 #include <string>
 #include <string_view>
 
+#include "proto/protocol.hpp"
 #include "proto/vivfarm.pb.h"
 
 namespace vivfarm::proto {
 
 enum class FrameFault {
   Malformed,     // not an Envelope (garbage, truncated, empty body, bad framing)
-  Oversized,     // larger than kMaxFrameBytes
+  Oversized,     // larger than the cap (kMaxFrameBytes, or the caller's)
   WrongVersion,  // a protocol_version other than kProtocolVersion
 };
 
@@ -33,7 +34,8 @@ struct DecodedFrame {
   bool ok() const { return !rejection.has_value(); }
 };
 
-DecodedFrame decode_frame(std::string_view bytes);
+// `max_bytes`: the largest frame accepted (the coordinator takes kMaxPeerFrameBytes).
+DecodedFrame decode_frame(std::string_view bytes, std::size_t max_bytes = kMaxFrameBytes);
 
 // An envelope stamped with kProtocolVersion and serialised.
 std::string encode_frame(wire::Envelope& envelope);

@@ -29,13 +29,24 @@ inline constexpr std::chrono::milliseconds kPeerTimeout = kHeartbeatInterval * k
 inline constexpr std::chrono::milliseconds kReconnectBackoffMin{100};
 inline constexpr std::chrono::milliseconds kReconnectBackoffMax{4000};
 
-// Largest payload frame accepted by either side (the biggest legitimate one
-// is a TextReply carrying a current file). Larger frames are rejected and
-// counted.
+// Largest payload frame a worker or status client accepts from its coordinator (the biggest
+// legitimate one is a TextReply carrying a current file). Larger frames are rejected.
 inline constexpr std::size_t kMaxFrameBytes = std::size_t{16} << 20;
-// libzmq's own cap (ZMQ_MAXMSGSIZE): beyond it the transport closes the
-// connection before the coordinator sees the frame, so memory stays bounded.
+// libzmq's own cap (ZMQ_MAXMSGSIZE) on those sockets: beyond it the transport closes the
+// connection before the frame is read.
 inline constexpr std::int64_t kTransportMaxMessageBytes = std::int64_t{4} * kMaxFrameBytes;
+
+// Largest frame the coordinator accepts from a peer. Everything a peer sends it is small: an
+// outcome of 4,000 sensors with a kilobyte of message is about 40 kB. Larger frames are
+// refused and counted as oversized...
+inline constexpr std::size_t kMaxPeerFrameBytes = std::size_t{64} << 10;
+// ...up to the coordinator's ZMQ_MAXMSGSIZE, beyond which libzmq closes the connection as
+// soon as a frame's header announces the size: no such frame is ever held in memory.
+inline constexpr std::int64_t kPeerTransportMaxBytes = std::int64_t{2} * kMaxPeerFrameBytes;
+// Messages libzmq queues per peer for the coordinator (ZMQ_RCVHWM) before it stops reading
+// that connection: with kPeerTransportMaxBytes, at most 128 MiB per connection even if the
+// coordinator's loop stalled; a worker has only a few messages in flight.
+inline constexpr int kPeerQueueMessages = 1000;
 
 // A tcp endpoint with an IPv6 host (tcp://[::1]:5555): ZeroMQ takes it only on a socket with
 // its IPV6 option set, which is off by default (IPv4 only).

@@ -67,7 +67,7 @@ TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
   ready.mutable_ready()->set_jobs(1);
   const std::string valid_ready = proto::encode_frame(ready);
   const std::string truncated = valid_ready.substr(0, valid_ready.size() - 3);
-  const std::string oversized(proto::kMaxFrameBytes + 1, 'x');
+  const std::string oversized(proto::kMaxPeerFrameBytes + 1, 'x');
   wire::Envelope future = proto::make_envelope();
   future.mutable_heartbeat();
   future.set_protocol_version(proto::kProtocolVersion + 1);
@@ -151,6 +151,60 @@ TEST(BadFramesProcess, WorkerFacingAnotherProtocolVersionLogsItAndExits) {
   ASSERT_TRUE(code.has_value()) << "the worker kept going\n" << w.log_text();
   EXPECT_EQ(*code, 1);  // docs/protocol.md: 1 = refused (protocol version)
   EXPECT_NE(w.log_text().find("speaks another protocol"), std::string::npos) << w.log_text();
+}
+
+// The coordinator's peak resident memory (VmHWM of /proc/PID/status), in MiB; -1 unread.
+double peak_rss_mib(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  }
+  return -1;
+}
+
+TEST(BadFramesProcess, FramesFarBeyondWhatAPeerSendsAreNeverHeldInMemory) {
+  // Before, the cap was 64 MiB a frame, on every connection: 8 frames of 60 MiB at once took
+  // the coordinator to 315 MiB. Now libzmq drops a connection whose frame announces more than
+  // kPeerTransportMaxBytes (128 KiB) as soon as it reads the size, and frames between 64 KiB
+  // and that are refused and counted.
+  TempDir dir;
+  const fs::path db = stored_study(dir.path(), 1);
+  ChildProcess coordinator;
+  const std::string endpoint =
+      start_coordinator(coordinator, db, "tcp://127.0.0.1:*", dir.path() / "coordinator.log", false);
+  ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
+  const double before = peak_rss_mib(coordinator.pid());
+  ASSERT_GT(before, 0);
+  zmq::context_t context(1);
+  std::vector<zmq::socket_t> peers;
+  const std::string huge(std::size_t{60} << 20, 'x');
+  constexpr int kHuge = 4;
+  for (int k = 0; k < kHuge; ++k) {
+    peers.emplace_back(context, zmq::socket_type::dealer);
+    peers.back().set(zmq::sockopt::linger, 0);
+    peers.back().connect(endpoint);
+    peers.back().send(zmq::buffer(huge), zmq::send_flags::dontwait);
+  }
+  // And frames just over what a peer may send: refused, counted, answered.
+  zmq::socket_t near(context, zmq::socket_type::dealer);
+  near.set(zmq::sockopt::linger, 0);
+  near.connect(endpoint);
+  EXPECT_EQ(refusal_after(near, {std::string(proto::kMaxPeerFrameBytes + 1, 'y')}), wire::REFUSAL_OVERSIZED);
+  // The coordinator answers a status client throughout, and then says what it refused.
+  const fs::path status_out = dir.path() / "status.json";
+  ASSERT_EQ(run_vivfarm({"status", "--connect", endpoint, "--json"}, status_out, std::chrono::seconds(30)),
+            0);
+  const nlohmann::json status = nlohmann::json::parse(file_text(status_out), nullptr, false);
+  ASSERT_TRUE(status.is_object());
+  EXPECT_EQ(status["rejected_frames"]["oversized"], 1);
+  // Each huge frame read would have cost its 60 MiB (before, the peak rose by that much
+  // at least); now none is read: the peak stays within a quarter of one.
+  const double after = peak_rss_mib(coordinator.pid());
+  EXPECT_LT(after - before, 15.0) << "peak resident memory went from " << before << " to " << after << " MiB";
+  std::printf("coordinator peak resident memory: %.1f MiB before the frames, %.1f after\n", before, after);
+  coordinator.signal(SIGTERM);
+  EXPECT_EQ(coordinator.wait_for(std::chrono::seconds(30)), std::optional<int>(0));
 }
 
 }  // namespace

@@ -204,9 +204,10 @@ TEST(CheckedOutcomes, APeersNameAndMessagesReachTheLogAndTheDatabaseCutAndPrinta
   const std::string endpoint = start_coordinator(coordinator, db, "tcp://127.0.0.1:*", log, true);
   ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
   const std::string forged_line = "\n[fake] coordinator: study complete\n";
-  // 4 MiB of name, and a line break that would start a forged log line.
-  const std::string name = "w" + forged_line + std::string(std::size_t{4} << 20, 'n');
-  const std::string message = "why" + forged_line + std::string(std::size_t{1} << 20, 'm');
+  // As long a name and a message as a frame may carry (kMaxPeerFrameBytes, 64 KiB; a 4 MiB
+  // name is not even read), each with a line break that would start a forged log line.
+  const std::string name = "w" + forged_line + std::string(std::size_t{60} << 10, 'n');
+  const std::string message = "why" + forged_line + std::string(std::size_t{60} << 10, 'm');
   {
     zmq::context_t context(1);
     RawPeer peer(context, endpoint);
@@ -243,11 +244,11 @@ TEST(CheckedOutcomes, APeersNameAndMessagesReachTheLogAndTheDatabaseCutAndPrinta
   ASSERT_TRUE(coordinator.wait_for(kStudyBound).has_value());
   const std::string text = coordinator.log_text();
   // Every line of the log is the coordinator's own; the peer's text was cut to a few hundred
-  // bytes a line (the whole log of this study is a few kB; the name alone was 4 MiB).
+  // bytes a line (the whole log of this study is a few kB; the name alone was 60 KiB).
   std::istringstream lines(text);
   std::string line;
   while (std::getline(lines, line)) EXPECT_NE(line.rfind("[fake]", 0), 0u) << line;
-  EXPECT_LT(text.size(), std::size_t{64} << 10);
+  EXPECT_LT(text.size(), std::size_t{32} << 10);
 }
 
 }  // namespace

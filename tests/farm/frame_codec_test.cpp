@@ -70,6 +70,16 @@ TEST(FrameCodec, AFrameOfExactlyTheLimitIsNotOversized) {
   EXPECT_TRUE(decode_frame(frame).ok());
 }
 
+TEST(FrameCodec, TheCallersCapRefusesWhatTheDefaultWouldTake) {
+  wire::Envelope e = make_envelope();
+  e.mutable_ready()->set_worker_name(std::string(kMaxPeerFrameBytes, 'n'));
+  const std::string frame = encode_frame(e);
+  EXPECT_TRUE(decode_frame(frame).ok());
+  const DecodedFrame d = decode_frame(frame, kMaxPeerFrameBytes);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.rejection->fault, FrameFault::Oversized);
+}
+
 TEST(ContentHash, NamesTheBytesAndTheirLength) {
   // FNV-1a 64 of "a": 0xaf63dc4c8601ec8c (the published test vector).
   EXPECT_EQ(content_hash("a"), "fnv1a64-af63dc4c8601ec8c-1");
