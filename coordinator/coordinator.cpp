@@ -270,6 +270,9 @@ void Coordinator::Impl::tick() {
                                       std::to_string(config.policy.lease_duration_ms) + " ms";
     add_setback(setback, why);
   }
+  for (const auto& [kind, left_out] : refusal_log.overdue())
+    spdlog::warn("coordinator: {} more '{}' lines like the last one in the last second not logged", left_out,
+                 kind);
   // Heartbeats to workers that have been sent nothing for an interval.
   wire::Envelope heartbeat = proto::make_envelope();
   heartbeat.mutable_heartbeat();

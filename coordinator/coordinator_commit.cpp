@@ -23,8 +23,12 @@ void Coordinator::Impl::add_setback(const CaseSetback& setback, const std::strin
                                : entry != nullptr && entry->last_failure ? to_string(*entry->last_failure)
                                                                          : "";
       batch.requeue({setback.case_id, kind, why});
-      spdlog::info("coordinator: case {} back to pending ({}, attempt {}): {}", setback.case_id,
-                   setback.charged ? to_string(setback.kind) : "uncharged", setback.attempts, why);
+      // A peer that takes a thousand cases and falls silent must not write a thousand lines.
+      if (auto left_out = refusal_log.admit("requeue", 50))
+        spdlog::info(
+            "coordinator: case {} back to pending ({}, attempt {}): {}{}", setback.case_id,
+            setback.charged ? to_string(setback.kind) : "uncharged", setback.attempts, why,
+            *left_out > 0 ? " (" + std::to_string(*left_out) + " more in the last second not logged)" : "");
     }
       return;
     case FailureAction::Fail: {

@@ -22,6 +22,8 @@ constexpr std::uint32_t kMaxCredit = 1024;
 // Peer text kept: a worker's name (logs, the database), and a failure's message.
 constexpr std::size_t kMaxPeerName = 128;
 constexpr std::size_t kMaxPeerMessage = 1024;
+// Ready lines logged in any one second (a cluster's workers join at once).
+constexpr int kReadyLinesPerSecond = 50;
 
 std::optional<FailureKind> failure_of(const wire::CaseOutcome& outcome) {
   switch (outcome.kind()) {
@@ -104,7 +106,10 @@ void Coordinator::Impl::receive(std::vector<zmq::message_t>& frames) {
   WorkerId peer(static_cast<const char*>(frames[0].data()), frames[0].size());
   if (frames.size() != 2) {
     ++rejected.malformed;
-    spdlog::warn("coordinator: refused a message of {} payload frames (one expected)", frames.size() - 1);
+    if (auto left_out = refusal_log.admit("frames"))
+      spdlog::warn(
+          "coordinator: refused a message of {} payload frames (one expected; {} malformed so far){}",
+          frames.size() - 1, rejected.malformed, RefusalLog::note(*left_out));
     refuse(peer, wire::REFUSAL_MALFORMED, "expected exactly one payload frame");
     return;
   }
@@ -127,7 +132,9 @@ void Coordinator::Impl::receive(std::vector<zmq::message_t>& frames) {
         reason = wire::REFUSAL_WRONG_VERSION;
         break;
     }
-    spdlog::warn("coordinator: refused a frame ({}): {}", proto::to_string(why.fault), why.message);
+    if (auto left_out = refusal_log.admit(proto::to_string(why.fault)))
+      spdlog::warn("coordinator: refused a frame ({}): {} ({} refused so far){}", proto::to_string(why.fault),
+                   why.message, rejected.total(), RefusalLog::note(*left_out));
     refuse(peer, reason, why.message);
     return;
   }
@@ -170,9 +177,14 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
       const int credit = static_cast<int>(std::min(ready.credit(), kMaxCredit));
       const std::string name = printable(ready.worker_name(), kMaxPeerName);
       const std::size_t moved = scheduler.worker_ready(peer, name, jobs, credit, ready.instance());
-      spdlog::info(
-          "coordinator: worker {} ready ({} jobs, {} free{})", name, jobs, credit,
-          moved > 0 ? ", " + std::to_string(moved) + " cases kept from its previous connection" : "");
+      // A whole cluster joins at once; a peer sending Ready after Ready must not flood the log.
+      if (auto left_out = refusal_log.admit("ready", kReadyLinesPerSecond)) {
+        spdlog::info(
+            "coordinator: worker {} ready ({} jobs, {} free{}){}", name, jobs, credit,
+            moved > 0 ? ", " + std::to_string(moved) + " cases kept from its previous connection" : "",
+            *left_out > 0 ? " (" + std::to_string(*left_out) + " more Readies in the last second not logged)"
+                          : "");
+      }
       told_complete.erase(peer);
       return;
     }
@@ -215,7 +227,9 @@ void Coordinator::Impl::handle(const WorkerId& peer, const wire::Envelope& envel
     }
     default:
       ++rejected.unexpected;
-      spdlog::warn("coordinator: refused an unexpected '{}' message", proto::body_name(envelope));
+      if (auto left_out = refusal_log.admit("unexpected"))
+        spdlog::warn("coordinator: refused an unexpected '{}' message ({} so far){}",
+                     proto::body_name(envelope), rejected.unexpected, RefusalLog::note(*left_out));
       refuse(peer, wire::REFUSAL_UNEXPECTED,
              "a coordinator does not accept '" + proto::body_name(envelope) + "' messages");
       return;

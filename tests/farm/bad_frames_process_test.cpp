@@ -153,6 +153,51 @@ TEST(BadFramesProcess, WorkerFacingAnotherProtocolVersionLogsItAndExits) {
   EXPECT_NE(w.log_text().find("speaks another protocol"), std::string::npos) << w.log_text();
 }
 
+TEST(BadFramesProcess, AFloodOfGarbageIsCountedExactlyAndLoggedSparingly) {
+  // Before, 100,000 ten-byte garbage frames wrote 14.5 MB of log in 4.2 s, beside the
+  // database; each kind of refusal is now logged a few times a second at most.
+  TempDir dir;
+  const fs::path db = stored_study(dir.path(), 1);
+  ChildProcess coordinator;
+  const std::string endpoint =
+      start_coordinator(coordinator, db, "tcp://127.0.0.1:*", dir.path() / "coordinator.log", false);
+  ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
+  zmq::context_t context(1);
+  zmq::socket_t peer(context, zmq::socket_type::dealer);
+  peer.set(zmq::sockopt::linger, 0);
+  peer.connect(endpoint);
+  constexpr int kFrames = 100000;
+  const std::string garbage = "\xff\x01garbage!";  // ten bytes, not an Envelope
+  for (int k = 0; k < kFrames; ++k) peer.send(zmq::buffer(garbage), zmq::send_flags::none);
+  const fs::path status_out = dir.path() / "status.json";
+  std::int64_t malformed = -1;
+  EXPECT_TRUE(wait_for(
+      "the coordinator to count every garbage frame",
+      [&] {
+        fs::remove(status_out);  // run_vivfarm appends
+        if (run_vivfarm({"status", "--connect", endpoint, "--json"}, status_out, std::chrono::seconds(30)) !=
+            0)
+          return false;
+        const nlohmann::json status = nlohmann::json::parse(file_text(status_out), nullptr, false);
+        if (!status.is_object()) return false;
+        malformed = status["rejected_frames"]["malformed"].get<std::int64_t>();
+        return malformed >= kFrames;
+      },
+      std::chrono::seconds(120), std::chrono::milliseconds(200)));
+  EXPECT_EQ(malformed, kFrames);
+  // A line a second while the flood lasts (a few seconds), and one saying how many were left
+  // out once it is over, beside the study's own lines: a few kilobytes. The bound is about a
+  // seventieth of the 14.5 MB that one line per frame wrote.
+  const std::string left_out = "'malformed' lines like the last one in the last second not logged";
+  EXPECT_TRUE(wait_for(
+      "the coordinator to say how many lines it left out",
+      [&] { return coordinator.log_text().find(left_out) != std::string::npos; }, std::chrono::seconds(10)));
+  const std::string log = coordinator.log_text();
+  EXPECT_LT(log.size(), std::size_t{200} << 10) << log.substr(0, 2000);
+  coordinator.signal(SIGTERM);
+  EXPECT_EQ(coordinator.wait_for(std::chrono::seconds(30)), std::optional<int>(0));
+}
+
 // The coordinator's peak resident memory (VmHWM of /proc/PID/status), in MiB; -1 unread.
 double peak_rss_mib(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
