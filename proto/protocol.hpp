@@ -44,9 +44,12 @@ inline constexpr std::size_t kMaxPeerFrameBytes = std::size_t{64} << 10;
 // soon as a frame's header announces the size: no such frame is ever held in memory.
 inline constexpr std::int64_t kPeerTransportMaxBytes = std::int64_t{2} * kMaxPeerFrameBytes;
 // Messages libzmq queues per peer for the coordinator (ZMQ_RCVHWM) before it stops reading
-// that connection: with kPeerTransportMaxBytes, at most 128 MiB per connection even if the
-// coordinator's loop stalled; a worker has only a few messages in flight.
-inline constexpr int kPeerQueueMessages = 1000;
+// that connection (TCP then holds the sender back; nothing is dropped): with
+// kPeerTransportMaxBytes, at most 4 MiB per connection even if the coordinator's loop
+// stalled, so in all at most 4 MiB times the connections its descriptors allow. A worker has
+// a Ready, a heartbeat and one outcome per job in flight; one of more than 30 jobs is held
+// back a moment, not refused.
+inline constexpr int kPeerQueueMessages = 32;
 
 // A tcp endpoint with an IPv6 host (tcp://[::1]:5555): ZeroMQ takes it only on a socket with
 // its IPV6 option set, which is off by default (IPv4 only).
