@@ -10,6 +10,9 @@ namespace vivfarm {
 
 struct Error {
   std::string message;  // what, where (file:line, case id) and why, ready to print
+  // The machine failed (a full or failing disk, no memory), not what the user gave: a
+  // command exits 1 for it, not 2.
+  bool io_failure = false;
 };
 
 template <class T>

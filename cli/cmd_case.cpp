@@ -75,7 +75,7 @@ std::variant<StoredCase, int> load_stored_case(const std::string& command, const
   auto db = storage::StudyDb::open_read_only(path);
   if (!db) {  // not a study database: bad input, as for status and export
     std::cerr << "vivfarm " << command << ": " << db.error().message << "\n";
-    return kExitBadInput;
+    return exit_for_open(db.error());
   }
   auto def = db->load_definition();
   if (!def) {

@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "base/text_file.hpp"
 #include "cli/command_registry.hpp"
 #include "cli/endpoint_check.hpp"
 #include "cli/live_page_option.hpp"
@@ -61,8 +62,9 @@ bool write_endpoint_file(const std::string& path, const std::string& endpoint) {
 int run_coordinator(const CoordinatorArgs& a) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(a.db, ec)) {
-    std::cerr << "vivfarm coordinator: study database " << a.db
-              << ": no such file (create it with `vivfarm study create`)\n";
+    std::cerr << "vivfarm coordinator: study database " << a.db << ": " << not_a_file(a.db)
+              << (std::filesystem::exists(a.db, ec) ? "" : " (create it with `vivfarm study create`)")
+              << "\n";
     return kExitBadInput;
   }
   auto inputs = database_files(a.db);
@@ -77,7 +79,7 @@ int run_coordinator(const CoordinatorArgs& a) {
   // served (another coordinator holds it) is a runtime failure.
   if (auto probe = storage::StudyDb::open_read_only(a.db); !probe) {
     std::cerr << "vivfarm coordinator: " << probe.error().message << "\n";
-    return kExitBadInput;
+    return exit_for_open(probe.error());
   }
   coordinator::CoordinatorConfig config;
   config.db_path = a.db;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <system_error>
 
+#include "base/text_file.hpp"
 #include "cli/command_registry.hpp"
 #include "cli/output_guard.hpp"
 #include "results/csv_export.hpp"
@@ -25,7 +26,7 @@ struct ExportArgs {
 int run_export(results::ExportKind kind, const ExportArgs& a) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(a.db, ec)) {
-    std::cerr << "vivfarm export: study database " << a.db << ": no such file\n";
+    std::cerr << "vivfarm export: study database " << a.db << ": " << not_a_file(a.db) << "\n";
     return kExitBadInput;
   }
   if (const std::string why = overwrites_input("-o", a.output, database_files(a.db)); !why.empty()) {
@@ -36,7 +37,7 @@ int run_export(results::ExportKind kind, const ExportArgs& a) {
     auto db = storage::StudyDb::open_read_only(a.db);
     if (!db) {
       std::cerr << "vivfarm export: " << db.error().message << "\n";
-      return kExitBadInput;
+      return exit_for_open(db.error());
     }
     auto snapshot = db->load_snapshot();
     if (!snapshot) {
@@ -54,7 +55,7 @@ int run_export(results::ExportKind kind, const ExportArgs& a) {
   // Bad study files are bad input; anything after a successful open is a runtime failure.
   if (auto probe = storage::StudyDb::open_read_only(a.db); !probe) {
     std::cerr << "vivfarm export: " << probe.error().message << "\n";
-    return kExitBadInput;
+    return exit_for_open(probe.error());
   }
   auto rows = results::export_csv_file(a.db, kind, a.output, a.options);
   if (!rows) {

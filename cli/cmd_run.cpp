@@ -124,7 +124,7 @@ int ensure_study(const RunArgs& a) {
     auto db = storage::StudyDb::open_read_only(a.db);
     if (!db) {
       std::cerr << "vivfarm run: " << db.error().message << "\n";
-      return kExitBadInput;
+      return exit_for_open(db.error());
     }
     auto definition = db->load_definition();
     auto cases =

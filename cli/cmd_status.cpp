@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 
+#include "base/text_file.hpp"
 #include "cli/command_registry.hpp"
 #include "cli/curve_options.hpp"
 #include "cli/endpoint_check.hpp"
@@ -133,13 +134,13 @@ void print_robust(const results::RobustSummary& r, const study::StudyDefinition&
 int status_from_db(const StatusArgs& a) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(a.db, ec)) {
-    std::cerr << "vivfarm status: study database " << a.db << ": no such file\n";
+    std::cerr << "vivfarm status: study database " << a.db << ": " << not_a_file(a.db) << "\n";
     return kExitBadInput;
   }
   auto db = storage::StudyDb::open_read_only(a.db);
   if (!db) {
     std::cerr << "vivfarm status: " << db.error().message << "\n";
-    return kExitBadInput;
+    return exit_for_open(db.error());
   }
   auto snapshot = db->load_snapshot();
   if (!snapshot) {

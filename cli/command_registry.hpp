@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "base/expected.hpp"
+
 namespace CLI {
 class App;
 }
@@ -34,5 +36,8 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;   // runtime failure (I/O, network, database)
 inline constexpr int kExitBadInput = 2;  // bad arguments, deck, spec or file
 inline constexpr int kExitDiverged = 3;  // the simulation blew up
+
+// A study database that cannot be opened: bad input (2), unless the machine failed (1).
+inline int exit_for_open(const Error& error) { return error.io_failure ? kExitFailure : kExitBadInput; }
 
 }  // namespace vivfarm::cli

@@ -66,7 +66,8 @@ class StudyDb {
   // to kSchemaVersion first, in one transaction.
   static Expected<StudyDb> open(const std::string& path, WriterOptions options = {});
   // Opens an existing study read-only, of any schema version this build reads;
-  // works while a writer is active.
+  // works while a writer is active. A finished study on read-only media (its folder not
+  // writable, no -wal beside it) is opened immutable (SQLite's immutable=1).
   static Expected<StudyDb> open_read_only(const std::string& path);
 
   StudyDb(StudyDb&&) noexcept;

@@ -1,11 +1,14 @@
 // Opening a study database: as its writer or read-only, with the schema checked.
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <filesystem>
 #include <system_error>
 #include <utility>
 
+#include "base/text_file.hpp"
 #include "storage/internal/schema.hpp"
 #include "storage/internal/study_db_impl.hpp"
 
@@ -34,6 +37,36 @@ Status configure_writer(sqlite::Connection& connection, const WriterOptions& opt
 bool file_exists(const std::string& path) {
   std::error_code ec;
   return std::filesystem::exists(path, ec);
+}
+
+// A study on read-only media (a read-only mount, a folder this user may not write): SQLite
+// cannot make the WAL index (-shm) beside it, so a plain read-only open fails ("unable to
+// open database file"). With nothing in a -wal file there (none, or the empty one the last
+// reader of a finished study leaves), every commit is in the file itself and no writer can
+// open it there, so it is opened immutable: read as it is, without locks or a WAL index.
+bool on_read_only_media(const std::string& path) {
+  std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  if (folder.empty()) folder = ".";
+  if (::access(folder.c_str(), W_OK) == 0) return false;
+  std::error_code ec;
+  const std::uintmax_t wal = std::filesystem::file_size(path + "-wal", ec);
+  return ec || wal == 0;
+}
+
+// file:PATH?immutable=1, with the characters a URI gives meaning to escaped.
+std::string immutable_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (const unsigned char c : std::filesystem::absolute(path).string()) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x21 || c >= 0x7f) {
+      static const char* hex = "0123456789ABCDEF";
+      uri += '%';
+      uri += hex[c >> 4];
+      uri += hex[c & 0xf];
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?immutable=1";
 }
 
 }  // namespace
@@ -81,7 +114,8 @@ Expected<std::unique_ptr<StudyDb::Impl>> StudyDb::Impl::open_writer(const std::s
 }
 
 Expected<StudyDb> StudyDb::open(const std::string& path, WriterOptions options) {
-  if (!file_exists(path)) return Error{"study database " + path + ": no such file"};
+  if (std::error_code ec; !std::filesystem::is_regular_file(path, ec))
+    return Error{"study database " + path + ": " + not_a_file(std::filesystem::path(path))};
   auto lock = WriterLock::acquire(path);
   if (!lock) return lock.error();
   auto impl = Impl::open_writer(path, std::move(*lock), options);
@@ -90,8 +124,11 @@ Expected<StudyDb> StudyDb::open(const std::string& path, WriterOptions options) 
 }
 
 Expected<StudyDb> StudyDb::open_read_only(const std::string& path) {
-  if (!file_exists(path)) return Error{"study database " + path + ": no such file"};
-  auto connection = sqlite::Connection::open(path, SQLITE_OPEN_READONLY);
+  if (std::error_code ec; !std::filesystem::is_regular_file(path, ec))
+    return Error{"study database " + path + ": " + not_a_file(std::filesystem::path(path))};
+  auto connection = on_read_only_media(path)
+                        ? sqlite::Connection::open_uri(path, immutable_uri(path), SQLITE_OPEN_READONLY)
+                        : sqlite::Connection::open(path, SQLITE_OPEN_READONLY);
   if (!connection) return connection.error();
   // A reader waits briefly rather than fail while the writer recovers or checkpoints.
   sqlite3_busy_timeout(connection->handle(), 5000);

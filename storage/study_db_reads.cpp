@@ -51,6 +51,23 @@ std::string case_select(int version) {
          (version >= 3 ? ", design_id, scenario, round" : ", id, NULL, 0") + " FROM cases";
 }
 
+// A design names exactly the study's variables (the baseline, none): a stored design that
+// names others was written by something else, and reading it would leave its values blank.
+Status check_design(const std::string& path, const study::StudyDefinition& d, const CaseRecord& c) {
+  const study::CaseDef& def = c.definition;
+  bool matches = def.design.size() == (def.is_baseline() ? 0 : d.variable_names.size());
+  for (std::size_t v = 0; matches && !def.is_baseline() && v < d.variable_names.size(); ++v)
+    matches = def.design.count(d.variable_names[v]) == 1;
+  if (matches) return ok_status();
+  std::string named, expected;
+  for (const auto& [name, value] : def.design) named += (named.empty() ? "" : ", ") + name;
+  for (const auto& name : d.variable_names) expected += (expected.empty() ? "" : ", ") + name;
+  return Error{"study database " + path + ": case " + std::to_string(def.id) + ": its stored design names {" +
+               named + "}, but the study's " +
+               (def.is_baseline() ? "baseline has no design values" : "variables are {" + expected + "}") +
+               " (the file was changed by something other than vivfarm)"};
+}
+
 Expected<CaseRecord> read_case(const std::string& path, const sqlite::Statement& row) {
   CaseRecord c;
   c.definition.id = row.column_int64(0);
@@ -317,6 +334,8 @@ Expected<StudySnapshot> StudyDb::load_snapshot() {
     snapshot.definition = std::move(*definition);
     auto cases = reads::load_cases(impl_->connection, impl_->schema_version);
     if (!cases) return cases.error();
+    for (const CaseRecord& c : *cases)
+      if (auto st = check_design(impl_->path, snapshot.definition, c); !st) return st.error();
     snapshot.cases = std::move(*cases);
     auto results = reads::load_results(impl_->connection, impl_->schema_version);
     if (!results) return results.error();

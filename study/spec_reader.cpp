@@ -35,6 +35,52 @@ bool is_identifier(const std::string& name) {
   return true;
 }
 
+// A study's name is printed in every summary and log line and stored with the study: one
+// short line of text. Longer names are refused, and shown cut.
+constexpr std::size_t kMaxStudyName = 200;  // bytes
+
+// The length of the well-formed UTF-8 sequence at `at` (RFC 3629: no overlong forms, no
+// surrogates, nothing past U+10FFFF), or 0.
+std::size_t utf8_sequence(const std::string& s, std::size_t at) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char b = byte(at);
+  if (b < 0x80) return 1;
+  std::size_t n = b >= 0xc2 && b <= 0xdf ? 2 : b >= 0xe0 && b <= 0xef ? 3 : b >= 0xf0 && b <= 0xf4 ? 4 : 0;
+  if (n == 0 || at + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((byte(at + k) & 0xc0) != 0x80) return 0;
+  const unsigned char b1 = byte(at + 1);
+  if ((b == 0xe0 && b1 < 0xa0) || (b == 0xed && b1 > 0x9f) || (b == 0xf0 && b1 < 0x90) ||
+      (b == 0xf4 && b1 > 0x8f))
+    return 0;
+  return n;
+}
+
+// Why `name` cannot be a study's name, or "".
+std::string name_problem(const std::string& name) {
+  if (name.empty()) return "must not be empty";
+  if (name.size() > kMaxStudyName) {
+    std::size_t cut = 0;  // the first 40 bytes, not splitting a character
+    while (cut < name.size() && cut < 40) {
+      const std::size_t n = utf8_sequence(name, cut);
+      if (n == 0 || static_cast<unsigned char>(name[cut]) < 0x20) break;
+      cut += n;
+    }
+    return "must be at most " + std::to_string(kMaxStudyName) + " bytes; it has " +
+           std::to_string(name.size()) + " ('" + name.substr(0, cut) + "...')";
+  }
+  for (std::size_t at = 0; at < name.size();) {
+    const unsigned char b = static_cast<unsigned char>(name[at]);
+    if (b < 0x20 || b == 0x7f)
+      return "must be one line of printable text; byte " + std::to_string(at + 1) + " is control character " +
+             std::to_string(b) + (b == 0 ? " (NUL, \\u0000)" : "");
+    const std::size_t n = utf8_sequence(name, at);
+    if (n == 0) return "must be UTF-8 text; byte " + std::to_string(at + 1) + " is not";
+    at += n;
+  }
+  return "";
+}
+
 const toml::table& element_table(const toml::node& node, const std::string& source, const char* what) {
   const toml::table* table = node.as_table();
   if (!table) {
@@ -210,7 +256,7 @@ Expected<StudySpec> parse_study_spec(std::string_view text, std::string_view sou
   try {
     SpecTable top(root, source, "");
     spec.name = top.string("name");
-    if (spec.name.empty()) top.fail("name", "must not be empty");
+    if (const std::string why = name_problem(spec.name); !why.empty()) top.fail("name", why);
     if (top.has("seed")) {
       std::int64_t seed = top.integer("seed");
       if (seed < 0) top.fail("seed", "must be >= 0");

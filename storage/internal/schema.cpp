@@ -96,7 +96,7 @@ Expected<int> check_version(sqlite::Connection& connection) {
       return Error{"study database " + path + ": not a readable SQLite database (" +
                    sqlite3_errmsg(connection.handle()) + ")"};
     }
-    return Error{"study database " + path + ": cannot read: " + sqlite3_errmsg(connection.handle())};
+    return connection.error("cannot read");
   }
   auto version = connection.query_int("PRAGMA user_version");
   if (!version) return version.error();

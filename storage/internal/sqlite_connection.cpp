@@ -1,15 +1,21 @@
 #include "storage/internal/sqlite_connection.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
 namespace vivfarm::storage::sqlite {
 
 Expected<Connection> Connection::open(const std::string& path, int flags) {
+  return open_uri(path, path, flags);
+}
+
+Expected<Connection> Connection::open_uri(const std::string& path, const std::string& uri, int flags) {
   Connection connection;
   connection.path_ = path;
-  int rc = sqlite3_open_v2(path.c_str(), &connection.db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+  if (uri != path) flags |= SQLITE_OPEN_URI;
+  int rc = sqlite3_open_v2(uri.c_str(), &connection.db_, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     std::string why = connection.db_ ? sqlite3_errmsg(connection.db_) : sqlite3_errstr(rc);
     return Error{"study database " + path + ": cannot open: " + why};
@@ -38,7 +44,11 @@ Connection::~Connection() {
 
 Error Connection::error(std::string_view what) const {
   std::string why = db_ ? sqlite3_errmsg(db_) : "no connection";
-  return Error{"study database " + path_ + ": " + std::string(what) + ": " + why};
+  const int code = db_ ? sqlite3_errcode(db_) & 0xff : SQLITE_OK;
+  const bool io_failure = code == SQLITE_IOERR || code == SQLITE_FULL || code == SQLITE_NOMEM;
+  if (io_failure && sqlite3_system_errno(db_) != 0)
+    why += std::string(" (") + std::strerror(sqlite3_system_errno(db_)) + ")";
+  return Error{"study database " + path_ + ": " + std::string(what) + ": " + why, io_failure};
 }
 
 Status Connection::exec(std::string_view sql) {

@@ -18,6 +18,8 @@ class Connection {
  public:
   // `flags` as for sqlite3_open_v2 (SQLITE_OPEN_READONLY, ...).
   static Expected<Connection> open(const std::string& path, int flags);
+  // The same through an SQLite URI (file:...?immutable=1), named by `path` in messages.
+  static Expected<Connection> open_uri(const std::string& path, const std::string& uri, int flags);
 
   Connection() = default;
   Connection(Connection&& other) noexcept;
@@ -36,7 +38,8 @@ class Connection {
   Expected<std::int64_t> query_int(std::string_view sql);
   std::int64_t changes() const;
 
-  // "study database PATH: WHAT: <sqlite message>".
+  // "study database PATH: WHAT: <sqlite message>", for the last call that failed; an I/O
+  // error, a full disk or no memory is an io_failure, with the system's reason appended.
   Error error(std::string_view what) const;
 
  private:
