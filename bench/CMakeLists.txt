@@ -9,3 +9,12 @@ foreach(src ${bench_sources})
   target_compile_definitions(${name} PRIVATE VIVFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
+
+# The farm's standing fault test in a short form, so that CI runs it: a few dozen cases,
+# eight kills (bench/farm_chaos_bench.cpp; the full form is its defaults).
+target_compile_definitions(farm_chaos_bench PRIVATE VIVFARM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(farm_chaos_bench vivfarm)
+add_test(NAME farm_chaos_short
+         COMMAND farm_chaos_bench --designs 30 --kills 8 --t-end 1 --seed 3 --time-limit 240
+                 --vivfarm $<TARGET_FILE:vivfarm>)
+set_tests_properties(farm_chaos_short PROPERTIES TIMEOUT 300)
