@@ -1,5 +1,6 @@
 #include "coordinator/coordinator.hpp"
 
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -99,6 +100,11 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
       if (Status advanced = impl->advance_race(); !advanced) return advanced.error();
     }
   }
+  // The snapshot (every case's design, overrides and result, kilobytes a case) is not needed
+  // past here; its memory goes back to the system, not only to the allocator, so that a
+  // study of a million cases is served in what the coordinator keeps of each.
+  *snapshot = storage::StudySnapshot{};
+  malloc_trim(0);
   impl->started = impl->scheduler.now();
   const DescriptorLimit descriptors = raise_descriptor_limit();
   try {

@@ -48,11 +48,31 @@ StudyCatalog StudyCatalog::build(const study::StudyDefinition& definition,
   return catalog;
 }
 
+std::uint32_t StudyCatalog::index_of(std::vector<std::string> item,
+                                     std::vector<std::vector<std::string>>& table) {
+  // A study has a few distinct lists (the designs', the baseline's, a scenario's current),
+  // so a linear search costs nothing beside the case it is for.
+  for (std::size_t k = table.size(); k-- > 0;)
+    if (table[k] == item) return static_cast<std::uint32_t>(k);
+  table.push_back(std::move(item));
+  return static_cast<std::uint32_t>(table.size() - 1);
+}
+
 void StudyCatalog::add_case(const study::CaseDef& c) {
   const bool scenario = c.scenario && static_cast<std::size_t>(*c.scenario) < scenario_hashes_.size();
-  cases_[c.id] =
-      CaseEntry{c.is_baseline(), c.overrides,
-                scenario ? scenario_hashes_[static_cast<std::size_t>(*c.scenario)] : current_hash_};
+  CaseEntry entry;
+  entry.baseline = c.is_baseline();
+  std::vector<std::string> paths;
+  paths.reserve(c.overrides.size());
+  entry.values.reserve(c.overrides.size());
+  for (const auto& [path, value] : c.overrides) {
+    paths.push_back(path);
+    entry.values.push_back(value);
+  }
+  entry.paths = index_of(std::move(paths), override_paths_);
+  entry.current = index_of(
+      {scenario ? scenario_hashes_[static_cast<std::size_t>(*c.scenario)] : current_hash_}, current_hashes_);
+  cases_[c.id] = std::move(entry);
 }
 
 bool StudyCatalog::is_baseline(std::int64_t case_id) const {
@@ -72,12 +92,13 @@ wire::CaseAssignment StudyCatalog::assignment(std::int64_t case_id, int attempt)
   a.set_case_id(case_id);
   a.set_attempt(static_cast<std::uint32_t>(attempt));
   a.set_deck_hash(entry.baseline ? baseline_deck_hash_ : design_deck_hash_);
-  a.set_current_hash(entry.current_hash);
+  a.set_current_hash(current_hashes_[entry.current].front());
   a.set_current_kind(current_kind_);
-  for (const auto& [path, value] : entry.overrides) {
+  const std::vector<std::string>& paths = override_paths_[entry.paths];
+  for (std::size_t k = 0; k < paths.size(); ++k) {
     wire::Override* o = a.add_overrides();
-    o->set_path(path);
-    o->set_value(value);
+    o->set_path(paths[k]);
+    o->set_value(entry.values[k]);
   }
   a.set_settings_json(settings_json_);
   a.set_wall_limit_s(wall_limit_s_);

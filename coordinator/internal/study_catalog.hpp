@@ -34,11 +34,16 @@ class StudyCatalog {
   void add_case(const study::CaseDef& c);
 
  private:
+  // Held for every case of the study, a million of them: the fields a case sets and its
+  // current are shared by all cases alike (a study has a handful of each), so a case keeps
+  // only their indices and its values, about a hundred bytes.
   struct CaseEntry {
     bool baseline = false;
-    std::vector<std::pair<std::string, double>> overrides;  // path, value (field's SI unit)
-    std::string current_hash;                               // its scenario's current, or the study's
+    std::uint32_t paths = 0;     // into override_paths_: the fields its overrides set, in order
+    std::uint32_t current = 0;   // into current_hashes_: its scenario's current, or the study's
+    std::vector<double> values;  // the overrides' values (each field's SI unit), as its paths
   };
+  static std::uint32_t index_of(std::vector<std::string> item, std::vector<std::vector<std::string>>& table);
 
   std::string study_key_;
   std::string design_deck_hash_, baseline_deck_hash_, current_hash_;
@@ -47,7 +52,9 @@ class StudyCatalog {
   double wall_limit_s_ = 0;    // s
   std::string settings_json_;  // study::settings_to_json of the study's settings
   std::size_t sensors_ = 0;
-  std::unordered_map<std::string, std::string> texts_;  // hash -> text
+  std::unordered_map<std::string, std::string> texts_;    // hash -> text
+  std::vector<std::vector<std::string>> override_paths_;  // distinct lists of fields set
+  std::vector<std::vector<std::string>> current_hashes_;  // distinct, each a list of one hash
   std::unordered_map<std::int64_t, CaseEntry> cases_;
 };
 
