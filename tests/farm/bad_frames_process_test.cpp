@@ -198,6 +198,46 @@ TEST(BadFramesProcess, AFloodOfGarbageIsCountedExactlyAndLoggedSparingly) {
   EXPECT_EQ(coordinator.wait_for(std::chrono::seconds(30)), std::optional<int>(0));
 }
 
+TEST(BadFramesProcess, APeerThatTakesHundredsOfCasesAndFallsSilentWritesAFewLines) {
+  // Before, each of the cases a silent peer had taken was logged as it went back to pending:
+  // a line a case, as many as the peer asked for. Now at most 50 a second, and a count.
+  TempDir dir;
+  const fs::path db = stored_study(dir.path(), 300);
+  ChildProcess coordinator;
+  const std::string endpoint =
+      start_coordinator(coordinator, db, "tcp://127.0.0.1:*", dir.path() / "coordinator.log", false);
+  ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
+  zmq::context_t context(1);
+  zmq::socket_t peer(context, zmq::socket_type::dealer);
+  peer.set(zmq::sockopt::linger, 0);
+  peer.connect(endpoint);
+  wire::Envelope ready = proto::make_envelope();
+  ready.mutable_ready()->set_worker_name("greedy");
+  ready.mutable_ready()->set_jobs(1);
+  ready.mutable_ready()->set_credit(1024);  // the coordinator's most
+  peer.send(zmq::buffer(proto::encode_frame(ready)), zmq::send_flags::none);
+  // Then silence: after the peer timeout (2 s) every case it took goes back to pending.
+  const auto back = [&] {
+    const std::string log = coordinator.log_text();
+    std::size_t lines = 0;
+    for (std::size_t at = log.find("back to pending"); at != std::string::npos;
+         at = log.find("back to pending", at + 1))
+      ++lines;
+    return lines;
+  };
+  const std::string count = "'requeue' lines like the last one in the last second not logged";
+  EXPECT_TRUE(wait_for(
+      "the silent peer's cases to be put back and counted",
+      [&] { return coordinator.log_text().find(count) != std::string::npos; }, std::chrono::seconds(30)))
+      << coordinator.log_text().substr(0, 4000);
+  EXPECT_GT(back(), 0u);
+  EXPECT_LE(back(), 50u);
+  const storage::StudySnapshot study = read_study(db);
+  EXPECT_EQ(storage::count_states(study.cases).leased, 0);
+  coordinator.signal(SIGTERM);
+  EXPECT_EQ(coordinator.wait_for(std::chrono::seconds(30)), std::optional<int>(0));
+}
+
 // The coordinator's peak resident memory (VmHWM of /proc/PID/status), in MiB; -1 unread.
 double peak_rss_mib(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
