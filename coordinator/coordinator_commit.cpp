@@ -23,8 +23,12 @@ void Coordinator::Impl::add_setback(const CaseSetback& setback, const std::strin
                                : entry != nullptr && entry->last_failure ? to_string(*entry->last_failure)
                                                                          : "";
       batch.requeue({setback.case_id, kind, why});
-      spdlog::info("coordinator: case {} back to pending ({}, attempt {}): {}", setback.case_id,
-                   setback.charged ? to_string(setback.kind) : "uncharged", setback.attempts, why);
+      // A peer that takes a thousand cases and falls silent must not write a thousand lines.
+      if (auto left_out = refusal_log.admit("requeue", 50))
+        spdlog::info(
+            "coordinator: case {} back to pending ({}, attempt {}): {}{}", setback.case_id,
+            setback.charged ? to_string(setback.kind) : "uncharged", setback.attempts, why,
+            *left_out > 0 ? " (" + std::to_string(*left_out) + " more in the last second not logged)" : "");
     }
       return;
     case FailureAction::Fail: {
@@ -192,6 +196,7 @@ wire::StatusReply Coordinator::Impl::status_reply() {
   r->set_refused_keys(rejected.refused_keys);
   r->set_outcomes_not_held(rejected.outcomes_not_held);
   r->set_outcomes_invalid(rejected.outcomes_invalid);
+  r->set_silent_connections(rejected.silent_connections);
   reply.set_duplicates(duplicates);
   reply.set_front_size(static_cast<std::uint64_t>(front_size()));
   const std::optional<std::int64_t> selected = selected_case();
