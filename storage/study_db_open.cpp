@@ -34,11 +34,6 @@ Status configure_writer(sqlite::Connection& connection, const WriterOptions& opt
   return connection.exec("PRAGMA foreign_keys = ON");
 }
 
-bool file_exists(const std::string& path) {
-  std::error_code ec;
-  return std::filesystem::exists(path, ec);
-}
-
 // A study on read-only media (a read-only mount, a folder this user may not write): SQLite
 // cannot make the WAL index (-shm) beside it, so a plain read-only open fails ("unable to
 // open database file"). With nothing in a -wal file there (none, or the empty one the last
