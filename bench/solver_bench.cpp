@@ -254,7 +254,8 @@ void print_floor_ranks(const std::vector<Candidate>& candidates,
     for (int k = 0; k < 5; ++k) {
       const auto [mean, z] = rank_z(Ja[c], k, E);
       const auto& fz = floor_z[static_cast<size_t>(k)];
-      const auto above = std::count_if(fz.begin(), fz.end(), [z](double f) { return f >= z; });
+      const auto above =
+          std::count_if(fz.begin(), fz.end(), [candidate_z = z](double f) { return f >= candidate_z; });
       std::printf("  %-9s  %5.2f  %+5.2f  | %+5.2f to %+5.2f, %td of %zu\n", kNames[k], mean, z,
                   *std::min_element(fz.begin(), fz.end()), *std::max_element(fz.begin(), fz.end()), above, E);
     }

@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
         }
       }
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double commits = static_cast<double>((n + batch_size - 1) / batch_size);
+      const auto batches = (n + batch_size - 1) / batch_size;  // the last one may be short
+      const double commits = static_cast<double>(batches);
       std::printf("%-14s %6lld %9lld %10.3f %14.0f %14.0f\n", name, static_cast<long long>(batch_size),
                   static_cast<long long>(n), s, static_cast<double>(n) / s, commits / s);
     }

@@ -19,7 +19,7 @@ namespace vivfarm::current {
 
 Expected<CurrentField> read_current_file(const std::filesystem::path& path, int kind);
 // `name` stands for the file in messages.
-Expected<CurrentField> read_current_text(std::string_view text, int kind, const std::string& name);
+Expected<CurrentField> read_current_text(std::string_view content, int kind, const std::string& name);
 
 // The file MoorDyn reads for the deck's Currents option, in the deck's folder:
 // current_profile.txt (1) or current_profile_dynamic.txt (2); empty for 0.

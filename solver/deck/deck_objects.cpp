@@ -16,7 +16,7 @@ constexpr std::string_view kLineLayout = "ID LineType AttachA AttachB UnstrLen N
 
 // A body column of "a|b|c" values; `counts` lists the accepted counts.
 Expected<std::vector<double>> bar_values(const Row& row, std::size_t i, std::string_view what,
-                                         std::vector<std::size_t> counts, bool non_negative) {
+                                         const std::vector<std::size_t>& counts, bool non_negative) {
   std::vector<double> values;
   std::string_view field = row[i];
   std::string count_list;

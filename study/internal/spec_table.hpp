@@ -50,7 +50,7 @@ class SpecTable {
     return table_.contains(key);
   }
 
-  std::string string(std::string_view key, std::optional<std::string> fallback = {}) {
+  std::string string(std::string_view key, const std::optional<std::string>& fallback = {}) {
     if (!has(key)) return require(key, fallback);
     auto v = table_.get(key)->value_exact<std::string>();
     if (!v) fail(key, "expected a string");

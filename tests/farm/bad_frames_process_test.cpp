@@ -75,8 +75,10 @@ TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
   wire::Envelope assignment = proto::make_envelope();
   assignment.mutable_assignment()->set_case_id(1);
   const std::string unexpected = proto::encode_frame(assignment);
+  // Bytes that are no frame, a NUL among them (the bare literal would end at it).
+  const std::string garbage("\xff\x00garbage\x13\x37", 11);
 
-  EXPECT_EQ(refusal_after(peer, {"\xff\x00garbage\x13\x37"}), wire::REFUSAL_MALFORMED);
+  EXPECT_EQ(refusal_after(peer, {garbage}), wire::REFUSAL_MALFORMED);
   EXPECT_EQ(refusal_after(peer, {truncated}), wire::REFUSAL_MALFORMED);
   EXPECT_EQ(refusal_after(peer, {valid_ready, valid_ready}), wire::REFUSAL_MALFORMED);
   EXPECT_EQ(refusal_after(peer, {oversized}), wire::REFUSAL_OVERSIZED);

@@ -321,7 +321,7 @@ TEST_F(RunOutputs, MetricSeriesEndsAtTheRunResult) {
   EXPECT_EQ(first[2], 0.0);
 }
 
-std::string error_of(Expected<RunResult> r) {
+std::string error_of(const Expected<RunResult>& r) {
   EXPECT_FALSE(r.ok()) << "the run was accepted";
   return r.ok() ? "" : r.error().message;
 }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "storage/study_db.hpp"
@@ -72,7 +73,7 @@ inline CaseResult sample_result(std::int64_t case_id, double e_drag, double e_vi
   r.case_id = case_id;
   r.metrics.e_viv = e_viv;
   r.metrics.e_drag = e_drag;
-  r.metrics.p2p = p2p;
+  r.metrics.p2p = std::move(p2p);
   r.stats.steps = 1000 + case_id;
   r.stats.dt_s = 1e-4;
   r.stats.scheme = "rk4";
