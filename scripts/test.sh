@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
 # The test command (README; CI runs exactly it, .ci/run): installs what is missing, then
-# builds and runs the tests in stages, each with warnings as errors (VIVFARM_WERROR):
+# builds and tests in stages, each build with warnings as errors (VIVFARM_WERROR):
 #   release  build/ (the release preset): the whole suite;
-#   asan     build-asan/: the whole suite again under AddressSanitizer + UBSan;
-#   tsan     build-tsan/: the coordinator, worker and process tests (tests/farm, and
-#            tests/launch when it exists) under ThreadSanitizer.
-# The sanitizers' options are the test presets' (CMakePresets.json).
+#   tidy     clang-tidy (.clang-tidy) over the sources changed since main (scripts/tidy.sh
+#            --changed), with build/'s compile commands;
+#   asan     build-asan/: the suite under AddressSanitizer + UBSan, but for the Slurm
+#            cluster test (ctest label slurm), which runs the release programs;
+#   tsan     build-tsan/: the coordinator, worker and process tests (tests/farm,
+#            tests/launch, tests/cli: ctest label farm) under ThreadSanitizer.
+# The sanitizers' options are the test presets' (CMakePresets.json); CONTRIBUTING.md says
+# what each stage takes.
 #
-#   scripts/test.sh [CTEST_ARGS...]                       the release stage, as CI runs it
-#   VIVFARM_TEST_STAGES="release asan tsan" scripts/test.sh  every stage
+#   scripts/test.sh [CTEST_ARGS...]                       the stages CI runs
+#   VIVFARM_TEST_STAGES=release scripts/test.sh           the release stage only (quick)
+#   VIVFARM_TEST_STAGES="release tidy asan tsan" scripts/test.sh   every stage
 #   VIVFARM_TEST_STAGES="release tsan" scripts/test.sh -R Coordinator
 #
 # CTEST_ARGS go to every stage's ctest. VIVFARM_BUILD_JOBS sets the build's and ctest's
@@ -16,14 +21,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# The sanitizer stages are not yet in the default: the whole suite has not been
-# measured under them inside CI's 40 minutes.
-stages=${VIVFARM_TEST_STAGES:-release}
+stages=${VIVFARM_TEST_STAGES:-release tidy}
 stages=${stages//,/ }
 for stage in $stages; do
   case $stage in
-    release | asan | tsan) ;;
-    *) echo "test.sh: unknown stage '$stage' in VIVFARM_TEST_STAGES (release, asan, tsan)" >&2; exit 2 ;;
+    release | tidy | asan | tsan) ;;
+    *) echo "test.sh: unknown stage '$stage' in VIVFARM_TEST_STAGES (release, tidy, asan, tsan)" >&2; exit 2 ;;
   esac
 done
 jobs=${VIVFARM_BUILD_JOBS:-$(nproc)}
@@ -33,17 +36,49 @@ bash scripts/install-deps.sh
 configure_args=(-DVIVFARM_WERROR=ON)
 if command -v ccache > /dev/null; then configure_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
+# The files clang-tidy checks: those changed since the branch left main; on main itself
+# (or with no main to compare with), those of the last commit.
+tidy_base() {
+  local base=""
+  for ref in main origin/main; do
+    if git rev-parse -q --verify "$ref^{commit}" > /dev/null; then
+      base=$(git merge-base "$ref" HEAD)
+      break
+    fi
+  done
+  if [ -z "$base" ] || [ "$base" = "$(git rev-parse HEAD)" ]; then
+    base=$(git rev-parse -q --verify 'HEAD~1^{commit}' || true)
+  fi
+  echo "$base"
+}
+
 run_stage() {
   local stage=$1
   shift
   local started=$SECONDS
   echo "test.sh: stage $stage"
-  cmake --preset "$stage" "${configure_args[@]}" > /dev/null
-  # The tsan test preset runs the label farm only, so its stage builds only those tests.
-  local target=()
-  if [ "$stage" = tsan ]; then target=(--target farm_tests); fi
-  cmake --build --preset "$stage" -j "$jobs" "${target[@]}"
-  ctest --preset "$stage" -j "$jobs" "$@"
+  case $stage in
+    tidy)
+      [ -f build/compile_commands.json ] || cmake --preset release "${configure_args[@]}" > /dev/null
+      # The generated headers (protobuf, base/version.hpp) that clang-tidy needs to parse.
+      cmake --build --preset release -j "$jobs" --target vivfarm_proto_schema vivfarm_version_header
+      local base
+      base=$(tidy_base)
+      if [ -n "$base" ]; then
+        VIVFARM_BUILD_JOBS=$jobs scripts/tidy.sh --changed "$base"
+      else
+        VIVFARM_BUILD_JOBS=$jobs scripts/tidy.sh
+      fi
+      ;;
+    *)
+      cmake --preset "$stage" "${configure_args[@]}" > /dev/null
+      # The tsan test preset runs the label farm only, so its stage builds only those tests.
+      local target=()
+      if [ "$stage" = tsan ]; then target=(--target farm_tests); fi
+      cmake --build --preset "$stage" -j "$jobs" "${target[@]}"
+      ctest --preset "$stage" -j "$jobs" "$@"
+      ;;
+  esac
   echo "test.sh: stage $stage passed in $((SECONDS - started)) s"
 }
 
