@@ -17,6 +17,10 @@ if(VIVFARM_SANITIZE)
   endif()
   # Frame pointers give the reports whole stacks at the sanitizers' fast unwinding.
   add_compile_options(-fsanitize=${VIVFARM_SANITIZE} -fno-omit-frame-pointer)
+  # GCC 12 reports -Wmaybe-uninitialized inside libstdc++'s <regex> (std::function's
+  # move in _NFA::_M_insert_*) once a sanitizer instruments it: a false positive of the
+  # instrumented code, which the release build does not see. The release build keeps it.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=${VIVFARM_SANITIZE})
   if("undefined" IN_LIST vivfarm_sanitizers)
     # Undefined behaviour stops the program (and fails its test) instead of printing a line
