@@ -289,7 +289,18 @@ TEST(MoorDynStart, PendulumRelaxesWithoutDtM) {
 
 // A line of 1e8 segments (6e8 state values, about 126 GB) is refused as bad input naming its
 // row, before anything of its size is allocated: the process stays near its 12 MB of reading.
+// Under AddressSanitizer the runtime itself holds about 150 MB before main (its shadow and
+// allocator), so the 100 MB are counted above what `vivfarm --version` peaks at there.
 TEST(MoorDynStart, ModelTooLargeToRunIsRefusedAtItsRow) {
+  long runtime_kb = 0;
+#if defined(__SANITIZE_ADDRESS__)
+  {
+    Scratch dir;
+    const Outcome version = vivfarm(dir.path(), {"--version"});
+    ASSERT_EQ(version.code, 0) << version.err;
+    runtime_kb = version.peak_rss_kb;
+  }
+#endif
   for (const std::string segs : {"100000000", "1e8"}) {
     Scratch dir;
     copy_deck("test_dynamic_currents", dir.path());
@@ -305,7 +316,7 @@ TEST(MoorDynStart, ModelTooLargeToRunIsRefusedAtItsRow) {
                 std::string::npos)
           << run.err;
     }
-    EXPECT_LT(run.peak_rss_kb, 100 * 1024);
+    EXPECT_LT(run.peak_rss_kb, runtime_kb + 100 * 1024);
   }
 }
 
