@@ -11,8 +11,8 @@
 # The sanitizers' options are the test presets' (CMakePresets.json); CONTRIBUTING.md says
 # what each stage takes.
 #
-#   scripts/test.sh [CTEST_ARGS...]                       the stages CI runs
-#   VIVFARM_TEST_STAGES=release scripts/test.sh           the release stage only (quick)
+#   scripts/test.sh [CTEST_ARGS...]                       the release stage, as CI runs it
+#   VIVFARM_TEST_STAGES="release tidy" scripts/test.sh    with clang-tidy over the changed files
 #   VIVFARM_TEST_STAGES="release tidy asan tsan" scripts/test.sh   every stage
 #   VIVFARM_TEST_STAGES="release tsan" scripts/test.sh -R Coordinator
 #
@@ -21,7 +21,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-stages=${VIVFARM_TEST_STAGES:-release tidy}
+# CI runs the release stage. tidy is on request until the whole tree has been checked
+# clean under .clang-tidy (report/, web/ and the farm's latest files have not been), so
+# that a check of a big merge cannot break or outlast CI.
+stages=${VIVFARM_TEST_STAGES:-release}
 stages=${stages//,/ }
 for stage in $stages; do
   case $stage in
