@@ -106,6 +106,13 @@ struct Candidate {
   std::vector<double> leave_out;  // norm without block b
 };
 
+// The jackknife standard error of norm(a) - norm(b), paired over the scenario blocks.
+double paired_se(const Candidate& a, const Candidate& b) {
+  std::vector<double> leave(a.leave_out.size());
+  for (std::size_t k = 0; k < leave.size(); ++k) leave[k] = a.leave_out[k] - b.leave_out[k];
+  return jackknife_se(leave);
+}
+
 // c dominates d confidently: every normalised objective of d is worse than c's, each by a
 // paired jackknife bound at error `alpha`.
 bool confidently_dominated(const Candidate& d, const Candidate& c, const Blocks& baseline, std::size_t g,
@@ -257,9 +264,7 @@ RaceDecision decide_round(const RaceState& state, const RaceSettings& settings) 
   std::vector<double> diff(k), diff_se(k);
   for (std::size_t i = 0; i < k; ++i) {
     diff[i] = alive[i].norm - alive[lead].norm;
-    std::vector<double> leave(g);
-    for (std::size_t b = 0; b < g; ++b) leave[b] = alive[i].leave_out[b] - alive[lead].leave_out[b];
-    diff_se[i] = i == lead ? 0.0 : jackknife_se(leave);
+    diff_se[i] = i == lead ? 0.0 : paired_se(alive[i], alive[lead]);
   }
 
   // Designs that may still be on the front (keep_front): the leaders of the point front.
@@ -275,28 +280,25 @@ RaceDecision decide_round(const RaceState& state, const RaceSettings& settings) 
   // at most kRivals of them. Any one of them confidently better stops it.
   std::vector<std::size_t> rivals(k);
   for (std::size_t i = 0; i < k; ++i) rivals[i] = i;
-  std::sort(rivals.begin(), rivals.end(), [&](std::size_t a, std::size_t b) {
-    return alive[a].norm < alive[b].norm || (alive[a].norm == alive[b].norm && alive[a].id < alive[b].id);
-  });
-  if (rivals.size() > kRivals) rivals.resize(kRivals);
+  const std::size_t n_rivals = std::min(k, kRivals);
+  std::partial_sort(rivals.begin(), rivals.begin() + static_cast<std::ptrdiff_t>(n_rivals), rivals.end(),
+                    [&](std::size_t a, std::size_t b) {
+                      return alive[a].norm < alive[b].norm ||
+                             (alive[a].norm == alive[b].norm && alive[a].id < alive[b].id);
+                    });
+  rivals.resize(n_rivals);
   const auto confidently_worse = [&](std::size_t i, std::size_t j) {
     const double d = alive[i].norm - alive[j].norm;
-    if (!(d > 0)) return false;
-    std::vector<double> leave(g);
-    for (std::size_t b = 0; b < g; ++b) leave[b] = alive[i].leave_out[b] - alive[j].leave_out[b];
-    const double se = jackknife_se(leave);
+    if (i == j || !(d > 0)) return false;
+    const double se = paired_se(alive[i], alive[j]);
     return std::isfinite(se) && d - t * se > 0;
   };
 
   std::vector<bool> stays(k, true);
   for (std::size_t i = 0; i < k; ++i) {
     if (i == lead) continue;
-    bool worse = false;
-    for (std::size_t j : rivals)
-      if (j != i && confidently_worse(i, j)) {
-        worse = true;
-        break;
-      }
+    const bool worse =
+        std::any_of(rivals.begin(), rivals.end(), [&](std::size_t j) { return confidently_worse(i, j); });
     if (!worse) continue;  // no rival is confidently better
     if (settings.keep_front) {
       bool out_of_front = false;
