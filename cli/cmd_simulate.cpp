@@ -69,18 +69,6 @@ Expected<CaseInput> load_case(const std::string& db_path, std::int64_t id) {
                    case_current.name};
 }
 
-const char* status_name(run::RunStatus s) {
-  switch (s) {
-    case run::RunStatus::Ok:
-      return "ok";
-    case run::RunStatus::Diverged:
-      return "diverged";
-    case run::RunStatus::Cancelled:
-      return "cancelled";
-  }
-  return "unknown";
-}
-
 int run_simulate(const SimulateArgs& a) {
   deck::Deck the_deck;
   current::CurrentField field;
@@ -203,7 +191,7 @@ int run_simulate(const SimulateArgs& a) {
   if (a.json) {
     nlohmann::json j;
     j["deck"] = label;
-    j["status"] = status_name(r.status);
+    j["status"] = run::to_string(r.status);
     if (r.status == run::RunStatus::Diverged) {
       j["t_diverged"] = r.t_diverged;
       j["reason"] = r.reason;
@@ -228,7 +216,7 @@ int run_simulate(const SimulateArgs& a) {
     j["warnings"] = warnings;
     std::cout << j.dump(1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
-    std::printf("status   %s\n", status_name(r.status));
+    std::printf("status   %s\n", run::to_string(r.status));
     if (r.status == run::RunStatus::Diverged)
       std::printf("diverged at t = %.6g s: %s\n", r.t_diverged, r.reason.c_str());
     std::printf("E_VIV    %.6g J\nE_drag   %.6g J\n", r.E_VIV, r.E_drag);

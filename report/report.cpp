@@ -41,18 +41,6 @@ Status write_text(const fs::path& path, const std::string& text) {
   return ok_status();
 }
 
-const char* status_text(run::RunStatus s) {
-  switch (s) {
-    case run::RunStatus::Ok:
-      return "ok";
-    case run::RunStatus::Diverged:
-      return "diverged";
-    case run::RunStatus::Cancelled:
-      return "cancelled";
-  }
-  return "unknown";
-}
-
 // A case to run again, and what became of it.
 struct Job {
   std::string role, label;
@@ -114,7 +102,7 @@ RerunEntry entry_of(const Job& job) {
     return e;
   }
   const CaseRerun& r = **job.outcome;
-  e.status = status_text(r.result.status);
+  e.status = run::to_string(r.result.status);
   e.steps = r.result.steps;
   e.dt = r.result.dt;
   e.matches_stored = r.matches_stored;

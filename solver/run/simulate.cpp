@@ -138,6 +138,18 @@ std::vector<std::string> start_notes(const RelaxationReport& relaxation, const d
 
 }  // namespace
 
+const char* to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::Ok:
+      return "ok";
+    case RunStatus::Diverged:
+      return "diverged";
+    case RunStatus::Cancelled:
+      return "cancelled";
+  }
+  return "unknown";
+}
+
 Expected<std::vector<std::string>> sensor_problems(const deck::Deck& deck,
                                                    const current::CurrentField& current,
                                                    const RunSettings& settings,

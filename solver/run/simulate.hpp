@@ -41,6 +41,8 @@ struct RunSettings {
 };
 
 enum class RunStatus { Ok, Diverged, Cancelled };
+// "ok", "diverged", "cancelled": the word the CLI's JSON and the report print.
+const char* to_string(RunStatus status);
 
 struct RunResult {
   RunStatus status = RunStatus::Ok;
