@@ -44,6 +44,8 @@ struct CoordinatorArgs {
   std::string key;              // its CURVE secret key file
   std::string authorized_keys;  // the public keys it admits
   bool insecure = false;
+  std::uint64_t max_connections = proto::kDefaultMaxConnections;
+  std::uint64_t max_buffered_mib = proto::kDefaultBufferedBudgetBytes >> 20;
 };
 
 // Written to a temporary name and renamed, so a reader never sees half of it.
@@ -89,6 +91,8 @@ int run_coordinator(const CoordinatorArgs& a) {
   config.policy.same_failure_limit = a.same_failure_limit;
   config.policy.worker_loss_limit = a.worker_loss_limit;
   if (a.fsync) config.durability = storage::Durability::power_loss;
+  config.max_connections = a.max_connections;
+  config.max_buffered_bytes = a.max_buffered_mib << 20;
   auto token = study_token(a.token_file);
   if (!token) {
     std::cerr << "vivfarm coordinator: " << token.error().message << "\n";
@@ -209,6 +213,17 @@ const RegisterCommand reg(30, "coordinator", [](CLI::App& app, int& exit_code) {
   cmd->add_flag("--insecure", args->insecure,
                 "serve in clear text, admitting any peer, on an endpoint other hosts reach (without it, only "
                 "a loopback endpoint may go without keys)");
+  cmd->add_option("--max-connections", args->max_connections,
+                  "connections served at once (workers and status clients; 64 more are kept for status "
+                  "clients); beyond it the newest are closed, and they retry; 0 = as many as the "
+                  "process's file descriptors allow")
+      ->capture_default_str()
+      ->transform(whole_number(0, 10000000, "a whole number from 0 to 10000000"));
+  cmd->add_option("--max-buffered-mib", args->max_buffered_mib,
+                  "MiB that ZeroMQ may hold unread for all connections together; while more is held, the "
+                  "connection holding most is closed (peers keeping the protocol hold kilobytes)")
+      ->capture_default_str()
+      ->transform(whole_number(1, 1000000, "a whole number from 1 to 1000000"));
   cmd->add_flag("--fsync", args->fsync,
                 "fsync every commit (survives power loss; default survives any process crash)");
   cmd->footer(

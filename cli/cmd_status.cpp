@@ -292,7 +292,11 @@ int status_live(const StatusArgs& a) {
                               {"refused_keys", r.refused_keys()},
                               {"outcomes_not_held", r.outcomes_not_held()},
                               {"outcomes_invalid", r.outcomes_invalid()},
-                              {"silent_connections", r.silent_connections()}};
+                              {"silent_connections", r.silent_connections()},
+                              {"hoarding_connections", r.hoarding_connections()},
+                              {"connections_beyond_limit", r.connections_beyond_limit()}};
+    out["connections"] = s.connections();
+    out["buffered_bytes"] = s.buffered_bytes();
     out["duplicates"] = s.duplicates();
     out["retries"] = s.retries();
     out["uptime_s"] = s.uptime_s();
@@ -322,6 +326,13 @@ int status_live(const StatusArgs& a) {
       static_cast<unsigned long long>(r.refused_keys()),
       static_cast<unsigned long long>(r.outcomes_not_held()),
       static_cast<unsigned long long>(r.outcomes_invalid()));
+  std::printf(
+      "            connections: %u open, %llu KiB held unread; closed %llu silent, %llu holding too much, "
+      "%llu beyond the limit\n",
+      s.connections(), static_cast<unsigned long long>(s.buffered_bytes() >> 10),
+      static_cast<unsigned long long>(r.silent_connections()),
+      static_cast<unsigned long long>(r.hoarding_connections()),
+      static_cast<unsigned long long>(r.connections_beyond_limit()));
   std::printf("  ignored   %llu late or duplicate outcomes; %llu cases retried\n",
               static_cast<unsigned long long>(s.duplicates()), static_cast<unsigned long long>(s.retries()));
   return kExitOk;

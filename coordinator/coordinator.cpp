@@ -127,7 +127,9 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
                    "results. Give --key and --authorized-keys (`vivfarm keys new`), bind a loopback "
                    "address, or --insecure to serve in clear on a network you trust"};
     }
-    auto guard = ConnectionGuard::watch(impl->context, impl->router, descriptors.now, kDescriptorReserve);
+    auto guard = ConnectionGuard::watch(impl->context, impl->router, descriptors.now, kDescriptorReserve,
+                                        config.max_connections, config.max_buffered_bytes,
+                                        !config.curve_secret_key.empty());
     if (!guard) return guard.error();
     impl->guard = std::move(*guard);
     impl->router.bind(config.bind);
@@ -142,11 +144,13 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   }
   spdlog::log(
       descriptors.now < kFewDescriptors ? spdlog::level::warn : spdlog::level::info,
-      "coordinator: {} file descriptors{} for about {} connections; a connection that has sent "
-      "nothing is closed after {} ms, or at once when the last {} are needed",
+      "coordinator: {} file descriptors{}; serving {} connections (and {} more for status clients); "
+      "a connection that has sent nothing is closed after {} ms, or at once when the last {} are "
+      "needed; at most {} MiB held unread for all of them, {} KiB for one",
       descriptors.now,
       descriptors.now > descriptors.before ? " (raised from " + std::to_string(descriptors.before) + ")" : "",
-      impl->guard.capacity(), proto::kPeerTimeout.count(), kDescriptorReserve);
+      impl->guard.capacity(), kDescriptorReserve, proto::kPeerTimeout.count(), kDescriptorReserve,
+      impl->guard.budget_bytes() >> 20, ConnectionGuard::max_held_per_connection() >> 10);
   const CaseCounts& counts = impl->scheduler.counts();
   spdlog::info(
       "coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
@@ -177,7 +181,8 @@ wire::StatusReply Coordinator::status() { return impl_->status_reply(); }
 Status Coordinator::run(const std::atomic<bool>& stop) {
   try {
     while (!stop.load()) {
-      if (auto served = impl_->serve_once(static_cast<int>(kTickMs)); !served) return served;
+      if (auto served = impl_->serve_once(static_cast<int>(ConnectionGuard::kHoardCheckMs)); !served)
+        return served;
       // A complete study is served a while longer, so that workers away in
       // their reconnect back-off come back, hear it is complete and leave.
       if (impl_->config.exit_when_done && impl_->complete_since >= 0 &&
@@ -214,6 +219,13 @@ Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
           RefusalLog::note(*left_out));
     }
   }
+  if (const std::size_t closed = guard.shed_beyond_ceiling(scheduler.now()); closed > 0) {
+    rejected.connections_beyond_limit += closed;
+    if (auto left_out = refusal_log.admit("beyond_limit")) {
+      spdlog::warn("coordinator: more than {} connections; closed the {} newest ({} so far){}",
+                   guard.ceiling(), closed, rejected.connections_beyond_limit, RefusalLog::note(*left_out));
+    }
+  }
   if (zap) answer_zap();
   std::size_t handled = 0;
   std::vector<zmq::message_t> frames;
@@ -227,8 +239,22 @@ Status Coordinator::Impl::serve_once(int poll_timeout_ms) {
       break;
     }
     if (!got) break;
+    // ZMQ_SRCFD: the descriptor of the connection the frames came on (-1 for none).
+    guard.delivered(zmq_msg_get(frames.back().handle(), ZMQ_SRCFD), frames);
     receive(frames);
     ++handled;
+  }
+  // After the reading: what a peer keeping the protocol sent is taken by now; what is left
+  // is what libzmq holds unread.
+  if (const std::size_t closed = guard.shed_hoarders(scheduler.now()); closed > 0) {
+    rejected.hoarding_connections += closed;
+    if (auto left_out = refusal_log.admit("hoarding")) {
+      spdlog::warn(
+          "coordinator: closed {} connection(s) for which more was held unread than a peer keeping the "
+          "protocol sends ({} KiB for one, {} MiB for all; {} so far){}",
+          closed, ConnectionGuard::max_held_per_connection() >> 10, guard.budget_bytes() >> 20,
+          rejected.hoarding_connections, RefusalLog::note(*left_out));
+    }
   }
   const TimeMs now = scheduler.now();
   if (now >= next_tick) {

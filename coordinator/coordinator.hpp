@@ -42,6 +42,10 @@ struct CoordinatorConfig {
   std::string curve_secret_key;  // Z85; "" = clear text
   std::vector<proto::AuthorizedKey> authorized_keys;
   bool allow_insecure = false;  // serve in clear on an endpoint other peers can reach
+  // Connections served at most, beyond a reserve of 64 for status clients (0: as many as the
+  // descriptors allow), and what libzmq may hold unread for all of them (ConnectionGuard).
+  std::uint64_t max_connections = proto::kDefaultMaxConnections;
+  std::uint64_t max_buffered_bytes = proto::kDefaultBufferedBudgetBytes;
 };
 
 // Whether `endpoint` is reachable from this host only: tcp on 127.0.0.0/8, [::1], localhost or
@@ -55,13 +59,16 @@ struct RejectedFrames {
   std::uint64_t wrong_version = 0;
   std::uint64_t unexpected = 0;
   std::uint64_t unauthorized = 0;
-  std::uint64_t refused_keys = 0;        // handshakes of keys not in the authorized-keys file
-  std::uint64_t outcomes_not_held = 0;   // outcomes for a case or lease the peer did not hold
-  std::uint64_t outcomes_invalid = 0;    // results whose metrics are not finite, negative P2P, wrong shape
-  std::uint64_t silent_connections = 0;  // closed near the descriptor limit, having sent nothing
+  std::uint64_t refused_keys = 0;          // handshakes of keys not in the authorized-keys file
+  std::uint64_t outcomes_not_held = 0;     // outcomes for a case or lease the peer did not hold
+  std::uint64_t outcomes_invalid = 0;      // results whose metrics are not finite, negative P2P, wrong shape
+  std::uint64_t silent_connections = 0;    // closed near the descriptor limit, having sent nothing
+  std::uint64_t hoarding_connections = 0;  // closed: libzmq held more of theirs than allowed
+  std::uint64_t connections_beyond_limit = 0;  // closed: newer than the max_connections served
   std::uint64_t total() const {
     return malformed + oversized + wrong_version + unexpected + unauthorized + refused_keys +
-           outcomes_not_held + outcomes_invalid + silent_connections;
+           outcomes_not_held + outcomes_invalid + silent_connections + hoarding_connections +
+           connections_beyond_limit;
   }
 };
 

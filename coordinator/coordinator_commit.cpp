@@ -197,6 +197,10 @@ wire::StatusReply Coordinator::Impl::status_reply() {
   r->set_outcomes_not_held(rejected.outcomes_not_held);
   r->set_outcomes_invalid(rejected.outcomes_invalid);
   r->set_silent_connections(rejected.silent_connections);
+  r->set_hoarding_connections(rejected.hoarding_connections);
+  r->set_connections_beyond_limit(rejected.connections_beyond_limit);
+  reply.set_connections(static_cast<std::uint32_t>(guard.open_connections()));
+  reply.set_buffered_bytes(guard.held_bytes());
   reply.set_duplicates(duplicates);
   reply.set_front_size(static_cast<std::uint64_t>(front_size()));
   const std::optional<std::int64_t> selected = selected_case();

@@ -45,11 +45,19 @@ inline constexpr std::size_t kMaxPeerFrameBytes = std::size_t{64} << 10;
 inline constexpr std::int64_t kPeerTransportMaxBytes = std::int64_t{2} * kMaxPeerFrameBytes;
 // Messages libzmq queues per peer for the coordinator (ZMQ_RCVHWM) before it stops reading
 // that connection (TCP then holds the sender back; nothing is dropped): with
-// kPeerTransportMaxBytes, at most 4 MiB per connection even if the coordinator's loop
-// stalled, so in all at most 4 MiB times the connections its descriptors allow. A worker has
-// a Ready, a heartbeat and one outcome per job in flight; one of more than 30 jobs is held
+// kPeerTransportMaxBytes, about 4 MiB per connection even if the coordinator's loop stalled.
+// libzmq counts whole messages, not frames, so the coordinator also measures what it holds
+// per connection and in all (coordinator/internal/connection_guard.hpp). A worker has a
+// Ready, a heartbeat and one outcome per job in flight; one of more than 30 jobs is held
 // back a moment, not refused.
 inline constexpr int kPeerQueueMessages = 32;
+// Connections a coordinator serves by default (`--max-connections`): one per worker process
+// and status client. Each costs libzmq about 27 kB even idle.
+inline constexpr std::uint64_t kDefaultMaxConnections = 4096;
+// What libzmq may hold, unread, for all of a coordinator's connections together by default
+// (`--max-buffered-mib`): peers that keep the protocol send messages of a few hundred bytes,
+// so 4,096 workers with 32 messages each waiting hold about 40 MiB.
+inline constexpr std::uint64_t kDefaultBufferedBudgetBytes = std::uint64_t{128} << 20;
 
 // A tcp endpoint with an IPv6 host (tcp://[::1]:5555): ZeroMQ takes it only on a socket with
 // its IPV6 option set, which is off by default (IPv4 only).
