@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,12 @@ struct StudySnapshot {
   std::vector<RaceRoundRecord> race_rounds;  // ascending round; empty without a race
 };
 
+// A recorded result, and whether its case is the baseline (the front's reference).
+struct StoredResult {
+  CaseResult result;
+  bool is_baseline = false;
+};
+
 class StudyDb {
  public:
   // Creates a new study file holding `definition` and `cases` (all pending) and
@@ -87,6 +94,21 @@ class StudyDb {
   Expected<StateCounts> state_counts();
   Expected<StudySnapshot> load_snapshot();
   Expected<std::vector<RaceRoundRecord>> load_race_rounds();  // ascending round
+
+  // --- pages (writer or reader), for a reader that must not hold the whole study ---
+  // Each is one indexed read (cases_by_state on (state, id), or a primary key), so a page
+  // costs what it holds, however large the study; page on by passing the last id read.
+  // Up to `limit` cases in `state` with an id above `after_id`, ascending id. Each stored
+  // design is checked against `definition`'s variables, as load_snapshot checks every case.
+  Expected<std::vector<CaseRecord>> load_cases_page(CaseState state, std::int64_t after_id, std::size_t limit,
+                                                    const study::StudyDefinition& definition);
+  // Up to `limit` ids of cases in `state` above `after_id`, ascending.
+  Expected<std::vector<std::int64_t>> load_case_ids_page(CaseState state, std::int64_t after_id,
+                                                         std::size_t limit);
+  // Up to `limit` results of cases with an id above `after_case_id`, ascending case id.
+  Expected<std::vector<StoredResult>> load_results_page(std::int64_t after_case_id, std::size_t limit);
+  // The case of that id; nullopt when the study has none.
+  Expected<std::optional<CaseRecord>> find_case(std::int64_t case_id);
 
   // --- writes (writer only; each returns after COMMIT) ---
   // Applies the batch's events in order, in ONE transaction. Results and

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "storage/internal/case_rows.hpp"
 #include "storage/internal/study_db_impl.hpp"
 #include "study/case_json.hpp"
 #include "study/robust_plan.hpp"
@@ -41,6 +42,56 @@ Expected<CaseState> parse_state(const std::string& path, std::int64_t id, const 
   return Error{"study database " + path + ": case " + std::to_string(id) + " has unknown state \"" + text +
                "\""};
 }
+
+Expected<std::vector<study::Scenario>> load_scenarios(sqlite::Connection& db) {
+  auto stmt = db.prepare(
+      "SELECT idx, source, source_name, weight, scale, time_shift_s, shear, current_text FROM scenarios"
+      " ORDER BY idx");
+  if (!stmt) return stmt.error();
+  std::vector<study::Scenario> out;
+  for (;;) {
+    auto rc = stmt->step();
+    if (!rc) return rc.error();
+    if (*rc != SQLITE_ROW) break;
+    study::Scenario s;
+    s.index = stmt->column_int64(0);
+    s.source = static_cast<int>(stmt->column_int64(1));
+    s.source_name = stmt->column_text(2);
+    s.weight = stmt->column_double(3);
+    s.perturbation.scale = stmt->column_double(4);
+    s.perturbation.time_shift = stmt->column_double(5);
+    s.perturbation.shear = stmt->column_double(6);
+    s.current_text = stmt->column_text(7);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// The P2P of a result: a JSON array (version 2 on), where null is a NaN the run gave.
+Expected<std::vector<double>> p2p_values(const std::string& path, std::int64_t case_id,
+                                         const std::string& text) {
+  const json parsed = json::parse(text, nullptr, false);
+  std::vector<double> out;
+  bool ok = parsed.is_array() && !parsed.empty();
+  for (const auto& v : parsed) {
+    if (v.is_number()) {
+      out.push_back(v.get<double>());
+    } else if (v.is_null()) {
+      out.push_back(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok) {
+    return Error{"study database " + path + ": the result of case " + std::to_string(case_id) +
+                 " has a P2P that is not a JSON list of numbers"};
+  }
+  return out;
+}
+
+}  // namespace
+
+namespace rows {
 
 // The case columns of a schema version: a robust study's design, scenario and round from
 // version 3 on (before it, every case is its own design).
@@ -95,52 +146,6 @@ Expected<CaseRecord> read_case(const std::string& path, const sqlite::Statement&
   return c;
 }
 
-Expected<std::vector<study::Scenario>> load_scenarios(sqlite::Connection& db) {
-  auto stmt = db.prepare(
-      "SELECT idx, source, source_name, weight, scale, time_shift_s, shear, current_text FROM scenarios"
-      " ORDER BY idx");
-  if (!stmt) return stmt.error();
-  std::vector<study::Scenario> out;
-  for (;;) {
-    auto rc = stmt->step();
-    if (!rc) return rc.error();
-    if (*rc != SQLITE_ROW) break;
-    study::Scenario s;
-    s.index = stmt->column_int64(0);
-    s.source = static_cast<int>(stmt->column_int64(1));
-    s.source_name = stmt->column_text(2);
-    s.weight = stmt->column_double(3);
-    s.perturbation.scale = stmt->column_double(4);
-    s.perturbation.time_shift = stmt->column_double(5);
-    s.perturbation.shear = stmt->column_double(6);
-    s.current_text = stmt->column_text(7);
-    out.push_back(std::move(s));
-  }
-  return out;
-}
-
-// The P2P of a result: a JSON array (version 2 on), where null is a NaN the run gave.
-Expected<std::vector<double>> p2p_values(const std::string& path, std::int64_t case_id,
-                                         const std::string& text) {
-  const json parsed = json::parse(text, nullptr, false);
-  std::vector<double> out;
-  bool ok = parsed.is_array() && !parsed.empty();
-  for (const auto& v : parsed) {
-    if (v.is_number()) {
-      out.push_back(v.get<double>());
-    } else if (v.is_null()) {
-      out.push_back(std::numeric_limits<double>::quiet_NaN());
-    } else {
-      ok = false;
-    }
-  }
-  if (!ok) {
-    return Error{"study database " + path + ": the result of case " + std::to_string(case_id) +
-                 " has a P2P that is not a JSON list of numbers"};
-  }
-  return out;
-}
-
 // Columns: case_id, e_viv, e_drag, then the P2P (p2p1, p2p2, p2p3 in version 1; p2p_json
 // from version 2), then steps, dt_s, scheme, wall_s, worker, recorded_ms.
 Expected<CaseResult> read_result(const std::string& path, const sqlite::Statement& row, int version) {
@@ -165,7 +170,7 @@ Expected<CaseResult> read_result(const std::string& path, const sqlite::Statemen
   return r;
 }
 
-}  // namespace
+}  // namespace rows
 
 namespace reads {
 
@@ -209,14 +214,14 @@ Expected<study::StudyDefinition> load_definition(sqlite::Connection& db, int ver
 }
 
 Expected<std::vector<CaseRecord>> load_cases(sqlite::Connection& db, int version) {
-  auto stmt = db.prepare(case_select(version) + " ORDER BY id");
+  auto stmt = db.prepare(rows::case_select(version) + " ORDER BY id");
   if (!stmt) return stmt.error();
   std::vector<CaseRecord> cases;
   for (;;) {
     auto rc = stmt->step();
     if (!rc) return rc.error();
     if (*rc != SQLITE_ROW) break;
-    auto c = read_case(db.path(), *stmt);
+    auto c = rows::read_case(db.path(), *stmt);
     if (!c) return c.error();
     cases.push_back(std::move(*c));
   }
@@ -233,7 +238,7 @@ Expected<std::vector<CaseResult>> load_results(sqlite::Connection& db, int versi
     auto rc = stmt->step();
     if (!rc) return rc.error();
     if (*rc != SQLITE_ROW) break;
-    auto r = read_result(db.path(), *stmt, version);
+    auto r = rows::read_result(db.path(), *stmt, version);
     if (!r) return r.error();
     results.push_back(std::move(*r));
   }
@@ -293,7 +298,7 @@ Expected<std::vector<CaseResult>> StudyDb::load_results() {
 }
 
 Expected<CaseRecord> StudyDb::load_case(std::int64_t case_id) {
-  auto stmt = impl_->connection.prepare(case_select(impl_->schema_version) + " WHERE id = ?");
+  auto stmt = impl_->connection.prepare(rows::case_select(impl_->schema_version) + " WHERE id = ?");
   if (!stmt) return stmt.error();
   stmt->bind(1, case_id);
   auto rc = stmt->step();
@@ -301,7 +306,7 @@ Expected<CaseRecord> StudyDb::load_case(std::int64_t case_id) {
   if (*rc != SQLITE_ROW) {
     return Error{"study database " + impl_->path + ": no case " + std::to_string(case_id)};
   }
-  return read_case(impl_->path, *stmt);
+  return rows::read_case(impl_->path, *stmt);
 }
 
 Expected<StateCounts> StudyDb::state_counts() {
@@ -335,7 +340,7 @@ Expected<StudySnapshot> StudyDb::load_snapshot() {
     auto cases = reads::load_cases(impl_->connection, impl_->schema_version);
     if (!cases) return cases.error();
     for (const CaseRecord& c : *cases)
-      if (auto st = check_design(impl_->path, snapshot.definition, c); !st) return st.error();
+      if (auto st = rows::check_design(impl_->path, snapshot.definition, c); !st) return st.error();
     snapshot.cases = std::move(*cases);
     auto results = reads::load_results(impl_->connection, impl_->schema_version);
     if (!results) return results.error();
