@@ -1,5 +1,7 @@
 #include "results/study_front.hpp"
 
+#include <algorithm>
+#include <limits>
 #include <unordered_set>
 
 namespace vivfarm::results {
@@ -41,6 +43,28 @@ StudyFront rebuild_front(const std::vector<storage::CaseRecord>& cases,
     } else {
       front.archive.insert(r.case_id, objectives_of(r.metrics));
     }
+  }
+  reselect(front);
+  return front;
+}
+
+Expected<StudyFront> rebuild_front(storage::StudyDb& db, std::size_t objectives, std::size_t page) {
+  StudyFront front(objectives);
+  // In ascending case id, as the whole-study rebuild: the same inserts in the same order.
+  std::int64_t after = std::numeric_limits<std::int64_t>::min();
+  page = std::max<std::size_t>(page, 1);
+  for (;;) {
+    auto results = db.load_results_page(after, page);
+    if (!results) return results.error();
+    for (const storage::StoredResult& r : *results) {
+      if (r.is_baseline) {
+        front.baseline = objectives_of(r.result.metrics);
+      } else {
+        front.archive.insert(r.result.case_id, objectives_of(r.result.metrics));
+      }
+    }
+    if (results->size() < page) break;
+    after = results->back().result.case_id;
   }
   reselect(front);
   return front;

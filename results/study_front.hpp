@@ -7,8 +7,10 @@
 #include <optional>
 #include <vector>
 
+#include "base/expected.hpp"
 #include "results/objectives.hpp"
 #include "results/pareto_archive.hpp"
+#include "storage/study_db.hpp"
 #include "storage/study_records.hpp"
 
 namespace vivfarm::results {
@@ -31,5 +33,9 @@ ParetoInsertOutcome offer_result(StudyFront& front, const storage::CaseResult& r
 // objective_names). `cases` tells which id is the baseline.
 StudyFront rebuild_front(const std::vector<storage::CaseRecord>& cases,
                          const std::vector<storage::CaseResult>& results, std::size_t objectives);
+
+// The same front, rebuilt from the results `db` holds, read `page` results at a time: what
+// stays in memory is the front's members, never the study's results (a study of a million).
+Expected<StudyFront> rebuild_front(storage::StudyDb& db, std::size_t objectives, std::size_t page = 4096);
 
 }  // namespace vivfarm::results
