@@ -1,6 +1,7 @@
 #include "coordinator/case_book.hpp"
 
 #include <algorithm>
+#include <limits>
 
 namespace vivfarm::coordinator {
 
@@ -20,9 +21,9 @@ std::int64_t& counter(CaseCounts& counts, CaseStage stage) {
   }
   return counts.pending;
 }
-}  // namespace
 
-void CaseBook::add(std::int64_t case_id, const CaseStanding& standing) {
+// A case as add and the store's reads take it in.
+CaseEntry entry_of(const CaseStanding& standing) {
   CaseEntry entry;
   // A stored lease belonged to a coordinator that is gone.
   entry.stage = standing.stage == CaseStage::Leased ? CaseStage::Pending : standing.stage;
@@ -35,15 +36,69 @@ void CaseBook::add(std::int64_t case_id, const CaseStanding& standing) {
   // coordinator is then not counted a second time.
   if (standing.stage == CaseStage::Pending && standing.attempts > 0 && standing.last_failure)
     entry.failed_attempts.push_back(static_cast<std::uint32_t>(standing.attempts));
+  return entry;
+}
+
+}  // namespace
+
+void CaseBook::add(std::int64_t case_id, const CaseStanding& standing) { hold(case_id, standing, true); }
+
+void CaseBook::hold(std::int64_t case_id, const CaseStanding& standing, bool counted) {
+  // A case paged in twice (a stored lease, voided, is pending in the store too) is held once.
+  if (!counted && cases_.count(case_id) != 0) return;
+  CaseEntry entry = entry_of(standing);
   // The worker of a voided lease may still report it (it re-sends its outbox to a restarted
   // coordinator): its outcome counts until the case is leased again.
   if (standing.stage == CaseStage::Leased && !standing.lease_worker.empty() && standing.attempts > 0)
     ended_[case_id] = {standing.lease_worker, standing.attempts};
-  auto [it, inserted] = cases_.insert_or_assign(case_id, entry);
-  (void)it;
-  (void)inserted;
-  ++counter(counts_, entry.stage);
+  if (entry.stage == CaseStage::Done || entry.stage == CaseStage::Failed) settled_.insert(case_id);
+  if (counted) ++counter(counts_, entry.stage);
   if (entry.stage == CaseStage::Pending) pending_.insert(case_id);
+  cases_.insert_or_assign(case_id, std::move(entry));
+}
+
+void CaseBook::page_from(CaseStore& store, StoredStudy study, std::size_t window) {
+  store_ = &store;
+  window_ = std::max<std::size_t>(window, 1);
+  paged_through_ = std::numeric_limits<std::int64_t>::min();
+  drained_ = false;
+  counts_ = study.counts;
+  settled_ = std::move(study.settled);
+  for (const StoredCase& c : study.leased) hold(c.case_id, c.standing, false);
+}
+
+void CaseBook::page_in() {
+  if (store_ == nullptr || drained_ || !store_status_) return;
+  // Every pending case is held already (the last page was read, or cases requeued since).
+  if (static_cast<std::int64_t>(pending_.size()) >= counts_.pending) return;
+  auto page = store_->pending_after(paged_through_, window_);
+  if (!page) {
+    store_status_ = page.error();
+    return;
+  }
+  for (const StoredCase& c : *page) {
+    if (!settled_.contains(c.case_id)) hold(c.case_id, c.standing, false);
+  }
+  if (page->size() < window_) drained_ = true;
+  if (!page->empty()) paged_through_ = page->back().case_id;
+}
+
+std::optional<CaseEntry> CaseBook::stored_entry(std::int64_t case_id) {
+  if (store_ == nullptr || !store_status_) return std::nullopt;
+  auto standing = store_->standing(case_id);
+  if (!standing) {
+    store_status_ = standing.error();
+    return std::nullopt;
+  }
+  if (!*standing) return std::nullopt;
+  return entry_of(**standing);
+}
+
+std::vector<std::int64_t> CaseBook::release_settled() {
+  std::vector<std::int64_t> released;
+  released.swap(newly_settled_);
+  for (std::int64_t case_id : released) cases_.erase(case_id);
+  return released;
 }
 
 const CaseEntry* CaseBook::find(std::int64_t case_id) const {
@@ -51,7 +106,8 @@ const CaseEntry* CaseBook::find(std::int64_t case_id) const {
   return it == cases_.end() ? nullptr : &it->second;
 }
 
-std::optional<std::int64_t> CaseBook::next_pending() const {
+std::optional<std::int64_t> CaseBook::next_pending() {
+  if (pending_.empty()) page_in();
   if (pending_.empty()) return std::nullopt;
   return *pending_.begin();
 }
@@ -81,6 +137,10 @@ void CaseBook::set_stage(CaseEntry& entry, std::int64_t case_id, CaseStage stage
   entry.stage = stage;
   ++counter(counts_, stage);
   if (stage == CaseStage::Pending) pending_.insert(case_id);
+  if (stage == CaseStage::Done || stage == CaseStage::Failed) {
+    settled_.insert(case_id);
+    newly_settled_.push_back(case_id);
+  }
 }
 
 int CaseBook::lease(std::int64_t case_id, const WorkerId& worker, TimeMs deadline) {

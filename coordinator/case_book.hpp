@@ -2,6 +2,12 @@
 // pending (in id order, so the baseline, id 0, goes first and a requeued case
 // goes before fresher ones), leased to one worker until a deadline, or final
 // (done / failed). The retry rules live here; no sockets, no database.
+//
+// A book holds every case it is given (add), or, paging a study from a CaseStore (page_from),
+// only the cases in flight: the leased ones, the requeued ones and a window of pending ones,
+// paged in from the store in id order as the window drains. Of the others it keeps how many
+// stand where and which are final (a bit a case); what it is asked of a pending case it does
+// not hold yet, it asks the store.
 #pragma once
 
 #include <array>
@@ -14,6 +20,8 @@
 #include <utility>
 #include <vector>
 
+#include "base/expected.hpp"
+#include "coordinator/case_id_set.hpp"
 #include "coordinator/scheduling_policy.hpp"
 
 namespace vivfarm::coordinator {
@@ -54,14 +62,58 @@ struct CaseCounts {
   std::int64_t total() const { return pending + leased + done + failed; }
 };
 
+// A case as a CaseStore holds it.
+struct StoredCase {
+  std::int64_t case_id = 0;
+  CaseStanding standing;
+};
+
+// What a book paging a study is told of it when it opens, before the stored leases are voided.
+struct StoredStudy {
+  CaseCounts counts;               // every case; a stored lease counts as pending
+  CaseIdSet settled;               // the done and failed cases
+  std::vector<StoredCase> leased;  // the cases stored leased: held from the start (held_by)
+};
+
+// Where a paging book finds the cases it does not hold (the coordinator's: StoredCases, the
+// study database). Called from the book's thread only.
+class CaseStore {
+ public:
+  virtual ~CaseStore() = default;
+  // Up to `limit` cases stored pending with an id above `after`, ascending id.
+  virtual Expected<std::vector<StoredCase>> pending_after(std::int64_t after, std::size_t limit) = 0;
+  // How the case stands in the store; nullopt when there is no such case.
+  virtual Expected<std::optional<CaseStanding>> standing(std::int64_t case_id) = 0;
+};
+
 class CaseBook {
  public:
   explicit CaseBook(SchedulingPolicy policy) : policy_(policy) {}
 
+  // A case the book holds from now on, counted where it stands.
   void add(std::int64_t case_id, const CaseStanding& standing);
 
+  // Pages the study `store` holds instead of holding all of it: the book takes `study`'s
+  // counts and final cases, holds its stored leases, and pages pending cases in `window` at a
+  // time (in id order, above the last it paged) whenever it holds none. On an empty book; the
+  // store outlives the book. A store's error stops the paging; store_status() says it.
+  void page_from(CaseStore& store, StoredStudy study, std::size_t window);
+
+  // The case as held; nullptr when the book does not hold it (final and released, pending and
+  // not paged in yet, or no such case).
   const CaseEntry* find(std::int64_t case_id) const;
-  std::optional<std::int64_t> next_pending() const;
+  // A case the book does not hold, as the store has it (a stored lease read as pending, as
+  // add reads it); nullopt when it is not in the store, or without a store.
+  std::optional<CaseEntry> stored_entry(std::int64_t case_id);
+  // The pending case to lease next, lowest id first; pages the next window in when the book
+  // holds no pending case and the store has some.
+  std::optional<std::int64_t> next_pending();
+  // Whether the case is final: done or failed, held or not.
+  bool settled(std::int64_t case_id) const { return settled_.contains(case_id); }
+  // Stops holding the cases that became final since the last call (their outcomes are
+  // committed: the caller says so by calling); returns their ids. A later outcome for one
+  // of them is known final by settled().
+  std::vector<std::int64_t> release_settled();
 
   // Whether an outcome of `attempt` for the case comes from its lease holder: the worker `id`
   // holds the case's current lease, `attempt`; or the case's last lease, `attempt`, ended
@@ -99,8 +151,14 @@ class CaseBook {
 
   const CaseCounts& counts() const { return counts_; }
   bool complete() const { return counts_.pending == 0 && counts_.leased == 0; }
+  // How many cases the book holds: with a store, the ones in flight.
+  std::size_t held() const { return cases_.size(); }
+  // ok, or why the store could not be read (the book pages no more after it).
+  const Status& store_status() const { return store_status_; }
 
  private:
+  void hold(std::int64_t case_id, const CaseStanding& standing, bool counted);
+  void page_in();
   void set_stage(CaseEntry& entry, std::int64_t case_id, CaseStage stage);
   bool exhausted(const CaseEntry& entry, FailureKind kind) const;
 
@@ -116,6 +174,15 @@ class CaseBook {
   std::set<std::int64_t> pending_;
   std::set<std::pair<TimeMs, std::int64_t>> deadlines_;  // (deadline, case id) of leased cases
   CaseCounts counts_;
+  CaseIdSet settled_;                        // every final case, held or not
+  std::vector<std::int64_t> newly_settled_;  // final since the last release_settled
+
+  // Paging (page_from): every case stored pending with an id up to paged_through_ is held.
+  CaseStore* store_ = nullptr;
+  std::size_t window_ = 0;
+  std::int64_t paged_through_ = 0;
+  bool drained_ = false;  // the store had no pending case above paged_through_
+  Status store_status_ = ok_status();
 };
 
 }  // namespace vivfarm::coordinator

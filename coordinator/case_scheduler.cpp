@@ -59,7 +59,16 @@ OutcomeDecision CaseScheduler::on_outcome(const WorkerId& from, std::int64_t cas
                                           std::optional<FailureKind> failure, std::uint32_t attempt) {
   OutcomeDecision decision;
   const CaseEntry* entry = book_.find(case_id);
-  if (entry == nullptr) return decision;
+  std::optional<CaseEntry> stored;
+  if (entry == nullptr) {
+    // Not held: final (and released), pending and not paged in yet, or no such case. A case
+    // not paged in was never leased here, so nobody holds it: the store's standing tells only
+    // whether the outcome is late (for a lease before a restart) or not held at all.
+    if (book_.settled(case_id)) return decision;
+    stored = book_.stored_entry(case_id);
+    if (!stored) return decision;
+    entry = &*stored;
+  }
   if (entry->stage == CaseStage::Done || entry->stage == CaseStage::Failed) return decision;
   const WorkerEntry* sender = roster_.find(from);
   if (!book_.held_by(case_id, from, sender != nullptr ? sender->name : std::string{}, attempt)) {

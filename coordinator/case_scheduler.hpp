@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "coordinator/case_book.hpp"
@@ -57,6 +58,11 @@ class CaseScheduler {
   CaseScheduler(SchedulingPolicy policy, Clock clock);
 
   void add_case(std::int64_t case_id, const CaseStanding& standing);
+  // Pages the study from `store` instead of being given every case (CaseBook::page_from): the
+  // scheduler then holds the cases in flight and a window of `window` pending ones.
+  void page_from(CaseStore& store, StoredStudy study, std::size_t window) {
+    book_.page_from(store, std::move(study), window);
+  }
 
   // --- workers ---
   // A worker announces itself. A Ready on a new connection from a worker process already
@@ -94,6 +100,12 @@ class CaseScheduler {
   const CaseCounts& counts() const { return book_.counts(); }
   bool complete() const { return book_.complete(); }
   const CaseEntry* find_case(std::int64_t case_id) const { return book_.find(case_id); }
+  std::size_t cases_held() const { return book_.held(); }
+  // ok, or why the store of a paged study could not be read: the caller stops serving.
+  const Status& store_status() const { return book_.store_status(); }
+  // Forgets the cases that became final since the last call, once their outcomes are
+  // committed; returns their ids (CaseBook::release_settled).
+  std::vector<std::int64_t> release_settled() { return book_.release_settled(); }
   const WorkerRoster& roster() const { return roster_; }
   std::int64_t retries() const { return retries_; }
   TimeMs now() const { return clock_(); }

@@ -19,28 +19,6 @@ namespace {
 
 constexpr TimeMs kTickMs = 100;  // ms between liveness and heartbeat scans
 
-CaseStanding standing_of(const storage::CaseRecord& record) {
-  CaseStanding standing;
-  switch (record.state) {
-    case storage::CaseState::pending:
-      standing.stage = CaseStage::Pending;
-      break;
-    case storage::CaseState::leased:
-      standing.stage = CaseStage::Leased;
-      break;
-    case storage::CaseState::done:
-      standing.stage = CaseStage::Done;
-      break;
-    case storage::CaseState::failed:
-      standing.stage = CaseStage::Failed;
-      break;
-  }
-  standing.attempts = record.attempts;
-  standing.last_failure = failure_kind_from_string(record.failure_kind);
-  standing.lease_worker = record.lease_worker;
-  return standing;
-}
-
 // Far beyond any run, and far enough from the type's end that now + it cannot overflow.
 constexpr TimeMs kUnboundedLeaseMs = std::numeric_limits<TimeMs>::max() / 4;
 constexpr double kMaxCaseWallLimitS = 1e9;
@@ -48,6 +26,10 @@ constexpr double kMaxCaseWallLimitS = 1e9;
 // below how many the coordinator warns that it cannot serve a cluster.
 constexpr std::uint64_t kDescriptorReserve = 64;
 constexpr std::uint64_t kFewDescriptors = 1024;
+// Pending cases a plain study's scheduler pages in at a time, whenever it holds none: more
+// than a round of leases to a cluster takes (workers ask up to 1024 cases each, and take
+// what they get), few enough to cost a megabyte or two.
+constexpr std::size_t kPendingWindow = 4096;
 
 }  // namespace
 
@@ -58,6 +40,66 @@ Coordinator::Impl::Impl(CoordinatorConfig config_in, storage::StudyDb db_in, Stu
       catalog(std::move(catalog_in)),
       scheduler(std::move(scheduler_in)),
       router(context, zmq::socket_type::router) {}
+
+Expected<std::unique_ptr<Coordinator::Impl>> Coordinator::Impl::open_paged(
+    const CoordinatorConfig& config, storage::StudyDb db, study::StudyDefinition definition) {
+  const std::size_t objectives = definition.objective_names.size();
+  auto impl = std::make_unique<Impl>(config, std::move(db),
+                                     StudyCatalog::build(definition, {}, config.case_wall_limit_s),
+                                     CaseScheduler(config.policy, steady_clock_ms()));
+  StudyCatalog* catalog = &impl->catalog;
+  impl->stored = std::make_unique<StoredCases>(
+      impl->db, std::move(definition),
+      [catalog](const storage::CaseRecord& record) { catalog->add_case(record.definition); });
+  // Read before the stored leases are voided, so that the scheduler sees which cases were
+  // leased (their last lease's outcome never committed) and which were pending after a
+  // committed setback (CaseBook::add). What is read is counts, a bit for each final case and
+  // the cases stored leased: never the whole study.
+  auto study = impl->stored->read_study();
+  if (!study) return Error{"coordinator: " + config.db_path + ": " + study.error().message};
+  auto reset = impl->db.reset_leases();
+  if (!reset) return Error{"coordinator: " + config.db_path + ": " + reset.error().message};
+  impl->leases_voided = *reset;
+  impl->scheduler.page_from(*impl->stored, std::move(*study), kPendingWindow);
+  // The front from every recorded result, a page at a time: only its members are kept.
+  auto front = results::rebuild_front(impl->db, objectives);
+  if (!front) return Error{"coordinator: " + config.db_path + ": " + front.error().message};
+  impl->front = std::move(*front);
+  return impl;
+}
+
+Expected<std::unique_ptr<Coordinator::Impl>> Coordinator::Impl::open_whole(const CoordinatorConfig& config,
+                                                                           storage::StudyDb db) {
+  // As open_paged, the snapshot is read before the stored leases are voided.
+  auto snapshot = db.load_snapshot();
+  if (!snapshot) return Error{"coordinator: " + config.db_path + ": " + snapshot.error().message};
+  auto reset = db.reset_leases();
+  if (!reset) return Error{"coordinator: " + config.db_path + ": " + reset.error().message};
+
+  StudyCatalog catalog = StudyCatalog::build(snapshot->definition, snapshot->cases, config.case_wall_limit_s);
+  CaseScheduler scheduler(config.policy, steady_clock_ms());
+  for (const storage::CaseRecord& record : snapshot->cases) {
+    scheduler.add_case(record.definition.id, standing_of(record));
+  }
+
+  auto impl = std::make_unique<Impl>(config, std::move(db), std::move(catalog), std::move(scheduler));
+  impl->leases_voided = *reset;
+  impl->front =
+      results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
+  auto robust = results::RobustStudy::from_snapshot(*snapshot);
+  if (!robust) return Error{"coordinator: " + config.db_path + ": " + robust.error().message};
+  impl->robust = std::move(*robust);
+  // Killed between a round's last result and its decision: decide now, as then.
+  if (impl->robust->decision_due()) {
+    if (Status advanced = impl->advance_race(); !advanced) return advanced.error();
+  }
+  // The snapshot (every case's design, overrides and result, kilobytes a case) is not needed
+  // past here; its memory goes back to the system, not only to the allocator, so that the
+  // study is served in what the coordinator keeps of each case.
+  *snapshot = storage::StudySnapshot{};
+  malloc_trim(0);
+  return impl;
+}
 
 Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   CoordinatorConfig config = config_in;
@@ -73,38 +115,12 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   options.durability = config.durability;
   auto db = storage::StudyDb::open(config.db_path, options);
   if (!db) return Error{"coordinator: " + db.error().message};
-  // The snapshot is read before the stored leases are voided, so that the scheduler sees
-  // which cases were leased (their last lease's outcome never committed) and which were
-  // pending after a committed setback (CaseBook::add).
-  auto snapshot = db->load_snapshot();
-  if (!snapshot) return Error{"coordinator: " + config.db_path + ": " + snapshot.error().message};
-  auto reset = db->reset_leases();
-  if (!reset) return Error{"coordinator: " + config.db_path + ": " + reset.error().message};
-
-  StudyCatalog catalog = StudyCatalog::build(snapshot->definition, snapshot->cases, config.case_wall_limit_s);
-
-  CaseScheduler scheduler(config.policy, steady_clock_ms());
-  for (const storage::CaseRecord& record : snapshot->cases) {
-    scheduler.add_case(record.definition.id, standing_of(record));
-  }
-
-  auto impl = std::make_unique<Impl>(config, std::move(*db), std::move(catalog), std::move(scheduler));
-  impl->front =
-      results::rebuild_front(snapshot->cases, snapshot->results, snapshot->definition.objective_names.size());
-  if (snapshot->definition.robust) {
-    auto robust = results::RobustStudy::from_snapshot(*snapshot);
-    if (!robust) return Error{"coordinator: " + config.db_path + ": " + robust.error().message};
-    impl->robust = std::move(*robust);
-    // Killed between a round's last result and its decision: decide now, as then.
-    if (impl->robust->decision_due()) {
-      if (Status advanced = impl->advance_race(); !advanced) return advanced.error();
-    }
-  }
-  // The snapshot (every case's design, overrides and result, kilobytes a case) is not needed
-  // past here; its memory goes back to the system, not only to the allocator, so that a
-  // study of a million cases is served in what the coordinator keeps of each.
-  *snapshot = storage::StudySnapshot{};
-  malloc_trim(0);
+  auto definition = db->load_definition();
+  if (!definition) return Error{"coordinator: " + config.db_path + ": " + definition.error().message};
+  auto opened = definition->robust ? Impl::open_whole(config, std::move(*db))
+                                   : Impl::open_paged(config, std::move(*db), std::move(*definition));
+  if (!opened) return opened.error();
+  std::unique_ptr<Impl> impl = std::move(*opened);
   impl->started = impl->scheduler.now();
   const DescriptorLimit descriptors = raise_descriptor_limit();
   try {
@@ -151,7 +167,8 @@ Expected<Coordinator> Coordinator::open(const CoordinatorConfig& config_in) {
   spdlog::info(
       "coordinator: study {} ({} cases: {} done, {} failed, {} to run; {} leases voided), "
       "front {} designs",
-      config.db_path, counts.total(), counts.done, counts.failed, counts.pending, *reset, impl->front_size());
+      config.db_path, counts.total(), counts.done, counts.failed, counts.pending, impl->leases_voided,
+      impl->front_size());
   if (config.curve_secret_key.empty()) {
     spdlog::log(loopback_endpoint(config.bind) ? spdlog::level::info : spdlog::level::warn,
                 "coordinator: listening on {} in clear text, admitting any peer{}", impl->endpoint,

@@ -50,6 +50,13 @@ void Coordinator::Impl::add_setback(const CaseSetback& setback, const std::strin
 }
 
 Status Coordinator::Impl::commit_and_reply() {
+  // A page of cases that could not be read (the scheduler stops paging at the first): the
+  // study cannot be served on, and nothing uncommitted is acknowledged.
+  if (const Status& read = scheduler.store_status(); !read) {
+    return Error{"coordinator: reading the cases of " + config.db_path + " failed (" +
+                 std::to_string(batch.size()) +
+                 " changes not committed, none acknowledged): " + read.error().message};
+  }
   if (!batch.empty()) {
     auto report = db.apply(batch);
     if (!report) {
@@ -89,6 +96,9 @@ Status Coordinator::Impl::commit_and_reply() {
     result_events.clear();
     carried_outcomes = 0;
   }
+  // The cases whose outcome is now committed are held no more (a plain study's scheduler
+  // holds only the cases in flight; a later outcome for one is known final by a bit).
+  for (std::int64_t case_id : scheduler.release_settled()) catalog.forget(case_id);
   for (const PendingAck& pending : acks) {
     wire::Envelope envelope = proto::make_envelope();
     wire::OutcomeAck* ack = envelope.mutable_ack();

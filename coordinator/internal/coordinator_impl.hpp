@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -21,6 +22,7 @@
 #include "coordinator/internal/refusal_log.hpp"
 #include "coordinator/internal/study_catalog.hpp"
 #include "coordinator/rate_meter.hpp"
+#include "coordinator/stored_cases.hpp"
 #include "results/robust_study.hpp"
 #include "results/study_front.hpp"
 #include "storage/case_update_batch.hpp"
@@ -38,6 +40,13 @@ struct PendingAck {
 struct Coordinator::Impl {
   Impl(CoordinatorConfig config_in, storage::StudyDb db_in, StudyCatalog catalog_in,
        CaseScheduler scheduler_in);
+
+  // --- start-up (coordinator.cpp) ---
+  // A plain study, paged: the scheduler holds the cases in flight, read from `stored`.
+  static Expected<std::unique_ptr<Impl>> open_paged(const CoordinatorConfig& config, storage::StudyDb db,
+                                                    study::StudyDefinition definition);
+  // A robust study, read whole (its aggregates keep every case's result).
+  static Expected<std::unique_ptr<Impl>> open_whole(const CoordinatorConfig& config, storage::StudyDb db);
 
   // --- loop (coordinator.cpp) ---
   Status serve_once(int poll_timeout_ms);
@@ -75,6 +84,8 @@ struct Coordinator::Impl {
   CaseScheduler scheduler;
   results::StudyFront front{0};                // rebuilt over the study's objectives when it opens
   std::optional<results::RobustStudy> robust;  // a study with scenarios: its aggregates and race
+  std::unique_ptr<StoredCases> stored;         // a plain study: where the scheduler pages from
+  std::int64_t leases_voided = 0;              // stored leases of a previous coordinator, at start
 
   zmq::context_t context{1};
   zmq::socket_t router;

@@ -1,7 +1,9 @@
-// What the coordinator serves of one study, read once from its database: the
-// texts workers fetch by content hash, the shared run settings, each case's
-// deck reference and overrides, and the study key that ties every message to
-// this study. Builds the CaseAssignment a stateless worker needs.
+// What the coordinator serves of one study: the texts workers fetch by content
+// hash, the shared run settings and the study key that ties every message to
+// this study, read once from its database; and the deck reference and overrides
+// of each case the coordinator holds (all of a robust study's; of a plain
+// study's, the cases in flight, added as they are paged in and forgotten once
+// final). Builds the CaseAssignment a stateless worker needs.
 #pragma once
 
 #include <cstdint>
@@ -30,13 +32,16 @@ class StudyCatalog {
 
   // The message for one lease; case_id must be in the study.
   wire::CaseAssignment assignment(std::int64_t case_id, int attempt) const;
-  // A case added after the study opened (a race's next round).
+  // A case to serve: paged in, or added after the study opened (a race's next round).
   void add_case(const study::CaseDef& c);
+  // A case final and committed: nothing more is sent of it.
+  void forget(std::int64_t case_id) { cases_.erase(case_id); }
+  std::size_t cases_held() const { return cases_.size(); }
 
  private:
-  // Held for every case of the study, a million of them: the fields a case sets and its
-  // current are shared by all cases alike (a study has a handful of each), so a case keeps
-  // only their indices and its values, about a hundred bytes.
+  // Held for every case served (a robust study's hundreds of thousands): the fields a case
+  // sets and its current are shared by all cases alike (a study has a handful of each), so a
+  // case keeps only their indices and its values, about a hundred bytes.
   struct CaseEntry {
     bool baseline = false;
     std::uint32_t paths = 0;     // into override_paths_: the fields its overrides set, in order
