@@ -18,3 +18,7 @@ add_test(NAME farm_chaos_short
          COMMAND farm_chaos_bench --designs 30 --kills 8 --t-end 1 --seed 3 --time-limit 240
                  --vivfarm $<TARGET_FILE:vivfarm>)
 set_tests_properties(farm_chaos_short PROPERTIES TIMEOUT 300)
+
+# The coordinator's memory on a large study runs the built `vivfarm` (study create, coordinator).
+target_compile_definitions(coordinator_memory_bench PRIVATE VIVFARM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(coordinator_memory_bench vivfarm)
