@@ -27,10 +27,11 @@
 #include <fcntl.h>
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -149,16 +150,18 @@ std::string spec_text(int designs, double t_end, std::uint64_t seed) {
   return spec.str();
 }
 
+// A port on 127.0.0.1 that was free a moment ago, or -1 if none could be had.
 int free_port() {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
   socklen_t len = sizeof addr;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  const bool bound = bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
+                     getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0;
   close(fd);
-  return ntohs(addr.sin_port);
+  return bound ? ntohs(addr.sin_port) : -1;
 }
 
 // A plain TCP connection to 127.0.0.1:port (-1 if refused), optionally sending `bytes`.
@@ -237,7 +240,9 @@ std::optional<vivfarm::storage::StateCounts> counts_of(const fs::path& db) {
   return *counts;
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 bool same_metrics(const vivfarm::storage::CaseResult& a, const vivfarm::storage::CaseResult& b) {
   if (!same_bits(a.metrics.e_viv, b.metrics.e_viv) || !same_bits(a.metrics.e_drag, b.metrics.e_drag))
@@ -287,6 +292,10 @@ int main(int argc, char** argv) {
   if (run_vivfarm(bin, {"study", "create", spec.string(), "--db", chaos_db.string()}, log) != 0) return 1;
 
   const int port = free_port();
+  if (port < 0) {
+    std::fprintf(stderr, "no free port on 127.0.0.1 for the coordinator\n");
+    return 1;
+  }
   const std::string endpoint = "tcp://127.0.0.1:" + std::to_string(port);
   const auto start_coordinator = [&](Child& c) {
     c.start(bin, {"coordinator", "--db", chaos_db.string(), "--bind", endpoint}, dir / "coordinator.log");

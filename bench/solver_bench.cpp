@@ -35,7 +35,6 @@ using vivfarm::bench::median;
 using vivfarm::bench::with_chords;
 using vivfarm::current::CurrentField;
 using vivfarm::deck::Deck;
-using vivfarm::run::RunResult;
 using vivfarm::run::RunSettings;
 
 struct Metrics {

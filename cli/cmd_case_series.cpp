@@ -68,13 +68,13 @@ int run_case_series(const CaseSeriesArgs& a) {
     return kExitBadInput;
   }
   const report::SeriesIds ids{a.id, record->definition.design_id, record->definition.scenario};
-  std::int64_t rows = 0;
   if (a.output == "-") {
-    rows = report::write_series_csv(rerun->series, ids, std::cout);
+    report::write_series_csv(rerun->series, ids, std::cout);
     std::cout.flush();
     if (!std::cout) return kExitFailure;
   } else {
     const std::string tmp = a.output + ".tmp." + std::to_string(::getpid());
+    std::int64_t rows = 0;
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
       rows = report::write_series_csv(rerun->series, ids, out);

@@ -272,8 +272,10 @@ void draw_panel(std::string& out, const Panel& p, double ox, double oy, double w
     // The corner whose box covers the fewest marks, top right on a tie.
     double lx0 = ax1 - lw - 6, ly0 = ay0 + 6;
     std::size_t least = static_cast<std::size_t>(-1);
-    for (const auto& [cx, cy] : {std::pair{ax1 - lw - 6, ay0 + 6}, std::pair{ax0 + 6, ay0 + 6},
-                                 std::pair{ax1 - lw - 6, ay1 - lh - 6}, std::pair{ax0 + 6, ay1 - lh - 6}}) {
+    for (const auto& corner : {std::pair{ax1 - lw - 6, ay0 + 6}, std::pair{ax0 + 6, ay0 + 6},
+                               std::pair{ax1 - lw - 6, ay1 - lh - 6}, std::pair{ax0 + 6, ay1 - lh - 6}}) {
+      // Named copies, not a structured binding: the lambda below captures them.
+      const double cx = corner.first, cy = corner.second;
       std::size_t covered = 0;
       auto inside = [&](double x, double y) {
         if (!std::isfinite(x) || !std::isfinite(y)) return;
@@ -318,10 +320,10 @@ void draw_panel(std::string& out, const Panel& p, double ox, double oy, double w
 
 }  // namespace
 
-std::string xml_escape(const std::string& s) {
+std::string xml_escape(const std::string& text) {
   std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
+  out.reserve(text.size());
+  for (char c : text) {
     switch (c) {
       case '&':
         out += "&amp;";
@@ -357,8 +359,9 @@ std::string figure_svg(const Figure& f) {
   if (!f.title.empty())
     text(out, width / 2, 21, f.title, "middle", 15, " font-weight=\"bold\" class=\"figure-title\"");
   for (std::size_t k = 0; k < n; ++k) {
-    const double ox = static_cast<double>(k % columns) * f.panel_width;
-    const double oy = top + static_cast<double>(k / columns) * f.panel_height;
+    const std::size_t row = k / columns, column = k % columns;  // panels fill the rows in turn
+    const double ox = static_cast<double>(column) * f.panel_width;
+    const double oy = top + static_cast<double>(row) * f.panel_height;
     draw_panel(out, f.panels[k], ox, oy, f.panel_width, f.panel_height);
   }
   out += "</svg>\n";
