@@ -223,17 +223,18 @@ Expected<std::unique_ptr<LiveServer>> LiveServer::start(const LiveServerConfig& 
   http.Get("/status.json", [self](const httplib::Request& req, httplib::Response& res) {
     send(req, res, self->status_now(req.remote_addr), "application/json");
   });
-  http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
-    std::string what = "unknown error";
-    try {
-      if (error) std::rethrow_exception(error);
-    } catch (const std::exception& e) {
-      what = e.what();
-    } catch (...) {
-    }
-    res.status = 500;
-    res.set_content("vivfarm live page: " + what + "\n", "text/plain; charset=utf-8");
-  });
+  http.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, const std::exception_ptr& error) {
+        std::string what = "unknown error";
+        try {
+          if (error) std::rethrow_exception(error);
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+        }
+        res.status = 500;
+        res.set_content("vivfarm live page: " + what + "\n", "text/plain; charset=utf-8");
+      });
 
   const std::string& host = config.address.host;
   if (config.address.port == 0) {

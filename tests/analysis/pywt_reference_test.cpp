@@ -110,13 +110,14 @@ std::optional<Reference> pywt_reference(const ScratchDir& dir, const SampledSign
   return read_reference((dir.path() / "reference.txt").string(), f.size());
 }
 
-#define PYWT_REFERENCE_OR_SKIP(ref, dir, x, f)                             \
-  std::string why_not;                                                     \
-  const std::optional<Reference> ref = pywt_reference(dir, x, f, why_not); \
-  if (!ref) {                                                              \
-    if (why_not.empty()) return;                                           \
-    if (std::getenv("VIVFARM_REQUIRE_PYWT") != nullptr) FAIL() << why_not; \
-    GTEST_SKIP() << why_not;                                               \
+#define PYWT_REFERENCE_OR_SKIP(ref, dir, x, f)                               \
+  std::string why_not;                                                       \
+  /* NOLINTNEXTLINE(bugprone-macro-parentheses): ref is the name declared */ \
+  const std::optional<Reference> ref = pywt_reference(dir, x, f, why_not);   \
+  if (!(ref)) {                                                              \
+    if (why_not.empty()) return;                                             \
+    if (std::getenv("VIVFARM_REQUIRE_PYWT") != nullptr) FAIL() << why_not;   \
+    GTEST_SKIP() << why_not;                                                 \
   }
 
 TEST(AgainstPyWavelets, CmorModuliAgreeWithPywtCwtAndCoefficientsWithTheDirectSum) {

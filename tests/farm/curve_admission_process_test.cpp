@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "proto/curve_keys.hpp"
@@ -270,10 +271,12 @@ class Relay {
     sockaddr_in address{};
     address.sin_family = AF_INET;
     address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    bind(listener_, reinterpret_cast<sockaddr*>(&address), sizeof address);
-    listen(listener_, 16);
     socklen_t len = sizeof address;
-    getsockname(listener_, reinterpret_cast<sockaddr*>(&address), &len);
+    // A relay that cannot listen would make the test's observations meaningless: it fails.
+    if (bind(listener_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0 ||
+        listen(listener_, 16) != 0 ||
+        getsockname(listener_, reinterpret_cast<sockaddr*>(&address), &len) != 0)
+      throw std::runtime_error("relay: cannot listen on 127.0.0.1");
     port_ = ntohs(address.sin_port);
     thread_ = std::thread([this] { pump(); });
   }
