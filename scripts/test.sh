@@ -5,7 +5,8 @@
 #   tidy     clang-tidy (.clang-tidy) over the sources changed since main (scripts/tidy.sh
 #            --changed), with build/'s compile commands;
 #   asan     build-asan/: the suite under AddressSanitizer + UBSan, but for the Slurm
-#            cluster test (ctest label slurm), which runs the release programs;
+#            cluster test (ctest label slurm), which runs the release programs, and one
+#            long solve that outlasts ctest's limit under ASan (CONTRIBUTING.md says which);
 #   tsan     build-tsan/: the coordinator, worker and process tests (tests/farm,
 #            tests/launch, tests/cli: ctest label farm) under ThreadSanitizer.
 # The sanitizers' options are the test presets' (CMakePresets.json); CONTRIBUTING.md says
@@ -22,8 +23,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # CI runs the release stage. tidy is on request until the whole tree has been checked
-# clean under .clang-tidy (report/, web/ and the farm's latest files have not been), so
-# that a check of a big merge cannot break or outlast CI.
+# clean under .clang-tidy (coordinator/, storage/ and results/ have not been), so that a
+# change there does not fail CI on findings older than it, and a changed header included
+# by a hundred files cannot outlast CI. The sanitizer stages do not fit CI's 40 minutes
+# beside the release stage (CONTRIBUTING.md has the figures).
 stages=${VIVFARM_TEST_STAGES:-release}
 stages=${stages//,/ }
 for stage in $stages; do
