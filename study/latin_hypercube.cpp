@@ -36,26 +36,35 @@ double map_to_range(const DesignVariable& variable, double t) {
   return variable.min + (variable.max - variable.min) * t;
 }
 
-SampledDesigns sample_designs(const StudySpec& spec, std::uint64_t seed) {
+SampledColumns::SampledColumns(const StudySpec& spec, std::uint64_t seed)
+    : variables_(spec.variables), designs_(static_cast<std::size_t>(spec.n_designs)) {
   UnitRandom random(seed);
-  const std::size_t n_vars = spec.variables.size();
-  const std::size_t n_designs = static_cast<std::size_t>(spec.n_designs);
+  for (const DesignVariable& variable : spec.variables) {
+    std::uint32_t n = static_cast<std::uint32_t>(designs_);
+    if (auto tile = spec.tiles.find(variable.group); !variable.group.empty() && tile != spec.tiles.end()) {
+      n = static_cast<std::uint32_t>(tile->second);
+    }
+    columns_.push_back(lhs_unit_column(random, n));
+  }
+}
+
+double SampledColumns::value(std::size_t d, std::size_t v) const {
+  return map_to_range(variables_[v], unit(d, v));
+}
+
+SampledDesigns sample_designs(const StudySpec& spec, std::uint64_t seed) {
+  const SampledColumns columns(spec, seed);
+  const std::size_t n_vars = columns.variables();
+  const std::size_t n_designs = columns.designs();
   SampledDesigns out;
   out.unit.assign(n_designs, std::vector<double>(n_vars));
   out.values.assign(n_designs, std::vector<double>(n_vars));
   for (std::size_t v = 0; v < n_vars; ++v) {
-    const DesignVariable& variable = spec.variables[v];
-    std::uint32_t n = static_cast<std::uint32_t>(n_designs);
-    if (auto tile = spec.tiles.find(variable.group); !variable.group.empty() && tile != spec.tiles.end()) {
-      n = static_cast<std::uint32_t>(tile->second);
-    }
-    out.names.push_back(variable.name);
-    out.strata.push_back(n);
-    const std::vector<double> column = lhs_unit_column(random, n);
+    out.names.push_back(spec.variables[v].name);
+    out.strata.push_back(columns.strata(v));
     for (std::size_t d = 0; d < n_designs; ++d) {
-      const double t = column[d % n];
-      out.unit[d][v] = t;
-      out.values[d][v] = map_to_range(variable, t);
+      out.unit[d][v] = columns.unit(d, v);
+      out.values[d][v] = columns.value(d, v);
     }
   }
   return out;

@@ -39,7 +39,28 @@ struct SampledDesigns {
   std::vector<std::vector<double>> values;  // values[d][v], the target field's unit
 };
 
-// The whole ensemble of design points (no baseline here) for `seed`.
+// The ensemble as its columns: each variable's n strata values, from which design d takes
+// value d mod n. It holds at most n_designs x variables doubles (a tiled group's columns,
+// only its tiles), so a study of 10^6 designs can be built a piece at a time from it.
+class SampledColumns {
+ public:
+  SampledColumns(const StudySpec& spec, std::uint64_t seed);
+
+  std::size_t designs() const { return designs_; }
+  std::size_t variables() const { return columns_.size(); }
+  std::uint32_t strata(std::size_t v) const { return static_cast<std::uint32_t>(columns_[v].size()); }
+  // Design d's unit coordinate of variable v, in [0, 1); d is 0-based.
+  double unit(std::size_t d, std::size_t v) const { return columns_[v][d % columns_[v].size()]; }
+  // Design d's value of variable v, in the target field's unit.
+  double value(std::size_t d, std::size_t v) const;
+
+ private:
+  std::vector<DesignVariable> variables_;
+  std::vector<std::vector<double>> columns_;  // columns_[v][k], k < strata(v)
+  std::size_t designs_ = 0;
+};
+
+// The whole ensemble of design points (no baseline here) for `seed`, design by design.
 SampledDesigns sample_designs(const StudySpec& spec, std::uint64_t seed);
 
 }  // namespace vivfarm::study

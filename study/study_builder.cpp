@@ -1,5 +1,6 @@
 #include "study/study_builder.hpp"
 
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
@@ -14,7 +15,9 @@
 #include "solver/run/step_plan.hpp"
 #include "study/baseline_deck.hpp"
 #include "study/case_deck.hpp"
+#include "study/case_stream.hpp"
 #include "study/derived_fields.hpp"
+#include "study/internal/spec_targets.hpp"
 #include "study/latin_hypercube.hpp"
 #include "study/robust_plan.hpp"
 #include "study/settings_codec.hpp"
@@ -24,40 +27,10 @@ namespace vivfarm::study {
 
 namespace {
 
-// "file:line" of a key of the spec, or the spec's name when the line is not known.
-std::string where(const StudySpec& spec, const SpecLoc& loc) {
-  return loc.file.empty() ? spec.source : loc.where();
-}
-
-// Where the spec writes each target ([[variable]], [[derived]] or [[fixed]]).
-std::map<std::string, SpecLoc> target_lines(const StudySpec& spec) {
-  std::map<std::string, SpecLoc> written_at;
-  for (const auto& v : spec.variables) written_at[v.target] = v.loc;
-  for (const auto& f : spec.derived) written_at[f.target] = f.loc;
-  for (const auto& f : spec.fixed) written_at[f.target] = f.loc;
-  return written_at;
-}
-
-// Applies `overrides` in order; one the deck refuses is named at the spec line that writes
-// its target (`written_at`, from target_lines), with the value `who` gave it.
-Status apply_at_lines(const StudySpec& spec, const std::map<std::string, SpecLoc>& written_at,
-                      deck::Deck& deck, const std::vector<Override>& overrides, const std::string& who) {
-  for (const auto& [path, value] : overrides) {
-    if (Status applied = deck::apply_override(deck, path, value); !applied) {
-      const auto at = written_at.find(path);
-      return Error{(at != written_at.end() ? where(spec, at->second) : spec.source) + ": " + who + " sets '" +
-                   path + "' to " + text::format_real(value) +
-                   ", which the deck refuses: " + applied.error().message};
-    }
-  }
-  return ok_status();
-}
-
-std::vector<Override> fixed_overrides(const StudySpec& spec) {
-  std::vector<Override> out;
-  for (const FixedField& f : spec.fixed) out.emplace_back(f.target, f.value);
-  return out;
-}
+using spec_detail::apply_at_lines;
+using spec_detail::fixed_overrides;
+using spec_detail::target_lines;
+using spec_detail::where;
 
 // Every target must name a field the deck has; mass matching owns the cable's masses.
 Status check_targets(const StudySpec& spec, const deck::Deck& deck, const BnesLayout& layout,
@@ -218,54 +191,18 @@ Expected<StudyDefinition> define_study(const StudySpec& spec, const std::filesys
 }
 
 Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec, const StudyDefinition& def) {
-  auto deck = deck::read_deck_text(def.deck_text, def.deck_name);
-  if (!deck) return deck.error();
-  auto baseline = deck::read_deck_text(def.baseline_deck_text, def.deck_name + " (baseline)");
-  if (!baseline) return baseline.error();
-  auto layout = find_bnes(*deck, spec.bnes_points, def.deck_name);
-  if (!layout) return layout.error();
-  auto baseline_mass = mass_budget(*baseline, BnesLayout{}, def.deck_name + " (baseline)");
-  if (!baseline_mass) return baseline_mass.error();
-
-  auto derived = DerivedEvaluator::compile(spec.derived, def.variable_names);
-  if (!derived) return derived.error();
-  const SampledDesigns sampled = sample_designs(spec, def.seed);
-  const std::vector<Override> fixed = fixed_overrides(spec);
-
+  StudyDefinition plain = def;
+  plain.robust.reset();
+  auto stream = CaseStream::open(spec, plain);
+  if (!stream) return stream.error();
   std::vector<CaseDef> cases;
-  cases.reserve(sampled.values.size() + 1);
-  CaseDef base;
-  base.id = 0;
-  base.deck_ref = kDeckRefBaseline;
-  cases.push_back(base);
-
-  const std::map<std::string, SpecLoc> written_at = target_lines(spec);
-  for (std::size_t d = 0; d < sampled.values.size(); ++d) {
-    CaseDef c;
-    c.id = static_cast<std::int64_t>(d) + 1;
-    c.design_id = c.id;
-    const std::string context = "study " + def.name + " case " + std::to_string(c.id);
-    c.overrides = fixed;
-    for (std::size_t v = 0; v < spec.variables.size(); ++v) {
-      c.design[spec.variables[v].name] = sampled.values[d][v];
-      c.overrides.emplace_back(spec.variables[v].target, sampled.values[d][v]);
-    }
-    auto values = derived->evaluate(c.design);
-    if (!values) return Error{context + ": " + values.error().message};
-    for (std::size_t f = 0; f < spec.derived.size(); ++f) {
-      c.overrides.emplace_back(spec.derived[f].target, (*values)[f]);
-    }
-    deck::Deck design = *deck;
-    if (Status applied = apply_at_lines(spec, written_at, design, c.overrides, context); !applied)
-      return applied.error();
-    if (spec.mass_matching) {
-      auto match = match_mass(design, *layout, baseline_mass->total(), context);
-      if (!match) return Error{spec.source + ": " + match.error().message};
-      c.overrides.insert(c.overrides.end(), match->overrides.begin(), match->overrides.end());
-    }
-    cases.push_back(std::move(c));
+  cases.reserve(static_cast<std::size_t>(stream->total()));
+  for (;;) {
+    auto piece = stream->next(kCasePiece);
+    if (!piece) return piece.error();
+    if (piece->empty()) return cases;
+    std::move(piece->begin(), piece->end(), std::back_inserter(cases));
   }
-  return cases;
 }
 
 std::vector<std::filesystem::path> missing_inputs(const std::filesystem::path& spec_file) {
@@ -331,11 +268,11 @@ std::vector<std::filesystem::path> spec_input_files(const std::filesystem::path&
   return files;
 }
 
-Expected<Study> create_study(const std::filesystem::path& spec_file,
-                             std::optional<std::uint64_t> seed_if_unset) {
+Expected<StudyPlan> plan_study(const std::filesystem::path& spec_file,
+                               std::optional<std::uint64_t> seed_if_unset) {
   auto spec = read_study_spec(spec_file);
   if (!spec) return spec.error();
-  Study study;
+  StudyFacts facts;
   std::uint64_t seed = 0;
   if (spec->seed) {
     seed = *spec->seed;
@@ -344,19 +281,18 @@ Expected<Study> create_study(const std::filesystem::path& spec_file,
   } else {
     std::random_device device;
     seed = ((static_cast<std::uint64_t>(device()) << 32) ^ device()) >> 1;
-    study.facts.seed_drawn = true;
+    facts.seed_drawn = true;
   }
   std::vector<std::string> start_notes;  // what each case's run would warn of its start
   auto def = define_study(*spec, spec_file.parent_path(), seed, &start_notes);
   if (!def) return def.error();
-  auto cases = build_ensemble(*spec, *def);
-  if (!cases) return cases.error();
   if (spec->scenarios) {
     auto plan = plan_robust(*spec, spec_file.parent_path(), *def);
     if (!plan) return plan.error();
     def->robust = std::move(*plan);
-    *cases = scenario_cases(*cases, 0, def->robust->first_round_scenarios(), 0, 0);
   }
+  auto cases = CaseStream::open(*spec, *def);
+  if (!cases) return cases.error();
 
   auto deck = deck::read_deck_text(def->deck_text, def->deck_name);
   if (!deck) return deck.error();
@@ -369,19 +305,34 @@ Expected<Study> create_study(const std::filesystem::path& spec_file,
     return applied.error();
   }
   // After the fixed overrides, so that a step they derive again is quoted as run.
-  study.facts.deck_warnings = deck->warnings;
-  study.facts.deck_warnings.insert(study.facts.deck_warnings.end(), start_notes.begin(), start_notes.end());
+  facts.deck_warnings = deck->warnings;
+  facts.deck_warnings.insert(facts.deck_warnings.end(), start_notes.begin(), start_notes.end());
   auto deck_mass = mass_budget(*deck, *layout, def->deck_name);
   if (!deck_mass) return deck_mass.error();
   auto baseline_mass = mass_budget(*baseline, BnesLayout{}, def->deck_name + " (baseline)");
   if (!baseline_mass) return baseline_mass.error();
 
-  study.definition = std::move(*def);
-  study.cases = std::move(*cases);
-  study.facts.bnes = std::move(*layout);
-  study.facts.deck_mass = *deck_mass;
-  study.facts.baseline_mass = *baseline_mass;
-  study.facts.mass_matching = spec->mass_matching;
+  facts.bnes = std::move(*layout);
+  facts.deck_mass = *deck_mass;
+  facts.baseline_mass = *baseline_mass;
+  facts.mass_matching = spec->mass_matching;
+  return StudyPlan{std::move(*def), std::move(facts), std::move(*cases)};
+}
+
+Expected<Study> create_study(const std::filesystem::path& spec_file,
+                             std::optional<std::uint64_t> seed_if_unset) {
+  auto plan = plan_study(spec_file, seed_if_unset);
+  if (!plan) return plan.error();
+  Study study;
+  study.cases.reserve(static_cast<std::size_t>(plan->cases.total()));
+  for (;;) {
+    auto piece = plan->cases.next(kCasePiece);
+    if (!piece) return piece.error();
+    if (piece->empty()) break;
+    std::move(piece->begin(), piece->end(), std::back_inserter(study.cases));
+  }
+  study.definition = std::move(plan->definition);
+  study.facts = std::move(plan->facts);
   return study;
 }
 

@@ -16,6 +16,7 @@
 
 #include "base/expected.hpp"
 #include "study/bnes_layout.hpp"
+#include "study/case_stream.hpp"
 #include "study/mass_budget.hpp"
 #include "study/study_definition.hpp"
 #include "study/study_spec.hpp"
@@ -30,7 +31,8 @@ namespace vivfarm::study {
 Expected<StudyDefinition> define_study(const StudySpec& spec, const std::filesystem::path& spec_dir,
                                        std::uint64_t seed, std::vector<std::string>* notes = nullptr);
 
-// The baseline (id 0) then designs 1..n_designs, sampled with `definition.seed`.
+// The baseline (id 0) then designs 1..n_designs, sampled with `definition.seed`, whole
+// (a plain study's cases; CaseStream gives them a piece at a time).
 Expected<std::vector<CaseDef>> build_ensemble(const StudySpec& spec, const StudyDefinition& definition);
 
 // What create_study found, for the user's summary.
@@ -48,6 +50,19 @@ struct Study {
   std::vector<CaseDef> cases;  // baseline first
   StudyFacts facts;
 };
+
+// A study ready to be stored: its definition, the facts, and its cases still to be built a
+// piece at a time (docs/storage.md, "Creating a large study").
+struct StudyPlan {
+  StudyDefinition definition;
+  StudyFacts facts;
+  CaseStream cases;
+};
+
+// Reads the spec file and plans the study; create_study below is the same study, its cases
+// built whole. Without a seed in the spec, one is drawn as create_study draws it.
+Expected<StudyPlan> plan_study(const std::filesystem::path& spec_file,
+                               std::optional<std::uint64_t> seed_if_unset = std::nullopt);
 
 // Reads the spec file and builds the whole study. Without a seed in the spec,
 // one is drawn from std::random_device (63 bits, so it can be written back
