@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -64,9 +65,18 @@ class StudyDb {
   // opens it as the writer. Refuses an existing file unless `overwrite`; with
   // `overwrite` the old file and its -wal/-shm are removed first (refused while
   // another writer holds the study). Everything is written in one transaction.
+  // The study is written into "<path>-creating" and moved onto `path` once committed: a
+  // create that fails leaves an existing file as it was.
   static Expected<StudyDb> create(const std::string& path, const study::StudyDefinition& definition,
                                   const std::vector<study::CaseDef>& cases, bool overwrite,
                                   WriterOptions options = {});
+  // The same, for a study too large to hold whole: the cases come a piece at a time from
+  // `next_piece` (empty once all are given), in ascending id across pieces, and each piece
+  // is inserted before the next is asked for, in the one transaction. An error the source
+  // returns ends the create, as an error of the database does, and is returned as it is.
+  using CasePieces = std::function<Expected<std::vector<study::CaseDef>>()>;
+  static Expected<StudyDb> create(const std::string& path, const study::StudyDefinition& definition,
+                                  const CasePieces& next_piece, bool overwrite, WriterOptions options = {});
   // Opens an existing study as its one writer. Refused when another process
   // already holds it as writer, when the file is not a vivfarm study, or when
   // its schema version is newer than kSchemaVersion; an older one is upgraded
@@ -107,6 +117,10 @@ class StudyDb {
                                                          std::size_t limit);
   // Up to `limit` results of cases with an id above `after_case_id`, ascending case id.
   Expected<std::vector<StoredResult>> load_results_page(std::int64_t after_case_id, std::size_t limit);
+  // Up to `limit` cases of any state with an id above `after_id`, ascending id (one range on
+  // the primary key), each design checked as load_cases_page checks it.
+  Expected<std::vector<CaseRecord>> load_all_cases_page(std::int64_t after_id, std::size_t limit,
+                                                        const study::StudyDefinition& definition);
   // The case of that id; nullopt when the study has none.
   Expected<std::optional<CaseRecord>> find_case(std::int64_t case_id);
 

@@ -1,7 +1,9 @@
 // Creating a study database: validate what is stored, then write it all in
 // one transaction.
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <system_error>
 
@@ -17,8 +19,8 @@ namespace {
 
 using nlohmann::json;
 
-Status validate(const std::string& path, const study::StudyDefinition& definition,
-                const std::vector<study::CaseDef>& cases) {
+// The definition alone, before any case.
+Status validate_definition(const std::string& path, const study::StudyDefinition& definition) {
   auto bad = [&](const std::string& why) { return Error{"study database " + path + ": " + why}; };
   if (definition.current_kind != 1 && definition.current_kind != 2) {
     return bad("current kind must be 1 or 2, got " + std::to_string(definition.current_kind));
@@ -34,21 +36,37 @@ Status validate(const std::string& path, const study::StudyDefinition& definitio
     return bad("expected " + std::to_string(objectives) + " objective names, got " +
                std::to_string(definition.objective_names.size()));
   }
+  return ok_status();
+}
+
+// One case, with what the cases before it showed (`baselines` counts them); ids are checked
+// by the caller.
+Status validate_case(const std::string& path, const study::StudyDefinition& definition,
+                     const study::CaseDef& c, int& baselines) {
+  auto bad = [&](const std::string& why) { return Error{"study database " + path + ": " + why}; };
+  const std::string where = "case " + std::to_string(c.id);
+  if (c.is_baseline() && !definition.robust && ++baselines > 1) return bad(where + " is a second baseline");
+  if (!c.is_baseline() && c.deck_ref != study::kDeckRefDesign) {
+    return bad(where + ": unknown deck_ref '" + c.deck_ref + "' (baseline or design)");
+  }
+  const std::size_t scenarios = definition.robust ? definition.robust->scenarios.size() : 0;
+  if (definition.robust &&
+      (!c.scenario || *c.scenario < 0 || static_cast<std::size_t>(*c.scenario) >= scenarios))
+    return bad(where + ": a case of a robust study runs one of its " + std::to_string(scenarios) +
+               " scenarios");
+  if (!definition.robust && c.scenario) return bad(where + ": a scenario, in a study without [scenarios]");
+  return ok_status();
+}
+
+Status validate(const std::string& path, const study::StudyDefinition& definition,
+                const std::vector<study::CaseDef>& cases) {
+  if (auto st = validate_definition(path, definition); !st) return st;
   std::set<std::int64_t> ids;
   int baselines = 0;
   for (const auto& c : cases) {
-    const std::string where = "case " + std::to_string(c.id);
-    if (!ids.insert(c.id).second) return bad(where + " appears twice");
-    if (c.is_baseline() && !definition.robust && ++baselines > 1) return bad(where + " is a second baseline");
-    if (!c.is_baseline() && c.deck_ref != study::kDeckRefDesign) {
-      return bad(where + ": unknown deck_ref '" + c.deck_ref + "' (baseline or design)");
-    }
-    const std::size_t scenarios = definition.robust ? definition.robust->scenarios.size() : 0;
-    if (definition.robust &&
-        (!c.scenario || *c.scenario < 0 || static_cast<std::size_t>(*c.scenario) >= scenarios))
-      return bad(where + ": a case of a robust study runs one of its " + std::to_string(scenarios) +
-                 " scenarios");
-    if (!definition.robust && c.scenario) return bad(where + ": a scenario, in a study without [scenarios]");
+    if (!ids.insert(c.id).second)
+      return Error{"study database " + path + ": case " + std::to_string(c.id) + " appears twice"};
+    if (auto st = validate_case(path, definition, c, baselines); !st) return st;
   }
   return ok_status();
 }
@@ -131,26 +149,18 @@ void remove_study_files(const std::string& path) {
   }
 }
 
-}  // namespace
-
-Expected<StudyDb> StudyDb::create(const std::string& path, const study::StudyDefinition& definition,
-                                  const std::vector<study::CaseDef>& cases, bool overwrite,
-                                  WriterOptions options) {
-  if (auto st = validate(path, definition, cases); !st) return st.error();
-  // The lock first: no writer may be using a file that is about to be replaced.
-  auto lock = WriterLock::acquire(path);
-  if (!lock) return lock.error();
+// Writes a new study at `path` (its writer lock held by the caller): the definition, then
+// the cases `insert_all` inserts, in one transaction, into a file beside it that replaces
+// `path` only once it is complete. A failure leaves `path` as it was.
+Status write_study(const std::string& path, const study::StudyDefinition& definition,
+                   const std::function<Status(sqlite::Connection&)>& insert_all) {
   std::error_code ec;
-  if (std::filesystem::exists(path, ec)) {
-    if (!overwrite) {
-      return Error{"study database " + path +
-                   ": already exists; refusing to overwrite it (ask for overwrite to replace it)"};
-    }
-    remove_study_files(path);
-  }
-
+  const std::filesystem::path target = std::filesystem::weakly_canonical(path, ec);
+  const std::string final_path = ec ? path : target.string();
+  const std::string building = final_path + "-creating";
+  remove_study_files(building);
   {
-    auto connection = sqlite::Connection::open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    auto connection = sqlite::Connection::open(building, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     if (!connection) return connection.error();
     // WAL is a property of the file: set once here, before any transaction.
     Status written = [&]() -> Status {
@@ -158,17 +168,79 @@ Expected<StudyDb> StudyDb::create(const std::string& path, const study::StudyDef
       if (auto st = connection->exec("BEGIN IMMEDIATE"); !st) return st;
       if (auto st = schema::create_tables(*connection); !st) return st;
       if (auto st = insert_study(*connection, definition); !st) return st;
-      if (auto st = insert_cases(*connection, cases); !st) return st;
+      if (auto st = insert_all(*connection); !st) return st;
       return connection->exec("COMMIT");
     }();
     if (!written) {
       connection->exec("ROLLBACK");
       *connection = sqlite::Connection();
-      remove_study_files(path);
+      remove_study_files(building);
       return written.error();
     }
+  }  // closed: the last connection checkpoints the WAL into the file and removes it
+  // The old study's own WAL must never meet the new file.
+  for (const char* suffix : {"-wal", "-shm", "-journal"}) std::filesystem::remove(final_path + suffix, ec);
+  std::filesystem::rename(building, final_path, ec);
+  if (ec) {
+    remove_study_files(building);
+    return Error{"study database " + path + ": cannot move the new study into place: " + ec.message()};
   }
-  // The lock passes to the writer: no other writer can slip in between.
+  return ok_status();
+}
+
+// The lock, the refusal of an existing file without `overwrite`, the write; the lock then
+// passes to the writer, so that no other writer can slip in between.
+Expected<WriterLock> create_locked(const std::string& path, const study::StudyDefinition& definition,
+                                   bool overwrite,
+                                   const std::function<Status(sqlite::Connection&)>& insert_all) {
+  // The lock first: no writer may be using a file that is about to be replaced.
+  auto lock = WriterLock::acquire(path);
+  if (!lock) return lock.error();
+  std::error_code ec;
+  if (!overwrite && std::filesystem::exists(path, ec)) {
+    return Error{"study database " + path +
+                 ": already exists; refusing to overwrite it (ask for overwrite to replace it)"};
+  }
+  if (Status written = write_study(path, definition, insert_all); !written) return written.error();
+  return std::move(*lock);
+}
+
+}  // namespace
+
+Expected<StudyDb> StudyDb::create(const std::string& path, const study::StudyDefinition& definition,
+                                  const std::vector<study::CaseDef>& cases, bool overwrite,
+                                  WriterOptions options) {
+  if (auto st = validate(path, definition, cases); !st) return st.error();
+  auto lock = create_locked(path, definition, overwrite,
+                            [&](sqlite::Connection& connection) { return insert_cases(connection, cases); });
+  if (!lock) return lock.error();
+  auto impl = Impl::open_writer(path, std::move(*lock), options);
+  if (!impl) return impl.error();
+  return StudyDb(std::move(*impl));
+}
+
+Expected<StudyDb> StudyDb::create(const std::string& path, const study::StudyDefinition& definition,
+                                  const CasePieces& next_piece, bool overwrite, WriterOptions options) {
+  if (auto st = validate_definition(path, definition); !st) return st.error();
+  auto insert_all = [&](sqlite::Connection& connection) -> Status {
+    std::optional<std::int64_t> last_id;
+    int baselines = 0;
+    for (;;) {
+      auto piece = next_piece();
+      if (!piece) return piece.error();
+      if (piece->empty()) return ok_status();
+      for (const study::CaseDef& c : *piece) {
+        if (last_id && c.id <= *last_id)
+          return Error{"study database " + path + ": case " + std::to_string(c.id) + " comes after case " +
+                       std::to_string(*last_id) + "; the cases of a new study come in ascending id"};
+        last_id = c.id;
+        if (auto st = validate_case(path, definition, c, baselines); !st) return st;
+      }
+      if (auto st = insert_cases(connection, *piece); !st) return st;
+    }
+  };
+  auto lock = create_locked(path, definition, overwrite, insert_all);
+  if (!lock) return lock.error();
   auto impl = Impl::open_writer(path, std::move(*lock), options);
   if (!impl) return impl.error();
   return StudyDb(std::move(*impl));
