@@ -67,13 +67,6 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
-std::vector<study::CaseDef> case_definitions(const std::vector<storage::CaseRecord>& records) {
-  std::vector<study::CaseDef> out;
-  out.reserve(records.size());
-  for (const storage::CaseRecord& r : records) out.push_back(r.definition);
-  return out;
-}
-
 // A private folder (0700) of this run's CURVE keys: the coordinator's pair and one pair its
 // workers and status requests share, removed when the run ends.
 class RunKeys {
@@ -127,23 +120,45 @@ int ensure_study(const RunArgs& a) {
       return exit_for_open(db.error());
     }
     auto definition = db->load_definition();
-    auto cases =
-        definition ? db->load_cases() : Expected<std::vector<storage::CaseRecord>>(definition.error());
-    auto counts = cases ? db->state_counts() : Expected<storage::StateCounts>(cases.error());
+    auto counts = definition ? db->state_counts() : Expected<storage::StateCounts>(definition.error());
     if (!counts) {
       std::cerr << "vivfarm run: " << counts.error().message << "\n";
       return kExitFailure;
     }
     const bool same_text = definition->spec_text == read_text(a.spec);
-    auto rebuilt = study::create_study(a.spec, definition->seed);
-    if (!rebuilt) {
+    // The stored study and the rebuilt one are compared a page of each at a time, so that a
+    // study of 10^6 cases is checked in the memory of one page (docs/storage.md).
+    auto rebuilt = study::plan_study(a.spec, definition->seed);
+    bool db_failed = false;
+    Expected<bool> same_cases = rebuilt ? Expected<bool>(false) : Expected<bool>(rebuilt.error());
+    if (rebuilt) {
+      std::int64_t after = -1;
+      const study::StoredCasePages stored = [&]() -> Expected<std::vector<study::CaseDef>> {
+        auto page = db->load_all_cases_page(after, study::kCasePiece, *definition);
+        if (!page) {
+          db_failed = true;
+          return page.error();
+        }
+        std::vector<study::CaseDef> out;
+        out.reserve(page->size());
+        for (storage::CaseRecord& r : *page) out.push_back(std::move(r.definition));
+        if (!out.empty()) after = out.back().id;
+        return out;
+      };
+      same_cases = study::same_first_round(stored, rebuilt->cases);
+    }
+    if (db_failed) {
+      std::cerr << "vivfarm run: " << same_cases.error().message << "\n";
+      return kExitFailure;
+    }
+    if (!same_cases) {
       // The spec is the stored one and only files it names are gone (moved, cleaned up): the
       // stored study is complete without them. Any other failure is a file that changed.
       const auto missing = same_text ? study::missing_inputs(a.spec) : std::vector<fs::path>{};
       const auto changed = study::changed_inputs(a.spec, definition->deck_text, definition->current_text,
                                                  definition->current_kind);
       if (missing.empty() || !changed.empty()) {
-        std::cerr << "vivfarm run: " << rebuilt.error().message
+        std::cerr << "vivfarm run: " << same_cases.error().message
                   << (changed.empty()
                           ? ""
                           : " (" + changed.front().string() + " changed since the study was created)")
@@ -152,7 +167,7 @@ int ensure_study(const RunArgs& a) {
       }
       spdlog::warn("{} is gone; resuming the study as stored in {}", missing.front().string(), a.db);
     } else if (const std::string differs =
-                   study::study_difference(*definition, case_definitions(*cases), *rebuilt);
+                   study::study_difference(*definition, rebuilt->definition, *same_cases);
                !differs.empty()) {
       const std::int64_t finished = counts->done + counts->failed;
       std::cerr << "vivfarm run: " << a.db << " holds another study (created from " << definition->spec_name
@@ -170,19 +185,29 @@ int ensure_study(const RunArgs& a) {
         same_text ? "" : " (the spec's text differs from the stored one; the study it defines does not)");
     return kExitOk;
   }
-  auto study = study::create_study(a.spec);
+  auto study = study::plan_study(a.spec);
   if (!study) {
     std::cerr << "vivfarm run: " << study.error().message << "\n";
     return kExitBadInput;
   }
   for (const auto& w : study->facts.deck_warnings) spdlog::warn("{}", w);
-  auto db = storage::StudyDb::create(a.db, study->definition, study->cases, a.force);
+  const std::int64_t total = study->cases.total();
+  bool spec_failed = false;  // a case the spec cannot make, found while the cases are written
+  auto db = storage::StudyDb::create(
+      a.db, study->definition,
+      [&]() -> Expected<std::vector<study::CaseDef>> {
+        auto piece = study->cases.next(study::kCasePiece);
+        spec_failed = !piece;
+        return piece;
+      },
+      a.force);
   if (!db) {
     std::cerr << "vivfarm run: " << db.error().message << "\n";
-    return kExitFailure;
+    return spec_failed ? kExitBadInput : kExitFailure;
   }
-  std::printf("created study %s in %s: baseline + %zu designs, seed %llu\n", study->definition.name.c_str(),
-              a.db.c_str(), study->cases.size() - 1, static_cast<unsigned long long>(study->definition.seed));
+  std::printf("created study %s in %s: baseline + %lld designs, seed %llu\n", study->definition.name.c_str(),
+              a.db.c_str(), static_cast<long long>(total - 1),
+              static_cast<unsigned long long>(study->definition.seed));
   return kExitOk;
 }
 

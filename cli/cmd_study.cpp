@@ -44,25 +44,36 @@ int run_study_create(const StudyCreateArgs& a) {
                  "`vivfarm run` to resume it.\n";
     return kExitBadInput;
   }
-  auto study = study::create_study(a.spec);
+  // Planned, then built and stored a piece at a time: a study of 10^6 designs is never held
+  // whole (docs/storage.md, "Creating a large study").
+  auto study = study::plan_study(a.spec);
   if (!study) {
     std::cerr << "vivfarm study create: " << study.error().message << "\n";
     return kExitBadInput;
   }
   for (const auto& w : study->facts.deck_warnings) spdlog::warn("{}", w);
   const study::StudyDefinition& def = study->definition;
-  auto db = storage::StudyDb::create(a.db, def, study->cases, a.force);
+  const std::size_t total = static_cast<std::size_t>(study->cases.total());
+  bool spec_failed = false;  // a case the spec cannot make, found while the cases are written
+  auto db = storage::StudyDb::create(
+      a.db, def,
+      [&]() -> Expected<std::vector<study::CaseDef>> {
+        auto piece = study->cases.next(study::kCasePiece);
+        spec_failed = !piece;
+        return piece;
+      },
+      a.force);
   if (!db) {
     std::cerr << "vivfarm study create: " << db.error().message << "\n";
-    return kExitFailure;
+    return spec_failed ? kExitBadInput : kExitFailure;
   }
   const auto& facts = study->facts;
-  const std::size_t designs = study->cases.size() - 1;
+  const std::size_t designs = total - 1;
   if (def.robust) {
     const std::int64_t first = def.robust->first_round_scenarios();
-    const std::size_t robust_designs = study->cases.size() / static_cast<std::size_t>(first) - 1;
+    const std::size_t robust_designs = total / static_cast<std::size_t>(first) - 1;
     std::printf("study %s: %zu cases (baseline + %zu designs, %lld scenarios each%s), seed %llu%s\n",
-                def.name.c_str(), study->cases.size(), robust_designs, static_cast<long long>(first),
+                def.name.c_str(), total, robust_designs, static_cast<long long>(first),
                 def.robust->race ? " in the race's first round" : "",
                 static_cast<unsigned long long>(def.seed),
                 facts.seed_drawn ? " (drawn: the spec gives none)" : "");
@@ -75,8 +86,8 @@ int run_study_create(const StudyCreateArgs& a) {
                                        .c_str()
                                  : "");
   } else {
-    std::printf("study %s: %zu cases (baseline + %zu designs), seed %llu%s\n", def.name.c_str(),
-                study->cases.size(), designs, static_cast<unsigned long long>(def.seed),
+    std::printf("study %s: %zu cases (baseline + %zu designs), seed %llu%s\n", def.name.c_str(), total,
+                designs, static_cast<unsigned long long>(def.seed),
                 facts.seed_drawn ? " (drawn: the spec gives none)" : "");
   }
   std::printf("  deck     %s\n  current  %s (Currents %d)\n", def.deck_name.c_str(), def.current_name.c_str(),

@@ -18,9 +18,32 @@ bool same_case(const CaseDef& a, const CaseDef& b) {
 
 }  // namespace
 
-std::string study_difference(const StudyDefinition& stored, const std::vector<CaseDef>& stored_cases,
-                             const Study& rebuilt) {
-  const StudyDefinition& now = rebuilt.definition;
+Expected<bool> same_first_round(const StoredCasePages& stored, CaseStream& rebuilt) {
+  std::vector<CaseDef> now;
+  std::size_t at = 0;  // the next case of `now` to compare
+  for (;;) {
+    auto page = stored();
+    if (!page) return page.error();
+    if (page->empty()) break;
+    for (const CaseDef& c : *page) {
+      if (c.round != 0) continue;
+      if (at == now.size()) {
+        auto piece = rebuilt.next(kCasePiece);
+        if (!piece) return piece.error();
+        if (piece->empty()) return false;  // the stored study has more
+        now = std::move(*piece);
+        at = 0;
+      }
+      if (!same_case(c, now[at++])) return false;
+    }
+  }
+  if (at < now.size()) return false;
+  auto more = rebuilt.next(1);
+  if (!more) return more.error();
+  return more->empty();
+}
+
+std::string study_difference(const StudyDefinition& stored, const StudyDefinition& now, bool same_cases) {
   std::vector<std::string> parts;
   if (stored.seed != now.seed) parts.push_back("the seed");
   if (stored.deck_text != now.deck_text) parts.push_back("the study deck");
@@ -31,14 +54,6 @@ std::string study_difference(const StudyDefinition& stored, const std::vector<Ca
     parts.push_back("the simulation settings");
   if (stored.variable_names != now.variable_names) parts.push_back("the design variables");
   if (stored.objective_names != now.objective_names) parts.push_back("the objectives");
-  // The spec defines the first round; a race's later rounds come from stored results.
-  std::vector<const CaseDef*> first_round;
-  for (const CaseDef& c : stored_cases)
-    if (c.round == 0) first_round.push_back(&c);
-  bool same_cases = first_round.size() == rebuilt.cases.size();
-  for (std::size_t k = 0; same_cases && k < first_round.size(); ++k) {
-    same_cases = same_case(*first_round[k], rebuilt.cases[k]);
-  }
   if (!same_cases) parts.push_back("the cases");
   std::string out;
   for (std::size_t k = 0; k < parts.size(); ++k)

@@ -6,11 +6,13 @@
 
 #include <cstring>
 #include <filesystem>
+#include <memory>
 
 #include "solver/deck/deck_override.hpp"
 #include "storage/study_db.hpp"
 #include "study/case_deck.hpp"
 #include "study/study_builder.hpp"
+#include "study/study_compare.hpp"
 
 namespace vivfarm::study {
 namespace {
@@ -90,6 +92,47 @@ TEST_F(StoredStudy, EveryStoredCaseRebuildsTheSameDeck) {
           << "case " << i << " field " << path;
     }
   }
+}
+
+// The stored cases, `size` at a time, as `vivfarm run` reads them to compare.
+StoredCasePages pages_of(storage::StudyDb& db, const StudyDefinition& definition, std::size_t size) {
+  auto after = std::make_shared<std::int64_t>(-1);
+  return [&db, definition, size, after]() -> Expected<std::vector<CaseDef>> {
+    auto page = db.load_all_cases_page(*after, size, definition);
+    if (!page) return page.error();
+    std::vector<CaseDef> out;
+    for (storage::CaseRecord& r : *page) out.push_back(std::move(r.definition));
+    if (!out.empty()) *after = out.back().id;
+    return out;
+  };
+}
+
+// Whether the study stored in `path` is the demo spec's, compared 5 stored cases at a time.
+bool same_as_demo(const std::string& path) {
+  auto db = storage::StudyDb::open_read_only(path);
+  EXPECT_TRUE(db.ok()) << db.error().message;
+  auto def = db->load_definition();
+  EXPECT_TRUE(def.ok());
+  auto plan = plan_study(fs::path(VIVFARM_SOURCE_DIR) / "examples/studies/demo.toml", def->seed);
+  EXPECT_TRUE(plan.ok());
+  auto same = same_first_round(pages_of(*db, *def, 5), plan->cases);
+  EXPECT_TRUE(same.ok()) << same.error().message;
+  return *same;
+}
+
+TEST_F(StoredStudy, ComparedPageByPageItIsTheStudyItsSpecBuilds) { EXPECT_TRUE(same_as_demo(db_path_)); }
+
+TEST_F(StoredStudy, OneChangedValueOrOneMissingCaseIsAnotherStudy) {
+  std::vector<CaseDef> changed = study_.cases;
+  changed[17].overrides.back().second *= 1.0 + 1e-15;  // one override, in a page of its own
+  const std::string changed_path = (dir_ / "changed.db").string();
+  ASSERT_TRUE(storage::StudyDb::create(changed_path, study_.definition, changed, true).ok());
+  EXPECT_FALSE(same_as_demo(changed_path));
+
+  std::vector<CaseDef> fewer(study_.cases.begin(), study_.cases.end() - 1);
+  const std::string fewer_path = (dir_ / "fewer.db").string();
+  ASSERT_TRUE(storage::StudyDb::create(fewer_path, study_.definition, fewer, true).ok());
+  EXPECT_FALSE(same_as_demo(fewer_path));
 }
 
 }  // namespace
