@@ -82,10 +82,10 @@ TEST(StudyCreatedInPieces, AFailingSourceLeavesTheOldStudyAsItWas) {
 TEST(StudyCreatedInPieces, RefusesCasesOutOfIdOrderAndWritesNothing) {
   TempDir dir;
   auto cases = sample_cases(10);
-  std::swap(cases[4], cases[6]);
+  std::swap(cases[4], cases[6]);  // 0 1 2 3 6 5 4 ...: 5 is the first out of order
   auto made = StudyDb::create(dir.file("study.db"), sample_definition(), pieces_of(cases, 3), false);
   ASSERT_FALSE(made.ok());
-  EXPECT_NE(made.error().message.find("case 4 comes after case 6"), std::string::npos)
+  EXPECT_NE(made.error().message.find("case 5 comes after case 6"), std::string::npos)
       << made.error().message;
   EXPECT_FALSE(std::filesystem::exists(dir.file("study.db")));
 }
