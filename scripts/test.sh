@@ -12,8 +12,8 @@
 # The sanitizers' options are the test presets' (CMakePresets.json); CONTRIBUTING.md says
 # what each stage takes.
 #
-#   scripts/test.sh [CTEST_ARGS...]                       the release stage, as CI runs it
-#   VIVFARM_TEST_STAGES="release tidy" scripts/test.sh    with clang-tidy over the changed files
+#   scripts/test.sh [CTEST_ARGS...]                       release, then tidy: as CI runs it
+#   VIVFARM_TEST_STAGES=release scripts/test.sh           the suite only
 #   VIVFARM_TEST_STAGES="release tidy asan tsan" scripts/test.sh   every stage
 #   VIVFARM_TEST_STAGES="release tsan" scripts/test.sh -R Coordinator
 #
@@ -22,12 +22,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# CI runs the release stage. tidy is on request until the whole tree has been checked
-# clean under .clang-tidy (coordinator/, storage/ and results/ have not been), so that a
-# change there does not fail CI on findings older than it, and a changed header included
-# by a hundred files cannot outlast CI. The sanitizer stages do not fit CI's 40 minutes
-# beside the release stage (CONTRIBUTING.md has the figures).
-stages=${VIVFARM_TEST_STAGES:-release}
+# CI runs the release stage, then tidy over what changed: the whole tree has been checked
+# clean under .clang-tidy, so a finding is the change's own. A changed header included by
+# a hundred files costs about 10 minutes of 2 cores, which the release stage's 14 leave
+# room for. The sanitizer stages do not fit CI's 40 minutes beside the release stage
+# (CONTRIBUTING.md has the figures).
+stages=${VIVFARM_TEST_STAGES:-release tidy}
 stages=${stages//,/ }
 for stage in $stages; do
   case $stage in
