@@ -1,7 +1,8 @@
 // Reading a study a page at a time: for a reader that must hold only what it works on (the
-// coordinator of a study of a million cases). Every page is one read on an index, so its cost
-// does not grow with the study: cases_by_state holds (state, id), the row id being the last
-// column of every SQLite index, and results are keyed by case id.
+// coordinator of a study of a million cases; `vivfarm run` checking a stored study). Every
+// page is one read on an index, so its cost does not grow with the study: cases_by_state
+// holds (state, id), the row id being the last column of every SQLite index, cases are
+// keyed by id and results by case id.
 #include <algorithm>
 #include <limits>
 #include <optional>
@@ -17,6 +18,22 @@ std::int64_t limit_of(std::size_t limit) {
       std::min<std::size_t>(limit, static_cast<std::size_t>(std::numeric_limits<std::int64_t>::max())));
 }
 
+// The cases a prepared case_select returns, each design checked against the definition.
+Expected<std::vector<CaseRecord>> checked_cases(sqlite::Statement& stmt, const std::string& path,
+                                                const study::StudyDefinition& definition) {
+  std::vector<CaseRecord> out;
+  for (;;) {
+    auto rc = stmt.step();
+    if (!rc) return rc.error();
+    if (*rc != SQLITE_ROW) break;
+    auto c = rows::read_case(path, stmt);
+    if (!c) return c.error();
+    if (auto st = rows::check_design(path, definition, *c); !st) return st.error();
+    out.push_back(std::move(*c));
+  }
+  return out;
+}
+
 }  // namespace
 
 Expected<std::vector<CaseRecord>> StudyDb::load_cases_page(CaseState state, std::int64_t after_id,
@@ -28,17 +45,17 @@ Expected<std::vector<CaseRecord>> StudyDb::load_cases_page(CaseState state, std:
   stmt->bind(1, std::string_view(to_string(state)));
   stmt->bind(2, after_id);
   stmt->bind(3, limit_of(limit));
-  std::vector<CaseRecord> out;
-  for (;;) {
-    auto rc = stmt->step();
-    if (!rc) return rc.error();
-    if (*rc != SQLITE_ROW) break;
-    auto c = rows::read_case(impl_->path, *stmt);
-    if (!c) return c.error();
-    if (auto st = rows::check_design(impl_->path, definition, *c); !st) return st.error();
-    out.push_back(std::move(*c));
-  }
-  return out;
+  return checked_cases(*stmt, impl_->path, definition);
+}
+
+Expected<std::vector<CaseRecord>> StudyDb::load_all_cases_page(std::int64_t after_id, std::size_t limit,
+                                                               const study::StudyDefinition& definition) {
+  auto stmt = impl_->connection.prepare(rows::case_select(impl_->schema_version) +
+                                        " WHERE id > ?1 ORDER BY id LIMIT ?2");
+  if (!stmt) return stmt.error();
+  stmt->bind(1, after_id);
+  stmt->bind(2, limit_of(limit));
+  return checked_cases(*stmt, impl_->path, definition);
 }
 
 Expected<std::vector<std::int64_t>> StudyDb::load_case_ids_page(CaseState state, std::int64_t after_id,
