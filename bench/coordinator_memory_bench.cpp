@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/farm_study_spec.hpp"
 #include "proto/frame_codec.hpp"
 #include "proto/protocol.hpp"
 
@@ -37,25 +38,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-// The farm tests' study: the test deck with three BNES, P1, six design variables.
-std::string spec_text(long designs) {
-  const fs::path deck = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_bnes3.dat";
-  std::ostringstream spec;
-  spec << "name = \"memory\"\nseed = 5\ndeck = \"" << deck.string()
-       << "\"\nmass_matching = true\n[simulation]\nt_end = 0.01\nscheme = \"auto\"\n[metrics]\n"
-       << "window = [0.0, 0.01]\n[sampling]\nn_designs = " << designs << "\n";
-  for (int k = 1; k <= 3; ++k)
-    spec << "[[variable]]\nname = \"M" << k << "\"\ntarget = \"point." << k + 2
-         << ".mass\"\nmin = 3.0\nmax = 5.0\n";
-  for (int k = 1; k <= 3; ++k)
-    spec << "[[variable]]\nname = \"EA" << k << "\"\ntarget = \"line_type.bungee" << k
-         << ".EA\"\nmin = 1e6\nmax = 1e10\nscale = \"log10\"\n";
-  for (int k = 1; k <= 3; ++k)
-    spec << "[[derived]]\ntarget = \"line_type.bungee" << k << ".BA\"\nexpr = \"max(EA" << k
-         << "/1e6, 300)\"\n";
-  return spec.str();
-}
 
 pid_t spawn(const std::string& bin, const std::vector<std::string>& args, const fs::path& log) {
   std::vector<std::string> text{bin};
@@ -213,7 +195,7 @@ int main(int argc, char** argv) {
   if (mkdtemp(pattern.data()) == nullptr) return 1;
   const fs::path dir = pattern;
   const fs::path spec = dir / "study.toml", db = dir / "study.db", log = dir / "log.txt";
-  std::ofstream(spec) << spec_text(designs);
+  std::ofstream(spec) << vivfarm::bench::farm_study_spec("memory", designs, 0.01, 5);
 
   const auto t0 = Clock::now();
   const pid_t create = spawn(bin, {"study", "create", spec.string(), "--db", db.string()}, log);

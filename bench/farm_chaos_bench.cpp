@@ -42,6 +42,7 @@
 #include <thread>
 #include <vector>
 
+#include "bench/farm_study_spec.hpp"
 #include "results/study_front.hpp"
 #include "storage/study_db.hpp"
 
@@ -128,26 +129,6 @@ int run_vivfarm(const std::string& bin, const std::vector<std::string>& args, co
   command += " >> '" + log.string() + "' 2>&1";
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-// The test deck with three BNES, P1, six design variables (the farm tests' study).
-std::string spec_text(int designs, double t_end, std::uint64_t seed) {
-  const fs::path deck = fs::path(VIVFARM_SOURCE_DIR) / "examples/decks/p1/cable_bnes3.dat";
-  std::ostringstream spec;
-  spec.precision(17);
-  spec << "name = \"farm-chaos\"\nseed = " << seed << "\ndeck = \"" << deck.string()
-       << "\"\nmass_matching = true\n[simulation]\nt_end = " << t_end << "\nscheme = \"auto\"\n[metrics]\n"
-       << "window = [0.0, " << t_end << "]\n[sampling]\nn_designs = " << designs << "\n";
-  for (int k = 1; k <= 3; ++k)
-    spec << "[[variable]]\nname = \"M" << k << "\"\ntarget = \"point." << k + 2
-         << ".mass\"\nmin = 3.0\nmax = 5.0\n";
-  for (int k = 1; k <= 3; ++k)
-    spec << "[[variable]]\nname = \"EA" << k << "\"\ntarget = \"line_type.bungee" << k
-         << ".EA\"\nmin = 1e6\nmax = 1e10\nscale = \"log10\"\n";
-  for (int k = 1; k <= 3; ++k)
-    spec << "[[derived]]\ntarget = \"line_type.bungee" << k << ".BA\"\nexpr = \"max(EA" << k
-         << "/1e6, 300)\"\n";
-  return spec.str();
 }
 
 // A port on 127.0.0.1 that was free a moment ago, or -1 if none could be had.
@@ -276,7 +257,7 @@ int main(int argc, char** argv) {
   if (mkdtemp(pattern.data()) == nullptr) return 1;
   const fs::path dir = pattern;
   const fs::path spec = dir / "study.toml";
-  std::ofstream(spec) << spec_text(designs, t_end, seed);
+  std::ofstream(spec) << vivfarm::bench::farm_study_spec("farm-chaos", designs, t_end, seed);
   const fs::path clean_db = dir / "clean.db", chaos_db = dir / "chaos.db";
   const fs::path log = dir / "bench.log";
 
