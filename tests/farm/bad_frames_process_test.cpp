@@ -16,6 +16,7 @@
 #include "proto/protocol.hpp"
 #include "tests/farm/farm_processes.hpp"
 #include "tests/farm/farm_study.hpp"
+#include "tests/farm/loopback_tcp.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
@@ -43,8 +44,6 @@ wire::RefusalReason refusal_after(zmq::socket_t& socket, const std::vector<std::
   EXPECT_EQ(reply->refusal().supported_version(), proto::kProtocolVersion);
   return reply->refusal().reason();
 }
-
-int tcp_port(const std::string& endpoint) { return std::stoi(endpoint.substr(endpoint.rfind(':') + 1)); }
 
 TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
   TempDir dir;
@@ -87,12 +86,8 @@ TEST(BadFramesProcess, RefusedCountedAndTheCoordinatorKeepsServing) {
 
   // Bytes that are not even ZeroMQ: libzmq drops the connection in its
   // handshake; the coordinator never sees a frame and must not notice.
-  const int raw = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<std::uint16_t>(tcp_port(endpoint)));
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(connect(raw, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const int raw = connect_loopback(tcp_port(endpoint));
+  ASSERT_GE(raw, 0);
   const std::string junk(4096, '\x7f');
   EXPECT_GT(write(raw, junk.data(), junk.size()), 0);
   close(raw);

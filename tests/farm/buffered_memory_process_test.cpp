@@ -27,6 +27,7 @@
 #include "proto/protocol.hpp"
 #include "tests/farm/farm_processes.hpp"
 #include "tests/farm/farm_study.hpp"
+#include "tests/farm/loopback_tcp.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
@@ -34,18 +35,12 @@ namespace {
 constexpr auto kStudyBound = std::chrono::seconds(180);
 constexpr std::size_t kFrameBytes = std::size_t{60} << 10;  // under kMaxPeerFrameBytes: each frame is valid
 
-int tcp_port(const std::string& endpoint) { return std::stoi(endpoint.substr(endpoint.rfind(':') + 1)); }
-
 // A peer speaking ZMTP 3.0 (RFC 23) with the NULL mechanism as a DEALER, by hand.
 class RawZmtpPeer {
  public:
   explicit RawZmtpPeer(int port) {
-    fd_ = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<std::uint16_t>(port));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (fd_ < 0 || connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) return;
+    fd_ = connect_loopback(port);
+    if (fd_ < 0) return;
     // The greeting: signature, version 3.0, mechanism NULL, as-server 0, filler.
     std::string greeting(64, '\0');
     greeting[0] = '\xff';

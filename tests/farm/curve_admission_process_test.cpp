@@ -22,27 +22,13 @@
 #include "proto/curve_keys.hpp"
 #include "tests/farm/farm_processes.hpp"
 #include "tests/farm/farm_study.hpp"
+#include "tests/farm/loopback_tcp.hpp"
 #include "tests/farm/raw_peer.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
 
 constexpr auto kStudyBound = std::chrono::seconds(180);
-
-int tcp_port(const std::string& endpoint) { return std::stoi(endpoint.substr(endpoint.rfind(':') + 1)); }
-
-int connect_tcp(int port) {
-  const int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<std::uint16_t>(port));
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-    close(fd);
-    return -1;
-  }
-  return fd;
-}
 
 // A coordinator's key pair, a worker's listed one and a stranger's, made by `vivfarm keys new`.
 struct FarmKeys {
@@ -221,7 +207,7 @@ TEST(CurveAdmission, APlainZmtpPeerCannotCompleteAHandshake) {
   const std::string endpoint = start_coordinator(
       coordinator, db, "tcp://127.0.0.1:*", dir.path() / "coordinator.log", false, keys.coordinator_args());
   ASSERT_FALSE(endpoint.empty()) << coordinator.log_text();
-  const int fd = connect_tcp(tcp_port(endpoint));
+  const int fd = connect_loopback(tcp_port(endpoint));
   ASSERT_GE(fd, 0);
   timeval tv{10, 0};
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
@@ -309,7 +295,7 @@ class Relay {
       if (::poll(fds.data(), fds.size(), 50) <= 0) continue;
       if (fds[0].revents & POLLIN) {
         const int in = accept(listener_, nullptr, nullptr);
-        const int out = connect_tcp(target_);
+        const int out = connect_loopback(target_);
         if (in >= 0 && out >= 0) {
           legs.push_back({in, out, true});
           legs.push_back({out, in, true});

@@ -13,28 +13,19 @@
 
 #include "tests/farm/farm_processes.hpp"
 #include "tests/farm/farm_study.hpp"
+#include "tests/farm/loopback_tcp.hpp"
 
 namespace vivfarm::farm_test {
 namespace {
 
 constexpr auto kStudyBound = std::chrono::seconds(180);
 
-int tcp_port(const std::string& endpoint) { return std::stoi(endpoint.substr(endpoint.rfind(':') + 1)); }
-
 // `count` TCP connections to 127.0.0.1:port that send nothing, held until destroyed.
 class SilentConnections {
  public:
   SilentConnections(int port, int count) {
     for (int i = 0; i < count; ++i) {
-      const int fd = socket(AF_INET, SOCK_STREAM, 0);
-      sockaddr_in address{};
-      address.sin_family = AF_INET;
-      address.sin_port = htons(static_cast<std::uint16_t>(port));
-      address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-      if (fd >= 0 && connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0)
-        fds_.push_back(fd);
-      else if (fd >= 0)
-        close(fd);
+      if (const int fd = connect_loopback(port); fd >= 0) fds_.push_back(fd);
     }
   }
   ~SilentConnections() {
