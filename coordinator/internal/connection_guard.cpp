@@ -214,15 +214,19 @@ std::size_t ConnectionGuard::shed_beyond_ceiling(TimeMs now) {
   std::size_t closed = 0;
   for (const auto& [rank, key, fd] : order) {
     if (open_.size() <= ceiling()) break;
-    const Accepted& a = open_[fd];
-    if (standing_of(fd, a.peer, a.peer_len) != Standing::Gone) {
-      abort_connection(fd);
-      ++closed;
-    }
-    open_.erase(fd);
+    if (close_if_ours(fd)) ++closed;
   }
   closed_beyond_ceiling_ += closed;
   return closed;
+}
+
+bool ConnectionGuard::close_if_ours(int fd) {
+  const auto it = open_.find(fd);
+  if (it == open_.end()) return false;
+  const bool ours = standing_of(fd, it->second.peer, it->second.peer_len) != Standing::Gone;
+  if (ours) abort_connection(fd);
+  open_.erase(it);
+  return ours;
 }
 
 void ConnectionGuard::delivered(int fd, const std::vector<zmq::message_t>& frames) {
@@ -254,35 +258,26 @@ std::size_t ConnectionGuard::shed_hoarders(TimeMs now) {
   holding.reserve(open_.size());
   std::uint64_t total = 0;
   std::size_t closed = 0;
-  for (auto it = open_.begin(); it != open_.end();) {
-    const auto read = bytes_read_by_libzmq(it->first);
-    if (!read) {
-      ++it;  // closed (its event comes), or not TCP
-      continue;
+  std::vector<int> over;  // holding more than one connection may
+  for (const auto& [fd, a] : open_) {
+    const auto read = bytes_read_by_libzmq(fd);
+    if (!read) continue;  // closed (its event comes), or not TCP
+    const std::uint64_t held = *read > a.delivered ? *read - a.delivered : 0;
+    if (held > max_held_per_connection()) {
+      over.push_back(fd);
+    } else {
+      total += held;
+      holding.emplace_back(held, fd);
     }
-    const std::uint64_t held = *read > it->second.delivered ? *read - it->second.delivered : 0;
-    if (held > max_held_per_connection() &&
-        standing_of(it->first, it->second.peer, it->second.peer_len) != Standing::Gone) {
-      abort_connection(it->first);
-      ++closed;
-      it = open_.erase(it);
-      continue;
-    }
-    total += held;
-    holding.emplace_back(held, it->first);
-    ++it;
   }
+  for (const int fd : over)
+    if (close_if_ours(fd)) ++closed;
   if (total > budget_bytes_ && budget_bytes_ > 0) {
     std::sort(holding.begin(), holding.end(), std::greater<>());
     for (const auto& [held, fd] : holding) {
       if (total <= budget_bytes_) break;
-      const Accepted& a = open_[fd];
-      if (standing_of(fd, a.peer, a.peer_len) != Standing::Gone) {
-        abort_connection(fd);
-        ++closed;
-      }
+      if (close_if_ours(fd)) ++closed;
       total -= held;
-      open_.erase(fd);
     }
   }
   held_bytes_ = total;

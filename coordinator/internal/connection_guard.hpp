@@ -102,6 +102,10 @@ class ConnectionGuard {
     std::uint64_t sequence = 0;   // order of acceptance
   };
 
+  // Resets the connection on `fd` if the descriptor is still the one accepted (not closed,
+  // its number not taken by another), and forgets it either way; true if it was reset.
+  bool close_if_ours(int fd);
+
   zmq::socket_t monitor_;
   std::unordered_map<int, Accepted> open_;  // descriptor -> when, and from whom
   std::uint64_t limit_ = 0, reserve_ = 0, status_reserve_ = 0, max_connections_ = 0;
