@@ -200,6 +200,19 @@ def judge(cand, ref, ref2, designs):
     return ok, rows
 
 
+def lower_tail(cand, ref, ref2, designs, fraction=0.9):
+    """Runs of `cand` whose |E_drag| is below `fraction` of the design's median over both
+    reference ensembles: the lower tail the P1 BNES designs show (runs whose VIV builds up
+    less), whose share a scheme must get right for the means to agree."""
+    count = 0
+    for d in range(1, designs + 1):
+        pooled = sorted(ref.samples(d, 0) + ref2.samples(d, 0))
+        n = len(pooled)
+        median = (pooled[(n - 1) // 2] + pooled[n // 2]) / 2
+        count += sum(x < fraction * median for x in cand.samples(d, 0))
+    return count
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--vivfarm", default=os.path.join(ROOT, "build/bin/vivfarm"))
@@ -233,21 +246,30 @@ def main():
         ref.compute(pool)
         ref2 = Ensemble(a, db, REFERENCE, other_currents, "b", revision)
         ref2.compute(pool)
-        results = []
+        # Calibration: the second reference ensemble judged as if it were a candidate. Its
+        # scenarios differ, so its z are draws of the statistic with no bias at all: a mean
+        # z^2 near 1 says the standard errors are right, far above it that they are not.
+        results = [(f"{REFERENCE} (b)", judge(ref2, ref, ref2, a.designs), ref2)]
         for c in candidates:
             print(f"candidate {c} ...", flush=True)
             e = Ensemble(a, db, c, main_currents, "a", revision)
             e.compute(pool)
-            results.append((c, judge(e, ref, ref2, a.designs)))
+            results.append((c, judge(e, ref, ref2, a.designs), e))
 
     print()
     print(f"P1, {a.designs} designs (masses 3-5 kg, log10 EA in [6, 10]), {a.scenarios} scenarios "
           f"(current x 1 + N(0, {a.spread:g})), {a.t_end:g} s; reference {REFERENCE}; {revision}")
-    print(f"{'candidate':16s} {'objective':11s} {'mean z^2':>9s} {'rho':>7s} {'rho ref2':>9s}  verdict")
-    for c, (ok, rows) in results:
+    runs = a.designs * a.scenarios
+    print(f"{'candidate':18s} {'objective':11s} {'mean z^2':>9s} {'rho':>7s} {'rho ref2':>9s}  verdict")
+    for c, (ok, rows), e in results:
         for name, mz2, rho, rho_ref, passed in rows:
-            print(f"{c:16s} {name:11s} {mz2:9.2f} {rho:7.3f} {rho_ref:9.3f}  {'pass' if passed else 'FAIL'}")
-        print(f"{c:16s} {'(all)':11s} {'':9s} {'':7s} {'':9s}  {'PASSES the bar' if ok else 'fails the bar'}")
+            print(f"{c:18s} {name:11s} {mz2:9.2f} {rho:7.3f} {rho_ref:9.3f}  {'pass' if passed else 'FAIL'}")
+        verdict = "calibration (no bias by construction)" if e is ref2 else (
+            "PASSES the bar" if ok else "fails the bar")
+        print(f"{c:18s} {'(all)':11s} {'':27s}  {verdict}; lower tail "
+              f"{lower_tail(e, ref, ref2, a.designs)}/{runs} runs")
+    print(f"(lower tail: runs with |E_drag| < 0.9 x the design's median over both reference "
+          f"ensembles; reference a has {lower_tail(ref, ref, ref2, a.designs)}/{runs})")
 
 
 if __name__ == "__main__":
