@@ -19,9 +19,11 @@ The bar must be able to fail and to pass: controls are the candidate at twice it
 (`auto*2`, expected to fail) and the reference scheme at half its step (`rk4c@1.25e-5`,
 expected to pass).
 
-The reference ensembles are costly (hours on 2 cores). They are stored under --work with
-the vivfarm revision and the settings that made them and reused while the settings match;
---recompute redoes them (do so when the model changes).
+The reference ensembles are costly (about 40 minutes each on 2 cores). They are stored under
+--work with the vivfarm revision and the settings that made them and reused while the
+settings match; --recompute redoes them (do so when the model changes). The repository
+ships the two for the default settings (bench/data/ensemble_accuracy/), which seed an empty
+--work.
 
 Candidates: `SCHEME` (its own step), `SCHEME@DT` (a fixed step, s), `SCHEME*F` (F times the
 step the scheme chooses for each design, read from a short run).
@@ -35,6 +37,7 @@ import math
 import os
 import random
 import re
+import shutil
 import subprocess
 import sys
 
@@ -229,6 +232,16 @@ def main():
     candidates = a.candidate or ["auto", "auto*2", "rk4c@1.25e-5"]
     os.makedirs(a.work, exist_ok=True)
     a.work = os.path.abspath(a.work)
+    # The reference ensembles this repository ships (bench/data/ensemble_accuracy/, with the
+    # revision and settings that made them) seed an empty work folder; they are used only
+    # while the settings match, and --recompute redoes them.
+    if not a.recompute:
+        for tag in "ab":
+            name = f"ensemble_{REFERENCE.replace('@', '_at_')}_{tag}.json"
+            shipped, stored = os.path.join(HERE, "data", "ensemble_accuracy", name), os.path.join(a.work, name)
+            if os.path.exists(shipped) and not os.path.exists(stored):
+                shutil.copyfile(shipped, stored)
+                print(f"reference ensemble {tag} from bench/data/ensemble_accuracy/", flush=True)
     revision = run([a.vivfarm, "--version"]).strip()
 
     spec = os.path.join(a.work, "designs.toml")
