@@ -13,7 +13,7 @@ if(NOT VIVFARM_SHARED_DIR)
     if(GIT_FOUND)
       execute_process(COMMAND ${GIT_EXECUTABLE} -C ${PROJECT_SOURCE_DIR} remote get-url origin
                       OUTPUT_VARIABLE origin OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-      if(origin AND IS_DIRECTORY ${origin} AND EXISTS ${origin}/../shared/reference)
+      if(origin AND IS_DIRECTORY "${origin}" AND EXISTS "${origin}/../shared/reference")
         get_filename_component(shared_guess ${origin}/../shared ABSOLUTE)
       endif()
     endif()
