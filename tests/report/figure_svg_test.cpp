@@ -4,21 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <regex>
 
 #include "report/axis_ticks.hpp"
 #include "report/figure.hpp"
 #include "report/svg_to_png.hpp"
 #include "tests/farm/farm_study.hpp"
+#include "tests/report/report_study.hpp"
 
 namespace vivfarm::report {
 namespace {
 
-std::size_t count(const std::string& text, const std::string& pattern) {
-  const std::regex re(pattern);
-  return static_cast<std::size_t>(
-      std::distance(std::sregex_iterator(text.begin(), text.end(), re), std::sregex_iterator()));
-}
+using report_test::count_matches;
 
 TEST(AxisTicks, AreRoundNumbersInsideTheRange) {
   EXPECT_EQ(round_ticks(0, 1, 5), (std::vector<double>{0, 0.2, 0.4, 0.6, 0.8, 1.0}));
@@ -71,16 +67,19 @@ Figure two_panels() {
 
 TEST(FigureSvg, DrawsEachMarkAsAnElementWithItsClass) {
   const std::string svg = figure_svg(two_panels());
-  EXPECT_EQ(count(svg, "<circle class=\"design\""), 4u);
-  EXPECT_EQ(count(svg, "<title>"), 4u);
-  EXPECT_EQ(count(svg, "<line class=\"errorbar\""), 1u);
-  EXPECT_EQ(count(svg, "class=\"panel\""), 2u);
+  EXPECT_EQ(count_matches(svg, "<circle class=\"design\""), 4u);
+  EXPECT_EQ(count_matches(svg, "<title>"), 4u);
+  EXPECT_EQ(count_matches(svg, "<line class=\"errorbar\""), 1u);
+  EXPECT_EQ(count_matches(svg, "class=\"panel\""), 2u);
   EXPECT_NE(svg.find("A &lt;test&gt; &amp; figure"), std::string::npos);
   // 100,001 samples on a plot about 300 px wide: at most four points per pixel column
   // (first, lowest, highest, last) are kept, and the sine's extremes are among them.
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(svg, m, std::regex("<polyline class=\"series\"[^>]* points=\"([^\"]*)\"")));
-  const std::string points = m[1];
+  const std::size_t line = svg.find("<polyline class=\"series\"");
+  ASSERT_NE(line, std::string::npos);
+  const std::size_t from = svg.find(" points=\"", line);
+  ASSERT_NE(from, std::string::npos);
+  const std::size_t begin = from + std::string(" points=\"").size();
+  const std::string points = svg.substr(begin, svg.find('"', begin) - begin);
   const std::size_t n = static_cast<std::size_t>(std::count(points.begin(), points.end(), ','));
   EXPECT_LE(n, 4u * 320u);
   EXPECT_GT(n, 2u * 250u);

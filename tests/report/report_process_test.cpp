@@ -30,10 +30,12 @@ std::pair<std::uint32_t, std::uint32_t> png_size(const std::string& bytes) {
   return {be(16), be(20)};
 }
 
+// The first ` name="NUMBER"` in `svg`, or 0.
 double svg_attribute(const std::string& svg, const std::string& name) {
-  std::smatch m;
-  if (!std::regex_search(svg, m, std::regex(" " + name + "=\"([0-9.]+)\""))) return 0;
-  return std::stod(m[1]);
+  const std::string key = " " + name + "=\"";
+  const std::size_t at = svg.find(key);
+  if (at == std::string::npos) return 0;
+  return std::stod(svg.substr(at + key.size()));
 }
 
 std::size_t done_designs(const CsvTable& results) {

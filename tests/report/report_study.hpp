@@ -7,7 +7,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <regex>
 #include <string>
 
 #include "tests/farm/child_process.hpp"
@@ -51,11 +50,15 @@ inline CsvTable exported(const fs::path& dir, const fs::path& db, const std::str
   return read_csv(out);
 }
 
-// How many times `pattern` matches in `text`.
+// How many times the literal `pattern` occurs in `text` (not a regular expression:
+// libstdc++'s std::regex recurses once per character a repetition matches, so a pattern
+// such as [^"]* over a long attribute overflows the stack under AddressSanitizer).
 inline std::size_t count_matches(const std::string& text, const std::string& pattern) {
-  const std::regex re(pattern);
-  return static_cast<std::size_t>(
-      std::distance(std::sregex_iterator(text.begin(), text.end(), re), std::sregex_iterator()));
+  std::size_t n = 0;
+  for (std::size_t at = text.find(pattern); at != std::string::npos;
+       at = text.find(pattern, at + pattern.size()))
+    ++n;
+  return n;
 }
 
 // The element with id="`id`" and everything up to its closing tag `end` (a figure's <svg>, a <table>).
