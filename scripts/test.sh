@@ -5,14 +5,16 @@
 #   tidy     clang-tidy (.clang-tidy) over the sources changed since main (scripts/tidy.sh
 #            --changed), with build/'s compile commands;
 #   asan     build-asan/: the suite under AddressSanitizer + UBSan, but for the Slurm
-#            cluster test (ctest label slurm), which runs the release programs, and one
-#            long solve that outlasts ctest's limit under ASan (CONTRIBUTING.md says which);
+#            cluster test (ctest label slurm), which runs the release programs, and two
+#            long runs that outlast ctest's limit under ASan (CONTRIBUTING.md says which);
+#   asan-farm  build-asan/: the coordinator, worker and process tests (label farm: the
+#            sockets, frames, leases, kills and the `vivfarm` processes) under ASan + UBSan;
 #   tsan     build-tsan/: the coordinator, worker and process tests (tests/farm,
 #            tests/launch, tests/cli: ctest label farm) under ThreadSanitizer.
 # The sanitizers' options are the test presets' (CMakePresets.json); CONTRIBUTING.md says
 # what each stage takes.
 #
-#   scripts/test.sh [CTEST_ARGS...]                       release, then tidy: as CI runs it
+#   scripts/test.sh [CTEST_ARGS...]                       release, tidy, asan-farm: as CI runs it
 #   VIVFARM_TEST_STAGES=release scripts/test.sh           the suite only
 #   VIVFARM_TEST_STAGES="release tidy asan tsan" scripts/test.sh   every stage
 #   VIVFARM_TEST_STAGES="release tsan" scripts/test.sh -R Coordinator
@@ -22,17 +24,17 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# CI runs the release stage, then tidy over what changed: the whole tree has been checked
-# clean under .clang-tidy, so a finding is the change's own. A changed header included by
-# a hundred files costs about 10 minutes of 2 cores, which the release stage's 14 leave
-# room for. The sanitizer stages do not fit CI's 40 minutes beside the release stage
-# (CONTRIBUTING.md has the figures).
-stages=${VIVFARM_TEST_STAGES:-release tidy}
+# CI runs the release stage, then tidy over what changed (the whole tree has been checked
+# clean under .clang-tidy, so a finding is the change's own), then the farm's tests under
+# ASan + UBSan. The whole suite under ASan does not fit CI's 40 minutes beside the release
+# stage (its build alone takes 22 minutes of 2 cores, its tests 22 more: CONTRIBUTING.md
+# has the figures); the farm's tests, where the code handles what peers send, do.
+stages=${VIVFARM_TEST_STAGES:-release tidy asan-farm}
 stages=${stages//,/ }
 for stage in $stages; do
   case $stage in
-    release | tidy | asan | tsan) ;;
-    *) echo "test.sh: unknown stage '$stage' in VIVFARM_TEST_STAGES (release, tidy, asan, tsan)" >&2; exit 2 ;;
+    release | tidy | asan | asan-farm | tsan) ;;
+    *) echo "test.sh: unknown stage '$stage' in VIVFARM_TEST_STAGES (release, tidy, asan, asan-farm, tsan)" >&2; exit 2 ;;
   esac
 done
 jobs=${VIVFARM_BUILD_JOBS:-$(nproc)}
@@ -77,12 +79,16 @@ run_stage() {
       fi
       ;;
     *)
-      cmake --preset "$stage" "${configure_args[@]}" > /dev/null
-      # The tsan test preset runs the label farm only, so its stage builds only those tests.
-      local target=()
-      if [ "$stage" = tsan ]; then target=(--target farm_tests); fi
-      cmake --build --preset "$stage" -j "$jobs" "${target[@]}"
-      ctest --preset "$stage" -j "$jobs" "$@"
+      # asan-farm is the asan build and test presets, with the label farm alone.
+      local preset=${stage%-farm}
+      cmake --preset "$preset" "${configure_args[@]}" > /dev/null
+      # The tsan test preset and asan-farm run the label farm only, so they build only those
+      # tests (and the program they start).
+      local target=() label=()
+      if [ "$stage" = tsan ] || [ "$stage" = asan-farm ]; then target=(--target farm_tests); fi
+      if [ "$stage" = asan-farm ]; then label=(-L '^farm$'); fi
+      cmake --build --preset "$preset" -j "$jobs" "${target[@]}"
+      ctest --preset "$preset" -j "$jobs" "${label[@]}" "$@"
       ;;
   esac
   echo "test.sh: stage $stage passed in $((SECONDS - started)) s"
