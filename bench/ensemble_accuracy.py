@@ -216,6 +216,31 @@ def lower_tail(cand, ref, ref2, designs, fraction=0.9):
     return count
 
 
+def null_fail_rate(ref, ref2, designs, trials, seed=1):
+    """How often the bar fails a scheme whose runs come from the reference's own distribution:
+    each design's runs of both reference ensembles pooled, split at random into two halves,
+    one judged against the other (mean z^2 only). Returns (P(any objective > 2), the
+    per-objective mean of mean z^2)."""
+    rng = random.Random(seed)
+    fails, sums = 0, [0.0] * len(OBJECTIVES)
+    pools = {(d, j): ref.samples(d, j) + ref2.samples(d, j) for d in range(1, designs + 1)
+             for j in range(len(OBJECTIVES))}
+    for _ in range(trials):
+        worst = 0.0
+        for j in range(len(OBJECTIVES)):
+            z2 = 0.0
+            for d in range(1, designs + 1):
+                pool = pools[(d, j)][:]
+                rng.shuffle(pool)
+                x, y = pool[:len(pool) // 2], pool[len(pool) // 2:]
+                se = math.sqrt(stderr(x) ** 2 + stderr(y) ** 2)
+                z2 += ((mean(x) - mean(y)) / se) ** 2 if se > 0 else 0.0
+            sums[j] += z2 / designs
+            worst = max(worst, z2 / designs)
+        fails += worst > 2
+    return fails / trials, [x / trials for x in sums]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--vivfarm", default=os.path.join(ROOT, "build/bin/vivfarm"))
@@ -228,6 +253,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--work", default="ensemble-accuracy")
     ap.add_argument("--recompute", action="store_true", help="redo the stored reference ensembles")
+    ap.add_argument("--null-trials", type=int, default=1000,
+                    help="random splits of the reference's runs that measure the bar's false failures")
     a = ap.parse_args()
     candidates = a.candidate or ["auto", "auto*2", "rk4c@1.25e-5"]
     os.makedirs(a.work, exist_ok=True)
@@ -283,6 +310,10 @@ def main():
               f"{lower_tail(e, ref, ref2, a.designs)}/{runs} runs")
     print(f"(lower tail: runs with |E_drag| < 0.9 x the design's median over both reference "
           f"ensembles; reference a has {lower_tail(ref, ref, ref2, a.designs)}/{runs})")
+    rate, means = null_fail_rate(ref, ref2, a.designs, a.null_trials)
+    print(f"the bar's false failures: the reference's own runs, split at random into two halves "
+          f"{a.null_trials} times, fail it {100 * rate:.1f} % of the time (mean z^2 "
+          + " ".join(f"{m:.2f}" for m in means) + ")")
 
 
 if __name__ == "__main__":
